@@ -36,7 +36,7 @@
 // Counts photons_bounced (flights traced), bvh_nodes_visited, primitives_tested, hits_stored.
 #include "geometry.hpp"
 #include "hd.hpp"
-#include "lbvh.hpp"
+#include "bvh_traversal.hpp"
 #include "photon.hpp"
 #include "rng.hpp"
 #include "sampling.hpp"

@@ -84,16 +84,15 @@ GISIM_HD inline AABB bounds_of(const Sphere& s) {
   return b;
 }
 
-// Möller–Trumbore, double-sided. Returns the distance along a unit-direction ray in (t_min, t_max),
-// or a negative value for a miss.
-GISIM_HD inline float intersect_triangle(const Triangle& tri, const Ray& ray, float t_min, float t_max) {
-  const Vec3 e1 = tri.v1 - tri.v0;
-  const Vec3 e2 = tri.v2 - tri.v0;
+// Möller–Trumbore, double-sided, given v0 and the edges e1 = v1 - v0, e2 = v2 - v0 (as the BVH stores
+// its triangles). Returns the distance along a unit-direction ray in (t_min, t_max), or a negative
+// value for a miss.
+GISIM_HD inline float intersect_triangle_edges(Vec3 v0, Vec3 e1, Vec3 e2, const Ray& ray, float t_min, float t_max) {
   const Vec3 p = cross(ray.direction, e2);
   const float det = dot(e1, p);
   if (det == 0.f || !is_finite(det)) return -1.f;
   const float inv_det = 1.f / det;
-  const Vec3 s = ray.origin - tri.v0;
+  const Vec3 s = ray.origin - v0;
   const float u = dot(s, p) * inv_det;
   if (u < 0.f || u > 1.f) return -1.f;
   const Vec3 q = cross(s, e1);
@@ -101,6 +100,11 @@ GISIM_HD inline float intersect_triangle(const Triangle& tri, const Ray& ray, fl
   if (v < 0.f || u + v > 1.f) return -1.f;
   const float t = dot(e2, q) * inv_det;
   return (t > t_min && t < t_max) ? t : -1.f;
+}
+
+// The same for a triangle given by its vertices.
+GISIM_HD inline float intersect_triangle(const Triangle& tri, const Ray& ray, float t_min, float t_max) {
+  return intersect_triangle_edges(tri.v0, tri.v1 - tri.v0, tri.v2 - tri.v0, ray, t_min, t_max);
 }
 
 // Nearest root of |o + t d - c| = r in (t_min, t_max) for a unit direction, or negative for a miss.

@@ -7,6 +7,15 @@
 #define GISIM_HD
 #endif
 
+// For the few per-step bodies whose call overhead would dominate (the traversal loop's step).
+#if defined(__CUDACC__)
+#define GISIM_FORCEINLINE __forceinline__
+#elif defined(__GNUC__)
+#define GISIM_FORCEINLINE inline __attribute__((always_inline))
+#else
+#define GISIM_FORCEINLINE inline
+#endif
+
 #include <cfloat>
 #include <cmath>
 

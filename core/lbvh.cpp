@@ -103,7 +103,7 @@ struct Builder {
   }
 };
 
-// Collapses binary node `n2` into a 4-wide node appended to out; returns its index.
+// Collapses binary node `n2` into an 8-wide node appended to out; returns its index.
 struct Collapser {
   const std::vector<Node2>& n2;
   std::vector<BvhNode, BvhAllocator<BvhNode>>& out;
@@ -111,14 +111,14 @@ struct Collapser {
 
   std::uint32_t collapse(std::uint32_t i2, int depth) {
     max_depth = std::max(max_depth, depth);
-    AABB box[4];
-    BvhRef ref[4];
+    AABB box[kBvhWidth];
+    BvhRef ref[kBvhWidth];
     int n = 2;
     box[0] = n2[i2].box[0];
     box[1] = n2[i2].box[1];
     ref[0] = n2[i2].child[0];
     ref[1] = n2[i2].child[1];
-    while (n < 4) {  // open the interior child of largest surface area
+    while (n < kBvhWidth) {  // open the interior child of largest surface area
       int pick = -1;
       float area = -1.f;
       for (int c = 0; c < n; ++c)
@@ -133,14 +133,15 @@ struct Collapser {
     }
     const std::uint32_t index = static_cast<std::uint32_t>(out.size());
     out.push_back(BvhNode{});
-    BvhRef final_ref[4];
-    for (int c = 0; c < 4; ++c) {
+    BvhRef final_ref[kBvhWidth];
+    for (int c = 0; c < kBvhWidth; ++c) {
       if (c >= n) { final_ref[c] = BvhRef{0, kBvhNoChild}; continue; }
       final_ref[c] = ref[c].count == 0 ? BvhRef{collapse(ref[c].index, depth + 1), 0} : ref[c];
     }
     BvhNode& node = out[index];
-    for (int c = 0; c < 4; ++c) {
-      const AABB b = c < n ? box[c] : AABB{};
+    for (int c = 0; c < kBvhWidth; ++c) {
+      AABB b = box[c < n ? c : 0];
+      if (c >= n) b = AABB{Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}};  // missed by every ray
       node.lo_x[c] = b.lo.x; node.lo_y[c] = b.lo.y; node.lo_z[c] = b.lo.z;
       node.hi_x[c] = b.hi.x; node.hi_y[c] = b.hi.y; node.hi_z[c] = b.hi.z;
       node.child[c] = final_ref[c];
@@ -212,7 +213,7 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
     out.nodes.reserve(b.nodes2.size() / 2 + 1);
     Collapser c{b.nodes2, out.nodes};
     out.root = BvhRef{c.collapse(root2.index, 1), 0};
-    if (3 * c.max_depth + 1 > kBvhStackSize)
+    if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
       throw std::runtime_error("build_lbvh: depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
   }
   out.prim_ids.resize(n);
@@ -257,7 +258,7 @@ void collapse_binary_lbvh(const std::vector<BinaryBvhNode>& binary, Lbvh& out) {
   out.nodes.reserve(nodes2.size() / 2 + 1);
   Collapser c{nodes2, out.nodes};
   out.root = BvhRef{c.collapse(0, 1), 0};
-  if (3 * c.max_depth + 1 > kBvhStackSize)
+  if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
     throw std::runtime_error("collapse_binary_lbvh: depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
 }
 

@@ -535,7 +535,7 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   tr.down(binary.data(), d_nodes.get(), end);
   tr.down(out.prim_ids.data(), d_pid.get(), n);
   tr.down(out.prims.data(), d_prims.get(), n);
-  // The 4-wide collapse runs on the host, O(nodes), as core's build does it (documented in README).
+  // The 8-wide collapse runs on the host, O(nodes), as core's build does it (documented in README).
   collapse_binary_lbvh(binary, out);
   pt.mark(3);
   pt.finish(timing, tr, launches);

@@ -126,7 +126,7 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   out.prim_ids.resize(n);
   out.prims.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) lbvh_pack_body(i, g, keys.data(), ids, out.prim_ids.data(), out.prims.data());
-  // The level-parallel build yields a binary tree; core's collapse makes it the 4-wide tree that
+  // The level-parallel build yields a binary tree; core's collapse makes it the 8-wide tree that
   // bvh_closest_hit traverses, the same way build_lbvh does.
   collapse_binary_lbvh(binary, out);
   return out;

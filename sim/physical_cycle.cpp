@@ -53,10 +53,11 @@ void PhysicalCycle::distribute_partition() {
     share.materials = materials;
     const std::vector<std::uint8_t> message = encode_partition(share);
     // The limit is checked here, before anything is sent, against what the slave will hold: its
-    // share, a BVH of at most 2 nodes and one packed copy per primitive, and its photon buffers.
+    // share, a BVH of at most one node (every node has two children or more) and one packed copy per
+    // primitive, and its photon buffers.
     const double needed = double(share.bytes()) +
                           double(share.triangles.size() + share.spheres.size()) *
-                              (2 * sizeof(BvhNode) + sizeof(PackedPrim) + sizeof(std::uint32_t)) +
+                              (sizeof(BvhNode) + sizeof(PackedPrim) + sizeof(std::uint32_t)) +
                           double(photons_) * double(photon_bytes(format_) * 2 + sizeof(Photon) * 2) +
                           double(hits_capacity_bytes(std::size_t(photons_)));
     if (plan_.physical.memory_limit_bytes > 0 && needed > plan_.physical.memory_limit_bytes)

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "lbvh.hpp"
+#include "bvh_traversal.hpp"
 #include "rng.hpp"
 #include "sampling.hpp"
 #include "test_scenes.hpp"
@@ -57,8 +57,16 @@ TEST_CASE("lbvh: structure covers every primitive once and boxes nest") {
   std::size_t used_slots = 0;
   for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
     const BvhNode& n = bvh.nodes[i];
-    for (int c = 0; c < 4; ++c) {
-      if (n.child[c].count == kBvhNoChild) continue;
+    int used_here = 0;
+    for (int c = 0; c < kBvhWidth; ++c) {
+      if (n.child[c].count == kBvhNoChild) {
+        // unused slots come last, with the inverted infinite box every finite ray misses
+        CHECK(n.box(c).lo == (Vec3{INFINITY, INFINITY, INFINITY}));
+        CHECK(n.box(c).hi == (Vec3{-INFINITY, -INFINITY, -INFINITY}));
+        continue;
+      }
+      CHECK(c == used_here);
+      ++used_here;
       ++used_slots;
       if (n.child[c].count > 0) {
         for (std::uint32_t k = 0; k < n.child[c].count; ++k)
@@ -67,13 +75,16 @@ TEST_CASE("lbvh: structure covers every primitive once and boxes nest") {
         REQUIRE(n.child[c].index < bvh.nodes.size());
         CHECK(n.child[c].index > i);  // depth first
         const BvhNode& m = bvh.nodes[n.child[c].index];
-        for (int d = 0; d < 4; ++d)
+        for (int d = 0; d < kBvhWidth; ++d)
           if (m.child[d].count != kBvhNoChild) CHECK(inside(n.box(c), m.box(d)));
       }
       CHECK(inside(bvh.bounds, n.box(c)));
     }
+    CHECK(used_here >= 2);  // a node with one child would be a wasted fetch
   }
-  CHECK(used_slots > 3 * bvh.nodes.size());  // mostly full 4-wide nodes
+  // The collapse fills nodes well beyond the binary tree's two children (an 8-wide node over a binary
+  // tree whose leaves hold up to 4 primitives: about 4 in practice).
+  CHECK(used_slots > 3 * bvh.nodes.size());
   CHECK(bvh.root.count == 0);
   CHECK(bvh.root.index == 0u);
   // a tiny build is a single leaf at the root

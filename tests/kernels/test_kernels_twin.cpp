@@ -264,8 +264,9 @@ TEST_CASE("twin LBVH: a range whose end codes differ only in bit 0 with equal co
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = std::uint32_t(i);
   // Binary tree, depth first: root, [0..5] split 5 | 1 at the differing bit (all five equal codes
   // left), [0..4] (equal codes: middle split 2 | 3), leaves [0..1], [2..4], [5], then the far leaf [6].
-  // Collapsed 4-wide (core's rule: open the interior child of largest area in place, its right child
-  // into the next free slot): root {[0..5], [6]} -> {[0..4], [6], [5]} -> {[0..1], [6], [5], [2..4]}.
+  // Collapsed (core's rule: open the interior child of largest area in place, its right child into
+  // the next free slot, until no interior child is left or kBvhWidth slots are used):
+  // root {[0..5], [6]} -> {[0..4], [6], [5]} -> {[0..1], [6], [5], [2..4]}.
   check_lbvh_twin(geometry_view(s), ids, 2000);
   WorkCounters c;
   const Lbvh t = build_lbvh(Backend::CpuTwin, geometry_view(s), ids, c);
