@@ -1,12 +1,17 @@
 // Photon bounces per second on one core (whole-scene bounce: LBVH traversal + materials + RNG),
 // beside Embree 3 tracing the very same rays single-threaded; LBVH build time. Wall seconds,
-// medians of repeated runs. Usage: bench_bounce [photons] [repeats]
+// medians of repeated runs. Usage: bench_bounce [photons] [repeats] [all|cornell|sphere]
+// Embree is compared through both its single-ray call and its ray-stream call; GISIM_EMBREE_CONFIG
+// (e.g. "threads=1,verbose=3") replaces Embree's device configuration, verbose=3 printing its BVH's
+// statistics (node counts, surface-area cost) beside gisim's own.
 #include "bench_common.hpp"
 #include "bounce.hpp"
+#include "bvh_traversal.hpp"
 #include "emission.hpp"
 #include "../core/test_scenes.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -45,7 +50,7 @@ struct EmbreeScene {
   RTCScene scene = nullptr;
   double build_s = 0;
   explicit EmbreeScene(const Scene& s) {
-    device = rtcNewDevice("threads=1");
+    device = rtcNewDevice(std::getenv("GISIM_EMBREE_CONFIG") ? std::getenv("GISIM_EMBREE_CONFIG") : "threads=1");
     const double t0 = wall_seconds();
     scene = rtcNewScene(device);
     if (!s.triangles.empty()) {
@@ -89,6 +94,23 @@ struct EmbreeScene {
 };
 #endif
 
+// Surface-area cost of the tree in Embree's convention (its verbose build statistics): interior nodes
+// sum area / root area, leaves sum area / root area per block of 4 primitives. Lower is a better tree.
+void print_tree_cost(const Lbvh& bvh) {
+  const double root = bvh.bounds.surface_area();
+  double nodes = 0, leaves = 0;
+  std::size_t leaf_count = 0;
+  for (const BvhNode& n : bvh.nodes)
+    for (int c = 0; c < kBvhWidth; ++c) {
+      if (n.child[c].count == kBvhNoChild) continue;
+      const double a = n.box(c).surface_area() / root;
+      if (n.child[c].count == 0) nodes += a;
+      else { leaves += a * ((n.child[c].count + 3) / 4); ++leaf_count; }
+    }
+  std::printf("LBVH surface-area cost (Embree's convention): interior %.3f + leaves %.3f = %.3f; %zu leaves\n", 1.0 + nodes, leaves,
+              1.0 + nodes + leaves, leaf_count);
+}
+
 void run(const std::string& name, const Scene& s, std::uint32_t photons, int repeats) {
   std::printf("== %s: %zu triangles, %zu spheres, %u photons, bounce limit 8, 1 thread ==\n", name.c_str(),
               s.triangles.size(), s.spheres.size(), photons);
@@ -97,6 +119,7 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
   const double build = median_seconds(repeats, [&] { w = build_whole_scene(s, wc); });
   std::printf("LBVH build: %.4f s wall (median of %d) = %.2f M primitives/s, %zu nodes\n", build, repeats,
               s.primitive_count() / build / 1e6, w.bvh.nodes.size());
+  print_tree_cost(w.bvh);
   const SceneView sv = w.scene_view(s);
   const LightTable lt = build_light_table(s.lights, photons);
   const BounceParams bp{1, 0, 8};
@@ -139,47 +162,67 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
       r.t = h.t;
     }
   };
+  auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
+  auto rate = [&](double seconds) { return rays.size() / seconds / 1e6; };
 #ifdef GISIM_HAVE_EMBREE
   EmbreeScene es(s);
   std::printf("Embree 3 build (1 thread): %.4f s wall = %.2f M primitives/s\n", es.build_s, s.primitive_count() / es.build_s / 1e6);
-  std::size_t agree = 0;
+  std::vector<RTCRayHit> embree_rays(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    RTCRayHit& rh = embree_rays[i];
+    const RecordedRay& r = rays[i];
+    rh.ray.org_x = r.ray.origin.x; rh.ray.org_y = r.ray.origin.y; rh.ray.org_z = r.ray.origin.z;
+    rh.ray.dir_x = r.ray.direction.x; rh.ray.dir_y = r.ray.direction.y; rh.ray.dir_z = r.ray.direction.z;
+    rh.ray.tnear = 0.f; rh.ray.tfar = r.t_max; rh.ray.mask = 0xffffffffu; rh.ray.flags = 0; rh.ray.time = 0.f;
+    rh.ray.id = static_cast<unsigned>(i);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  }
+  std::vector<RTCRayHit> embree_work;
   auto trace_embree = [&] {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    agree = 0;
-    for (const RecordedRay& r : rays) {
-      RTCRayHit rh;
-      rh.ray.org_x = r.ray.origin.x; rh.ray.org_y = r.ray.origin.y; rh.ray.org_z = r.ray.origin.z;
-      rh.ray.dir_x = r.ray.direction.x; rh.ray.dir_y = r.ray.direction.y; rh.ray.dir_z = r.ray.direction.z;
-      rh.ray.tnear = 0.f; rh.ray.tfar = r.t_max; rh.ray.mask = 0xffffffffu; rh.ray.flags = 0; rh.ray.time = 0.f;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(es.scene, &ctx, &rh);
-      const std::uint32_t prim = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kNoPrimitive
-                                 : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
-      agree += prim == r.prim;
-    }
+    for (RTCRayHit& rh : embree_work) rtcIntersect1(es.scene, &ctx, &rh);
   };
-  // Interleaved, so that load from other processes on this shared machine hits both alike; the ratio
-  // is taken per round and its median reported.
-  std::vector<double> t_ours, t_emb, ratio;
+  auto trace_embree_stream = [&] {  // Embree's own many-rays call, incoherent rays
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcIntersect1M(es.scene, &ctx, embree_work.data(), static_cast<unsigned>(embree_work.size()), sizeof(RTCRayHit));
+  };
+  auto embree_round = [&](const std::function<void()>& trace) {
+    embree_work = embree_rays;  // fresh tfar and hit records, outside the timing
+    return median_seconds(1, trace);
+  };
+  // Interleaved, so that load from other processes on this shared machine hits all alike; ratios are
+  // taken per round and their medians reported.
+  std::vector<double> t_ours, t_emb, t_emb_m, ratio, ratio_stream;
   for (int i = 0; i < repeats; ++i) {
     t_ours.push_back(median_seconds(1, trace_ours));
-    t_emb.push_back(median_seconds(1, trace_embree));
+    t_emb.push_back(embree_round(trace_embree));
+    t_emb_m.push_back(embree_round(trace_embree_stream));
     ratio.push_back(t_emb.back() / t_ours.back());
+    ratio_stream.push_back(t_emb_m.back() / t_ours.back());
   }
-  auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
-  const double ours = med(t_ours), emb = med(t_emb);
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(),
-              rays.size() / ours / 1e6);
-  std::printf("Embree 3 rtcIntersect1, same rays, 1 thread: %.4f s wall = %.3f M rays/s; same primitive as gisim for %.4f %% of rays\n",
-              emb, rays.size() / emb / 1e6, 100.0 * agree / rays.size());
-  std::printf("ratio gisim / Embree (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f)\n", repeats, med(ratio),
-              *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const RTCRayHit& rh = embree_work[i];
+    const std::uint32_t prim = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kNoPrimitive
+                               : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
+    agree += prim == rays[i].prim;
+  }
+  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", med(t_ours), rays.size(), rate(med(t_ours)));
+  std::printf("Embree 3 rtcIntersect1, 1 thread: %.4f s wall = %.3f M rays/s\n", med(t_emb), rate(med(t_emb)));
+  std::printf("Embree 3 rtcIntersect1M (ray stream), 1 thread: %.4f s wall = %.3f M rays/s; same primitive as gisim for %.4f %% of rays\n",
+              med(t_emb_m), rate(med(t_emb_m)), 100.0 * agree / rays.size());
+  auto range = [&](const char* what, const std::vector<double>& r) {
+    std::printf("ratio gisim / Embree %s (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f)\n", what, repeats,
+                med(r), *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+  };
+  range("rtcIntersect1", ratio);
+  range("rtcIntersect1M", ratio_stream);
 #else
   const double ours = median_seconds(repeats, trace_ours);
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(),
-              rays.size() / ours / 1e6);
+  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(), rate(ours));
   std::printf("Embree 3 not found at configure time: no comparison\n");
 #endif
 }
@@ -189,7 +232,12 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
 int main(int argc, char** argv) {
   const std::uint32_t photons = argc > 1 ? static_cast<std::uint32_t>(std::atoi(argv[1])) : 200000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 5;
-  run("Cornell box with spheres", cornell_with_spheres(), photons, repeats);
-  run("tessellated sphere, light inside", big_sphere_scene(501, 1000), photons, repeats);
+  const std::string which = argc > 3 ? argv[3] : "all";
+  if (which != "all" && which != "cornell" && which != "sphere") {
+    std::fprintf(stderr, "bench_bounce: scene must be all, cornell or sphere, not '%s'\n", which.c_str());
+    return 2;
+  }
+  if (which != "sphere") run("Cornell box with spheres", cornell_with_spheres(), photons, repeats);
+  if (which != "cornell") run("tessellated sphere, light inside", big_sphere_scene(501, 1000), photons, repeats);
   return 0;
 }
