@@ -150,6 +150,19 @@ struct Collapser {
   }
 };
 
+// Collapses the binary tree under nodes2[root] into out.nodes and out.root; `who` names the caller in
+// the error thrown when the tree is too deep for the traversal stack.
+void collapse_into(const std::vector<Node2>& nodes2, std::uint32_t root, Lbvh& out, const char* who) {
+  // An 8-wide node takes in about three binary nodes (a node with c children, c - 1 of them): reserve
+  // for that, and give back what a fuller tree left unused, so the slave memory counted is the tree's.
+  out.nodes.reserve(nodes2.size() / 3 + 1);
+  Collapser c{nodes2, out.nodes};
+  out.root = BvhRef{c.collapse(root, 1), 0};
+  if (out.nodes.capacity() > out.nodes.size() + out.nodes.size() / 4) out.nodes.shrink_to_fit();
+  if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
+    throw std::runtime_error(std::string(who) + ": depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
+}
+
 }  // namespace
 
 Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_ids, WorkCounters& counters) {
@@ -210,11 +223,7 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   if (root2.count > 0) {
     out.root = root2;
   } else {
-    out.nodes.reserve(b.nodes2.size() / 2 + 1);
-    Collapser c{b.nodes2, out.nodes};
-    out.root = BvhRef{c.collapse(root2.index, 1), 0};
-    if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
-      throw std::runtime_error("build_lbvh: depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
+    collapse_into(b.nodes2, root2.index, out, "build_lbvh");
   }
   out.prim_ids.resize(n);
   out.prims.resize(n);
@@ -255,11 +264,7 @@ void collapse_binary_lbvh(const std::vector<BinaryBvhNode>& binary, Lbvh& out) {
     n.child[0] = ref_of(left);
     n.child[1] = ref_of(right);
   }
-  out.nodes.reserve(nodes2.size() / 2 + 1);
-  Collapser c{nodes2, out.nodes};
-  out.root = BvhRef{c.collapse(0, 1), 0};
-  if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
-    throw std::runtime_error("collapse_binary_lbvh: depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
+  collapse_into(nodes2, 0, out, "collapse_binary_lbvh");
 }
 
 Lbvh build_lbvh_all(const GeometryView& g, WorkCounters& counters) {
