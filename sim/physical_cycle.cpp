@@ -20,6 +20,12 @@ std::size_t vector_bytes(const std::vector<T, Allocator>& v) {
   return v.capacity() * sizeof(T);
 }
 
+// Makes a receive buffer hold at least `bytes`. Grown, never shrunk: growing a byte vector writes
+// zeros over the new part, and the round sizes go up and down every frame.
+void reserve_receive(std::vector<std::uint8_t>& buffer, std::size_t bytes) {
+  if (buffer.size() < bytes) buffer.resize(bytes);
+}
+
 std::string mib(double bytes) { return std::to_string(bytes / (1024.0 * 1024.0)) + " MiB"; }
 
 }  // namespace
@@ -172,13 +178,13 @@ void PhysicalCycle::master_frame(int frame, FrameRecord& record) {
       // Every receive is posted before any send, so replies are taken in the order they arrive.
       for (std::size_t s = 1; s <= slaves; ++s) {
         if (pending[s].empty()) continue;
-        bounced_buffers_[s].resize(pending[s].size() * pb);
-        hit_buffers_[s].resize(hits_capacity_bytes(pending[s].size()));
-        receives.push_back(channel_.post_receive(bounced_buffers_[s].data(), bounced_buffers_[s].size(), int(s),
-                                                 kTagPhysicalBounced));
-        receive_slave.push_back(int(s));
+        const std::size_t bounced_bytes = pending[s].size() * pb, hits_bytes = hits_capacity_bytes(pending[s].size());
+        reserve_receive(bounced_buffers_[s], bounced_bytes);
+        reserve_receive(hit_buffers_[s], hits_bytes);
         receives.push_back(
-            channel_.post_receive(hit_buffers_[s].data(), hit_buffers_[s].size(), int(s), kTagPhysicalHits));
+            channel_.post_receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced));
+        receive_slave.push_back(int(s));
+        receives.push_back(channel_.post_receive(hit_buffers_[s].data(), hits_bytes, int(s), kTagPhysicalHits));
         receive_slave.push_back(int(s));
       }
     }
@@ -210,11 +216,12 @@ void PhysicalCycle::master_frame(int frame, FrameRecord& record) {
     } else {
       for (std::size_t s = 1; s <= slaves; ++s) {
         if (pending[s].empty()) continue;
-        bounced_buffers_[s].resize(pending[s].size() * pb);
-        hit_buffers_[s].resize(hits_capacity_bytes(pending[s].size()));
-        const auto b = channel_.receive(bounced_buffers_[s].data(), bounced_buffers_[s].size(), int(s), kTagPhysicalBounced);
+        const std::size_t bounced_bytes = pending[s].size() * pb, hits_bytes = hits_capacity_bytes(pending[s].size());
+        reserve_receive(bounced_buffers_[s], bounced_bytes);
+        reserve_receive(hit_buffers_[s], hits_bytes);
+        const auto b = channel_.receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced);
         process_bounced(int(s), bounced_buffers_[s].data(), b.bytes, next, record);
-        const auto h = channel_.receive(hit_buffers_[s].data(), hit_buffers_[s].size(), int(s), kTagPhysicalHits);
+        const auto h = channel_.receive(hit_buffers_[s].data(), hits_bytes, int(s), kTagPhysicalHits);
         process_hits(hit_buffers_[s].data(), h.bytes, record);
       }
     }
@@ -285,11 +292,10 @@ void PhysicalCycle::slave_frame(int frame) {
     }
     out_photons_.clear();
     pack_photons(returned_.data(), returned_.size(), format_, out_photons_, counters_);
-    std::vector<std::uint8_t> packed_hits;
-    pack_hits(hits_.data(), stored, format_, packed_hits, counters_);
-    out_hits_.resize(sizeof report + packed_hits.size());
+    // The report, then the packed hits behind it in the same message.
+    out_hits_.resize(sizeof report);
     std::memcpy(out_hits_.data(), &report, sizeof report);
-    std::memcpy(out_hits_.data() + sizeof report, packed_hits.data(), packed_hits.size());
+    pack_hits(hits_.data(), stored, format_, out_hits_, counters_);
     const std::uint64_t nodes = counters_.bvh_nodes_visited - nodes_before;
     meter_.account(dev.to_device(msg.bytes) + dev.launch(nodes, dev.bounce_node_rate) +
                    dev.to_host(out_photons_.size() + out_hits_.size()) +
