@@ -290,6 +290,25 @@ GISIM_HD GISIM_FORCEINLINE void bvh_test_leaf(BvhTraversal& q, const BvhView& bv
   bvh_test_leaf_scalar(q.best, q.ray, q.t_min, pp, leaf.count, g);
 }
 
+// A hint that a pushed child will be entered later: its first three cache lines (most of a 256-byte
+// node, or a leaf's up to four 40-byte primitives) start arriving while the nearer child is traversed.
+// On the 1M-triangle benchmark a step waits mostly on memory; this took the closest-hit rate from
+// 0.53-0.56x to 0.61-0.63x Embree's (three alternating runs of bench_bounce 100000 5 sphere).
+// Force-inlined: g++ 12 judges a helper whose only effect is a prefetch to have none, and deletes
+// the calls to it (checked on the object code: no prefetcht0 left).
+GISIM_HD GISIM_FORCEINLINE void bvh_prefetch(const BvhView& bvh, BvhRef child) {
+#if defined(GISIM_BVH_SSE)
+  const char* p = child.count == 0 ? reinterpret_cast<const char*>(bvh.nodes + child.index)
+                                   : reinterpret_cast<const char*>(bvh.prims + child.index);
+  _mm_prefetch(p, _MM_HINT_T0);
+  _mm_prefetch(p + 64, _MM_HINT_T0);
+  _mm_prefetch(p + 128, _MM_HINT_T0);
+#else
+  (void)bvh;
+  (void)child;
+#endif
+}
+
 // Enters q.cur: tests a leaf's primitives, or an interior node's child boxes (descending into the
 // nearest child hit and pushing the others). Then picks the next node to enter; returns false when
 // none is left.
@@ -318,6 +337,7 @@ GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhVie
         ct[j] = t;
         cr[j] = n.child[c];
       }
+      for (int j = 1; j < nh; ++j) bvh_prefetch(bvh, cr[j]);
       // farthest first on the stack, so the next nearest is popped next
       for (int j = nh - 1; j >= 1; --j) {
         if (q.sp < kBvhStackSize) {
