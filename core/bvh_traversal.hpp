@@ -76,23 +76,34 @@ GISIM_HD inline float bvh_box_entry(const AABB& b, const SlabRay& r, float t_min
   return t0 <= t1 ? t0 : FLT_MAX;
 }
 
+// A node's child planes in the order the ray meets them: per axis the near and far planes' arrays.
+struct NodePlanes {
+  const float *near_x, *far_x, *near_y, *far_y, *near_z, *far_z;
+};
+
+GISIM_HD inline NodePlanes node_planes(const BvhNode& n, const SlabRay& r) {
+  NodePlanes p;
+  p.near_x = r.near_is_hi[0] ? n.hi_x : n.lo_x;
+  p.far_x = r.near_is_hi[0] ? n.lo_x : n.hi_x;
+  p.near_y = r.near_is_hi[1] ? n.hi_y : n.lo_y;
+  p.far_y = r.near_is_hi[1] ? n.lo_y : n.hi_y;
+  p.near_z = r.near_is_hi[2] ? n.hi_z : n.lo_z;
+  p.far_z = r.near_is_hi[2] ? n.lo_z : n.hi_z;
+  return p;
+}
+
 // Slab tests of a node's children over (t_min, t_best): writes each child's entry distance and returns
 // the mask of children hit, by the rules of bvh_box_entry (the same answers, bit for bit). Unused slots
 // (lo +inf, hi -inf) are never hit. The portable form (the device's, and the reference in tests):
 GISIM_HD inline unsigned bvh_child_entries_scalar(const BvhNode& n, const SlabRay& r, float t_min, float t_best,
                                                   float* entry) {
-  const float* near_x = r.near_is_hi[0] ? n.hi_x : n.lo_x;
-  const float* far_x = r.near_is_hi[0] ? n.lo_x : n.hi_x;
-  const float* near_y = r.near_is_hi[1] ? n.hi_y : n.lo_y;
-  const float* far_y = r.near_is_hi[1] ? n.lo_y : n.hi_y;
-  const float* near_z = r.near_is_hi[2] ? n.hi_z : n.lo_z;
-  const float* far_z = r.near_is_hi[2] ? n.lo_z : n.hi_z;
+  const NodePlanes pl = node_planes(n, r);
   const float inflate = 1.f + 2.f * rounding_gamma(3);
   unsigned hit_mask = 0;
   for (int c = 0; c < kBvhWidth; ++c) {
-    const float nx = (near_x[c] - r.o.x) * r.inv.x, fx = (far_x[c] - r.o.x) * r.inv.x * inflate;
-    const float ny = (near_y[c] - r.o.y) * r.inv.y, fy = (far_y[c] - r.o.y) * r.inv.y * inflate;
-    const float nz = (near_z[c] - r.o.z) * r.inv.z, fz = (far_z[c] - r.o.z) * r.inv.z * inflate;
+    const float nx = (pl.near_x[c] - r.o.x) * r.inv.x, fx = (pl.far_x[c] - r.o.x) * r.inv.x * inflate;
+    const float ny = (pl.near_y[c] - r.o.y) * r.inv.y, fy = (pl.far_y[c] - r.o.y) * r.inv.y * inflate;
+    const float nz = (pl.near_z[c] - r.o.z) * r.inv.z, fz = (pl.far_z[c] - r.o.z) * r.inv.z * inflate;
     float t0 = t_min, t1 = t_best;
     t0 = nx > t0 ? nx : t0;
     t0 = ny > t0 ? ny : t0;
@@ -110,24 +121,19 @@ GISIM_HD inline unsigned bvh_child_entries_scalar(const BvhNode& n, const SlabRa
 // The host's form: the very same operations four children at a time (maxps(a, b) is a > b ? a : b and
 // minps(a, b) is a < b ? a : b, so NaN is handled alike).
 inline unsigned bvh_child_entries_sse(const BvhNode& n, const SlabRay& r, float t_min, float t_best, float* entry) {
-  const float* near_x = r.near_is_hi[0] ? n.hi_x : n.lo_x;
-  const float* far_x = r.near_is_hi[0] ? n.lo_x : n.hi_x;
-  const float* near_y = r.near_is_hi[1] ? n.hi_y : n.lo_y;
-  const float* far_y = r.near_is_hi[1] ? n.lo_y : n.hi_y;
-  const float* near_z = r.near_is_hi[2] ? n.hi_z : n.lo_z;
-  const float* far_z = r.near_is_hi[2] ? n.lo_z : n.hi_z;
+  const NodePlanes pl = node_planes(n, r);
   const __m128 ox = _mm_set1_ps(r.o.x), oy = _mm_set1_ps(r.o.y), oz = _mm_set1_ps(r.o.z);
   const __m128 ix = _mm_set1_ps(r.inv.x), iy = _mm_set1_ps(r.inv.y), iz = _mm_set1_ps(r.inv.z);
   const __m128 inflate = _mm_set1_ps(1.f + 2.f * rounding_gamma(3));
   const __m128 tmin = _mm_set1_ps(t_min), tbest = _mm_set1_ps(t_best);
   unsigned hit_mask = 0;
   for (int c = 0; c < kBvhWidth; c += 4) {
-    const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(near_x + c), ox), ix);
-    const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(near_y + c), oy), iy);
-    const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(near_z + c), oz), iz);
-    const __m128 fx = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(far_x + c), ox), ix), inflate);
-    const __m128 fy = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(far_y + c), oy), iy), inflate);
-    const __m128 fz = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(far_z + c), oz), iz), inflate);
+    const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.near_x + c), ox), ix);
+    const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.near_y + c), oy), iy);
+    const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.near_z + c), oz), iz);
+    const __m128 fx = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.far_x + c), ox), ix), inflate);
+    const __m128 fy = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.far_y + c), oy), iy), inflate);
+    const __m128 fz = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(pl.far_z + c), oz), iz), inflate);
     const __m128 t0 = _mm_max_ps(nz, _mm_max_ps(ny, _mm_max_ps(nx, tmin)));
     const __m128 t1 = _mm_min_ps(fz, _mm_min_ps(fy, _mm_min_ps(fx, tbest)));
     _mm_storeu_ps(entry + c, t0);

@@ -28,14 +28,7 @@ std::vector<std::uint32_t> all_ids(const GeometryView& g) {
 Scene soup(int tris) {
   Scene s;
   add_material(s, MaterialKind::Diffuse, {0.5f, 0.5f, 0.5f});
-  for (int i = 0; i < tris; ++i) {
-    const Vec3 c{uni(i, 0) * 20 - 10, uni(i, 1) * 20 - 10, uni(i, 2) * 20 - 10};
-    Triangle t;
-    t.v0 = c + Vec3{uni(i, 3), uni(i, 4), uni(i, 5)} * 2.f;
-    t.v1 = c + Vec3{uni(i, 6), uni(i, 7), uni(i, 8)} * 2.f;
-    t.v2 = c + Vec3{uni(i, 9), uni(i, 10), uni(i, 11)} * 2.f;
-    s.triangles.push_back(t);
-  }
+  add_random_triangles(s, tris, 77);
   add_quad(s, {-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}, 0);
   for (int i = 0; i < 8; ++i) s.spheres.push_back(Sphere{{uni(i, 12) * 16 - 8, uni(i, 13) * 16 - 8, 3.f}, 0.5f, 0});
   return s;

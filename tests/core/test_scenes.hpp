@@ -1,6 +1,7 @@
 #pragma once
 // Scenes built in code for the photon-core tests and benchmarks (the JSON loader is another module).
 #include "bounce.hpp"
+#include "rng.hpp"
 #include "scene.hpp"
 
 #include <cmath>
@@ -8,6 +9,20 @@
 #include <vector>
 
 namespace gisim::testing {
+
+// `count` triangles of material 0 with corners up to 2 units from random centres in the cube
+// [-10, 10]^3, from Philox keyed by `seed` (triangle i uses counter i, dimensions 0-11).
+inline void add_random_triangles(Scene& s, int count, std::uint32_t seed) {
+  auto uni = [seed](int i, std::uint32_t d) { return rng_uniform(RngKey{seed, 0, std::uint32_t(i), 0}, d); };
+  for (int i = 0; i < count; ++i) {
+    const Vec3 c{uni(i, 0) * 20 - 10, uni(i, 1) * 20 - 10, uni(i, 2) * 20 - 10};
+    Triangle t;
+    t.v0 = c + Vec3{uni(i, 3), uni(i, 4), uni(i, 5)} * 2.f;
+    t.v1 = c + Vec3{uni(i, 6), uni(i, 7), uni(i, 8)} * 2.f;
+    t.v2 = c + Vec3{uni(i, 9), uni(i, 10), uni(i, 11)} * 2.f;
+    s.triangles.push_back(t);
+  }
+}
 
 inline std::uint32_t add_material(Scene& s, MaterialKind kind, Vec3 albedo, float ior = 1.5f) {
   Material m;
