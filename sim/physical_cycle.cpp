@@ -166,6 +166,14 @@ void PhysicalCycle::master_frame(int frame, FrameRecord& record) {
 
   const std::size_t pb = photon_bytes(format_);
   const bool async = plan_.cycle.variant == "async";
+  // The largest replies slave s can send for `sent` photons (bounced photons, then the hit report),
+  // with its receive buffers made that large.
+  auto ready_replies = [&](std::size_t s, std::size_t sent) {
+    const std::pair<std::size_t, std::size_t> bytes{sent * pb, hits_capacity_bytes(sent)};
+    reserve_receive(bounced_buffers_[s], bytes.first);
+    reserve_receive(hit_buffers_[s], bytes.second);
+    return bytes;
+  };
   for (;;) {
     bool any = false;
     for (const auto& p : pending) any |= !p.empty();
@@ -178,9 +186,7 @@ void PhysicalCycle::master_frame(int frame, FrameRecord& record) {
       // Every receive is posted before any send, so replies are taken in the order they arrive.
       for (std::size_t s = 1; s <= slaves; ++s) {
         if (pending[s].empty()) continue;
-        const std::size_t bounced_bytes = pending[s].size() * pb, hits_bytes = hits_capacity_bytes(pending[s].size());
-        reserve_receive(bounced_buffers_[s], bounced_bytes);
-        reserve_receive(hit_buffers_[s], hits_bytes);
+        const auto [bounced_bytes, hits_bytes] = ready_replies(s, pending[s].size());
         receives.push_back(
             channel_.post_receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced));
         receive_slave.push_back(int(s));
@@ -216,9 +222,7 @@ void PhysicalCycle::master_frame(int frame, FrameRecord& record) {
     } else {
       for (std::size_t s = 1; s <= slaves; ++s) {
         if (pending[s].empty()) continue;
-        const std::size_t bounced_bytes = pending[s].size() * pb, hits_bytes = hits_capacity_bytes(pending[s].size());
-        reserve_receive(bounced_buffers_[s], bounced_bytes);
-        reserve_receive(hit_buffers_[s], hits_bytes);
+        const auto [bounced_bytes, hits_bytes] = ready_replies(s, pending[s].size());
         const auto b = channel_.receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced);
         process_bounced(int(s), bounced_buffers_[s].data(), b.bytes, next, record);
         const auto h = channel_.receive(hit_buffers_[s].data(), hits_bytes, int(s), kTagPhysicalHits);

@@ -43,23 +43,22 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
   r.simulated_fps = table_from_cells(r.cells, grid, TableMetric::Fps);
   r.simulated_ms = table_from_cells(r.cells, grid, TableMetric::MeanMs);
   std::ostringstream md;
+  // The paper's table beside the simulated one, on the paper's grid.
+  auto compare = [&](const std::string& paper_file, TableMetric metric, const std::string& title, int decimals,
+                     std::optional<PaperTable>& paper, PaperTable& simulated) {
+    paper = load_paper_table(paper_file);
+    simulated = table_from_cells(r.cells, *paper, metric);
+    md << side_by_side_markdown(*paper, simulated, title + ", bounce depth " + std::to_string(scenario.cycle.bounce_limit),
+                                decimals);
+  };
   if (!scenario.compare_table5.empty()) {
-    r.paper_fps = load_paper_table(scenario.compare_table5);
-    r.simulated_fps = table_from_cells(r.cells, *r.paper_fps, TableMetric::Fps);
-    md << side_by_side_markdown(*r.paper_fps, r.simulated_fps,
-                                "Table 5: frames per second (simulated clock), bounce depth " +
-                                    std::to_string(scenario.cycle.bounce_limit),
-                                2)
-       << "\n";
+    compare(scenario.compare_table5, TableMetric::Fps, "Table 5: frames per second (simulated clock)", 2, r.paper_fps,
+            r.simulated_fps);
+    md << "\n";
   }
-  if (!scenario.compare_table6.empty()) {
-    r.paper_ms = load_paper_table(scenario.compare_table6);
-    r.simulated_ms = table_from_cells(r.cells, *r.paper_ms, TableMetric::MeanMs);
-    md << side_by_side_markdown(*r.paper_ms, r.simulated_ms,
-                                "Table 6: mean time per frame, ms (simulated clock), bounce depth " +
-                                    std::to_string(scenario.cycle.bounce_limit),
-                                0);
-  }
+  if (!scenario.compare_table6.empty())
+    compare(scenario.compare_table6, TableMetric::MeanMs, "Table 6: mean time per frame, ms (simulated clock)", 0,
+            r.paper_ms, r.simulated_ms);
   r.comparison_markdown = md.str();
   return r;
 }
