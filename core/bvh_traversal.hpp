@@ -168,8 +168,7 @@ struct BvhTraversal {
   SlabRay slab;
   float t_min = 0.f;
   ClosestHit best;
-  BvhRef cur;        // the node or leaf the next step enters
-  bool done = true;  // no step left
+  BvhRef cur;  // the node or leaf the next step enters
   int sp = 0;
   std::uint64_t visited = 0, tested = 0;
   std::uint32_t stack_index[kBvhStackSize], stack_count[kBvhStackSize];
@@ -177,7 +176,8 @@ struct BvhTraversal {
 };
 
 // Starts a closest-hit query for t in (t_min, t_max): tests the root box (counted as one node visited).
-GISIM_HD inline void bvh_traversal_begin(BvhTraversal& q, const BvhView& bvh, const Ray& ray, float t_min,
+// Returns false when no step is needed (empty tree, non-finite ray, root box missed).
+GISIM_HD inline bool bvh_traversal_begin(BvhTraversal& q, const BvhView& bvh, const Ray& ray, float t_min,
                                          float t_max) {
   q.ray = ray;
   q.t_min = t_min;
@@ -185,15 +185,14 @@ GISIM_HD inline void bvh_traversal_begin(BvhTraversal& q, const BvhView& bvh, co
   q.best.t = t_max;
   q.sp = 0;
   q.visited = q.tested = 0;
-  q.done = true;
-  if (bvh.root.count == 0 && bvh.node_count == 0) return;
+  if (bvh.root.count == 0 && bvh.node_count == 0) return false;
   // A non-finite ray hits nothing (and must not reach the unused child slots, which only finite rays miss).
-  if (!all_finite(ray.origin) || !all_finite(ray.direction)) return;
+  if (!all_finite(ray.origin) || !all_finite(ray.direction)) return false;
   q.slab = slab_ray(ray);
   q.visited = 1;  // the root box test
-  if (bvh_box_entry(bvh.root_box, q.slab, t_min, t_max) == FLT_MAX) return;
+  if (bvh_box_entry(bvh.root_box, q.slab, t_min, t_max) == FLT_MAX) return false;
   q.cur = bvh.root;
-  q.done = false;
+  return true;
 }
 
 // Keeps t (a primitive's hit distance, negative for a miss) if it is the closest so far, the lower id
@@ -364,7 +363,6 @@ GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhVie
       return true;
     }
   }
-  q.done = true;
   return false;
 }
 
@@ -381,8 +379,7 @@ GISIM_HD inline ClosestHit bvh_traversal_end(const BvhTraversal& q, WorkCounters
 GISIM_HD inline ClosestHit bvh_closest_hit(const BvhView& bvh, const GeometryView& g, const Ray& ray, float t_min,
                                            float t_max, WorkCounters& counters) {
   BvhTraversal q;
-  bvh_traversal_begin(q, bvh, ray, t_min, t_max);
-  if (!q.done)
+  if (bvh_traversal_begin(q, bvh, ray, t_min, t_max))
     while (bvh_traversal_step(q, bvh, g)) {
     }
   return bvh_traversal_end(q, counters);
