@@ -44,6 +44,7 @@ add_library(gisim_frontend STATIC
   photon_map_file.cpp
   platform_model.cpp
   progress_display.cpp
+  result_folder.cpp
   run_plan.cpp
   scenario.cpp
   scenario_run.cpp

@@ -4,6 +4,7 @@
 #include "device_model.hpp"
 #include "json_reader.hpp"
 #include "progress_display.hpp"
+#include "result_folder.hpp"
 #include "scenario.hpp"
 #include "scenario_run.hpp"
 
@@ -27,13 +28,15 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   }
   const gisim::Backend backend = backend_name == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
   const std::string out_dir = output.empty() ? scenario.output_directory : output;
+  if (!output.empty()) gisim::check_result_folder(out_dir, scenario.input_files, "--output");
   const std::string scratch = out_dir + ".work";
+  gisim::make_gisim_folder(scratch);
   gisim::ProgressDisplay display("gisim run " + scenario.name + ": cells");
   const auto result = gisim::run_scenario(scenario, backend, scratch,
                                           [&](std::size_t d, std::size_t t) { display.update(d, t); });
   display.finish();
   gisim::write_scenario_results(scenario, result, backend, out_dir);
-  std::filesystem::remove_all(scratch);
+  gisim::remove_gisim_folder(scratch);
   if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
   double clock_total = 0;
   for (const auto& c : result.cells) clock_total += c.clock_total_s;
@@ -56,13 +59,14 @@ int validate_command(const std::string& scenario_path) {
 
 int calibrate_command(gisim::CalibrationOptions options, const std::string& out, const std::string& report) {
   options.scratch_directory = out + ".work";
+  gisim::make_gisim_folder(options.scratch_directory);
   options.report_file = std::filesystem::relative(report, GISIM_SOURCE_DIR).string();
   options.display_root = GISIM_SOURCE_DIR;
   gisim::ProgressDisplay display("gisim calibrate: iterations");
   const auto result =
       gisim::calibrate_platform(options, [&](std::size_t d, std::size_t t) { display.update(d, t); });
   display.finish();
-  std::filesystem::remove_all(options.scratch_directory);
+  gisim::remove_gisim_folder(options.scratch_directory);
   const gisim::PlatformModel prior = gisim::load_platform_model(options.platform_file);
   const std::string md = gisim::calibration_report_markdown(options, result, prior);
   std::filesystem::create_directories(std::filesystem::path(report).parent_path());

@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include "json_reader.hpp"
+#include "result_folder.hpp"
 #include "scene_loader.hpp"
 
 #include <filesystem>
@@ -85,8 +86,11 @@ Scenario load_scenario(const std::string& path) {
     const Scene scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     const auto devices = root.object("devices");
-    s.master_device = kernels::load_device_model(resolve_relative_to(path, devices.string("master")));
-    s.slave_device = kernels::load_device_model(resolve_relative_to(path, devices.string("slave")));
+    const std::string master_file = resolve_relative_to(path, devices.string("master"));
+    const std::string slave_file = resolve_relative_to(path, devices.string("slave"));
+    s.master_device = kernels::load_device_model(master_file);
+    s.slave_device = kernels::load_device_model(slave_file);
+    s.input_files.insert(s.input_files.end(), {s.physical.scene_file, master_file, slave_file});
     devices.finish();
     s.physical.master_device = device_costs(s.master_device);
     s.physical.slave_device = device_costs(s.slave_device);
@@ -118,6 +122,8 @@ Scenario load_scenario(const std::string& path) {
   }
   s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
                                           : resolve_relative_to(path, "../results/runs/" + s.name);
+  s.input_files.insert(s.input_files.end(), {path, platform_file, s.compare_table5, s.compare_table6});
+  check_result_folder(s.output_directory, s.input_files, path + ": output");
   root.finish();
   return s;
 }

@@ -39,6 +39,8 @@ struct Scenario {
   std::string compare_table6;
   std::string output_directory;
 
+  std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
+
   RunPlan run_plan() const;  // every (machines, photons) cell, machines-major
 };
 

@@ -1,6 +1,7 @@
 #include "scenario_run.hpp"
 
 #include "json_reader.hpp"
+#include "result_folder.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -67,8 +68,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
                             const std::string& directory) {
   namespace fs = std::filesystem;
   const std::string partial = directory + ".partial";
-  fs::remove_all(partial);
-  fs::create_directories(partial);
+  make_gisim_folder(partial);
 
   {
     std::ofstream frames(partial + "/frames.jsonl");
@@ -115,8 +115,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   if (!r.comparison_markdown.empty()) write_text(partial + "/comparison.md", r.comparison_markdown);
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
 
-  fs::remove_all(directory);
-  fs::rename(partial, directory);
+  publish_gisim_folder(partial, directory);
 }
 
 }  // namespace gisim

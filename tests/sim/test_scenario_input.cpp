@@ -89,3 +89,79 @@ TEST_CASE("bad platform models are rejected with the parameter and its range") {
     for (const auto& fragment : c.expected) CHECK(r.output.find(fragment) != std::string::npos);
   }
 }
+
+// Issue 14's data loss: "output": "", "." or ".." and --output . once passed validation and the run
+// then deleted the scenario's folder, its parent or the current folder.
+TEST_CASE("an output folder that gisim did not make is refused and nothing is deleted") {
+  namespace fs = std::filesystem;
+  const std::string root = test::scratch_directory("output_safety");
+  const std::string dir = root + "/scenarios";
+  fs::create_directories(dir);
+  const std::string platform = dir + "/platform.json";
+  fs::copy_file(test::source_path("platforms/vm_alpha.json"), platform);
+  const std::string keep = root + "/keep.txt";  // a user file beside the scenario's folder
+  test::write_file(keep, "the user's own file\n");
+  const std::string users_folder = root + "/users_folder";
+  fs::create_directories(users_folder);
+  test::write_file(users_folder + "/notes.txt", "not a gisim result\n");
+  const std::string scenario = dir + "/scenario.json";
+  const std::string good = replace(kGoodScenario, "PLATFORM", "platform.json");
+  const std::string cd = "cd " + dir + " && ";
+  struct OutputCase {
+    const char* what;
+    std::string output_value;  // the scenario's "output", or empty to keep "out"
+    std::string cli;           // extra arguments for run
+    std::string expected;
+  };
+  const std::vector<OutputCase> cases = {
+      {"empty output", "\"\"", "", "names no folder of its own"},
+      {"output .", "\".\"", "", "names no folder of its own"},
+      {"output ..", "\"..\"", "", "names no folder of its own"},
+      {"output /", "\"/\"", "", "names no folder of its own"},
+      {"output holding the scenario", "\"../scenarios\"", "", "an input of this run"},
+      {"output above the scenario", "\"../\"", "", "names no folder of its own"},
+      {"output a user's folder", "\"../users_folder\"", "", "holds no .gisim-result marker"},
+      {"output the platform file", "\"platform.json\"", "", "an input of this run"},
+      {"--output .", "", "--output .", "names no folder of its own"},
+      {"--output ..", "", "--output ..", "names no folder of its own"},
+      {"--output the current folder by name", "", "--output ../scenarios", "is the current folder or one above it"},
+      {"--output a user's folder", "", "--output ../users_folder", "holds no .gisim-result marker"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    std::string text = good;
+    if (!c.output_value.empty()) text = replace(text, "\"out\"", c.output_value);
+    test::write_file(scenario, text);
+    for (const char* verb : {"validate", "run"}) {
+      const std::string args = std::string(verb) == "run" ? " " + c.cli : "";
+      if (std::string(verb) == "validate" && !c.cli.empty()) continue;  // validate has no --output
+      // Scenario outputs are tried from the folder above; --output from the scenario's own folder.
+      const std::string where = c.cli.empty() ? "cd " + root + " && " : cd;
+      const std::string file = c.cli.empty() ? "scenarios/scenario.json" : "scenario.json";
+      const auto r = test::run_command(where + test::gisim_binary() + " " + verb + " " + file + args);
+      INFO(verb << args << ": " << r.output);
+      CHECK(r.exit_code == 2);
+      CHECK(r.output.find(c.expected) != std::string::npos);
+      CHECK(fs::exists(scenario));
+      CHECK(fs::exists(platform));
+      CHECK(fs::exists(keep));
+      CHECK(fs::exists(users_folder + "/notes.txt"));
+    }
+  }
+  SECTION("a previous gisim result is replaced only by a complete new one") {
+    test::write_file(scenario, good);
+    auto r = test::run_command(cd + test::gisim_binary() + " run scenario.json");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(fs::exists(dir + "/out/.gisim-result"));
+    CHECK(fs::exists(dir + "/out/cells.csv"));
+    CHECK_FALSE(fs::exists(dir + "/out.partial"));
+    CHECK_FALSE(fs::exists(dir + "/out.work"));
+    CHECK_FALSE(fs::exists(dir + "/out.previous"));
+    r = test::run_command(cd + test::gisim_binary() + " run scenario.json");
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(dir + "/out/cells.csv"));
+    CHECK_FALSE(fs::exists(dir + "/out.previous"));
+  }
+}

@@ -1,0 +1,96 @@
+#include "result_folder.hpp"
+
+#include "json_reader.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+namespace gisim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Absolute, with "." and ".." and links resolved as far as the path exists.
+fs::path resolved(const std::string& path) { return fs::weakly_canonical(fs::absolute(path)); }
+
+// True when `inner` is `outer` or lies below it.
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+void refuse(const std::string& where, const std::string& folder, const std::string& why) {
+  throw InputError(where + ": \"" + folder + "\" " + why +
+                   "; allowed: a new folder, or one that an earlier gisim run wrote (it holds " + kResultFolderMarker +
+                   "), outside the run's inputs and the current folder");
+}
+
+}  // namespace
+
+bool is_gisim_folder(const std::string& folder) {
+  std::error_code ec;
+  return fs::is_directory(folder, ec) && fs::is_regular_file(fs::path(folder) / kResultFolderMarker, ec);
+}
+
+void check_result_folder(const std::string& folder, const std::vector<std::string>& inputs, const std::string& where) {
+  if (folder.empty()) refuse(where, folder, "is empty");
+  const fs::path lexical = fs::path(folder).lexically_normal();
+  const std::string name = lexical.filename().string();
+  if (lexical == "/" || name == "." || name == ".." || lexical.filename().empty())
+    refuse(where, folder, "names no folder of its own");
+  const fs::path target = resolved(folder);
+  if (is_within(resolved("."), target)) refuse(where, folder, "is the current folder or one above it");
+  for (const auto& input : inputs)
+    if (!input.empty() && is_within(resolved(input), target))
+      refuse(where, folder, "holds " + input + ", an input of this run");
+  for (const std::string& path : {folder, folder + ".partial", folder + ".work"}) {
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(path, ec)) && !is_gisim_folder(path))
+      refuse(where, folder,
+             "would replace " + path + ", which exists and holds no " + kResultFolderMarker +
+                 " marker (gisim did not write it, or an older gisim did: remove it yourself or choose another folder)");
+  }
+}
+
+void make_gisim_folder(const std::string& folder) {
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(folder, ec))) {
+    if (!is_gisim_folder(folder))
+      throw InputError(folder + ": exists and was not written by gisim (no " + std::string(kResultFolderMarker) +
+                       "); gisim will not replace it");
+    fs::remove_all(folder);
+  }
+  fs::create_directories(folder);
+  std::ofstream marker(fs::path(folder) / kResultFolderMarker);
+  marker << "This folder was written by gisim, which may replace or remove it.\n";
+  if (!marker) throw InputError(folder + ": cannot write " + kResultFolderMarker);
+}
+
+bool remove_gisim_folder(const std::string& folder) {
+  if (!is_gisim_folder(folder)) return false;
+  fs::remove_all(folder);
+  return true;
+}
+
+void publish_gisim_folder(const std::string& staged, const std::string& folder) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(folder, ec))) {
+    fs::rename(staged, folder);
+    return;
+  }
+  if (!is_gisim_folder(folder))
+    throw InputError(folder + ": exists and was not written by gisim; the complete results stay in " + staged);
+  // Swap: the old result moves aside, the new one takes its name, then the old one goes.
+  const std::string previous = folder + ".previous";
+  remove_gisim_folder(previous);
+  fs::rename(folder, previous);
+  fs::rename(staged, folder);
+  remove_gisim_folder(previous);
+}
+
+}  // namespace gisim
