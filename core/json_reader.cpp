@@ -1,6 +1,9 @@
 #include "json_reader.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -12,13 +15,130 @@ std::string range_text(double lo, double hi) {
   s << "[" << lo << ", " << hi << "]";
   return s.str();
 }
+
+// Depth-limited, length-limited text of a value for messages: a 1,000,000-element list must not
+// become a 6 MB message, nor a deeply nested one overflow the stack.
+void append_excerpt(const nlohmann::json& v, std::string& out, std::size_t max_chars, int depth) {
+  if (out.size() > max_chars) return;
+  if (!v.is_structured()) {
+    const std::string text = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    out += text.size() > max_chars ? text.substr(0, max_chars) + "..." : text;
+    return;
+  }
+  const bool array = v.is_array();
+  if (depth >= 4 && !v.empty()) {
+    out += array ? "[...]" : "{...}";
+    return;
+  }
+  out += array ? "[" : "{";
+  std::size_t i = 0;
+  for (auto it = v.begin(); it != v.end(); ++it, ++i) {
+    if (i > 0) out += ",";  // compact, as nlohmann's dump()
+    if (out.size() > max_chars) {
+      out += "... (" + std::to_string(v.size()) + " entries)";
+      break;
+    }
+    if (!array) out += nlohmann::json(it.key()).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + ":";
+    append_excerpt(*it, out, max_chars, depth + 1);
+  }
+  out += array ? "]" : "}";
+}
+
+// Checks made while parsing: nesting depth (the DOM, its destructor and dump() recurse) and
+// duplicate keys (nlohmann keeps the last one silently).
+struct StructureCheck {
+  struct Level {
+    bool array = false;
+    std::size_t index = 0;  // array: entries completed so far
+    std::string key;        // object: the key being read
+    std::set<std::string> keys;
+  };
+  std::string file;
+  std::vector<Level> levels;
+
+  std::string path() const {
+    std::string p;
+    for (std::size_t i = 0; i + 1 < levels.size(); ++i)
+      p += levels[i].array ? "[" + std::to_string(levels[i].index) + "]" : (p.empty() ? "" : ".") + levels[i].key;
+    return p.empty() ? "(document)" : p;
+  }
+
+  void entry_done() {
+    if (!levels.empty() && levels.back().array) ++levels.back().index;
+  }
+
+  bool on_event(nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (levels.size() >= kMaxJsonDepth)
+          throw InputError(file + ": " + path() + ": nested more than " + std::to_string(kMaxJsonDepth) +
+                           " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
+        levels.push_back(Level{event == E::array_start, 0, {}, {}});
+        break;
+      case E::key: {
+        Level& l = levels.back();
+        l.key = parsed.get<std::string>();
+        if (!l.keys.insert(l.key).second) {
+          const std::string key = l.key;
+          levels.push_back(Level{});  // so that path() names the duplicated key
+          throw InputError(file + ": " + path() + ": duplicate key \"" + key +
+                           "\"; allowed: each key once per object");
+        }
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        levels.pop_back();
+        entry_done();
+        break;
+      case E::value:
+        entry_done();
+        break;
+    }
+    return true;
+  }
+};
 }  // namespace
 
-nlohmann::json load_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file (missing or unreadable)");
+void require_regular_file(const std::string& path, const std::string& where) {
+  const std::string who = where.empty() ? path : where + ": \"" + path + "\"";
+  struct stat st {};
+  if (path.empty()) throw InputError(who + ": empty path; allowed: a regular file");
+  if (::stat(path.c_str(), &st) != 0) throw InputError(who + ": cannot open file (missing or unreadable)");
+  // A directory fails mid-read and a FIFO blocks the open forever: refuse both before opening.
+  if (!S_ISREG(st.st_mode))
+    throw InputError(who + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO" : "not a regular file") +
+                     "; allowed: a regular file");
+}
+
+std::string read_text_file(const std::string& path, const std::string& where) {
+  require_regular_file(path, where);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (!in || !(text << in.rdbuf()) || in.bad())
+    throw InputError((where.empty() ? path : where + ": \"" + path + "\"") + ": cannot read file");
+  return text.str();
+}
+
+std::string excerpt(const nlohmann::json& value, std::size_t max_chars) {
+  std::string out;
+  append_excerpt(value, out, max_chars, 0);
+  return out;
+}
+
+nlohmann::json load_json_file(const std::string& path, const std::string& where) {
+  const std::string text = read_text_file(path, where);
+  // nlohmann stops at a NUL as at the end of input, so "{...}\0garbage" would pass unseen.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(path + ": malformed JSON: byte " + std::to_string(nul + 1) +
+                     " is a NUL character; allowed: UTF-8 JSON text without NUL bytes");
+  StructureCheck check{path, {}};
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text, [&check](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+      return check.on_event(event, parsed);
+    });
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path + ": malformed JSON: " + e.what());
   } catch (const nlohmann::json::out_of_range& e) {  // e.g. 1e400: "number overflow" (error 406)
@@ -56,7 +176,7 @@ double JsonObjectReader::number(const std::string& key, double lo, double hi) co
   if (!v.is_number()) fail(key, std::string("expected a number in ") + range_text(lo, hi) + ", got " + v.type_name());
   const double x = v.get<double>();
   if (!std::isfinite(x) || x < lo || x > hi)
-    fail(key, "value " + v.dump() + " is out of range; allowed " + range_text(lo, hi));
+    fail(key, "value " + excerpt(v) + " is out of range; allowed " + range_text(lo, hi));
   return x;
 }
 
@@ -71,15 +191,15 @@ std::int64_t JsonObjectReader::integer(const std::string& key, std::int64_t lo, 
     // 3.0 is accepted as 3; 3.5 or "3" is not.
     if (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>() && std::isfinite(v.get<double>())) {
       const double d = v.get<double>();
-      if (d < double(lo) || d > double(hi)) fail(key, "value " + v.dump() + " is out of range; allowed " + allowed);
+      if (d < double(lo) || d > double(hi)) fail(key, "value " + excerpt(v) + " is out of range; allowed " + allowed);
       return std::int64_t(d);
     }
-    fail(key, "expected " + allowed + ", got " + (v.is_number() ? v.dump() : std::string(v.type_name())));
+    fail(key, "expected " + allowed + ", got " + (v.is_number() ? excerpt(v) : std::string(v.type_name())));
   }
   if (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(INT64_MAX))
-    fail(key, "value " + v.dump() + " is out of range; allowed " + allowed);
+    fail(key, "value " + excerpt(v) + " is out of range; allowed " + allowed);
   const std::int64_t x = v.get<std::int64_t>();
-  if (x < lo || x > hi) fail(key, "value " + v.dump() + " is out of range; allowed " + allowed);
+  if (x < lo || x > hi) fail(key, "value " + excerpt(v) + " is out of range; allowed " + allowed);
   return x;
 }
 
@@ -124,12 +244,12 @@ std::vector<std::int64_t> JsonObjectReader::integer_list(const std::string& key,
                                                          std::int64_t hi) const {
   const auto& v = require(key);
   const std::string allowed = "a non-empty list of integers in " + range_text(double(lo), double(hi));
-  if (!v.is_array() || v.empty()) fail(key, "expected " + allowed + ", got " + v.dump());
+  if (!v.is_array() || v.empty()) fail(key, "expected " + allowed + ", got " + excerpt(v));
   std::vector<std::int64_t> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const auto& e = v[i];
     if (!e.is_number_integer() || e.get<std::int64_t>() < lo || e.get<std::int64_t>() > hi)
-      fail(key + "[" + std::to_string(i) + "]", "value " + e.dump() + " not allowed; expected " + allowed);
+      fail(key + "[" + std::to_string(i) + "]", "value " + excerpt(e) + " not allowed; expected " + allowed);
     out.push_back(e.get<std::int64_t>());
   }
   return out;
@@ -138,15 +258,31 @@ std::vector<std::int64_t> JsonObjectReader::integer_list(const std::string& key,
 std::vector<double> JsonObjectReader::triple(const std::string& key, double lo, double hi) const {
   const auto& v = require(key);
   const std::string allowed = "three numbers, each in " + range_text(lo, hi);
-  if (!v.is_array() || v.size() != 3) fail(key, "expected " + allowed + ", got " + v.dump());
+  if (!v.is_array() || v.size() != 3) fail(key, "expected " + allowed + ", got " + excerpt(v));
   std::vector<double> out;
   for (std::size_t i = 0; i < 3; ++i) {
-    if (!v[i].is_number()) fail(key, "expected " + allowed + ", got " + v.dump());
+    if (!v[i].is_number()) fail(key, "expected " + allowed + ", got " + excerpt(v));
     const double x = v[i].get<double>();
-    if (!std::isfinite(x) || x < lo || x > hi) fail(key, "value " + v.dump() + " out of range; expected " + allowed);
+    if (!std::isfinite(x) || x < lo || x > hi) fail(key, "value " + excerpt(v) + " out of range; expected " + allowed);
     out.push_back(x);
   }
   return out;
+}
+
+std::string path_beside(const std::string& file, const std::string& relative) {
+  if (!relative.empty() && relative[0] == '/') return relative;
+  const auto slash = file.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : file.substr(0, slash);
+  // "scenarios/../platforms/x.json" reads better as "platforms/x.json" in every message.
+  return std::filesystem::path(dir + "/" + relative).lexically_normal().string();
+}
+
+std::string JsonObjectReader::input_file(const std::string& key) const {
+  const std::string rel = string(key);
+  if (rel.empty()) fail(key, "empty path; allowed: a path to a regular file");
+  const std::string path = path_beside(file_, rel);
+  require_regular_file(path, file_ + ": " + path_of(key));
+  return path;
 }
 
 JsonObjectReader JsonObjectReader::object(const std::string& key) const {

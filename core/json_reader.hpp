@@ -19,8 +19,25 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Parses a JSON file; throws InputError naming the file for a missing file or malformed JSON.
-nlohmann::json load_json_file(const std::string& path);
+// Deepest nesting of arrays and objects a JSON input may have.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+// Throws InputError unless `path` is a regular file (a directory or a FIFO is refused before it is
+// opened). `where` names who asked for it ("scenarios/x.json: platform"); empty: the path alone.
+void require_regular_file(const std::string& path, const std::string& where = "");
+
+// The whole content of a regular file (checked as above).
+std::string read_text_file(const std::string& path, const std::string& where = "");
+
+// Parses a JSON file; throws InputError naming the file for a missing or non-regular file,
+// malformed JSON, a NUL byte, nesting deeper than kMaxJsonDepth or a key given twice in an object.
+nlohmann::json load_json_file(const std::string& path, const std::string& where = "");
+
+// `relative` resolved against the folder of `file` (unchanged when absolute), lexically normalised.
+std::string path_beside(const std::string& file, const std::string& relative);
+
+// A value's JSON text for messages, cut to about `max_chars` characters and 4 levels.
+std::string excerpt(const nlohmann::json& value, std::size_t max_chars = 160);
 
 class JsonObjectReader {
  public:
@@ -44,6 +61,10 @@ class JsonObjectReader {
   std::vector<std::int64_t> integer_list(const std::string& key, std::int64_t lo, std::int64_t hi) const;
   // Three numbers [x, y, z], each within [lo, hi].
   std::vector<double> triple(const std::string& key, double lo, double hi) const;
+
+  // A path to an input file, relative to this reader's file unless absolute, that must be a
+  // regular file; a missing one, a directory or a FIFO fails naming this file and the key.
+  std::string input_file(const std::string& key) const;
 
   JsonObjectReader object(const std::string& key) const;
   std::optional<JsonObjectReader> optional_object(const std::string& key) const;

@@ -15,7 +15,7 @@
 // | shapes[].material             | string               | required, a materials[].name         | |
 // | shapes[].vertices             | list of [x,y,z]      | mesh: inline (with indices), each abs(coord) <= 1e30 | |
 // | shapes[].indices              | list of integers     | mesh: inline, 3 per triangle, each in [0, vertices-1] | |
-// | shapes[].file                 | string               | mesh: instead of vertices/indices; Wavefront OBJ, relative to the scene file | polygons triangulated; `v` lines must hold three finite numbers; .mtl ignored |
+// | shapes[].file                 | string               | mesh: instead of vertices/indices; Wavefront OBJ, relative to the scene file | polygons triangulated; `v` lines must hold three finite numbers; `f` corners integer indices in range (negative: relative), 3 or more; line ends \n, \r\n or \r; .mtl ignored |
 // | shapes[].transform            | object               | mesh only, optional                  | p' = p * scale + translate |
 // | shapes[].transform.scale      | number or [x,y,z]    | default 1, each in [1e-9, 1e9]       | |
 // | shapes[].transform.translate  | [x,y,z]              | default [0,0,0], each abs <= 1e30    | |
@@ -28,7 +28,7 @@
 // | shapes[].rings, segments      | integer              | sphere_mesh, required, [3, 4096] each | latitude bands x longitude slices: 2*segments*(rings-1) triangles (pole bands are fans); winding unspecified, so use diffuse or mirror, not glass |
 // | lights                        | list of objects      | required, >= 1 entry                 | |
 // | lights[].type                 | string               | "point", "spot", "area"              | |
-// | lights[].power                | [r,g,b]              | required, each [0, 1e12], sum > 0    | radiant power, watts |
+// | lights[].power                | [r,g,b]              | required, each 0 or in [1e-6, 1e12], sum > 0 | radiant power, watts |
 // | lights[].position             | [x,y,z]              | point, spot: required                | |
 // | lights[].direction            | [x,y,z]              | spot: required, non-zero (normalised) | cone axis |
 // | lights[].half_angle_deg       | number               | spot: required, (0, 180]             | cone half-angle |
@@ -41,6 +41,7 @@
 // | camera.focal_length, film_height | number            | both (0, 1e6]; fov = 2 atan(film_height / (2 focal_length)) | |
 // | camera.width, camera.height   | integer              | default 256, [1, 16384]              | image size in pixels |
 //
+// A scene holds at most 16,777,216 triangles (2^24) and 65,536 lights.
 // Unknown keys anywhere are errors. Every coordinate (also [x,y,z] keys above) must be finite with
 // abs(value) <= 1e30. Zero-area mesh triangles are kept here; the k-d partition drops and reports them.
 #include "scene_loader.hpp"
@@ -58,6 +59,11 @@ namespace gisim {
 namespace {
 
 constexpr double kCoord = 1e30;
+// Beyond this the run's k-d build and copies need tens of GiB (a 33.5M-triangle sphere_mesh ended
+// in std::bad_alloc after minutes): refuse at load instead.
+constexpr std::size_t kMaxTriangles = std::size_t(1) << 24;
+constexpr std::size_t kMaxLights = 65536;
+constexpr double kMinLightPower = 1e-6;  // watts per channel, when not 0
 
 Vec3 to_vec(const std::vector<double>& v) { return Vec3{float(v[0]), float(v[1]), float(v[2])}; }
 
@@ -66,15 +72,15 @@ Vec3 read_point(const JsonObjectReader& r, const std::string& key) { return to_v
 Vec3 read_colour(const JsonObjectReader& r, const std::string& key, const char* what) {
   const auto& v = r.raw(key);
   if (!v.is_array() || v.size() != 3)
-    r.fail(key, std::string("expected ") + what + " as three numbers [r, g, b], each in [0, 1], got " + v.dump());
+    r.fail(key, std::string("expected ") + what + " as three numbers [r, g, b], each in [0, 1], got " + excerpt(v));
   for (std::size_t i = 0; i < 3; ++i) {
     if (!v[i].is_number())
-      r.fail(key, std::string("expected ") + what + " as three numbers [r, g, b], each in [0, 1], got " + v.dump());
+      r.fail(key, std::string("expected ") + what + " as three numbers [r, g, b], each in [0, 1], got " + excerpt(v));
     const double x = v[i].get<double>();
     if (!std::isfinite(x) || x < 0.0)
-      r.fail(key, std::string("negative ") + what + " " + v.dump() + "; allowed: each channel in [0, 1]");
+      r.fail(key, std::string("negative ") + what + " " + excerpt(v) + "; allowed: each channel in [0, 1]");
     if (x > 1.0)
-      r.fail(key, std::string(what) + " " + v.dump() +
+      r.fail(key, std::string(what) + " " + excerpt(v) +
                       " above 1 (would create energy); allowed: each channel in [0, 1]");
   }
   return to_vec(r.triple(key, 0.0, 1.0));
@@ -124,8 +130,87 @@ void add_sphere_mesh(Scene& s, Vec3 c, float r, int rings, int segments, std::ui
 }
 
 void check_vertex(const JsonObjectReader& r, const std::string& key, const std::string& where, Vec3 p) {
-  if (!all_finite(p) || std::fabs(p.x) > kCoord || std::fabs(p.y) > kCoord || std::fabs(p.z) > kCoord)
+  // float(1e30) is a little above 1e30: compare in float, so that a vertex given as 1e30 passes.
+  const float limit = float(kCoord);
+  if (!all_finite(p) || std::fabs(p.x) > limit || std::fabs(p.y) > limit || std::fabs(p.z) > limit)
     r.fail(key, where + ": non-finite or huge vertex; allowed: finite coordinates with |value| <= 1e+30");
+}
+
+bool is_integer_token(const std::string& t) {
+  const std::size_t digits = (!t.empty() && t[0] == '-') ? 1 : 0;
+  return t.size() > digits && t.find_first_not_of("0123456789", digits) == std::string::npos;
+}
+
+// The OBJ text with every line ending made "\n", after checking what tinyobjloader would take
+// silently: "nan", "inf" or "1,5" read as 0, and face indices that are out of range, not integers
+// ("1.5" read as 1) or too large for an int (wrapped round). `f` needs at least three corners.
+std::string checked_obj_text(const JsonObjectReader& r, const std::string& path) {
+  std::string text = read_text_file(path, r.file() + ": " + r.path_of("file"));
+  std::string unified;
+  unified.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r') {
+      unified += '\n';
+      if (i + 1 < text.size() && text[i + 1] == '\n') ++i;
+    } else {
+      unified += text[i];
+    }
+  }
+  const auto line_error = [&](std::size_t line_no, const std::string& line, const std::string& what) {
+    r.fail("file", "\"" + path + "\" line " + std::to_string(line_no) + ": \"" + line.substr(0, 120) + "\" " + what);
+  };
+  std::size_t vertex_total = 0;
+  {
+    std::istringstream in(unified);
+    std::string line, tag;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      if ((ls >> tag) && tag == "v") ++vertex_total;
+    }
+  }
+  std::istringstream in(unified);
+  std::string line;
+  std::size_t vertices_so_far = 0;
+  for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream ls(line);
+    std::string tag;
+    if (!(ls >> tag)) continue;
+    if (tag == "v") {
+      ++vertices_so_far;
+      for (int k = 0; k < 3; ++k) {
+        std::string tok;
+        char* end = nullptr;
+        const double x = (ls >> tok) ? std::strtod(tok.c_str(), &end) : NAN;
+        if (tok.empty() || end == nullptr || *end != '\0' || !std::isfinite(x) || std::fabs(x) > kCoord)
+          line_error(line_no, line, "is not a vertex of three finite numbers; allowed: |value| <= 1e+30");
+      }
+    } else if (tag == "f") {
+      int corners = 0;
+      std::string tok;
+      while (ls >> tok) {
+        ++corners;
+        const std::string index = tok.substr(0, tok.find('/'));
+        for (std::size_t from = index.size(); from < tok.size();) {  // texture and normal indices: integers or empty
+          const std::size_t to = std::min(tok.find('/', from + 1), tok.size());
+          const std::string part = tok.substr(from + 1, to - from - 1);
+          if (!part.empty() && !is_integer_token(part))
+            line_error(line_no, line, "has corner \"" + tok + "\", which is not v, v/vt, v//vn or v/vt/vn in integers");
+          from = to;
+        }
+        // Positive indices count from the file's first vertex; negative ones back from the last read.
+        const bool ok_syntax = is_integer_token(index) && index.size() <= 19;
+        const long long i = ok_syntax ? std::strtoll(index.c_str(), nullptr, 10) : 0;
+        const bool in_range = ok_syntax && ((i > 0 && std::size_t(i) <= vertex_total) ||
+                                            (i < 0 && std::size_t(-i) <= vertices_so_far));
+        if (!in_range)
+          line_error(line_no, line, "has vertex index \"" + index + "\"; allowed: an integer in [1, " +
+                                        std::to_string(vertex_total) + "] or in [-" + std::to_string(vertices_so_far) +
+                                        ", -1] (relative)");
+      }
+      if (corners < 3) line_error(line_no, line, "has fewer than 3 corners; allowed: a polygon of 3 or more");
+    }
+  }
+  return unified;
 }
 
 void read_mesh(const JsonObjectReader& r, const Ctx& ctx, std::uint32_t mat, Scene& scene) {
@@ -149,46 +234,29 @@ void read_mesh(const JsonObjectReader& r, const Ctx& ctx, std::uint32_t mat, Sce
   if (inline_mesh && r.has("file")) r.fail("file", "give either \"file\" or \"vertices\" + \"indices\", not both");
   if (inline_mesh) {
     const auto& v = r.raw("vertices");
-    if (!v.is_array() || v.empty()) r.fail("vertices", "expected a non-empty list of [x, y, z], got " + v.dump());
+    if (!v.is_array() || v.empty()) r.fail("vertices", "expected a non-empty list of [x, y, z], got " + excerpt(v));
     for (std::size_t i = 0; i < v.size(); ++i) {
       const std::string key = "vertices[" + std::to_string(i) + "]";
       const auto& e = v[i];
       if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_number())
-        r.fail(key, "expected three numbers [x, y, z], got " + e.dump());
+        r.fail(key, "expected three numbers [x, y, z], got " + excerpt(e));
+      for (std::size_t k = 0; k < 3; ++k)
+        if (!(std::fabs(e[k].get<double>()) <= kCoord)) check_vertex(r, key, excerpt(e), Vec3{NAN, NAN, NAN});
       const Vec3 p{float(e[0].get<double>()), float(e[1].get<double>()), float(e[2].get<double>())};
-      check_vertex(r, key, e.dump(), p);
+      check_vertex(r, key, excerpt(e), p);
       verts.push_back(p);
     }
     idx = r.integer_list("indices", 0, std::int64_t(verts.size()) - 1);
     if (idx.size() % 3 != 0)
       r.fail("indices", "has " + std::to_string(idx.size()) + " entries; allowed: a multiple of 3 (one triple per triangle)");
   } else {
-    const std::string rel = r.string("file");
-    const std::string path = (!rel.empty() && rel[0] == '/') ? rel : ctx.dir + rel;
-    if (!std::ifstream(path)) r.fail("file", "cannot open OBJ file \"" + path + "\" (missing or unreadable)");
-    // tinyobjloader reads "nan", "inf" or "1,5" as 0 without a word: check the vertex lines first.
-    {
-      std::ifstream in(path);
-      std::string line;
-      for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
-        std::istringstream ls(line);
-        std::string tag;
-        if (!(ls >> tag) || tag != "v") continue;
-        for (int k = 0; k < 3; ++k) {
-          std::string tok;
-          char* end = nullptr;
-          const double x = (ls >> tok) ? std::strtod(tok.c_str(), &end) : NAN;
-          if (tok.empty() || end == nullptr || *end != '\0' || !std::isfinite(x) || std::fabs(x) > kCoord)
-            r.fail("file", "\"" + path + "\" line " + std::to_string(line_no) + ": vertex \"" + line +
-                               "\" is not three finite numbers; allowed: |value| <= 1e+30");
-        }
-      }
-    }
+    const std::string path = r.input_file("file");
+    const std::string text = checked_obj_text(r, path);
     tinyobj::ObjReaderConfig cfg;
     cfg.triangulate = true;
     cfg.mtl_search_path = ctx.dir;
     tinyobj::ObjReader obj;
-    if (!obj.ParseFromFile(path, cfg)) r.fail("file", "cannot parse OBJ file \"" + path + "\": " + obj.Error());
+    if (!obj.ParseFromString(text, "", cfg)) r.fail("file", "cannot parse OBJ file \"" + path + "\": " + obj.Error());
     const auto& a = obj.GetAttrib();
     for (std::size_t i = 0; i + 2 < a.vertices.size(); i += 3) {
       const Vec3 p{a.vertices[i], a.vertices[i + 1], a.vertices[i + 2]};
@@ -227,8 +295,15 @@ void read_shape(const JsonObjectReader& r, const Ctx& ctx, Scene& scene, std::ve
     s.material = mat;
     spheres.push_back(s);
   } else if (type == "sphere_mesh") {
-    add_sphere_mesh(scene, read_point(r, "center"), float(r.number("radius", 1e-9, kCoord)),
-                    int(r.integer("rings", 3, 4096)), int(r.integer("segments", 3, 4096)), mat);
+    const Vec3 centre = read_point(r, "center");
+    const float radius = float(r.number("radius", 1e-9, kCoord));
+    const int rings = int(r.integer("rings", 3, 4096)), segments = int(r.integer("segments", 3, 4096));
+    const std::size_t made = 2 * std::size_t(segments) * std::size_t(rings - 1);
+    if (scene.triangles.size() + made > kMaxTriangles)
+      r.fail("rings", "rings x segments make " + std::to_string(made) + " triangles, " +
+                          std::to_string(scene.triangles.size() + made) + " in the scene so far; allowed: at most " +
+                          std::to_string(kMaxTriangles) + " triangles in a scene");
+    add_sphere_mesh(scene, centre, radius, rings, segments, mat);
   } else if (type == "quad") {
     const Vec3 c = read_point(r, "corner"), u = read_point(r, "edge_u"), v = read_point(r, "edge_v");
     if (parallel(u, v)) r.fail("edge_v", "parallel to edge_u (zero area); allowed: two non-parallel edges");
@@ -245,6 +320,9 @@ void read_shape(const JsonObjectReader& r, const Ctx& ctx, Scene& scene, std::ve
     add_quad(scene, lo, ey, ex, mat);               // z = lo, normal -z
     add_quad(scene, Vec3{lo.x, lo.y, hi.z}, ex, ey, mat);  // z = hi, normal +z
   }
+  if (scene.triangles.size() > kMaxTriangles)
+    r.fail("type", "the scene has " + std::to_string(scene.triangles.size()) + " triangles after this shape; allowed: at most " +
+                       std::to_string(kMaxTriangles));
   r.finish();
 }
 
@@ -264,7 +342,7 @@ Material read_material(const JsonObjectReader& r) {
     if (r.has("ior")) {
       const auto& v = r.raw("ior");
       if (v.is_number() && v.get<double>() < 1.0)
-        r.fail("ior", "index of refraction " + v.dump() + " below 1; allowed: [1, 4]");
+        r.fail("ior", "index of refraction " + excerpt(v) + " below 1; allowed: [1, 4]");
     }
     m.ior = float(r.number("ior", 1.0, 4.0));
     m.albedo = colour_or(r, "tint", Vec3{1.f, 1.f, 1.f}, "tint");
@@ -276,7 +354,13 @@ Material read_material(const JsonObjectReader& r) {
 Light read_light(const JsonObjectReader& r) {
   Light l;
   const std::string type = r.choice("type", {"point", "spot", "area"});
-  l.power = to_vec(r.triple("power", 0.0, 1e12));
+  const std::vector<double> power = r.triple("power", 0.0, 1e12);
+  // A photon carries power / photons (up to 2^31) through many bounces in float: a channel below
+  // kMinLightPower would underflow to nothing and every photon would look "absorbed".
+  for (double channel : power)
+    if (channel > 0.0 && channel < kMinLightPower)
+      r.fail("power", "channel " + excerpt(channel) + " W is tiny; allowed: each channel 0 or in [1e-06, 1e+12] W");
+  l.power = to_vec(power);
   if (!(l.power.x + l.power.y + l.power.z > 0.f)) r.fail("power", "all channels zero; allowed: a positive total");
   if (type == "point" || type == "spot") {
     l.kind = type == "point" ? LightKind::Point : LightKind::Spot;
@@ -352,6 +436,8 @@ Scene scene_from_json(const nlohmann::json& doc, const std::string& file) {
   std::vector<Sphere> spheres;
   for (const auto& s : root.object_list("shapes")) read_shape(s, ctx, scene, spheres);
   scene.spheres = std::move(spheres);
+  if (root.has("lights") && root.raw("lights").is_array() && root.raw("lights").size() > kMaxLights)
+    root.fail("lights", std::to_string(root.raw("lights").size()) + " lights; allowed: at most " + std::to_string(kMaxLights));
   const auto lights = root.object_list("lights");
   if (lights.empty()) root.fail("lights", "empty list; allowed: at least one light");
   for (const auto& l : lights) scene.lights.push_back(read_light(l));

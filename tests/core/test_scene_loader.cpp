@@ -4,7 +4,10 @@
 
 #include "scene_loader.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -154,7 +157,8 @@ TEST_CASE("bad scene files fail with file, key path and what is allowed") {
   CHECK(has(e, "materials[0].ior: index of refraction 0.9 below 1; allowed: [1, 4]"));
 
   e = load_error("missing_obj.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "no_such.obj"})"));
-  CHECK(has(e, "shapes[0].file: cannot open OBJ file"));
+  CHECK(has(e, "shapes[0].file: \""));
+  CHECK(has(e, "cannot open file"));
   CHECK(has(e, "no_such.obj"));
 
   e = load_error("index_range.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "indices": [0,1,3]})"));
@@ -173,16 +177,16 @@ TEST_CASE("bad scene files fail with file, key path and what is allowed") {
   std::ofstream(kTmp + "huge.obj") << "v 0 0 0\nv 1e40 0 0\nv 0 1 0\nf 1 2 3\n";
   e = load_error("nonfinite_obj.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_huge.obj"})"));
   CHECK(has(e, "shapes[0].file:"));
-  CHECK(has(e, "line 2: vertex \"v 1e40 0 0\" is not three finite numbers"));
+  CHECK(has(e, "line 2: \"v 1e40 0 0\" is not a vertex of three finite numbers"));
 
   std::ofstream(kTmp + "nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
   e = load_error("nan_obj.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_nan.obj"})"));
-  CHECK(has(e, "scene_loader_test_nan.obj\" line 2: vertex \"v nan 0 0\" is not three finite numbers"));
+  CHECK(has(e, "scene_loader_test_nan.obj\" line 2: \"v nan 0 0\" is not a vertex of three finite numbers"));
 
   std::ofstream(kTmp + "bad_face.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n";
   e = load_error("bad_face.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_bad_face.obj"})"));
   CHECK(has(e, "shapes[0].file: \""));
-  CHECK(has(e, "vertex index 9 out of range; allowed [1, 3]"));
+  CHECK(has(e, "line 4: \"f 1 2 9\" has vertex index \"9\"; allowed: an integer in [1, 3]"));
 
   e = load_error("unknown_material.json", scene_with(kWhite, R"({"type": "sphere", "material": "gold", "center": [0,0,0], "radius": 1})"));
   CHECK(has(e, "shapes[0].material: unknown material \"gold\"; defined: \"white\""));
@@ -212,4 +216,59 @@ TEST_CASE("bad scene files fail with file, key path and what is allowed") {
   CHECK(has(e, "materials[1].name: duplicate material name \"white\""));
 
   CHECK(has(error_of([] { load_scene(kTmp + "does_not_exist.json"); }), "cannot open file"));
+}
+
+TEST_CASE("OBJ faces that tinyobjloader would take silently are refused with the line") {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const std::string mesh = R"({"type": "mesh", "material": "white", "file": "scene_loader_test_face.obj"})";
+  const auto face_error = [&](const std::string& obj) {
+    std::ofstream(kTmp + "face.obj", std::ios::binary) << obj;
+    return load_error("face.json", scene_with(kWhite, mesh));
+  };
+  // Each of these was read as something else: a quad, "f 1 2 3", index -2147483643, a dropped face.
+  CHECK(has(face_error(head + "f 1 2 3 99999999999999999999\n"), "vertex index \"99999999999999999999\""));
+  CHECK(has(face_error(head + "f 1.5 2 3\n"), "line 4: \"f 1.5 2 3\" has vertex index \"1.5\""));
+  CHECK(has(face_error(head + "f 2147483648 2 3\n"), "vertex index \"2147483648\"; allowed: an integer in [1, 3]"));
+  CHECK(has(face_error(head + "f 1 2 0\n"), "vertex index \"0\""));
+  CHECK(has(face_error(head + "f 1 2 -4\n"), "or in [-3, -1] (relative)"));
+  CHECK(has(face_error(head + "f 1 2\n"), "fewer than 3 corners"));
+  CHECK(has(face_error(head + "f 1/x 2 3\n"), "which is not v, v/vt, v//vn or v/vt/vn"));
+  // CR-only line ends: the finite check sees every line, as tinyobjloader does.
+  CHECK(has(face_error("v 0 0 0\rv nan nan nan\rv 0 1 0\rf 1 2 3\r"), "line 2: \"v nan nan nan\" is not a vertex"));
+  // Valid forms still load: relative indices, v/vt/vn corners, CRLF, a quad triangulated.
+  std::ofstream(kTmp + "face.obj", std::ios::binary) << "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 1 1 0\r\nvn 0 0 1\r\nf -4//1 -3//1 -1//1 -2//1\r\n";
+  const std::string path = write("face.json", scene_with(kWhite, mesh));
+  const Scene s = load_scene(path);
+  CHECK(s.triangles.size() == 2);
+}
+
+TEST_CASE("a vertex of exactly 1e30, the documented limit, is accepted inline and in OBJ") {
+  CHECK_NOTHROW(load_scene(write("limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1e30,0,0],[0,-1e30,0]], "indices": [0,1,2]})"))));
+  std::ofstream(kTmp + "limit.obj") << "v 0 0 0\nv 1e30 0 0\nv 0 -1e30 0\nf 1 2 3\n";
+  CHECK_NOTHROW(load_scene(write("limit_obj.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_limit.obj"})"))));
+  CHECK(has(load_error("above_limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1.0001e30,0,0],[0,1,0]], "indices": [0,1,2]})")),
+            "shapes[0].vertices[1]: [1.0001e+30,0,0]: non-finite or huge vertex"));
+}
+
+TEST_CASE("a light too weak for float photons, too many lights or triangles are refused") {
+  CHECK(has(load_error("tiny_light.json", scene_with(kWhite, kTri, R"({"type": "point", "position": [0,1,0], "power": [1e-45, 0, 0]})")),
+            "lights[0].power: channel 1e-45 W is tiny; allowed: each channel 0 or in [1e-06, 1e+12] W"));
+  CHECK_NOTHROW(load_scene(write("weak_light.json", scene_with(kWhite, kTri, R"({"type": "point", "position": [0,1,0], "power": [1e-6, 0, 0]})"))));
+  std::string many;
+  for (int i = 0; i < 65537; ++i) many += std::string(i ? "," : "") + R"({"type": "point", "position": [0,1,0], "power": [1,1,1]})";
+  CHECK(has(load_error("many_lights.json", scene_with(kWhite, kTri, many)), "lights: 65537 lights; allowed: at most 65536"));
+  CHECK(has(load_error("huge_sphere_mesh.json", scene_with(kWhite, R"({"type": "sphere_mesh", "material": "white", "center": [0,0,0], "radius": 1, "rings": 4096, "segments": 4096})")),
+            "shapes[0].rings: rings x segments make 33546240 triangles"));
+}
+
+TEST_CASE("an OBJ path that is a directory or a FIFO is refused naming scene file and key") {
+  std::filesystem::create_directories(kTmp + "obj_dir");
+  const std::string e = load_error("obj_dir.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_obj_dir"})"));
+  CHECK(has(e, "scene_loader_test_obj_dir.json: shapes[0].file: \""));
+  CHECK(has(e, "is a directory"));
+  std::filesystem::remove(kTmp + "obj_fifo");
+  REQUIRE(mkfifo((kTmp + "obj_fifo").c_str(), 0600) == 0);
+  CHECK(has(load_error("obj_fifo.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_obj_fifo"})")),
+            "is a FIFO"));
+  std::filesystem::remove(kTmp + "obj_fifo");
 }
