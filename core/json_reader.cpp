@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace gisim {
@@ -116,10 +117,11 @@ void require_regular_file(const std::string& path, const std::string& where) {
 std::string read_text_file(const std::string& path, const std::string& where) {
   require_regular_file(path, where);
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  if (!in || !(text << in.rdbuf()) || in.bad())
+  std::string text;
+  if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in.is_open() || in.bad())
     throw InputError((where.empty() ? path : where + ": \"" + path + "\"") + ": cannot read file");
-  return text.str();
+  return text;
 }
 
 std::string excerpt(const nlohmann::json& value, std::size_t max_chars) {

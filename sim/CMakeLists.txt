@@ -40,6 +40,7 @@ add_library(gisim_frontend STATIC
   documented_parameters.cpp
   frame_record.cpp
   launcher.cpp
+  memory_estimate.cpp
   paper_table.cpp
   photon_map_file.cpp
   platform_model.cpp

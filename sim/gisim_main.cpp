@@ -18,11 +18,12 @@
 namespace {
 
 int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
-                const std::string& slave_device) {
+                const std::string& slave_device, bool keep_work) {
   gisim::Scenario scenario = gisim::load_scenario(scenario_path);
   if (!slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
       throw gisim::InputError("--slave-device: " + scenario_path + " runs worst-case traffic, which uses no device");
+    gisim::require_regular_file(slave_device, "--slave-device");
     scenario.slave_device = gisim::kernels::load_device_model(slave_device);
     scenario.physical.slave_device = gisim::device_costs(scenario.slave_device);
   }
@@ -32,8 +33,17 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   const std::string scratch = out_dir + ".work";
   gisim::make_gisim_folder(scratch);
   gisim::ProgressDisplay display("gisim run " + scenario.name + ": cells");
-  const auto result = gisim::run_scenario(scenario, backend, scratch,
-                                          [&](std::size_t d, std::size_t t) { display.update(d, t); });
+  gisim::ScenarioResult result;
+  try {
+    result = gisim::run_scenario(scenario, backend, scratch, [&](std::size_t d, std::size_t t) { display.update(d, t); });
+  } catch (...) {
+    // A failed run leaves nothing behind unless asked: the scratch folder is for debugging only.
+    if (keep_work)
+      std::fprintf(stderr, "gisim: the failed run's scratch folder is kept (--keep-work): %s\n", scratch.c_str());
+    else
+      gisim::remove_gisim_folder(scratch);
+    throw;
+  }
   display.finish();
   gisim::write_scenario_results(scenario, result, backend, out_dir);
   gisim::remove_gisim_folder(scratch);
@@ -93,6 +103,8 @@ int main(int argc, char** argv) {
   run->add_option("--backend", backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
       ->check(CLI::IsMember({"smpi", "mpich"}));
   run->add_option("--output", output, "results folder (default: the scenario's \"output\")");
+  bool keep_work = false;
+  run->add_flag("--keep-work", keep_work, "keep the scratch folder <output>.work of a failed run (and say where)");
   run->add_option("--slave-device", slave_device, "physical traffic: this device model for the slaves instead of the scenario's");
 
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
@@ -129,7 +141,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device);
+    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device, keep_work);
     if (validate->parsed()) return validate_command(scenario_path);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {

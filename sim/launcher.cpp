@@ -53,18 +53,22 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   const std::string program = cycle_program_path(backend);
   if (!fs::exists(program)) throw std::runtime_error(program + ": frame-cycle program not built (run tools/build.sh)");
 
+  // smpirun passes the program's arguments on unquoted, so a space in a path splits it: run in the
+  // work folder and name its files relative to it (plain names, no spaces).
   std::ostringstream cmd;
+  cmd << "cd " << shell_quote(work_directory) << " && ";
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
     // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-    cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
-        << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+    cmd << "smpirun -platform " << shell_quote(fs::path(g.xml_path).filename()) << " -hostfile "
+        << shell_quote(fs::path(g.hostfile_path).filename()) << " -np " << ranks
+        << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
     for (const auto& c : g.smpirun_config) cmd << " --cfg=" << c;
-    cmd << " --log=root.thres:warning " << shell_quote(program);
+    cmd << " --log=root.thres:warning " << shell_quote(fs::absolute(program));
   } else {
-    cmd << "mpiexec.mpich -n " << ranks << " " << shell_quote(program);
+    cmd << "mpiexec.mpich -n " << ranks << " " << shell_quote(fs::absolute(program));
   }
-  cmd << " " << shell_quote(plan_path) << " " << shell_quote(frames_path);
+  cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 
   const auto start = std::chrono::steady_clock::now();
   FILE* pipe = popen(cmd.str().c_str(), "r");

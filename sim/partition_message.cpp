@@ -12,6 +12,7 @@ void append(std::vector<std::uint8_t>& out, const T* data, std::size_t n) {
   const std::uint64_t count = n;
   const auto* c = reinterpret_cast<const std::uint8_t*>(&count);
   out.insert(out.end(), c, c + sizeof count);
+  if (n == 0) return;  // data may be null: no pointer arithmetic on it
   const auto* d = reinterpret_cast<const std::uint8_t*>(data);
   out.insert(out.end(), d, d + n * sizeof(T));
 }
@@ -24,7 +25,8 @@ std::vector<T> take(const std::vector<std::uint8_t>& in, std::size_t& at) {
   at += sizeof count;
   if (at + count * sizeof(T) > in.size()) throw std::runtime_error("partition message truncated");
   std::vector<T> out(count);
-  std::memcpy(out.data(), in.data() + at, count * sizeof(T));
+  // An empty vector's data() may be null, and memcpy from or to null is undefined even for 0 bytes.
+  if (count > 0) std::memcpy(out.data(), in.data() + at, count * sizeof(T));
   at += count * sizeof(T);
   return out;
 }

@@ -11,9 +11,12 @@ namespace gisim {
 
 namespace {
 
+constexpr const char* kHostNameCharacters = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-";
+
 // Costs that every platform carries: the software side of a message and of an element.
 const ParameterSpec kCostSpecs[] = {
-    {"eager_threshold", "B", 0.0, 1e10},
+    // SimGrid parses smpi/send-is-detached-thresh as an int: a larger value aborts the run.
+    {"eager_threshold", "B", 0.0, 2147483647.0},
     {"master_message_overhead", "s", 0.0, 1.0},
     {"slave_message_overhead", "s", 0.0, 1.0},
     {"master_element_cost", "s", 0.0, 1.0},
@@ -82,6 +85,12 @@ PlatformModel load_platform_model(const std::string& path) {
       for (const auto& h : root.object_list("hosts")) {
         PlatformHost host;
         host.name = h.string("name");
+        // The name goes into the generated XML and the hostfile ("name:slots"): plain characters only.
+        if (host.name.empty() || host.name.size() > 64 ||
+            host.name.find_first_not_of(kHostNameCharacters) != std::string::npos || host.name[0] == '-')
+          h.fail("name", "\"" + host.name.substr(0, 64) + "\" is not allowed; use 1 to 64 letters, digits, '.', '_' and '-' (not first)");
+        for (const auto& other : m.hosts)
+          if (other.name == host.name) h.fail("name", "duplicate host name \"" + host.name + "\"; allowed: each name once");
         host.speed = h.number("speed", 1e-3, 1e3);
         h.string_or("origin", "");
         h.finish();

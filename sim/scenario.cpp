@@ -1,9 +1,13 @@
 #include "scenario.hpp"
 
 #include "json_reader.hpp"
+#include "kdtree.hpp"
+#include "memory_estimate.hpp"
+#include "paper_table.hpp"
 #include "result_folder.hpp"
 #include "scene_loader.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace gisim {
@@ -14,27 +18,83 @@ std::string directory_of(const std::string& path) {
 }
 
 std::string resolve_relative_to(const std::string& file, const std::string& relative) {
-  if (!relative.empty() && relative[0] == '/') return relative;
-  // "scenarios/../platforms/x.json" reads better as "platforms/x.json" in every message.
-  return std::filesystem::path(directory_of(file) + "/" + relative).lexically_normal().string();
+  return path_beside(file, relative);
 }
 
 namespace {
 
-// A list of integers given either as [a, b, ...] or as {"from": a, "to": b, "step": s}.
+// Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
+constexpr std::int64_t kMaxSeriesEntries = 1024;
+constexpr std::int64_t kMaxCells = 4096;
+
+// A list of integers given either as [a, b, ...] or as {"from": a, "to": b, "step": s}. The entries
+// are counted before any is made: {"from": 1, "to": 1e8} is refused at once, not expanded.
 std::vector<std::int64_t> integer_series(const JsonObjectReader& parent, const std::string& key, std::int64_t lo,
                                          std::int64_t hi) {
+  const std::string limit = "; allowed: at most " + std::to_string(kMaxSeriesEntries) + " entries";
   if (parent.has(key) && parent.raw(key).is_object()) {
     const auto range = parent.object(key);
     const std::int64_t from = range.integer("from", lo, hi);
     const std::int64_t to = range.integer("to", from, hi);
     const std::int64_t step = range.integer_or("step", 1, 1, hi);
     range.finish();
+    const std::int64_t count = (to - from) / step + 1;
+    if (count > kMaxSeriesEntries) parent.fail(key, "the range has " + std::to_string(count) + " entries" + limit);
     std::vector<std::int64_t> out;
-    for (std::int64_t v = from; v <= to; v += step) out.push_back(v);
+    for (std::int64_t i = 0; i < count; ++i) out.push_back(from + i * step);
     return out;
   }
+  if (parent.has(key) && parent.raw(key).is_array() && std::int64_t(parent.raw(key).size()) > kMaxSeriesEntries)
+    parent.fail(key, "the list has " + std::to_string(parent.raw(key).size()) + " entries" + limit);
   return parent.integer_list(key, lo, hi);
+}
+
+// The compared paper table must exist, parse, and lie on the sweep's grid, or the run would fail
+// after the whole sweep: read it now.
+void check_compare_table(const JsonObjectReader& compare, const std::string& key, const std::string& file,
+                         const Scenario& s) {
+  const PaperTable t = load_paper_table(file);
+  for (int m : t.machines)
+    if (std::find(s.machines.begin(), s.machines.end(), m) == s.machines.end())
+      compare.fail(key, file + " has a column machines_" + std::to_string(m) +
+                            " that sweep.machines does not run; allowed: columns within the sweep");
+  for (std::int64_t n : t.photons)
+    if (std::find(s.photons.begin(), s.photons.end(), n) == s.photons.end())
+      compare.fail(key, file + " has a row for " + std::to_string(n) +
+                            " photons that sweep.photons does not run; allowed: rows within the sweep");
+}
+
+// The run's master splits the scene into one k-d leaf per slave; a scene without enough usable
+// primitives (zero-area triangles only, or no shapes) cannot be split, so refuse it now. Splitting
+// is greedy, so the largest machine count succeeding means every smaller one does.
+void check_partition(const Scene& scene, const Scenario& s, const JsonObjectReader& root) {
+  PartitionOptions options;
+  options.leaf_count = std::uint32_t(*std::max_element(s.machines.begin(), s.machines.end()));
+  options.slave_count = options.leaf_count;
+  try {
+    build_partition(scene, options);
+  } catch (const std::runtime_error& e) {
+    root.fail("scene", s.physical.scene_file + " cannot be split among " + std::to_string(options.leaf_count) +
+                           " slaves (sweep.machines): " + e.what() +
+                           "; allowed: a scene with enough primitives of non-zero size");
+  }
+}
+
+// Refuses, with the figures, a sweep whose buffers alone exceed the memory limit per rank or this
+// machine's memory (every rank runs on this machine, in one process under SMPI).
+void check_memory(const Scenario& s, const Scene& scene, const JsonObjectReader& sweep) {
+  const MemoryEstimate e = estimate_run_memory(s.run_plan(), scene.triangles.size(), scene.spheres.size());
+  const std::string cell = " at " + std::to_string(e.machines) + " slaves x " + std::to_string(e.photons) + " photons";
+  if (s.physical.memory_limit_bytes > 0 && e.slave_bytes > s.physical.memory_limit_bytes)
+    sweep.fail("photons", "each slave needs at least " + mib_text(e.slave_bytes) + cell +
+                              " (its photon and hit buffers), more than " + s.physical.memory_limit_source + " = " +
+                              mib_text(s.physical.memory_limit_bytes) + " per rank");
+  const double ram = physical_memory_bytes();
+  if (ram > 0 && e.total_bytes() > ram)
+    sweep.fail("photons", "the run needs at least " + mib_text(e.total_bytes()) + cell + " (master " +
+                              mib_text(e.master_bytes) + ", each slave " + mib_text(e.slave_bytes) +
+                              "), more than this machine's memory of " + mib_text(ram) +
+                              "; allowed: fewer photons or machines");
 }
 
 }  // namespace
@@ -59,7 +119,7 @@ Scenario load_scenario(const std::string& path) {
     root.fail("name", "\"" + s.name + "\" is not allowed; use lower-case letters, digits, '_' and '-'");
   s.description = root.string_or("description", "");
 
-  const std::string platform_file = resolve_relative_to(path, root.string("platform"));
+  const std::string platform_file = root.input_file("platform");
   s.platform = load_platform_model(platform_file);
 
   const auto cycle = root.object("cycle");
@@ -68,6 +128,8 @@ Scenario load_scenario(const std::string& path) {
   s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   s.cycle.frames = int(cycle.integer_or("frames", 10, 1, 100000));
   const bool physical = s.cycle.traffic == "physical";
+  Scene scene;
+  bool scene_read = false;
   if (physical) {
     for (const char* key : {"photon_bytes", "hit_bytes"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"worst_case\"; physical traffic sizes follow wire_format");
@@ -82,12 +144,13 @@ Scenario load_scenario(const std::string& path) {
   }
   cycle.finish();
   if (physical) {
-    s.physical.scene_file = std::filesystem::absolute(resolve_relative_to(path, root.string("scene"))).lexically_normal();
-    const Scene scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
+    s.physical.scene_file = std::filesystem::absolute(root.input_file("scene")).lexically_normal();
+    scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
+    scene_read = true;
     const auto devices = root.object("devices");
-    const std::string master_file = resolve_relative_to(path, devices.string("master"));
-    const std::string slave_file = resolve_relative_to(path, devices.string("slave"));
+    const std::string master_file = devices.input_file("master");
+    const std::string slave_file = devices.input_file("slave");
     s.master_device = kernels::load_device_model(master_file);
     s.slave_device = kernels::load_device_model(slave_file);
     s.input_files.insert(s.input_files.end(), {s.physical.scene_file, master_file, slave_file});
@@ -113,12 +176,20 @@ Scenario load_scenario(const std::string& path) {
     s.machines.push_back(int(m));
   }
   s.photons = integer_series(sweep, "photons", 1, std::int64_t(1) << 31);
+  if (std::int64_t(s.machines.size()) * std::int64_t(s.photons.size()) > kMaxCells)
+    sweep.fail("photons", std::to_string(s.machines.size()) + " machine counts x " + std::to_string(s.photons.size()) +
+                              " photon counts make " + std::to_string(s.machines.size() * s.photons.size()) +
+                              " cells; allowed: at most " + std::to_string(kMaxCells));
   sweep.finish();
+  if (scene_read) check_partition(scene, s, root);
+  check_memory(s, scene, sweep);
 
   if (const auto compare = root.optional_object("compare")) {
-    if (compare->has("table5_fps")) s.compare_table5 = resolve_relative_to(path, compare->string("table5_fps"));
-    if (compare->has("table6_ms")) s.compare_table6 = resolve_relative_to(path, compare->string("table6_ms"));
+    if (compare->has("table5_fps")) s.compare_table5 = compare->input_file("table5_fps");
+    if (compare->has("table6_ms")) s.compare_table6 = compare->input_file("table6_ms");
     compare->finish();
+    if (!s.compare_table5.empty()) check_compare_table(*compare, "table5_fps", s.compare_table5, s);
+    if (!s.compare_table6.empty()) check_compare_table(*compare, "table6_ms", s.compare_table6, s);
   }
   s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
                                           : resolve_relative_to(path, "../results/runs/" + s.name);

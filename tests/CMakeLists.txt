@@ -49,11 +49,12 @@ target_include_directories(gisim_sim_test_support PUBLIC sim)
 gisim_test(test_sim_worst_case SOURCES sim/test_worst_case_cycle.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_input SOURCES sim/test_scenario_input.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_determinism SOURCES sim/test_determinism.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_validate_equals_run SOURCES sim/test_validate_equals_run.cpp LIBS gisim_sim_test_support)
 if(TARGET gisim_cycle_mpich)
   gisim_test(test_sim_mpich SOURCES sim/test_mpich.cpp LIBS gisim_sim_test_support)
   add_dependencies(test_sim_mpich gisim_cycle_mpich)
 endif()
-foreach(t test_sim_worst_case test_sim_input test_sim_determinism)
+foreach(t test_sim_worst_case test_sim_input test_sim_determinism test_sim_validate_equals_run)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
 gisim_test(test_sim_shipped_scenarios SOURCES sim/test_shipped_scenarios.cpp LIBS gisim_sim_test_support)
@@ -67,3 +68,4 @@ gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transpo
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.
 add_subdirectory(kernels)
+add_subdirectory(fuzz)

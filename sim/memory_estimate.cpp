@@ -1,0 +1,54 @@
+#include "memory_estimate.hpp"
+
+#include "photon.hpp"
+#include "scene.hpp"
+#include "wire_format.hpp"
+#include "worst_case_traffic.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace gisim {
+
+MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, std::size_t spheres) {
+  MemoryEstimate worst;
+  const bool physical = plan.cycle.traffic == "physical";
+  std::int64_t largest_share = 1;
+  for (const Cell& c : plan.cells) largest_share = std::max(largest_share, photons_for_slave(c.photons, c.machines, 1));
+  for (const Cell& c : plan.cells) {
+    MemoryEstimate e;
+    e.machines = c.machines;
+    e.photons = c.photons;
+    if (physical) {
+      const WireFormat f = plan.physical.wire_format == "compact" ? WireFormat::Compact : WireFormat::Float;
+      const double n = double(c.photons);
+      // A slave takes a whole frame's photons in one buffer and keeps room for every hit of every bounce.
+      e.slave_bytes = n * double(photon_bytes(f)) + n * double(plan.cycle.bounce_limit) * double(hit_bytes(f));
+      // The master holds the scene and the frame's emitted photons.
+      e.master_bytes = double(triangles) * sizeof(Triangle) + double(spheres) * sizeof(Sphere) + n * sizeof(Photon);
+    } else {
+      // Every rank of the worst-case cycle holds one buffer for the largest share of the sweep.
+      const double element = double(std::max(plan.cycle.photon_bytes, plan.cycle.hit_bytes));
+      e.slave_bytes = e.master_bytes = double(largest_share) * element;
+      e.machines = plan.max_machines();
+    }
+    if (e.total_bytes() > worst.total_bytes() || (e.total_bytes() == worst.total_bytes() && e.slave_bytes > worst.slave_bytes))
+      worst = e;
+  }
+  return worst;
+}
+
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+}
+
+std::string mib_text(double bytes) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
+  return text;
+}
+
+}  // namespace gisim

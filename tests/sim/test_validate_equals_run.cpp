@@ -1,0 +1,154 @@
+// Issue 14: everything `run` would refuse, `validate` refuses first, quickly, with exit status 2 and
+// a message naming the file and the key; no input makes either hang.
+#include <catch2/catch.hpp>
+
+#include "sim_test_support.hpp"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <filesystem>
+
+using namespace gisim;
+
+namespace {
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+// A physical scenario whose every input is an absolute path into the source tree, to be edited.
+std::string physical_scenario() {
+  return R"({
+  "name": "validate_case",
+  "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") + R"(",
+  "scene": ")" + test::source_path("scenarios/scenes/cornell_box.json") + R"(",
+  "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+         test::source_path("platforms/devices/gtx680.json") + R"("},
+  "cycle": {"traffic": "physical", "bounce_limit": 2, "frames": 1},
+  "sweep": {"machines": [1, 2], "photons": [1000, 2000]},
+  "output": "out"
+})";
+}
+
+struct Expect {
+  const char* what;
+  std::string scenario;  // the scenario text
+  std::vector<std::string> fragments;
+};
+
+// validate (and run) exit 2 within seconds, the message holding every fragment; nothing written.
+void check_refused(const std::string& dir, const Expect& c, bool also_run = true) {
+  INFO(c.what);
+  const std::string file = dir + "/scenario.json";
+  test::write_file(file, c.scenario);
+  for (const char* verb : {"validate", "run"}) {
+    if (!also_run && std::string(verb) == "run") continue;
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = test::run_command("timeout 60 " + test::gisim_binary() + " " + verb + " " + file);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    INFO(verb << " (" << wall_s << " s wall): " << r.output);
+    CHECK(r.exit_code == 2);
+    for (const auto& f : c.fragments) CHECK(r.output.find(f) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir + "/out"));
+    CHECK_FALSE(std::filesystem::exists(dir + "/out.work"));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("platform host names that break the generated XML or hostfile are refused by validate") {
+  const std::string dir = test::scratch_directory("validate_hosts");
+  const std::string platform = test::read_file(test::source_path("platforms/gigabit_beowulf.json"));
+  const std::string worst_case = R"({"name": "hosts_case", "platform": "platform.json",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 2, "frames": 1},
+    "sweep": {"machines": [1, 2], "photons": [1000]}, "output": "out"})";
+  struct HostCase {
+    const char* what;
+    std::string name;
+    std::string fragment;
+  };
+  for (const HostCase& h : std::vector<HostCase>{{"quote", "sl\\\"ave", "is not allowed"},
+                                                 {"less-than", "sl<ave", "is not allowed"},
+                                                 {"ampersand", "a&b", "is not allowed"},
+                                                 {"colon", "node:2", "is not allowed"},
+                                                 {"newline", "a\\nb", "is not allowed"},
+                                                 {"duplicate", "master", "duplicate host name \"master\""}}) {
+    test::write_file(dir + "/platform.json", replace(platform, "\"slave-1\"", "\"" + h.name + "\""));
+    check_refused(dir, {h.what, worst_case, {dir + "/platform.json", "hosts[1].name", h.fragment}});
+  }
+  SECTION("eager_threshold above what SimGrid reads as an int") {
+    test::write_file(dir + "/platform.json", replace(platform, "\"value\": 65536", "\"value\": 3e9"));
+    check_refused(dir, {"eager_threshold 3e9", worst_case, {"parameters.eager_threshold.value", "2.14748e+09"}});
+  }
+}
+
+TEST_CASE("a scene that cannot be split among the slaves is refused by validate with scene and key") {
+  const std::string dir = test::scratch_directory("validate_empty_scene");
+  test::write_file(dir + "/flat.json", R"({"materials": [{"name": "w", "type": "diffuse", "albedo": [0.5,0.5,0.5]}],
+    "shapes": [{"type": "mesh", "material": "w", "vertices": [[0,0,0],[1,0,0],[2,0,0]], "indices": [0,1,2]}],
+    "lights": [{"type": "point", "position": [0,1,0], "power": [1,1,1]}],
+    "camera": {"position": [0,0,-5], "look_at": [0,0,0], "vertical_fov_deg": 40}})");
+  const std::string text = replace(physical_scenario(), test::source_path("scenarios/scenes/cornell_box.json"), dir + "/flat.json");
+  check_refused(dir, {"zero-area triangles only", text, {dir + "/scenario.json: scene", "cannot be split among 2 slaves"}});
+}
+
+TEST_CASE("compare tables are read and checked against the sweep by validate") {
+  const std::string dir = test::scratch_directory("validate_compare");
+  std::filesystem::create_directories(dir + "/a_folder");
+  test::write_file(dir + "/empty.csv", "");
+  test::write_file(dir + "/header_only.csv", "photons,machines_1\n");
+  test::write_file(dir + "/off_grid.csv", "photons,machines_1,machines_3\n1000,10,20\n");
+  test::write_file(dir + "/off_rows.csv", "photons,machines_1\n5000,10\n");
+  test::write_file(dir + "/zero.csv", "photons,machines_1\n1000,0\n");
+  test::write_file(dir + "/good.csv", "photons,machines_1,machines_2\n1000,10,20\n2000,5,9\n");
+  const auto with_compare = [&](const std::string& table) {
+    return replace(physical_scenario(), "\"output\": \"out\"", "\"compare\": {\"table6_ms\": \"" + table + "\"}, \"output\": \"out\"");
+  };
+  check_refused(dir, {"missing", with_compare("nope.csv"), {"scenario.json: compare.table6_ms", "cannot open"}});
+  check_refused(dir, {"directory", with_compare("a_folder"), {"scenario.json: compare.table6_ms", "is a directory"}});
+  check_refused(dir, {"empty", with_compare("empty.csv"), {"empty.csv: empty table"}});
+  check_refused(dir, {"header only", with_compare("header_only.csv"), {"header_only.csv: no rows"}});
+  check_refused(dir, {"column off the grid", with_compare("off_grid.csv"), {"compare.table6_ms", "machines_3"}});
+  check_refused(dir, {"row off the grid", with_compare("off_rows.csv"), {"compare.table6_ms", "5000 photons"}});
+  check_refused(dir, {"zero paper value", with_compare("zero.csv"), {"zero.csv: line 2", "positive finite"}});
+  test::write_file(dir + "/scenario.json", with_compare("good.csv"));
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("sweeps too large to run are refused at once, with the memory figure where memory is short") {
+  const std::string dir = test::scratch_directory("validate_sweep_size");
+  const std::string base = physical_scenario();
+  check_refused(dir, {"photons 2^31", replace(base, "[1000, 2000]", "[2147483648]"), {"sweep.photons", "needs at least", "MiB"}});
+  check_refused(dir, {"photons range 1..1e8", replace(base, "[1000, 2000]", "{\"from\": 1, \"to\": 100000000}"),
+                      {"sweep.photons: the range has 100000000 entries; allowed: at most 1024"}});
+  std::string long_list = "[1";
+  for (int i = 0; i < 3000; ++i) long_list += ",1";
+  check_refused(dir, {"long list", replace(base, "[1000, 2000]", long_list + "]"), {"sweep.photons: the list has 3001 entries"}});
+  const std::string limited = replace(replace(base, "\"output\"", "\"memory_limit_per_rank_MiB\": 1, \"output\""), "[1000, 2000]", "[100000]");
+  check_refused(dir, {"memory limit per rank", limited, {"each slave needs at least", "memory_limit_per_rank_MiB = 1.0 MiB"}});
+}
+
+TEST_CASE("a directory, FIFO or empty path where an input file is expected fails naming file and key") {
+  const std::string dir = test::scratch_directory("validate_not_a_file");
+  REQUIRE(mkfifo((dir + "/fifo.json").c_str(), 0600) == 0);
+  const std::string base = physical_scenario();
+  const std::string platform = test::source_path("platforms/gigabit_beowulf.json");
+  check_refused(dir, {"platform /", replace(base, platform, "/"), {"scenario.json: platform: \"/\": is a directory"}});
+  check_refused(dir, {"platform .", replace(base, platform, "."), {"scenario.json: platform", "is a directory"}});
+  check_refused(dir, {"platform empty", replace(base, platform, ""), {"scenario.json: platform: empty path"}});
+  check_refused(dir, {"platform FIFO", replace(base, platform, "fifo.json"), {"scenario.json: platform", "is a FIFO"}});
+  check_refused(dir, {"scene folder", replace(base, test::source_path("scenarios/scenes/cornell_box.json"), dir),
+                      {"scenario.json: scene", "is a directory"}});
+  check_refused(dir, {"device FIFO", replace(base, test::source_path("platforms/devices/gtx680.json"), "fifo.json"),
+                      {"scenario.json: devices.slave", "is a FIFO"}});
+  test::write_file(dir + "/scenario.json", base);
+  const auto r = test::run_command("timeout 60 " + test::gisim_binary() + " run " + dir + "/scenario.json --slave-device " + dir);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--slave-device: \"" + dir + "\": is a directory") != std::string::npos);
+}
