@@ -1,0 +1,8 @@
+# The loader fuzz harness (issue 14): a deterministic mutation corpus runner over the shipped inputs.
+add_executable(gisim_fuzz_loaders fuzz_loaders.cpp mutation.cpp)
+target_link_libraries(gisim_fuzz_loaders PRIVATE gisim_frontend gisim_warnings)
+target_compile_definitions(gisim_fuzz_loaders PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The CI run: the first 1,500 mutants, well under a minute (the 10,000-mutant campaign is run by hand).
+add_test(NAME fuzz_loaders:ci COMMAND gisim_fuzz_loaders --mutants 1500)
+set_tests_properties(fuzz_loaders:ci PROPERTIES TIMEOUT 60)
