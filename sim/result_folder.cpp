@@ -37,7 +37,10 @@ bool is_gisim_folder(const std::string& folder) {
   return fs::is_directory(folder, ec) && fs::is_regular_file(fs::path(folder) / kResultFolderMarker, ec);
 }
 
-void check_result_folder(const std::string& folder, const std::vector<std::string>& inputs, const std::string& where) {
+namespace {
+
+void check_result_folder_paths(const std::string& folder, const std::vector<std::string>& inputs,
+                               const std::string& where) {
   if (folder.empty()) refuse(where, folder, "is empty");
   const fs::path lexical = fs::path(folder).lexically_normal();
   const std::string name = lexical.filename().string();
@@ -54,6 +57,16 @@ void check_result_folder(const std::string& folder, const std::vector<std::strin
       refuse(where, folder,
              "would replace " + path + ", which exists and holds no " + kResultFolderMarker +
                  " marker (gisim did not write it, or an older gisim did: remove it yourself or choose another folder)");
+  }
+}
+
+}  // namespace
+
+void check_result_folder(const std::string& folder, const std::vector<std::string>& inputs, const std::string& where) {
+  try {
+    check_result_folder_paths(folder, inputs, where);
+  } catch (const fs::filesystem_error& e) {  // a name too long, a component that is a file...
+    refuse(where, folder.substr(0, 200), "cannot be used as a folder (" + e.code().message() + ")");
   }
 }
 

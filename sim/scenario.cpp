@@ -115,8 +115,9 @@ Scenario load_scenario(const std::string& path) {
   Scenario s;
   s.file = path;
   s.name = root.string("name");
-  if (s.name.empty() || s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
-    root.fail("name", "\"" + s.name + "\" is not allowed; use lower-case letters, digits, '_' and '-'");
+  if (s.name.empty() || s.name.size() > 64 ||
+      s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+    root.fail("name", "\"" + s.name.substr(0, 64) + "\" is not allowed; use 1 to 64 lower-case letters, digits, '_' and '-'");
   s.description = root.string_or("description", "");
 
   const std::string platform_file = root.input_file("platform");

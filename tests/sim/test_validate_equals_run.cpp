@@ -152,3 +152,12 @@ TEST_CASE("a directory, FIFO or empty path where an input file is expected fails
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--slave-device: \"" + dir + "\": is a directory") != std::string::npos);
 }
+
+TEST_CASE("a scenario name or output path too long for the file system is refused, not a filesystem error") {
+  const std::string dir = test::scratch_directory("validate_long_names");
+  const std::string base = physical_scenario();
+  check_refused(dir, {"name of 300 characters", replace(base, "\"validate_case\"", "\"" + std::string(300, 'a') + "\""),
+                      {"scenario.json: name", "1 to 64 lower-case letters"}});
+  check_refused(dir, {"output of 5000 characters", replace(base, "\"out\"", "\"" + std::string(5000, 'o') + "\""),
+                      {"scenario.json: output", "cannot be used as a folder"}});
+}
