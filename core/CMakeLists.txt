@@ -8,6 +8,9 @@ add_library(gisim_core STATIC
   lbvh.cpp
   bounce.cpp
   photon_map.cpp
+  density_rule.cpp
+  surface_disc.cpp
+  analytic_irradiance.cpp
   image.cpp
   wire_format.cpp
 )

@@ -74,9 +74,22 @@ void PhotonMap::knn(Vec3 q, std::uint32_t k, const Vec3* front_normal, std::vect
                     WorkCounters& counters) const {
   out.clear();
   counters.knn_queries += 1;
-  if (k == 0 || nodes_.empty()) return;
-  // max-heap on (dist2, index): out.front() is the current k-th
-  float worst = INFINITY;
+  if (k == 0) return;
+  search(q, k, INFINITY, front_normal, out, counters);
+}
+
+void PhotonMap::within(Vec3 q, float radius, const Vec3* front_normal, std::vector<Neighbour>& out,
+                       WorkCounters& counters) const {
+  out.clear();
+  counters.knn_queries += 1;
+  search(q, 0, radius * radius, front_normal, out, counters);
+}
+
+void PhotonMap::search(Vec3 q, std::uint32_t k, float max_dist2, const Vec3* front_normal,
+                       std::vector<Neighbour>& out, WorkCounters& counters) const {
+  if (nodes_.empty()) return;
+  // k > 0: max-heap on (dist2, index), out.front() is the current k-th; k = 0: plain list
+  float worst = max_dist2;
   std::uint64_t visited = 0;
   std::uint32_t stack[128];
   float stack_d2[128];
@@ -95,7 +108,9 @@ void PhotonMap::knn(Vec3 q, std::uint32_t k, const Vec3* front_normal, std::vect
         if (d2 > worst) continue;
         if (front_normal && !(dot(hits_[i].incoming, *front_normal) < 0.f)) continue;
         const Neighbour cand{d2, i};
-        if (out.size() < k) {
+        if (k == 0) {
+          out.push_back(cand);
+        } else if (out.size() < k) {
           out.push_back(cand);
           std::push_heap(out.begin(), out.end(), neighbour_less);
           if (out.size() == k) worst = out.front().dist2;
@@ -122,25 +137,69 @@ void PhotonMap::knn(Vec3 q, std::uint32_t k, const Vec3* front_normal, std::vect
   std::sort(out.begin(), out.end(), neighbour_less);
 }
 
-IrradianceEstimate PhotonMap::irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::vector<Neighbour>& scratch,
-                                         WorkCounters& counters) const {
+IrradianceEstimate PhotonMap::estimate(const std::vector<Neighbour>& used, float r2) const {
   IrradianceEstimate e;
-  knn(q, k, &n, scratch, counters);
-  e.found = static_cast<std::uint32_t>(scratch.size());
-  if (scratch.size() < 2) return e;
-  const float r2 = scratch.back().dist2;
+  e.found = static_cast<std::uint32_t>(used.size());
   e.radius = std::sqrt(r2);
-  if (!(r2 > 0.f)) return e;
   double s[3] = {0, 0, 0};
-  for (std::size_t i = 0; i + 1 < scratch.size(); ++i) {
-    const Vec3 p = hits_[scratch[i].index].power;
+  for (const Neighbour& nb : used) {
+    const Vec3 p = hits_[nb.index].power;
     s[0] += p.x;
     s[1] += p.y;
     s[2] += p.z;
   }
+  e.power_sum = Vec3{static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2])};
+  if (!(r2 > 0.f)) return e;
   const double inv = 1.0 / (static_cast<double>(kPiF) * r2);
   e.irradiance = Vec3{static_cast<float>(s[0] * inv), static_cast<float>(s[1] * inv), static_cast<float>(s[2] * inv)};
   return e;
+}
+
+IrradianceEstimate PhotonMap::irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::vector<Neighbour>& scratch,
+                                         WorkCounters& counters) const {
+  if (k < kMinDensityNeighbours)
+    throw std::invalid_argument("photon map: k = " + std::to_string(k) +
+                                " neighbours; the k-NN estimate needs k >= 3 (its variance is infinite below)");
+  knn(q, k, &n, scratch, counters);
+  if (scratch.size() < 2) {
+    IrradianceEstimate e;
+    e.found = static_cast<std::uint32_t>(scratch.size());
+    return e;
+  }
+  std::size_t last = scratch.size() - 1;  // the k-th: its distance is r_k, its power is not counted
+  bool coincident = false;
+  if (!(scratch[last].dist2 > 0.f)) {
+    // r_k = 0: grow until a neighbour lies at a positive distance (or the map runs out)
+    coincident = true;
+    for (std::uint32_t grown = 2 * k; ; grown *= 2) {
+      knn(q, grown, &n, scratch, counters);
+      const auto first_apart = std::find_if(scratch.begin(), scratch.end(), [](const Neighbour& nb) { return nb.dist2 > 0.f; });
+      if (first_apart != scratch.end()) {
+        last = static_cast<std::size_t>(first_apart - scratch.begin());
+        break;
+      }
+      if (scratch.size() < grown) {  // all matching hits sit on q: no distance to divide by
+        IrradianceEstimate e;
+        e.found = static_cast<std::uint32_t>(scratch.size());
+        e.coincident = true;
+        return e;
+      }
+    }
+  }
+  const float r2 = scratch[last].dist2;
+  scratch.resize(last);
+  IrradianceEstimate e = estimate(scratch, r2);
+  e.found = static_cast<std::uint32_t>(last + 1);
+  e.coincident = coincident;
+  return e;
+}
+
+IrradianceEstimate PhotonMap::irradiance_within(Vec3 q, Vec3 n, float radius, std::vector<Neighbour>& scratch,
+                                                WorkCounters& counters) const {
+  if (!(radius > 0.f) || !std::isfinite(radius))
+    throw std::invalid_argument("photon map: gather radius " + std::to_string(radius) + " is not a positive finite length");
+  within(q, radius, &n, scratch, counters);
+  return estimate(scratch, radius * radius);
 }
 
 std::vector<Neighbour> brute_force_knn(const std::vector<Hit>& hits, Vec3 q, std::uint32_t k, const Vec3* front_normal) {

@@ -15,6 +15,12 @@
 // Estimate: E = (sum of the powers of the k−1 nearest) / (π r_k²), r_k the k-th distance: unbiased on a
 // locally uniform density ((k−1)/(π r_k²) form; k/(π r_k²) over-estimates by k/(k−1)). Relative
 // standard deviation 1/sqrt(k−2).
+// Coincident photons: when the k-th distance is 0 (k or more hits on one spot, e.g. a quantised
+// direction), the search grows to the first neighbour at a positive distance r and uses the hits
+// inside it: E = (sum of the powers of those closer than r) / (π r²); the estimate says so
+// (coincident = true) instead of returning 0.
+// Fixed radius: E = (sum of the powers of the hits within r) / (π r²).
+// k < 3 is refused (std::invalid_argument): the (k−1)/(π r_k²) estimate's variance is infinite there.
 // Counts knn_queries and knn_nodes_visited.
 #include "photon.hpp"
 #include "work_counters.hpp"
@@ -32,10 +38,15 @@ struct Neighbour {
 };
 
 struct IrradianceEstimate {
-  Vec3 irradiance;        // W/m² per channel
-  float radius = 0.f;     // r_k
-  std::uint32_t found = 0;  // neighbours used (k unless fewer matched)
+  Vec3 irradiance;        // W/m² per channel (scene units: W per unit² of the scene's length)
+  Vec3 power_sum;         // watts gathered; irradiance = power_sum / (π radius²)
+  float radius = 0.f;     // r_k (or the fixed radius)
+  std::uint32_t found = 0;  // neighbours used (k unless fewer matched; more when coincident)
+  bool coincident = false;  // r_k was 0: grown to the next distinct distance
 };
+
+// Smallest k the k-NN estimate accepts (k - 2 > 0: finite variance).
+constexpr std::uint32_t kMinDensityNeighbours = 3;
 
 class PhotonMap {
  public:
@@ -52,9 +63,16 @@ class PhotonMap {
            WorkCounters& counters) const;
 
   // Irradiance at q on a surface with normal n (front-face filtered), from the k nearest.
-  // With fewer than 2 matching hits the estimate is zero.
+  // With fewer than 2 matching hits the estimate is zero. Throws std::invalid_argument for k < 3.
   IrradianceEstimate irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::vector<Neighbour>& scratch,
                                 WorkCounters& counters) const;
+
+  // Every matching hit within `radius` of q, ascending by (dist2, index).
+  void within(Vec3 q, float radius, const Vec3* front_normal, std::vector<Neighbour>& out,
+              WorkCounters& counters) const;
+  // Irradiance from the hits within a fixed radius (> 0, else std::invalid_argument).
+  IrradianceEstimate irradiance_within(Vec3 q, Vec3 n, float radius, std::vector<Neighbour>& scratch,
+                                       WorkCounters& counters) const;
 
  private:
   struct Node {
@@ -67,6 +85,10 @@ class PhotonMap {
     float p[3];
     std::uint32_t index;  // into the input hits
   };
+  // One tree walk: up to k nearest within max_dist2 (k = 0: all within max_dist2).
+  void search(Vec3 q, std::uint32_t k, float max_dist2, const Vec3* front_normal, std::vector<Neighbour>& out,
+              WorkCounters& counters) const;
+  IrradianceEstimate estimate(const std::vector<Neighbour>& used, float r2) const;
   std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<BuildPoint>& pts);
   std::vector<Hit> hits_;
   std::vector<float> x_, y_, z_;

@@ -20,10 +20,19 @@
 //   RGBE: shared exponent of the largest channel, 8-bit rounded mantissas: every channel's absolute error
 //     <= max(r, g, b) / 255 (relative error of the largest channel <= 1/255 = 0.39 %); channels below
 //     max/510 may decode to 0. Zero and negative or non-finite power encode as 0.
-//   Direction: theta = acos(z) in 256 bins on [0, pi], phi = atan2(y, x) in 256 bins on [-pi, pi),
-//     decoded at the bin centre: angular error <= 0.79 degrees (the diagonal of an equatorial bin's half).
+//   Direction: theta = acos(z) in 256 bins on [0, pi], phi = atan2(y, x) in 256 bins on [-pi, pi).
+//     Hits' incoming direction (used only by the front-face filter) is decoded at the bin centre:
+//     angular error <= 0.79 degrees (half the diagonal of an equatorial bin).
+//     A photon's direction is decoded at a point spread uniformly in solid angle over its bin, chosen
+//     by a Philox hash of (photon id, bounce): angular error <= 1.58 degrees (a whole bin diagonal).
+//     Why: decoded at the centre, every photon of a point or spot light that falls in one bin flew
+//     along one ray and landed on one spot (1e6 photons over a plane: 455,903 distinct hit positions
+//     fell to 26,875, k = 10 RMS error 0.32 -> 10.1). Spread over the bin, an isotropic source
+//     decodes to an isotropic source again, and a re-sent photon (same id, bounce, bin) decodes to
+//     the same direction, so hand-offs do not make it wander.
 #include "hd.hpp"
 #include "photon.hpp"
+#include "rng.hpp"
 #include "work_counters.hpp"
 
 #include <cstdint>
@@ -39,7 +48,9 @@ constexpr std::size_t kFloatHitBytes = 44;
 constexpr std::size_t kCompactPhotonBytes = 24;
 constexpr std::size_t kCompactHitBytes = 20;
 constexpr float kRgbeMaxRelativeError = 1.f / 255.f;
-constexpr float kDirectionMaxErrorRad = 0.79f * 3.14159265358979f / 180.f;
+constexpr float kDirectionMaxErrorRad = 0.79f * 3.14159265358979f / 180.f;        // hits (bin centre)
+constexpr float kPhotonDirectionMaxErrorRad = 1.58f * 3.14159265358979f / 180.f;  // photons (spread in the bin)
+constexpr std::uint32_t kDirectionSpreadKey = 0x73707264u;  // "sprd": a Philox key no photon path uses
 
 inline std::size_t photon_bytes(WireFormat f) { return f == WireFormat::Float ? kFloatPhotonBytes : kCompactPhotonBytes; }
 inline std::size_t hit_bytes(WireFormat f) { return f == WireFormat::Float ? kFloatHitBytes : kCompactHitBytes; }
@@ -91,6 +102,23 @@ GISIM_HD inline Vec3 direction_decode(const std::uint8_t in[2]) {
   return Vec3{s * cosf(phi), s * sinf(phi), cosf(theta)};
 }
 
+// A direction inside bin `in`, uniform in solid angle over the bin for uniform u1, u2 in [0, 1).
+GISIM_HD inline Vec3 direction_decode_in_bin(const std::uint8_t in[2], float u1, float u2) {
+  const float pi = 3.14159265358979f;
+  const float z0 = cosf(in[0] * (pi / 256.f)), z1 = cosf((in[0] + 1) * (pi / 256.f));
+  const float z = z0 + (z1 - z0) * u1;
+  const float phi = (in[1] + u2) * (2.f * pi / 256.f) - pi;
+  const float s = sqrtf(fmaxf(0.f, 1.f - z * z));
+  return Vec3{s * cosf(phi), s * sinf(phi), z};
+}
+
+// The photon decode: spread keyed by (id, bounce), so the same record always decodes the same way.
+GISIM_HD inline Vec3 photon_direction_decode(const std::uint8_t in[2], std::uint32_t id, std::uint32_t bounce) {
+  const Uniform4 u = rng_uniform4(RngKey{kDirectionSpreadKey, kDirectionSpreadKey, id, bounce}, 0);
+  // kept 0.1 % clear of the bin's edges, so re-encoding lands in the same bin despite rounding
+  return direction_decode_in_bin(in, 0.001f + 0.998f * u.u[0], 0.001f + 0.998f * u.u[1]);
+}
+
 GISIM_HD inline void put_f32(std::uint8_t*& p, float v) { std::memcpy(p, &v, 4); p += 4; }
 GISIM_HD inline void put_vec(std::uint8_t*& p, Vec3 v) { put_f32(p, v.x); put_f32(p, v.y); put_f32(p, v.z); }
 GISIM_HD inline void put_u32(std::uint8_t*& p, std::uint32_t v) { std::memcpy(p, &v, 4); p += 4; }
@@ -123,9 +151,10 @@ GISIM_HD inline Photon unpack_photon(const std::uint8_t* p, WireFormat f) {
   } else {
     ph.origin = get_vec(p);
     ph.power = rgbe_decode(p); p += 4;
-    ph.direction = direction_decode(p); p += 2;
+    const std::uint8_t* dir = p; p += 2;
     ph.id = get_u32(p);
     ph.bounce = *p++;
+    ph.direction = photon_direction_decode(dir, ph.id, ph.bounce);
     ph.flags = *p++;
     ph.t_min = 0.f;
   }

@@ -142,6 +142,6 @@ TEST_CASE("wire format: compact quantisation errors stay within the documented b
   CHECK(q.t_min == 0.f);
   CHECK(q.id == p.id);
   CHECK(q.bounce == p.bounce);
-  CHECK(angle(q.direction, p.direction) <= kDirectionMaxErrorRad);
+  CHECK(angle(q.direction, p.direction) <= kPhotonDirectionMaxErrorRad);  // photons: spread over the bin
   CHECK(std::fabs(length(q.direction) - 1.f) < 1e-6f);
 }
