@@ -68,7 +68,8 @@ double sphere_furnace_irradiance(double power, double radius, double albedo, int
 double mirror_point_light_irradiance(Vec3 light, double power, const PlanarMirror& mirror, int bounce_limit, Vec3 q,
                                      Vec3 n) {
   double e = point_light_irradiance(light, power, q, n);
-  if (bounce_limit < 2 || mirror.triangles.size() < 3) return e;
+  (void)bounce_limit;  // the physical answer: a run at bounce limit 1 shows the light it drops as bias
+  if (mirror.triangles.size() < 3) return e;
   const D3 a = d3(mirror.triangles[0]), b = d3(mirror.triangles[1]), c = d3(mirror.triangles[2]);
   const D3 mn = mul(cr(sub(b, a), sub(c, a)), 1 / len(cr(sub(b, a), sub(c, a))));
   const D3 l = d3(light);
@@ -102,7 +103,8 @@ double glass_slab_floor_irradiance(double h, double power, const GlassSlab& slab
     return air * std::tan(theta) + (2 * k + 1) * t * st / std::sqrt(1 - st * st);
   };
   double e = 0;
-  for (int k = 0; 3 + 2 * k <= bounce_limit && k < 64; ++k) {
+  (void)bounce_limit;  // the physical answer, every internal reflection pair (F^(2k) falls below 1e-30 by k = 32)
+  for (int k = 0; k < 32; ++k) {
     double theta, slope;
     if (rho < 1e-9 * h) {  // on the axis: sin θ / ρ → 1 / (dρ/dθ at 0)
       slope = air + (2 * k + 1) * t / n;

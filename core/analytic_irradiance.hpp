@@ -10,13 +10,16 @@
 //                                E_D = Φ / (4π R²) · (1 − ρ^D) / (1 − ρ); photons cut at the limit = ρ^D.
 //   mirror over a black floor    E = direct + ρ_m · (the same from the light mirrored in the mirror plane),
 //                                the second term only where the reflection point lies on the mirror
-//                                (one reflection; reaching the floor after it takes bounce limit >= 2).
+//                                (one reflection; reaching the floor after it takes bounce limit >= 2:
+//                                the closed form does not drop it, so a run at limit 1 shows it as bias).
 //   glass slab (index n, faces at heights y0 < y1, over a black floor y = 0; point light at height h on
 //                the axis x = z = 0): the photons reaching the floor after 2k internal reflections leave
 //                at angle θ and land at ρ_k(θ) = (h − t) tan θ + (2k+1) t tan θ_t, t = y1 − y0,
 //                sin θ_t = sin θ / n, weight (1 − F)² F^(2k) (unpolarised Fresnel F, the same on both
 //                faces); E(ρ) = Σ_k I w_k sin θ / (ρ dρ_k/dθ), θ solving ρ_k(θ) = ρ (bisection: the only
-//                numerics). Terms need bounce limit >= 3 + 2k (two faces, 2k reflections, the floor).
+//                numerics). Term k needs bounce limit >= 3 + 2k (two faces, 2k reflections, the floor);
+//                the closed form sums every k, the physical answer, like the mirror's.
+// The furnace alone is given at the run's bounce limit D (E_D above), as its test of the depth counter.
 #include "vec3.hpp"
 
 #include <vector>

@@ -35,6 +35,11 @@ endif()
 
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
+  accuracy.cpp
+  accuracy_spec.cpp
+  map_products.cpp
+  run_warnings.cpp
+  whole_scene_map.cpp
   calibration.cpp
   cell_summary.cpp
   documented_parameters.cpp

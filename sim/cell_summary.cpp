@@ -51,12 +51,23 @@ std::string cells_csv(const std::vector<CellSummary>& cells) {
   std::ostringstream s;
   s.precision(9);
   s << "machines,photons,frames,clock,mean_frame_ms,fps,min_frame_ms,median_frame_ms,max_frame_ms,rounds,"
-       "master_messages_per_frame,master_bytes_per_frame,elements_per_frame,clock_total_s\n";
-  for (const auto& c : cells)
+       "master_messages_per_frame,master_bytes_per_frame,elements_per_frame,clock_total_s";
+  const bool accuracy = !cells.empty() && cells.front().accuracy;
+  s << (accuracy ? ",reference,density_rule,k,accuracy_points,rms_rel_error,bias,mean_knn_radius\n" : "\n");
+  for (const auto& c : cells) {
     s << c.machines << "," << c.photons << "," << c.frames << "," << c.clock << "," << c.mean_ms << "," << c.fps
       << "," << c.min_ms << "," << c.median_ms << "," << c.max_ms << "," << c.rounds << ","
       << c.master_messages_per_frame << "," << c.master_bytes_per_frame << "," << c.elements_per_frame << ","
-      << c.clock_total_s << "\n";
+      << c.clock_total_s;
+    if (accuracy && c.accuracy) {
+      const auto& a = *c.accuracy;
+      s << "," << a.reference << "," << a.density_rule << "," << a.k << "," << a.points << ",";
+      if (a.points > 0) s << a.rms_rel_error << "," << a.bias;  // no reference: no error, left empty
+      else s << ",";
+      s << "," << a.mean_radius;
+    }
+    s << "\n";
+  }
   return s.str();
 }
 

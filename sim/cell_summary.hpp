@@ -1,6 +1,9 @@
 #pragma once
 // Per-cell statistics over a cell's frames (the paper's Table 4 metrics and more).
+#include "accuracy.hpp"
 #include "frame_record.hpp"
+
+#include <optional>
 
 #include <string>
 #include <vector>
@@ -20,12 +23,15 @@ struct CellSummary {
   std::uint64_t elements_per_frame = 0;
   double clock_total_s = 0;  // sum of frame times on `clock`
   double wall_total_s = 0;   // wall-clock seconds spent simulating (or running) the frames
+  std::optional<CellAccuracy> accuracy;  // the last frame's photon map against the scene's reference
 };
 
 // Groups frame records by cell (in order of first appearance) and summarises each.
 std::vector<CellSummary> summarise_cells(const std::vector<FrameRecord>& frames);
 
 // Reproducible columns only (no wall-clock figures): the same scenario gives the same bytes.
+// Cells with accuracy add reference, density_rule, k, accuracy_points, rms_rel_error, bias,
+// mean_knn_radius at the end.
 std::string cells_csv(const std::vector<CellSummary>& cells);
 // Physical traffic: per cell, means over its frames of the photon budget, the rounds, the photons
 // that left each partition, memory per rank and where the master's and the slaves' time went.

@@ -3,10 +3,14 @@
 #include "calibration.hpp"
 #include "device_model.hpp"
 #include "json_reader.hpp"
+#include "map_products.hpp"
+#include "photon_map_file.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
 #include "scenario.hpp"
 #include "scenario_run.hpp"
+#include "scene_loader.hpp"
+#include "whole_scene_map.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +20,85 @@
 #include <iostream>
 
 namespace {
+
+// Each cell's photon-map error beside its frame time, when the scenario measures accuracy.
+void print_cell_accuracy(const std::vector<gisim::CellSummary>& cells) {
+  if (cells.empty() || !cells.front().accuracy) return;
+  std::printf("%8s %9s %14s %13s %9s %12s  %s\n", "slaves", "photons", "frame_ms", "rms_rel_err", "bias",
+              "mean_r_k", "density rule (reference)");
+  for (const auto& c : cells) {
+    const auto& a = *c.accuracy;
+    if (a.points == 0)  // no closed form: the gather radius only
+      std::printf("%8d %9lld %14.3f %13s %9s %12.5g  %s (%s)\n", c.machines, static_cast<long long>(c.photons),
+                  c.mean_ms, "-", "-", a.mean_radius, a.density_rule.c_str(), a.reference.c_str());
+    else
+      std::printf("%8d %9lld %14.3f %13.4f %+9.4f %12.5g  %s (%s)\n", c.machines, static_cast<long long>(c.photons),
+                  c.mean_ms, a.rms_rel_error, a.bias, a.mean_radius, a.density_rule.c_str(), a.reference.c_str());
+  }
+  std::printf("(frame_ms: mean per frame on the %s clock; errors: the last frame's map at %zu points; r_k in scene "
+              "units)\n",
+              cells.front().clock.c_str(), cells.front().accuracy->points);
+}
+
+gisim::PhotonMapFile read_map_input(const std::string& path) {
+  try {
+    return gisim::read_photon_map_file(path);
+  } catch (const std::runtime_error& e) {
+    throw gisim::InputError(e.what());
+  }
+}
+
+int query_command(const std::string& map_path, const std::string& points_path, std::uint32_t k, double radius,
+                  const std::string& scene_path, std::uint64_t photons) {
+  gisim::DensityRule rule;
+  if (radius > 0) {
+    rule.kind = gisim::DensityRuleKind::FixedRadius;
+    rule.radius = float(radius);
+  } else {
+    rule.k = k;
+  }
+  if (const std::string problem = gisim::density_rule_problem(rule); !problem.empty())
+    throw gisim::InputError((radius > 0 ? "--radius: " : "--k: ") + problem);
+  const auto points = gisim::read_query_points(points_path);
+  const gisim::PhotonMapFile file = read_map_input(map_path);
+  std::optional<gisim::Scene> scene;
+  if (!scene_path.empty()) {
+    scene = gisim::load_scene(scene_path);
+    rule.boundary_correction = true;
+  }
+  const gisim::PhotonMap map(file.hits);
+  std::cout << gisim::irradiance_table_csv(map, scene ? &*scene : nullptr, rule,
+                                           double(photons ? photons : file.emitted), points);
+  std::fprintf(stderr, "%s: %zu hits, %zu points, %s; irradiance in W per scene unit squared\n", map_path.c_str(),
+               map.size(), points.size(), gisim::density_rule_label(rule).c_str());
+  return 0;
+}
+
+int render_command(const std::string& input, const std::string& scene_path, std::int64_t photons, std::uint32_t k,
+                   const std::string& png) {
+  if (k < gisim::kMinDensityNeighbours)
+    throw gisim::InputError("--k: " + std::to_string(k) + " neighbours; the k-NN estimate needs k >= 3");
+  const bool is_map = input.size() > 5 && input.substr(input.size() - 5) == ".hits";
+  std::vector<gisim::Hit> hits;
+  gisim::Scene scene;
+  if (is_map) {
+    if (scene_path.empty()) throw gisim::InputError(input + ": a photon map needs --scene SCENE.json to render from");
+    scene = gisim::load_scene(scene_path);
+    hits = read_map_input(input).hits;
+  } else {
+    const gisim::Scenario s = gisim::load_scenario(input);
+    if (s.cycle.traffic != "physical")
+      throw gisim::InputError(input + ": cycle.traffic is \"worst_case\": no scene to render; use a physical scenario");
+    scene = gisim::load_scene(s.physical.scene_file);
+    const std::int64_t n = photons > 0 ? photons : s.photons.back();
+    hits = gisim::trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, s.cycle.bounce_limit);
+  }
+  const gisim::PhotonMap map(std::move(hits));
+  gisim::render_map_png(scene, map, k, png);
+  std::printf("%s: %dx%d from the camera of %s, %zu hits, k = %u\n", png.c_str(), scene.camera.width,
+              scene.camera.height, scene.source.c_str(), map.size(), k);
+  return 0;
+}
 
 int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
                 const std::string& slave_device) {
@@ -38,6 +121,8 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   gisim::write_scenario_results(scenario, result, backend, out_dir);
   gisim::remove_gisim_folder(scratch);
   if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
+  print_cell_accuracy(result.cells);
+  for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   double clock_total = 0;
   for (const auto& c : result.cells) clock_total += c.clock_total_s;
   const std::string clock = result.cells.empty() ? "simulated" : result.cells.front().clock;
@@ -127,10 +212,37 @@ int main(int argc, char** argv) {
   calibrate_device->add_option("--source", device_source, "gpu: the GPU figures; cpu_twin: one CPU core")
       ->check(CLI::IsMember({"gpu", "cpu_twin"}));
 
+  std::string map_path, points_path, query_scene;
+  std::uint32_t query_k = 50;
+  double query_radius = 0;
+  std::uint64_t query_photons = 0;
+  auto* query = app.add_subcommand("query", "Print the irradiance a photon map (.hits) estimates at given points (CSV)");
+  query->add_option("MAP", map_path, "photon map file written by a run (photon_maps/cellN.hits)")->required();
+  query->add_option("--points", points_path, "CSV with the header x,y,z,nx,ny,nz, one point per line")->required();
+  auto* qk = query->add_option("--k", query_k, "k nearest photons per estimate (>= 3)")->capture_default_str();
+  query->add_option("--radius", query_radius, "fixed gather radius (scene units) instead of k nearest")->excludes(qk);
+  query->add_option("--scene", query_scene, "scene JSON: clip each gather disc to its surface (boundary correction)");
+  query->add_option("--photons", query_photons, "photons emitted (default: the map's header)");
+
+  std::string render_input, render_scene, render_png;
+  std::int64_t render_photons = 0;
+  std::uint32_t render_k = 50;
+  auto* render = app.add_subcommand("render", "Write a PNG of a photon map (or of a scenario's scene) from the scene's camera");
+  render->add_option("INPUT", render_input, "physical scenario JSON (traces its map here) or a .hits photon map")
+      ->required();
+  render->add_option("--scene", render_scene, "scene JSON (needed with a .hits map)");
+  render->add_option("--photons", render_photons, "scenario: photons to trace (default: the sweep's largest)")
+      ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 31));
+  render->add_option("--k", render_k, "k nearest photons per pixel (>= 3)")->capture_default_str();
+  render->add_option("--out", render_png, "PNG file to write")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_command(scenario_path, backend, output, slave_device);
     if (validate->parsed()) return validate_command(scenario_path);
+    if (query->parsed())
+      return query_command(map_path, points_path, query_k, query_radius, query_scene, query_photons);
+    if (render->parsed()) return render_command(render_input, render_scene, render_photons, render_k, render_png);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {
       const auto model = gisim::kernels::calibrate_device(figures_path, device_out, device_source);

@@ -85,6 +85,9 @@ Scenario load_scenario(const std::string& path) {
     s.physical.scene_file = std::filesystem::absolute(resolve_relative_to(path, root.string("scene"))).lexically_normal();
     const Scene scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
+    s.accuracy = read_accuracy_spec(root, scene);
+    s.outputs = read_output_spec(root, path);
+    if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);
     const auto devices = root.object("devices");
     const std::string master_file = resolve_relative_to(path, devices.string("master"));
     const std::string slave_file = resolve_relative_to(path, devices.string("slave"));
@@ -99,7 +102,7 @@ Scenario load_scenario(const std::string& path) {
       s.physical.memory_limit_source = path + ": memory_limit_per_rank_MiB";
     }
   } else {
-    for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB"})
+    for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB", "accuracy", "outputs"})
       if (root.has(key)) root.fail(key, "only for cycle.traffic \"physical\"");
   }
 

@@ -14,8 +14,10 @@
 //   "sweep": { "machines": [1, 2, ...] | {"from": 1, "to": 8, "step": 1},
 //              "photons":  [1000, ...]  | {"from": 1000, "to": 20000, "step": 1000} },
 //   "compare": { "table5_fps": "paper/table5_fps.csv", "table6_ms": "paper/table6_ms.csv" },  optional
+//   physical only, optional: "accuracy": {...}, "outputs": {...} (accuracy_spec.hpp)
 //   "output": "../results/runs/paper_vm_sweep" optional, relative to this file
 // }
+#include "accuracy_spec.hpp"
 #include "platform_model.hpp"
 #include "run_plan.hpp"
 
@@ -38,6 +40,8 @@ struct Scenario {
   std::string compare_table5;  // paths, empty when not compared
   std::string compare_table6;
   std::string output_directory;
+  std::optional<AccuracySpec> accuracy;  // physical only
+  OutputSpec outputs;                    // physical only
 
   std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
 

@@ -1,7 +1,9 @@
 #include "scenario_run.hpp"
 
 #include "json_reader.hpp"
+#include "map_products.hpp"
 #include "result_folder.hpp"
+#include "run_warnings.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -33,10 +35,21 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
                             const ProgressCallback& progress) {
   ScenarioResult r;
-  const LaunchResult launch = launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress);
+  RunPlan plan = scenario.run_plan();
+  const bool maps = scenario.cycle.traffic == "physical" && (scenario.accuracy || scenario.outputs.any());
+  if (maps) {
+    plan.physical.photon_map_directory = raw_map_directory(scratch_directory);
+    std::filesystem::create_directories(plan.physical.photon_map_directory);
+  }
+  const LaunchResult launch = launch_cycle(plan, scenario.platform, scratch_directory, backend, progress);
   r.frames = launch.frames;
   r.launch_wall_s = launch.wall_s;
   r.cells = summarise_cells(r.frames);
+  if (maps) {
+    r.map_products_directory = scratch_directory + "/products";
+    make_map_products(scenario, scratch_directory, r.map_products_directory, r.cells);
+  }
+  if (scenario.cycle.traffic == "physical") r.warnings = run_warnings(r.cells, r.frames, scenario.cycle.bounce_limit);
   PaperTable grid;
   grid.photons = scenario.photons;
   grid.machines = scenario.machines;
@@ -113,6 +126,23 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
     summary["table6_ms"] = stats_json(e);
   }
   if (!r.comparison_markdown.empty()) write_text(partial + "/comparison.md", r.comparison_markdown);
+  bool any_accuracy = false;
+  nlohmann::ordered_json accuracy = nlohmann::ordered_json::array();
+  for (const auto& c : r.cells) {
+    if (!c.accuracy) continue;
+    any_accuracy = true;
+    const auto& a = *c.accuracy;
+    accuracy.push_back({{"machines", c.machines}, {"photons", c.photons}, {"mean_frame_ms", c.mean_ms},
+                        {"clock", c.clock}, {"reference", a.reference}, {"density_rule", a.density_rule}, {"k", a.k},
+                        {"points", a.points}, {"rms_rel_error", a.rms_rel_error}, {"bias", a.bias},
+                        {"mean_knn_radius", a.mean_radius}, {"coincident_estimates", a.coincident_estimates},
+                        {"edge_points", a.edge_points}});
+  }
+  if (any_accuracy) summary["accuracy"] = accuracy;
+  if (!r.warnings.empty()) summary["warnings"] = r.warnings;
+  if (!r.map_products_directory.empty())
+    for (const auto& entry : fs::directory_iterator(r.map_products_directory))
+      if (!fs::is_empty(entry.path())) fs::rename(entry.path(), partial + "/" + entry.path().filename().string());
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
 
   publish_gisim_folder(partial, directory);

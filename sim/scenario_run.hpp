@@ -18,6 +18,8 @@ struct ScenarioResult {
   PaperTable simulated_fps, simulated_ms;      // the sweep in the paper's table layout
   std::optional<PaperTable> paper_fps, paper_ms;  // the paper's tables, when compared
   std::string comparison_markdown;  // empty when the scenario compares with nothing
+  std::string map_products_directory;  // photon_maps/, irradiance/, render/ to publish; empty: none
+  std::vector<std::string> warnings;   // run_warnings.hpp, each with its figure
 };
 
 // Runs the scenario; the MPI work directory is `scratch_directory`.

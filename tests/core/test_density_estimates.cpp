@@ -310,12 +310,12 @@ TEST_CASE("density: closed forms agree with direct integration") {
   // incidence near the axis; on the axis with t -> 0 the slab disappears but for Fresnel
   GlassSlab thin{1.5, 0.5, 0.5 + 1e-7};
   const double T0 = (1 - 0.04) * (1 - 0.04);
+  const double all_pairs = T0 / (1 - 0.04 * 0.04);  // (1 - R)² Σ R^(2k)
   CHECK(glass_slab_floor_irradiance(1, 1, thin, 3, {0, 0, 0}) ==
-        Approx(T0 * point_light_irradiance({0, 1, 0}, 1, {0, 0, 0}, {0, 1, 0})).epsilon(1e-5));
+        Approx(all_pairs * point_light_irradiance({0, 1, 0}, 1, {0, 0, 0}, {0, 1, 0})).epsilon(1e-5));
+  const double F = fresnel_unpolarised(1 / std::sqrt(1 + 0.1), 1 / 1.5);
   CHECK(glass_slab_floor_irradiance(1, 1, thin, 3, {0.3f, 0, 0.1f}) ==
-        Approx((1 - fresnel_unpolarised(1 / std::sqrt(1 + 0.1), 1 / 1.5)) *
-               (1 - fresnel_unpolarised(1 / std::sqrt(1 + 0.1), 1 / 1.5)) *
-               point_light_irradiance({0, 1, 0}, 1, {0.3f, 0, 0.1f}, {0, 1, 0}))
+        Approx((1 - F) * (1 - F) / (1 - F * F) * point_light_irradiance({0, 1, 0}, 1, {0.3f, 0, 0.1f}, {0, 1, 0}))
             .epsilon(1e-4));
   CHECK(sphere_furnace_irradiance(1, 2, 0.5, 3) == Approx(1.75 / (16 * M_PI)));
 }

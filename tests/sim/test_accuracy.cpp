@@ -1,0 +1,208 @@
+// Accuracy as a run output: each analytic scenario's error per cell, the failure cases a user can
+// hit (bounce limit too low, open edges, k < 3), the map outputs and the query / render commands.
+#include <catch2/catch.hpp>
+
+#include "photon_map_file.hpp"
+#include "sim_test_support.hpp"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+using namespace gisim;
+
+namespace {
+
+// cells.csv as rows of column -> value
+std::vector<std::map<std::string, std::string>> csv_table(const std::string& text) {
+  std::vector<std::map<std::string, std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::istringstream l(line);
+    std::string f;
+    while (std::getline(l, f, ',')) fields.push_back(f);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < fields.size() && i < header.size(); ++i) row[header[i]] = fields[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A physical scenario over a shipped or written scene, with the given accuracy block.
+std::string scenario_json(const std::string& name, const std::string& scene, int bounce_limit,
+                          const std::string& accuracy, const std::string& photons = "[20000]",
+                          const std::string& machines = "[1]") {
+  return R"({"name": ")" + name + R"(", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
+         R"(", "scene": ")" + scene + R"(", "devices": {"master": ")" +
+         test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+         test::source_path("platforms/devices/gtx680.json") + R"("}, "cycle": {"traffic": "physical", "bounce_limit": )" +
+         std::to_string(bounce_limit) + R"(, "frames": 1}, "sweep": {"machines": )" + machines + R"(, "photons": )" +
+         photons + "}, " + accuracy + ", \"output\": \"out\"}";
+}
+
+struct Run {
+  test::CommandResult result;
+  std::vector<std::map<std::string, std::string>> cells;
+  std::string dir;
+};
+
+Run run_scenario_file(const std::string& file, const std::string& out) {
+  Run r;
+  r.dir = out;
+  r.result = test::run_command(test::gisim_binary() + " run " + file + " --output " + out);
+  if (r.result.exit_code == 0) r.cells = csv_table(test::read_file(out + "/cells.csv"));
+  return r;
+}
+
+const char* kFloorGrid =
+    R"("points": {"corner": [-1, 0, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2], "count": [9, 9], "normal": [0, 1, 0]})";
+
+}  // namespace
+
+TEST_CASE("accuracy: each analytic scenario is within its expected error at 40,000 photons") {
+  // k = 50: one estimate's relative sd is 1/sqrt(48) = 0.144; 0.2 leaves room for a bias of 0.14 RMS
+  // (curvature of E over the gather disc), which these scenes stay well below at 40,000 photons.
+  for (const char* name : {"analytic_point_plane", "analytic_area_light", "analytic_sphere_furnace",
+                           "analytic_mirror_ceiling", "analytic_glass_slab"}) {
+    INFO(name);
+    const Run r = run_scenario_file(test::source_path(std::string("scenarios/") + name + ".json"),
+                                    test::scratch_directory(std::string("acc_") + name) + "/run");
+    INFO(r.result.output);
+    REQUIRE(r.result.exit_code == 0);
+    CHECK(r.result.output.find("rms_rel_err") != std::string::npos);  // printed beside the frame time
+    REQUIRE(r.cells.size() == 4u);
+    for (const auto& c : r.cells) {
+      INFO("cell " << c.at("machines") << " x " << c.at("photons") << ": rms " << c.at("rms_rel_error") << " bias "
+                   << c.at("bias"));
+      CHECK(c.at("reference") != "none");
+      CHECK(std::stoi(c.at("accuracy_points")) >= 81);
+      if (c.at("photons") == "40000") {
+        CHECK(std::stod(c.at("rms_rel_error")) < 0.2);
+        CHECK(std::fabs(std::stod(c.at("bias"))) < 0.06);
+      }
+    }
+    const std::string summary = test::read_file(r.dir + "/summary.json");
+    CHECK(summary.find("\"rms_rel_error\"") != std::string::npos);
+    for (int cell = 0; cell < 4; ++cell) {
+      CHECK(std::filesystem::exists(r.dir + "/photon_maps/cell" + std::to_string(cell) + ".hits"));
+      CHECK(std::filesystem::exists(r.dir + "/render/cell" + std::to_string(cell) + ".png"));
+    }
+    // float maps: 1 slave (cell 0) and 2 slaves (cell 2) at 10,000 photons give the same bytes
+    CHECK(test::read_file(r.dir + "/photon_maps/cell0.hits") == test::read_file(r.dir + "/photon_maps/cell2.hits"));
+    CHECK(read_photon_map_file(r.dir + "/photon_maps/cell1.hits").emitted == 40000u);
+  }
+}
+
+TEST_CASE("accuracy: a mirror ceiling at bounce limit 1 loses the reflected light and the run warns") {
+  const std::string dir = test::scratch_directory("acc_mirror_d1");
+  const std::string acc = R"("accuracy": {"reference": "mirror_ceiling", )" + std::string(kFloorGrid) + "}";
+  test::write_file(dir + "/d1.json", scenario_json("mirror_d1", test::source_path("scenarios/scenes/analytic_mirror_ceiling.json"), 1, acc));
+  const Run r = run_scenario_file(dir + "/d1.json", dir + "/run");
+  INFO(r.result.output);
+  REQUIRE(r.result.exit_code == 0);
+  const double bias = std::stod(r.cells.at(0).at("bias"));
+  // The virtual source (0.9 I at 3 m) adds 0.1 I/m² under the light against the direct 1 I/m², and 0.074
+  // against 0.192 at the grid's corners (1.41 m out): without it the points lose 9 % to 28 %.
+  CHECK(bias < -0.09);
+  CHECK(bias > -0.28);
+  CHECK(r.result.output.find("warning: bounce limit 1 cut up to") != std::string::npos);
+}
+
+TEST_CASE("accuracy: open-edge points warn, and boundary correction removes their bias") {
+  const std::string dir = test::scratch_directory("acc_edges");
+  // a 2 x 2 m open floor 2 m under a point light, open on all four sides
+  test::write_file(dir + "/floor.json", R"({"materials": [{"name": "black", "type": "diffuse", "albedo": [0, 0, 0]}],
+    "shapes": [{"type": "quad", "material": "black", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]}],
+    "lights": [{"type": "point", "power": [100, 100, 100], "position": [0, 2, 0]}],
+    "camera": {"position": [0, 3, -3], "look_at": [0, 0, 0], "vertical_fov_deg": 60, "width": 16, "height": 16}})");
+  const std::string edge_points = R"("points": {"corner": [-0.8, 0, -1], "edge_u": [1.6, 0, 0], "edge_v": [0, 0, 0], "count": [9, 1], "normal": [0, 1, 0]})";
+  for (bool corrected : {false, true}) {
+    const std::string acc = R"("accuracy": {"reference": "point_light_plane", )" + edge_points +
+                            R"(, "density": {"k": 50, "boundary_correction": )" + (corrected ? "true" : "false") + "}}";
+    const std::string file = dir + (corrected ? "/c.json" : "/u.json");
+    test::write_file(file, scenario_json(corrected ? "edges_c" : "edges_u", dir + "/floor.json", 1, acc, "[200000]"));
+    const Run r = run_scenario_file(file, dir + (corrected ? "/run_c" : "/run_u"));
+    INFO(r.result.output);
+    REQUIRE(r.result.exit_code == 0);
+    const double bias = std::stod(r.cells.at(0).at("bias"));
+    if (corrected) {
+      CHECK(std::fabs(bias) < 3 * 0.144 / 3);  // 3 sigma of the mean of 9 estimates, each 1/sqrt(48) = 14.4 %
+      CHECK(r.result.output.find("open edge") == std::string::npos);
+    } else {
+      CHECK(bias < -0.4);  // half the disc hangs off the floor
+      CHECK(r.result.output.find("gather past an open edge") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("accuracy: k below 3 and a reference the scene does not fit are refused before anything runs") {
+  const std::string dir = test::scratch_directory("acc_bad");
+  const std::string scene = test::source_path("scenarios/scenes/analytic_point_plane.json");
+  struct Bad {
+    std::string accuracy, expected;
+  };
+  for (const Bad& b : std::vector<Bad>{
+           {R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + R"(, "density": {"k": 2}})",
+            "accuracy.density.k"},
+           {R"("accuracy": {"reference": "area_light", )" + std::string(kFloorGrid) + "}", "needs exactly one area light"},
+           {R"("accuracy": {"reference": "sphere_furnace", "points": {"on_sphere": 10}})", "needs exactly one sphere"},
+           {R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) +
+                R"(, "density": {"rule": "fixed_radius"}})",
+            "accuracy.density.radius"},
+           {R"("outputs": {"irradiance_points": "missing.csv"})", "missing.csv"}}) {
+    INFO(b.expected);
+    test::write_file(dir + "/bad.json", scenario_json("bad", scene, 1, b.accuracy));
+    for (const char* cmd : {" validate ", " run "}) {
+      const auto r = test::run_command(test::gisim_binary() + cmd + dir + "/bad.json");
+      INFO(r.output);
+      CHECK(r.exit_code == 2);
+      CHECK(r.output.find(b.expected) != std::string::npos);
+      CHECK(r.output.find("bad.json") != std::string::npos);
+    }
+    CHECK(!std::filesystem::exists(dir + "/out"));
+  }
+}
+
+TEST_CASE("accuracy: gisim query prints irradiance at points and gisim render writes a PNG") {
+  const std::string dir = test::scratch_directory("acc_query");
+  const std::string acc = R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + R"(},
+    "outputs": {"photon_maps": true, "irradiance_points": "points.csv"})";
+  test::write_file(dir + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n0.5,0,0.5,0,1,0\n");
+  test::write_file(dir + "/q.json", scenario_json("query", test::source_path("scenarios/scenes/analytic_point_plane.json"), 1, acc));
+  const Run r = run_scenario_file(dir + "/q.json", dir + "/run");
+  INFO(r.result.output);
+  REQUIRE(r.result.exit_code == 0);
+  const std::string map = dir + "/run/photon_maps/cell0.hits";
+  const auto q = test::run_command(test::gisim_binary() + " query " + map + " --points " + dir + "/points.csv --k 50");
+  INFO(q.output);
+  REQUIRE(q.exit_code == 0);
+  // the run's irradiance table and the query agree, line for line
+  const std::string table = test::read_file(dir + "/run/irradiance/cell0.csv");
+  CHECK(q.output.find(table) != std::string::npos);
+  // under the light: E = 100 / (4 pi) W/m² within the k = 50 noise (14 %, 4 sigma)
+  const auto rows = csv_table(table);
+  CHECK(std::stod(rows.at(0).at("irradiance_r")) == Approx(100 / (4 * M_PI)).epsilon(0.56));
+  const auto bad_k = test::run_command(test::gisim_binary() + " query " + map + " --points " + dir + "/points.csv --k 2");
+  CHECK(bad_k.exit_code == 2);
+  CHECK(bad_k.output.find("k >= 3") != std::string::npos);
+  const auto bad_map = test::run_command(test::gisim_binary() + " query " + dir + "/points.csv --points " + dir + "/points.csv");
+  CHECK(bad_map.exit_code == 2);
+  CHECK(bad_map.output.find("not a gisim photon map") != std::string::npos);
+  const auto png = test::run_command(test::gisim_binary() + " render " + map + " --scene " +
+                                     test::source_path("scenarios/scenes/analytic_point_plane.json") + " --out " + dir + "/m.png");
+  INFO(png.output);
+  CHECK(png.exit_code == 0);
+  CHECK(std::filesystem::file_size(dir + "/m.png") > 100u);
+  const auto png2 = test::run_command(test::gisim_binary() + " render " + dir + "/q.json --photons 5000 --out " + dir + "/s.png");
+  INFO(png2.output);
+  CHECK(png2.exit_code == 0);
+  CHECK(std::filesystem::exists(dir + "/s.png"));
+  for (const char* sub : {"query", "render"}) CHECK(test::run_command(test::gisim_binary() + " " + sub + " --help").exit_code == 0);
+}
