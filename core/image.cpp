@@ -54,7 +54,7 @@ RadianceImage render_radiance(const Scene& scene, const WholeScene& whole, const
         const float off = kOffsetScale * FLT_EPSILON * sp.scale;
         if (m.kind == MaterialKind::Diffuse) {
           const IrradianceEstimate e = map.irradiance(sp.position, facing, params.k, scratch, counters);
-          L = weight * m.albedo * e.irradiance * (1.f / kPi);
+          L = weight * (params.irradiance_view ? Vec3{1.f, 1.f, 1.f} : m.albedo) * e.irradiance * (1.f / kPi);
           break;
         }
         if (m.kind == MaterialKind::Mirror) {

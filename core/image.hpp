@@ -31,6 +31,9 @@ struct RadianceImage {
 struct ImageParams {
   std::uint32_t k = 50;
   int max_specular = 4;
+  // Irradiance view: E/π at the first diffuse surface as if its albedo were 1, so maps on black
+  // surfaces (the analytic scenes' floors) can be seen. W/(m² sr) per channel as well.
+  bool irradiance_view = false;
 };
 
 // Primary ray through the centre of pixel (px, py) (unit direction).

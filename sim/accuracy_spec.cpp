@@ -112,6 +112,7 @@ OutputSpec read_output_spec(const JsonObjectReader& root, const std::string& sce
   if (!out) return o;
   o.photon_maps = out->boolean_or("photon_maps", false);
   o.render = out->boolean_or("render", false);
+  o.render_irradiance = out->choice_or("render_view", "radiance", {"radiance", "irradiance"}) == "irradiance";
   if (out->has("irradiance_points")) {
     o.irradiance_points_file = resolve_relative_to(scenario_file, out->string("irradiance_points"));
     try {

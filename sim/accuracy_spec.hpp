@@ -9,7 +9,8 @@
 //     "density": {"rule": "fixed_k" | "growing_k" | "fixed_radius", "k": 50, "reference_photons": 1000,
 //                 "exponent": 1, "radius": r, "boundary_correction": false}
 //   }
-//   "outputs": {"photon_maps": false, "irradiance_points": "points.csv", "render": false}
+//   "outputs": {"photon_maps": false, "irradiance_points": "points.csv", "render": false,
+//               "render_view": "radiance" | "irradiance"}
 #include "density_rule.hpp"
 #include "json_reader.hpp"
 #include "scene.hpp"
@@ -39,6 +40,7 @@ struct OutputSpec {
   std::string irradiance_points_file;  // empty: no irradiance table
   std::vector<QueryPoint> irradiance_points;
   bool render = false;
+  bool render_irradiance = false;  // "render_view": "irradiance" (E/π, albedo ignored) or "radiance"
   bool any() const { return photon_maps || !irradiance_points_file.empty() || render; }
 };
 

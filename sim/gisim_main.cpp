@@ -75,7 +75,7 @@ int query_command(const std::string& map_path, const std::string& points_path, s
 }
 
 int render_command(const std::string& input, const std::string& scene_path, std::int64_t photons, std::uint32_t k,
-                   const std::string& png) {
+                   bool irradiance_view, const std::string& png) {
   if (k < gisim::kMinDensityNeighbours)
     throw gisim::InputError("--k: " + std::to_string(k) + " neighbours; the k-NN estimate needs k >= 3");
   const bool is_map = input.size() > 5 && input.substr(input.size() - 5) == ".hits";
@@ -94,7 +94,7 @@ int render_command(const std::string& input, const std::string& scene_path, std:
     hits = gisim::trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, s.cycle.bounce_limit);
   }
   const gisim::PhotonMap map(std::move(hits));
-  gisim::render_map_png(scene, map, k, png);
+  gisim::render_map_png(scene, map, k, irradiance_view, png);
   std::printf("%s: %dx%d from the camera of %s, %zu hits, k = %u\n", png.c_str(), scene.camera.width,
               scene.camera.height, scene.source.c_str(), map.size(), k);
   return 0;
@@ -227,6 +227,7 @@ int main(int argc, char** argv) {
   std::string render_input, render_scene, render_png;
   std::int64_t render_photons = 0;
   std::uint32_t render_k = 50;
+  bool render_irradiance = false;
   auto* render = app.add_subcommand("render", "Write a PNG of a photon map (or of a scenario's scene) from the scene's camera");
   render->add_option("INPUT", render_input, "physical scenario JSON (traces its map here) or a .hits photon map")
       ->required();
@@ -235,6 +236,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 31));
   render->add_option("--k", render_k, "k nearest photons per pixel (>= 3)")->capture_default_str();
   render->add_option("--out", render_png, "PNG file to write")->required();
+  render->add_flag("--irradiance", render_irradiance, "show E/pi as if every diffuse albedo were 1 (black surfaces too)");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -242,7 +244,7 @@ int main(int argc, char** argv) {
     if (validate->parsed()) return validate_command(scenario_path);
     if (query->parsed())
       return query_command(map_path, points_path, query_k, query_radius, query_scene, query_photons);
-    if (render->parsed()) return render_command(render_input, render_scene, render_photons, render_k, render_png);
+    if (render->parsed()) return render_command(render_input, render_scene, render_photons, render_k, render_irradiance, render_png);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {
       const auto model = gisim::kernels::calibrate_device(figures_path, device_out, device_source);

@@ -12,11 +12,13 @@ namespace gisim {
 
 std::string raw_map_directory(const std::string& scratch_directory) { return scratch_directory + "/maps"; }
 
-void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, const std::string& png_path) {
+void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, bool irradiance_view,
+                    const std::string& png_path) {
   WorkCounters counters;
   const WholeScene whole = build_whole_scene(scene, counters);
   ImageParams params;
   params.k = k;
+  params.irradiance_view = irradiance_view;
   write_png(render_radiance(scene, whole, map, params, counters), png_path);
 }
 
@@ -42,7 +44,7 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
       if (!out) throw InputError(products_directory + "/irradiance/" + name + ".csv: cannot write");
     }
     if (o.render)
-      render_map_png(scene, map, std::max(kMinDensityNeighbours, neighbours_for(rule, emitted)),
+      render_map_png(scene, map, std::max(kMinDensityNeighbours, neighbours_for(rule, emitted)), o.render_irradiance,
                      products_directory + "/render/" + name + ".png");
   }
 }

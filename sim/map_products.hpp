@@ -20,6 +20,7 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
                        const std::string& products_directory, std::vector<CellSummary>& cells);
 
 // Renders a photon map from the scene's camera to a PNG (k nearest per pixel).
-void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, const std::string& png_path);
+void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, bool irradiance_view,
+                    const std::string& png_path);
 
 }  // namespace gisim
