@@ -126,9 +126,54 @@ def main():
         w = csv.DictWriter(f, list(models[0].keys()))
         w.writeheader()
         w.writerows(models)
+    caustic_focus(gisim, photons, dest)
     chart(rows, os.path.join(dest, "speed_vs_accuracy.png"))
     chart_models(models, os.path.join(dest, "traffic_models.png"))
     print(f"wrote {dest}/speed_vs_accuracy.csv ({len(rows)} points), traffic_models.csv and their charts")
+
+
+def caustic_focus(gisim, photons, dest):
+    """The caustic's focus has no closed form: the estimate there under each rule, against N."""
+    with tempfile.TemporaryDirectory() as work:
+        sc = variant("analytic_caustic", work, photons, [1])
+        with open(sc) as f:
+            s = json.load(f)
+        s["outputs"] = {"photon_maps": True}
+        with open(sc, "w") as f:
+            json.dump(s, f)
+        out = os.path.join(work, "out")
+        run(gisim, sc, out)
+        points = os.path.join(work, "focus.csv")
+        with open(points, "w") as f:
+            f.write("x,y,z,nx,ny,nz\n0,0,0,0,1,0\n")
+        rows = []
+        for i, n in enumerate(photons):
+            m = os.path.join(out, "photon_maps", f"cell{i}.hits")
+            for label, opt in (("fixed_k(50)", ["--k", "50"]),
+                               ("growing_k(20@1000^0.5)", ["--k", str(max(3, round(20 * (n / 1000) ** 0.5)))]),
+                               ("fixed_radius(0.01)", ["--radius", "0.01"])):
+                q = subprocess.run([gisim, "query", m, "--points", points] + opt, check=True, capture_output=True,
+                                   text=True).stdout.splitlines()
+                e = dict(zip(q[0].split(","), q[1].split(",")))
+                rows.append({"photons": n, "density_rule": label, "irradiance_at_focus_W_m2": e["irradiance_r"],
+                             "radius_m": e["radius"], "found": e["found"]})
+    with open(os.path.join(dest, "caustic_focus.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for label in {r["density_rule"] for r in rows}:
+        pts = [r for r in rows if r["density_rule"] == label]
+        ax.plot([r["photons"] for r in pts], [float(r["irradiance_at_focus_W_m2"]) for r in pts], "o-", label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("photons per frame")
+    ax.set_ylabel("irradiance estimate at the focus, W/m^2")
+    ax.set_title("Caustic focus (glass ball, spot light): no closed form")
+    ax.legend()
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dest, "caustic_focus.png"), dpi=110)
 
 
 def chart(rows, path):
