@@ -149,6 +149,9 @@ Scenario load_scenario(const std::string& path) {
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
+    s.accuracy = read_accuracy_spec(root, scene);
+    s.outputs = read_output_spec(root, path);
+    if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);
     const auto devices = root.object("devices");
     const std::string master_file = devices.input_file("master");
     const std::string slave_file = devices.input_file("slave");
@@ -163,7 +166,7 @@ Scenario load_scenario(const std::string& path) {
       s.physical.memory_limit_source = path + ": memory_limit_per_rank_MiB";
     }
   } else {
-    for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB"})
+    for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB", "accuracy", "outputs"})
       if (root.has(key)) root.fail(key, "only for cycle.traffic \"physical\"");
   }
 
