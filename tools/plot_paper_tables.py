@@ -27,37 +27,46 @@ def load(path):
 
 
 def line_plot(paper, sim, ylabel, title, out):
+    """One panel per machine count, so each paper curve sits beside its own simulated curve."""
     photons, machines, pv = paper
     _, _, sv = sim
-    fig, ax = plt.subplots(figsize=(9, 5.5))
-    colours = plt.cm.viridis([i / max(1, len(machines) - 1) for i in range(len(machines))])
+    columns = 4
+    rows = (len(machines) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(13, 3.2 * rows + 1), sharex=True, sharey=True,
+                             layout="constrained", squeeze=False)
     for j, m in enumerate(machines):
-        ax.plot(photons, [r[j] for r in pv], "--", color=colours[j], alpha=0.6, marker=".")
-        ax.plot(photons, [r[j] for r in sv], "-", color=colours[j], label=f"{m} machine{'s' if m > 1 else ''}")
-    ax.set_xlabel("photons emitted per frame")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title + "\nsolid: gisim (simulated clock)   dashed: paper (wall clock on VMs)")
-    ax.grid(alpha=0.3)
-    ax.legend(ncol=2, fontsize=8)
-    fig.tight_layout()
+        ax = axes[j // columns][j % columns]
+        ax.plot(photons, [r[j] for r in pv], "--", color="tab:grey", marker=".", label="paper (wall clock on VMs)")
+        ax.plot(photons, [r[j] for r in sv], "-", color="tab:blue", label="gisim (simulated clock)")
+        ax.set_title(f"{m} slave machine{'s' if m > 1 else ''}", fontsize=10)
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[len(machines):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("photons emitted per frame")
+    for row in axes:
+        row[0].set_ylabel(ylabel)
+    axes[0][0].legend(fontsize=8)  # the same two styles in every panel
+    fig.suptitle(title)
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
 
 def heat_map(err5, err6, out, title):
-    fig, axes = plt.subplots(1, 2, figsize=(11, 6.5))
+    # Constrained layout keeps the second panel's tick labels clear of the first panel and the colour bar.
+    fig, axes = plt.subplots(1, 2, figsize=(12, 6.5), sharey=True, layout="constrained")
     for ax, (photons, machines, values), name in zip(axes, (err5, err6), ("Table 5 (FPS)", "Table 6 (ms per frame)")):
         pct = [[100 * v for v in row] for row in values]
         im = ax.imshow(pct, cmap="RdBu_r", vmin=-50, vmax=50, aspect="auto")
         ax.set_xticks(range(len(machines)), [str(m) for m in machines])
         ax.set_yticks(range(len(photons)), [str(p) for p in photons])
         ax.set_xlabel("slave machines")
-        ax.set_ylabel("photons")
         ax.set_title(name)
         for i, row in enumerate(pct):
             for j, v in enumerate(row):
                 ax.text(j, i, f"{v:+.0f}", ha="center", va="center", fontsize=6,
                         color="white" if abs(v) > 30 else "black")
+    axes[0].set_ylabel("photons emitted per frame")
     fig.colorbar(im, ax=axes, label="relative error of gisim vs paper, % (clipped at ±50)")
     fig.suptitle(title + ": (simulated − paper) / paper per cell")
     fig.savefig(out, dpi=110)

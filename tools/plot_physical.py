@@ -25,6 +25,10 @@ SCENES = [("physical_cornell_vm", "Cornell box"), ("physical_cornell_spheres_vm"
 DEVICES = [("", "GTX 680"), ("_h100", "H100 (estimated)")]
 
 
+def slaves(m):
+    return f"{m} slave" if m == 1 else f"{m} slaves"
+
+
 def fps_plot(root):
     worst = load(f"{root}/../paper_reproduction/paper_vm_sweep/table5_fps.csv")
     fig, axes = plt.subplots(1, len(SCENES), figsize=(16, 5), sharey=True)
@@ -32,22 +36,24 @@ def fps_plot(root):
         for column, style in ((0, "o"), (3, "s"), (7, "^")):
             m = worst[1][column]
             ax.plot(worst[0], [r[column] for r in worst[2]], ":", color="grey", marker=style, markersize=3,
-                    label=f"worst case (paper's assumption), {m} slaves")
+                    label=f"worst case (paper's assumption), {slaves(m)}")
             for suffix, device in DEVICES:
                 path = f"{root}/{run}{suffix}/table5_fps.csv"
                 if not os.path.exists(path):
                     continue
                 photons, machines, fps = load(path)
                 ax.plot(photons, [r[column] for r in fps], "-" if suffix == "" else "--", marker=style, markersize=3,
-                        label=f"physical, {device} slaves, {m} slaves")
+                        label=f"physical, {device} slaves, {slaves(m)}")
         ax.set_yscale("log")
         ax.set_title(title + " (VM platform)")
         ax.set_xlabel("photons emitted per frame")
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("frames per second (simulated clock)")
-    axes[-1].legend(fontsize=6)
+    # One legend for all panels, below them, at a readable size.
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9)
     fig.suptitle("Physical traffic from real scenes against the paper's worst-case traffic")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
     fig.savefig(f"{root}/fps_physical_vs_worst_case.png", dpi=110)
     plt.close(fig)
 
