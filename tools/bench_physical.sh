@@ -6,10 +6,20 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-5}
 tmp=$(mktemp -d)
-sed -e 's/"frames": 3/"frames": 10/' \
-    -e 's/"sweep": {[^}]*}[^}]*}}/"sweep": {"machines": [8], "photons": [20000]}/' \
-    -e "s#\"\\.\\./platforms/#\"$PWD/platforms/#g" -e "s#\"scenes/#\"$PWD/scenarios/scenes/#" \
-    scenarios/physical_cornell_spheres_vm.json > "$tmp/bench.json"
+# The shipped scenario with 10 frames and one cell, its paths made absolute so it runs from $tmp.
+/usr/bin/python3 - scenarios/physical_cornell_spheres_vm.json "$tmp/bench.json" <<'PY'
+import json, os, sys
+src, dst = sys.argv[1], sys.argv[2]
+s = json.load(open(src))
+here = os.path.dirname(os.path.abspath(src))
+absolute = lambda p: os.path.normpath(os.path.join(here, p))
+s["cycle"]["frames"] = 10
+s["sweep"] = {"machines": [8], "photons": [20000]}
+s["platform"] = absolute(s["platform"])
+s["scene"] = absolute(s["scene"])
+s["devices"] = {role: absolute(path) for role, path in s["devices"].items()}
+json.dump(s, open(dst, "w"), indent=2)
+PY
 for i in $(seq "$runs"); do
   /usr/bin/time -f "%M" -o "$tmp/rss$i" ./build/sim/gisim run "$tmp/bench.json" --output "$tmp/run$i" > /dev/null 2>&1
   /usr/bin/python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); print(w["wall_s_per_frame"], w["launch_wall_s"], open(sys.argv[2]).read().strip())' \

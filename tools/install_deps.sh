@@ -1,9 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gisim needs, skipping those already present (idempotent).
+#   tools/install_deps.sh           what building, running and testing gisim needs
+#   tools/install_deps.sh --bench   also the benchmarks' comparison libraries (Embree 3, nanoflann),
+#                                   so bench_bounce, bench_knn and bench_kdtree print their ratios;
+#                                   reconfigure afterwards (tools/build.sh) so CMake finds them
 set -euo pipefail
 packages=(build-essential cmake pkg-config git
           libsimgrid-dev mpich libmpich-dev libglm-dev catch2 nlohmann-json3-dev libcli11-dev
-          librandom123-dev libtinyobjloader-dev libstb-dev python3 python3-matplotlib python3-numpy)
+          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy)
+case "${1:-}" in
+  "") ;;
+  --bench) packages+=(libembree-dev libnanoflann-dev) ;;
+  *) echo "usage: tools/install_deps.sh [--bench]" >&2; exit 64 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -223,7 +223,7 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
 #else
   const double ours = median_seconds(repeats, trace_ours);
   std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(), rate(ours));
-  std::printf("Embree 3 not found at configure time: no comparison\n");
+  std::printf("Embree 3 not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
 #endif
 }
 

@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
               nq / nf, nf / nq * 1e6, same_kth);
   std::printf("ratio gisim / nanoflann (queries/s): %.2f\n", nf / ours);
 #else
-  std::printf("nanoflann not found at configure time: no comparison\n");
+  std::printf("nanoflann not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
 #endif
   std::printf("wire formats: float photon %zu B, float hit %zu B, compact photon %zu B (incl. 4-byte id), compact hit %zu B\n",
               photon_bytes(WireFormat::Float), hit_bytes(WireFormat::Float), photon_bytes(WireFormat::Compact),
