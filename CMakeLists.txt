@@ -30,6 +30,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SIMGRID REQUIRED IMPORTED_TARGET simgrid>=3.32)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(MPI COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG QUIET)
@@ -58,3 +59,18 @@ add_subdirectory(core)
 add_subdirectory(kernels)
 add_subdirectory(sim)
 add_subdirectory(tests)
+
+# Data beside the programs, found relative to the executable (sim/install_paths.hpp), never by a
+# baked path: the build tree gets build/share/gisim/ linking to the sources, an install gets
+#   PREFIX/bin/gisim, PREFIX/libexec/gisim/gisim_cycle_{smpi.so,mpich}, PREFIX/share/gisim/{platforms,scenarios}
+# (fixed relative folders, because the lookup is relative to bin/).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gisim)
+foreach(data platforms scenarios)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${data} ${PROJECT_BINARY_DIR}/share/gisim/${data} SYMBOLIC)
+endforeach()
+install(TARGETS gisim RUNTIME DESTINATION bin)
+install(TARGETS gisim_cycle_smpi LIBRARY DESTINATION libexec/gisim)
+if(TARGET gisim_cycle_mpich)
+  install(TARGETS gisim_cycle_mpich RUNTIME DESTINATION libexec/gisim)
+endif()
+install(DIRECTORY platforms scenarios DESTINATION share/gisim)

@@ -41,7 +41,10 @@ void JsonObjectReader::fail(const std::string& key, const std::string& message) 
   throw InputError(file_ + ": " + path_of(key) + ": " + message);
 }
 
-bool JsonObjectReader::has(const std::string& key) const { return value_->contains(key); }
+bool JsonObjectReader::has(const std::string& key) const {
+  asked_.insert(key);  // every accessor asks here first: the keys a loader knows, for finish()
+  return value_->contains(key);
+}
 
 const nlohmann::json& JsonObjectReader::require(const std::string& key) const {
   if (!has(key)) fail(key, "required key is missing");
@@ -175,9 +178,10 @@ std::vector<JsonObjectReader> JsonObjectReader::object_list(const std::string& k
 void JsonObjectReader::finish() const {
   for (const auto& item : value_->items()) {
     if (!read_.count(item.key())) {
-      std::string known;
-      for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;
-      fail(item.key(), "unknown key" + (known.empty() ? std::string() : " (keys read here: " + known + ")"));
+      std::string allowed;
+      for (const auto& k : asked_) allowed += (allowed.empty() ? "" : ", ") + k;
+      fail(item.key(), "unknown key" + (allowed.empty() ? std::string("; no key is allowed here")
+                                                        : "; allowed keys here: " + allowed));
     }
   }
 }

@@ -50,7 +50,8 @@ class JsonObjectReader {
   std::vector<JsonObjectReader> object_list(const std::string& key) const;
   const nlohmann::json& raw(const std::string& key) const;  // marks the key as read
 
-  // Throws for every key that no accessor read: unknown keys are errors, not silently ignored.
+  // Throws for every key that no accessor read: unknown keys are errors, not silently ignored; the
+  // message lists the keys the accessors looked for (the allowed ones).
   void finish() const;
 
   const std::string& file() const { return file_; }
@@ -64,6 +65,7 @@ class JsonObjectReader {
   std::string file_;
   std::string where_;
   mutable std::set<std::string> read_;
+  mutable std::set<std::string> asked_;  // every key an accessor looked for, present or not
 };
 
 }  // namespace gisim

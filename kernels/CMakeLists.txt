@@ -8,7 +8,7 @@ add_library(gisim_device_model STATIC device_model.cpp)
 target_include_directories(gisim_device_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gisim_device_model PUBLIC gisim_core PRIVATE gisim_warnings)
 
-set(GISIM_KERNEL_SOURCES dispatch.cpp twins.cpp)
+set(GISIM_KERNEL_SOURCES dispatch.cpp kernels_info.cpp twins.cpp)
 if(GISIM_HAVE_CUDA)
   list(APPEND GISIM_KERNEL_SOURCES cuda_backend.cu)
 else()
@@ -25,11 +25,11 @@ if(GISIM_HAVE_CUDA)
   target_compile_definitions(gisim_kernels PUBLIC GISIM_HAVE_CUDA=1)
 endif()
 
-# What device "auto" would pick here, and why.
-add_executable(gisim_kernels_info kernels_info_main.cpp)
-target_link_libraries(gisim_kernels_info PRIVATE gisim_kernels gisim_warnings)
-
-# Figures JSON (tests/gpu/check.sh) -> GPU device model JSON; the lead wires it into
-# `gisim calibrate-device`.
-add_executable(gisim_calibrate_device calibrate_device_main.cpp)
-target_link_libraries(gisim_calibrate_device PRIVATE gisim_kernels gisim_warnings)
+# `gisim kernels-info` and `gisim calibrate-device` are subcommands of the front end (sim/); these
+# two programs exist only for the standalone GPU check (tests/gpu/), where the front end cannot be built.
+if(GISIM_GPU_STANDALONE)
+  add_executable(gisim_kernels_info kernels_info_main.cpp)
+  target_link_libraries(gisim_kernels_info PRIVATE gisim_kernels gisim_warnings)
+  add_executable(gisim_calibrate_device calibrate_device_main.cpp)
+  target_link_libraries(gisim_calibrate_device PRIVATE gisim_kernels gisim_warnings)
+endif()

@@ -19,7 +19,8 @@
 namespace gisim::kernels {
 
 // ---------------------------------------------------------------- device selection
-// Scenario / CLI key `device`: "cuda" | "cpu" | "auto".
+// A device choice, "cuda" | "cpu" | "auto": `gisim kernels-info DEVICE`, the benchmarks' --device.
+// (No scenario key: the frame-cycle simulation charges device models, platforms/devices/.)
 enum class DeviceChoice { Auto, Cuda, Cpu };
 enum class Backend { CpuTwin, Cuda };
 

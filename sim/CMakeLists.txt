@@ -39,6 +39,8 @@ add_library(gisim_frontend STATIC
   cell_summary.cpp
   documented_parameters.cpp
   frame_record.cpp
+  generated_docs.cpp
+  install_paths.cpp
   launcher.cpp
   paper_table.cpp
   photon_map_file.cpp
@@ -51,13 +53,10 @@ add_library(gisim_frontend STATIC
   worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings)
-target_compile_definitions(gisim_frontend PRIVATE
-  GISIM_CYCLE_SMPI_PATH="$<TARGET_FILE:gisim_cycle_smpi>"
-  GISIM_CYCLE_MPICH_PATH="$<$<TARGET_EXISTS:gisim_cycle_mpich>:$<TARGET_FILE:gisim_cycle_mpich>>")
+target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL)
 add_dependencies(gisim_frontend gisim_cycle_smpi)
 
 add_executable(gisim gisim_main.cpp)
 target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(gisim PRIVATE gisim_frontend gisim_warnings)
-target_compile_definitions(gisim PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(gisim PRIVATE gisim_frontend gisim_kernels gisim_warnings)
+target_compile_definitions(gisim PRIVATE GISIM_VERSION="${PROJECT_VERSION}")

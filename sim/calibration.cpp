@@ -2,11 +2,18 @@
 
 #include "json_reader.hpp"
 
+#include <gsl/gsl_multifit.h>
+#include <gsl/gsl_multimin.h>
+
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <functional>
 #include <iomanip>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,29 +21,82 @@ namespace gisim {
 
 namespace {
 
-// Solves the small dense system A x = b (Gaussian elimination with partial pivoting).
-std::vector<double> solve(std::vector<std::vector<double>> a, std::vector<double> b) {
-  const std::size_t n = b.size();
-  for (std::size_t col = 0; col < n; ++col) {
-    std::size_t pivot = col;
-    for (std::size_t r = col + 1; r < n; ++r)
-      if (std::fabs(a[r][col]) > std::fabs(a[pivot][col])) pivot = r;
-    std::swap(a[col], a[pivot]);
-    std::swap(b[col], b[pivot]);
-    if (a[col][col] == 0.0) throw std::runtime_error("calibration: singular normal equations");
-    for (std::size_t r = col + 1; r < n; ++r) {
-      const double f = a[r][col] / a[col][col];
-      for (std::size_t c = col; c < n; ++c) a[r][c] -= f * a[col][c];
-      b[r] -= f * b[col];
+// GSL objects owned for the scope of one call.
+template <class T, void (*Free)(T*)>
+struct GslFree {
+  void operator()(T* p) const { Free(p); }
+};
+using Matrix = std::unique_ptr<gsl_matrix, GslFree<gsl_matrix, gsl_matrix_free>>;
+using Vector = std::unique_ptr<gsl_vector, GslFree<gsl_vector, gsl_vector_free>>;
+using LinearWorkspace =
+    std::unique_ptr<gsl_multifit_linear_workspace, GslFree<gsl_multifit_linear_workspace, gsl_multifit_linear_free>>;
+using Minimizer = std::unique_ptr<gsl_multimin_fminimizer, GslFree<gsl_multimin_fminimizer, gsl_multimin_fminimizer_free>>;
+
+// One IRLS step: the weighted least-squares solution delta of J delta = -r (GSL, truncated SVD, so a
+// column without information -- a parameter pinned at its bound, or two near-collinear ones -- gets
+// no step instead of making the system singular). jac[k][i] = d r_i / d x_k.
+std::vector<double> weighted_least_squares_step(const std::vector<std::vector<double>>& jac,
+                                                const std::vector<double>& r, const std::vector<double>& w) {
+  const std::size_t n = r.size(), p = jac.size();
+  Matrix x(gsl_matrix_alloc(n, p)), cov(gsl_matrix_alloc(p, p));
+  Vector y(gsl_vector_alloc(n)), weights(gsl_vector_alloc(n)), c(gsl_vector_alloc(p));
+  for (std::size_t i = 0; i < n; ++i) {
+    gsl_vector_set(y.get(), i, -r[i]);
+    gsl_vector_set(weights.get(), i, w[i]);
+    for (std::size_t k = 0; k < p; ++k) gsl_matrix_set(x.get(), i, k, jac[k][i]);
+  }
+  LinearWorkspace work(gsl_multifit_linear_alloc(n, p));
+  double chisq = 0;
+  std::size_t rank = 0;
+  if (gsl_multifit_wlinear_tsvd(x.get(), weights.get(), y.get(), 1e-12, c.get(), cov.get(), &chisq, &rank, work.get()))
+    throw std::runtime_error("calibration: the weighted least-squares step failed");
+  std::vector<double> delta(p);
+  for (std::size_t k = 0; k < p; ++k) delta[k] = gsl_vector_get(c.get(), k);
+  return delta;
+}
+
+// Nelder-Mead (GSL's nmsimplex2) on f from x0, initial steps `step` in every coordinate, until at
+// least `evaluations` calls of f. f may throw: the exception is carried past GSL's C frames.
+std::vector<double> nelder_mead(const std::function<double(const std::vector<double>&)>& f, std::vector<double> x0,
+                                double step, int evaluations) {
+  struct Call {
+    const std::function<double(const std::vector<double>&)>* f;
+    int count = 0;
+    std::exception_ptr error;
+  } call{&f, 0, nullptr};
+  gsl_multimin_function fn;
+  fn.n = x0.size();
+  fn.params = &call;
+  fn.f = [](const gsl_vector* v, void* params) {
+    auto* c = static_cast<Call*>(params);
+    ++c->count;
+    if (c->error) return 1e300;
+    try {
+      std::vector<double> x(v->size);
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] = gsl_vector_get(v, k);
+      return (*c->f)(x);
+    } catch (...) {
+      c->error = std::current_exception();
+      return 1e300;
     }
-  }
-  std::vector<double> x(n);
-  for (std::size_t i = n; i-- > 0;) {
-    double s = b[i];
-    for (std::size_t c = i + 1; c < n; ++c) s -= a[i][c] * x[c];
-    x[i] = s / a[i][i];
-  }
-  return x;
+  };
+  Vector start(gsl_vector_alloc(fn.n)), steps(gsl_vector_alloc(fn.n));
+  for (std::size_t k = 0; k < fn.n; ++k) gsl_vector_set(start.get(), k, x0[k]);
+  gsl_vector_set_all(steps.get(), step);
+  Minimizer m(gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, fn.n));
+  gsl_multimin_fminimizer_set(m.get(), &fn, start.get(), steps.get());
+  while (call.count < evaluations && !call.error)
+    if (gsl_multimin_fminimizer_iterate(m.get()) != GSL_SUCCESS) break;
+  if (call.error) std::rethrow_exception(call.error);
+  for (std::size_t k = 0; k < fn.n; ++k) x0[k] = gsl_vector_get(gsl_multimin_fminimizer_x(m.get()), k);
+  return x0;
+}
+
+// A prior as the report and the origin show it: %g keeps 2e-07 from reading "0.000000".
+std::string shown_value(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 class Evaluator {
@@ -157,21 +217,9 @@ CalibrationResult calibrate_platform(const CalibrationOptions& options, const Pr
       for (std::size_t i = 0; i < r.size(); ++i) jac[k][i] = (rk[i] - r[i]) / step;
     }
     // IRLS weights for an L1 objective; the floor keeps near-zero residuals from dominating.
-    std::vector<std::vector<double>> a(p, std::vector<double>(p, 0.0));
-    std::vector<double> b(p, 0.0);
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const double w = 1.0 / std::max(std::fabs(r[i]), 0.005);
-      for (std::size_t k = 0; k < p; ++k) {
-        b[k] -= w * jac[k][i] * r[i];
-        for (std::size_t l = 0; l < p; ++l) a[k][l] += w * jac[k][i] * jac[l][i];
-      }
-    }
-    // Levenberg damping: keeps the system solvable when a parameter pinned at its bound (or two
-    // near-collinear ones) leaves a column without information.
-    double largest = 0;
-    for (std::size_t k = 0; k < p; ++k) largest = std::max(largest, a[k][k]);
-    for (std::size_t k = 0; k < p; ++k) a[k][k] += 1e-6 * largest + 1e-300;
-    const std::vector<double> delta = solve(a, b);
+    std::vector<double> w(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) w[i] = 1.0 / std::max(std::fabs(r[i]), 0.005);
+    const std::vector<double> delta = weighted_least_squares_step(jac, r, w);
     bool improved = false;
     for (double scale = 1.0; scale >= 1.0 / 16; scale /= 2) {
       std::vector<double> xt = x;
@@ -197,59 +245,7 @@ CalibrationResult calibrate_platform(const CalibrationOptions& options, const Pr
       for (double v : eval.residuals(xt)) a.push_back(std::fabs(v));
       return percentile(a, 50);
     };
-    std::vector<std::vector<double>> simplex{x};
-    for (std::size_t k = 0; k < p; ++k) {
-      simplex.push_back(x);
-      simplex.back()[k] += 0.1;
-    }
-    std::vector<double> f;
-    for (const auto& v : simplex) f.push_back(median_of(v));
-    int evaluations = int(simplex.size());
-    while (evaluations < options.polish_median_evaluations) {
-      std::vector<std::size_t> order(simplex.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f[a] < f[b]; });
-      const std::size_t best = order.front(), worst = order.back(), second = order[order.size() - 2];
-      std::vector<double> centre(p, 0.0);
-      for (std::size_t i : order)
-        if (i != worst)
-          for (std::size_t k = 0; k < p; ++k) centre[k] += simplex[i][k] / double(p);
-      auto along = [&](double t) {
-        std::vector<double> v(p);
-        for (std::size_t k = 0; k < p; ++k) v[k] = centre[k] + t * (simplex[worst][k] - centre[k]);
-        return v;
-      };
-      const auto reflected = along(-1.0);
-      const double fr = median_of(reflected);
-      ++evaluations;
-      if (fr < f[best]) {
-        const auto expanded = along(-2.0);
-        const double fe = median_of(expanded);
-        ++evaluations;
-        simplex[worst] = fe < fr ? expanded : reflected;
-        f[worst] = std::min(fe, fr);
-      } else if (fr < f[second]) {
-        simplex[worst] = reflected;
-        f[worst] = fr;
-      } else {
-        const auto contracted = along(0.5);
-        const double fc = median_of(contracted);
-        ++evaluations;
-        if (fc < f[worst]) {
-          simplex[worst] = contracted;
-          f[worst] = fc;
-        } else {
-          for (std::size_t i = 0; i < simplex.size(); ++i) {
-            if (i == best) continue;
-            for (std::size_t k = 0; k < p; ++k) simplex[i][k] = simplex[best][k] + 0.5 * (simplex[i][k] - simplex[best][k]);
-            f[i] = median_of(simplex[i]);
-            ++evaluations;
-          }
-        }
-      }
-    }
-    const std::size_t best = std::size_t(std::min_element(f.begin(), f.end()) - f.begin());
-    x = simplex[best];
+    x = nelder_mead(median_of, x, 0.1, options.polish_median_evaluations);
     objective = mean_abs(eval.residuals(x));
     record(int(result.history.size()));
   }
@@ -260,7 +256,7 @@ CalibrationResult calibrate_platform(const CalibrationOptions& options, const Pr
   for (const auto& name : options.fitted)
     result.model.parameters[name].origin =
         "fitted by `gisim calibrate` to the even-photon rows of the paper's Table 6 (IRLS on |relative error|); "
-        "prior " + std::to_string(prior.value(name)) + " from " + std::filesystem::path(prior.file).filename().string() +
+        "prior " + shown_value(prior.value(name)) + " from " + std::filesystem::path(prior.file).filename().string() +
         (options.report_file.empty() ? std::string() : "; fit report " + options.report_file);
   result.simulated_ms = eval.simulate(x, RowSet::All, 1);
   result.paper_ms = eval.paper();

@@ -15,10 +15,12 @@ struct DocumentedParameter {
   std::string origin;
 };
 
+// One parameter as the loader reads it and as the READMEs' generated tables show it.
 struct ParameterSpec {
   const char* name;
   const char* unit;
   double lo, hi;
+  const char* meaning;
 };
 
 // Reads every parameter of `specs` from `block` (all required, unknown keys rejected).

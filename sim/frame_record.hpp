@@ -1,6 +1,6 @@
 #pragma once
 // One frame's measurements, as the master records them. Times carry their clock in the name:
-// *_sim_s are simulated seconds (SMPI) or measured wall seconds (MPICH; see `clock`).
+// every *_s field is seconds on the record's `clock`: simulated (SMPI) or measured wall (MPICH).
 #include <cstdint>
 #include <string>
 #include <vector>

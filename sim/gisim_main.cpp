@@ -1,8 +1,13 @@
 // gisim: the command-line front end. Thin by design: it parses, validates, launches and writes;
 // the model lives in the frame-cycle program and the platform files.
+// Exit status, one per class (README.md): 0 done, 1 the run failed, 2 bad input (nothing ran or
+// was written), 64 usage error (the command line itself).
 #include "calibration.hpp"
 #include "device_model.hpp"
+#include "generated_docs.hpp"
+#include "install_paths.hpp"
 #include "json_reader.hpp"
+#include "kernels_info.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
 #include "scenario.hpp"
@@ -14,8 +19,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 namespace {
+
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitUsage = 64;  // sysexits.h EX_USAGE
 
 int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
                 const std::string& slave_device) {
@@ -57,11 +69,31 @@ int validate_command(const std::string& scenario_path) {
   return 0;
 }
 
+// Regenerates the marked tables of each file in place (docs --write), or says which are stale.
+int docs_command(const std::vector<std::string>& files, bool write) {
+  int stale = 0;
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    if (!in) throw gisim::InputError(file + ": cannot read");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string regenerated = gisim::with_generated_blocks(text, file);
+    if (regenerated == text) continue;
+    if (!write) {
+      std::printf("%s: generated tables differ from the specs (gisim docs --write %s)\n", file.c_str(), file.c_str());
+      ++stale;
+      continue;
+    }
+    std::ofstream(file + ".partial") << regenerated;
+    std::filesystem::rename(file + ".partial", file);
+    std::printf("%s: generated tables rewritten\n", file.c_str());
+  }
+  return stale > 0 ? kExitRunFailed : 0;
+}
+
 int calibrate_command(gisim::CalibrationOptions options, const std::string& out, const std::string& report) {
   options.scratch_directory = out + ".work";
   gisim::make_gisim_folder(options.scratch_directory);
-  options.report_file = std::filesystem::relative(report, GISIM_SOURCE_DIR).string();
-  options.display_root = GISIM_SOURCE_DIR;
+  options.report_file = report;
   gisim::ProgressDisplay display("gisim calibrate: iterations");
   const auto result =
       gisim::calibrate_platform(options, [&](std::size_t d, std::size_t t) { display.update(d, t); });
@@ -69,7 +101,8 @@ int calibrate_command(gisim::CalibrationOptions options, const std::string& out,
   gisim::remove_gisim_folder(options.scratch_directory);
   const gisim::PlatformModel prior = gisim::load_platform_model(options.platform_file);
   const std::string md = gisim::calibration_report_markdown(options, result, prior);
-  std::filesystem::create_directories(std::filesystem::path(report).parent_path());
+  std::filesystem::create_directories(std::filesystem::absolute(report).parent_path());
+  std::filesystem::create_directories(std::filesystem::absolute(out).parent_path());
   {
     std::ofstream r(report + ".partial");
     r << md;
@@ -86,10 +119,14 @@ int calibrate_command(gisim::CalibrationOptions options, const std::string& out,
 int main(int argc, char** argv) {
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "gisim " GISIM_VERSION);
+  app.footer("Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
+             "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
 
   std::string scenario_path, backend = "smpi", output, slave_device;
   auto* run = app.add_subcommand("run", "Run a scenario (on SimGrid SMPI by default) and write its results");
-  run->add_option("SCENARIO", scenario_path, "scenario JSON file")->required();
+  run->add_option("SCENARIO", scenario_path,
+                  "scenario JSON file (default: the paper's Tables 5 and 6, scenarios/paper_vm_sweep.json in gisim's data)");
   run->add_option("--backend", backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
       ->check(CLI::IsMember({"smpi", "mpich"}));
   run->add_option("--output", output, "results folder (default: the scenario's \"output\")");
@@ -98,19 +135,20 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
   validate->add_option("SCENARIO", scenario_path, "scenario JSON file")->required();
 
+  // Inputs default to gisim's data; outputs to results/runs/ under the current folder, so a
+  // calibration never replaces a committed file unless --out/--report name it.
   gisim::CalibrationOptions cal;
-  cal.platform_file = std::string(GISIM_SOURCE_DIR) + "/platforms/vm_alpha.json";
-  cal.table6_file = std::string(GISIM_SOURCE_DIR) + "/scenarios/paper/table6_ms.csv";
-  cal.table5_file = std::string(GISIM_SOURCE_DIR) + "/scenarios/paper/table5_fps.csv";
   cal.fitted = {"master_message_overhead", "bridge_latency", "bridge_bandwidth", "master_element_cost"};
   cal.polish_median_evaluations = 120;
-  std::string cal_out = std::string(GISIM_SOURCE_DIR) + "/platforms/vm_alpha_calibrated.json";
-  std::string cal_report = std::string(GISIM_SOURCE_DIR) + "/results/calibration/vm_alpha_fit.md";
+  std::string cal_out = "results/runs/calibration/vm_alpha_calibrated.json";
+  std::string cal_report = "results/runs/calibration/vm_alpha_fit.md";
   auto* calibrate = app.add_subcommand(
       "calibrate", "Fit up to four platform parameters to the even-photon rows of the paper's Table 6");
-  calibrate->add_option("--platform", cal.platform_file, "prior platform model")->capture_default_str();
-  calibrate->add_option("--table6", cal.table6_file, "paper's Table 6 (ms per frame) CSV")->capture_default_str();
-  calibrate->add_option("--table5", cal.table5_file, "paper's Table 5 (FPS) CSV, reported only")->capture_default_str();
+  calibrate->add_option("--platform", cal.platform_file, "prior platform model (default: platforms/vm_alpha.json in gisim's data)");
+  calibrate->add_option("--table6", cal.table6_file,
+                        "paper's Table 6 (ms per frame) CSV (default: scenarios/paper/table6_ms.csv in gisim's data)");
+  calibrate->add_option("--table5", cal.table5_file,
+                        "paper's Table 5 (FPS) CSV, reported only (default: scenarios/paper/table5_fps.csv in gisim's data)");
   calibrate->add_option("--fit", cal.fitted, "parameters to fit (1 to 4)")->delimiter(',')->capture_default_str();
   calibrate->add_option("--out", cal_out, "calibrated platform model to write")->capture_default_str();
   calibrate->add_option("--report", cal_report, "fit report (Markdown) to write")->capture_default_str();
@@ -127,11 +165,45 @@ int main(int argc, char** argv) {
   calibrate_device->add_option("--source", device_source, "gpu: the GPU figures; cpu_twin: one CPU core")
       ->check(CLI::IsMember({"gpu", "cpu_twin"}));
 
-  CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> doc_files;
+  bool docs_write = false;
+  auto* docs = app.add_subcommand("docs", "Check (or --write) the READMEs' tables generated from the loaders' specs");
+  docs->add_option("FILE", doc_files, "Markdown files with generated blocks")->required();
+  docs->add_flag("--write", docs_write, "rewrite the generated tables in place");
+
+  std::string kernels_device = "auto";
+  auto* kernels_info = app.add_subcommand("kernels-info", "Say which kernel back end a device choice picks here, and why");
+  kernels_info->add_option("DEVICE", kernels_device, "auto, cuda or cpu (cuda: exit 1 when unusable)")
+      ->check(CLI::IsMember({"auto", "cuda", "cpu"}));
+
   try {
-    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device);
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // prints --help, --version or the usage error
+    return status == 0 ? 0 : kExitUsage;
+  }
+  try {
+    if (run->parsed()) {
+      if (scenario_path.empty()) scenario_path = gisim::data_directory() + "/scenarios/paper_vm_sweep.json";
+      return run_command(scenario_path, backend, output, slave_device);
+    }
     if (validate->parsed()) return validate_command(scenario_path);
-    if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
+    if (calibrate->parsed()) {
+      const std::pair<std::string*, const char*> defaults[] = {{&cal.platform_file, "/platforms/vm_alpha.json"},
+                                                               {&cal.table6_file, "/scenarios/paper/table6_ms.csv"},
+                                                               {&cal.table5_file, "/scenarios/paper/table5_fps.csv"}};
+      for (const auto& [input, in_data] : defaults)
+        if (input->empty()) {
+          cal.display_root = gisim::data_directory();  // the report names data files relative to it
+          *input = cal.display_root + in_data;
+        }
+      return calibrate_command(cal, cal_out, cal_report);
+    }
+    if (docs->parsed()) return docs_command(doc_files, docs_write);
+    if (kernels_info->parsed()) {
+      gisim::kernels::print_kernels_info(kernels_device, std::cout);
+      return 0;
+    }
     if (calibrate_device->parsed()) {
       const auto model = gisim::kernels::calibrate_device(figures_path, device_out, device_source);
       std::printf("%s: device model \"%s\" (%s) written from %s\n", device_out.c_str(), model.name.c_str(),
@@ -140,10 +212,10 @@ int main(int argc, char** argv) {
     }
   } catch (const gisim::InputError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
-    return 2;
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gisim: failed: %s\n", e.what());
-    return 1;
+    return kExitRunFailed;
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "launcher.hpp"
 
+#include "install_paths.hpp"
 #include "json_reader.hpp"
 
 #include <chrono>
@@ -38,7 +39,7 @@ std::vector<FrameRecord> read_frame_records(const std::string& path) {
 std::string cycle_program_path(Backend backend) {
   const char* env = std::getenv(backend == Backend::Smpi ? "GISIM_CYCLE_SMPI" : "GISIM_CYCLE_MPICH");
   if (env && *env) return env;
-  return backend == Backend::Smpi ? GISIM_CYCLE_SMPI_PATH : GISIM_CYCLE_MPICH_PATH;
+  return program_beside_executable(backend == Backend::Smpi ? "gisim_cycle_smpi.so" : "gisim_cycle_mpich");
 }
 
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,

@@ -6,9 +6,9 @@
 // next leaf along their rays, until no photon is left. Traffic comes from the scene, not from an
 // assumption.
 //
-// Protocol per frame and round: master -> slave photons (kTagPhotons); slave -> master the photons
-// that left its leaf (kTagBounced) and its hits behind a SlaveRoundReport (kTagHits). After the last
-// round, master -> every slave kTagEndFrame (no payload). The blocking variant sends and receives in
+// Protocol per frame and round: master -> slave photons (kTagPhysicalPhotons); slave -> master the
+// photons that left its leaf (kTagPhysicalBounced) and its hits behind a SlaveRoundReport
+// (kTagPhysicalHits). After the last round, master -> every slave kTagPhysicalEndFrame (no payload). The blocking variant sends and receives in
 // slave order, as the paper implemented; the asynchronous variant (its design, section 3.2.2) posts
 // every receive, sends without waiting, and re-bins each slave's photons as they arrive.
 //

@@ -13,17 +13,33 @@ namespace {
 
 // Costs that every platform carries: the software side of a message and of an element.
 const ParameterSpec kCostSpecs[] = {
-    {"eager_threshold", "B", 0.0, 1e10},
-    {"master_message_overhead", "s", 0.0, 1.0},
-    {"slave_message_overhead", "s", 0.0, 1.0},
-    {"master_element_cost", "s", 0.0, 1.0},
-    {"slave_element_cost", "s", 0.0, 1.0},
+    {"eager_threshold", "B", 0.0, 1e10,
+     "sends up to this size return at once (eager / socket buffers); larger ones wait for the receiver"},
+    {"master_message_overhead", "s", 0.0, 1.0, "CPU time of the master per message sent or received (MPI + TCP stack)"},
+    {"slave_message_overhead", "s", 0.0, 1.0, "the same on a slave"},
+    {"master_element_cost", "s", 0.0, 1.0, "master CPU time per photon or hit packed, unpacked or re-binned"},
+    {"slave_element_cost", "s", 0.0, 1.0, "slave CPU time per element packed or unpacked"},
 };
 
 std::vector<ParameterSpec> with_costs(std::vector<ParameterSpec> specs) {
   specs.insert(specs.end(), std::begin(kCostSpecs), std::end(kCostSpecs));
   return specs;
 }
+
+const std::vector<ParameterSpec> kVmHostSpecs = {
+    {"physical_cores", "cores", 1, 1024, "cores of the physical host, shared by all VMs"},
+    {"core_speed", "x reference core", 1e-3, 1e3, "speed of one core (the reference core does 1 Gflop/s)"},
+    {"max_vms", "virtual machines", 2, 65536, "VMs the host can hold, master included"},
+    {"bridge_bandwidth", "B/s", 1e3, 1e12,
+     "the virtual bridge (the host's loopback link), shared by every concurrent flow"},
+    {"bridge_latency", "s", 0.0, 1.0, "latency of the virtual bridge"},
+};
+const std::vector<ParameterSpec> kSwitchedClusterSpecs = {
+    {"nic_bandwidth", "B/s", 1e3, 1e12, "each host's full-duplex link to the switch"},
+    {"nic_latency", "s", 0.0, 1.0, "latency of that link"},
+    {"switch_bandwidth", "B/s", 1e3, 1e14, "the switch fabric"},
+    {"switch_latency", "s", 0.0, 1.0, "latency of the switch fabric"},
+};
 
 std::string number(double x) {
   std::ostringstream s;
@@ -34,22 +50,23 @@ std::string number(double x) {
 }  // namespace
 
 const std::vector<ParameterSpec>& parameter_specs(const std::string& kind) {
-  static const std::vector<ParameterSpec> vm = with_costs({
-      {"physical_cores", "cores", 1, 1024},
-      {"core_speed", "x reference core", 1e-3, 1e3},
-      {"max_vms", "virtual machines", 2, 65536},
-      {"bridge_bandwidth", "B/s", 1e3, 1e12},
-      {"bridge_latency", "s", 0.0, 1.0},
-  });
-  static const std::vector<ParameterSpec> cluster = with_costs({
-      {"nic_bandwidth", "B/s", 1e3, 1e12},
-      {"nic_latency", "s", 0.0, 1.0},
-      {"switch_bandwidth", "B/s", 1e3, 1e14},
-      {"switch_latency", "s", 0.0, 1.0},
-  });
+  static const std::vector<ParameterSpec> vm = with_costs(kVmHostSpecs);
+  static const std::vector<ParameterSpec> cluster = with_costs(kSwitchedClusterSpecs);
   static const std::vector<ParameterSpec> none;
   if (kind == "vm_host") return vm;
   if (kind == "switched_cluster") return cluster;
+  return none;
+}
+
+const std::vector<ParameterSpec>& cost_parameter_specs() {
+  static const std::vector<ParameterSpec> costs(std::begin(kCostSpecs), std::end(kCostSpecs));
+  return costs;
+}
+
+const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind) {
+  static const std::vector<ParameterSpec> none;
+  if (kind == "vm_host") return kVmHostSpecs;
+  if (kind == "switched_cluster") return kSwitchedClusterSpecs;
   return none;
 }
 

@@ -43,6 +43,9 @@ struct PlatformModel {
 
 // Parameter names each kind requires, with their allowed ranges (documented in platforms/README.md).
 const std::vector<ParameterSpec>& parameter_specs(const std::string& kind);
+// The parts of parameter_specs: the costs every kind carries, and those of one kind alone.
+const std::vector<ParameterSpec>& cost_parameter_specs();
+const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);

@@ -1,23 +1,32 @@
 #include "progress_display.hpp"
 
-#include <cstdio>
 #include <unistd.h>
 
 namespace gisim {
 
-ProgressDisplay::ProgressDisplay(std::string what)
-    : what_(std::move(what)), terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+ProgressDisplay::ProgressDisplay(std::string what, std::FILE* out, double line_interval_s)
+    : what_(std::move(what)),
+      out_(out),
+      terminal_(isatty(fileno(out)) != 0),
+      line_interval_s_(line_interval_s),
+      start_(std::chrono::steady_clock::now()) {}
 
 void ProgressDisplay::update(std::size_t done, std::size_t total) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (!terminal_) {
+    const bool last = done >= total;
+    const bool due = last_line_s_ < 0 ? elapsed >= line_interval_s_ : elapsed - last_line_s_ >= line_interval_s_;
+    if (!last && !due) return;
+    last_line_s_ = elapsed;
+  }
   const double eta = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
-  std::fprintf(stderr, "%s%s %zu/%zu done, %.1f s wall elapsed, about %.1f s wall left%s", terminal_ ? "\r" : "",
+  std::fprintf(out_, "%s%s %zu/%zu done, %.1f s wall elapsed, about %.1f s wall left%s", terminal_ ? "\r" : "",
                what_.c_str(), done, total, elapsed, eta, terminal_ ? "   " : "\n");
-  std::fflush(stderr);
+  std::fflush(out_);
 }
 
 void ProgressDisplay::finish() {
-  if (terminal_) std::fprintf(stderr, "\n");
+  if (terminal_) std::fprintf(out_, "\n");
 }
 
 }  // namespace gisim

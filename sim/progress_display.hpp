@@ -1,21 +1,26 @@
 #pragma once
-// Progress of a sweep on stderr: an updating line on a terminal, one line per step otherwise.
-// Times shown are wall-clock seconds.
+// Progress of a sweep on stderr: an updating line on a terminal; elsewhere (a log, a pipe, CI) a
+// line at most every few seconds and the last one, not one per step. Times shown are wall-clock seconds.
 #include <chrono>
+#include <cstdio>
 #include <string>
 
 namespace gisim {
 
 class ProgressDisplay {
  public:
-  explicit ProgressDisplay(std::string what);
+  // `line_interval_s`: off a terminal, the least wall time between two lines (the last always prints).
+  explicit ProgressDisplay(std::string what, std::FILE* out = stderr, double line_interval_s = 5.0);
   void update(std::size_t done, std::size_t total);
   void finish();
 
  private:
   std::string what_;
+  std::FILE* out_;
   bool terminal_;
+  double line_interval_s_;
   std::chrono::steady_clock::time_point start_;
+  double last_line_s_ = -1.0;  // elapsed wall seconds at the last line off a terminal; none yet
 };
 
 }  // namespace gisim

@@ -121,7 +121,7 @@ Scenario load_scenario(const std::string& path) {
     compare->finish();
   }
   s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
-                                          : resolve_relative_to(path, "../results/runs/" + s.name);
+                                          : "results/runs/" + s.name;  // under the current folder
   s.input_files.insert(s.input_files.end(), {path, platform_file, s.compare_table5, s.compare_table6});
   check_result_folder(s.output_directory, s.input_files, path + ": output");
   root.finish();

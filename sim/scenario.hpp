@@ -14,7 +14,8 @@
 //   "sweep": { "machines": [1, 2, ...] | {"from": 1, "to": 8, "step": 1},
 //              "photons":  [1000, ...]  | {"from": 1000, "to": 20000, "step": 1000} },
 //   "compare": { "table5_fps": "paper/table5_fps.csv", "table6_ms": "paper/table6_ms.csv" },  optional
-//   "output": "../results/runs/paper_vm_sweep" optional, relative to this file
+//   "output": "../results/runs/paper_vm_sweep" optional, relative to this file (default:
+//             results/runs/<name> under the current folder, so an installed scenario runs anywhere)
 // }
 #include "platform_model.hpp"
 #include "run_plan.hpp"

@@ -52,14 +52,15 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
     md << side_by_side_markdown(*paper, simulated, title + ", bounce depth " + std::to_string(scenario.cycle.bounce_limit),
                                 decimals);
   };
+  const std::string clock = backend == Backend::Smpi ? " (simulated clock)" : " (wall clock)";
   if (!scenario.compare_table5.empty()) {
-    compare(scenario.compare_table5, TableMetric::Fps, "Table 5: frames per second (simulated clock)", 2, r.paper_fps,
+    compare(scenario.compare_table5, TableMetric::Fps, "Table 5: frames per second" + clock, 2, r.paper_fps,
             r.simulated_fps);
     md << "\n";
   }
   if (!scenario.compare_table6.empty())
-    compare(scenario.compare_table6, TableMetric::MeanMs, "Table 6: mean time per frame, ms (simulated clock)", 0,
-            r.paper_ms, r.simulated_ms);
+    compare(scenario.compare_table6, TableMetric::MeanMs, "Table 6: mean time per frame, ms" + clock, 0, r.paper_ms,
+            r.simulated_ms);
   r.comparison_markdown = md.str();
   return r;
 }

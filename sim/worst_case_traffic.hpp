@@ -9,7 +9,8 @@ namespace gisim {
 // remainder going to the first slaves.
 std::int64_t photons_for_slave(std::int64_t photons, int machines, int slave);
 
-// Expected Fig. 5 arithmetic for one frame (used by tests and by the conservation check).
+// Expected Fig. 5 arithmetic for one frame: the tests check the simulated frames' messages and
+// elements against it.
 struct WorstCaseTraffic {
   std::uint64_t master_messages_sent;
   std::uint64_t master_messages_received;

@@ -4,14 +4,28 @@ include(Catch)
 add_library(gisim_catch_main OBJECT catch_main.cpp)
 target_link_libraries(gisim_catch_main PUBLIC Catch2::Catch2)
 
-# gisim_test(<name> SOURCES <files...> LIBS <targets...>)
+# Every entry must run something: an entry whose name matches no test case fails (NoTests, exit 2);
+# a test case that checks nothing fails too (NoAssertions, set in catch_main.cpp).
+set(GISIM_CATCH_ARGS --warn NoTests)
+
+# gisim_test(<name> [HAS_SLOW] SOURCES <files...> LIBS <targets...>)
+# HAS_SLOW: its test cases tagged [slow] get the ctest label "slow" (./test.sh leaves them out,
+# ./test.sh --slow runs them, CI runs both).
 function(gisim_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "HAS_SLOW" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:gisim_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 gisim_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+  if(T_HAS_SLOW)
+    catch_discover_tests(${name} TEST_SPEC "~[slow]" TEST_PREFIX "${name}:" EXTRA_ARGS ${GISIM_CATCH_ARGS}
+                         PROPERTIES TIMEOUT 600)
+    catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}:" EXTRA_ARGS ${GISIM_CATCH_ARGS}
+                         PROPERTIES TIMEOUT 1200 LABELS slow)
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS ${GISIM_CATCH_ARGS} PROPERTIES TIMEOUT 600)
+  endif()
+  set_property(GLOBAL APPEND PROPERTY GISIM_CATCH_TEST_EXECUTABLES ${name})
 endfunction()
 
 gisim_test(test_core_json SOURCES core/test_json_reader.cpp LIBS gisim_core)
@@ -40,6 +54,12 @@ if(GISIM_HAVE_CUDA)
   target_compile_options(kd_walk_device_compile PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()
 
+# Tests that launch the frame-cycle programs themselves find them beside the test executable, as
+# gisim does (sim/install_paths.hpp).
+foreach(program gisim_cycle_smpi.so gisim_cycle_mpich)
+  file(CREATE_LINK ${PROJECT_BINARY_DIR}/sim/${program} ${CMAKE_CURRENT_BINARY_DIR}/${program} SYMBOLIC)
+endforeach()
+
 add_library(gisim_sim_test_support STATIC sim/sim_test_support.cpp)
 target_link_libraries(gisim_sim_test_support PUBLIC gisim_frontend)
 target_compile_definitions(gisim_sim_test_support PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -48,15 +68,25 @@ target_include_directories(gisim_sim_test_support PUBLIC sim)
 
 gisim_test(test_sim_worst_case SOURCES sim/test_worst_case_cycle.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_input SOURCES sim/test_scenario_input.cpp LIBS gisim_sim_test_support)
-gisim_test(test_sim_determinism SOURCES sim/test_determinism.cpp LIBS gisim_sim_test_support)
+# Runs a shipped scenario through the gisim binary and compares with tests/golden/ (Catch2 checks).
+add_library(gisim_shipped_scenario_check STATIC sim/shipped_scenario_check.cpp)
+target_link_libraries(gisim_shipped_scenario_check PUBLIC gisim_sim_test_support Catch2::Catch2 PRIVATE gisim_warnings)
+gisim_test(test_sim_determinism HAS_SLOW SOURCES sim/test_determinism.cpp LIBS gisim_shipped_scenario_check)
 if(TARGET gisim_cycle_mpich)
   gisim_test(test_sim_mpich SOURCES sim/test_mpich.cpp LIBS gisim_sim_test_support)
   add_dependencies(test_sim_mpich gisim_cycle_mpich)
 endif()
-foreach(t test_sim_worst_case test_sim_input test_sim_determinism)
+gisim_test(test_sim_progress_display SOURCES sim/test_progress_display.cpp LIBS gisim_frontend)
+gisim_test(test_sim_command_line SOURCES sim/test_command_line.cpp LIBS gisim_sim_test_support)
+target_compile_definitions(test_sim_command_line PRIVATE GISIM_PROJECT_VERSION="${PROJECT_VERSION}")
+if(TARGET gisim_cycle_mpich)
+  add_dependencies(test_sim_command_line gisim_cycle_mpich)
+endif()
+foreach(t test_sim_worst_case test_sim_input test_sim_determinism test_sim_command_line)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
-gisim_test(test_sim_shipped_scenarios SOURCES sim/test_shipped_scenarios.cpp LIBS gisim_sim_test_support)
+gisim_test(test_docs SOURCES sim/test_docs.cpp LIBS gisim_shipped_scenario_check)
+gisim_test(test_sim_shipped_scenarios HAS_SLOW SOURCES sim/test_shipped_scenarios.cpp LIBS gisim_shipped_scenario_check)
 add_dependencies(test_sim_shipped_scenarios gisim gisim_cycle_smpi)
 gisim_test(test_sim_physical SOURCES sim/test_physical_cycle.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_physical gisim_cycle_smpi)
@@ -67,3 +97,21 @@ gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transpo
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.
 add_subdirectory(kernels)
+
+# The harness checks itself: an entry that matches no test case must fail, and every test case
+# Catch2 lists must be exactly one ctest entry (a ';' in a name once made entries that ran nothing).
+add_test(NAME harness:an_entry_matching_no_test_case_fails
+         COMMAND test_core_json "no test case has this name" ${GISIM_CATCH_ARGS})
+set_tests_properties(harness:an_entry_matching_no_test_case_fails PROPERTIES WILL_FAIL TRUE)
+get_property(gisim_catch_executables GLOBAL PROPERTY GISIM_CATCH_TEST_EXECUTABLES)
+set(gisim_catch_executable_files)
+foreach(t ${gisim_catch_executables})
+  list(APPEND gisim_catch_executable_files "${t}=$<TARGET_FILE:${t}>")
+endforeach()
+add_test(NAME harness:ctest_runs_each_catch2_test_case_once
+         COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 "-DEXECUTABLES=${gisim_catch_executable_files}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_discovery.cmake)
+add_test(NAME install:the_installed_gisim_runs_the_default_job_from_another_folder
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check)

@@ -1,2 +1,13 @@
-#define CATCH_CONFIG_MAIN
+// Catch2's main for every test executable, with one default changed: a test case that checks
+// nothing fails (NoAssertions), so no ctest entry can pass without asserting. ctest adds
+// --warn NoTests (tests/CMakeLists.txt): an entry whose name matches no test case fails too.
+// (Catch2 v2 takes one --warn on the command line, hence this one here.)
+#define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
+
+int main(int argc, char* argv[]) {
+  Catch::Session session;
+  session.configData().warnings = Catch::WarnAbout::NoAssertions;
+  if (const int status = session.applyCommandLine(argc, argv)) return status;
+  return session.run();
+}

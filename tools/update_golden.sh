@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# Rewrites tests/golden/<scenario>.cells.csv from the current build. Only after an intended model
-# change: the commit must say what changed and why.
+# Rewrites the expected outputs of the shipped scenarios, tests/golden/{corner_cells,full_sweep}/
+# <scenario>.{cells,physical_cells}.csv, from the current build, by running the very tests that
+# compare them (GISIM_UPDATE_GOLDEN=1 makes them write instead of compare). Only after an intended
+# model change: the commit must say what changed and why.
+#   tools/update_golden.sh [BUILD_DIR]    (default build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tmp=$(mktemp -d)
-for f in scenarios/*.json; do
-  name=$(basename "$f" .json)
-  ./build/sim/gisim run "$f" --output "$tmp/$name" > /dev/null 2>&1
-  cp "$tmp/$name/cells.csv" "tests/golden/$name.cells.csv"
-  echo "updated tests/golden/$name.cells.csv"
-done
-rm -rf "$tmp"
+build=${1:-build}
+GISIM_UPDATE_GOLDEN=1 ctest --test-dir "$build" -R '^test_sim_shipped_scenarios:shipped scenario' -j"$(nproc)" \
+  --output-on-failure
+git status --short tests/golden

@@ -36,6 +36,18 @@ TEST_CASE("strict reader names file, key path and allowed range") {
         std::string::npos);
 }
 
+TEST_CASE("an unknown key's error lists the allowed keys, read or optional") {
+  const json doc = json::parse(R"({"frames": 3, "framez": 4})");
+  JsonObjectReader root(doc, "s.json", "");
+  CHECK(root.integer("frames", 1, 10) == 3);
+  CHECK(root.string_or("label", "none") == "none");
+  const std::string e = error_of([&] { root.finish(); });
+  CHECK(e.find("s.json: framez: unknown key; allowed keys here: frames, label") != std::string::npos);
+  const json empty_doc = json::parse(R"({"x": 1})");
+  CHECK(error_of([&] { JsonObjectReader(empty_doc, "e.json", "").finish(); }).find("no key is allowed here") !=
+        std::string::npos);
+}
+
 TEST_CASE("strict reader accepts valid values and defaults") {
   const json doc = json::parse(R"({"a": 3, "b": 3.0, "c": true, "d": [1, 2]})");
   JsonObjectReader root(doc, "s.json", "");

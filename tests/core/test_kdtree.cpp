@@ -346,7 +346,7 @@ TEST_CASE("binning of a room with walls, in-plane triangles and spheres") {
   CHECK(p.report.straddling_references > 0);
 }
 
-TEST_CASE("ray starting inside a leaf gets that leaf; missing rays get no leaf") {
+TEST_CASE("ray starting inside a leaf gets that leaf, and missing rays get no leaf") {
   const Scene s = random_triangles(1000, 21);
   const Partition p = build_partition(s, 8);
   const KdTreeView v = p.view();

@@ -17,6 +17,7 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 get_filename_component(GISIM_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 set(GISIM_DEPS_INCLUDE "${GISIM_ROOT}/.gpu-deps/include" CACHE PATH "header-only dependencies")
 set(GISIM_HAVE_CUDA ON)
+set(GISIM_GPU_STANDALONE ON)
 
 add_library(gisim_warnings INTERFACE)
 add_library(nlohmann_json INTERFACE)

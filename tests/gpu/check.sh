@@ -11,7 +11,8 @@
 # 4. runs bench_kernels: photons emitted / binned / bounced per second and LBVH build rate on the
 #    Cornell box with spheres and a 1M-triangle sphere, GPU and CPU twin (one core) and plain core in
 #    the same run; writes FIGURES.json (device, date, wall clock, units) and, through
-#    gisim_calibrate_device, the device model FIGURES_device_model.json beside it.
+#    `gisim calibrate-device` (gisim_calibrate_device in the standalone build), the device model
+#    FIGURES_device_model.json beside it.
 # Exit status: 0 all passed (or no GPU), 1 build failed, 2 GPU tests failed, 3 no nvcc, 4 bench failed.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -38,8 +39,10 @@ bdir=build-gpu
 if cmake -S . -B "$bdir" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release -DGISIM_WITH_CUDA=ON \
      -DCMAKE_CUDA_ARCHITECTURES=90 > /tmp/gisim_gpu_configure.log 2>&1 \
    && grep -q '^CMAKE_CUDA_COMPILER:.*nvcc' "$bdir/CMakeCache.txt" \
-   && cmake --build "$bdir" -j "$jobs" --target test_kernels_gpu bench_kernels gisim_calibrate_device gisim_kernels_info; then
+   && cmake --build "$bdir" -j "$jobs" --target test_kernels_gpu bench_kernels gisim; then
   say "built the full project's kernels targets in $bdir"
+  kernels_info() { "$bdir/sim/gisim" kernels-info "$@"; }
+  calibrate_device() { "$bdir/sim/gisim" calibrate-device "$1" --out "$2" --source "$3"; }
 else
   tail -5 /tmp/gisim_gpu_configure.log
   say "full configure/build not possible here; building core + kernels standalone (tests/gpu/CMakeLists.txt)"
@@ -49,11 +52,13 @@ else
     || { say "standalone configure failed"; exit 1; }
   cmake --build "$bdir" -j "$jobs" --target test_kernels_gpu bench_kernels gisim_calibrate_device gisim_kernels_info \
     || { say "standalone build failed"; exit 1; }
+  info=$(find "$bdir" -name gisim_kernels_info -type f -perm -u+x | head -1)
+  calib=$(find "$bdir" -name gisim_calibrate_device -type f -perm -u+x | head -1)
+  kernels_info() { "$info" "$@"; }
+  calibrate_device() { "$calib" "$@"; }
 fi
-info=$(find "$bdir" -name gisim_kernels_info -type f -perm -u+x | head -1)
 bench=$(find "$bdir" -name bench_kernels -type f -perm -u+x | head -1)
-calib=$(find "$bdir" -name gisim_calibrate_device -type f -perm -u+x | head -1)
-"$info" auto || true
+kernels_info auto || true
 
 say "GPU tests (ctest -L gpu)"
 ctest --test-dir "$bdir" -L gpu --output-on-failure --timeout 300
@@ -66,7 +71,7 @@ mkdir -p "$(dirname "$out")"
 bench_rc=$?
 if [ $bench_rc -ne 0 ]; then say "bench_kernels FAILED (status $bench_rc)"; exit 4; fi
 model="${out%.json}_device_model.json"
-"$calib" "$out" "$model" gpu && say "device model -> $model"
+calibrate_device "$out" "$model" gpu && say "device model -> $model"
 say "done in $(( $(date +%s) - t0 ))s"
 [ $tests_rc -eq 0 ] || exit 2
 exit 0

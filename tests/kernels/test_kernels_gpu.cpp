@@ -85,7 +85,7 @@ TEST_CASE("gpu binning: same leaf ids and node counts as the twin, entry distanc
   }
 }
 
-TEST_CASE("gpu bounce: first interaction identical to the twin; full paths agree for almost all photons", "[bounce]") {
+TEST_CASE("gpu bounce: first interaction identical to the twin, and full paths agree for almost all photons", "[bounce]") {
   const Scene s = cornell_scene();
   const auto materials = flatten_materials(s.materials);
   const SceneView sv{geometry_view(s), materials.data(), static_cast<std::uint32_t>(materials.size())};

@@ -20,7 +20,7 @@ TEST_CASE("device: parse_device accepts cuda, cpu, auto and names the choices ot
   CHECK_THROWS_AS(parse_device(""), std::invalid_argument);
 }
 
-TEST_CASE("device: cpu is always the twin; without a usable GPU auto says why once and cuda fails clearly") {
+TEST_CASE("device: cpu is always the twin, and without a usable GPU auto says why once and cuda fails clearly") {
   std::string note = "stale";
   CHECK(select_backend(DeviceChoice::Cpu, &note) == Backend::CpuTwin);
   CHECK(note.empty());

@@ -1,62 +1,54 @@
-// Every shipped scenario is also a regression test (in the spirit of SimGrid's examples): its
-// per-cell summary must match the expected one in tests/golden/<name>.cells.csv.
+// Each shipped scenario on its corner cells (fewest and most slaves x fewest and most photons)
+// reproduces its expected cells.csv and physical_cells.csv in tests/golden/corner_cells/.
+// The full sweeps, as shipped, reproduce tests/golden/full_sweep/ (tag [slow], ctest label "slow":
+// CI runs them after the fast suite, `./test.sh --slow`).
 // Regenerate after an intended model change with tools/update_golden.sh, and say why in the commit.
 #include <catch2/catch.hpp>
 
+#include "shipped_scenario_check.hpp"
+
 #include "sim_test_support.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <sstream>
 
-using namespace gisim;
+using namespace gisim::test;
 
-namespace {
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::istringstream l(line);
-    std::string f;
-    while (std::getline(l, f, ',')) fields.push_back(f);
-    rows.push_back(fields);
-  }
-  return rows;
-}
-}  // namespace
+#define GISIM_CORNER_CELLS_TEST(name) \
+  TEST_CASE("shipped scenario " #name " on its corner cells") { check_shipped_scenario(#name, SweepExtent::CornerCells); }
+GISIM_SHIPPED_SCENARIOS(GISIM_CORNER_CELLS_TEST)
 
-TEST_CASE("each shipped scenario reproduces its expected summary") {
-  std::size_t scenarios = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenarios"))) {
-    if (entry.path().extension() != ".json") continue;
-    const std::string name = entry.path().stem().string();
-    INFO("scenario " << name);
-    const std::string golden = test::source_path("tests/golden/" + name + ".cells.csv");
-    REQUIRE(std::filesystem::exists(golden));
-    const std::string out = test::scratch_directory("golden_" + name);
-    const auto r = test::run_command(test::gisim_binary() + " run " + entry.path().string() + " --output " + out + "/run");
-    INFO(r.output);
-    REQUIRE(r.exit_code == 0);
-    const auto expected = csv_rows(test::read_file(golden));
-    const auto actual = csv_rows(test::read_file(out + "/run/cells.csv"));
-    REQUIRE(actual.size() == expected.size());
-    for (std::size_t i = 0; i < expected.size(); ++i) {
-      REQUIRE(actual[i].size() == expected[i].size());
-      for (std::size_t j = 0; j < expected[i].size(); ++j) {
-        INFO("row " << i << " column " << expected[0][j]);
-        char* end = nullptr;
-        const double e = std::strtod(expected[i][j].c_str(), &end);
-        if (i > 0 && end && *end == '\0') {
-          // Simulated times are deterministic; 1e-9 relative absorbs only the CSV's 9 printed digits.
-          CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(1e-8));
-        } else {
-          CHECK(actual[i][j] == expected[i][j]);
-        }
-      }
+#define GISIM_FULL_SWEEP_TEST(name) \
+  TEST_CASE("shipped scenario " #name ", full sweep", "[slow]") { check_shipped_scenario(#name, SweepExtent::FullSweep); }
+GISIM_SHIPPED_SCENARIOS(GISIM_FULL_SWEEP_TEST)
+
+TEST_CASE("every shipped scenario has its entries and its expected outputs") {
+#define GISIM_NAME_STRING(name) #name,
+  const std::vector<std::string> tested{GISIM_SHIPPED_SCENARIOS(GISIM_NAME_STRING)};
+  CHECK(shipped_scenario_names() == tested);
+  for (const auto& name : shipped_scenario_names())
+    for (auto extent : {SweepExtent::CornerCells, SweepExtent::FullSweep}) {
+      INFO(name);
+      CHECK(std::filesystem::exists(golden_directory(extent) + "/" + name + ".cells.csv"));
     }
-    ++scenarios;
-  }
-  CHECK(scenarios >= 2);
+}
+
+TEST_CASE("each corner cell's expected row is the full sweep's row for that cell") {
+  // Cells are independent, so the fast suite's expectations are the slow suite's, cell for cell.
+  for (const auto& name : shipped_scenario_names())
+    for (const std::string file : {".cells.csv", ".physical_cells.csv"}) {
+      const std::string corner = golden_directory(SweepExtent::CornerCells) + "/" + name + file;
+      if (!std::filesystem::exists(corner)) continue;
+      INFO(corner);
+      std::istringstream corner_rows(read_file(corner));
+      const std::string full = read_file(golden_directory(SweepExtent::FullSweep) + "/" + name + file);
+      std::string row;
+      std::size_t rows = 0;
+      while (std::getline(corner_rows, row)) {
+        INFO(row);
+        CHECK(full.find(row + "\n") != std::string::npos);
+        ++rows;
+      }
+      CHECK(rows >= 2);
+    }
 }

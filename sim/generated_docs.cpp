@@ -1,0 +1,68 @@
+#include "generated_docs.hpp"
+
+#include "json_reader.hpp"
+#include "platform_model.hpp"
+
+#include <sstream>
+
+namespace gisim {
+
+namespace {
+
+constexpr const char* kBegin = "<!-- generated: ";
+constexpr const char* kEnd = "<!-- end generated -->";
+
+std::string range_text(double lo, double hi) {
+  std::ostringstream s;
+  s << "[" << lo << ", " << hi << "]";
+  return s.str();
+}
+
+std::string parameter_table(const std::vector<ParameterSpec>& specs) {
+  std::ostringstream s;
+  s << "| parameter | unit | range | meaning |\n|---|---|---|---|\n";
+  for (const auto& p : specs)
+    s << "| `" << p.name << "` | " << p.unit << " | " << range_text(p.lo, p.hi) << " | " << p.meaning << " |\n";
+  return s.str();
+}
+
+}  // namespace
+
+std::string generated_block(const std::string& name) {
+  if (name == "platform costs") return parameter_table(cost_parameter_specs());
+  const std::string prefix = "platform ";
+  if (name.rfind(prefix, 0) == 0) {
+    const auto& specs = kind_parameter_specs(name.substr(prefix.size()));
+    if (!specs.empty()) return parameter_table(specs);
+  }
+  throw InputError("no generated table is called \"" + name +
+                   "\"; allowed: \"platform costs\", \"platform vm_host\", \"platform switched_cluster\"");
+}
+
+std::string with_generated_blocks(const std::string& text, const std::string& file) {
+  std::string out;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t begin = text.find(kBegin, at);
+    if (begin == std::string::npos) break;
+    const std::size_t name_start = begin + std::string(kBegin).size();
+    const std::size_t line_end = text.find('\n', begin);
+    const std::size_t end = text.find(kEnd, begin);
+    if (line_end == std::string::npos || end == std::string::npos)
+      throw InputError(file + ": a generated block opened at byte " + std::to_string(begin) + " has no \"" + kEnd + "\"");
+    // The name runs to " (" (the hint on how to regenerate) or to " -->".
+    std::size_t name_end = text.find(" (", name_start);
+    if (name_end == std::string::npos || name_end > line_end) name_end = text.find(" -->", name_start);
+    const std::string name = text.substr(name_start, name_end - name_start);
+    out += text.substr(at, line_end + 1 - at);
+    try {
+      out += generated_block(name);
+    } catch (const InputError& e) {
+      throw InputError(file + ": " + e.what());
+    }
+    at = end;
+  }
+  return out + text.substr(at);
+}
+
+}  // namespace gisim

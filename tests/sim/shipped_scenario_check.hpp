@@ -1,0 +1,35 @@
+#pragma once
+// Every shipped scenario is also a regression test (SimGrid's examples ship their expected output):
+// run it through the gisim binary and compare its result files with tests/golden/.
+//   corner cells: the fewest and most slaves x the fewest and most photons (fast suite);
+//   full sweep:   every cell, as shipped (ctest label "slow").
+// GISIM_UPDATE_GOLDEN=1 writes the expected files instead (tools/update_golden.sh).
+#include <string>
+#include <vector>
+
+// The shipped scenarios, one ctest entry each (so ctest -j runs them side by side); a test checks
+// that this list is exactly scenarios/*.json.
+#define GISIM_SHIPPED_SCENARIOS(X)                                                                    \
+  X(paper_gigabit_sweep) X(paper_vm_sweep) X(physical_big_scene_gigabit) X(physical_cornell_gigabit) \
+  X(physical_cornell_spheres_gigabit) X(physical_cornell_spheres_vm) X(physical_cornell_vm)          \
+  X(physical_specular_room_gigabit) X(physical_specular_room_vm)
+
+namespace gisim::test {
+
+enum class SweepExtent { CornerCells, FullSweep };
+
+// The stems of scenarios/*.json, sorted.
+std::vector<std::string> shipped_scenario_names();
+
+// tests/golden/corner_cells/ or tests/golden/full_sweep/.
+std::string golden_directory(SweepExtent extent);
+
+// Writes the corner-cell version of `scenario_file` to `out_file` (no comparison with the paper,
+// no output key; paths made absolute so it runs from anywhere).
+void write_corner_cell_scenario(const std::string& scenario_file, const std::string& out_file);
+
+// Runs scenario `name` at `extent` in a scratch folder and checks (Catch2 assertions) that
+// cells.csv and, for physical traffic, physical_cells.csv match the expected files.
+void check_shipped_scenario(const std::string& name, SweepExtent extent);
+
+}  // namespace gisim::test

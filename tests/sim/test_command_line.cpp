@@ -1,0 +1,90 @@
+// The gisim command line: --version from project(VERSION), the subcommands, and one exit status per
+// class (README.md): 0 done, 1 the run failed, 2 bad input, 64 usage error.
+#include <catch2/catch.hpp>
+
+#include "sim_test_support.hpp"
+
+#include <filesystem>
+
+using namespace gisim;
+
+namespace {
+
+test::CommandResult run_gisim(const std::string& arguments) { return test::run_command(test::gisim_binary() + " " + arguments); }
+
+}  // namespace
+
+TEST_CASE("gisim --version prints the project version") {
+  const auto r = run_gisim("--version");
+  CHECK(r.exit_code == 0);
+  CHECK(r.output == "gisim " GISIM_PROJECT_VERSION "\n");
+}
+
+TEST_CASE("usage errors exit 64 and say what is wrong") {
+  for (const char* arguments : {"", "frobnicate", "run --backend nowhere x.json", "validate", "run x.json --no-such-option",
+                                "kernels-info tpu", "calibrate --iterations 0"}) {
+    INFO("gisim " << arguments);
+    const auto r = run_gisim(arguments);
+    CHECK(r.exit_code == 64);
+    CHECK_FALSE(r.output.empty());
+  }
+  CHECK(run_gisim("--help").exit_code == 0);
+  CHECK(run_gisim("run --help").exit_code == 0);
+}
+
+TEST_CASE("bad input exits 2 naming the file") {
+  const std::string dir = test::scratch_directory("exit_bad_input");
+  test::write_file(dir + "/malformed.json", "{\"name\": ");
+  for (const std::string& file : {dir + "/malformed.json", dir + "/missing.json"})
+    for (const char* command : {"validate ", "run "}) {
+      INFO(command << file);
+      const auto r = run_gisim(command + file);
+      CHECK(r.exit_code == 2);
+      CHECK(r.output.find(file) != std::string::npos);
+    }
+  const auto r = run_gisim("calibrate-device " + dir + "/missing.json --out " + dir + "/model.json");
+  CHECK(r.exit_code == 2);
+}
+
+TEST_CASE("a run that fails once started exits 1") {
+  const std::string dir = test::scratch_directory("exit_run_failed");
+  const auto r = test::run_command("GISIM_CYCLE_SMPI=" + dir + "/no_such_program.so " + test::gisim_binary() + " run " +
+                                   test::source_path("scenarios/paper_vm_sweep.json") + " --output " + dir + "/run");
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("no_such_program.so") != std::string::npos);
+}
+
+TEST_CASE("gisim kernels-info says which back end a device choice picks") {
+  const auto cpu = run_gisim("kernels-info cpu");
+  CHECK(cpu.exit_code == 0);
+  CHECK(cpu.output.find("device \"cpu\" selects: cpu-twin") != std::string::npos);
+  const auto automatic = run_gisim("kernels-info");
+  CHECK(automatic.exit_code == 0);
+  CHECK(automatic.output.find("device \"auto\" selects: ") != std::string::npos);
+  // "cuda" either finds a usable device or fails as a run failure, saying why.
+  const auto cuda = run_gisim("kernels-info cuda");
+  if (automatic.output.find("selects: cuda") != std::string::npos)
+    CHECK(cuda.exit_code == 0);
+  else
+    CHECK(cuda.exit_code == 1);
+}
+
+TEST_CASE("the comparison with the paper names the clock of the backend that ran") {
+  const std::string dir = test::scratch_directory("comparison_clock");
+  test::write_file(dir + "/table6.csv", "photons,machines_1\n1000,10\n");
+  test::write_file(dir + "/scenario.json", R"({"name": "clock_label", "platform": ")" +
+                                               test::source_path("platforms/vm_alpha_calibrated.json") + R"(",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 1},
+    "sweep": {"machines": [1], "photons": [1000]}, "compare": {"table6_ms": "table6.csv"}})");
+  for (const auto& [backend, clock] : {std::pair{"smpi", "(simulated clock)"}, std::pair{"mpich", "(wall clock)"}}) {
+    INFO(backend);
+    if (std::string(backend) == "mpich" && !std::filesystem::exists(std::string(GISIM_BINARY_DIR) + "/sim/gisim_cycle_mpich"))
+      continue;  // built without MPICH
+    const std::string out = dir + "/" + backend;
+    const auto r = run_gisim(std::string("run ") + dir + "/scenario.json --backend " + backend + " --output " + out);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string md = test::read_file(out + "/comparison.md");
+    CHECK(md.find(std::string("Table 6: mean time per frame, ms ") + clock) != std::string::npos);
+  }
+}

@@ -1,0 +1,42 @@
+// Off a terminal the progress display writes a line every few seconds and the last one, not one
+// line per cell (a 160-cell sweep in a CI log was 160 lines).
+#include <catch2/catch.hpp>
+
+#include "progress_display.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace {
+
+std::string lines_written(double line_interval_s, std::size_t steps) {
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  gisim::ProgressDisplay display("cells", f, line_interval_s);
+  for (std::size_t i = 1; i <= steps; ++i) display.update(i, steps);
+  display.finish();
+  std::rewind(f);
+  std::string text;
+  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
+  std::fclose(f);
+  return text;
+}
+
+std::size_t count_lines(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("off a terminal a fast sweep writes only its last progress line") {
+  const std::string text = lines_written(5.0, 160);
+  CHECK(count_lines(text) == 1);
+  CHECK(text.find("cells 160/160 done") == 0);
+  CHECK(text.find("s wall elapsed") != std::string::npos);
+}
+
+TEST_CASE("off a terminal with no interval every step writes a line") {
+  CHECK(count_lines(lines_written(0.0, 160)) == 160);
+}
