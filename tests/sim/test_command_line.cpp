@@ -88,3 +88,17 @@ TEST_CASE("the comparison with the paper names the clock of the backend that ran
     CHECK(md.find(std::string("Table 6: mean time per frame, ms ") + clock) != std::string::npos);
   }
 }
+
+TEST_CASE("gisim calibrate writes under results/runs of the current folder, never over the committed model", "[slow]") {
+  const std::string dir = test::scratch_directory("calibrate_default_out");
+  const std::string committed = test::source_path("platforms/vm_alpha_calibrated.json");
+  const std::string before = test::read_file(committed);
+  const auto r = test::run_command("cd " + dir + " && " + test::gisim_binary() +
+                                   " calibrate --fit bridge_latency --iterations 1 --polish-median 0");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string model = test::read_file(dir + "/results/runs/calibration/vm_alpha_calibrated.json");
+  CHECK(model.find("prior 5e-05 from vm_alpha.json") != std::string::npos);  // not "prior 0.000050"
+  CHECK(std::filesystem::exists(dir + "/results/runs/calibration/vm_alpha_fit.md"));
+  CHECK(test::read_file(committed) == before);
+}
