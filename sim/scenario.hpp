@@ -15,7 +15,8 @@
 //              "photons":  [1000, ...]  | {"from": 1000, "to": 20000, "step": 1000} },
 //   "compare": { "table5_fps": "paper/table5_fps.csv", "table6_ms": "paper/table6_ms.csv" },  optional
 //   physical only, optional: "accuracy": {...}, "outputs": {...} (accuracy_spec.hpp)
-//   "output": "../results/runs/paper_vm_sweep" optional, relative to this file
+//   "output": "../results/runs/paper_vm_sweep" optional, relative to this file (default:
+//             results/runs/<name> under the current folder, so an installed scenario runs anywhere)
 // }
 #include "accuracy_spec.hpp"
 #include "platform_model.hpp"
