@@ -4,6 +4,7 @@
 #include "platform_model.hpp"
 
 #include <sstream>
+#include <string>
 
 namespace gisim {
 
@@ -12,11 +13,18 @@ namespace {
 constexpr const char* kBegin = "<!-- generated: ";
 constexpr const char* kEnd = "<!-- end generated -->";
 
-std::string range_text(double lo, double hi) {
+// As the stream prints it (1e+12), unless that loses the value: 2147483647, not 2.14748e+09.
+std::string bound_text(double v) {
   std::ostringstream s;
-  s << "[" << lo << ", " << hi << "]";
-  return s.str();
+  s << v;
+  if (std::stod(s.str()) == v) return s.str();
+  std::ostringstream exact;
+  exact.precision(17);
+  exact << v;
+  return exact.str();
 }
+
+std::string range_text(double lo, double hi) { return "[" + bound_text(lo) + ", " + bound_text(hi) + "]"; }
 
 std::string parameter_table(const std::vector<ParameterSpec>& specs) {
   std::ostringstream s;

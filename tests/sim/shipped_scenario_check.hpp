@@ -10,6 +10,8 @@
 // The shipped scenarios, one ctest entry each (so ctest -j runs them side by side); a test checks
 // that this list is exactly scenarios/*.json.
 #define GISIM_SHIPPED_SCENARIOS(X)                                                                    \
+  X(analytic_area_light) X(analytic_caustic) X(analytic_glass_slab) X(analytic_mirror_ceiling)       \
+  X(analytic_point_plane) X(analytic_sphere_furnace)                                                 \
   X(paper_gigabit_sweep) X(paper_vm_sweep) X(physical_big_scene_gigabit) X(physical_cornell_gigabit) \
   X(physical_cornell_spheres_gigabit) X(physical_cornell_spheres_vm) X(physical_cornell_vm)          \
   X(physical_specular_room_gigabit) X(physical_specular_room_vm)
