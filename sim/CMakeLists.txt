@@ -43,15 +43,21 @@ add_library(gisim_frontend STATIC
   paper_table.cpp
   photon_map_file.cpp
   platform_model.cpp
+  process_memory.cpp
   progress_display.cpp
   result_folder.cpp
   run_plan.cpp
+  run_status.cpp
+  scaling_analysis.cpp
+  scaling_plot.cpp
   scenario.cpp
   scenario_run.cpp
+  smpi_options.cpp
+  sweep_shard.cpp
   worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings)
+target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL)
 target_compile_definitions(gisim_frontend PRIVATE
   GISIM_CYCLE_SMPI_PATH="$<TARGET_FILE:gisim_cycle_smpi>"
   GISIM_CYCLE_MPICH_PATH="$<$<TARGET_EXISTS:gisim_cycle_mpich>:$<TARGET_FILE:gisim_cycle_mpich>>")

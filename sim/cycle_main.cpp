@@ -59,6 +59,7 @@ std::vector<gisim::FrameRecord> run_cell(const gisim::RunPlan& plan, int cell_in
   if (physical) physical_cycle = std::make_unique<gisim::PhysicalCycle>(plan, channel, cell.machines, cell.photons);
   std::vector<gisim::FrameRecord> records;
   const bool slave_has_work = rank > 0 && gisim::photons_for_slave(cell.photons, cell.machines, rank) > 0;
+  if (rank == 0) { std::printf("gisim-cell-start %d\n", cell_index); std::fflush(stdout); }  // front end's progress
   for (int frame = 0; frame < plan.cycle.frames; ++frame) {
     channel.reset_counters();
     if (physical_cycle) physical_cycle->reset_meter();
@@ -93,6 +94,7 @@ std::vector<gisim::FrameRecord> run_cell(const gisim::RunPlan& plan, int cell_in
       record.frame_s = frame_s;
       record.wall_s = wall_s;
       records.push_back(record);
+      std::printf("gisim-frame %d %d %.9g\n", cell_index, frame, MPI_Wtime()); std::fflush(stdout);  // progress
     }
   }
   if (physical_cycle && rank == 0 && !plan.physical.photon_map_directory.empty())

@@ -5,8 +5,11 @@
 #include "json_reader.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
+#include "run_status.hpp"
 #include "scenario.hpp"
 #include "scenario_run.hpp"
+#include "smpi_options.hpp"
+#include "sweep_shard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -17,23 +20,56 @@
 
 namespace {
 
-int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
-                const std::string& slave_device) {
-  gisim::Scenario scenario = gisim::load_scenario(scenario_path);
-  if (!slave_device.empty()) {
+// The command line's --smpi-cfg options, checked; only the SMPI backend has smpirun options.
+gisim::SmpiOptions smpi_cfg_options(const std::vector<std::string>& texts, const std::string& backend) {
+  gisim::SmpiOptions out;
+  for (const auto& t : texts) out.push_back(gisim::parse_smpi_cfg(t, "--smpi-cfg"));
+  if (!out.empty() && backend != "smpi")
+    throw gisim::InputError("--smpi-cfg: smpirun options apply to --backend smpi only, not " + backend);
+  return out;
+}
+
+struct RunRequest {
+  std::string scenario_path, backend = "smpi", output, slave_device, shard;
+  std::vector<std::string> smpi_cfg;
+};
+
+int run_command(const RunRequest& q) {
+  gisim::Scenario scenario = gisim::load_scenario(q.scenario_path);
+  if (!q.slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
-      throw gisim::InputError("--slave-device: " + scenario_path + " runs worst-case traffic, which uses no device");
-    scenario.slave_device = gisim::kernels::load_device_model(slave_device);
+      throw gisim::InputError("--slave-device: " + q.scenario_path + " runs worst-case traffic, which uses no device");
+    scenario.slave_device = gisim::kernels::load_device_model(q.slave_device);
     scenario.physical.slave_device = gisim::device_costs(scenario.slave_device);
   }
-  const gisim::Backend backend = backend_name == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
-  const std::string out_dir = output.empty() ? scenario.output_directory : output;
-  if (!output.empty()) gisim::check_result_folder(out_dir, scenario.input_files, "--output");
+  const gisim::Backend backend = q.backend == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
+  gisim::LaunchOptions options;
+  options.smpi = smpi_cfg_options(q.smpi_cfg, q.backend);
+  const bool sharded = !q.shard.empty();
+  const gisim::ShardSpec shard = sharded ? gisim::parse_shard(q.shard, "--shard") : gisim::ShardSpec{};
+  const std::string out_dir = !q.output.empty() ? q.output
+                              : sharded         ? gisim::default_shard_directory(scenario, shard)
+                                                : scenario.output_directory;
+  if (!q.output.empty() || sharded) gisim::check_result_folder(out_dir, scenario.input_files, "--output");
   const std::string scratch = out_dir + ".work";
   gisim::make_gisim_folder(scratch);
-  gisim::ProgressDisplay display("gisim run " + scenario.name + ": cells");
-  const auto result = gisim::run_scenario(scenario, backend, scratch,
-                                          [&](std::size_t d, std::size_t t) { display.update(d, t); });
+  gisim::ProgressDisplay display("gisim run " + scenario.name);
+  std::fprintf(stderr, "gisim run %s: work folder %s (removed when the run completes)\n", scenario.name.c_str(),
+               scratch.c_str());
+  options.status = [&](const gisim::LaunchStatus& s) { display.note(gisim::status_line(s)); };
+  const gisim::ProgressCallback no_cell_progress;  // the status lines say it, with an ETA that excludes setup
+  if (sharded) {
+    const auto launch = gisim::run_shard(scenario, shard, backend, scratch, no_cell_progress, options);
+    display.finish();
+    gisim::write_shard_folder(scenario, shard, backend, launch, out_dir);
+    gisim::remove_gisim_folder(scratch);
+    std::printf("shard %d/%d: %zu cells x %d frames, %.2f s wall for the launch.\nShard folder: %s "
+                "(join all %d with gisim merge)\n",
+                shard.index, shard.count, gisim::shard_cells(scenario.run_plan().cells.size(), shard).size(),
+                scenario.cycle.frames, launch.wall_s, out_dir.c_str(), shard.count);
+    return 0;
+  }
+  const auto result = gisim::run_scenario(scenario, backend, scratch, no_cell_progress, options);
   display.finish();
   gisim::write_scenario_results(scenario, result, backend, out_dir);
   gisim::remove_gisim_folder(scratch);
@@ -47,8 +83,26 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   return 0;
 }
 
-int validate_command(const std::string& scenario_path) {
+int merge_command(const std::string& scenario_path, const std::vector<std::string>& shards, const std::string& output) {
+  const gisim::Scenario scenario = gisim::load_scenario(scenario_path);
+  const std::string out_dir = output.empty() ? scenario.output_directory : output;
+  if (!output.empty()) gisim::check_result_folder(out_dir, scenario.input_files, "--output");
+  for (const auto& dir : shards)
+    if (!gisim::is_gisim_folder(dir)) throw gisim::InputError(dir + ": not a shard folder gisim wrote (no " +
+                                                              std::string(gisim::kResultFolderMarker) + ")");
+  auto merged = gisim::merge_shard_folders(scenario, shards);
+  const auto result = gisim::summarise_scenario(scenario, std::move(merged.frames), merged.launch_wall_s,
+                                                std::move(merged.smpirun_cfg));
+  gisim::write_scenario_results(scenario, result, merged.backend, out_dir);
+  if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
+  std::printf("%zu cells from %zu shard folders.\nResults: %s\n", result.cells.size(), shards.size(), out_dir.c_str());
+  return 0;
+}
+
+int validate_command(const std::string& scenario_path, const RunRequest& q) {
   const gisim::Scenario s = gisim::load_scenario(scenario_path);
+  smpi_cfg_options(q.smpi_cfg, q.backend);
+  if (!q.shard.empty()) gisim::parse_shard(q.shard, "--shard");
   std::printf("%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
               "platform %s (%s, up to %d slaves)\n",
               scenario_path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(),
@@ -87,16 +141,30 @@ int main(int argc, char** argv) {
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
 
-  std::string scenario_path, backend = "smpi", output, slave_device;
+  std::string scenario_path;
+  RunRequest req;
   auto* run = app.add_subcommand("run", "Run a scenario (on SimGrid SMPI by default) and write its results");
-  run->add_option("SCENARIO", scenario_path, "scenario JSON file")->required();
-  run->add_option("--backend", backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
-      ->check(CLI::IsMember({"smpi", "mpich"}));
-  run->add_option("--output", output, "results folder (default: the scenario's \"output\")");
-  run->add_option("--slave-device", slave_device, "physical traffic: this device model for the slaves instead of the scenario's");
-
-  auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
+  run->add_option("SCENARIO", req.scenario_path, "scenario JSON file")->required();
+  for (auto* command : {run, app.add_subcommand("validate", "Check a scenario and its platform without running anything")}) {
+    command->add_option("--backend", req.backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
+        ->check(CLI::IsMember({"smpi", "mpich"}));
+    command->add_option("--smpi-cfg", req.smpi_cfg,
+                        "an smpirun option KEY:VALUE over the scenario's \"smpi\" (repeatable); settable keys:\n" +
+                            gisim::settable_smpi_keys());
+    command->add_option("--shard", req.shard, "run only shard I of N of the sweep's cells (I/N), into a shard folder");
+  }
+  auto* validate = app.get_subcommand("validate");
+  run->add_option("--output", req.output, "results folder (default: the scenario's \"output\")");
+  run->add_option("--slave-device", req.slave_device,
+                  "physical traffic: this device model for the slaves instead of the scenario's");
   validate->add_option("SCENARIO", scenario_path, "scenario JSON file")->required();
+
+  std::vector<std::string> shard_folders;
+  std::string merge_output;
+  auto* merge = app.add_subcommand("merge", "Join the shard folders of `gisim run --shard` into one run's results");
+  merge->add_option("SCENARIO", scenario_path, "the scenario the shards ran")->required();
+  merge->add_option("SHARDS", shard_folders, "every shard folder, in any order")->required();
+  merge->add_option("--output", merge_output, "results folder (default: the scenario's \"output\")");
 
   gisim::CalibrationOptions cal;
   cal.platform_file = std::string(GISIM_SOURCE_DIR) + "/platforms/vm_alpha.json";
@@ -129,8 +197,9 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device);
-    if (validate->parsed()) return validate_command(scenario_path);
+    if (run->parsed()) return run_command(req);
+    if (validate->parsed()) return validate_command(scenario_path, req);
+    if (merge->parsed()) return merge_command(scenario_path, shard_folders, merge_output);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {
       const auto model = gisim::kernels::calibrate_device(figures_path, device_out, device_source);
@@ -138,6 +207,9 @@ int main(int argc, char** argv) {
                   model.kind.c_str(), figures_path.c_str());
       return 0;
     }
+  } catch (const gisim::LaunchInterrupted& e) {
+    std::fprintf(stderr, "\ngisim: %s\n", e.what());
+    return 128 + e.signal_number;
   } catch (const gisim::InputError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return 2;

@@ -1,15 +1,23 @@
 #include "launcher.hpp"
 
 #include "json_reader.hpp"
+#include "process_memory.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <poll.h>
+#include <spawn.h>
 #include <sstream>
 #include <stdexcept>
+#include <sys/signalfd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace gisim {
 
@@ -41,8 +49,153 @@ std::string cycle_program_path(Backend backend) {
   return backend == Backend::Smpi ? GISIM_CYCLE_SMPI_PATH : GISIM_CYCLE_MPICH_PATH;
 }
 
+namespace {
+
+// Splits "key:value" as the platform model writes its own smpirun options.
+SmpiOption option_from_cfg(const std::string& cfg) {
+  const auto colon = cfg.find(':');
+  return {cfg.substr(0, colon), colon == std::string::npos ? "" : cfg.substr(colon + 1)};
+}
+
+// The frame-cycle program, started by `sh -c` in its own process group so that gisim can end it
+// and everything it started, with gisim's termination signals unblocked again in it.
+struct ChildProcess {
+  pid_t pid = -1;
+  int output_fd = -1;  // its stdout
+};
+
+ChildProcess start_child(const std::string& command) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("cannot create a pipe for: " + command);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
+  const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+  ChildProcess child;
+  const int error = posix_spawn(&child.pid, "/bin/sh", &actions, &attributes, const_cast<char* const*>(argv), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  close(fds[1]);
+  if (error != 0) {
+    close(fds[0]);
+    throw std::runtime_error("cannot start: " + command);
+  }
+  child.output_fd = fds[0];
+  return child;
+}
+
+// Blocks the termination signals while a launch runs and hands them to the read loop as a file
+// descriptor, so an interrupted run can end its simulation and say where its work folder is.
+class TerminationSignals {
+ public:
+  TerminationSignals() {
+    sigemptyset(&set_);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set_, s);
+    sigprocmask(SIG_BLOCK, &set_, &previous_);
+    fd_ = signalfd(-1, &set_, SFD_CLOEXEC);
+  }
+  ~TerminationSignals() {
+    if (fd_ >= 0) close(fd_);
+    sigprocmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  int fd() const { return fd_; }
+  int take() const {
+    signalfd_siginfo info{};
+    return read(fd_, &info, sizeof info) == ssize_t(sizeof info) ? int(info.ssi_signo) : 0;
+  }
+
+ private:
+  sigset_t set_, previous_;
+  int fd_ = -1;
+};
+
+// Reads the program's stdout line by line: progress lines update `status`, others are passed on.
+class OutputReader {
+ public:
+  OutputReader(const RunPlan& plan, Backend backend, const ProgressCallback& progress, const LaunchOptions& options,
+               std::chrono::steady_clock::time_point start)
+      : plan_(plan), progress_(progress), options_(options), start_(start) {
+    status_.simulated = backend == Backend::Smpi;
+    status_.cells_total = plan.cells.size();
+    status_.frames_total = plan.cells.size() * std::size_t(plan.cycle.frames);
+  }
+
+  void take(const char* data, std::size_t n) {
+    pending_.append(data, n);
+    for (std::size_t eol; (eol = pending_.find('\n')) != std::string::npos;) {
+      line(pending_.substr(0, eol + 1));
+      pending_.erase(0, eol + 1);
+    }
+  }
+  void report() {
+    if (!options_.status) return;
+    status_.wall_s = seconds_since_start();
+    status_.memory_bytes = process_tree_resident_bytes(getpid());
+    options_.status(status_);
+  }
+
+ private:
+  double seconds_since_start() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  void line(const std::string& text) {
+    std::size_t done = 0, total = 0;
+    int cell = 0, frame = 0;
+    double clock_s = 0;
+    if (std::sscanf(text.c_str(), "gisim-progress %zu %zu", &done, &total) == 2) {
+      status_.cells_done = done;
+      if (progress_) progress_(done, total);
+    } else if (std::sscanf(text.c_str(), "gisim-cell-start %d", &cell) == 1 && cell >= 0 &&
+               std::size_t(cell) < plan_.cells.size()) {
+      if (status_.setup_wall_s < 0) status_.setup_wall_s = seconds_since_start();
+      status_.cell = cell;
+      status_.cell_machines = plan_.cells[std::size_t(cell)].machines;
+      status_.cell_photons = plan_.cells[std::size_t(cell)].photons;
+      status_.cell_frames_done = 0;
+    } else if (std::sscanf(text.c_str(), "gisim-frame %d %d %lf", &cell, &frame, &clock_s) == 3) {
+      ++status_.frames_done;
+      status_.cell_frames_done = frame + 1;
+      status_.simulated_s = clock_s;
+      report();
+    } else {
+      std::fputs(text.c_str(), stdout);
+      std::fflush(stdout);
+    }
+  }
+
+  const RunPlan& plan_;
+  const ProgressCallback& progress_;
+  const LaunchOptions& options_;
+  std::chrono::steady_clock::time_point start_;
+  LaunchStatus status_;
+  std::string pending_;
+};
+
+// Ends the program's whole process group: politely first, then for good.
+void end_process_group(pid_t pid) {
+  kill(-pid, SIGTERM);
+  for (int i = 0; i < 50; ++i) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return;
+    usleep(100000);
+  }
+  kill(-pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+}
+
+}  // namespace
+
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
-                          Backend backend, const ProgressCallback& progress) {
+                          Backend backend, const ProgressCallback& progress, const LaunchOptions& options) {
   namespace fs = std::filesystem;
   fs::create_directories(work_directory);
   const std::string plan_path = work_directory + "/run_plan.json";
@@ -53,13 +206,17 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   const std::string program = cycle_program_path(backend);
   if (!fs::exists(program)) throw std::runtime_error(program + ": frame-cycle program not built (run tools/build.sh)");
 
+  LaunchResult result;
   std::ostringstream cmd;
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
+    for (const auto& c : g.smpirun_config) result.smpirun_cfg.push_back(option_from_cfg(c));
+    result.smpirun_cfg = merge_smpi_options(merge_smpi_options(result.smpirun_cfg, scale_smpi_defaults(platform)),
+                                            options.smpi);
     // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
     cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
         << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
-    for (const auto& c : g.smpirun_config) cmd << " --cfg=" << c;
+    for (const auto& c : result.smpirun_cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
     cmd << " --log=root.thres:warning " << shell_quote(program);
   } else {
     cmd << "mpiexec.mpich -n " << ranks << " " << shell_quote(program);
@@ -67,21 +224,44 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   cmd << " " << shell_quote(plan_path) << " " << shell_quote(frames_path);
 
   const auto start = std::chrono::steady_clock::now();
-  FILE* pipe = popen(cmd.str().c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start: " + cmd.str());
-  char line[4096];
-  while (std::fgets(line, sizeof line, pipe)) {
-    std::size_t done = 0, total = 0;
-    if (std::sscanf(line, "gisim-progress %zu %zu", &done, &total) == 2) {
-      if (progress) progress(done, total);
-    } else {
-      std::fputs(line, stdout);
+  const TerminationSignals signals;
+  const ChildProcess child = start_child(cmd.str());
+  OutputReader reader(plan, backend, progress, options, start);
+  int caught = 0;
+  auto last_report = start;
+  for (;;) {
+    pollfd fds[2] = {{child.output_fd, POLLIN, 0}, {signals.fd(), POLLIN, 0}};
+    const int wait_ms = int(options.status_interval_s * 1000);
+    const int ready = poll(fds, signals.fd() >= 0 ? 2 : 1, wait_ms);
+    if (ready < 0 && errno != EINTR) break;
+    if (ready > 0 && (fds[1].revents & POLLIN)) {
+      caught = signals.take();
+      if (caught) break;
+    }
+    if (ready > 0 && (fds[0].revents & (POLLIN | POLLHUP))) {
+      char data[4096];
+      const ssize_t n = read(child.output_fd, data, sizeof data);
+      if (n <= 0) break;  // the program closed its output: it has ended
+      reader.take(data, std::size_t(n));
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() >= options.status_interval_s) {
+      reader.report();
+      last_report = now;
     }
   }
-  const int status = pclose(pipe);
-  LaunchResult result;
+  close(child.output_fd);
+  if (caught) {
+    end_process_group(child.pid);
+    throw LaunchInterrupted(std::string("interrupted by ") + strsignal(caught) + "; the simulation was ended. Its work folder " +
+                                work_directory + " (run plan, platform, hostfile) is kept: look into it, or remove it" +
+                                " (the next run of the same scenario replaces it)",
+                            caught);
+  }
+  int status = 0;
+  waitpid(child.pid, &status, 0);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("the frame-cycle program failed (exit status " + std::to_string(status) + "): " + cmd.str());
   result.frames = read_frame_records(frames_path);
   return result;

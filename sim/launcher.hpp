@@ -4,8 +4,11 @@
 #include "frame_record.hpp"
 #include "platform_model.hpp"
 #include "run_plan.hpp"
+#include "smpi_options.hpp"
 
+#include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,15 +19,48 @@ enum class Backend { Smpi, Mpich };
 struct LaunchResult {
   std::vector<FrameRecord> frames;
   double wall_s = 0.0;  // wall-clock seconds of the whole launch
+  // smpirun's --cfg options as run: the platform's, gisim's scale defaults, then the user's
+  // (later ones replace earlier ones of the same key). Empty for MPICH.
+  SmpiOptions smpirun_cfg;
 };
 
 // Called after each cell with (cells done, cells in all).
 using ProgressCallback = std::function<void(std::size_t, std::size_t)>;
 
+// Where a running launch stands: reported after each frame and every few wall seconds between.
+struct LaunchStatus {
+  std::size_t cells_done = 0, cells_total = 0;
+  std::size_t frames_done = 0, frames_total = 0;  // over all cells
+  int cell = -1;                   // index of the cell now running; -1 before the first
+  int cell_machines = 0;           // its slaves
+  std::int64_t cell_photons = 0;   // its photons per frame
+  int cell_frames_done = 0;
+  bool simulated = true;           // SMPI; false for MPICH, whose MPI clock is the wall clock
+  double simulated_s = 0;          // simulated clock reached at the last finished frame, s (SMPI only)
+  double wall_s = 0;               // wall seconds since the launch began
+  double setup_wall_s = -1;        // wall seconds before the first cell began; -1 while still in setup
+  std::uint64_t memory_bytes = 0;  // resident memory of gisim and the processes it launched, bytes
+};
+using StatusCallback = std::function<void(const LaunchStatus&)>;
+
+struct LaunchOptions {
+  SmpiOptions smpi;                // the user's smpirun options, over the platform's and gisim's defaults
+  StatusCallback status;           // optional
+  double status_interval_s = 5.0;  // wall seconds between reports while no frame finishes
+};
+
+// A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended and its work folder kept.
+class LaunchInterrupted : public std::runtime_error {
+ public:
+  LaunchInterrupted(const std::string& message, int signal_number)
+      : std::runtime_error(message), signal_number(signal_number) {}
+  int signal_number;
+};
+
 // Runs `plan` in `work_directory` (created if missing; it receives the plan, the generated
 // platform and the raw frame records). The platform is ignored by the MPICH backend.
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
-                          Backend backend, const ProgressCallback& progress = {});
+                          Backend backend, const ProgressCallback& progress = {}, const LaunchOptions& options = {});
 
 std::string cycle_program_path(Backend backend);
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace gisim {
 
@@ -47,15 +48,53 @@ const std::vector<ParameterSpec>& parameter_specs(const std::string& kind) {
       {"switch_bandwidth", "B/s", 1e3, 1e14},
       {"switch_latency", "s", 0.0, 1.0},
   });
+  static const std::vector<ParameterSpec> fat_tree = with_costs({
+      {"link_bandwidth", "B/s", 1e3, 1e14},
+      {"link_latency", "s", 0.0, 1.0},
+      {"switch_ports", "ports", 4, 1024},
+  });
   static const std::vector<ParameterSpec> none;
   if (kind == "vm_host") return vm;
   if (kind == "switched_cluster") return cluster;
+  if (kind == "fat_tree_cluster") return fat_tree;
   return none;
 }
 
 int PlatformModel::max_slaves() const {
   if (kind == "vm_host") return int(value("max_vms")) - 1;
-  return (homogeneous_nodes > 0 ? homogeneous_nodes : int(hosts.size())) - 1;
+  return homogeneous_slaves > 0 ? homogeneous_slaves : int(hosts.size()) - 1;
+}
+
+std::string FatTreeShape::topo_parameters() const {
+  std::ostringstream s;
+  s << levels << ";";
+  for (std::size_t i = 0; i < down.size(); ++i) s << (i ? "," : "") << down[i];
+  s << ";";
+  for (std::size_t i = 0; i < up.size(); ++i) s << (i ? "," : "") << up[i];
+  s << ";";
+  for (int i = 0; i < levels; ++i) s << (i ? "," : "") << 1;
+  return s.str();
+}
+
+FatTreeShape fat_tree_shape(long long hosts, int ports) {
+  if (hosts < 1 || ports < 4 || ports % 2 != 0)
+    throw std::invalid_argument("fat_tree_shape: needs hosts >= 1 and an even port count >= 4");
+  const long long half = ports / 2;
+  FatTreeShape t;
+  // Below the top level each switch spends half its ports down and half up; the top level has no
+  // uplinks, so it may use all its ports down.
+  long long below = 1;  // nodes under one switch of the level below the top
+  t.levels = 1;
+  while (below * ports < hosts) {
+    below *= half;
+    ++t.levels;
+  }
+  for (int level = 0; level + 1 < t.levels; ++level) t.down.push_back(int(half));
+  t.down.push_back(int((hosts + below - 1) / below));
+  t.up.push_back(1);
+  for (int level = 1; level < t.levels; ++level) t.up.push_back(int(half));
+  t.nodes = below * t.down.back();
+  return t;
 }
 
 HostCosts PlatformModel::host_costs() const {
@@ -72,10 +111,17 @@ PlatformModel load_platform_model(const std::string& path) {
   JsonObjectReader root(doc, path, "");
   PlatformModel m;
   m.file = path;
-  m.kind = root.choice("kind", {"vm_host", "switched_cluster"});
+  m.kind = root.choice("kind", {"vm_host", "switched_cluster", "fat_tree_cluster"});
   m.description = root.string_or("description", "");
   m.parameters = read_documented_parameters(root.object("parameters"), parameter_specs(m.kind));
-  if (m.kind == "switched_cluster") {
+  if (m.kind == "fat_tree_cluster") {
+    const double ports = m.value("switch_ports");
+    if (ports != double(2 * int(ports / 2)))
+      root.fail("parameters.switch_ports.value", "must be an even whole number of ports (half down, half up); allowed [4, 1024]");
+  }
+  if (m.kind == "fat_tree_cluster" && !root.has("nodes"))
+    root.fail("nodes", "a fat_tree_cluster needs \"nodes\": {\"count\": SLAVES, \"speed\": s}");
+  if (m.kind == "switched_cluster" || m.kind == "fat_tree_cluster") {
     if (root.has("hosts") == root.has("nodes"))
       root.fail("hosts", "give exactly one of \"hosts\" (a list, master first) or \"nodes\" (a homogeneous count)");
     if (root.has("hosts")) {
@@ -90,7 +136,8 @@ PlatformModel load_platform_model(const std::string& path) {
       if (m.hosts.size() < 2) root.fail("hosts", "needs at least 2 hosts (a master and one slave)");
     } else {
       const auto nodes = root.object("nodes");
-      m.homogeneous_nodes = int(nodes.integer("count", 2, 1 << 20));
+      // `count` is the number of slave machines; the master's machine comes on top.
+      m.homogeneous_slaves = int(nodes.integer("count", 1, 1 << 20));
       m.homogeneous_speed = nodes.number("speed", 1e-3, 1e3);
       nodes.string_or("origin", "");
       nodes.finish();
@@ -105,9 +152,9 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
   j["kind"] = m.kind;
   j["description"] = m.description;
   j["parameters"] = documented_parameters_json(m.parameters, parameter_specs(m.kind));
-  if (m.kind == "switched_cluster") {
-    if (m.homogeneous_nodes > 0) {
-      j["nodes"] = {{"count", m.homogeneous_nodes}, {"speed", m.homogeneous_speed}};
+  if (m.kind == "switched_cluster" || m.kind == "fat_tree_cluster") {
+    if (m.homogeneous_slaves > 0) {
+      j["nodes"] = {{"count", m.homogeneous_slaves}, {"speed", m.homogeneous_speed}};
     } else {
       for (const auto& h : m.hosts) j["hosts"].push_back({{"name", h.name}, {"speed", h.speed}});
     }
@@ -142,7 +189,15 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
         << "    <route src=\"alpha\" dst=\"alpha\" symmetrical=\"NO\"><link_ctn id=\"virtual_bridge\"/></route>\n"
         << "  </zone>\n";
     hostfile << "alpha:" << (slaves + 1) << "\n";
-  } else if (m.homogeneous_nodes > 0) {
+  } else if (m.kind == "fat_tree_cluster") {
+    // node-0 runs the master, node-1..node-N the slaves; any spare nodes the tree's shape needs stay idle.
+    const FatTreeShape tree = fat_tree_shape(slaves + 1, int(m.value("switch_ports")));
+    xml << "  <cluster id=\"fat_tree\" prefix=\"node-\" suffix=\"\" radical=\"0-" << (tree.nodes - 1)
+        << "\" speed=\"" << number(ref * m.homogeneous_speed) << "f\" bw=\"" << number(m.value("link_bandwidth"))
+        << "Bps\" lat=\"" << number(m.value("link_latency")) << "s\" topology=\"FAT_TREE\" topo_parameters=\""
+        << tree.topo_parameters() << "\" sharing_policy=\"SPLITDUPLEX\"/>\n";
+    for (int i = 0; i <= slaves; ++i) hostfile << "node-" << i << "\n";
+  } else if (m.homogeneous_slaves > 0) {
     xml << "  <cluster id=\"switch\" prefix=\"node-\" suffix=\"\" radical=\"0-" << slaves << "\" speed=\""
         << number(ref * m.homogeneous_speed) << "f\" bw=\"" << number(m.value("nic_bandwidth")) << "Bps\" lat=\""
         << number(m.value("nic_latency")) << "s\" bb_bw=\"" << number(m.value("switch_bandwidth"))

@@ -10,6 +10,12 @@
 //   switched_cluster one machine per rank on a switch (the paper's Gigabit Beowulf, section 4.1.2,
 //                    Fig. 4), listed host by host (heterogeneous) or as a homogeneous node count
 //                    (what-if runs of thousands of nodes).
+//   fat_tree_cluster one machine per rank on a non-blocking fat tree of identical switches (an
+//                    InfiniBand-class interconnect, SimGrid's FAT_TREE cluster topology), sized by
+//                    gisim for the run's node count.
+//
+// A homogeneous `nodes` block's `count` is the number of SLAVE machines it holds; the master runs
+// on one more machine of the same kind (a run of N slaves has N + 1 hosts).
 #include "documented_parameters.hpp"
 #include "run_plan.hpp"
 
@@ -28,11 +34,11 @@ struct PlatformHost {
 
 struct PlatformModel {
   std::string file;
-  std::string kind;  // "vm_host" | "switched_cluster"
+  std::string kind;  // "vm_host" | "switched_cluster" | "fat_tree_cluster"
   std::string description;
   std::map<std::string, PlatformParameter> parameters;
   std::vector<PlatformHost> hosts;  // switched_cluster: host 0 runs the master
-  int homogeneous_nodes = 0;        // switched_cluster alternative to `hosts`
+  int homogeneous_slaves = 0;       // `nodes.count`: slave machines, the master's comes on top
   double homogeneous_speed = 1.0;
 
   double value(const std::string& name) const { return parameters.at(name).value; }
@@ -46,6 +52,17 @@ const std::vector<ParameterSpec>& parameter_specs(const std::string& kind);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);
+
+// The fat tree gisim builds for `hosts` machines of a fat_tree_cluster: each switch has `ports`
+// ports, half down and half up (full bisection), with as few levels as hold them all. SimGrid's
+// FAT_TREE topology needs exactly prod(down) nodes, so `nodes` may exceed `hosts` (idle spares).
+struct FatTreeShape {
+  int levels = 0;
+  std::vector<int> down, up;
+  long long nodes = 0;
+  std::string topo_parameters() const;  // SimGrid's "levels;down,...;up,...;links,..."
+};
+FatTreeShape fat_tree_shape(long long hosts, int ports);
 
 // Writes `platform.xml` and `hostfile` for `slaves` slaves into `directory`; returns their paths.
 struct GeneratedPlatform {

@@ -16,6 +16,11 @@ void ProgressDisplay::update(std::size_t done, std::size_t total) {
   std::fflush(stderr);
 }
 
+void ProgressDisplay::note(const std::string& line) {
+  std::fprintf(stderr, "%s%s: %s%s", terminal_ ? "\r\033[K" : "", what_.c_str(), line.c_str(), terminal_ ? "" : "\n");
+  std::fflush(stderr);
+}
+
 void ProgressDisplay::finish() {
   if (terminal_) std::fprintf(stderr, "\n");
 }

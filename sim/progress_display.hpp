@@ -11,6 +11,8 @@ class ProgressDisplay {
   explicit ProgressDisplay(std::string what);
   void update(std::size_t done, std::size_t total);
   void finish();
+  // A free-form status line (a launch's progress inside a cell), shown like update()'s.
+  void note(const std::string& line);
 
  private:
   std::string what_;

@@ -3,6 +3,7 @@
 #include "json_reader.hpp"
 #include "result_folder.hpp"
 #include "scene_loader.hpp"
+#include "smpi_options.hpp"
 
 #include <filesystem>
 
@@ -119,6 +120,15 @@ Scenario load_scenario(const std::string& path) {
     if (compare->has("table5_fps")) s.compare_table5 = resolve_relative_to(path, compare->string("table5_fps"));
     if (compare->has("table6_ms")) s.compare_table6 = resolve_relative_to(path, compare->string("table6_ms"));
     compare->finish();
+  }
+  if (const auto smpi = root.optional_object("smpi")) {
+    for (const auto& item : root.raw("smpi").items()) {
+      const nlohmann::json& v = smpi->raw(item.key());
+      if (!v.is_string() && !v.is_number()) smpi->fail(item.key(), "expected a string or a number");
+      const SmpiOption option{item.key(), v.is_string() ? v.get<std::string>() : v.dump()};
+      check_smpi_option(option, path + ": " + smpi->path_of(item.key()) + ":");
+      s.smpi.push_back(option);
+    }
   }
   s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
                                           : resolve_relative_to(path, "../results/runs/" + s.name);

@@ -15,9 +15,11 @@
 //              "photons":  [1000, ...]  | {"from": 1000, "to": 20000, "step": 1000} },
 //   "compare": { "table5_fps": "paper/table5_fps.csv", "table6_ms": "paper/table6_ms.csv" },  optional
 //   "output": "../results/runs/paper_vm_sweep" optional, relative to this file
+//   "smpi": {"smpi/barrier": "ompi_tree", ...}  optional smpirun --cfg options (smpi_options.hpp)
 // }
 #include "platform_model.hpp"
 #include "run_plan.hpp"
+#include "smpi_options.hpp"
 
 #include <optional>
 #include <string>
@@ -38,6 +40,7 @@ struct Scenario {
   std::string compare_table5;  // paths, empty when not compared
   std::string compare_table6;
   std::string output_directory;
+  SmpiOptions smpi;  // the scenario's smpirun options, validated
 
   std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
 

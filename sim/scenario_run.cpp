@@ -2,6 +2,8 @@
 
 #include "json_reader.hpp"
 #include "result_folder.hpp"
+#include "scaling_analysis.hpp"
+#include "scaling_plot.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -31,11 +33,20 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
 }  // namespace
 
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress) {
+                            const ProgressCallback& progress, const LaunchOptions& options) {
+  LaunchOptions launch_options = options;
+  launch_options.smpi = merge_smpi_options(scenario.smpi, options.smpi);
+  LaunchResult launch =
+      launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress, launch_options);
+  return summarise_scenario(scenario, std::move(launch.frames), launch.wall_s, std::move(launch.smpirun_cfg));
+}
+
+ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRecord> frames, double launch_wall_s,
+                                  SmpiOptions smpirun_cfg) {
   ScenarioResult r;
-  const LaunchResult launch = launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress);
-  r.frames = launch.frames;
-  r.launch_wall_s = launch.wall_s;
+  r.frames = std::move(frames);
+  r.launch_wall_s = launch_wall_s;
+  r.smpirun_cfg = std::move(smpirun_cfg);
   r.cells = summarise_cells(r.frames);
   PaperTable grid;
   grid.photons = scenario.photons;
@@ -85,6 +96,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   summary["clock"] = r.cells.empty() ? "" : r.cells.front().clock;
   summary["cells"] = r.cells.size();
   summary["frames_per_cell"] = scenario.cycle.frames;
+  for (const auto& o : r.smpirun_cfg) summary["smpirun_cfg"][o.key] = o.value;
   double clock_total = 0, wall_total = 0;
   for (const auto& c : r.cells) {
     clock_total += c.clock_total_s;
@@ -113,6 +125,11 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
     summary["table6_ms"] = stats_json(e);
   }
   if (!r.comparison_markdown.empty()) write_text(partial + "/comparison.md", r.comparison_markdown);
+  // Speedup, efficiency, optimum slave count and serial fractions of the sweep.
+  const ScalingAnalysis scaling = analyse_scaling(r.cells);
+  write_text(partial + "/scaling.csv", scaling_csv(scaling));
+  write_text(partial + "/scaling_fits.csv", scaling_fits_csv(scaling));
+  write_text(partial + "/scaling.svg", scaling_svg(scaling, scenario.name + ": speedup per photon count"));
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
 
   publish_gisim_folder(partial, directory);

@@ -15,14 +15,21 @@ struct ScenarioResult {
   std::vector<FrameRecord> frames;
   std::vector<CellSummary> cells;
   double launch_wall_s = 0.0;
+  SmpiOptions smpirun_cfg;  // smpirun's --cfg options as run (empty for MPICH)
   PaperTable simulated_fps, simulated_ms;      // the sweep in the paper's table layout
   std::optional<PaperTable> paper_fps, paper_ms;  // the paper's tables, when compared
   std::string comparison_markdown;  // empty when the scenario compares with nothing
 };
 
-// Runs the scenario; the MPI work directory is `scratch_directory`.
+// Runs the scenario; the MPI work directory is `scratch_directory`. `options.smpi` is the
+// user's (command line) smpirun options, applied over the scenario's.
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress = {});
+                            const ProgressCallback& progress = {}, const LaunchOptions& options = {});
+
+// Everything run_scenario derives from the frame records of all the scenario's cells (in the
+// scenario's cell order): what `gisim merge` calls on the records of joined shards.
+ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRecord> frames, double launch_wall_s,
+                                  SmpiOptions smpirun_cfg);
 
 // Writes every result file into `directory` atomically: all files go to a sibling
 // "<directory>.partial" first, which replaces `directory` only once complete.

@@ -63,6 +63,14 @@ add_dependencies(test_sim_physical gisim_cycle_smpi)
 if(TARGET gisim_cycle_mpich)
   add_dependencies(test_sim_physical gisim_cycle_mpich)
 endif()
+# Issue 11: what-if at large node counts.
+gisim_test(test_sim_cluster_platforms SOURCES sim/test_cluster_platforms.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_smpi_options SOURCES sim/test_smpi_options.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_scaling SOURCES sim/test_scaling_analysis.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_shard_merge SOURCES sim/test_shard_merge.cpp LIBS gisim_sim_test_support)
+foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test_sim_shard_merge)
+  add_dependencies(${t} gisim gisim_cycle_smpi)
+endforeach()
 gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transport.cpp LIBS gisim_core)
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.

@@ -27,3 +27,11 @@ target_link_libraries(bench_kdtree PRIVATE gisim_core gisim_warnings)
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE gisim_kernels gisim_warnings)
 target_compile_definitions(bench_kernels PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The plain SMPI skeleton of the worst-case fan-out that tools/bench_scale.sh runs beside gisim.
+pkg_get_variable(SIMGRID_INCLUDEDIR simgrid includedir)
+add_library(fanout_skeleton SHARED fanout_skeleton.cpp)
+set_target_properties(fanout_skeleton PROPERTIES PREFIX "" OUTPUT_NAME "fanout_skeleton")
+target_include_directories(fanout_skeleton BEFORE PRIVATE ${SIMGRID_INCLUDEDIR}/smpi)
+target_compile_options(fanout_skeleton PRIVATE -include ${SIMGRID_INCLUDEDIR}/smpi/smpi_helpers.h)
+target_link_libraries(fanout_skeleton PRIVATE PkgConfig::SIMGRID gisim_warnings)
