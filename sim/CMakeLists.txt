@@ -39,6 +39,7 @@ add_library(gisim_frontend STATIC
   cell_summary.cpp
   documented_parameters.cpp
   frame_record.cpp
+  grouped_launch.cpp
   launcher.cpp
   paper_table.cpp
   photon_map_file.cpp

@@ -99,6 +99,23 @@ int merge_command(const std::string& scenario_path, const std::vector<std::strin
   return 0;
 }
 
+// Writes the SimGrid platform and hostfile gisim would run `slaves` slaves on, and the smpirun
+// options it would pass, so another SMPI program (tests/bench/fanout_skeleton) can run on the same.
+int platform_command(const std::string& platform_file, int slaves, const std::string& directory,
+                     const std::vector<std::string>& smpi_cfg) {
+  const gisim::PlatformModel model = gisim::load_platform_model(platform_file);
+  if (slaves > model.max_slaves())
+    throw gisim::InputError("--slaves: " + platform_file + " holds at most " + std::to_string(model.max_slaves()) +
+                            " slaves; allowed [1, " + std::to_string(model.max_slaves()) + "]");
+  std::filesystem::create_directories(directory);
+  const auto g = gisim::generate_simgrid_platform(model, slaves, directory);
+  std::ofstream out(directory + "/smpirun_cfg.txt");
+  for (const auto& o : gisim::smpirun_options(g, model, smpi_cfg_options(smpi_cfg, "smpi"))) out << "--cfg=" << o.key << ":" << o.value << "\n";
+  if (!out) throw gisim::InputError(directory + "/smpirun_cfg.txt: cannot write");
+  std::printf("%s\n%s\n%s/smpirun_cfg.txt\n", g.xml_path.c_str(), g.hostfile_path.c_str(), directory.c_str());
+  return 0;
+}
+
 int validate_command(const std::string& scenario_path, const RunRequest& q) {
   const gisim::Scenario s = gisim::load_scenario(scenario_path);
   smpi_cfg_options(q.smpi_cfg, q.backend);
@@ -195,11 +212,22 @@ int main(int argc, char** argv) {
   calibrate_device->add_option("--source", device_source, "gpu: the GPU figures; cpu_twin: one CPU core")
       ->check(CLI::IsMember({"gpu", "cpu_twin"}));
 
+  std::string platform_file, platform_out;
+  int platform_slaves = 1;
+  auto* platform = app.add_subcommand(
+      "platform", "Write the SimGrid platform, hostfile and smpirun options gisim would use for N slaves");
+  platform->add_option("PLATFORM", platform_file, "platform model JSON (platforms/)")->required();
+  platform->add_option("--slaves", platform_slaves, "slave count")->required()->check(CLI::Range(1, 1 << 20));
+  platform->add_option("--out", platform_out, "folder to write platform.xml, hostfile and smpirun_cfg.txt into")
+      ->required();
+  platform->add_option("--smpi-cfg", req.smpi_cfg, "an smpirun option KEY:VALUE (repeatable)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_command(req);
     if (validate->parsed()) return validate_command(scenario_path, req);
     if (merge->parsed()) return merge_command(scenario_path, shard_folders, merge_output);
+    if (platform->parsed()) return platform_command(platform_file, platform_slaves, platform_out, req.smpi_cfg);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {
       const auto model = gisim::kernels::calibrate_device(figures_path, device_out, device_source);

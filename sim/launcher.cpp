@@ -125,6 +125,7 @@ class OutputReader {
                std::chrono::steady_clock::time_point start)
       : plan_(plan), progress_(progress), options_(options), start_(start) {
     status_.simulated = backend == Backend::Smpi;
+    status_.label = options.label;
     status_.cells_total = plan.cells.size();
     status_.frames_total = plan.cells.size() * std::size_t(plan.cycle.frames);
   }
@@ -194,6 +195,12 @@ void end_process_group(pid_t pid) {
 
 }  // namespace
 
+SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user) {
+  SmpiOptions own;
+  for (const auto& c : generated.smpirun_config) own.push_back(option_from_cfg(c));
+  return merge_smpi_options(merge_smpi_options(own, scale_smpi_defaults(platform)), user);
+}
+
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
                           Backend backend, const ProgressCallback& progress, const LaunchOptions& options) {
   namespace fs = std::filesystem;
@@ -210,9 +217,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   std::ostringstream cmd;
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
-    for (const auto& c : g.smpirun_config) result.smpirun_cfg.push_back(option_from_cfg(c));
-    result.smpirun_cfg = merge_smpi_options(merge_smpi_options(result.smpirun_cfg, scale_smpi_defaults(platform)),
-                                            options.smpi);
+    result.smpirun_cfg = smpirun_options(g, platform, options.smpi);
     // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
     cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
         << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";

@@ -40,6 +40,7 @@ struct LaunchStatus {
   double wall_s = 0;               // wall seconds since the launch began
   double setup_wall_s = -1;        // wall seconds before the first cell began; -1 while still in setup
   std::uint64_t memory_bytes = 0;  // resident memory of gisim and the processes it launched, bytes
+  std::string label;               // LaunchOptions::label
 };
 using StatusCallback = std::function<void(const LaunchStatus&)>;
 
@@ -47,6 +48,7 @@ struct LaunchOptions {
   SmpiOptions smpi;                // the user's smpirun options, over the platform's and gisim's defaults
   StatusCallback status;           // optional
   double status_interval_s = 5.0;  // wall seconds between reports while no frame finishes
+  std::string label;               // names this launch among several in status lines
 };
 
 // A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended and its work folder kept.
@@ -63,5 +65,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
                           Backend backend, const ProgressCallback& progress = {}, const LaunchOptions& options = {});
 
 std::string cycle_program_path(Backend backend);
+
+// Every --cfg option smpirun gets on `generated` (made from `platform`): the platform's own, gisim's
+// scale defaults, then `user`, later ones replacing earlier ones of the same key.
+SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user);
 
 }  // namespace gisim

@@ -11,11 +11,12 @@ double eta_wall_s(const LaunchStatus& s) {
 }
 
 std::string status_line(const LaunchStatus& s) {
+  const std::string label = s.label.empty() ? "" : s.label + ": ";
   char line[512];
   const double gib = double(s.memory_bytes) / (1024.0 * 1024.0 * 1024.0);
   if (s.cell < 0) {
     std::snprintf(line, sizeof line, "setting up the simulation: %.1f s wall, %.2f GiB resident", s.wall_s, gib);
-    return line;
+    return label + line;
   }
   const double eta = eta_wall_s(s);
   char left[96] = "time left unknown until a frame finishes";
@@ -28,7 +29,7 @@ std::string status_line(const LaunchStatus& s) {
                 s.cell + 1, s.cells_total, s.cell_machines, static_cast<long long>(s.cell_photons),
                 s.cell_frames_done, s.cells_total ? s.frames_total / s.cells_total : 0, s.frames_done, s.frames_total,
                 clock, s.wall_s, s.setup_wall_s, gib, left);
-  return line;
+  return label + line;
 }
 
 }  // namespace gisim

@@ -1,5 +1,6 @@
 #include "scenario_run.hpp"
 
+#include "grouped_launch.hpp"
 #include "json_reader.hpp"
 #include "result_folder.hpp"
 #include "scaling_analysis.hpp"
@@ -36,8 +37,10 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
                             const ProgressCallback& progress, const LaunchOptions& options) {
   LaunchOptions launch_options = options;
   launch_options.smpi = merge_smpi_options(scenario.smpi, options.smpi);
-  LaunchResult launch =
-      launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress, launch_options);
+  const RunPlan plan = scenario.run_plan();
+  std::vector<std::size_t> ids(plan.cells.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = k;
+  LaunchResult launch = launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
   return summarise_scenario(scenario, std::move(launch.frames), launch.wall_s, std::move(launch.smpirun_cfg));
 }
 

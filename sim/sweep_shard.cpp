@@ -1,5 +1,6 @@
 #include "sweep_shard.hpp"
 
+#include "grouped_launch.hpp"
 #include "json_reader.hpp"
 #include "result_folder.hpp"
 
@@ -41,9 +42,7 @@ LaunchResult run_shard(const Scenario& scenario, const ShardSpec& spec, Backend 
   for (std::size_t k : cells) plan.cells.push_back(whole.cells[k]);
   LaunchOptions launch_options = options;
   launch_options.smpi = merge_smpi_options(scenario.smpi, options.smpi);
-  LaunchResult r = launch_cycle(plan, scenario.platform, scratch_directory, backend, progress, launch_options);
-  for (auto& f : r.frames) f.cell = int(cells.at(std::size_t(f.cell)));
-  return r;
+  return launch_per_slave_count(plan, cells, scenario.platform, scratch_directory, backend, progress, launch_options);
 }
 
 void write_shard_folder(const Scenario& scenario, const ShardSpec& spec, Backend backend, const LaunchResult& launch,

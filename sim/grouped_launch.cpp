@@ -1,0 +1,42 @@
+#include "grouped_launch.hpp"
+
+#include <algorithm>
+
+namespace gisim {
+
+LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::size_t>& cell_ids,
+                                    const PlatformModel& platform, const std::string& work_directory, Backend backend,
+                                    const ProgressCallback& progress, const LaunchOptions& options) {
+  std::vector<int> counts;
+  for (const auto& c : plan.cells)
+    if (std::find(counts.begin(), counts.end(), c.machines) == counts.end()) counts.push_back(c.machines);
+  LaunchResult all;
+  for (std::size_t g = 0; g < counts.size(); ++g) {
+    RunPlan part = plan;
+    part.cells.clear();
+    std::vector<std::size_t> ids;
+    for (std::size_t k = 0; k < plan.cells.size(); ++k)
+      if (plan.cells[k].machines == counts[g]) {
+        part.cells.push_back(plan.cells[k]);
+        ids.push_back(cell_ids.at(k));
+      }
+    LaunchOptions o = options;
+    o.label = "launch " + std::to_string(g + 1) + "/" + std::to_string(counts.size()) + " (" +
+              std::to_string(counts[g]) + " slaves)";
+    const std::size_t before = all.frames.size() / std::size_t(std::max(1, plan.cycle.frames));
+    const ProgressCallback overall = [&](std::size_t done, std::size_t) {
+      if (progress) progress(before + done, plan.cells.size());
+    };
+    LaunchResult r = launch_cycle(part, platform, work_directory, backend, overall, o);
+    for (auto& f : r.frames) f.cell = int(ids.at(std::size_t(f.cell)));
+    all.frames.insert(all.frames.end(), r.frames.begin(), r.frames.end());
+    all.wall_s += r.wall_s;
+    all.smpirun_cfg = r.smpirun_cfg;
+  }
+  std::stable_sort(all.frames.begin(), all.frames.end(), [](const FrameRecord& a, const FrameRecord& b) {
+    return a.cell != b.cell ? a.cell < b.cell : a.frame < b.frame;
+  });
+  return all;
+}
+
+}  // namespace gisim
