@@ -7,22 +7,29 @@ namespace gisim {
 LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::size_t>& cell_ids,
                                     const PlatformModel& platform, const std::string& work_directory, Backend backend,
                                     const ProgressCallback& progress, const LaunchOptions& options) {
+  // Up to kSharedLaunchSlaves slaves, a split costs milliseconds while a launch costs a process
+  // start: those cells share one launch (group key 0); each larger slave count gets its own.
+  constexpr int kSharedLaunchSlaves = 64;
+  auto group_of = [&](int machines) { return machines <= kSharedLaunchSlaves ? 0 : machines; };
   std::vector<int> counts;
   for (const auto& c : plan.cells)
-    if (std::find(counts.begin(), counts.end(), c.machines) == counts.end()) counts.push_back(c.machines);
+    if (std::find(counts.begin(), counts.end(), group_of(c.machines)) == counts.end())
+      counts.push_back(group_of(c.machines));
   LaunchResult all;
   for (std::size_t g = 0; g < counts.size(); ++g) {
     RunPlan part = plan;
     part.cells.clear();
     std::vector<std::size_t> ids;
     for (std::size_t k = 0; k < plan.cells.size(); ++k)
-      if (plan.cells[k].machines == counts[g]) {
+      if (group_of(plan.cells[k].machines) == counts[g]) {
         part.cells.push_back(plan.cells[k]);
         ids.push_back(cell_ids.at(k));
       }
     LaunchOptions o = options;
-    o.label = "launch " + std::to_string(g + 1) + "/" + std::to_string(counts.size()) + " (" +
-              std::to_string(counts[g]) + " slaves)";
+    if (counts.size() > 1)
+      o.label = "launch " + std::to_string(g + 1) + "/" + std::to_string(counts.size()) + " (" +
+                (counts[g] == 0 ? "up to " + std::to_string(kSharedLaunchSlaves) : std::to_string(counts[g])) +
+                " slaves)";
     const std::size_t before = all.frames.size() / std::size_t(std::max(1, plan.cycle.frames));
     const ProgressCallback overall = [&](std::size_t done, std::size_t) {
       if (progress) progress(before + done, plan.cells.size());

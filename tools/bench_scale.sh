@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Benchmark (not a test): gisim at large node counts against the goals of issue 11, with a plain
+# SMPI skeleton of the same fan-out messages (tests/bench/fanout_skeleton.cpp) run in the same
+# benchmark run on the same generated platform and smpirun options, as the baseline.
+#
+# Stages (sizes by environment variable; the defaults fit a shared 2-core machine, the goals' own
+# sizes are given beside each figure, run them with the variables shown):
+#   1. worst case, WC_SLAVES (default "1024 4096"; goal 16384) x WC_PHOTONS (20000) x 2 frames on
+#      platforms/gigabit_cluster.json: gisim wall <= 2x the skeleton's; gisim memory <= 1 GB at 16,384
+#   2. physical, PHYS_BIG_SLAVES (default 256; goal 4096) slaves on the 1M-triangle scene: completes
+#   3. physical, PHYS_SLAVES (default 256; goal 1024) x PHYS_PHOTONS (default 200000; goal 1000000)
+#      on the Cornell box: gisim memory <= 4 GB
+#   4. a worst-case sweep of 1-256 slaves x {20000, SWEEP_BIG_PHOTONS (default 200000; goal 1000000)}:
+#      the share of the launch's wall spent outside frames (setup, allocation), goal < 50%
+# STAGES (default "1 2 3 4") picks stages; REPEAT (default 1) runs each figure that many times and
+# quotes the median. Memory is the peak resident set of the whole process tree (GNU time's maxrss).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD:-build}
+gisim=$build/sim/gisim
+skeleton=$build/tests/bench/fanout_skeleton.so
+[ -x "$gisim" ] && [ -f "$skeleton" ] || { echo "bench_scale: build gisim and fanout_skeleton in $build first" >&2; exit 2; }
+stages=${STAGES:-1 2 3 4}
+repeat=${REPEAT:-1}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+echo "bench_scale: $(date -u +%FT%TZ), load: $(uptime | sed 's/.*load average/load average/')"
+
+# Runs "$@" REPEAT times; prints "median_wall_s median_maxrss_kB" (GNU time).
+timed() {
+  for _ in $(seq "$repeat"); do
+    /usr/bin/time -f "%e %M" -o "$work/time" "$@" > "$work/log" 2>&1 || { echo "bench_scale: failed: $*" >&2; tail -5 "$work/log" >&2; echo "nan nan"; return; }
+    cat "$work/time"
+  done | sort -n | awk '{w[NR]=$1; m[NR]=$2} END {i=int((NR+1)/2); print w[i], m[i]}'
+}
+verdict() { if awk "BEGIN{exit !($1)}"; then echo "met"; else echo "NOT met"; fi; }
+scenario() {  # name platform traffic machines photons frames [extra json]
+  cat > "$work/$1.json" <<JSON
+{"name": "$1", "platform": "$PWD/platforms/$2", "cycle": {"traffic": "$3", "bounce_limit": ${BOUNCE:-3}, "frames": $6 $8},
+ "sweep": {"machines": $4, "photons": $5}, "output": "$work/$1.out" $7}
+JSON
+  echo "$work/$1.json"
+}
+
+if [[ " $stages " == *" 1 "* ]]; then
+  photons=${WC_PHOTONS:-20000}
+  echo "1. worst case x $photons photons x 2 frames, platforms/gigabit_cluster.json (wall s, peak GB)"
+  for n in ${WC_SLAVES:-1024 4096}; do
+    "$gisim" platform platforms/gigabit_cluster.json --slaves "$n" --out "$work/plat$n" > /dev/null
+    read -r sw sm < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
+      -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
+      --log=root.thres:warning "$skeleton" "$photons" 2 3 36)
+    s=$(scenario "wc$n" gigabit_cluster.json worst_case "[$n]" "[$photons]" 2 "" "")
+    read -r gw gm < <(timed "$gisim" run "$s")
+    ratio=$(awk "BEGIN{printf \"%.2f\", $gw / $sw}")
+    printf "   %5d slaves: gisim %.1f s wall, %.2f GB; skeleton %.1f s wall, %.2f GB; gisim/skeleton %s (goal <= 2: %s)" \
+      "$n" "$gw" "$(awk "BEGIN{print $gm/1e6}")" "$sw" "$(awk "BEGIN{print $sm/1e6}")" "$ratio" "$(verdict "$ratio <= 2")"
+    if [ "$n" -ge 16384 ]; then printf "; memory goal <= 1 GB: %s" "$(verdict "$gm <= 1e6")"; fi
+    echo
+  done
+  echo "   goal size: WC_SLAVES=16384 (the skeleton took 466 s there in the issue)"
+fi
+
+if [[ " $stages " == *" 2 "* ]]; then
+  n=${PHYS_BIG_SLAVES:-256}
+  s=$(scenario big$n gigabit_cluster.json physical "[$n]" "[20000]" 1 \
+    ", \"scene\": \"$PWD/scenarios/scenes/big_sphere_room.json\", \"devices\": {\"master\": \"$PWD/platforms/devices/cpu_core.json\", \"slave\": \"$PWD/platforms/devices/h100.json\"}" \
+    ", \"variant\": \"async\", \"wire_format\": \"compact\"")
+  read -r w m < <(BOUNCE=5 timed "$gisim" run "$s")
+  printf "2. physical, 1M-triangle scene, %d slaves x 20000 photons x 1 frame: %.1f s wall, %.2f GB peak; completes: %s (goal size PHYS_BIG_SLAVES=4096)\n" \
+    "$n" "$w" "$(awk "BEGIN{print $m/1e6}")" "$([ "$w" != nan ] && echo yes || echo NO)"
+fi
+
+if [[ " $stages " == *" 3 "* ]]; then
+  n=${PHYS_SLAVES:-256}; p=${PHYS_PHOTONS:-200000}
+  s=$(scenario cornell$n gigabit_cluster.json physical "[$n]" "[$p]" 1 \
+    ", \"scene\": \"$PWD/scenarios/scenes/cornell_box.json\", \"devices\": {\"master\": \"$PWD/platforms/devices/cpu_core.json\", \"slave\": \"$PWD/platforms/devices/gtx680.json\"}" "")
+  read -r w m < <(BOUNCE=5 timed "$gisim" run "$s")
+  printf "3. physical, Cornell box, %d slaves x %d photons x 1 frame: %.1f s wall, %.2f GB peak (goal <= 4 GB at 1024 x 1000000: PHYS_SLAVES=1024 PHYS_PHOTONS=1000000): %s at this size\n" \
+    "$n" "$p" "$w" "$(awk "BEGIN{print $m/1e6}")" "$(verdict "$m <= 4e6")"
+fi
+
+if [[ " $stages " == *" 4 "* ]]; then
+  big=${SWEEP_BIG_PHOTONS:-200000}
+  s=$(scenario sweep256 gigabit_cluster.json worst_case "[1, 2, 4, 8, 16, 32, 64, 128, 256]" "[20000, $big]" 1 "" "")
+  read -r w m < <(timed "$gisim" run "$s")
+  read -r launch frames < <(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["launch_wall_s"], j["frames_wall_total_s"])' "$work/sweep256.out/wall_clock.json")
+  share=$(awk "BEGIN{printf \"%.0f\", 100 * (1 - $frames / $launch)}")
+  printf "4. worst-case sweep 1-256 slaves x {20000, %d} photons x 1 frame: %.1f s wall, %.2f GB peak; outside frames %s%% of the launch's %.1f s wall (goal < 50%%: %s; goal size SWEEP_BIG_PHOTONS=1000000)\n" \
+    "$big" "$w" "$(awk "BEGIN{print $m/1e6}")" "$share" "$launch" "$(verdict "$share < 50")"
+fi
