@@ -59,4 +59,13 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
+std::string worst_case_scenario(const std::string& name, const std::string& platform, const std::string& machines,
+                                const std::string& photons, int frames, int bounce_limit, const std::string& output,
+                                const std::string& extra) {
+  return "{\"name\": \"" + name + "\", \"platform\": \"" + platform +
+         "\", \"cycle\": {\"traffic\": \"worst_case\", \"bounce_limit\": " + std::to_string(bounce_limit) +
+         ", \"frames\": " + std::to_string(frames) + "}, \"sweep\": {\"machines\": " + machines +
+         ", \"photons\": " + photons + "}, \"output\": \"" + output + "\"" + extra + "}";
+}
+
 }  // namespace gisim::test

@@ -24,4 +24,10 @@ std::string source_path(const std::string& relative);
 void write_file(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);
 
+// A worst-case traffic scenario's JSON on `platform` (a path); `machines` and `photons` are JSON
+// lists; `extra` is appended to the root object (e.g. `, "smpi": {...}`).
+std::string worst_case_scenario(const std::string& name, const std::string& platform, const std::string& machines,
+                                const std::string& photons, int frames, int bounce_limit, const std::string& output,
+                                const std::string& extra = "");
+
 }  // namespace gisim::test

@@ -13,9 +13,16 @@ using namespace gisim;
 namespace {
 
 std::string scenario_text(const std::string& platform, const std::string& machines) {
-  return R"({"name": "cluster_count", "platform": ")" + platform +
-         R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 1, "frames": 1},
-             "sweep": {"machines": )" + machines + R"(, "photons": [200]}, "output": "out"})";
+  return test::worst_case_scenario("cluster_count", platform, machines, "[200]", 1, 1, "out");
+}
+
+// A shipped platform with one piece of text replaced, written to `path`.
+void write_edited_platform(const std::string& shipped, const std::string& from, const std::string& to,
+                           const std::string& path) {
+  std::string platform = test::read_file(test::source_path("platforms/" + shipped));
+  const auto at = platform.find(from);
+  REQUIRE(at != std::string::npos);
+  test::write_file(path, platform.replace(at, from.size(), to));
 }
 
 int lines_of(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
@@ -24,11 +31,7 @@ int lines_of(const std::string& text) { return int(std::count(text.begin(), text
 
 TEST_CASE("nodes.count is the number of slaves, the master's machine comes on top") {
   const std::string dir = test::scratch_directory("nodes_count");
-  std::string platform = test::read_file(test::source_path("platforms/gigabit_cluster.json"));
-  const auto at = platform.find("\"count\": 16384");
-  REQUIRE(at != std::string::npos);
-  platform.replace(at, 14, "\"count\": 4");
-  test::write_file(dir + "/four.json", platform);
+  write_edited_platform("gigabit_cluster.json", "\"count\": 16384", "\"count\": 4", dir + "/four.json");
   const PlatformModel four = load_platform_model(dir + "/four.json");
   CHECK(four.max_slaves() == 4);
 
@@ -93,11 +96,7 @@ TEST_CASE("a fat-tree cluster platform runs a sweep past one switch") {
 
 TEST_CASE("a fat-tree platform with an odd port count is refused naming the parameter") {
   const std::string dir = test::scratch_directory("fat_tree_ports");
-  std::string platform = test::read_file(test::source_path("platforms/infiniband_fat_tree.json"));
-  const auto at = platform.find("\"value\": 36");
-  REQUIRE(at != std::string::npos);
-  platform.replace(at, 11, "\"value\": 35");
-  test::write_file(dir + "/odd.json", platform);
+  write_edited_platform("infiniband_fat_tree.json", "\"value\": 36", "\"value\": 35", dir + "/odd.json");
   test::write_file(dir + "/s.json", scenario_text(dir + "/odd.json", "[1]"));
   const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/s.json");
   INFO(r.output);

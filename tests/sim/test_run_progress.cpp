@@ -36,10 +36,8 @@ TEST_CASE("the ETA counts only the wall time since setup ended") {
 TEST_CASE("an interrupted run ends its simulation and names the work folder it keeps") {
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("interrupted_run");
-  test::write_file(dir + "/s.json", R"({"name": "interrupted", "platform": ")" +
-                                        test::source_path("platforms/gigabit_cluster.json") +
-                                        R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 2000},
-      "sweep": {"machines": [512], "photons": [20000]}, "output": "interrupted_out"})");
+  test::write_file(dir + "/s.json", test::worst_case_scenario("interrupted", test::source_path("platforms/gigabit_cluster.json"),
+                                                              "[512]", "[20000]", 2000, 3, "interrupted_out"));
   // Start it, wait for its first frame's status line, interrupt it, collect the exit status. A frame
   // of 512 slaves takes long enough that a simulation left running would still be found below.
   const std::string script = "cd " + dir + " && (" + test::gisim_binary() +

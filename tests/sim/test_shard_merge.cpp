@@ -32,10 +32,8 @@ std::string frames_to_12_digits(const std::string& text) {
 TEST_CASE("merged shards give the unsharded results, byte for byte where deterministic") {
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("shard_merge");
-  test::write_file(dir + "/s.json", R"({"name": "shard_merge", "platform": ")" +
-                                        test::source_path("platforms/gigabit_cluster.json") +
-                                        R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 2},
-      "sweep": {"machines": [1, 2, 3, 8], "photons": [1000, 5000]}, "output": "whole"})");
+  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_merge", test::source_path("platforms/gigabit_cluster.json"),
+                                                              "[1, 2, 3, 8]", "[1000, 5000]", 2, 3, "whole"));
   const std::string g = test::gisim_binary();
   auto r = test::run_command(g + " run " + dir + "/s.json");
   INFO(r.output);

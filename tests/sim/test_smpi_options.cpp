@@ -12,9 +12,7 @@ using namespace gisim;
 namespace {
 
 std::string scenario_text(const std::string& platform, const std::string& smpi) {
-  return R"({"name": "smpi_cfg", "platform": ")" + platform +
-         R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 1, "frames": 1},
-             "sweep": {"machines": [1, 2], "photons": [200]}, "output": "out")" + smpi + "}";
+  return test::worst_case_scenario("smpi_cfg", platform, "[1, 2]", "[200]", 1, 1, "out", smpi);
 }
 
 }  // namespace

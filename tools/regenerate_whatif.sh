@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Regenerates the committed what-if results: the Tables 5/6 sweep extrapolated to 1-4,096 slaves on
+# the three what-if clusters (scenarios/whatif/), into results/whatif/<name>/, and copies each one's
+# scaling analysis to results/scaling/<name>.csv (+ .svg). About 16 min wall per platform on the
+# shared 2-core machine (load ~10), most of it in the 4,096-slave cells.
+#   tools/regenerate_whatif.sh            run the three sweeps, then copy
+#   tools/regenerate_whatif.sh --copy     only copy from results/whatif/ (after runs made elsewhere,
+#                                         e.g. merged from shards: tools/slurm_shards.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+gisim=${GISIM:-build/sim/gisim}
+names=(paper_sweep_gigabit_4096 paper_sweep_ten_gbe_4096 paper_sweep_infiniband_4096)
+if [ "${1:-}" != "--copy" ]; then
+  for n in "${names[@]}"; do "$gisim" run "scenarios/whatif/$n.json"; done
+fi
+mkdir -p results/scaling
+for n in "${names[@]}"; do
+  src=results/whatif/$n
+  [ -f "$src/scaling.csv" ] || { echo "regenerate_whatif: $src/scaling.csv missing (run without --copy)" >&2; exit 2; }
+  cp "$src/scaling.csv" "results/scaling/$n.csv"
+  cp "$src/scaling.svg" "results/scaling/$n.svg"
+  echo "results/scaling/$n.csv"
+done
