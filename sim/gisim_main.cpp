@@ -107,7 +107,8 @@ int platform_command(const std::string& platform_file, int slaves, const std::st
   if (slaves > model.max_slaves())
     throw gisim::InputError("--slaves: " + platform_file + " holds at most " + std::to_string(model.max_slaves()) +
                             " slaves; allowed [1, " + std::to_string(model.max_slaves()) + "]");
-  std::filesystem::create_directories(directory);
+  gisim::check_result_folder(directory, {platform_file}, "--out");  // never over a user's own files
+  gisim::make_gisim_folder(directory);
   const auto g = gisim::generate_simgrid_platform(model, slaves, directory);
   std::ofstream out(directory + "/smpirun_cfg.txt");
   for (const auto& o : gisim::smpirun_options(g, model, smpi_cfg_options(smpi_cfg, "smpi"))) out << "--cfg=" << o.key << ":" << o.value << "\n";

@@ -104,3 +104,20 @@ TEST_CASE("a fat-tree platform with an odd port count is refused naming the para
   CHECK(r.output.find("parameters.switch_ports.value") != std::string::npos);
   CHECK(r.output.find("even") != std::string::npos);
 }
+
+TEST_CASE("gisim platform writes the platform, hostfile and smpirun options another SMPI program can use") {
+  const std::string dir = test::scratch_directory("platform_command");
+  auto r = test::run_command(test::gisim_binary() + " platform " + test::source_path("platforms/ten_gbe_cluster.json") +
+                             " --slaves 100 --out " + dir + "/p --smpi-cfg smpi/gather:ompi_binomial");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(lines_of(test::read_file(dir + "/p/hostfile")) == 101);
+  const std::string cfg = test::read_file(dir + "/p/smpirun_cfg.txt");
+  CHECK(cfg.find("--cfg=smpi/barrier:ompi_tree\n") != std::string::npos);
+  CHECK(cfg.find("--cfg=smpi/gather:ompi_binomial\n") != std::string::npos);
+  CHECK(cfg.find("--cfg=network/model:CM02\n") != std::string::npos);
+  r = test::run_command(test::gisim_binary() + " platform " + test::source_path("platforms/gigabit_beowulf.json") +
+                        " --slaves 9 --out " + dir + "/q");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("holds at most 8") != std::string::npos);
+}

@@ -86,3 +86,18 @@ TEST_CASE("merged shards give the unsharded results, byte for byte where determi
     CHECK(j.at("cells") == nlohmann::json::array({1, 4, 7}));
   }
 }
+
+TEST_CASE("a malformed shard is refused by validate and run before anything runs") {
+  const std::string dir = test::scratch_directory("shard_bad");
+  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_bad", test::source_path("platforms/gigabit_cluster.json"),
+                                                              "[1, 2]", "[1000]", 1, 3, "out"));
+  for (const char* shard : {"0/3", "4/3", "2", "1/0", "a/b", "1/3x"})
+    for (const char* verb : {"validate", "run"}) {
+      const auto r = test::run_command(test::gisim_binary() + " " + verb + " " + dir + "/s.json --shard " + shard);
+      INFO(verb << " --shard " << shard << ": " << r.output);
+      CHECK(r.exit_code == 2);
+      CHECK(r.output.find("--shard") != std::string::npos);
+      CHECK(r.output.find("1 <= I <= N") != std::string::npos);
+      CHECK_FALSE(std::filesystem::exists(dir + "/out.shard-4-of-3"));
+    }
+}
