@@ -46,16 +46,23 @@ add_library(gisim_frontend STATIC
   frame_record.cpp
   generated_docs.cpp
   install_paths.cpp
+  grouped_launch.cpp
   launcher.cpp
   memory_estimate.cpp
   paper_table.cpp
   photon_map_file.cpp
   platform_model.cpp
+  process_memory.cpp
   progress_display.cpp
   result_folder.cpp
   run_plan.cpp
+  run_status.cpp
+  scaling_analysis.cpp
+  scaling_plot.cpp
   scenario.cpp
   scenario_run.cpp
+  smpi_options.cpp
+  sweep_shard.cpp
   worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

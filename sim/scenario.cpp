@@ -6,6 +6,7 @@
 #include "paper_table.hpp"
 #include "result_folder.hpp"
 #include "scene_loader.hpp"
+#include "smpi_options.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -194,6 +195,15 @@ Scenario load_scenario(const std::string& path) {
     compare->finish();
     if (!s.compare_table5.empty()) check_compare_table(*compare, "table5_fps", s.compare_table5, s);
     if (!s.compare_table6.empty()) check_compare_table(*compare, "table6_ms", s.compare_table6, s);
+  }
+  if (const auto smpi = root.optional_object("smpi")) {
+    for (const auto& item : root.raw("smpi").items()) {
+      const nlohmann::json& v = smpi->raw(item.key());
+      if (!v.is_string() && !v.is_number()) smpi->fail(item.key(), "expected a string or a number");
+      const SmpiOption option{item.key(), v.is_string() ? v.get<std::string>() : v.dump()};
+      check_smpi_option(option, path + ": " + smpi->path_of(item.key()) + ":");
+      s.smpi.push_back(option);
+    }
   }
   s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
                                           : "results/runs/" + s.name;  // under the current folder

@@ -17,10 +17,12 @@
 //   physical only, optional: "accuracy": {...}, "outputs": {...} (accuracy_spec.hpp)
 //   "output": "../results/runs/paper_vm_sweep" optional, relative to this file (default:
 //             results/runs/<name> under the current folder, so an installed scenario runs anywhere)
+//   "smpi": {"smpi/barrier": "ompi_tree", ...}  optional smpirun --cfg options (smpi_options.hpp)
 // }
 #include "accuracy_spec.hpp"
 #include "platform_model.hpp"
 #include "run_plan.hpp"
+#include "smpi_options.hpp"
 
 #include <optional>
 #include <string>
@@ -43,6 +45,7 @@ struct Scenario {
   std::string output_directory;
   std::optional<AccuracySpec> accuracy;  // physical only
   OutputSpec outputs;                    // physical only
+  SmpiOptions smpi;  // the scenario's smpirun options, validated
 
   std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
 

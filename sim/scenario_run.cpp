@@ -1,9 +1,12 @@
 #include "scenario_run.hpp"
 
+#include "grouped_launch.hpp"
 #include "json_reader.hpp"
 #include "map_products.hpp"
 #include "result_folder.hpp"
 #include "run_warnings.hpp"
+#include "scaling_analysis.hpp"
+#include "scaling_plot.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -33,21 +36,33 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
 }  // namespace
 
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress) {
-  ScenarioResult r;
+                            const ProgressCallback& progress, const LaunchOptions& options) {
+  LaunchOptions launch_options = options;
+  launch_options.smpi = merge_smpi_options(scenario.smpi, options.smpi);
   RunPlan plan = scenario.run_plan();
   const bool maps = scenario.cycle.traffic == "physical" && (scenario.accuracy || scenario.outputs.any());
   if (maps) {
-    plan.physical.photon_map_directory = raw_map_directory(scratch_directory);
+    // absolute: the cycle program runs inside the work folder
+    plan.physical.photon_map_directory = std::filesystem::absolute(raw_map_directory(scratch_directory)).string();
     std::filesystem::create_directories(plan.physical.photon_map_directory);
   }
-  const LaunchResult launch = launch_cycle(plan, scenario.platform, scratch_directory, backend, progress);
-  r.frames = launch.frames;
-  r.launch_wall_s = launch.wall_s;
+  std::vector<std::size_t> ids(plan.cells.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = k;
+  LaunchResult launch = launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
+  return summarise_scenario(scenario, std::move(launch.frames), launch.wall_s, std::move(launch.smpirun_cfg),
+                            maps ? scratch_directory : std::string());
+}
+
+ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRecord> frames, double launch_wall_s,
+                                  SmpiOptions smpirun_cfg, const std::string& map_scratch_directory) {
+  ScenarioResult r;
+  r.frames = std::move(frames);
+  r.launch_wall_s = launch_wall_s;
+  r.smpirun_cfg = std::move(smpirun_cfg);
   r.cells = summarise_cells(r.frames);
-  if (maps) {
-    r.map_products_directory = scratch_directory + "/products";
-    make_map_products(scenario, scratch_directory, r.map_products_directory, r.cells);
+  if (!map_scratch_directory.empty()) {
+    r.map_products_directory = map_scratch_directory + "/products";
+    make_map_products(scenario, map_scratch_directory, r.map_products_directory, r.cells);
   }
   if (scenario.cycle.traffic == "physical") r.warnings = run_warnings(r.cells, r.frames, scenario.cycle.bounce_limit);
   PaperTable grid;
@@ -99,6 +114,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   summary["clock"] = r.cells.empty() ? "" : r.cells.front().clock;
   summary["cells"] = r.cells.size();
   summary["frames_per_cell"] = scenario.cycle.frames;
+  for (const auto& o : r.smpirun_cfg) summary["smpirun_cfg"][o.key] = o.value;
   double clock_total = 0, wall_total = 0;
   for (const auto& c : r.cells) {
     clock_total += c.clock_total_s;
@@ -144,6 +160,11 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   if (!r.map_products_directory.empty())
     for (const auto& entry : fs::directory_iterator(r.map_products_directory))
       if (!fs::is_empty(entry.path())) fs::rename(entry.path(), partial + "/" + entry.path().filename().string());
+  // Speedup, efficiency, optimum slave count and serial fractions of the sweep.
+  const ScalingAnalysis scaling = analyse_scaling(r.cells);
+  write_text(partial + "/scaling.csv", scaling_csv(scaling));
+  write_text(partial + "/scaling_fits.csv", scaling_fits_csv(scaling));
+  write_text(partial + "/scaling.svg", scaling_svg(scaling, scenario.name + ": speedup per photon count"));
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
 
   publish_gisim_folder(partial, directory);
