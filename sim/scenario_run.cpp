@@ -80,7 +80,8 @@ ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRec
     md << side_by_side_markdown(*paper, simulated, title + ", bounce depth " + std::to_string(scenario.cycle.bounce_limit),
                                 decimals);
   };
-  const std::string clock = backend == Backend::Smpi ? " (simulated clock)" : " (wall clock)";
+  // The clock the frame records were taken on: simulated (SMPI) or wall (MPICH).
+  const std::string clock = " (" + (r.cells.empty() ? std::string("simulated") : r.cells.front().clock) + " clock)";
   if (!scenario.compare_table5.empty()) {
     compare(scenario.compare_table5, TableMetric::Fps, "Table 5: frames per second" + clock, 2, r.paper_fps,
             r.simulated_fps);

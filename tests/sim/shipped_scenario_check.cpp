@@ -46,7 +46,8 @@ void check_csv_matches(const std::string& expected_file, const std::string& actu
       INFO("row " << i << " column " << expected[0][j]);
       char* end = nullptr;
       const double e = std::strtod(expected[i][j].c_str(), &end);
-      if (i > 0 && end && *end == '\0')
+      const bool numeric = !expected[i][j].empty() && end && *end == '\0';  // an empty field (no error figure) is text
+      if (i > 0 && numeric)
         CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(relative_tolerance));
       else
         CHECK(actual[i][j] == expected[i][j]);
