@@ -44,7 +44,7 @@ std::string generated_block(const std::string& name) {
     if (!specs.empty()) return parameter_table(specs);
   }
   throw InputError("no generated table is called \"" + name +
-                   "\"; allowed: \"platform costs\", \"platform vm_host\", \"platform switched_cluster\"");
+                   "\"; allowed: \"platform costs\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
 }
 
 std::string with_generated_blocks(const std::string& text, const std::string& file) {
