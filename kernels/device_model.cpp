@@ -140,7 +140,7 @@ DeviceModel device_model_from_figures(const std::string& path, const std::string
   return m;
 }
 
-void write_device_model(const DeviceModel& m, const std::string& path) {
+nlohmann::json device_model_json(const DeviceModel& m) {
   nlohmann::json params = nlohmann::json::object();
   params["kernel_launch_latency_s"] = param_json(m.kernel_launch_latency_s);
   params["emit_photons_per_s"] = param_json(m.emit_photons_per_s);
@@ -151,7 +151,11 @@ void write_device_model(const DeviceModel& m, const std::string& path) {
   params["lbvh_build_primitives_per_s"] = param_json(m.lbvh_build_primitives_per_s);
   params["h2d_bandwidth_Bps"] = param_json(m.h2d_bandwidth_Bps);
   params["d2h_bandwidth_Bps"] = param_json(m.d2h_bandwidth_Bps);
-  const nlohmann::json doc{{"kind", m.kind}, {"name", m.name}, {"description", m.description}, {"parameters", params}};
+  return nlohmann::json{{"kind", m.kind}, {"name", m.name}, {"description", m.description}, {"parameters", params}};
+}
+
+void write_device_model(const DeviceModel& m, const std::string& path) {
+  const nlohmann::json doc = device_model_json(m);
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write the device model");
   out << doc.dump(2) << "\n";
@@ -160,7 +164,10 @@ void write_device_model(const DeviceModel& m, const std::string& path) {
 
 DeviceModel load_device_model(const std::string& path) {
   const nlohmann::json doc = load_json_file(path);
-  const JsonObjectReader root(doc, path, "");
+  return device_model_from_json(JsonObjectReader(doc, path, ""));
+}
+
+DeviceModel device_model_from_json(const JsonObjectReader& root) {
   DeviceModel m;
   m.kind = root.choice("kind", {"gpu", "cpu_core"});
   m.name = root.string("name");

@@ -20,6 +20,12 @@
 // A cpu_core has no launch and no link: latency and bandwidths are 0, meaning "nothing charged".
 // Throughput per photon figures are those of the Cornell box with spheres; per node figures let a
 // model charge the counted work (WorkCounters) of any scene.
+//
+// This is the one home of device models: the scenario's files, the run plan the front end hands to
+// the frame cycle, and the cycle's charging all use this type and this reader (one range per rate).
+#include "json_reader.hpp"
+
+#include <cstdint>
 #include <string>
 
 namespace gisim::kernels {
@@ -37,7 +43,26 @@ struct DeviceModel {
   DeviceParameter kernel_launch_latency_s, emit_photons_per_s, bin_photons_per_s, bin_kd_nodes_per_s,
       bounce_photons_per_s, bounce_bvh_nodes_per_s, lbvh_build_primitives_per_s, h2d_bandwidth_Bps,
       d2h_bandwidth_Bps;
+
+  // What the frame cycle charges, in seconds. A batch of n items in one launch costs launch latency
+  // + n / rate: throughput at full occupancy, which flatters a GPU on small batches; the launch
+  // latency is what penalises them. Copies of photon buffers at the link's bandwidths (0: nothing
+  // to copy, as on a CPU core).
+  double launch(std::uint64_t items, const DeviceParameter& rate) const {
+    return items == 0 ? 0.0 : kernel_launch_latency_s.value + double(items) / rate.value;
+  }
+  double to_device(std::uint64_t bytes) const {
+    return h2d_bandwidth_Bps.value > 0 ? double(bytes) / h2d_bandwidth_Bps.value : 0.0;
+  }
+  double to_host(std::uint64_t bytes) const {
+    return d2h_bandwidth_Bps.value > 0 ? double(bytes) / d2h_bandwidth_Bps.value : 0.0;
+  }
 };
+
+// The model as JSON (the device model file's format above), and read back strictly from an object
+// (InputError naming the file, the key path and the allowed range).
+nlohmann::json device_model_json(const DeviceModel& model);
+DeviceModel device_model_from_json(const JsonObjectReader& root);
 
 // Reads a figures file strictly (gisim::InputError naming file, key path and allowed range for a
 // malformed file, a missing or unknown key, a non-positive figure). source "gpu": the GPU figures

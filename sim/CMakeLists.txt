@@ -8,9 +8,18 @@ set(GISIM_CYCLE_SOURCES
   physical_cycle.cpp
   compute_charge.cpp
   cycle_main.cpp
+  designs/master_async.cpp
+  designs/master_blocking.cpp
+  designs/peer_to_peer.cpp
+  designs/image_space.cpp
+  designs/registry.cpp
+  designs/worst_case.cpp
+  frame_cycle.cpp
   frame_record.cpp
+  leaf_bouncer.cpp
+  partition_handout.cpp
   run_plan.cpp
-  worst_case_cycle.cpp
+  slave_memory.cpp
   worst_case_traffic.cpp
 )
 
@@ -20,14 +29,16 @@ pkg_get_variable(SIMGRID_INCLUDEDIR simgrid includedir)
 add_library(gisim_cycle_smpi SHARED ${GISIM_CYCLE_SOURCES})
 set_target_properties(gisim_cycle_smpi PROPERTIES PREFIX "" OUTPUT_NAME "gisim_cycle_smpi")
 target_include_directories(gisim_cycle_smpi BEFORE PRIVATE ${SIMGRID_INCLUDEDIR}/smpi)
+target_include_directories(gisim_cycle_smpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gisim_cycle_smpi PRIVATE -include ${SIMGRID_INCLUDEDIR}/smpi/smpi_helpers.h)
 target_compile_definitions(gisim_cycle_smpi PRIVATE GISIM_SMPI=1)
-target_link_libraries(gisim_cycle_smpi PRIVATE gisim_core gisim_device_model PkgConfig::SIMGRID gisim_warnings)
+target_link_libraries(gisim_cycle_smpi PRIVATE gisim_core gisim_kernels PkgConfig::SIMGRID gisim_warnings)
 
 # MPICH: the same program run for real with mpiexec.
 if(MPI_CXX_FOUND)
   add_executable(gisim_cycle_mpich ${GISIM_CYCLE_SOURCES})
-  target_link_libraries(gisim_cycle_mpich PRIVATE gisim_core gisim_device_model MPI::MPI_CXX gisim_warnings)
+  target_include_directories(gisim_cycle_mpich PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(gisim_cycle_mpich PRIVATE gisim_core gisim_kernels MPI::MPI_CXX gisim_warnings)
   set(GISIM_HAVE_MPICH ON PARENT_SCOPE)
 else()
   message(WARNING "gisim: MPI (MPICH) not found; the gisim_cycle_mpich executable is not built")
@@ -48,6 +59,7 @@ add_library(gisim_frontend STATIC
   run_plan.cpp
   scenario.cpp
   scenario_run.cpp
+  slave_memory.cpp
   worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -21,11 +21,11 @@ Channel::Channel(MPI_Comm comm, double message_overhead_s, bool measure_time)
   reset_counters();
 }
 
-void Channel::reset_counters() {
-  int size = 0;
-  MPI_Comm_size(comm_, &size);
-  counters_ = TrafficCounters{};
-  counters_.bytes_with_peer.assign(std::size_t(size), 0);
+void Channel::reset_counters() { counters_ = TrafficCounters{}; }
+
+std::uint64_t Channel::bytes_with(int peer) const {
+  const auto it = counters_.bytes_with_peer.find(peer);
+  return it == counters_.bytes_with_peer.end() ? 0 : it->second;
 }
 
 void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
@@ -35,7 +35,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
   counters_.send_s += now() - start;
   counters_.messages_sent += 1;
   counters_.bytes_sent += bytes;
-  counters_.bytes_with_peer[std::size_t(destination)] += bytes;
+  counters_.bytes_with_peer[destination] += bytes;
 }
 
 void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
@@ -44,7 +44,7 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
   charge_compute_seconds(message_overhead_s_);
   counters_.messages_received += 1;
   counters_.bytes_received += std::uint64_t(count);
-  counters_.bytes_with_peer[std::size_t(status.MPI_SOURCE)] += std::uint64_t(count);
+  counters_.bytes_with_peer[status.MPI_SOURCE] += std::uint64_t(count);
   *out = ReceivedMessage{std::size_t(count), status.MPI_TAG, status.MPI_SOURCE};
 }
 
@@ -66,7 +66,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   counters_.send_s += now() - start;
   counters_.messages_sent += 1;
   counters_.bytes_sent += bytes;
-  counters_.bytes_with_peer[std::size_t(destination)] += bytes;
+  counters_.bytes_with_peer[destination] += bytes;
   return request;
 }
 
@@ -96,5 +96,29 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
 }
 
 void Channel::barrier() { MPI_Barrier(comm_); }
+
+std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
+  const double start = now();
+  charge_compute_seconds(message_overhead_s_);
+  std::uint64_t sum = 0;
+  MPI_Allreduce(&mine, &sum, 1, MPI_UINT64_T, MPI_SUM, comm_);
+  counters_.receive_s += now() - start;
+  return sum;
+}
+
+void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
+  const double start = now();
+  charge_compute_seconds(message_overhead_s_);
+  receive.assign(send.size(), 0);
+  MPI_Alltoall(send.data(), 1, MPI_UINT64_T, receive.data(), 1, MPI_UINT64_T, comm_);
+  counters_.receive_s += now() - start;
+}
+
+void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
+  const double start = now();
+  charge_compute_seconds(message_overhead_s_);
+  MPI_Gather(mine, checked_count(bytes), MPI_BYTE, all, checked_count(bytes), MPI_BYTE, 0, comm_);
+  counters_.receive_s += now() - start;
+}
 
 }  // namespace gisim

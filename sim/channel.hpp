@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace gisim {
@@ -20,7 +21,9 @@ struct TrafficCounters {
   std::uint64_t bytes_received = 0;
   double send_s = 0;     // MPI clock seconds inside sends and waits for sends
   double receive_s = 0;  // MPI clock seconds inside receives and waits for receives
-  std::vector<std::uint64_t> bytes_with_peer;  // sent + received, per rank of the communicator
+  // Sent + received, per peer this rank exchanged with: only the peers it met, so a slave that
+  // talks to its master holds one entry, not one per rank (no N^2 state at thousands of ranks).
+  std::unordered_map<int, std::uint64_t> bytes_with_peer;
 };
 
 struct ReceivedMessage {
@@ -48,12 +51,29 @@ class Channel {
 
   void barrier();
 
+  // Collectives over the whole communicator (peer_to_peer's termination, counts and gathers). Their
+  // MPI time counts as receive time (waiting for the others); one message overhead is charged per
+  // call; their bytes are not counted per peer.
+  std::uint64_t all_reduce_sum(std::uint64_t mine);
+  void all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive);
+  // Rank 0 gets every rank's `mine` in rank order; the others get `all` empty.
+  template <class T>
+  void gather(const T* mine, std::size_t bytes, std::vector<T>& all) {
+    int rank = 0, size = 0;
+    MPI_Comm_rank(comm_, &rank);
+    MPI_Comm_size(comm_, &size);
+    all.assign(rank == 0 ? std::size_t(size) : 0, T{});
+    gather_bytes(mine, bytes, rank == 0 ? all.data() : nullptr);
+  }
+
   const TrafficCounters& counters() const { return counters_; }
+  std::uint64_t bytes_with(int peer) const;  // sent + received with `peer` since the reset
   void reset_counters();
   MPI_Comm comm() const { return comm_; }
 
  private:
   void count_received(const MPI_Status& status, ReceivedMessage* out);
+  void gather_bytes(const void* mine, std::size_t bytes, void* all);
   double now() const { return measure_time_ ? MPI_Wtime() : 0.0; }
 
   MPI_Comm comm_;

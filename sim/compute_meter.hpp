@@ -1,6 +1,7 @@
 #pragma once
 // Accounts one rank's compute time on the run's clock: under SMPI the modelled seconds are charged
-// to the simulated host (and counted); under MPICH the real time the work took is counted.
+// to the simulated host (and counted); under MPICH the real time the work took is counted. Every
+// design charges through one (the worst case too), so an MPICH run reports compute time as well.
 #include "compute_charge.hpp"
 
 #include <mpi.h>
@@ -11,7 +12,10 @@ class ComputeMeter {
  public:
   // Call before a piece of work; then account() with its modelled cost once the work is done
   // (the model's cost usually depends on counters the work produced).
-  void start() { start_ = MPI_Wtime(); }
+  // Under SMPI the clock is not read: each MPI_Wtime is a call into the simulation kernel.
+  void start() {
+    if (!clock_is_simulated()) start_ = MPI_Wtime();
+  }
   void account(double modelled_s) {
     if (clock_is_simulated()) {
       charge_compute_seconds(modelled_s);

@@ -2,6 +2,13 @@
 
 namespace gisim {
 
+std::string photon_budget_failure(const PhotonBudget& b) {
+  if (b.terminated() == b.emitted) return "";
+  return "lost photons: emitted " + std::to_string(b.emitted) + " but escaped " + std::to_string(b.escaped) +
+         " + absorbed " + std::to_string(b.absorbed) + " + cut at the bounce limit " + std::to_string(b.cut_at_limit) +
+         " + numerical " + std::to_string(b.numerical) + " = " + std::to_string(b.terminated());
+}
+
 nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
   nlohmann::json j = {{"cell", r.cell},
           {"frame", r.frame},
@@ -24,8 +31,10 @@ nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
     j["budget"] = {{"emitted", b.emitted},   {"escaped", b.escaped},     {"absorbed", b.absorbed},
                    {"cut_at_limit", b.cut_at_limit}, {"numerical", b.numerical}, {"hits_stored", b.hits_stored}};
     j["photons_left_partition"] = r.photons_left_partition;
+    j["photons_handed_between_slaves"] = r.photons_handed_between_slaves;
     j["link_bytes"] = r.link_bytes;
     j["rank_memory_bytes"] = r.rank_memory_bytes;
+    j["rank_bytes_sent"] = r.rank_bytes_sent;
     nlohmann::json times = nlohmann::json::array();
     for (const auto& t : r.rank_times)
       times.push_back({{"compute_s", t.compute_s}, {"send_s", t.send_s}, {"receive_s", t.receive_s}, {"idle_s", t.idle_s}});
@@ -60,8 +69,10 @@ FrameRecord frame_record_from_json(const nlohmann::json& j) {
     r.budget.numerical = b.at("numerical");
     r.budget.hits_stored = b.at("hits_stored");
     r.photons_left_partition = j.at("photons_left_partition").get<std::vector<std::uint64_t>>();
+    r.photons_handed_between_slaves = j.value("photons_handed_between_slaves", std::uint64_t(0));
     r.link_bytes = j.at("link_bytes").get<std::vector<std::uint64_t>>();
     r.rank_memory_bytes = j.at("rank_memory_bytes").get<std::vector<std::uint64_t>>();
+    if (j.contains("rank_bytes_sent")) r.rank_bytes_sent = j.at("rank_bytes_sent").get<std::vector<std::uint64_t>>();
     for (const auto& t : j.at("rank_times"))
       r.rank_times.push_back(RankTime{t.at("compute_s"), t.at("send_s"), t.at("receive_s"), t.at("idle_s")});
   }

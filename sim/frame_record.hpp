@@ -47,13 +47,19 @@ struct FrameRecord {
 
   // Physical traffic only (empty or zero otherwise):
   PhotonBudget budget;
-  std::vector<std::uint64_t> photons_left_partition;  // per slave: photons it handed back having left its leaf
+  std::vector<std::uint64_t> photons_left_partition;  // per slave: photons that left its leaf
+  std::uint64_t photons_handed_between_slaves = 0;    // peer_to_peer: slave -> slave photon elements
   std::vector<std::uint64_t> link_bytes;              // per slave: bytes between the master and it
   std::vector<std::uint64_t> rank_memory_bytes;       // per rank: geometry, BVH and buffers held
+  std::vector<std::uint64_t> rank_bytes_sent;         // per rank: point-to-point bytes it sent in the frame
   std::vector<RankTime> rank_times;                   // per rank, master first
 
   std::uint64_t elements_moved() const { return photons_sent + photons_returned + hits_returned; }
 };
+
+// Why `budget` does not account for every emitted photon ("" when it does): the conservation check
+// every physical design's frame passes (design principle 6).
+std::string photon_budget_failure(const PhotonBudget& budget);
 
 // `with_wall` adds wall_s, which differs run to run; result files that must be reproducible leave it out.
 nlohmann::json to_json(const FrameRecord& r, bool with_wall = true);

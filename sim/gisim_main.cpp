@@ -23,8 +23,7 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   if (!slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
       throw gisim::InputError("--slave-device: " + scenario_path + " runs worst-case traffic, which uses no device");
-    scenario.slave_device = gisim::kernels::load_device_model(slave_device);
-    scenario.physical.slave_device = gisim::device_costs(scenario.slave_device);
+    scenario.physical.slave_device = gisim::kernels::load_device_model(slave_device);
   }
   const gisim::Backend backend = backend_name == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
   const std::string out_dir = output.empty() ? scenario.output_directory : output;

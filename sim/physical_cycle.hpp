@@ -1,33 +1,30 @@
 #pragma once
-// The physical frame cycle (Algorithm 1 with the real photon core): the master emits photons from
-// the scene's lights and bins them into the first k-d leaf along their rays; each slave bounces the
-// photons of its leaf against its own primitives (an LBVH rebuilt every frame) and returns those
-// that left its leaf and the hits they stored; the master re-bins the returned photons into the
-// next leaf along their rays, until no photon is left. Traffic comes from the scene, not from an
-// assumption.
+// What the paper's master designs (master_blocking, master_async: sim/designs/) share, on the real
+// photon core: the master emits photons from the scene's lights and bins them into the first k-d
+// leaf along their rays; each slave bounces the photons of its leaf against its own primitives
+// (LeafBouncer) and returns those that left its leaf and the hits they stored; the master re-bins
+// the returned photons into the next leaf along their rays, until no photon is left. Traffic comes
+// from the scene, not from an assumption.
 //
-// Protocol per frame and round: master -> slave photons (kTagPhotons); slave -> master the photons
-// that left its leaf (kTagBounced) and its hits behind a SlaveRoundReport (kTagHits). After the last
-// round, master -> every slave kTagEndFrame (no payload). The blocking variant sends and receives in
-// slave order, as the paper implemented; the asynchronous variant (its design, section 3.2.2) posts
-// every receive, sends without waiting, and re-bins each slave's photons as they arrive.
+// Protocol per frame and round: master -> slave photons (kTagPhysicalPhotons); slave -> master the
+// photons that left its leaf (kTagPhysicalBounced) and its hits behind a SlaveRoundReport
+// (kTagPhysicalHits). After the last round, master -> every slave kTagPhysicalEndFrame (no payload).
+// How a round's messages are ordered is the one thing the designs differ in (exchange_round).
 //
-// Compute is charged from the work counters through device models (device_costs.hpp) plus the
-// platform's per-element host costs; the copies of photon buffers to and from a slave's device are
-// charged at the device's bandwidth. Device time does not overlap host time here.
-#include "channel.hpp"
-#include "compute_meter.hpp"
-#include "frame_record.hpp"
+// What each rank holds: the master the whole scene, the k-d tree, the frame's photons and map and
+// one send / reply buffer per slave; a slave its share, its BVH and its batch buffers.
+// Compute is charged from the work counters through device models plus the platform's per-element
+// host costs; the copies of photon buffers to and from a slave's device are charged at the device's
+// bandwidth. Device time does not overlap host time here.
+#include "design.hpp"
+#include "leaf_bouncer.hpp"
 #include "partition_message.hpp"
-#include "photon_map_file.hpp"
-#include "run_plan.hpp"
 
-#include "bounce.hpp"
 #include "emission.hpp"
 #include "kdtree.hpp"
-#include "lbvh.hpp"
 #include "wire_format.hpp"
 
+#include <memory>
 #include <vector>
 
 namespace gisim {
@@ -37,62 +34,63 @@ enum PhysicalTag : int {
   kTagPhysicalEndFrame = 12,
   kTagPhysicalBounced = 13,
   kTagPhysicalHits = 14,
-  kTagPartition = 15,
 };
 
-// Terminal photons a slave counted in one round, sent ahead of its hits.
-struct SlaveRoundReport {
-  std::uint64_t absorbed = 0;
-  std::uint64_t cut_at_limit = 0;
-  std::uint64_t numerical = 0;
-};
-
-class PhysicalCycle {
+class MasterDesign : public Design {
  public:
   // Collective over the channel's communicator: the master loads the scene, partitions it into one
   // leaf per slave and sends each slave its share; every rank then holds only what it needs.
-  PhysicalCycle(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
+  MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
 
-  void master_frame(int frame, FrameRecord& record);
-  void slave_frame(int frame);
+  void run_frame(int frame, FrameRecord& record) override;
+  std::size_t memory_bytes() const override;
+  std::string conservation_failure(const FrameRecord& record) const override;
+  const std::vector<Hit>* photon_map() const override { return &photon_map_; }
 
-  std::size_t memory_bytes() const;  // what this rank holds: geometry, BVH, buffers
-  double compute_s() const { return meter_.total_s(); }
-  void reset_meter() { meter_.reset(); }
-  const std::vector<Hit>& photon_map() const { return photon_map_; }  // master: the last frame's hits
+ protected:
+  using Bins = std::vector<std::vector<Photon>>;  // per rank (index 0 unused)
+
+  // One round on the master: sends slave s the photons of pending[s], takes its replies through
+  // take_bounced / take_hits, which re-bin the returned photons into `next`.
+  virtual void exchange_round(Bins& pending, Bins& next, FrameRecord& record) = 0;
+
+  // Packs pending[s] into slave s's send buffer (charged); returns it.
+  const std::vector<std::uint8_t>& pack_for(std::size_t s, const Bins& pending, FrameRecord& record);
+  // The largest replies slave s can send for `sent` photons (bounced photons, then the hit report),
+  // with its reply buffers made that large.
+  std::pair<std::size_t, std::size_t> ready_replies(std::size_t s, std::size_t sent);
+  void take_bounced(int slave, std::size_t bytes, Bins& next, FrameRecord& record);
+  void take_hits(int slave, std::size_t bytes, FrameRecord& record);
+
+  Channel& channel_;
+  std::size_t slaves_;
+  std::vector<std::vector<std::uint8_t>> send_buffers_, bounced_buffers_, hit_buffers_;
 
  private:
-  void distribute_partition();
-  void receive_partition();
-  void bin(const Photon& p, bool fresh, std::vector<std::vector<Photon>>& pending, PhotonBudget& budget);
-  void process_bounced(int slave, const std::uint8_t* data, std::size_t bytes,
-                       std::vector<std::vector<Photon>>& next, FrameRecord& record);
-  void process_hits(const std::uint8_t* data, std::size_t bytes, FrameRecord& record);
-  std::size_t hits_capacity_bytes(std::size_t photons) const;
+  void master_frame(int frame, FrameRecord& record);
+  void slave_frame(int frame);
+  void bin(const Photon& p, bool fresh, Bins& pending, PhotonBudget& budget);
 
   const RunPlan& plan_;
-  Channel& channel_;
-  int machines_;
   std::int64_t photons_;
+  int rank_ = 0;
   WireFormat format_;
-  ComputeMeter meter_;
   WorkCounters counters_;
 
   // Master.
+  kernels::Backend master_backend_ = kernels::Backend::CpuTwin;
   Scene scene_;
   Partition partition_;
   LightTable lights_;
+  kernels::PhotonStreams emitted_streams_;
   std::vector<Photon> emitted_;
   std::vector<Hit> photon_map_;
-  std::vector<std::vector<std::uint8_t>> send_buffers_, bounced_buffers_, hit_buffers_;
 
   // Slave.
-  SlavePartition share_;
-  Lbvh bvh_;
+  std::unique_ptr<LeafBouncer> bouncer_;
   std::vector<std::uint8_t> receive_buffer_, out_photons_, out_hits_;
-  std::vector<Photon> in_photons_, returned_;
-  std::vector<Hit> hits_;
-  std::uint64_t returned_count_ = 0;  // for the test hook that loses photons
+  std::vector<Photon> in_photons_;
+  BounceBatch batch_;
 };
 
 }  // namespace gisim

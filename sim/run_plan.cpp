@@ -16,6 +16,7 @@ int RunPlan::max_machines() const {
 void write_run_plan(const RunPlan& plan, const std::string& path) {
   nlohmann::json j;
   j["cycle"] = {{"traffic", plan.cycle.traffic},       {"variant", plan.cycle.variant},
+                {"distribution", plan.cycle.distribution},
                 {"bounce_limit", plan.cycle.bounce_limit}, {"frames", plan.cycle.frames},
                 {"photon_bytes", plan.cycle.photon_bytes}, {"hit_bytes", plan.cycle.hit_bytes}};
   j["costs"] = {{"master_message_s", plan.costs.master_message_s},
@@ -24,21 +25,13 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                 {"slave_element_s", plan.costs.slave_element_s}};
   if (plan.cycle.traffic == "physical") {
     const auto& p = plan.physical;
-    auto device = [](const DeviceCosts& d) {
-      return nlohmann::json{{"name", d.name},
-                            {"kernel_launch_latency", d.kernel_launch_latency},
-                            {"emit_rate", d.emit_rate},
-                            {"bin_node_rate", d.bin_node_rate},
-                            {"bounce_node_rate", d.bounce_node_rate},
-                            {"bvh_build_rate", d.bvh_build_rate},
-                            {"host_to_device_bandwidth", d.host_to_device_bandwidth},
-                            {"device_to_host_bandwidth", d.device_to_host_bandwidth}};
-    };
     j["physical"] = {{"scene_file", p.scene_file},
                      {"wire_format", p.wire_format},
                      {"seed", p.seed},
-                     {"master_device", device(p.master_device)},
-                     {"slave_device", device(p.slave_device)},
+                     {"master_device", kernels::device_model_json(p.master_device)},
+                     {"slave_device", kernels::device_model_json(p.slave_device)},
+                     {"master_kernels", p.master_kernels},
+                     {"slave_kernels", p.slave_kernels},
                      {"memory_limit_bytes", p.memory_limit_bytes},
                      {"memory_limit_source", p.memory_limit_source},
                      {"photon_map_directory", p.photon_map_directory},
@@ -58,6 +51,7 @@ RunPlan read_run_plan(const std::string& path) {
   const auto cycle = root.object("cycle");
   plan.cycle.traffic = cycle.choice("traffic", {"worst_case", "physical"});
   plan.cycle.variant = cycle.choice("variant", {"blocking", "async"});
+  plan.cycle.distribution = cycle.choice("distribution", kDistributions);
   plan.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   plan.cycle.frames = int(cycle.integer("frames", 1, 1000000));
   plan.cycle.photon_bytes = int(cycle.integer("photon_bytes", 1, 4096));
@@ -71,24 +65,13 @@ RunPlan read_run_plan(const std::string& path) {
   costs.finish();
   if (plan.cycle.traffic == "physical") {
     const auto p = root.object("physical");
-    auto device = [](const JsonObjectReader& d) {
-      DeviceCosts c;
-      c.name = d.string("name");
-      c.kernel_launch_latency = d.number("kernel_launch_latency", 0, 1);
-      c.emit_rate = d.number("emit_rate", 1, 1e15);
-      c.bin_node_rate = d.number("bin_node_rate", 1, 1e15);
-      c.bounce_node_rate = d.number("bounce_node_rate", 1, 1e15);
-      c.bvh_build_rate = d.number("bvh_build_rate", 1, 1e15);
-      c.host_to_device_bandwidth = d.number("host_to_device_bandwidth", 0, 1e15);
-      c.device_to_host_bandwidth = d.number("device_to_host_bandwidth", 0, 1e15);
-      d.finish();
-      return c;
-    };
     plan.physical.scene_file = p.string("scene_file");
     plan.physical.wire_format = p.choice("wire_format", {"float", "compact"});
     plan.physical.seed = std::uint32_t(p.integer("seed", 0, 0xffffffffLL));
-    plan.physical.master_device = device(p.object("master_device"));
-    plan.physical.slave_device = device(p.object("slave_device"));
+    plan.physical.master_device = kernels::device_model_from_json(p.object("master_device"));
+    plan.physical.slave_device = kernels::device_model_from_json(p.object("slave_device"));
+    plan.physical.master_kernels = p.choice("master_kernels", {"cpu", "cuda", "auto"});
+    plan.physical.slave_kernels = p.choice("slave_kernels", {"cpu", "cuda", "auto"});
     plan.physical.memory_limit_bytes = p.number("memory_limit_bytes", 0, 1e18);
     plan.physical.memory_limit_source = p.string("memory_limit_source");
     plan.physical.photon_map_directory = p.string("photon_map_directory");

@@ -1,16 +1,22 @@
 #pragma once
 // The run plan: what the gisim front end hands to the MPI frame-cycle program (one JSON file).
 // It holds only resolved values: cells to run, cycle parameters and the host cost model.
-#include "device_costs.hpp"
+#include "device_model.hpp"
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 namespace gisim {
 
+// The designs a plan may name as cycle.distribution (sim/designs/, one file each).
+constexpr std::initializer_list<const char*> kDistributions = {"master", "peer_to_peer", "image_space"};
+
 struct CycleParameters {
   std::string traffic = "worst_case";  // "worst_case" (the paper's section 5.1) or "physical" (real photons)
+  // The design (sim/designs/): "master" (the paper's), "image_space", "peer_to_peer", "replicated".
+  std::string distribution = "master";
   std::string variant = "blocking";    // "blocking" (as the paper implemented, section 4.2) or "async" (its design, 3.2.2)
   int bounce_limit = 3;
   int frames = 10;
@@ -31,8 +37,12 @@ struct PhysicalParameters {
   std::string scene_file;               // absolute path; loaded by the master only
   std::string wire_format = "float";    // "float" (lossless) or "compact" (Jensen-style)
   std::uint32_t seed = 1;
-  DeviceCosts master_device;            // emission and binning
-  DeviceCosts slave_device;             // LBVH build and bounce
+  kernels::DeviceModel master_device;   // emission and binning
+  kernels::DeviceModel slave_device;    // LBVH build and bounce (and emission in image_space)
+  // Where each role's kernels run (kernels/dispatch.hpp): "cpu" (the CPU twins), "cuda", "auto".
+  // Only the wall clock and the back end differ; the photon map and the modelled times do not.
+  std::string master_kernels = "auto";
+  std::string slave_kernels = "auto";
   double memory_limit_bytes = 0;        // per rank; 0: no limit
   std::string memory_limit_source;      // "file: key" named when the limit is exceeded
   std::string photon_map_directory;     // non-empty: the master writes each cell's last photon map here

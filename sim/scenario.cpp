@@ -3,6 +3,7 @@
 #include "json_reader.hpp"
 #include "result_folder.hpp"
 #include "scene_loader.hpp"
+#include "slave_memory.hpp"
 
 #include <filesystem>
 
@@ -65,7 +66,10 @@ Scenario load_scenario(const std::string& path) {
   const auto cycle = root.object("cycle");
   s.cycle.traffic = cycle.choice_or("traffic", "worst_case", {"worst_case", "physical"});
   s.cycle.variant = cycle.choice_or("variant", "blocking", {"blocking", "async"});
-  s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
+  s.cycle.distribution = cycle.choice_or("distribution", "master", kDistributions);
+  if (s.cycle.distribution != "master" && cycle.has("variant"))
+    cycle.fail("variant", "only for distribution \"master\" (blocking or async master); \"" + s.cycle.distribution +
+                              "\" has no master between the slaves");  s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   s.cycle.frames = int(cycle.integer_or("frames", 10, 1, 100000));
   const bool physical = s.cycle.traffic == "physical";
   if (physical) {
@@ -73,10 +77,17 @@ Scenario load_scenario(const std::string& path) {
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"worst_case\"; physical traffic sizes follow wire_format");
     s.physical.wire_format = cycle.choice_or("wire_format", "float", {"float", "compact"});
     s.physical.seed = std::uint32_t(cycle.integer_or("seed", 1, 0, 0xffffffffLL));
+    if (const auto device = cycle.optional_object("device")) {
+      s.physical.master_kernels = device->choice_or("master", "auto", {"cpu", "cuda", "auto"});
+      s.physical.slave_kernels = device->choice_or("slave", "auto", {"cpu", "cuda", "auto"});
+      device->finish();
+    }
   } else {
-    for (const char* key : {"wire_format", "seed"})
+    for (const char* key : {"wire_format", "seed", "device"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
+    if (s.cycle.distribution != "master")
+      cycle.fail("distribution", "the worst-case traffic runs the paper's \"master\" design only");
     s.cycle.photon_bytes = int(cycle.integer_or("photon_bytes", 36, 1, 4096));
     s.cycle.hit_bytes = int(cycle.integer_or("hit_bytes", 36, 1, 4096));
   }
@@ -88,15 +99,19 @@ Scenario load_scenario(const std::string& path) {
     const auto devices = root.object("devices");
     const std::string master_file = resolve_relative_to(path, devices.string("master"));
     const std::string slave_file = resolve_relative_to(path, devices.string("slave"));
-    s.master_device = kernels::load_device_model(master_file);
-    s.slave_device = kernels::load_device_model(slave_file);
+    s.physical.master_device = kernels::load_device_model(master_file);
+    s.physical.slave_device = kernels::load_device_model(slave_file);
     s.input_files.insert(s.input_files.end(), {s.physical.scene_file, master_file, slave_file});
     devices.finish();
-    s.physical.master_device = device_costs(s.master_device);
-    s.physical.slave_device = device_costs(s.slave_device);
     if (root.has("memory_limit_per_rank_MiB")) {
       s.physical.memory_limit_bytes = root.number("memory_limit_per_rank_MiB", 1, 1e9) * 1024.0 * 1024.0;
       s.physical.memory_limit_source = path + ": memory_limit_per_rank_MiB";
+      const double whole = held_geometry_bytes(scene.triangles.size(), scene.spheres.size(), scene.materials.size());
+      if (s.cycle.distribution == "image_space" && whole > s.physical.memory_limit_bytes)
+        root.fail("memory_limit_per_rank_MiB",
+                  "is " + mib_text(s.physical.memory_limit_bytes) + ", but cycle.distribution \"image_space\" gives every slave the whole scene (" +
+                      std::to_string(scene.triangles.size()) + " triangles and " + std::to_string(scene.spheres.size()) +
+                      " spheres with their BVH: " + mib_text(whole) + "); raise the limit or use a partitioned design");
     }
   } else {
     for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB"})

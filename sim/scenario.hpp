@@ -32,7 +32,6 @@ struct Scenario {
   PlatformModel platform;
   CycleParameters cycle;
   PhysicalParameters physical;  // traffic "physical" only
-  kernels::DeviceModel master_device, slave_device;
   std::vector<int> machines;
   std::vector<std::int64_t> photons;
   std::string compare_table5;  // paths, empty when not compared

@@ -63,6 +63,11 @@ add_dependencies(test_sim_physical gisim_cycle_smpi)
 if(TARGET gisim_cycle_mpich)
   add_dependencies(test_sim_physical gisim_cycle_mpich)
 endif()
+gisim_test(test_sim_designs SOURCES sim/test_designs.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_designs gisim gisim_cycle_smpi)
+if(TARGET gisim_cycle_mpich)
+  add_dependencies(test_sim_designs gisim_cycle_mpich)
+endif()
 gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transport.cpp LIBS gisim_core)
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.

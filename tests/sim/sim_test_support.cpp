@@ -1,6 +1,7 @@
 #include "sim_test_support.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -57,6 +58,30 @@ std::string read_file(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle,
+                           const std::string& platform) {
+  const std::string dir = scratch_directory(name);
+  const std::string file = dir + "/scenario.json";
+  write_file(file, R"({"name": ")" + name + R"(", "platform": ")" + source_path(platform) + R"(", "scene": ")" +
+                       source_path("scenarios/" + scene) + R"(", "devices": {"master": ")" +
+                       source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+                       source_path("platforms/devices/gtx680.json") +
+                       R"("}, "cycle": {"traffic": "physical", "bounce_limit": 4, "frames": 2)" + extra_cycle +
+                       R"(}, "sweep": {"machines": [1], "photons": [1000]}})");
+  return load_scenario(file);
+}
+
+bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::memcmp(&a[i].position, &b[i].position, sizeof(Vec3)) != 0 ||
+        std::memcmp(&a[i].power, &b[i].power, sizeof(Vec3)) != 0 ||
+        std::memcmp(&a[i].incoming, &b[i].incoming, sizeof(Vec3)) != 0 || a[i].photon_id != b[i].photon_id ||
+        a[i].bounce != b[i].bounce)
+      return false;
+  return true;
 }
 
 }  // namespace gisim::test

@@ -2,8 +2,12 @@
 // Shared helpers for the frame-cycle tests: scratch folders, platform models built in code,
 // running the gisim binary and capturing what it printed.
 #include "platform_model.hpp"
+#include "scenario.hpp"
+
+#include "photon.hpp"
 
 #include <string>
+#include <vector>
 
 namespace gisim::test {
 
@@ -23,5 +27,13 @@ std::string gisim_binary();
 std::string source_path(const std::string& relative);
 void write_file(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);
+
+// A physical scenario on `scene` (relative to scenarios/), bounce limit 4, 2 frames, written into the
+// test's scratch folder; `extra_cycle` is appended inside "cycle" (e.g. R"(, "variant": "async")").
+Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle = "",
+                           const std::string& platform = "platforms/vm_alpha_calibrated.json");
+
+// Same hits, field by field and bit for bit, in the same order.
+bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b);
 
 }  // namespace gisim::test

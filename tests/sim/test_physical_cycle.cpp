@@ -10,38 +10,15 @@
 #include <cstring>
 
 using namespace gisim;
+using test::physical_scenario;
+using test::same_hits;
 
 namespace {
-
-// A physical scenario on `scene` (relative to scenarios/), written into the test's scratch folder.
-Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle = "",
-                           const std::string& platform = "platforms/vm_alpha_calibrated.json") {
-  const std::string dir = test::scratch_directory(name);
-  const std::string file = dir + "/scenario.json";
-  test::write_file(file, R"({"name": ")" + name + R"(", "platform": ")" + test::source_path(platform) +
-                             R"(", "scene": ")" + test::source_path("scenarios/" + scene) +
-                             R"(", "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") +
-                             R"(", "slave": ")" + test::source_path("platforms/devices/gtx680.json") +
-                             R"("}, "cycle": {"traffic": "physical", "bounce_limit": 4, "frames": 2)" + extra_cycle +
-                             R"(}, "sweep": {"machines": [1], "photons": [1000]}})");
-  return load_scenario(file);
-}
 
 std::vector<FrameRecord> run(RunPlan plan, const std::string& name, Backend backend = Backend::Smpi,
                              const PlatformModel* platform = nullptr, const Scenario* scenario = nullptr) {
   return launch_cycle(plan, platform ? *platform : scenario->platform, test::scratch_directory(name + "_run"), backend)
       .frames;
-}
-
-bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(&a[i].position, &b[i].position, sizeof(Vec3)) != 0 ||
-        std::memcmp(&a[i].power, &b[i].power, sizeof(Vec3)) != 0 ||
-        std::memcmp(&a[i].incoming, &b[i].incoming, sizeof(Vec3)) != 0 || a[i].photon_id != b[i].photon_id ||
-        a[i].bounce != b[i].bounce)
-      return false;
-  return true;
 }
 
 }  // namespace

@@ -1,0 +1,276 @@
+// peer_to_peer: the master emits and bins once; slaves hand photons that leave their leaf straight
+// to the slave that owns the next leaf along the ray (every slave holds the k-d tree: with one leaf
+// per slave its top levels are the whole tree, a few KiB); hits stay on the slave whose partition
+// they fall in (a distributed photon map), gathered at the master only when the plan asks for the
+// map (photon_map_directory), which then adds its bytes to the frame.
+//
+// Who sends a photon where: master -> slave of the photon's first leaf, once; slave -> slave of the
+// next leaf, every round; nobody sends photons to the master.
+// When a frame ends (distributed termination): rounds are synchronous; at the start of each round
+// every rank contributes the photons it is about to send to one MPI_Allreduce (sum, 8 bytes); zero
+// means no photon is in flight anywhere, and every rank leaves the loop in the same round. A round
+// that continues then tells each rank what it will receive with one MPI_Alltoall of photon counts (8
+// bytes per rank pair), so receives are sized by what comes (no probing, see channel.hpp). Cost per
+// round: two collectives over the N+1 ranks (an allreduce and an alltoall) besides the photons; at
+// the end one gather of each slave's counts (and, when asked, of its hits). Chosen over a token ring
+// because its latency is O(log N) collectives per round, not O(N) hops, and its state is per round.
+// What each rank holds: the master the scene, the tree and the frame's emitted photons; a slave its
+// share, its BVH, the tree, its round buffers and its part of the map. The alltoall's count arrays
+// are N+1 entries per rank, the one piece of per-peer state (for the frame's length only).
+#include "designs.hpp"
+
+#include "leaf_bouncer.hpp"
+#include "partition_handout.hpp"
+
+#include "kd_walk.hpp"
+#include "wire_format.hpp"
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace gisim::designs {
+
+namespace {
+
+enum PeerTag : int {
+  kTagTree = 41,     // master -> slave, once: the k-d tree's node and leaf arrays
+  kTagPhotons = 42,  // any rank -> slave: photons entering its leaf
+  kTagHits = 43,     // slave -> master, only when the map is gathered
+};
+
+// What one slave's photons became in a frame, gathered at the master at the frame's end.
+struct SlaveCounts {
+  std::uint64_t escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0, left = 0, handed = 0;
+};
+constexpr int kCountFields = int(sizeof(SlaveCounts) / sizeof(std::uint64_t));
+
+class PeerToPeer final : public Design {
+ public:
+  PeerToPeer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
+      : plan_(plan), channel_(channel), machines_(machines), photons_(photons),
+        format_(wire_format_of(plan)) {
+    MPI_Comm_rank(channel.comm(), &rank_);
+    if (rank_ == 0) {
+      master_backend_ = role_backend(plan.physical.master_kernels);
+      scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
+      const std::uint64_t sizes[2] = {scene_.partition.nodes.size(), scene_.partition.leaves.size()};
+      for (int s = 1; s <= machines_; ++s) {
+        channel_.send(sizes, sizeof sizes, s, kTagTree);
+        channel_.send(scene_.partition.nodes.data(), sizes[0] * sizeof(KdNode), s, kTagTree);
+        channel_.send(scene_.partition.leaves.data(), sizes[1] * sizeof(KdLeaf), s, kTagTree);
+        channel_.send(&scene_.partition.bounds, sizeof(AABB), s, kTagTree);
+      }
+    } else {
+      bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+      std::uint64_t sizes[2] = {0, 0};
+      channel_.receive(sizes, sizeof sizes, 0, kTagTree);
+      Partition& tree = scene_.partition;
+      tree.nodes.resize(sizes[0]);
+      tree.leaves.resize(sizes[1]);
+      channel_.receive(tree.nodes.data(), sizes[0] * sizeof(KdNode), 0, kTagTree);
+      channel_.receive(tree.leaves.data(), sizes[1] * sizeof(KdLeaf), 0, kTagTree);
+      channel_.receive(&tree.bounds, sizeof(AABB), 0, kTagTree);
+    }
+  }
+
+  void run_frame(int frame, FrameRecord& record) override {
+    SlaveCounts mine;
+    outbox_.clear();
+    hits_.clear();
+    if (rank_ == 0) {
+      emit_and_bin(frame, record, mine);
+    } else {
+      meter_.start();
+      meter_.account(bouncer_->begin_frame(frame, counters_));
+    }
+    int rounds = 0;
+    for (;;) {
+      std::uint64_t outgoing = 0;
+      for (const auto& [peer, photons] : outbox_) outgoing += photons.size();
+      if (channel_.all_reduce_sum(outgoing) == 0) break;  // nothing in flight anywhere: the frame is done
+      ++rounds;
+      exchange();
+      if (rank_ > 0 && !inbox_.empty()) bounce_and_route(mine);
+    }
+    gather_counts(rounds, mine, record);
+    if (!plan_.physical.photon_map_directory.empty()) gather_map(record);
+  }
+
+  std::size_t memory_bytes() const override {
+    std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + held_bytes(scene_.scene.triangles) +
+                    held_bytes(scene_.scene.spheres) + held_bytes(scene_.partition.nodes) +
+                    held_bytes(scene_.partition.leaves) + held_bytes(scene_.partition.leaf_primitives) +
+                    held_bytes(emitted_) + held_bytes(inbox_) + held_bytes(batch_.left) + held_bytes(batch_.hits) +
+                    held_bytes(hits_) + held_bytes(photon_map_) + held_bytes(send_bytes_) + held_bytes(receive_bytes_);
+    for (const auto& [peer, photons] : outbox_) b += held_bytes(photons);
+    return b;
+  }
+
+  std::string conservation_failure(const FrameRecord& record) const override {
+    return photon_budget_failure(record.budget);
+  }
+
+  const std::vector<Hit>* photon_map() const override { return &photon_map_; }
+
+ private:
+  void emit_and_bin(int frame, FrameRecord& record, SlaveCounts& mine) {
+    const auto& dev = plan_.physical.master_device;
+    meter_.start();
+    kernels::emit_photons(master_backend_, scene_.lights, plan_.physical.seed, std::uint32_t(frame), 0,
+                          std::uint32_t(photons_), streams_, counters_);
+    emitted_ = streams_.to_photons();
+    record.budget.emitted = emitted_.size();
+    const std::uint64_t nodes_before = counters_.kd_nodes_visited;
+    for (const Photon& p : emitted_) route(p, true, mine);
+    meter_.account(dev.launch(emitted_.size(), dev.emit_photons_per_s) +
+                   dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
+    record.photons_sent = emitted_.size() - mine.escaped;
+  }
+
+  // Into the outbox of the slave owning the next leaf along the photon's ray, or escaped.
+  void route(const Photon& p, bool fresh, SlaveCounts& mine) {
+    const KdTreeView tree = scene_.partition.view();
+    const Ray ray{p.origin, p.direction};
+    const LeafEntry e = fresh ? first_leaf(tree, ray, &counters_) : next_leaf(tree, ray, p.t_min, &counters_);
+    if (e.leaf == kNoLeaf) {
+      mine.escaped += 1;
+      return;
+    }
+    outbox_[int(scene_.partition.leaves[e.leaf].slave) + 1].push_back(p);
+  }
+
+  // One round's photons: counts to every rank (alltoall), then the photons themselves.
+  void exchange() {
+    int ranks = 0;
+    MPI_Comm_size(channel_.comm(), &ranks);
+    std::vector<std::uint64_t> send_counts(std::size_t(ranks), 0), receive_counts;
+    for (const auto& [peer, photons] : outbox_) send_counts[std::size_t(peer)] = photons.size();
+    channel_.all_to_all(send_counts, receive_counts);
+    const std::size_t pb = photon_bytes(format_);
+    std::size_t incoming = 0;
+    for (std::uint64_t c : receive_counts) incoming += std::size_t(c);
+    if (receive_bytes_.size() < incoming * pb) receive_bytes_.resize(incoming * pb);
+    std::vector<MPI_Request> receives, sends;
+    std::size_t at = 0;
+    for (int r = 0; r < ranks; ++r) {
+      const std::size_t bytes = std::size_t(receive_counts[std::size_t(r)]) * pb;
+      if (bytes == 0) continue;
+      receives.push_back(channel_.post_receive(receive_bytes_.data() + at, bytes, r, kTagPhotons));
+      at += bytes;
+    }
+    meter_.start();
+    std::size_t packed = 0;
+    send_bytes_.clear();
+    std::vector<std::size_t> offsets;
+    for (const auto& [peer, photons] : outbox_) {
+      offsets.push_back(send_bytes_.size());
+      pack_photons(photons.data(), photons.size(), format_, send_bytes_, counters_);
+      packed += photons.size();
+    }
+    meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
+    std::size_t i = 0;
+    for (const auto& [peer, photons] : outbox_) {
+      sends.push_back(channel_.post_send(send_bytes_.data() + offsets[i], photons.size() * pb, peer, kTagPhotons));
+      ++i;
+    }
+    for (std::size_t done = 0; done < receives.size(); ++done) {
+      int index = 0;
+      channel_.wait_any_receive(receives, &index);
+    }
+    channel_.wait_sends(sends);
+    outbox_.clear();
+    // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
+    inbox_.clear();
+    inbox_bytes_ = at;
+    unpack_photons(receive_bytes_.data(), at, format_, inbox_, counters_);
+  }
+
+  void bounce_and_route(SlaveCounts& mine) {
+    const auto& dev = plan_.physical.slave_device;
+    meter_.start();
+    bouncer_->bounce(inbox_, batch_, counters_);
+    hits_.insert(hits_.end(), batch_.hits.begin(), batch_.hits.begin() + std::ptrdiff_t(batch_.stored));
+    mine.absorbed += batch_.report.absorbed;
+    mine.cut_at_limit += batch_.report.cut_at_limit;
+    mine.numerical += batch_.report.numerical;
+    mine.hits += batch_.stored;
+    mine.left += batch_.left.size();
+    const std::uint64_t nodes_before = counters_.kd_nodes_visited;
+    const std::uint64_t escaped_before = mine.escaped;
+    for (const Photon& p : batch_.left) route(p, false, mine);
+    mine.handed += batch_.left.size() - (mine.escaped - escaped_before);
+    meter_.account(dev.to_device(inbox_bytes_) + dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) +
+                   dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s) +
+                   dev.to_host(batch_.left.size() * photon_bytes(format_)) +
+                   plan_.costs.slave_element_s * double(inbox_.size() + batch_.stored));
+  }
+
+  void gather_counts(int rounds, const SlaveCounts& mine, FrameRecord& record) {
+    std::vector<SlaveCounts> all;
+    channel_.gather(&mine, sizeof mine, all);
+    if (rank_ != 0) return;
+    record.rounds = rounds;
+    record.photons_left_partition.assign(std::size_t(machines_), 0);
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      const SlaveCounts& c = all[r];
+      record.budget.escaped += c.escaped;
+      record.budget.absorbed += c.absorbed;
+      record.budget.cut_at_limit += c.cut_at_limit;
+      record.budget.numerical += c.numerical;
+      record.budget.hits_stored += c.hits;
+      if (r > 0) record.photons_left_partition[r - 1] = c.left;
+      record.photons_handed_between_slaves += c.handed;
+    }
+  }
+
+  // The distributed map to the master, slave by slave, sized by what each stored.
+  void gather_map(FrameRecord& record) {
+    const std::uint64_t mine = rank_ == 0 ? 0 : hits_.size();
+    std::vector<std::uint64_t> counts;
+    channel_.gather(&mine, sizeof mine, counts);
+    if (rank_ != 0) {
+      send_bytes_.clear();
+      pack_hits(hits_.data(), hits_.size(), format_, send_bytes_, counters_);
+      channel_.send(send_bytes_.data(), send_bytes_.size(), 0, kTagHits);
+      return;
+    }
+    photon_map_.clear();
+    for (int s = 1; s <= machines_; ++s) {
+      const std::size_t bytes = std::size_t(counts[std::size_t(s)]) * hit_bytes(format_);
+      if (receive_bytes_.size() < bytes) receive_bytes_.resize(bytes);
+      const ReceivedMessage m = channel_.receive(receive_bytes_.data(), bytes, s, kTagHits);
+      meter_.start();
+      const std::size_t before = photon_map_.size();
+      unpack_hits(receive_bytes_.data(), m.bytes, format_, photon_map_, counters_);
+      meter_.account(plan_.costs.master_element_s * double(photon_map_.size() - before));
+    }
+    record.hits_returned = photon_map_.size();
+  }
+
+  const RunPlan& plan_;
+  Channel& channel_;
+  int machines_;
+  std::int64_t photons_;
+  int rank_ = 0;
+  WireFormat format_;
+  WorkCounters counters_;
+  kernels::Backend master_backend_ = kernels::Backend::CpuTwin;
+  PartitionedScene scene_;  // the master: all of it; a slave: the tree only
+  std::unique_ptr<LeafBouncer> bouncer_;
+  kernels::PhotonStreams streams_;
+  std::vector<Photon> emitted_, inbox_;
+  std::size_t inbox_bytes_ = 0;
+  std::map<int, std::vector<Photon>> outbox_;  // only the peers this round sends to
+  BounceBatch batch_;
+  std::vector<Hit> hits_, photon_map_;
+  std::vector<std::uint8_t> send_bytes_, receive_bytes_;
+};
+
+}  // namespace
+
+std::unique_ptr<Design> peer_to_peer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
+  return std::make_unique<PeerToPeer>(plan, channel, machines, photons);
+}
+
+}  // namespace gisim::designs

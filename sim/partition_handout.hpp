@@ -1,0 +1,33 @@
+#pragma once
+// Handing out the partition before the first frame, for the partitioned designs: the master loads
+// the scene, partitions it with the SAH k-d tree into one leaf per slave and sends each slave its
+// leaf's primitives (design principle 5); a per-rank memory limit the share would exceed is refused
+// before anything is sent, naming the scenario key.
+#include "channel.hpp"
+#include "partition_message.hpp"
+#include "run_plan.hpp"
+
+#include "emission.hpp"
+#include "kdtree.hpp"
+#include "scene.hpp"
+
+#include <cstdint>
+
+namespace gisim {
+
+struct PartitionedScene {
+  Scene scene;
+  Partition partition;
+  LightTable lights;  // for the frame's photon count
+};
+
+// The master's side (rank 0 of the channel); `photons` sizes the memory check and the light table.
+PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons);
+// A slave's side: its share.
+SlavePartition receive_partition(Channel& channel);
+
+// Bytes a slave may need for the hits of `photons` photons of one batch: its round report and at
+// most one hit per bounce of each.
+std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons);
+
+}  // namespace gisim

@@ -1,0 +1,148 @@
+// The frame-cycle designs beyond the paper's master (sim/designs/): each gives the photon map of one
+// slave of the master design, hit for hit with the float wire format, accounts for every photon each
+// frame, and gives the same map under MPICH as under SMPI.
+#include <catch2/catch.hpp>
+
+#include "launcher.hpp"
+#include "photon_map_file.hpp"
+#include "sim_test_support.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <tuple>
+#include <utility>
+
+using namespace gisim;
+
+namespace {
+
+// The photon map in a canonical order: designs merge their slaves' hits in different orders.
+std::vector<Hit> sorted_map(const std::string& file) {
+  std::vector<Hit> hits = read_photon_map(file);
+  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return std::tie(a.photon_id, a.bounce) < std::tie(b.photon_id, b.bounce);
+  });
+  return hits;
+}
+
+struct DesignRun {
+  std::vector<FrameRecord> frames;
+  std::string maps;  // folder of cellN.hits
+};
+
+DesignRun run_design(const std::string& name, const std::string& scene, const std::string& distribution,
+                     const std::vector<Cell>& cells, Backend backend = Backend::Smpi) {
+  const Scenario s = test::physical_scenario(name, scene, R"(, "distribution": ")" + distribution + "\"");
+  RunPlan plan = s.run_plan();
+  plan.cells = cells;
+  DesignRun r;
+  r.maps = test::scratch_directory(name + "_maps");
+  plan.physical.photon_map_directory = r.maps;
+  r.frames = launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), backend).frames;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("image_space and peer_to_peer give the photon map of one master slave hit for hit, with no photon lost") {
+  for (const char* scene : {"scenes/cornell_mirror_glass.json", "scenes/specular_spheres_room.json"}) {
+    const DesignRun reference = run_design("designs_ref", scene, "master", {{1, 3000}});
+    const auto expected = sorted_map(reference.maps + "/cell0.hits");
+    REQUIRE(expected.size() > 1000);
+    for (const char* design : {"image_space", "peer_to_peer"}) {
+      INFO(scene << ", design " << design);
+      const DesignRun run = run_design(std::string("designs_") + design, scene, design, {{1, 3000}, {3, 3000}, {8, 3000}});
+      for (int cell = 0; cell < 3; ++cell) {
+        INFO("cell " << cell);
+        CHECK(test::same_hits(expected, sorted_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
+      }
+      REQUIRE(run.frames.size() == 6);
+      for (const auto& f : run.frames) {
+        INFO("cell " << f.cell << " frame " << f.frame);
+        CHECK(f.budget.emitted == 3000);
+        CHECK(f.budget.terminated() == f.budget.emitted);
+        CHECK(f.budget.escaped == reference.frames[std::size_t(f.frame)].budget.escaped);
+        CHECK(f.budget.hits_stored == f.hits_returned);
+        CHECK(f.photons_returned == 0);  // nothing comes back to the master
+      }
+      if (std::string(design) == "image_space") {
+        CHECK(run.frames[4].photons_sent == 0);  // no hand-offs: the trade is memory for traffic
+        CHECK(run.frames[4].rounds == 1);
+      } else {
+        // Eight leaves: photons cross partitions slave to slave, in more than one round.
+        CHECK(run.frames[4].photons_handed_between_slaves > 0);
+        CHECK(run.frames[4].rounds > 1);
+        CHECK(run.frames[0].photons_handed_between_slaves == 0);  // one slave: no peer
+      }
+    }
+  }
+}
+
+TEST_CASE("a lossy peer_to_peer slave is caught by the conservation check") {
+  const Scenario s = test::physical_scenario("p2p_lossy", "scenes/cornell_box.json", R"(, "distribution": "peer_to_peer")");
+  RunPlan plan = s.run_plan();
+  plan.cells = {{4, 2000}};
+  plan.physical.test_drop_every = 7;
+  CHECK_THROWS_WITH(launch_cycle(plan, s.platform, test::scratch_directory("p2p_lossy_run"), Backend::Smpi),
+                    Catch::Contains("frame-cycle program failed"));
+}
+
+TEST_CASE("image_space and peer_to_peer under MPICH give the same photon map as under SMPI") {
+  const char* scene = "scenes/cornell_mirror_glass.json";
+  for (const char* design : {"image_space", "peer_to_peer"}) {
+    INFO(design);
+    const DesignRun smpi = run_design(std::string("smpi_") + design, scene, design, {{3, 2000}});
+    const DesignRun mpich = run_design(std::string("mpich_") + design, scene, design, {{3, 2000}}, Backend::Mpich);
+    CHECK(mpich.frames.front().clock == "wall");
+    CHECK(mpich.frames.front().budget.terminated() == 2000);
+    CHECK(test::same_hits(read_photon_map(smpi.maps + "/cell0.hits"), read_photon_map(mpich.maps + "/cell0.hits")));
+  }
+}
+
+TEST_CASE("image_space is refused by validate and run when the scene does not fit a slave's memory limit") {
+  const Scenario s = test::physical_scenario("image_space_limit", "scenes/big_sphere_room.json",
+                                             R"(, "distribution": "image_space")");
+  std::string text = test::read_file(s.file);
+  text.replace(text.rfind('}'), 1, R"(, "memory_limit_per_rank_MiB": 16})");
+  test::write_file(s.file, text);
+  for (const char* command : {" validate ", " run "}) {
+    INFO(command);
+    const auto r = test::run_command(test::gisim_binary() + command + s.file);
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("memory_limit_per_rank_MiB") != std::string::npos);
+    CHECK(r.output.find("image_space") != std::string::npos);
+    CHECK(r.output.find("whole scene") != std::string::npos);
+  }
+  // The run itself refuses too (a plan made without validation), before any frame.
+  RunPlan plan = s.run_plan();
+  plan.physical.memory_limit_bytes = 16.0 * 1024 * 1024;
+  plan.physical.memory_limit_source = "scenario.json: memory_limit_per_rank_MiB";
+  CHECK_THROWS(launch_cycle(plan, s.platform, test::scratch_directory("image_space_limit_run"), Backend::Smpi));
+}
+
+TEST_CASE("every design scenario validates, and bad design keys fail naming the key and the allowed values") {
+  std::size_t checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenarios/designs"))) {
+    const std::string file = entry.path().string();
+    INFO(file);
+    const auto r = test::run_command(test::gisim_binary() + " validate " + file);
+    INFO(r.output);
+    // The one scenario that is refused on purpose says so in its name.
+    CHECK(r.exit_code == (file.find("_limited_") != std::string::npos ? 2 : 0));
+    ++checked;
+  }
+  CHECK(checked >= 5);
+  const std::string base = R"(, "distribution": "peer_to_peer")";
+  const std::pair<std::string, std::string> bad[] = {
+      {R"(, "distribution": "token_ring")", "\"master\", \"peer_to_peer\", \"image_space\""},
+      {base + R"(, "variant": "async")", "cycle.variant"},
+      {R"(, "device": {"slave": "gpu"})", "cycle.device.slave"},
+      {R"(, "device": {"master": "cpu", "host": "cpu"})", "cycle.device.host"},
+  };
+  for (const auto& [extra, expected] : bad) {
+    INFO(extra);
+    CHECK_THROWS_WITH(test::physical_scenario("bad_design_keys", "scenes/cornell_box.json", extra),
+                      Catch::Contains(expected));
+  }
+}
