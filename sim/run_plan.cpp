@@ -35,6 +35,7 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                      {"memory_limit_bytes", p.memory_limit_bytes},
                      {"memory_limit_source", p.memory_limit_source},
                      {"photon_map_directory", p.photon_map_directory},
+                     {"gather_map", p.gather_map},
                      {"test_drop_every", p.test_drop_every}};
   }
   j["cells"] = nlohmann::json::array();
@@ -75,6 +76,7 @@ RunPlan read_run_plan(const std::string& path) {
     plan.physical.memory_limit_bytes = p.number("memory_limit_bytes", 0, 1e18);
     plan.physical.memory_limit_source = p.string("memory_limit_source");
     plan.physical.photon_map_directory = p.string("photon_map_directory");
+    plan.physical.gather_map = p.boolean_or("gather_map", false);
     plan.physical.test_drop_every = int(p.integer("test_drop_every", 0, 1 << 30));
     p.finish();
   }

@@ -46,6 +46,7 @@ struct PhysicalParameters {
   double memory_limit_bytes = 0;        // per rank; 0: no limit
   std::string memory_limit_source;      // "file: key" named when the limit is exceeded
   std::string photon_map_directory;     // non-empty: the master writes each cell's last photon map here
+  bool gather_map = false;              // peer_to_peer: gather the distributed map at the master every frame
   int test_drop_every = 0;              // test hook: slaves silently lose every k-th returned photon
 };
 

@@ -77,13 +77,18 @@ Scenario load_scenario(const std::string& path) {
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"worst_case\"; physical traffic sizes follow wire_format");
     s.physical.wire_format = cycle.choice_or("wire_format", "float", {"float", "compact"});
     s.physical.seed = std::uint32_t(cycle.integer_or("seed", 1, 0, 0xffffffffLL));
+    if (cycle.has("gather_map")) {
+      if (s.cycle.distribution != "peer_to_peer")
+        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" (the other designs bring every hit to the master)");
+      s.physical.gather_map = cycle.boolean_or("gather_map", false);
+    }
     if (const auto device = cycle.optional_object("device")) {
       s.physical.master_kernels = device->choice_or("master", "auto", {"cpu", "cuda", "auto"});
       s.physical.slave_kernels = device->choice_or("slave", "auto", {"cpu", "cuda", "auto"});
       device->finish();
     }
   } else {
-    for (const char* key : {"wire_format", "seed", "device"})
+    for (const char* key : {"wire_format", "seed", "device", "gather_map"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
     if (s.cycle.distribution != "master")

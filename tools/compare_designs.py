@@ -22,10 +22,13 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DESIGNS = {  # results name -> cycle keys
+# results name -> cycle keys. "peer_to_peer+gather" is peer_to_peer with cycle.gather_map: the same
+# design, its distributed map brought to the master every frame as the other designs do.
+DESIGNS = {
     "master_blocking": {"distribution": "master", "variant": "blocking"},
     "master_async": {"distribution": "master", "variant": "async"},
     "peer_to_peer": {"distribution": "peer_to_peer"},
+    "peer_to_peer+gather": {"distribution": "peer_to_peer", "gather_map": True},
     "image_space": {"distribution": "image_space"},
 }
 # (scene, slave device, wire format, memory limit MiB or None, platforms, slaves, photons)
@@ -33,7 +36,7 @@ GRIDS = {
     "small": [
         ("cornell_mirror_glass", "gtx680", "float", None, ["vm_alpha_calibrated", "gigabit_beowulf"], [1, 2, 4, 8],
          [1000, 20000]),
-        ("big_sphere_room", "h100", "compact", 64, ["gigabit_beowulf"], [8], [20000]),
+        ("big_sphere_room", "h100", "compact", 128, ["gigabit_beowulf"], [8], [20000]),
     ],
 }
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
@@ -92,7 +95,7 @@ def main():
         for scene, device, wire, limit, platforms, slaves, photons in GRIDS[args.grid]:
             for platform in platforms:
                 for design in DESIGNS:
-                    name = "designs_%s_%s_%s" % (design, scene, platform)
+                    name = "designs_%s_%s_%s" % (design.replace("+", "_"), scene, platform)
                     path = os.path.join(work, name + ".json")
                     output = os.path.join(work, name)
                     with open(path, "w") as f:

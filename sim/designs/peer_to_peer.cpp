@@ -1,8 +1,8 @@
 // peer_to_peer: the master emits and bins once; slaves hand photons that leave their leaf straight
 // to the slave that owns the next leaf along the ray (every slave holds the k-d tree: with one leaf
 // per slave its top levels are the whole tree, a few KiB); hits stay on the slave whose partition
-// they fall in (a distributed photon map), gathered at the master only when the plan asks for the
-// map (photon_map_directory), which then adds its bytes to the frame.
+// they fall in (a distributed photon map), gathered at the master only when the scenario asks
+// (cycle.gather_map) or a photon map is written, which then adds its bytes to the frame.
 //
 // Who sends a photon where: master -> slave of the photon's first leaf, once; slave -> slave of the
 // next leaf, every round; nobody sends photons to the master.
@@ -94,7 +94,7 @@ class PeerToPeer final : public Design {
       if (rank_ > 0 && !inbox_.empty()) bounce_and_route(mine);
     }
     gather_counts(rounds, mine, record);
-    if (!plan_.physical.photon_map_directory.empty()) gather_map(record);
+    if (plan_.physical.gather_map || !plan_.physical.photon_map_directory.empty()) gather_map(record);
   }
 
   std::size_t memory_bytes() const override {

@@ -138,6 +138,7 @@ TEST_CASE("every design scenario validates, and bad design keys fail naming the 
       {R"(, "distribution": "token_ring")", "\"master\", \"peer_to_peer\", \"image_space\""},
       {base + R"(, "variant": "async")", "cycle.variant"},
       {R"(, "device": {"slave": "gpu"})", "cycle.device.slave"},
+      {R"(, "distribution": "image_space", "gather_map": true)", "cycle.gather_map"},
       {R"(, "device": {"master": "cpu", "host": "cpu"})", "cycle.device.host"},
   };
   for (const auto& [extra, expected] : bad) {
