@@ -60,7 +60,7 @@ TEST_CASE("every emitted photon reaches exactly one terminal state, and a lossy 
   CHECK_THROWS_WITH(run(plan, "lossy", Backend::Smpi, nullptr, &s), Catch::Contains("frame-cycle program failed"));
 }
 
-TEST_CASE("a perfectly absorbing scene needs one round; the specular room reaches the bounce limit") {
+TEST_CASE("a perfectly absorbing scene needs one round, and the specular room reaches the bounce limit") {
   const std::string dir = test::scratch_directory("absorbing_scene");
   test::write_file(dir + "/black_box.json", R"({
     "materials": [{"name": "black", "type": "diffuse", "albedo": [0, 0, 0]}],
