@@ -135,8 +135,7 @@ int run_command(const RunRequest& q) {
     if (scenario.cycle.traffic != "physical")
       throw gisim::InputError("--slave-device: " + q.scenario_path + " runs worst-case traffic, which uses no device");
     gisim::require_regular_file(q.slave_device, "--slave-device");
-    scenario.slave_device = gisim::kernels::load_device_model(q.slave_device);
-    scenario.physical.slave_device = gisim::device_costs(scenario.slave_device);
+    scenario.physical.slave_device = gisim::kernels::load_device_model(q.slave_device);
   }
   const gisim::Backend backend = q.backend == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
   gisim::LaunchOptions options;

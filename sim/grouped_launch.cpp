@@ -1,6 +1,7 @@
 #include "grouped_launch.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 namespace gisim {
 
@@ -34,8 +35,20 @@ LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::
     const ProgressCallback overall = [&](std::size_t done, std::size_t) {
       if (progress) progress(before + done, plan.cells.size());
     };
+    // The cycle names a cell's photon map by its index in `part`; give each launch its own map
+    // folder and move the maps to the scenario's cell ids afterwards.
+    const std::string maps = plan.physical.photon_map_directory;
+    if (!maps.empty()) {
+      part.physical.photon_map_directory = maps + "/launch" + std::to_string(g);
+      std::filesystem::create_directories(part.physical.photon_map_directory);
+    }
     LaunchResult r = launch_cycle(part, platform, work_directory, backend, overall, o);
     for (auto& f : r.frames) f.cell = int(ids.at(std::size_t(f.cell)));
+    for (std::size_t k = 0; !maps.empty() && k < ids.size(); ++k) {
+      const std::string local = part.physical.photon_map_directory + "/cell" + std::to_string(k) + ".hits";
+      if (std::filesystem::exists(local))
+        std::filesystem::rename(local, maps + "/cell" + std::to_string(ids[k]) + ".hits");
+    }
     all.frames.insert(all.frames.end(), r.frames.begin(), r.frames.end());
     all.wall_s += r.wall_s;
     all.smpirun_cfg = r.smpirun_cfg;

@@ -1,5 +1,7 @@
 #include "memory_estimate.hpp"
 
+#include "slave_memory.hpp"
+
 #include "photon.hpp"
 #include "scene.hpp"
 #include "wire_format.hpp"
@@ -45,10 +47,5 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
 }
 
-std::string mib_text(double bytes) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
-  return text;
-}
 
 }  // namespace gisim

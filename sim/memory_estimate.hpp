@@ -26,6 +26,5 @@ MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, s
 double physical_memory_bytes();
 
 // "1234.5 MiB"
-std::string mib_text(double bytes);
 
 }  // namespace gisim
