@@ -32,23 +32,32 @@ using LinearWorkspace =
     std::unique_ptr<gsl_multifit_linear_workspace, GslFree<gsl_multifit_linear_workspace, gsl_multifit_linear_free>>;
 using Minimizer = std::unique_ptr<gsl_multimin_fminimizer, GslFree<gsl_multimin_fminimizer, gsl_multimin_fminimizer_free>>;
 
-// One IRLS step: the weighted least-squares solution delta of J delta = -r (GSL, truncated SVD, so a
-// column without information -- a parameter pinned at its bound, or two near-collinear ones -- gets
-// no step instead of making the system singular). jac[k][i] = d r_i / d x_k.
+// One IRLS step: delta minimising sum_i w_i (J delta + r)_i^2 + lambda^2 |delta|^2 (GSL's SVD-based
+// Tikhonov solve). The Levenberg damping lambda^2 = 1e-6 x the largest diagonal of J'WJ keeps the
+// step finite when a parameter pinned at its bound (or two near-collinear ones) leaves a direction
+// without information. jac[k][i] = d r_i / d x_k.
 std::vector<double> weighted_least_squares_step(const std::vector<std::vector<double>>& jac,
                                                 const std::vector<double>& r, const std::vector<double>& w) {
   const std::size_t n = r.size(), p = jac.size();
-  Matrix x(gsl_matrix_alloc(n, p)), cov(gsl_matrix_alloc(p, p));
-  Vector y(gsl_vector_alloc(n)), weights(gsl_vector_alloc(n)), c(gsl_vector_alloc(p));
+  Matrix x(gsl_matrix_alloc(n, p)), wx(gsl_matrix_alloc(n, p));
+  Vector y(gsl_vector_alloc(n)), weights(gsl_vector_alloc(n)), wy(gsl_vector_alloc(n)), c(gsl_vector_alloc(p));
+  double largest = 0;
+  for (std::size_t k = 0; k < p; ++k) {
+    double diagonal = 0;
+    for (std::size_t i = 0; i < n; ++i) diagonal += w[i] * jac[k][i] * jac[k][i];
+    largest = std::max(largest, diagonal);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     gsl_vector_set(y.get(), i, -r[i]);
     gsl_vector_set(weights.get(), i, w[i]);
     for (std::size_t k = 0; k < p; ++k) gsl_matrix_set(x.get(), i, k, jac[k][i]);
   }
   LinearWorkspace work(gsl_multifit_linear_alloc(n, p));
-  double chisq = 0;
-  std::size_t rank = 0;
-  if (gsl_multifit_wlinear_tsvd(x.get(), weights.get(), y.get(), 1e-12, c.get(), cov.get(), &chisq, &rank, work.get()))
+  double residual_norm = 0, solution_norm = 0;
+  if (gsl_multifit_linear_applyW(x.get(), weights.get(), y.get(), wx.get(), wy.get()) ||
+      gsl_multifit_linear_svd(wx.get(), work.get()) ||
+      gsl_multifit_linear_solve(std::sqrt(1e-6 * largest + 1e-300), wx.get(), wy.get(), c.get(), &residual_norm,
+                                &solution_norm, work.get()))
     throw std::runtime_error("calibration: the weighted least-squares step failed");
   std::vector<double> delta(p);
   for (std::size_t k = 0; k < p; ++k) delta[k] = gsl_vector_get(c.get(), k);

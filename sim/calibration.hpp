@@ -8,8 +8,8 @@
 // fit, robust to the paper's outlier cells such as 589 ms at 8 machines x 10,000 photons).
 // Minimised by iteratively reweighted least squares on a finite-difference Jacobian with a
 // backtracking line search, optionally polished by Nelder-Mead on the median error of the fitted
-// rows (the statistic the goal is stated in). The numerics are GSL's: each step's weighted least
-// squares by truncated SVD (gsl_multifit_wlinear_tsvd), Nelder-Mead by gsl_multimin's nmsimplex2. Worst-case traffic repeats exactly from frame to frame, so each
+// rows (the statistic the goal is stated in). The numerics are GSL's: each step's damped weighted least
+// squares by SVD (gsl_multifit_linear_solve), Nelder-Mead by gsl_multimin's nmsimplex2. Worst-case traffic repeats exactly from frame to frame, so each
 // evaluation simulates one frame per cell.
 #include "launcher.hpp"
 #include "paper_table.hpp"
