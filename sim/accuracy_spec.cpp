@@ -56,10 +56,12 @@ const Light& first_light(const JsonObjectReader& acc, const Scene& scene, LightK
 
 DensityRule read_density_rule(const JsonObjectReader& d) {
   DensityRule r;
-  const std::string rule = d.choice_or("rule", "fixed_k", {"fixed_k", "growing_k", "fixed_radius"});
-  r.kind = rule == "fixed_k" ? DensityRuleKind::FixedK
-                             : rule == "growing_k" ? DensityRuleKind::GrowingK : DensityRuleKind::FixedRadius;
-  if (r.kind == DensityRuleKind::FixedRadius) {
+  const std::string rule = d.choice_or("rule", "fixed_k", {"fixed_k", "growing_k", "fixed_radius", "shrinking_radius"});
+  r.kind = rule == "fixed_k"        ? DensityRuleKind::FixedK
+           : rule == "growing_k"    ? DensityRuleKind::GrowingK
+           : rule == "fixed_radius" ? DensityRuleKind::FixedRadius
+                                    : DensityRuleKind::ShrinkingRadius;
+  if (r.kind == DensityRuleKind::FixedRadius || r.kind == DensityRuleKind::ShrinkingRadius) {
     r.radius = float(d.number("radius", 1e-30, kCoord));
   } else {
     if (d.has("k") && d.raw("k").is_number_integer() && d.raw("k").get<std::int64_t>() < 3)
@@ -67,10 +69,10 @@ DensityRule read_density_rule(const JsonObjectReader& d) {
                       " neighbours: the k-NN estimate's variance is infinite below 3; allowed [3, 1000000]");
     r.k = std::uint32_t(d.integer_or("k", 50, 3, 1000000));
   }
-  if (r.kind == DensityRuleKind::GrowingK) {
+  if (r.kind == DensityRuleKind::GrowingK || r.kind == DensityRuleKind::ShrinkingRadius)
     r.reference_photons = d.number_or("reference_photons", 1000, 1, 1e12);
-    r.exponent = d.number_or("exponent", 1, 1e-3, 1);
-  }
+  if (r.kind == DensityRuleKind::GrowingK) r.exponent = d.number_or("exponent", 1, 1e-3, 1);
+  if (r.kind == DensityRuleKind::ShrinkingRadius) r.alpha = d.number_or("alpha", 2.0 / 3.0, 1e-3, 0.999);
   r.boundary_correction = d.boolean_or("boundary_correction", false);
   d.finish();
   return r;

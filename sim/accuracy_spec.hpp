@@ -6,8 +6,9 @@
 //     "reference": "point_light_plane" | "area_light" | "sphere_furnace" | "mirror_ceiling" | "glass_slab" | "none",
 //     "points": {"corner": [x,y,z], "edge_u": [x,y,z], "edge_v": [x,y,z], "count": [nu, nv], "normal": [x,y,z]}
 //             | {"on_sphere": n}       (n points on the scene's first sphere, normals inwards),
-//     "density": {"rule": "fixed_k" | "growing_k" | "fixed_radius", "k": 50, "reference_photons": 1000,
-//                 "exponent": 1, "radius": r, "boundary_correction": false}
+//     "density": {"rule": "fixed_k" | "growing_k" | "fixed_radius" | "shrinking_radius", "k": 50,
+//                 "reference_photons": 1000, "exponent": 1, "radius": r, "alpha": 0.667,
+//                 "boundary_correction": false}
 //   }
 //   "outputs": {"photon_maps": false, "irradiance_points": "points.csv", "render": false,
 //               "render_view": "radiance" | "irradiance"}

@@ -4,7 +4,8 @@ formats and density rules, and writes results/accuracy/speed_vs_accuracy.csv and
 
 usage: /usr/bin/python3 tools/speed_vs_accuracy.py [GISIM] [--quick]
   GISIM    the gisim binary (default build-nocuda/sim/gisim, else build/sim/gisim)
-  --quick  photons up to 1e5 only (1e6 points take a minute of wall time each)
+  --quick  photons up to 1e5 only (1e6 points take seconds of wall time each)
+  --caustic-only  only the caustic focus study (caustic_focus.csv and .png)
 
 Every sim_ms_per_frame is on the simulated clock (the scenario's platform and devices); wall_s is
 the wall-clock time of the run, which depends on this machine and its load. rms_rel_error is the
@@ -88,6 +89,9 @@ def main():
     dest = os.path.join(ROOT, "results", "accuracy")
     os.makedirs(dest, exist_ok=True)
     photons = [1000, 10000, 100000] + ([] if quick else [1000000])
+    if "--caustic-only" in sys.argv:  # the focus study alone (a minute)
+        caustic_focus(gisim, photons, dest)
+        return
     slaves = [1, 4]
     rows, models = [], []
     with tempfile.TemporaryDirectory() as work:
@@ -151,7 +155,9 @@ def caustic_focus(gisim, photons, dest):
             m = os.path.join(out, "photon_maps", f"cell{i}.hits")
             for label, opt in (("fixed_k(50)", ["--k", "50"]),
                                ("growing_k(20@1000^0.5)", ["--k", str(max(3, round(20 * (n / 1000) ** 0.5)))]),
-                               ("fixed_radius(0.01)", ["--radius", "0.01"])):
+                               ("fixed_radius(0.01)", ["--radius", "0.01"]),
+                               ("shrinking_radius(0.02@1000^0.667)",
+                                ["--radius", f"{0.02 * (n / 1000) ** (-(1 - 2 / 3) / 2):.6g}"])):
                 q = subprocess.run([gisim, "query", m, "--points", points] + opt, check=True, capture_output=True,
                                    text=True).stdout.splitlines()
                 e = dict(zip(q[0].split(","), q[1].split(",")))

@@ -319,3 +319,34 @@ TEST_CASE("density: closed forms agree with direct integration") {
             .epsilon(1e-4));
   CHECK(sphere_furnace_irradiance(1, 2, 0.5, 3) == Approx(1.75 / (16 * M_PI)));
 }
+
+TEST_CASE("density: a shrinking radius (progressive schedule) gathers N^alpha photons and its noise falls like N^(-alpha/2)") {
+  DensityRule rule;
+  rule.kind = DensityRuleKind::ShrinkingRadius;
+  rule.radius = 0.1f;
+  rule.reference_photons = 4000;
+  rule.alpha = 2.0 / 3.0;
+  CHECK(density_rule_problem(rule).empty());
+  CHECK(radius_for(rule, 4000) == Approx(0.1));
+  CHECK(radius_for(rule, 4000 * 64) == Approx(0.1 * std::pow(64.0, -1.0 / 6)));
+  std::vector<double> logn, loge;
+  for (std::uint32_t n : {4000u, 32000u, 256000u}) {
+    const PhotonMap map(uniform_square(n, 1, 3 * n));
+    std::vector<Neighbour> s;
+    WorkCounters wc;
+    double s2 = 0;
+    const int M = 200;
+    for (int j = 0; j < M; ++j) {
+      const Vec3 q{0.3f + 0.4f * uni(j, 13), 0.3f + 0.4f * uni(j, 14), 0};
+      const double e = estimate_irradiance(map, q, {0, 0, 1}, rule, n, s, wc).irradiance.x / n;
+      s2 += (e - 1) * (e - 1);
+    }
+    logn.push_back(std::log(double(n)));
+    loge.push_back(0.5 * std::log(s2 / M));
+  }
+  const double slope = (loge.back() - loge.front()) / (logn.back() - logn.front());
+  INFO("RMS error slope against N: " << slope);
+  CHECK(slope == Approx(-1.0 / 3).margin(0.1));
+  rule.alpha = 1;
+  CHECK(!density_rule_problem(rule).empty());
+}

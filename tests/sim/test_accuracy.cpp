@@ -77,6 +77,9 @@ TEST_CASE("accuracy: each analytic scenario is within its expected error at 40,0
     INFO(r.result.output);
     REQUIRE(r.result.exit_code == 0);
     CHECK(r.result.output.find("rms_rel_err") != std::string::npos);  // printed beside the frame time
+    // a second slave only adds hand-offs on these one-surface scenes: the run says so, with the figures
+    if (std::string(name) == "analytic_point_plane")
+      CHECK(r.result.output.find("2 slaves take") != std::string::npos);
     REQUIRE(r.cells.size() == 4u);
     for (const auto& c : r.cells) {
       INFO("cell " << c.at("machines") << " x " << c.at("photons") << ": rms " << c.at("rms_rel_error") << " bias "
