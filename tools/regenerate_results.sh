@@ -37,4 +37,8 @@ for name in physical_cornell_vm physical_cornell_spheres_vm physical_specular_ro
 done
 /usr/bin/python3 tools/plot_physical.py "$phys"
 /usr/bin/python3 tools/paper_consistency.py scenarios/paper "$dest/paper_vm_sweep" "$dest/paper_consistency.md"
+# Speed against accuracy on the analytic scenes (about 20 minutes of wall time on 2 busy cores) and the
+# renders of the shipped scenes.
+/usr/bin/python3 tools/speed_vs_accuracy.py "$gisim"
+GISIM=$gisim tools/render_scenes.sh
 echo "regenerated $dest"
