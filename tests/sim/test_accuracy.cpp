@@ -209,3 +209,23 @@ TEST_CASE("accuracy: gisim query prints irradiance at points and gisim render wr
   CHECK(std::filesystem::exists(dir + "/s.png"));
   for (const char* sub : {"query", "render"}) CHECK(test::run_command(test::gisim_binary() + " " + sub + " --help").exit_code == 0);
 }
+
+TEST_CASE("accuracy: in the sphere furnace the error falls like 1 over sqrt(N) when k grows like N") {
+  const std::string dir = test::scratch_directory("acc_growing");
+  const std::string acc = R"("accuracy": {"reference": "sphere_furnace", "points": {"on_sphere": 200},
+    "density": {"rule": "growing_k", "k": 10, "reference_photons": 2500, "exponent": 1}})";
+  test::write_file(dir + "/g.json", scenario_json("growing", test::source_path("scenarios/scenes/analytic_sphere_furnace.json"), 3,
+                                                  acc, "[2500, 10000, 40000]"));
+  const Run r = run_scenario_file(dir + "/g.json", dir + "/run");
+  INFO(r.result.output);
+  REQUIRE(r.result.exit_code == 0);
+  REQUIRE(r.cells.size() == 3u);
+  CHECK(r.cells[2].at("k") == "160");
+  // The furnace's density is uniform: no bias, so the RMS error is the noise 1/sqrt(k - 2), k ~ N.
+  const double e0 = std::stod(r.cells[0].at("rms_rel_error")), e2 = std::stod(r.cells[2].at("rms_rel_error"));
+  const double slope = std::log(e2 / e0) / std::log(16.0);
+  INFO("RMS error " << e0 << " -> " << e2 << ", slope " << slope);
+  CHECK(slope == Approx(-0.5).margin(0.12));
+  // the disc keeps its size: k / N fixed
+  CHECK(std::stod(r.cells[2].at("mean_knn_radius")) == Approx(std::stod(r.cells[0].at("mean_knn_radius"))).epsilon(0.1));
+}

@@ -48,7 +48,7 @@ TEST_CASE("each shipped scenario reproduces its expected summary") {
         INFO("row " << i << " column " << expected[0][j]);
         char* end = nullptr;
         const double e = std::strtod(expected[i][j].c_str(), &end);
-        if (i > 0 && end && *end == '\0') {
+        if (i > 0 && !expected[i][j].empty() && end && *end == '\0') {  // empty: a figure not measured
           // Simulated times are deterministic; 1e-9 relative absorbs only the CSV's 9 printed digits.
           CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(1e-8));
         } else {
