@@ -225,7 +225,10 @@ TEST_CASE("accuracy: in the sphere furnace the error falls like 1 over sqrt(N) w
   const double e0 = std::stod(r.cells[0].at("rms_rel_error")), e2 = std::stod(r.cells[2].at("rms_rel_error"));
   const double slope = std::log(e2 / e0) / std::log(16.0);
   INFO("RMS error " << e0 << " -> " << e2 << ", slope " << slope);
-  CHECK(slope == Approx(-0.5).margin(0.12));
+  // 1/sqrt(k - 2) from k = 10 to 160 over 16x the photons: -0.54 (-0.5 for large k); 200 points give
+  // each RMS figure about 5 % noise, 0.04 in the slope: 0.1 is 2.5 sigma
+  const double expected = std::log(std::sqrt(8.0 / 158.0)) / std::log(16.0);
+  CHECK(slope == Approx(expected).margin(0.1));
   // the disc keeps its size: k / N fixed
   CHECK(std::stod(r.cells[2].at("mean_knn_radius")) == Approx(std::stod(r.cells[0].at("mean_knn_radius"))).epsilon(0.1));
 }
