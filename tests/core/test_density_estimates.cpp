@@ -190,7 +190,7 @@ TEST_CASE("density: coincident photons grow to the next distinct radius instead 
   CHECK(z.irradiance.x == 0.f);
 }
 
-TEST_CASE("density: open edges and corners bias k-NN low; clipping the disc to the surface corrects it") {
+TEST_CASE("density: open edges and corners bias k-NN low, and clipping the disc to the surface corrects it") {
   // A 2 x 2 open floor under uniform light: E = N / 4 everywhere on it.
   Scene floor;
   add_material(floor, MaterialKind::Diffuse, {0, 0, 0});
