@@ -108,6 +108,27 @@ std::vector<Hit> uniform_square(std::uint32_t n, float side, std::uint32_t salt)
   }
   return hits;
 }
+// Slope of log(RMS relative error) against log(N) for the rule on uniform squares of the given photon
+// counts (unit square, E = N), at 200 points in its middle (no edges); salt picks the random streams.
+double rms_slope_on_uniform_square(const DensityRule& rule, std::vector<std::uint32_t> counts, std::uint32_t salt,
+                                   std::uint32_t dim) {
+  std::vector<double> logn, loge;
+  for (std::uint32_t n : counts) {
+    const PhotonMap map(uniform_square(n, 1, salt * n));
+    std::vector<Neighbour> s;
+    WorkCounters wc;
+    double s2 = 0;
+    const int M = 200;
+    for (int j = 0; j < M; ++j) {
+      const Vec3 q{0.3f + 0.4f * uni(j, dim), 0.3f + 0.4f * uni(j, dim + 1), 0};
+      const double e = estimate_irradiance(map, q, {0, 0, 1}, rule, n, s, wc).irradiance.x / n;
+      s2 += (e - 1) * (e - 1);
+    }
+    logn.push_back(std::log(double(n)));
+    loge.push_back(0.5 * std::log(s2 / M));
+  }
+  return (loge.back() - loge.front()) / (logn.back() - logn.front());
+}
 }  // namespace
 
 TEST_CASE("density: compact-format maps of point and spot lights are within 1.5x the float map's error") {
@@ -249,23 +270,8 @@ TEST_CASE("density: with k growing like N the error falls like 1 over sqrt(N)") 
   rule.k = 8;
   rule.reference_photons = 4000;
   rule.exponent = 1;
-  std::vector<double> logn, loge;
-  for (std::uint32_t n : {4000u, 16000u, 64000u}) {
-    const PhotonMap map(uniform_square(n, 1, n));
-    std::vector<Neighbour> s;
-    WorkCounters wc;
-    double s2 = 0;
-    const int M = 200;
-    for (int j = 0; j < M; ++j) {
-      const Vec3 q{0.3f + 0.4f * uni(j, 11), 0.3f + 0.4f * uni(j, 12), 0};
-      const double e = estimate_irradiance(map, q, {0, 0, 1}, rule, n, s, wc).irradiance.x / n;
-      s2 += (e - 1) * (e - 1);
-    }
-    logn.push_back(std::log(double(n)));
-    loge.push_back(0.5 * std::log(s2 / M));
-  }
   CHECK(neighbours_for(rule, 64000) == 128u);
-  const double slope = (loge.back() - loge.front()) / (logn.back() - logn.front());
+  const double slope = rms_slope_on_uniform_square(rule, {4000u, 16000u, 64000u}, 1, 11);
   INFO("RMS error slope against N: " << slope);
   CHECK(slope == Approx(-0.5).margin(0.12));
   // fixed k = 8 on the same maps does not improve: the noise 1/sqrt(6) stays
@@ -329,22 +335,7 @@ TEST_CASE("density: a shrinking radius (progressive schedule) gathers N^alpha ph
   CHECK(density_rule_problem(rule).empty());
   CHECK(radius_for(rule, 4000) == Approx(0.1));
   CHECK(radius_for(rule, 4000 * 64) == Approx(0.1 * std::pow(64.0, -1.0 / 6)));
-  std::vector<double> logn, loge;
-  for (std::uint32_t n : {4000u, 32000u, 256000u}) {
-    const PhotonMap map(uniform_square(n, 1, 3 * n));
-    std::vector<Neighbour> s;
-    WorkCounters wc;
-    double s2 = 0;
-    const int M = 200;
-    for (int j = 0; j < M; ++j) {
-      const Vec3 q{0.3f + 0.4f * uni(j, 13), 0.3f + 0.4f * uni(j, 14), 0};
-      const double e = estimate_irradiance(map, q, {0, 0, 1}, rule, n, s, wc).irradiance.x / n;
-      s2 += (e - 1) * (e - 1);
-    }
-    logn.push_back(std::log(double(n)));
-    loge.push_back(0.5 * std::log(s2 / M));
-  }
-  const double slope = (loge.back() - loge.front()) / (logn.back() - logn.front());
+  const double slope = rms_slope_on_uniform_square(rule, {4000u, 32000u, 256000u}, 3, 13);
   INFO("RMS error slope against N: " << slope);
   CHECK(slope == Approx(-1.0 / 3).margin(0.1));
   rule.alpha = 1;
