@@ -140,7 +140,7 @@ GISIM_HD inline SurfacePoint surface_point(const GeometryView& g, std::uint32_t 
     u = fminf(fmaxf(u, 0.f), 1.f);
     v = fminf(fmaxf(v, 0.f), 1.f - u);
     s.position = tri.v0 + e1 * u + e2 * v;
-    s.outward = normalize(cross(e1, e2));
+    s.outward = normalize_any_scale(cross(e1, e2));
     s.scale = fmaxf(max_abs(tri.v0), fmaxf(max_abs(tri.v1), max_abs(tri.v2)));
     const Vec3 to_c = (tri.v0 + tri.v1 + tri.v2) * (1.f / 3.f) - s.position;
     const float lc = length(to_c);
@@ -149,7 +149,7 @@ GISIM_HD inline SurfacePoint surface_point(const GeometryView& g, std::uint32_t 
   } else {
     const Sphere& sp = g.spheres[prim - g.triangle_count];
     const Vec3 p = ray.origin + ray.direction * t;
-    s.outward = normalize(p - sp.center);
+    s.outward = normalize_any_scale(p - sp.center);
     s.position = sp.center + s.outward * sp.radius;
     s.scale = max_abs(sp.center) + sp.radius;
     s.inward = Vec3{0.f, 0.f, 0.f};
@@ -191,6 +191,13 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
     }
     const SurfacePoint sp = surface_point(scene.geometry, h.prim, ray, h.t);
     const Vec3 d = photon.direction;
+    // A normal lost to overflow would read as grazing (d·0 = 0) and let the photon pass through the
+    // surface: end it as a numerical loss instead, counted as such.
+    if (!(dot(sp.outward, sp.outward) > 0.5f) || !all_finite(sp.position)) {
+      photon.flags |= kPhotonFlagNumericalError;
+      res.outcome = BounceOutcome::Absorbed;
+      return res;
+    }
     const float d_dot_out = dot(d, sp.outward);
     if (d_dot_out == 0.f) {  // exactly grazing: no interaction, pass on just beyond the hit point
       photon.origin = sp.position + d * (kOffsetScale * FLT_EPSILON * sp.scale);

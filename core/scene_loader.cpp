@@ -13,14 +13,14 @@
 // | shapes[].type                 | string               | "mesh", "sphere", "quad", "box", "sphere_mesh" | |
 // | shapes[].name                 | string               | optional                             | for people and messages only |
 // | shapes[].material             | string               | required, a materials[].name         | |
-// | shapes[].vertices             | list of [x,y,z]      | mesh: inline (with indices), each abs(coord) <= 1e30 | |
+// | shapes[].vertices             | list of [x,y,z]      | mesh: inline (with indices), each abs(coord) <= 1e12 | |
 // | shapes[].indices              | list of integers     | mesh: inline, 3 per triangle, each in [0, vertices-1] | |
 // | shapes[].file                 | string               | mesh: instead of vertices/indices; Wavefront OBJ, relative to the scene file | polygons triangulated; `v` lines must hold three finite numbers; `f` corners integer indices in range (negative: relative), 3 or more; line ends \n, \r\n or \r; .mtl ignored |
 // | shapes[].transform            | object               | mesh only, optional                  | p' = p * scale + translate |
 // | shapes[].transform.scale      | number or [x,y,z]    | default 1, each in [1e-9, 1e9]       | |
-// | shapes[].transform.translate  | [x,y,z]              | default [0,0,0], each abs <= 1e30    | |
+// | shapes[].transform.translate  | [x,y,z]              | default [0,0,0], each abs <= 1e12    | |
 // | shapes[].center               | [x,y,z]              | sphere, required                     | |
-// | shapes[].radius               | number               | sphere, required, [1e-9, 1e30]       | |
+// | shapes[].radius               | number               | sphere, required, [1e-9, 1e12]       | |
 // | shapes[].corner               | [x,y,z]              | quad, required                       | parallelogram corner + s*edge_u + t*edge_v, 2 triangles |
 // | shapes[].edge_u, edge_v       | [x,y,z]              | quad, required, not parallel         | normal = cross(edge_u, edge_v) |
 // | shapes[].min, max             | [x,y,z]              | box, required, min < max on each axis | axis-aligned box, 12 triangles, normals outward |
@@ -43,7 +43,7 @@
 //
 // A scene holds at most 16,777,216 triangles (2^24) and 65,536 lights.
 // Unknown keys anywhere are errors. Every coordinate (also [x,y,z] keys above) must be finite with
-// abs(value) <= 1e30. Zero-area mesh triangles are kept here; the k-d partition drops and reports them.
+// abs(value) <= 1e12 (see kCoord). Zero-area mesh triangles are kept here; the k-d partition drops and reports them.
 #include "scene_loader.hpp"
 
 #include <tiny_obj_loader.h>
@@ -58,7 +58,10 @@ namespace gisim {
 
 namespace {
 
-constexpr double kCoord = 1e30;
+// Largest |coordinate| and radius. Intersection runs in float: Moller-Trumbore's t is a triple
+// product of coordinate differences, (2 sqrt(3) 1e12)^3 = 4e37 < FLT_MAX, and at 1e13 it overflows
+// and photons pass through walls (issue 14: closed boxes tested to 3e12, lost from 1e13 up).
+constexpr double kCoord = 1e12;
 // Beyond this the run's k-d build and copies need tens of GiB (a 33.5M-triangle sphere_mesh ended
 // in std::bad_alloc after minutes): refuse at load instead.
 constexpr std::size_t kMaxTriangles = std::size_t(1) << 24;
@@ -130,10 +133,10 @@ void add_sphere_mesh(Scene& s, Vec3 c, float r, int rings, int segments, std::ui
 }
 
 void check_vertex(const JsonObjectReader& r, const std::string& key, const std::string& where, Vec3 p) {
-  // float(1e30) is a little above 1e30: compare in float, so that a vertex given as 1e30 passes.
+  // float(1e12) is a little off 1e12: compare in float, so that a vertex given as exactly the limit passes.
   const float limit = float(kCoord);
   if (!all_finite(p) || std::fabs(p.x) > limit || std::fabs(p.y) > limit || std::fabs(p.z) > limit)
-    r.fail(key, where + ": non-finite or huge vertex; allowed: finite coordinates with |value| <= 1e+30");
+    r.fail(key, where + ": non-finite or huge vertex; allowed: finite coordinates with |value| <= 1e+12");
 }
 
 bool is_integer_token(const std::string& t) {
@@ -182,7 +185,7 @@ std::string checked_obj_text(const JsonObjectReader& r, const std::string& path)
         char* end = nullptr;
         const double x = (ls >> tok) ? std::strtod(tok.c_str(), &end) : NAN;
         if (tok.empty() || end == nullptr || *end != '\0' || !std::isfinite(x) || std::fabs(x) > kCoord)
-          line_error(line_no, line, "is not a vertex of three finite numbers; allowed: |value| <= 1e+30");
+          line_error(line_no, line, "is not a vertex of three finite numbers; allowed: |value| <= 1e+12");
       }
     } else if (tag == "f") {
       int corners = 0;

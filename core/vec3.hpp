@@ -31,6 +31,15 @@ GISIM_HD inline Vec3 cross(Vec3 a, Vec3 b) {
 }
 GISIM_HD inline float length(Vec3 a) { return sqrtf(dot(a, a)); }
 GISIM_HD inline Vec3 normalize(Vec3 a) { return a / length(a); }
+// normalize() for any finite magnitude: where dot(a, a) overflows (components beyond ~1.8e19, e.g. the
+// cross product of two 3e9-long edges) it first scales by the largest component. Below that it is
+// normalize() exactly, so results at ordinary scales do not change by a bit.
+GISIM_HD inline Vec3 normalize_any_scale(Vec3 a) {
+  const float d = dot(a, a);
+  if (d <= 3.0e38f) return normalize(a);
+  const float m = fmaxf(fabsf(a.x), fmaxf(fabsf(a.y), fabsf(a.z)));
+  return normalize(a / m);
+}
 GISIM_HD inline Vec3 vmin(Vec3 a, Vec3 b) { return {fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z)}; }
 GISIM_HD inline Vec3 vmax(Vec3 a, Vec3 b) { return {fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z)}; }
 GISIM_HD inline float max_component(Vec3 a) { return fmaxf(a.x, fmaxf(a.y, a.z)); }

@@ -136,6 +136,10 @@ int main(int argc, char** argv) {
       records.insert(records.end(), cell_records.begin(), cell_records.end());
       MPI_Comm_free(&cell_comm);
       if (rank == 0) {
+        // Each completed cell's records, appended as it ends: what an interrupted run keeps.
+        std::ofstream done(std::string(argv[2]) + ".cells", std::ios::app);
+        for (const auto& r : cell_records) done << gisim::to_json(r).dump() << "\n";
+        done.flush();
         // Read by the gisim front end for its progress display.
         std::printf("gisim-progress %zu %zu\n", c + 1, plan.cells.size());
         std::fflush(stdout);

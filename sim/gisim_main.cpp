@@ -18,7 +18,7 @@
 namespace {
 
 int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
-                const std::string& slave_device, bool keep_work) {
+                const std::string& slave_device, bool keep_work, double stall_timeout_s) {
   gisim::Scenario scenario = gisim::load_scenario(scenario_path);
   if (!slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
@@ -35,7 +35,15 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
   gisim::ProgressDisplay display("gisim run " + scenario.name + ": cells");
   gisim::ScenarioResult result;
   try {
-    result = gisim::run_scenario(scenario, backend, scratch, [&](std::size_t d, std::size_t t) { display.update(d, t); });
+    result = gisim::run_scenario(scenario, backend, scratch, [&](std::size_t d, std::size_t t) { display.update(d, t); },
+                                 stall_timeout_s);
+  } catch (const gisim::LaunchInterrupted& stop) {
+    display.finish();
+    const std::string kept = gisim::write_partial_results(scenario, stop, backend, out_dir);
+    if (!keep_work) gisim::remove_gisim_folder(scratch);
+    std::fprintf(stderr, "gisim: interrupted: %zu of %zu cells completed; they are kept in %s (a partial result, "
+                 "see its PARTIAL.md); %s was not touched\n", stop.done, stop.total, kept.c_str(), out_dir.c_str());
+    return 130;
   } catch (...) {
     // A failed run leaves nothing behind unless asked: the scratch folder is for debugging only.
     if (keep_work)
@@ -105,6 +113,11 @@ int main(int argc, char** argv) {
   run->add_option("--output", output, "results folder (default: the scenario's \"output\")");
   bool keep_work = false;
   run->add_flag("--keep-work", keep_work, "keep the scratch folder <output>.work of a failed run (and say where)");
+  double stall_timeout_s = -1;
+  run->add_option("--stall-timeout", stall_timeout_s,
+                  "fail the run when no cell completes for this many seconds of wall clock (0: never; default 600 "
+                  "for mpich, 0 for smpi)")
+      ->check(CLI::Range(0.0, 1e7));
   run->add_option("--slave-device", slave_device, "physical traffic: this device model for the slaves instead of the scenario's");
 
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
@@ -141,7 +154,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device, keep_work);
+    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device, keep_work,
+                                         stall_timeout_s >= 0 ? stall_timeout_s
+                                         : backend == "mpich" ? gisim::kDefaultMpichStallTimeout_s
+                                                              : 0.0);
     if (validate->parsed()) return validate_command(scenario_path);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {

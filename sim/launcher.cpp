@@ -9,7 +9,14 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/signalfd.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 namespace gisim {
 
@@ -33,6 +40,110 @@ std::vector<FrameRecord> read_frame_records(const std::string& path) {
   return out;
 }
 
+struct ChildOutcome {
+  int status = -1;  // waitpid's
+  bool interrupted = false, stalled = false;
+  std::size_t cells_done = 0;
+};
+
+// Stops the child's process group: TERM, then KILL after a grace period (a SIGSTOPped rank ignores
+// TERM until continued).
+void stop_group(pid_t group) {
+  ::kill(-group, SIGTERM);
+  ::kill(-group, SIGCONT);
+  for (int i = 0; i < 50; ++i) {
+    if (::waitpid(group, nullptr, WNOHANG) != 0) break;  // the shell is gone (or reaped below)
+    ::usleep(100000);
+  }
+  ::kill(-group, SIGKILL);
+}
+
+// Runs `command` under /bin/sh in its own process group with its stdout read here: progress lines
+// go to `progress`, other lines to our stdout. SIGINT and SIGTERM are taken through a signalfd (no
+// handler, no global flag) and stop the group; so does a stall of `stall_timeout_s` between cells.
+ChildOutcome run_watched(const std::string& command, const ProgressCallback& progress, double stall_timeout_s) {
+  sigset_t stop_signals, previous;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  if (sigprocmask(SIG_BLOCK, &stop_signals, &previous) != 0) throw std::runtime_error("sigprocmask failed");
+  const int sig_fd = signalfd(-1, &stop_signals, SFD_CLOEXEC);
+  int out[2];
+  if (sig_fd < 0 || pipe2(out, O_CLOEXEC) != 0) {
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
+    throw std::runtime_error("cannot start: " + command);
+  }
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
+    dup2(out[1], STDOUT_FILENO);
+    const int null_in = open("/dev/null", O_RDONLY);
+    if (null_in >= 0) dup2(null_in, STDIN_FILENO);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ChildOutcome o;
+  if (pid < 0) {
+    close(out[0]);
+    close(out[1]);
+    close(sig_fd);
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
+    throw std::runtime_error("cannot start: " + command);
+  }
+  setpgid(pid, pid);
+  close(out[1]);
+  std::string pending;
+  auto last_progress = std::chrono::steady_clock::now();
+  bool open_pipe = true;
+  while (open_pipe) {
+    pollfd fds[2] = {{out[0], POLLIN, 0}, {sig_fd, POLLIN, 0}};
+    const int wait_ms = stall_timeout_s > 0 && !o.interrupted && !o.stalled ? 1000 : -1;
+    const int ready = poll(fds, 2, wait_ms);
+    if (ready < 0 && errno != EINTR) break;
+    if (fds[1].revents & POLLIN) {
+      signalfd_siginfo info;
+      if (read(sig_fd, &info, sizeof info) > 0 && !o.interrupted && !o.stalled) {
+        o.interrupted = true;
+        std::fprintf(stderr, "\ngisim: interrupted: stopping the ranks\n");
+        stop_group(pid);
+      }
+    }
+    if (fds[0].revents & (POLLIN | POLLHUP)) {
+      char buffer[4096];
+      const ssize_t n = read(out[0], buffer, sizeof buffer);
+      if (n <= 0) {
+        open_pipe = false;
+      } else {
+        pending.append(buffer, std::size_t(n));
+        for (std::size_t nl; (nl = pending.find('\n')) != std::string::npos; pending.erase(0, nl + 1)) {
+          const std::string line = pending.substr(0, nl + 1);
+          std::size_t done = 0, total = 0;
+          if (std::sscanf(line.c_str(), "gisim-progress %zu %zu", &done, &total) == 2) {
+            o.cells_done = done;
+            last_progress = std::chrono::steady_clock::now();
+            if (progress && !o.interrupted) progress(done, total);
+          } else {
+            std::fputs(line.c_str(), stdout);
+          }
+        }
+      }
+    }
+    const double quiet_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_progress).count();
+    if (stall_timeout_s > 0 && quiet_s > stall_timeout_s && !o.interrupted && !o.stalled) {
+      o.stalled = true;
+      stop_group(pid);
+    }
+  }
+  if (!pending.empty()) std::fputs(pending.c_str(), stdout);
+  int status = 0;
+  o.status = waitpid(pid, &status, 0) == pid ? status : -1;
+  close(out[0]);
+  close(sig_fd);
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+  return o;
+}
+
 }  // namespace
 
 std::string cycle_program_path(Backend backend) {
@@ -42,12 +153,13 @@ std::string cycle_program_path(Backend backend) {
 }
 
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
-                          Backend backend, const ProgressCallback& progress) {
+                          Backend backend, const ProgressCallback& progress, double stall_timeout_s) {
   namespace fs = std::filesystem;
   fs::create_directories(work_directory);
   const std::string plan_path = work_directory + "/run_plan.json";
   const std::string frames_path = work_directory + "/frames.jsonl";
   fs::remove(frames_path);
+  fs::remove(frames_path + ".cells");
   write_run_plan(plan, plan_path);
   const int ranks = plan.max_machines() + 1;
   const std::string program = cycle_program_path(backend);
@@ -71,20 +183,20 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 
   const auto start = std::chrono::steady_clock::now();
-  FILE* pipe = popen(cmd.str().c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start: " + cmd.str());
-  char line[4096];
-  while (std::fgets(line, sizeof line, pipe)) {
-    std::size_t done = 0, total = 0;
-    if (std::sscanf(line, "gisim-progress %zu %zu", &done, &total) == 2) {
-      if (progress) progress(done, total);
-    } else {
-      std::fputs(line, stdout);
-    }
-  }
-  const int status = pclose(pipe);
+  const ChildOutcome outcome = run_watched(cmd.str(), progress, stall_timeout_s);
   LaunchResult result;
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (outcome.interrupted) {
+    std::vector<FrameRecord> completed;
+    if (fs::exists(frames_path + ".cells")) completed = read_frame_records(frames_path + ".cells");
+    throw LaunchInterrupted(std::move(completed), outcome.cells_done, plan.cells.size());
+  }
+  if (outcome.stalled)
+    throw std::runtime_error("the frame-cycle program made no progress for " + std::to_string(int(stall_timeout_s)) +
+                             " s of wall clock (a stopped or hung rank?) and was stopped after " +
+                             std::to_string(outcome.cells_done) + " of " + std::to_string(plan.cells.size()) +
+                             " cells; allowed: --stall-timeout SECONDS, 0 to wait forever");
+  const int status = outcome.status;
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("the frame-cycle program failed (exit status " + std::to_string(status) + "): " + cmd.str());
   result.frames = read_frame_records(frames_path);

@@ -10,11 +10,11 @@ namespace {
 template <class T>
 void append(std::vector<std::uint8_t>& out, const T* data, std::size_t n) {
   const std::uint64_t count = n;
-  const auto* c = reinterpret_cast<const std::uint8_t*>(&count);
-  out.insert(out.end(), c, c + sizeof count);
-  if (n == 0) return;  // data may be null: no pointer arithmetic on it
-  const auto* d = reinterpret_cast<const std::uint8_t*>(data);
-  out.insert(out.end(), d, d + n * sizeof(T));
+  const std::size_t at = out.size();
+  out.resize(at + sizeof count + n * sizeof(T));
+  std::memcpy(out.data() + at, &count, sizeof count);
+  // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
+  if (n > 0) std::memcpy(out.data() + at + sizeof count, data, n * sizeof(T));
 }
 
 template <class T>

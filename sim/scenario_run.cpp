@@ -31,9 +31,10 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
 }  // namespace
 
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress) {
+                            const ProgressCallback& progress, double stall_timeout_s) {
   ScenarioResult r;
-  const LaunchResult launch = launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress);
+  const LaunchResult launch =
+      launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress, stall_timeout_s);
   r.frames = launch.frames;
   r.launch_wall_s = launch.wall_s;
   r.cells = summarise_cells(r.frames);
@@ -64,11 +65,11 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
   return r;
 }
 
-void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
-                            const std::string& directory) {
-  namespace fs = std::filesystem;
-  const std::string partial = directory + ".partial";
-  make_gisim_folder(partial);
+namespace {
+
+// Every result file of `r` into the existing folder `partial`; `extra` goes into summary.json.
+void write_result_files(const Scenario& scenario, const ScenarioResult& r, Backend backend, const std::string& partial,
+                        const nlohmann::ordered_json& extra) {
 
   {
     std::ofstream frames(partial + "/frames.jsonl");
@@ -91,6 +92,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
     wall_total += c.wall_total_s;
   }
   summary["frames_clock_total_s"] = clock_total;
+  for (const auto& item : extra.items()) summary[item.key()] = item.value();
   // Wall-clock figures change run to run, so they live apart from the reproducible results.
   nlohmann::ordered_json wall;
   wall["clock"] = "wall";
@@ -114,8 +116,36 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   }
   if (!r.comparison_markdown.empty()) write_text(partial + "/comparison.md", r.comparison_markdown);
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
+}
 
+}  // namespace
+
+void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
+                            const std::string& directory) {
+  const std::string partial = directory + ".partial";
+  make_gisim_folder(partial);
+  write_result_files(scenario, r, backend, partial, nlohmann::ordered_json::object());
   publish_gisim_folder(partial, directory);
+}
+
+std::string write_partial_results(const Scenario& scenario, const LaunchInterrupted& interrupted, Backend backend,
+                                  const std::string& directory) {
+  const std::string partial = directory + ".partial";
+  make_gisim_folder(partial);
+  ScenarioResult r;
+  r.frames = interrupted.frames;
+  r.cells = summarise_cells(r.frames);
+  nlohmann::ordered_json extra;
+  extra["partial"] = true;
+  extra["cells_completed"] = interrupted.done;
+  extra["cells_planned"] = interrupted.total;
+  write_result_files(scenario, r, backend, partial, extra);
+  write_text(partial + "/PARTIAL.md",
+             "# Partial result: the run was interrupted\n\n" + std::to_string(interrupted.done) + " of " +
+                 std::to_string(interrupted.total) + " cells of scenario `" + scenario.name +
+                 "` completed before SIGINT or SIGTERM; only they are here. The tables hold no cells and nothing "
+                 "is compared with the paper. `" + directory + "` was not touched.\n");
+  return partial;
 }
 
 }  // namespace gisim

@@ -22,11 +22,17 @@ struct ScenarioResult {
 
 // Runs the scenario; the MPI work directory is `scratch_directory`.
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress = {});
+                            const ProgressCallback& progress = {}, double stall_timeout_s = 0.0);
 
 // Writes every result file into `directory` atomically: all files go to a sibling
 // "<directory>.partial" first, which replaces `directory` only once complete.
 void write_scenario_results(const Scenario& scenario, const ScenarioResult& result, Backend backend,
                             const std::string& directory);
+
+// After an interrupt: the completed cells' results in "<directory>.partial", which says in
+// summary.json ("partial": true) and PARTIAL.md that it is incomplete; `directory` is not touched.
+// Returns the folder written.
+std::string write_partial_results(const Scenario& scenario, const LaunchInterrupted& interrupted, Backend backend,
+                                  const std::string& directory);
 
 }  // namespace gisim

@@ -169,7 +169,7 @@ TEST_CASE("bad scene files fail with file, key path and what is allowed") {
   CHECK(has(e, "shapes[0].indices: has 2 entries; allowed: a multiple of 3"));
 
   e = load_error("nonfinite_vertex.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1e39,0,0],[0,1,0]], "indices": [0,1,2]})"));
-  CHECK(has(e, "shapes[0].vertices[1]: [1e+39,0,0]: non-finite or huge vertex; allowed: finite coordinates with |value| <= 1e+30"));
+  CHECK(has(e, "shapes[0].vertices[1]: [1e+39,0,0]: non-finite or huge vertex; allowed: finite coordinates with |value| <= 1e+12"));
 
   e = load_error("overflow_vertex.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1e400,0,0],[0,1,0]], "indices": [0,1,2]})"));
   CHECK(has(e, "scene_loader_test_overflow_vertex.json: malformed JSON (number out of range; allowed: finite numbers)"));
@@ -242,12 +242,12 @@ TEST_CASE("OBJ faces that tinyobjloader would take silently are refused with the
   CHECK(s.triangles.size() == 2);
 }
 
-TEST_CASE("a vertex of exactly 1e30, the documented limit, is accepted inline and in OBJ") {
-  CHECK_NOTHROW(load_scene(write("limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1e30,0,0],[0,-1e30,0]], "indices": [0,1,2]})"))));
-  std::ofstream(kTmp + "limit.obj") << "v 0 0 0\nv 1e30 0 0\nv 0 -1e30 0\nf 1 2 3\n";
+TEST_CASE("a vertex of exactly 1e12, the documented limit, is accepted inline and in OBJ") {
+  CHECK_NOTHROW(load_scene(write("limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1e12,0,0],[0,-1e12,0]], "indices": [0,1,2]})"))));
+  std::ofstream(kTmp + "limit.obj") << "v 0 0 0\nv 1e12 0 0\nv 0 -1e12 0\nf 1 2 3\n";
   CHECK_NOTHROW(load_scene(write("limit_obj.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "file": "scene_loader_test_limit.obj"})"))));
-  CHECK(has(load_error("above_limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1.0001e30,0,0],[0,1,0]], "indices": [0,1,2]})")),
-            "shapes[0].vertices[1]: [1.0001e+30,0,0]: non-finite or huge vertex"));
+  CHECK(has(load_error("above_limit.json", scene_with(kWhite, R"({"type": "mesh", "material": "white", "vertices": [[0,0,0],[1.0001e12,0,0],[0,1,0]], "indices": [0,1,2]})")),
+            "shapes[0].vertices[1]: [1000100000000.0,0,0]: non-finite or huge vertex"));
 }
 
 TEST_CASE("a light too weak for float photons, too many lights or triangles are refused") {

@@ -3,6 +3,6 @@ add_executable(gisim_fuzz_loaders fuzz_loaders.cpp mutation.cpp)
 target_link_libraries(gisim_fuzz_loaders PRIVATE gisim_frontend gisim_warnings)
 target_compile_definitions(gisim_fuzz_loaders PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-# The CI run: the first 1,500 mutants, well under a minute (the 10,000-mutant campaign is run by hand).
-add_test(NAME fuzz_loaders:ci COMMAND gisim_fuzz_loaders --mutants 1500)
+# The CI run: the first 600 mutants, well under a minute even under ASan (the 10,000-mutant campaign is run by hand).
+add_test(NAME fuzz_loaders:ci COMMAND gisim_fuzz_loaders --mutants 600)
 set_tests_properties(fuzz_loaders:ci PROPERTIES TIMEOUT 60)

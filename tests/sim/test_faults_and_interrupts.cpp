@@ -1,0 +1,105 @@
+// Issue 14's faults and interrupts: SIGINT mid-sweep keeps the completed cells in <out>.partial, a
+// failed run leaves no <out>.work unless --keep-work, a rank that stops making progress fails the
+// run after the stated time, and a space in a path does not break the SMPI backend.
+#include <catch2/catch.hpp>
+
+#include "sim_test_support.hpp"
+
+#include <sys/stat.h>
+
+#include <filesystem>
+
+using namespace gisim;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string worst_case_scenario(const std::string& photons, int frames) {
+  return R"({"name": "fault_case", "platform": ")" + test::source_path("platforms/vm_alpha.json") + R"(",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": )" + std::to_string(frames) + R"(},
+    "sweep": {"machines": {"from": 1, "to": 8}, "photons": )" + photons + R"(}, "output": "out"})";
+}
+
+// Processes still running in (a folder below) `dir`: none may outlive gisim.
+std::string processes_in(const std::string& dir) {
+  std::string found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    std::error_code ec;
+    const std::string cwd = fs::read_symlink(e.path() / "cwd", ec).string();
+    if (!ec && cwd.rfind(dir, 0) == 0) found += e.path().filename().string() + " ";
+  }
+  return found;
+}
+
+}  // namespace
+
+TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out.partial, marked partial") {
+  const std::string dir = test::scratch_directory("fault_sigint");
+  test::write_file(dir + "/scenario.json", worst_case_scenario(R"({"from": 1000, "to": 20000, "step": 1000})", 50));
+  // Interrupt once the first cells are recorded; gisim alone gets the signal, as with `kill -INT`.
+  const auto r = test::run_command("cd " + dir + " && { " + test::gisim_binary() +
+                                   " run scenario.json & p=$!; for i in $(seq 1 300); do [ -s out.work/frames.jsonl.cells ] "
+                                   "&& break; sleep 0.1; done; kill -INT $p; wait $p; echo \"exit=$?\"; }");
+  INFO(r.output);
+  CHECK(r.output.find("exit=130") != std::string::npos);
+  CHECK(r.output.find("cells completed; they are kept in out.partial") != std::string::npos);
+  CHECK(fs::exists(dir + "/out.partial/.gisim-result"));
+  CHECK(fs::exists(dir + "/out.partial/PARTIAL.md"));
+  const std::string summary = test::read_file(dir + "/out.partial/summary.json");
+  CHECK(summary.find("\"partial\": true") != std::string::npos);
+  CHECK(summary.find("\"cells_planned\": 160") != std::string::npos);
+  const std::string cells = test::read_file(dir + "/out.partial/cells.csv");
+  const auto rows = std::count(cells.begin(), cells.end(), '\n') - 1;
+  CHECK(rows >= 1);
+  CHECK(rows < 160);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK(processes_in(dir).empty());
+}
+
+TEST_CASE("a failed run removes out.work unless --keep-work, which says where it is") {
+  const std::string dir = test::scratch_directory("fault_keep_work");
+  test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
+  // A frame-cycle program that fails at once stands in for any failing run.
+  test::write_file(dir + "/fail.sh", "#!/bin/sh\necho 'rank failure for the test' >&2\nexit 3\n");
+  fs::permissions(dir + "/fail.sh", fs::perms::owner_all);
+  const std::string env = "cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/fail.sh ";
+  auto r = test::run_command(env + test::gisim_binary() + " run scenario.json --backend mpich");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  r = test::run_command(env + test::gisim_binary() + " run scenario.json --backend mpich --keep-work");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(fs::exists(dir + "/out.work/run_plan.json"));
+  CHECK(r.output.find("scratch folder is kept (--keep-work): out.work") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST_CASE("a run that makes no progress for the stated time fails clearly instead of waiting forever") {
+  const std::string dir = test::scratch_directory("fault_stall");
+  test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
+  // Stands in for a SIGSTOPped rank: every process of the program waits without a word.
+  test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
+  fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
+  const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
+                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 2");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("made no progress for 2 s of wall clock") != std::string::npos);
+  CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK(processes_in(dir).empty());
+}
+
+TEST_CASE("a space in the scenario and output paths does not break the SMPI backend") {
+  const std::string dir = test::scratch_directory("fault_space") + "/with space";
+  fs::create_directories(dir);
+  std::string text = worst_case_scenario("[1000]", 1);
+  text.replace(text.find("\"out\""), 5, "\"out folder\"");
+  test::write_file(dir + "/a scenario.json", text);
+  const auto r = test::run_command("cd '" + dir + "' && " + test::gisim_binary() + " run 'a scenario.json'");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(fs::exists(dir + "/out folder/cells.csv"));
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Builds the `sanitize` preset (ASan + UBSan, CUDA off, build-sanitize/) and runs tests under it.
+#   tools/sanitize_tests.sh        the core and kernels tests and the fuzz CI run (what test.sh runs)
+#   tools/sanitize_tests.sh --sim  also the sim tests. SimGrid's smpimain is not instrumented, so the
+#                                  sanitizer runtimes are preloaded into every process the tests
+#                                  start (LD_PRELOAD of libasan and libubsan) and leak detection is off:
+#                                  SMPI ranks end without freeing what SimGrid owns.
+# A finding stops the test that hit it (halt_on_error) and prints its stack.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs="${GISIM_JOBS:-$(nproc)}"
+export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+cmake --preset sanitize >/dev/null
+core_targets=(test_core_json test_core_rng_emission test_core_lbvh test_core_bvh_traversal test_core_bounce
+              test_core_photon_map test_core_image test_core_wire_format test_core_kdtree test_core_scene_loader
+              test_core_partitioned_transport test_kernels_twin test_kernels_device_model gisim_fuzz_loaders)
+if [[ "${1:-}" == "--sim" ]]; then
+  cmake --build build-sanitize -j"$jobs"
+  libasan="$(gcc -print-file-name=libasan.so)"
+  libubsan="$(gcc -print-file-name=libubsan.so)"
+  LD_PRELOAD="$libasan:$libubsan" ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE gpu
+else
+  cmake --build build-sanitize -j"$jobs" --target "${core_targets[@]}"
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -R '^(test_core_|test_kernels_twin|test_kernels_device_model|fuzz_loaders)'
+fi
