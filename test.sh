@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Runs the gisim test suite: installs what is missing, builds, then ctest.
-#   ./test.sh           the fast suite (every entry but those labelled "slow")
+# Runs the gisim test suite: installs what is missing, builds, then ctest. CI (.ci/run) runs this.
+#   ./test.sh           every entry: the fast suite and the entries labelled "slow" (full sweeps)
+#   ./test.sh --fast    the fast suite only (every entry but those labelled "slow"): the edit loop
 #   ./test.sh --slow    the slow entries only: every shipped scenario's full sweep
-# CI (.ci/run) runs both. Further arguments go to ctest.
+# Further arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")"
-labels=(-LE slow)
-if [ "${1:-}" = "--slow" ]; then
-  labels=(-L slow)
-  shift
-fi
+labels=()
+case "${1:-}" in
+  --fast) labels=(-LE slow); shift ;;
+  --slow) labels=(-L slow); shift ;;
+esac
 tools/install_deps.sh
 tools/build.sh
-ctest --test-dir build --output-on-failure -j"$(nproc)" "${labels[@]}" "$@"
+ctest --test-dir build --output-on-failure -j"$(nproc)" ${labels[@]+"${labels[@]}"} "$@"

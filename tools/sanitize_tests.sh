@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the `sanitize` preset (ASan + UBSan, CUDA off, build-sanitize/) and runs tests under it.
-#   tools/sanitize_tests.sh        the core and kernels tests and the fuzz CI run (what test.sh runs)
+#   tools/sanitize_tests.sh        the core and kernels tests and the fuzz CI run
 #   tools/sanitize_tests.sh --sim  also the sim tests. SimGrid's smpimain is not instrumented, so the
 #                                  sanitizer runtimes are preloaded into every process the tests
 #                                  start (LD_PRELOAD of libasan and libubsan) and leak detection is off:
