@@ -9,8 +9,8 @@ target_link_libraries(gisim_catch_main PUBLIC Catch2::Catch2)
 set(GISIM_CATCH_ARGS --warn NoTests)
 
 # gisim_test(<name> [HAS_SLOW] SOURCES <files...> LIBS <targets...>)
-# HAS_SLOW: its test cases tagged [slow] get the ctest label "slow" (./test.sh leaves them out,
-# ./test.sh --slow runs them, CI runs both).
+# HAS_SLOW: its test cases tagged [slow] get the ctest label "slow" (./test.sh --fast leaves them out,
+# ./test.sh --slow runs only them, ./test.sh and CI run everything).
 function(gisim_test name)
   cmake_parse_arguments(T "HAS_SLOW" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:gisim_catch_main>)
