@@ -33,6 +33,19 @@ else()
   message(WARNING "gisim: MPI (MPICH) not found; the gisim_cycle_mpich executable is not built")
 endif()
 
+# The ping-pong behind `gisim calibrate-network`, built for MPICH (the measurement) and for SMPI
+# (the same program re-run on the calibrated platform).
+add_library(gisim_pingpong_smpi SHARED pingpong_main.cpp)
+set_target_properties(gisim_pingpong_smpi PROPERTIES PREFIX "" OUTPUT_NAME "gisim_pingpong_smpi")
+target_include_directories(gisim_pingpong_smpi BEFORE PRIVATE ${SIMGRID_INCLUDEDIR}/smpi)
+target_compile_options(gisim_pingpong_smpi PRIVATE -include ${SIMGRID_INCLUDEDIR}/smpi/smpi_helpers.h)
+target_compile_definitions(gisim_pingpong_smpi PRIVATE GISIM_SMPI=1)
+target_link_libraries(gisim_pingpong_smpi PRIVATE gisim_core PkgConfig::SIMGRID gisim_warnings)
+if(MPI_CXX_FOUND)
+  add_executable(gisim_pingpong_mpich pingpong_main.cpp)
+  target_link_libraries(gisim_pingpong_mpich PRIVATE gisim_core MPI::MPI_CXX gisim_warnings)
+endif()
+
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
   calibration.cpp
@@ -40,7 +53,9 @@ add_library(gisim_frontend STATIC
   documented_parameters.cpp
   frame_record.cpp
   launcher.cpp
+  network_calibration.cpp
   paper_table.cpp
+  pingpong_run.cpp
   photon_map_file.cpp
   platform_model.cpp
   progress_display.cpp
@@ -51,11 +66,16 @@ add_library(gisim_frontend STATIC
   worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings)
+target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL)
 target_compile_definitions(gisim_frontend PRIVATE
   GISIM_CYCLE_SMPI_PATH="$<TARGET_FILE:gisim_cycle_smpi>"
-  GISIM_CYCLE_MPICH_PATH="$<$<TARGET_EXISTS:gisim_cycle_mpich>:$<TARGET_FILE:gisim_cycle_mpich>>")
-add_dependencies(gisim_frontend gisim_cycle_smpi)
+  GISIM_CYCLE_MPICH_PATH="$<$<TARGET_EXISTS:gisim_cycle_mpich>:$<TARGET_FILE:gisim_cycle_mpich>>"
+  GISIM_PINGPONG_SMPI_PATH="$<TARGET_FILE:gisim_pingpong_smpi>"
+  GISIM_PINGPONG_MPICH_PATH="$<$<TARGET_EXISTS:gisim_pingpong_mpich>:$<TARGET_FILE:gisim_pingpong_mpich>>")
+add_dependencies(gisim_frontend gisim_cycle_smpi gisim_pingpong_smpi)
+if(TARGET gisim_pingpong_mpich)
+  add_dependencies(gisim_frontend gisim_pingpong_mpich)
+endif()
 
 add_executable(gisim gisim_main.cpp)
 target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR})

@@ -3,6 +3,8 @@
 #include "calibration.hpp"
 #include "device_model.hpp"
 #include "json_reader.hpp"
+#include "network_calibration.hpp"
+#include "pingpong_run.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
 #include "scenario.hpp"
@@ -11,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -18,7 +21,7 @@
 namespace {
 
 int run_command(const std::string& scenario_path, const std::string& backend_name, const std::string& output,
-                const std::string& slave_device) {
+                const std::string& slave_device, const gisim::MpichLaunch& mpich) {
   gisim::Scenario scenario = gisim::load_scenario(scenario_path);
   if (!slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
@@ -27,13 +30,17 @@ int run_command(const std::string& scenario_path, const std::string& backend_nam
     scenario.physical.slave_device = gisim::device_costs(scenario.slave_device);
   }
   const gisim::Backend backend = backend_name == "mpich" ? gisim::Backend::Mpich : gisim::Backend::Smpi;
+  if (backend != gisim::Backend::Mpich && (!mpich.hostfile.empty() || !mpich.arguments.empty()))
+    throw gisim::InputError("--hostfile and --launcher-arg place real ranks: they need --backend mpich");
+  if (!mpich.hostfile.empty() && !std::filesystem::is_regular_file(mpich.hostfile))
+    throw gisim::InputError("--hostfile: " + mpich.hostfile + " is not a readable file");
   const std::string out_dir = output.empty() ? scenario.output_directory : output;
   if (!output.empty()) gisim::check_result_folder(out_dir, scenario.input_files, "--output");
   const std::string scratch = out_dir + ".work";
   gisim::make_gisim_folder(scratch);
   gisim::ProgressDisplay display("gisim run " + scenario.name + ": cells");
   const auto result = gisim::run_scenario(scenario, backend, scratch,
-                                          [&](std::size_t d, std::size_t t) { display.update(d, t); });
+                                          [&](std::size_t d, std::size_t t) { display.update(d, t); }, mpich);
   display.finish();
   gisim::write_scenario_results(scenario, result, backend, out_dir);
   gisim::remove_gisim_folder(scratch);
@@ -81,6 +88,62 @@ int calibrate_command(gisim::CalibrationOptions options, const std::string& out,
   return 0;
 }
 
+struct NetworkCalibrationCommand {
+  std::string out, report, measurement, from_measurement;
+  gisim::MpichLaunch mpich;
+  int nodes = 2, repeats = 20;
+  std::int64_t largest_bytes = 2 << 20;
+};
+
+// calibrate-network: ping-pong for real (or a kept measurement), fit, re-simulate, write.
+int calibrate_network_command(const NetworkCalibrationCommand& c, const std::string& command) {
+  const std::string stem = (std::filesystem::path(c.out).parent_path() / std::filesystem::path(c.out).stem()).string();
+  const std::string report = c.report.empty() ? stem + "_fit.md" : c.report;
+  if (!c.mpich.hostfile.empty() && !std::filesystem::is_regular_file(c.mpich.hostfile))
+    throw gisim::InputError("--hostfile: " + c.mpich.hostfile + " is not a readable file");
+  gisim::PingPongSettings settings;
+  settings.sizes = gisim::default_size_ladder(c.largest_bytes);
+  settings.repeats = c.repeats;
+  gisim::PingPongMeasurement m;
+  if (!c.from_measurement.empty()) {
+    m = gisim::load_pingpong_measurement(c.from_measurement);
+    settings.sizes.clear();
+    for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
+  } else {
+    const std::string kept = c.measurement.empty() ? stem + "_pingpong.json" : c.measurement;
+    std::printf("gisim calibrate-network: ping-pong over %zu sizes (1 to %lld B) with %s ...\n", settings.sizes.size(),
+                static_cast<long long>(c.largest_bytes), gisim::mpiexec_command(c.mpich, 2).c_str());
+    std::fflush(stdout);
+    m = gisim::measure_pingpong(c.mpich, settings, kept);
+  }
+  if (m.clock != "wall") throw gisim::InputError(m.file + ": clock: a calibration needs a real (wall-clock) ping-pong");
+  const gisim::NetworkFit fit = gisim::fit_network(m);
+  const gisim::PlatformModel platform = gisim::calibrated_platform(fit, m, c.nodes, command, c.out);
+  const std::string scratch = c.out + ".work";
+  gisim::make_gisim_folder(scratch);
+  const std::vector<double> simulated = gisim::simulate_pingpong(platform, settings, scratch);
+  gisim::remove_gisim_folder(scratch);
+  const std::string md = gisim::network_fit_report_markdown(fit, m, simulated, command);
+  {
+    std::ofstream r(report + ".partial");
+    r << md;
+    if (!r) throw gisim::InputError(report + ": cannot write the fit report");
+  }
+  gisim::save_platform_model(platform, c.out);
+  std::filesystem::rename(report + ".partial", report);
+  std::cout << md << "\nCalibrated platform: " << c.out << "\nFit report: " << report << "\n";
+  return 0;
+}
+
+std::string command_text(int argc, char** argv) {
+  std::string out = "gisim";
+  for (int i = 1; i < argc; ++i) out += std::string(" ") + argv[i];
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return out + " (" + stamp + ")";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,6 +157,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"smpi", "mpich"}));
   run->add_option("--output", output, "results folder (default: the scenario's \"output\")");
   run->add_option("--slave-device", slave_device, "physical traffic: this device model for the slaves instead of the scenario's");
+  gisim::MpichLaunch run_mpich;
+  run->add_option("--hostfile", run_mpich.hostfile, "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");
+  run->add_option("--launcher-arg", run_mpich.arguments,
+                  "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
 
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
   validate->add_option("SCENARIO", scenario_path, "scenario JSON file")->required();
@@ -127,9 +194,30 @@ int main(int argc, char** argv) {
   calibrate_device->add_option("--source", device_source, "gpu: the GPU figures; cpu_twin: one CPU core")
       ->check(CLI::IsMember({"gpu", "cpu_twin"}));
 
+  NetworkCalibrationCommand net;
+  auto* calibrate_network = app.add_subcommand(
+      "calibrate-network",
+      "Measure a real MPICH ping-pong between two ranks, fit latency, bandwidth, per-message overhead, the "
+      "eager/rendezvous switch and SMPI's size factors, and write a switched_cluster platform (every value measured)");
+  calibrate_network->add_option("--out", net.out, "platform model JSON to write")->required();
+  calibrate_network->add_option("--report", net.report, "fit report (Markdown) with residuals per size (default: OUT's stem + _fit.md)");
+  calibrate_network->add_option("--measurement", net.measurement, "where to keep the raw ping-pong JSON (default: OUT's stem + _pingpong.json)");
+  calibrate_network->add_option("--from-measurement", net.from_measurement, "fit a ping-pong JSON measured before instead of running one")
+      ->check(CLI::ExistingFile);
+  calibrate_network->add_option("--hostfile", net.mpich.hostfile, "hydra hostfile placing the two ranks (mpiexec -f)");
+  calibrate_network->add_option("--launcher-arg", net.mpich.arguments,
+                                "one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
+  calibrate_network->add_option("--nodes", net.nodes, "hosts in the written platform (master included)")
+      ->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  calibrate_network->add_option("--largest", net.largest_bytes, "largest message size in bytes (ladder from 1 B, 4 sizes per doubling)")
+      ->check(CLI::Range(std::int64_t(64), std::int64_t(1) << 30))->capture_default_str();
+  calibrate_network->add_option("--repeats", net.repeats, "round trips timed per size (fewer above 64 MiB per size)")
+      ->check(CLI::Range(3, 100000))->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device);
+    if (run->parsed()) return run_command(scenario_path, backend, output, slave_device, run_mpich);
+    if (calibrate_network->parsed()) return calibrate_network_command(net, command_text(argc, argv));
     if (validate->parsed()) return validate_command(scenario_path);
     if (calibrate->parsed()) return calibrate_command(cal, cal_out, cal_report);
     if (calibrate_device->parsed()) {

@@ -13,13 +13,13 @@
 
 namespace gisim {
 
-namespace {
-
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
+
+namespace {
 
 std::vector<FrameRecord> read_frame_records(const std::string& path) {
   std::ifstream in(path);
@@ -41,8 +41,33 @@ std::string cycle_program_path(Backend backend) {
   return backend == Backend::Smpi ? GISIM_CYCLE_SMPI_PATH : GISIM_CYCLE_MPICH_PATH;
 }
 
+std::string mpiexec_command(const MpichLaunch& mpich, int ranks) {
+  std::string cmd = "mpiexec.mpich";
+  if (!mpich.hostfile.empty()) cmd += " -f " + shell_quote(mpich.hostfile);
+  for (const auto& a : mpich.arguments) cmd += " " + shell_quote(a);
+  return cmd + " -n " + std::to_string(ranks);
+}
+
+std::string smpirun_command(const GeneratedPlatform& g, int ranks) {
+  std::ostringstream cmd;
+  // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
+  cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
+      << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+  for (const auto& c : g.smpirun_config) cmd << " --cfg=" << shell_quote(c);
+  cmd << " --log=root.thres:warning";
+  return cmd.str();
+}
+
+double run_command_line(const std::string& command) {
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("command failed (exit status " + std::to_string(status) + "): " + command);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
-                          Backend backend, const ProgressCallback& progress) {
+                          Backend backend, const ProgressCallback& progress, const MpichLaunch& mpich) {
   namespace fs = std::filesystem;
   fs::create_directories(work_directory);
   const std::string plan_path = work_directory + "/run_plan.json";
@@ -56,13 +81,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   std::ostringstream cmd;
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
-    // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-    cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
-        << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
-    for (const auto& c : g.smpirun_config) cmd << " --cfg=" << c;
-    cmd << " --log=root.thres:warning " << shell_quote(program);
+    cmd << smpirun_command(g, ranks) << " " << shell_quote(program);
   } else {
-    cmd << "mpiexec.mpich -n " << ranks << " " << shell_quote(program);
+    cmd << mpiexec_command(mpich, ranks) << " " << shell_quote(program);
   }
   cmd << " " << shell_quote(plan_path) << " " << shell_quote(frames_path);
 

@@ -31,7 +31,51 @@ std::string number(double x) {
   return s.str();
 }
 
+std::vector<SizeFactor> read_size_factors(const JsonObjectReader& block, const std::string& key, double lo) {
+  std::vector<SizeFactor> out;
+  for (const auto& e : block.object_list(key)) {
+    SizeFactor f;
+    f.from_bytes = e.integer("from_bytes", 0, std::int64_t(1) << 40);
+    f.factor = e.number("factor", lo, 1e6);
+    e.finish();
+    if (!out.empty() && f.from_bytes <= out.back().from_bytes)
+      block.fail(key, "entries must have strictly increasing from_bytes");
+    out.push_back(f);
+  }
+  if (out.empty()) block.fail(key, "needs at least one {\"from_bytes\", \"factor\"} entry");
+  return out;
+}
+
+MessageSizeFactors read_message_size_factors(const JsonObjectReader& block) {
+  MessageSizeFactors f;
+  // A latency factor of 0 would zero SimGrid's TCP window bound (gamma / latency).
+  f.latency = read_size_factors(block, "latency", 1e-6);
+  f.bandwidth = read_size_factors(block, "bandwidth", 1e-6);
+  f.origin = block.string("origin");
+  if (f.origin.empty()) block.fail("origin", "must say where the factors come from");
+  block.finish();
+  return f;
+}
+
+nlohmann::ordered_json size_factors_json(const std::vector<SizeFactor>& factors) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const auto& f : factors) j.push_back({{"from_bytes", f.from_bytes}, {"factor", f.factor}});
+  return j;
+}
+
 }  // namespace
+
+std::string simgrid_factor_string(const std::vector<SizeFactor>& factors) {
+  // SimGrid 3.32 applies an entry's factor from 15 bytes below the bound written (measured with
+  // the SMPI ping-pong: bound 1000 -> 985 B and up, 5000 -> 4985, 100000 -> 99985), so the bound
+  // written is 15 above the first size meant (tests/sim/test_network_calibration.cpp checks it).
+  constexpr std::int64_t kSimgridBoundOffset = 15;
+  std::string out;
+  for (const auto& f : factors)
+    out += (out.empty() ? "" : ";") + std::to_string(f.from_bytes == 0 ? 0 : f.from_bytes + kSimgridBoundOffset) + ":" +
+           number(f.factor);
+  return out;
+}
 
 const std::vector<ParameterSpec>& parameter_specs(const std::string& kind) {
   static const std::vector<ParameterSpec> vm = with_costs({
@@ -92,10 +136,12 @@ PlatformModel load_platform_model(const std::string& path) {
       const auto nodes = root.object("nodes");
       m.homogeneous_nodes = int(nodes.integer("count", 2, 1 << 20));
       m.homogeneous_speed = nodes.number("speed", 1e-3, 1e3);
-      nodes.string_or("origin", "");
+      m.nodes_origin = nodes.string_or("origin", "");
       nodes.finish();
     }
   }
+  if (const auto factors = root.optional_object("message_size_factors"))
+    m.size_factors = read_message_size_factors(*factors);
   root.finish();
   return m;
 }
@@ -108,10 +154,15 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
   if (m.kind == "switched_cluster") {
     if (m.homogeneous_nodes > 0) {
       j["nodes"] = {{"count", m.homogeneous_nodes}, {"speed", m.homogeneous_speed}};
+      if (!m.nodes_origin.empty()) j["nodes"]["origin"] = m.nodes_origin;
     } else {
       for (const auto& h : m.hosts) j["hosts"].push_back({{"name", h.name}, {"speed", h.speed}});
     }
   }
+  if (!m.size_factors.empty())
+    j["message_size_factors"] = {{"latency", size_factors_json(m.size_factors.latency)},
+                                 {"bandwidth", size_factors_json(m.size_factors.bandwidth)},
+                                 {"origin", m.size_factors.origin}};
   const std::string partial = path + ".partial";
   {
     std::ofstream out(partial);
@@ -175,6 +226,13 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
                       // way the data crosses when the receiver takes it: the receiving rank's CPU
                       // copies it in, so a master receives from its slaves one at a time.
                       "smpi/send-is-detached-thresh:" + number(m.value("eager_threshold"))};
+  if (!m.size_factors.empty()) {
+    // Measured size factors need SMPI's network model (CM02 plus the factors); its factors
+    // fitted on InfiniBand are replaced by the platform's own.
+    g.smpirun_config[0] = "network/model:SMPI";
+    g.smpirun_config.push_back("smpi/lat-factor:" + simgrid_factor_string(m.size_factors.latency));
+    g.smpirun_config.push_back("smpi/bw-factor:" + simgrid_factor_string(m.size_factors.bandwidth));
+  }
   return g;
 }
 

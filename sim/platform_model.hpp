@@ -13,6 +13,7 @@
 #include "documented_parameters.hpp"
 #include "run_plan.hpp"
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,6 +27,24 @@ struct PlatformHost {
   double speed = 1.0;  // relative to the reference core (compute_charge.hpp)
 };
 
+// SMPI's piecewise message-size factors (SimGrid 3.32 `smpi/lat-factor`, `smpi/bw-factor`): a
+// message of at least `from_bytes` (and less than the next entry's) has its route latency
+// multiplied by the latency factor and its bandwidth by the bandwidth factor; a message smaller
+// than the first entry's bound gets factor 1.
+struct SizeFactor {
+  std::int64_t from_bytes = 0;
+  double factor = 1.0;
+};
+
+struct MessageSizeFactors {
+  std::vector<SizeFactor> latency, bandwidth;  // empty: the CM02 model, one latency and bandwidth at every size
+  std::string origin;
+  bool empty() const { return latency.empty() && bandwidth.empty(); }
+};
+
+// "bound:factor;bound:factor", the form SimGrid's configuration takes.
+std::string simgrid_factor_string(const std::vector<SizeFactor>& factors);
+
 struct PlatformModel {
   std::string file;
   std::string kind;  // "vm_host" | "switched_cluster"
@@ -34,6 +53,8 @@ struct PlatformModel {
   std::vector<PlatformHost> hosts;  // switched_cluster: host 0 runs the master
   int homogeneous_nodes = 0;        // switched_cluster alternative to `hosts`
   double homogeneous_speed = 1.0;
+  std::string nodes_origin;
+  MessageSizeFactors size_factors;  // optional "message_size_factors" block
 
   double value(const std::string& name) const { return parameters.at(name).value; }
   // How many slaves the platform can hold (one rank per machine; VMs on the vm_host).

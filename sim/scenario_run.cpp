@@ -31,9 +31,10 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
 }  // namespace
 
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress) {
+                            const ProgressCallback& progress, const MpichLaunch& mpich) {
   ScenarioResult r;
-  const LaunchResult launch = launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress);
+  const LaunchResult launch =
+      launch_cycle(scenario.run_plan(), scenario.platform, scratch_directory, backend, progress, mpich);
   r.frames = launch.frames;
   r.launch_wall_s = launch.wall_s;
   r.cells = summarise_cells(r.frames);

@@ -22,7 +22,7 @@ struct ScenarioResult {
 
 // Runs the scenario; the MPI work directory is `scratch_directory`.
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
-                            const ProgressCallback& progress = {});
+                            const ProgressCallback& progress = {}, const MpichLaunch& mpich = {});
 
 // Writes every result file into `directory` atomically: all files go to a sibling
 // "<directory>.partial" first, which replaces `directory` only once complete.

@@ -67,3 +67,11 @@ gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transpo
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.
 add_subdirectory(kernels)
+gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
+add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
+if(TARGET gisim_pingpong_mpich)
+  add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
+                                           $<TARGET_FILE:gisim_pingpong_mpich>)
+  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+endif()

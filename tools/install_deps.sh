@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config git
           libsimgrid-dev mpich libmpich-dev libglm-dev catch2 nlohmann-json3-dev libcli11-dev
-          librandom123-dev libtinyobjloader-dev libstb-dev python3 python3-matplotlib python3-numpy)
+          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,205 @@
+// The ping-pong behind `gisim calibrate-network`: two ranks, placed wherever the launcher puts
+// them, measure on the wall clock what a message of each size costs. Built for MPICH (the real
+// measurement) and for SMPI (the same program re-run on the calibrated platform, as SimGrid's
+// calibration procedure does, to check the fit end to end).
+//
+// usage: gisim_pingpong OUT.json SIZES REPEATS
+//   SIZES    comma-separated message sizes in bytes, ascending
+//   REPEATS  round trips timed per size (fewer for large sizes: at most 64 MiB moved per size, at least 3)
+//
+// It measures, per size: one-way time (half a round trip), and whether a send returns before the
+// receiver has posted its receive (eager) or waits for it (rendezvous). Once: the time an eager
+// send spends in MPI_Send (per-message software overhead) and rank 0's cost to pack and unpack one
+// photon of the float wire format (per-element cost).
+#include "photon.hpp"
+#include "wire_format.hpp"
+#include "work_counters.hpp"
+
+#include <mpi.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int kTag = 7;
+constexpr double kReceiverDelay_s = 0.004;  // a rendezvous send waits at least this long
+constexpr std::size_t kBytesPerSize = std::size_t(64) << 20;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t i = std::size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+void pause_seconds(double s) {
+  timespec t{time_t(s), long((s - double(time_t(s))) * 1e9)};
+  nanosleep(&t, nullptr);
+}
+
+std::vector<std::size_t> parse_sizes(const std::string& text) {
+  std::vector<std::size_t> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(std::size_t(std::stoull(item)));
+  return out;
+}
+
+// Half of each timed round trip, rank 0's view.
+std::vector<double> one_way_samples(int rank, std::vector<char>& buffer, std::size_t bytes, int repeats) {
+  std::vector<double> samples;
+  const int count = int(bytes);
+  for (int i = -2; i < repeats; ++i) {  // two untimed warm-up trips
+    if (rank == 0) {
+      const double t0 = MPI_Wtime();
+      MPI_Send(buffer.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+      MPI_Recv(buffer.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (i >= 0) samples.push_back(0.5 * (MPI_Wtime() - t0));
+    } else {
+      MPI_Recv(buffer.data(), count, MPI_BYTE, 0, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Send(buffer.data(), count, MPI_BYTE, 0, kTag, MPI_COMM_WORLD);
+    }
+  }
+  return samples;
+}
+
+// How long rank 0's send takes while rank 1 posts its receive only after a delay (median of 3).
+double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t bytes) {
+  std::vector<double> samples;
+  for (int i = 0; i < 3; ++i) {
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (rank == 0) {
+      const double t0 = MPI_Wtime();
+      MPI_Send(buffer.data(), int(bytes), MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+      samples.push_back(MPI_Wtime() - t0);
+    } else {
+      pause_seconds(kReceiverDelay_s);
+      MPI_Recv(buffer.data(), int(bytes), MPI_BYTE, 0, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    }
+  }
+  return rank == 0 ? median(samples) : 0.0;
+}
+
+// Time rank 0 spends inside MPI_Send for a 1-byte eager message (median over 200).
+double eager_send_overhead_s(int rank, std::vector<char>& buffer) {
+  constexpr int n = 200;
+  std::vector<double> samples;
+  MPI_Barrier(MPI_COMM_WORLD);
+  for (int i = 0; i < n; ++i) {
+    if (rank == 0) {
+      const double t0 = MPI_Wtime();
+      MPI_Send(buffer.data(), 1, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+      samples.push_back(MPI_Wtime() - t0);
+      MPI_Recv(buffer.data(), 1, MPI_BYTE, 1, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    } else {
+      MPI_Recv(buffer.data(), 1, MPI_BYTE, 0, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Send(buffer.data(), 1, MPI_BYTE, 0, kTag, MPI_COMM_WORLD);
+    }
+  }
+  return rank == 0 ? median(samples) : 0.0;
+}
+
+// Rank 0's wall seconds per photon to pack and to unpack the float wire format (median of 5 runs
+// of 100,000 photons).
+std::pair<double, double> element_costs_s() {
+  constexpr std::size_t n = 100000;
+  std::vector<gisim::Photon> photons(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    photons[i].id = std::uint32_t(i);
+    photons[i].direction = {0.f, 0.f, 1.f};
+    photons[i].power = {1.f, 1.f, 1.f};
+  }
+  std::vector<double> pack, unpack;
+  gisim::WorkCounters counters;
+  for (int r = 0; r < 5; ++r) {
+    std::vector<std::uint8_t> wire;
+    std::vector<gisim::Photon> back;
+    const double t0 = MPI_Wtime();
+    gisim::pack_photons(photons.data(), n, gisim::WireFormat::Float, wire, counters);
+    const double t1 = MPI_Wtime();
+    gisim::unpack_photons(wire.data(), wire.size(), gisim::WireFormat::Float, back, counters);
+    const double t2 = MPI_Wtime();
+    pack.push_back((t1 - t0) / double(n));
+    unpack.push_back((t2 - t1) / double(n));
+  }
+  return {median(pack), median(unpack)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, ranks = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (argc != 4 || ranks != 2) {
+    if (rank == 0) std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS\n");
+    MPI_Finalize();
+    return 2;
+  }
+  const std::string out_path = argv[1];
+  const std::vector<std::size_t> sizes = parse_sizes(argv[2]);
+  const int repeats = std::stoi(argv[3]);
+  char name[MPI_MAX_PROCESSOR_NAME] = {0};
+  int name_length = 0;
+  MPI_Get_processor_name(name, &name_length);
+  std::vector<char> buffer(std::max<std::size_t>(1, sizes.empty() ? 1 : sizes.back()), 1);
+
+  nlohmann::ordered_json doc;
+#ifdef GISIM_SMPI
+  doc["clock"] = "simulated";
+#else
+  doc["clock"] = "wall";
+#endif
+  doc["receiver_delay_s"] = kReceiverDelay_s;
+  doc["send_overhead_s"] = eager_send_overhead_s(rank, buffer);
+  for (std::size_t bytes : sizes) {
+    const int n = int(std::max<std::size_t>(3, std::min<std::size_t>(std::size_t(repeats), kBytesPerSize / std::max<std::size_t>(1, bytes))));
+    MPI_Barrier(MPI_COMM_WORLD);
+    const std::vector<double> s = one_way_samples(rank, buffer, bytes, n);
+    const double late = late_receiver_send_s(rank, buffer, bytes);
+    if (rank == 0)
+      doc["sizes"].push_back({{"bytes", bytes},
+                              {"round_trips", n},
+                              {"one_way_median_s", median(s)},
+                              {"one_way_q25_s", quantile(s, 0.25)},
+                              {"one_way_q75_s", quantile(s, 0.75)},
+                              {"late_receiver_send_s", late}});
+  }
+  std::vector<char> other(MPI_MAX_PROCESSOR_NAME, 0);
+  MPI_Sendrecv(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, 1 - rank, kTag + 1, other.data(), MPI_MAX_PROCESSOR_NAME,
+               MPI_CHAR, 1 - rank, kTag + 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (rank == 0) {
+    const auto [pack, unpack] = element_costs_s();
+    doc["pack_photon_s"] = pack;
+    doc["unpack_photon_s"] = unpack;
+    doc["hosts"] = {std::string(name), std::string(other.data())};
+    const std::string partial = out_path + ".partial";
+    std::ofstream out(partial);
+    out << doc.dump(1) << "\n";
+    out.close();
+    if (!out || std::rename(partial.c_str(), out_path.c_str()) != 0) {
+      std::fprintf(stderr, "gisim_pingpong: cannot write %s\n", out_path.c_str());
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+  // Both ranks enter MPI_Finalize together: with UCX over TCP, a rank that finalizes while its
+  // peer is still busy was seen to hang in the endpoint flush.
+  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Finalize();
+  return 0;
+}

@@ -1,0 +1,187 @@
+// gisim calibrate-network's fit on synthetic ping-pong data whose truth is known: a piecewise
+// link (socket-buffer and rendezvous steps), with and without noise, then the fitted platform
+// re-simulated by SMPI against that truth.
+#include <catch2/catch.hpp>
+
+#include "network_calibration.hpp"
+#include "pingpong_run.hpp"
+#include "sim_test_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <cmath>
+
+using namespace gisim;
+
+namespace {
+
+// The truth: 4 us overhead per side, then three regimes of (latency, bandwidth).
+constexpr double kOverhead = 4e-6;
+constexpr std::int64_t kSmallUpTo = 1024, kEagerUpTo = 65536;
+
+double true_one_way_s(std::int64_t bytes) {
+  const double s = double(bytes);
+  if (bytes <= kSmallUpTo) return 2 * kOverhead + 30e-6 + s / 400e6;
+  if (bytes <= kEagerUpTo) return 2 * kOverhead + 45e-6 + s / 150e6;
+  return 2 * kOverhead + 160e-6 + s / 117e6;  // rendezvous: a handshake more, the wire's rate
+}
+
+// A measurement file as gisim_pingpong writes it; `noise` is a relative error, alternating in sign
+// with a size-dependent amplitude, so that it cannot line up with a segment.
+std::string synthetic_measurement(const std::string& name, double noise) {
+  nlohmann::ordered_json doc;
+  doc["clock"] = "wall";
+  doc["receiver_delay_s"] = 0.004;
+  doc["send_overhead_s"] = kOverhead;
+  int i = 0;
+  for (std::int64_t bytes : default_size_ladder(2 << 20)) {
+    const double e = noise * std::sin(1.7 * ++i) ;
+    const double t = true_one_way_s(bytes) * (1 + e);
+    doc["sizes"].push_back({{"bytes", bytes},
+                            {"round_trips", 20},
+                            {"one_way_median_s", t},
+                            {"one_way_q25_s", t * 0.98},
+                            {"one_way_q75_s", t * 1.02},
+                            {"late_receiver_send_s", bytes <= kEagerUpTo ? 6e-6 : 0.0041}});
+  }
+  doc["pack_photon_s"] = 3e-9;
+  doc["unpack_photon_s"] = 5e-9;
+  doc["hosts"] = {"alpha", "beta"};
+  const std::string path = test::scratch_directory(name) + "/pingpong.json";
+  test::write_file(path, doc.dump(1));
+  return path;
+}
+
+double relative_error(double a, double b) { return std::abs(a / b - 1); }
+
+}  // namespace
+
+TEST_CASE("calibrate-network fit recovers a piecewise link from exact ping-pong data") {
+  const PingPongMeasurement m = load_pingpong_measurement(synthetic_measurement("netcal_exact", 0.0));
+  const NetworkFit fit = fit_network(m);
+  CHECK(fit.eager_threshold_bytes == 65536);
+  CHECK_FALSE(fit.eager_at_every_size);
+  REQUIRE(fit.segments.size() == 3);
+  CHECK(fit.segments[0].last_bytes == 1024);
+  CHECK(fit.segments[1].last_bytes == 65536);
+  CHECK(fit.message_overhead_s == Approx(kOverhead));
+  CHECK(fit.latency_s == Approx(30e-6).epsilon(1e-3));
+  CHECK(fit.bandwidth_Bps == Approx(117e6).epsilon(1e-3));
+  CHECK(fit.factors.latency[1].factor == Approx(1.5).epsilon(1e-3));
+  CHECK(fit.factors.latency[2].factor == Approx(160.0 / 30.0).epsilon(1e-3));
+  CHECK(fit.factors.bandwidth[0].factor == Approx(400.0 / 117.0).epsilon(1e-3));
+  CHECK(fit.element_cost_s == Approx(4e-9));
+  for (const auto& s : m.sizes) {
+    INFO(s.bytes << " B");
+    CHECK(relative_error(predicted_one_way_s(fit, s.bytes), s.one_way_s) < 1e-3);
+  }
+}
+
+TEST_CASE("calibrate-network fit stays within the noise of noisy ping-pong data") {
+  const PingPongMeasurement m = load_pingpong_measurement(synthetic_measurement("netcal_noisy", 0.03));
+  const NetworkFit fit = fit_network(m);
+  CHECK(fit.eager_threshold_bytes == 65536);
+  CHECK(fit.bandwidth_Bps == Approx(117e6).epsilon(0.03));
+  std::vector<double> truth_errors;
+  for (const auto& s : m.sizes) truth_errors.push_back(relative_error(predicted_one_way_s(fit, s.bytes), true_one_way_s(s.bytes)));
+  std::sort(truth_errors.begin(), truth_errors.end());
+  CHECK(truth_errors[truth_errors.size() / 2] < 0.02);  // median, against the truth, not the noisy points
+  CHECK(truth_errors.back() < 0.06);
+}
+
+TEST_CASE("calibrate-network platform carries every value as measured and SMPI reproduces the ping-pong") {
+  const std::string path = synthetic_measurement("netcal_sim", 0.0);
+  const PingPongMeasurement m = load_pingpong_measurement(path);
+  const NetworkFit fit = fit_network(m);
+  const std::string dir = test::scratch_directory("netcal_sim_platform");
+  const PlatformModel p = calibrated_platform(fit, m, 4, "gisim calibrate-network --test", dir + "/net.json");
+  for (const auto& [name, value] : p.parameters) {
+    INFO(name);
+    CHECK(value.origin.rfind("measured: gisim calibrate-network --test", 0) == 0);
+  }
+  save_platform_model(p, dir + "/net.json");
+  const PlatformModel back = load_platform_model(dir + "/net.json");
+  REQUIRE(back.size_factors.latency.size() == 3);
+  CHECK(back.size_factors.latency[2].from_bytes == 65537);
+  CHECK(back.value("eager_threshold") == 65537);
+  CHECK(back.homogeneous_nodes == 4);
+
+  PingPongSettings settings;
+  for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
+  settings.repeats = 3;
+  const std::vector<double> simulated = simulate_pingpong(back, settings, dir + "/sim");
+  REQUIRE(simulated.size() == m.sizes.size());
+  for (std::size_t i = 0; i < simulated.size(); ++i) {
+    INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, truth " << m.sizes[i].one_way_s << " s");
+    CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < 0.01);
+  }
+}
+
+TEST_CASE("calibrate-network refuses ping-pong files with sizes out of order or too few") {
+  const std::string dir = test::scratch_directory("netcal_bad");
+  nlohmann::json doc = nlohmann::json::parse(test::read_file(synthetic_measurement("netcal_bad_src", 0.0)));
+  std::swap(doc["sizes"][3], doc["sizes"][4]);
+  test::write_file(dir + "/unordered.json", doc.dump());
+  CHECK_THROWS_WITH(load_pingpong_measurement(dir + "/unordered.json"),
+                    Catch::Contains("unordered.json") && Catch::Contains("sizes") && Catch::Contains("ascending"));
+  doc["sizes"] = nlohmann::json::array();
+  test::write_file(dir + "/few.json", doc.dump());
+  CHECK_THROWS_WITH(load_pingpong_measurement(dir + "/few.json"), Catch::Contains("at least 6"));
+}
+
+TEST_CASE("platform size factors must ascend and are refused with their key path") {
+  const std::string dir = test::scratch_directory("netcal_factors");
+  nlohmann::json doc = nlohmann::json::parse(test::read_file(test::source_path("platforms/gigabit_beowulf.json")));
+  doc["message_size_factors"] = {{"latency", {{{"from_bytes", 100}, {"factor", 1.0}}, {{"from_bytes", 50}, {"factor", 2.0}}}},
+                                 {"bandwidth", {{{"from_bytes", 0}, {"factor", 1.0}}}},
+                                 {"origin", "test"}};
+  test::write_file(dir + "/p.json", doc.dump());
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"),
+                    Catch::Contains("p.json") && Catch::Contains("message_size_factors.latency") &&
+                        Catch::Contains("increasing"));
+  doc["message_size_factors"]["latency"] = {{{"from_bytes", 0}, {"factor", 0.0}}};
+  test::write_file(dir + "/p.json", doc.dump());
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("factor"));
+  doc["message_size_factors"]["latency"] = {{{"from_bytes", 0}, {"factor", 2.0}}};
+  test::write_file(dir + "/p.json", doc.dump());
+  const PlatformModel ok = load_platform_model(dir + "/p.json");
+  const auto g = generate_simgrid_platform(ok, 1, dir);
+  CHECK(std::find(g.smpirun_config.begin(), g.smpirun_config.end(), "network/model:SMPI") != g.smpirun_config.end());
+  CHECK(std::find(g.smpirun_config.begin(), g.smpirun_config.end(), "smpi/lat-factor:0:2") != g.smpirun_config.end());
+}
+
+TEST_CASE("gisim calibrate-network fits a kept measurement into a platform and a report with residuals") {
+  const std::string measurement = synthetic_measurement("netcal_cli", 0.0);
+  const std::string dir = test::scratch_directory("netcal_cli_out");
+  const auto r = test::run_command(test::gisim_binary() + " calibrate-network --from-measurement " + measurement +
+                                   " --nodes 3 --out " + dir + "/cluster.json");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const PlatformModel p = load_platform_model(dir + "/cluster.json");
+  CHECK(p.kind == "switched_cluster");
+  CHECK(p.homogeneous_nodes == 3);
+  CHECK(p.value("nic_bandwidth") == Approx(117e6).epsilon(1e-3));
+  CHECK(p.parameters.at("nic_latency").origin.find("gisim calibrate-network --from-measurement") != std::string::npos);
+  const std::string report = test::read_file(dir + "/cluster_fit.md");
+  CHECK_THAT(report, Catch::Contains("| 2097152 |") && Catch::Contains("simulated error"));
+}
+
+TEST_CASE("gisim run and calibrate-network refuse rank placement they cannot use") {
+  const std::string dir = test::scratch_directory("netcal_cli_bad");
+  auto r = test::run_command(test::gisim_binary() + " run " + test::source_path("scenarios/paper_gigabit_sweep.json") +
+                             " --hostfile " + dir + "/hosts --output " + dir + "/out");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("--backend mpich"));
+  r = test::run_command(test::gisim_binary() + " run " + test::source_path("scenarios/paper_gigabit_sweep.json") +
+                        " --backend mpich --hostfile " + dir + "/missing_hosts --output " + dir + "/out");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("missing_hosts") && Catch::Contains("--hostfile"));
+  r = test::run_command(test::gisim_binary() + " calibrate-network --hostfile " + dir + "/missing_hosts --out " + dir +
+                        "/c.json");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("missing_hosts"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/out"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/c.json"));
+}

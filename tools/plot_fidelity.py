@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""Predicted (simulated ms per frame) against measured (wall ms per frame, median of repeats,
+bars: spread) from results/fidelity/prediction_vs_real.csv; writes the PNG beside it.
+usage: tools/plot_fidelity.py CSV"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+path = sys.argv[1]
+rows = list(csv.DictReader(open(path)))
+fig, ax = plt.subplots(figsize=(6.5, 6))
+markers = {"worst_case": "o", "physical": "s"}
+groups = sorted({(r["setting"], r["cycle"], r["slaves"]) for r in rows})
+for setting, cycle, slaves in groups:
+    g = [r for r in rows if (r["setting"], r["cycle"], r["slaves"]) == (setting, cycle, slaves)]
+    x = [float(r["measured_ms"]) for r in g]
+    y = [float(r["predicted_ms"]) for r in g]
+    err = [float(r["spread_ms"]) / 2 for r in g]
+    ax.errorbar(x, y, xerr=err, fmt=markers.get(cycle, "^"), ms=5, capsize=2,
+                label=f"{setting}, {cycle}, {slaves} slave(s)")
+values = [float(r[k]) for r in rows for k in ("measured_ms", "predicted_ms")]
+lo, hi = min(values) / 1.5, max(values) * 1.5
+line = [lo, hi]
+ax.plot(line, line, "k-", lw=0.8, label="prediction = measurement")
+for f, style in ((1.10, ":"), (1.25, "--")):
+    ax.plot(line, [v * f for v in line], "k" + style, lw=0.6)
+    ax.plot(line, [v / f for v in line], "k" + style, lw=0.6, label=f"±{round(100 * (f - 1))}%")
+ax.set_xscale("log")
+ax.set_yscale("log")
+ax.set_xlim(lo, hi)
+ax.set_ylim(lo, hi)
+ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
+ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
+ax.set_title("gisim predictions from a ping-pong calibration vs real runs")
+ax.legend(fontsize=7, loc="upper left")
+fig.tight_layout()
+out = os.path.splitext(path)[0] + ".png"
+fig.savefig(out, dpi=120)
+print(out)
