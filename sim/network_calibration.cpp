@@ -187,10 +187,13 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
       fit.segments[k].seconds_per_byte = borrowed;
     }
 
-  fit.message_overhead_s = m.send_overhead_s;
   const double base_intercept = fit.segments.front().intercept_s;
-  // The overheads are charged on both sides; what is left of the smallest messages' time is wire latency.
-  fit.latency_s = std::max(base_intercept - 2 * fit.message_overhead_s, 0.1 * base_intercept);
+  // The overhead is charged on both sides; what is left of the smallest messages' time is wire
+  // latency. A send's own time can overlap the wire (on one machine the "wire" is the two CPUs),
+  // so the overhead is capped at 45% of the smallest messages' time, leaving L at least 10% of it.
+  fit.message_overhead_s = std::min(m.send_overhead_s, 0.45 * base_intercept);
+  fit.overhead_capped = fit.message_overhead_s < m.send_overhead_s;
+  fit.latency_s = base_intercept - 2 * fit.message_overhead_s;
   fit.bandwidth_Bps = 1.0 / fit.segments.back().seconds_per_byte;
   for (std::size_t k = 0; k < fit.segments.size(); ++k) {
     const SizeSegment& s = fit.segments[k];
@@ -230,8 +233,11 @@ PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasureme
   set("eager_threshold", double(fit.eager_threshold_bytes) + 1,
       fit.eager_at_every_size ? " (every measured size returned before the receiver was ready: at least this)"
                               : " (one above the largest size whose send returned before the receiver was ready)");
-  set("master_message_overhead", fit.message_overhead_s, " (median time of a 1-byte eager MPI_Send)");
-  set("slave_message_overhead", fit.message_overhead_s, " (median time of a 1-byte eager MPI_Send)");
+  const std::string overhead_how = fit.overhead_capped
+                                       ? " (median time of a 1-byte eager MPI_Send, capped at 45% of the smallest messages' one-way time)"
+                                       : " (median time of a 1-byte eager MPI_Send)";
+  set("master_message_overhead", fit.message_overhead_s, overhead_how);
+  set("slave_message_overhead", fit.message_overhead_s, overhead_how);
   set("master_element_cost", fit.element_cost_s, " (mean of packing and unpacking one float-format photon)");
   set("slave_element_cost", fit.element_cost_s, " (mean of packing and unpacking one float-format photon)");
   for (const auto& spec : parameter_specs(p.kind)) p.parameters.at(spec.name).unit = spec.unit;
@@ -251,7 +257,8 @@ std::string network_fit_report_markdown(const NetworkFit& fit, const PingPongMea
     << " and " << m.hosts[1] << ")\n\n"
     << "Model: one-way t(s) = 2 o + L lat_factor(s) + s / (B bw_factor(s))\n\n"
     << "| parameter | value |\n|---|---:|\n"
-    << "| per-message overhead o (each side) | " << fixed(fit.message_overhead_s * 1e6, 2) << " us |\n"
+    << "| per-message overhead o (each side) | " << fixed(fit.message_overhead_s * 1e6, 2) << " us"
+    << (fit.overhead_capped ? " (1-byte MPI_Send took " + fixed(m.send_overhead_s * 1e6, 2) + " us: capped)" : "") << " |\n"
     << "| wire latency L | " << fixed(fit.latency_s * 1e6, 2) << " us |\n"
     << "| bandwidth B (largest sizes) | " << fixed(fit.bandwidth_Bps / 1e6, 2) << " MB/s |\n"
     << "| eager/rendezvous switch | " << (fit.eager_at_every_size ? "eager at every size, up to " : "eager up to ")

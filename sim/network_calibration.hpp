@@ -7,7 +7,8 @@
 // Model of one message of s bytes, as the frame cycle simulates it (sim/channel.cpp charges the
 // per-message overhead o on the sender and again on the receiver):
 //     t(s) = 2 o + L * lat_factor(s) + s / (B * bw_factor(s))
-// o   the time an eager send spends in MPI_Send (measured directly, 1-byte sends);
+// o   the time an eager send spends in MPI_Send (measured directly, 1-byte sends), at most 45% of
+//     the smallest-size segment's intercept (a send's time can overlap the wire's);
 // L   the wire latency: the smallest-size segment's intercept less 2 o;
 // B   the largest-size segment's bandwidth (the asymptotic rate);
 // the factors hold each segment's own intercept and slope relative to L and B.
@@ -48,6 +49,7 @@ struct SizeSegment {
 
 struct NetworkFit {
   double message_overhead_s = 0;
+  bool overhead_capped = false;  // the measured send time exceeded 45% of the smallest messages' time
   double latency_s = 0;
   double bandwidth_Bps = 0;
   std::int64_t eager_threshold_bytes = 0;  // sends up to this size return at once

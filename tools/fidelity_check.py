@@ -17,6 +17,7 @@ import argparse
 import csv
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -25,6 +26,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GISIM = os.environ.get("GISIM", os.path.join(ROOT, "build-nocuda", "sim", "gisim"))
 TESTBED = os.path.join(ROOT, "tools", "testbed.sh")
 TESTBED_NAME = "fidtb"
+# localhost: both ranks on this machine, UCX over TCP on the loopback (its shared-memory transport
+# busy-polls and, on this shared 2-core machine, gave 100 ms frames where TCP on lo gave 0.5 ms).
+LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-arg=tcp,self",
+                  "--launcher-arg=-genv", "--launcher-arg=UCX_NET_DEVICES", "--launcher-arg=lo",
+                  "--launcher-arg=-genv", "--launcher-arg=UCX_RNDV_THRESH", "--launcher-arg=inf"]
+# A real run that outlives this is taken as hung (UCX's TCP transport can hang in MPI_Finalize,
+# openucx/ucx#8738) and is killed and run again, at most RETRIES times.
+RUN_TIMEOUT_S = 240
+RETRIES = 2
 COLUMNS = ["setting", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
            "error_pct", "repeats"]
 
@@ -34,11 +44,32 @@ def load_1min():
         return float(f.read().split()[0])
 
 
-def run(cmd, inside_testbed=False):
+HANGS = []
+
+
+def run(cmd, inside_testbed=False, timeout=None):
     if inside_testbed:
         cmd = [TESTBED, "run", "--name", TESTBED_NAME, "--"] + cmd
-    print("+", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
+    for attempt in range(RETRIES + 1):
+        print("+", " ".join(cmd), flush=True)
+        # Its own process group, so that a hung mpiexec and its proxies can all be stopped.
+        p = subprocess.Popen(cmd, start_new_session=True, stdin=subprocess.DEVNULL)
+        try:
+            rc = p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGTERM)
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+            HANGS.append(" ".join(cmd))
+            print(f"fidelity_check: no end after {timeout} s wall; stopped (attempt {attempt + 1})", flush=True)
+            continue
+        if rc != 0:
+            raise subprocess.CalledProcessError(rc, cmd)
+        return
+    raise RuntimeError(f"fidelity_check: {RETRIES + 1} attempts hung: {' '.join(cmd)}")
 
 
 def mpich_args():
@@ -75,11 +106,11 @@ def median_frame_ms(result_dir):
 
 def check_setting(name, args, out_dir, work):
     testbed = name.startswith("testbed_")
-    extra = mpich_args() if testbed else []
+    extra = mpich_args() if testbed else LOCALHOST_ARGS
     platform = os.path.join(out_dir, f"platform_{name}.json")
     run([GISIM, "calibrate-network", "--out", platform, "--report", os.path.join(out_dir, f"platform_{name}_fit.md"),
          "--measurement", os.path.join(out_dir, f"pingpong_{name}.json"), "--nodes", str(args.slaves + 1)] + extra,
-        testbed)
+        testbed, RUN_TIMEOUT_S)
     rows = []
     for cycle in ("worst_case", "physical"):
         scen = scenario(work, cycle, platform, args.slaves, args.photons, args.frames)
@@ -90,7 +121,7 @@ def check_setting(name, args, out_dir, work):
         for k in range(args.repeats):
             loads.append(load_1min())
             real_dir = os.path.join(work, f"{name}_{cycle}_real{k}")
-            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed)
+            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S)
             for p, ms in median_frame_ms(real_dir).items():
                 measured[p].append(ms)
         for p in args.photons:
@@ -104,6 +135,8 @@ def check_setting(name, args, out_dir, work):
 
 
 def main():
+    # A SIGTERM (e.g. from timeout) unwinds like an exception, so the testbed is still torn down.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--settings", default="localhost,testbed_1gbit,testbed_100mbit")
     ap.add_argument("--slaves", type=int, default=1)
@@ -145,6 +178,8 @@ def main():
     os.replace(csv_path + ".partial", csv_path)
     subprocess.run([sys.executable, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
     print(f"fidelity_check: {csv_path}")
+    for h in HANGS:
+        print(f"fidelity_check: hung and run again: {h}")
 
 
 if __name__ == "__main__":

@@ -113,9 +113,18 @@ teardown() {
     echo "testbed.sh: nothing to tear down for '$name' (no $state/namespaces)" >&2
     return 0
   }
-  local ns
+  local ns pids
   while read -r ns; do
-    [ -n "$ns" ] && ip netns delete "$ns" 2>/dev/null
+    [ -n "$ns" ] || continue
+    # Processes still inside (a hung MPI rank) would keep the namespace alive and spin a core.
+    pids=$(ip netns pids "$ns" 2>/dev/null)
+    if [ -n "$pids" ]; then
+      echo "testbed.sh: stopping processes left in $ns: $pids" >&2
+      kill $pids 2>/dev/null
+      sleep 1
+      kill -9 $(ip netns pids "$ns" 2>/dev/null) 2>/dev/null
+    fi
+    ip netns delete "$ns" 2>/dev/null
   done <"$state/namespaces"
   rm -f "$state/namespaces" "$state/hostfile" "$state/hosts" "$state/rate"
   rmdir "$state" 2>/dev/null
@@ -159,11 +168,14 @@ setup() {
 
 mpich_args() {
   # hydra: rsh launcher through the namespace script, control traffic over the master's eth0;
-  # UCX: TCP only, over eth0 (no shared memory between namespaces).
+  # UCX: TCP only, over eth0 (no shared memory between namespaces), eager at every size: UCX's TCP
+  # rendezvous stalls when the receive is posted late (measured on this testbed: a 1-slave,
+  # 1,000-photon worst-case frame took 350-400 ms wall with rendezvous, 34 ms median without).
   echo "--hostfile $state/hostfile --launcher-arg=-launcher --launcher-arg=rsh" \
     "--launcher-arg=-launcher-exec --launcher-arg=$here/testbed_rsh.sh --launcher-arg=-iface --launcher-arg=eth0" \
     "--launcher-arg=-genv --launcher-arg=UCX_TLS --launcher-arg=tcp,self" \
     "--launcher-arg=-genv --launcher-arg=UCX_NET_DEVICES --launcher-arg=eth0" \
+    "--launcher-arg=-genv --launcher-arg=UCX_RNDV_THRESH --launcher-arg=inf" \
     "--launcher-arg=-genv --launcher-arg=GISIM_TESTBED_NAME --launcher-arg=$name"
 }
 

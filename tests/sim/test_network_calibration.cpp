@@ -30,11 +30,11 @@ double true_one_way_s(std::int64_t bytes) {
 
 // A measurement file as gisim_pingpong writes it; `noise` is a relative error, alternating in sign
 // with a size-dependent amplitude, so that it cannot line up with a segment.
-std::string synthetic_measurement(const std::string& name, double noise) {
+std::string synthetic_measurement(const std::string& name, double noise, double send_overhead_s = kOverhead) {
   nlohmann::ordered_json doc;
   doc["clock"] = "wall";
   doc["receiver_delay_s"] = 0.004;
-  doc["send_overhead_s"] = kOverhead;
+  doc["send_overhead_s"] = send_overhead_s;
   int i = 0;
   for (std::int64_t bytes : default_size_ladder(2 << 20)) {
     const double e = noise * std::sin(1.7 * ++i) ;
@@ -73,6 +73,19 @@ TEST_CASE("calibrate-network fit recovers a piecewise link from exact ping-pong 
   CHECK(fit.factors.latency[2].factor == Approx(160.0 / 30.0).epsilon(1e-3));
   CHECK(fit.factors.bandwidth[0].factor == Approx(400.0 / 117.0).epsilon(1e-3));
   CHECK(fit.element_cost_s == Approx(4e-9));
+  for (const auto& s : m.sizes) {
+    INFO(s.bytes << " B");
+    CHECK(relative_error(predicted_one_way_s(fit, s.bytes), s.one_way_s) < 1e-3);
+  }
+}
+
+TEST_CASE("calibrate-network caps a send time that exceeds half a small message's one-way time") {
+  // 1-byte sends measured at 30 us while a 1-byte message takes 38 us one way: 2 o would exceed it.
+  const PingPongMeasurement m = load_pingpong_measurement(synthetic_measurement("netcal_capped", 0.0, 30e-6));
+  const NetworkFit fit = fit_network(m);
+  CHECK(fit.overhead_capped);
+  CHECK(fit.message_overhead_s == Approx(0.45 * 38e-6).epsilon(1e-3));
+  CHECK(fit.latency_s == Approx(0.1 * 38e-6).epsilon(1e-2));
   for (const auto& s : m.sizes) {
     INFO(s.bytes << " B");
     CHECK(relative_error(predicted_one_way_s(fit, s.bytes), s.one_way_s) < 1e-3);
