@@ -188,10 +188,12 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
     }
 
   const double base_intercept = fit.segments.front().intercept_s;
-  // The overhead is charged on both sides; what is left of the smallest messages' time is wire
-  // latency. A send's own time can overlap the wire (on one machine the "wire" is the two CPUs),
-  // so the overhead is capped at 45% of the smallest messages' time, leaving L at least 10% of it.
-  fit.message_overhead_s = std::min(m.send_overhead_s, 0.45 * base_intercept);
+  // The overhead is charged on both sides, at every size. A send's own time can overlap the wire
+  // (on one machine the "wire" is the two CPUs), so the overhead is capped at 45% of the quickest
+  // segment's fitted time at its first size: no segment then needs a negative latency.
+  double quickest = std::numeric_limits<double>::infinity();
+  for (const auto& s : fit.segments) quickest = std::min(quickest, s.intercept_s + s.seconds_per_byte * double(s.first_bytes));
+  fit.message_overhead_s = std::min(m.send_overhead_s, 0.45 * quickest);
   fit.overhead_capped = fit.message_overhead_s < m.send_overhead_s;
   fit.latency_s = base_intercept - 2 * fit.message_overhead_s;
   fit.bandwidth_Bps = 1.0 / fit.segments.back().seconds_per_byte;

@@ -33,7 +33,7 @@ LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-
                   "--launcher-arg=-genv", "--launcher-arg=UCX_RNDV_THRESH", "--launcher-arg=inf"]
 # A real run that outlives this is taken as hung (UCX's TCP transport can hang in MPI_Finalize,
 # openucx/ucx#8738) and is killed and run again, at most RETRIES times.
-RUN_TIMEOUT_S = 240
+RUN_TIMEOUT_S = 90
 RETRIES = 2
 COLUMNS = ["setting", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
            "error_pct", "repeats"]
@@ -45,26 +45,48 @@ def load_1min():
 
 
 HANGS = []
+CURRENT = []  # the child process running now, stopped with its group on SIGTERM
 
 
-def run(cmd, inside_testbed=False, timeout=None):
+def stop_current_and_exit(*_):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # once: the teardown in `finally` must not be cut short
+    for p in CURRENT:
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+    sys.exit(143)
+
+
+def stop_group(p):
+    os.killpg(p.pid, signal.SIGTERM)
+    try:
+        p.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+
+
+def run(cmd, inside_testbed=False, timeout=None, records=None):
+    """Runs cmd; a run that outlives `timeout` is stopped. If by then the frame-cycle program has
+    renamed its frame records into place (`records`: it does so only once they are complete, before
+    MPI_Finalize), the measurement is kept and the hang noted; otherwise the run is tried again."""
     if inside_testbed:
         cmd = [TESTBED, "run", "--name", TESTBED_NAME, "--"] + cmd
     for attempt in range(RETRIES + 1):
         print("+", " ".join(cmd), flush=True)
         # Its own process group, so that a hung mpiexec and its proxies can all be stopped.
         p = subprocess.Popen(cmd, start_new_session=True, stdin=subprocess.DEVNULL)
+        CURRENT[:] = [p]
         try:
             rc = p.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGTERM)
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-            HANGS.append(" ".join(cmd))
+            stop_group(p)
+            complete = records is not None and os.path.exists(records)
+            HANGS.append(("records complete, kept: " if complete else "no records, run again: ") + " ".join(cmd))
             print(f"fidelity_check: no end after {timeout} s wall; stopped (attempt {attempt + 1})", flush=True)
+            if complete:
+                return
             continue
         if rc != 0:
             raise subprocess.CalledProcessError(rc, cmd)
@@ -75,6 +97,22 @@ def run(cmd, inside_testbed=False, timeout=None):
 def mpich_args():
     out = subprocess.run([TESTBED, "mpich-args", "--name", TESTBED_NAME], check=True, capture_output=True, text=True)
     return out.stdout.split()
+
+
+def worst_case_platform(platform, work):
+    """The calibrated platform as the MPICH worst-case program sees it: that program moves its
+    buffers as they are, so its per-element work is zero (the measured pack/unpack cost stays for
+    the physical cycle, which really packs and unpacks photons)."""
+    with open(platform) as f:
+        p = json.load(f)
+    for name in ("master_element_cost", "slave_element_cost"):
+        p["parameters"][name]["value"] = 0.0
+        p["parameters"][name]["origin"] = ("zero: the worst-case program packs nothing under MPICH "
+                                           "(tools/fidelity_check.py; measured value in " + os.path.basename(platform) + ")")
+    path = os.path.join(work, "worst_case_" + os.path.basename(platform))
+    with open(path, "w") as f:
+        json.dump(p, f, indent=1)
+    return path
 
 
 def scenario(work, cycle, platform, slaves, photons, frames):
@@ -100,8 +138,18 @@ def scenario(work, cycle, platform, slaves, photons, frames):
 
 
 def median_frame_ms(result_dir):
-    with open(os.path.join(result_dir, "cells.csv")) as f:
-        return {int(r["photons"]): float(r["median_frame_ms"]) for r in csv.DictReader(f)}
+    """Median frame time per photon count, ms, from the run's frame records (in the result folder,
+    or in its work folder when the run hung after writing them)."""
+    path = os.path.join(result_dir, "frames.jsonl")
+    if not os.path.exists(path):
+        path = result_dir + ".work/frames.jsonl"
+    frames = {}
+    with open(path) as f:
+        for line in f:
+            if line.strip():
+                r = json.loads(line)
+                frames.setdefault(int(r["photons"]), []).append(1e3 * float(r["frame_s"]))
+    return {p: statistics.median(v) for p, v in frames.items()}
 
 
 def check_setting(name, args, out_dir, work):
@@ -113,7 +161,8 @@ def check_setting(name, args, out_dir, work):
         testbed, RUN_TIMEOUT_S)
     rows = []
     for cycle in ("worst_case", "physical"):
-        scen = scenario(work, cycle, platform, args.slaves, args.photons, args.frames)
+        cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
+        scen = scenario(work, cycle, cycle_platform, args.slaves, args.photons, args.frames)
         sim_dir = os.path.join(work, f"{name}_{cycle}_predicted")
         run([GISIM, "run", scen, "--output", sim_dir])
         predicted = median_frame_ms(sim_dir)
@@ -121,7 +170,8 @@ def check_setting(name, args, out_dir, work):
         for k in range(args.repeats):
             loads.append(load_1min())
             real_dir = os.path.join(work, f"{name}_{cycle}_real{k}")
-            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S)
+            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S,
+                records=real_dir + ".work/frames.jsonl")
             for p, ms in median_frame_ms(real_dir).items():
                 measured[p].append(ms)
         for p in args.photons:
@@ -136,7 +186,7 @@ def check_setting(name, args, out_dir, work):
 
 def main():
     # A SIGTERM (e.g. from timeout) unwinds like an exception, so the testbed is still torn down.
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
+    signal.signal(signal.SIGTERM, stop_current_and_exit)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--settings", default="localhost,testbed_1gbit,testbed_100mbit")
     ap.add_argument("--slaves", type=int, default=1)
@@ -179,7 +229,7 @@ def main():
     subprocess.run([sys.executable, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
     print(f"fidelity_check: {csv_path}")
     for h in HANGS:
-        print(f"fidelity_check: hung and run again: {h}")
+        print(f"fidelity_check: hung in the end: {h}")
 
 
 if __name__ == "__main__":
