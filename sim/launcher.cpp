@@ -35,10 +35,14 @@ std::vector<FrameRecord> read_frame_records(const std::string& path) {
 
 }  // namespace
 
+std::string program_path(const char* environment_variable, const std::string& built_path) {
+  const char* env = std::getenv(environment_variable);
+  return env && *env ? env : built_path;
+}
+
 std::string cycle_program_path(Backend backend) {
-  const char* env = std::getenv(backend == Backend::Smpi ? "GISIM_CYCLE_SMPI" : "GISIM_CYCLE_MPICH");
-  if (env && *env) return env;
-  return backend == Backend::Smpi ? GISIM_CYCLE_SMPI_PATH : GISIM_CYCLE_MPICH_PATH;
+  return backend == Backend::Smpi ? program_path("GISIM_CYCLE_SMPI", GISIM_CYCLE_SMPI_PATH)
+                                  : program_path("GISIM_CYCLE_MPICH", GISIM_CYCLE_MPICH_PATH);
 }
 
 std::string mpiexec_command(const MpichLaunch& mpich, int ranks) {

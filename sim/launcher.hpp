@@ -44,5 +44,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
                           const MpichLaunch& mpich = {});
 
 std::string cycle_program_path(Backend backend);
+// A program gisim launches: the path in `environment_variable` when set, else where the build put it.
+std::string program_path(const char* environment_variable, const std::string& built_path);
 
 }  // namespace gisim

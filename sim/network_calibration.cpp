@@ -195,7 +195,14 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   for (const auto& s : fit.segments) quickest = std::min(quickest, s.intercept_s + s.seconds_per_byte * double(s.first_bytes));
   fit.message_overhead_s = std::min(m.send_overhead_s, 0.45 * quickest);
   fit.overhead_capped = fit.message_overhead_s < m.send_overhead_s;
-  fit.latency_s = base_intercept - 2 * fit.message_overhead_s;
+  // L is the smallest positive segment latency, so every latency factor is >= 1 where it can be:
+  // SimGrid bounds a flow's rate by its TCP window over twice the route latency (network/TCP-gamma,
+  // 4 MiB) from the latency as written, and a large L (a first segment slowed by scheduling) would
+  // cap the bandwidth of every size far below what was measured.
+  fit.latency_s = std::numeric_limits<double>::infinity();
+  for (const auto& s : fit.segments)
+    if (s.intercept_s - 2 * fit.message_overhead_s > 0) fit.latency_s = std::min(fit.latency_s, s.intercept_s - 2 * fit.message_overhead_s);
+  if (!std::isfinite(fit.latency_s)) fit.latency_s = std::max(base_intercept - 2 * fit.message_overhead_s, 0.1 * quickest);
   fit.bandwidth_Bps = 1.0 / fit.segments.back().seconds_per_byte;
   for (std::size_t k = 0; k < fit.segments.size(); ++k) {
     const SizeSegment& s = fit.segments[k];
@@ -227,7 +234,7 @@ PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasureme
   auto set = [&](const char* name, double value, const std::string& how) {
     p.parameters[name] = {value, "", measured + how};
   };
-  set("nic_latency", fit.latency_s / 2, " (half the wire latency L of the smallest-size segment, one NIC each side)");
+  set("nic_latency", fit.latency_s / 2, " (half the wire latency L, the smallest segment latency, one NIC each side)");
   set("nic_bandwidth", fit.bandwidth_Bps, " (the largest-size segment's bandwidth B)");
   set("switch_latency", 0.0, " (the whole path's latency is carried by the two NICs)");
   set("switch_bandwidth", fit.bandwidth_Bps * nodes,

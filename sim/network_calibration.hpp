@@ -9,7 +9,7 @@
 //     t(s) = 2 o + L * lat_factor(s) + s / (B * bw_factor(s))
 // o   the time an eager send spends in MPI_Send (measured directly, 1-byte sends), at most 45% of
 //     the quickest segment's time at its first size (a send's time can overlap the wire's);
-// L   the wire latency: the smallest-size segment's intercept less 2 o;
+// L   the wire latency: the smallest of the segments' intercepts less 2 o that is positive;
 // B   the largest-size segment's bandwidth (the asymptotic rate);
 // the factors hold each segment's own intercept and slope relative to L and B.
 // Segments: the measured eager/rendezvous switch (the largest size whose send returns before the

@@ -2,7 +2,6 @@
 
 #include "json_reader.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -31,9 +30,8 @@ std::string existing_program(Backend backend) {
 }  // namespace
 
 std::string pingpong_program_path(Backend backend) {
-  const char* env = std::getenv(backend == Backend::Smpi ? "GISIM_PINGPONG_SMPI" : "GISIM_PINGPONG_MPICH");
-  if (env && *env) return env;
-  return backend == Backend::Smpi ? GISIM_PINGPONG_SMPI_PATH : GISIM_PINGPONG_MPICH_PATH;
+  return backend == Backend::Smpi ? program_path("GISIM_PINGPONG_SMPI", GISIM_PINGPONG_SMPI_PATH)
+                                  : program_path("GISIM_PINGPONG_MPICH", GISIM_PINGPONG_MPICH_PATH);
 }
 
 PingPongMeasurement measure_pingpong(const MpichLaunch& mpich, const PingPongSettings& settings,

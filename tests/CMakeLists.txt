@@ -73,5 +73,5 @@ add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/t
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
-  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()

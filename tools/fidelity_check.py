@@ -7,7 +7,7 @@ write results/fidelity/prediction_vs_real.csv with a plot beside it.
 
 usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mbit]
                                [--slaves 1] [--photons 1000,5000,10000,20000] [--repeats 3]
-                               [--frames 10] [--out results/fidelity] [--append]
+                               [--frames 10] [--out results/fidelity] [--append] [--reuse]
 Testbed settings need root (tools/testbed.sh); the testbed is always torn down.
 Clocks: predicted_ms is simulated milliseconds per frame, measured_ms wall milliseconds per frame
 (median over the repeats of each repeat's median frame); spread_ms is max - min of those repeat
@@ -156,9 +156,13 @@ def check_setting(name, args, out_dir, work):
     testbed = name.startswith("testbed_")
     extra = mpich_args() if testbed else LOCALHOST_ARGS
     platform = os.path.join(out_dir, f"platform_{name}.json")
-    run([GISIM, "calibrate-network", "--out", platform, "--report", os.path.join(out_dir, f"platform_{name}_fit.md"),
-         "--measurement", os.path.join(out_dir, f"pingpong_{name}.json"), "--nodes", str(args.slaves + 1)] + extra,
-        testbed, RUN_TIMEOUT_S)
+    pingpong = os.path.join(out_dir, f"pingpong_{name}.json")
+    calibrate = [GISIM, "calibrate-network", "--out", platform, "--report", os.path.join(out_dir, f"platform_{name}_fit.md"),
+                 "--nodes", str(args.slaves + 1)]
+    if args.reuse and os.path.exists(pingpong):
+        run(calibrate + ["--from-measurement", pingpong])
+    else:
+        run(calibrate + ["--measurement", pingpong] + extra, testbed, RUN_TIMEOUT_S)
     rows = []
     for cycle in ("worst_case", "physical"):
         cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
@@ -170,6 +174,15 @@ def check_setting(name, args, out_dir, work):
         for k in range(args.repeats):
             loads.append(load_1min())
             real_dir = os.path.join(work, f"{name}_{cycle}_real{k}")
+            if args.reuse and (os.path.exists(real_dir + "/frames.jsonl") or os.path.exists(real_dir + ".work/frames.jsonl")):
+                loads[-1] = args.kept_loads.get((name, cycle, str(args.slaves)), loads[-1])
+                if os.path.exists(real_dir + ".load"):
+                    loads[-1] = float(open(real_dir + ".load").read())
+                for p, ms in median_frame_ms(real_dir).items():
+                    measured[p].append(ms)
+                continue
+            with open(real_dir + ".load", "w") as f:
+                f.write(f"{loads[-1]}\n")
             run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S,
                 records=real_dir + ".work/frames.jsonl")
             for p, ms in median_frame_ms(real_dir).items():
@@ -195,6 +208,8 @@ def main():
     ap.add_argument("--frames", type=int, default=10)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"))
     ap.add_argument("--append", action="store_true", help="add rows to an existing CSV (other settings or slaves)")
+    ap.add_argument("--reuse", action="store_true",
+                    help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
     args = ap.parse_args()
     args.photons = [int(p) for p in args.photons.split(",")]
     if args.repeats < 3:
@@ -202,9 +217,17 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     work = os.path.join(ROOT, "results", "runs", "fidelity")
     os.makedirs(work, exist_ok=True)
+    csv_path = os.path.join(args.out, "prediction_vs_real.csv")
+    # Loads as they were when the reused runs were measured.
+    args.kept_loads = {}
+    if args.reuse and os.path.exists(csv_path):
+        with open(csv_path) as f:
+            args.kept_loads = {(r["setting"], r["cycle"], r["slaves"]): float(r["load_1min"]) for r in csv.DictReader(f)}
     rows = []
     for name in args.settings.split(","):
         if name == "localhost":
+            rows += check_setting(name, args, args.out, work)
+        elif name.startswith("testbed_") and args.reuse:
             rows += check_setting(name, args, args.out, work)
         elif name.startswith("testbed_"):
             rate = name[len("testbed_"):]
@@ -215,7 +238,6 @@ def main():
                 run([TESTBED, "down", "--name", TESTBED_NAME])
         else:
             sys.exit(f"fidelity_check: unknown setting '{name}' (localhost or testbed_RATE)")
-    csv_path = os.path.join(args.out, "prediction_vs_real.csv")
     old = []
     if args.append and os.path.exists(csv_path):
         with open(csv_path) as f:
@@ -226,7 +248,9 @@ def main():
         w.writeheader()
         w.writerows(old + rows)
     os.replace(csv_path + ".partial", csv_path)
-    subprocess.run([sys.executable, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
+    # Debian's matplotlib (python3-matplotlib) lives with the system interpreter.
+    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    subprocess.run([python, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
     print(f"fidelity_check: {csv_path}")
     for h in HANGS:
         print(f"fidelity_check: hung in the end: {h}")

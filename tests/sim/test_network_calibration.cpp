@@ -21,6 +21,12 @@ namespace {
 constexpr double kOverhead = 4e-6;
 constexpr std::int64_t kSmallUpTo = 1024, kEagerUpTo = 65536;
 
+// A loaded machine's loopback: the smallest messages wait for the scheduler (8 ms), the rest are
+// memory copies at 3 GB/s.
+double loaded_loopback_one_way_s(std::int64_t bytes) {
+  return bytes <= 128 ? 8e-3 : 2 * kOverhead + 2e-6 + double(bytes) / 3e9;
+}
+
 double true_one_way_s(std::int64_t bytes) {
   const double s = double(bytes);
   if (bytes <= kSmallUpTo) return 2 * kOverhead + 30e-6 + s / 400e6;
@@ -30,7 +36,8 @@ double true_one_way_s(std::int64_t bytes) {
 
 // A measurement file as gisim_pingpong writes it; `noise` is a relative error, alternating in sign
 // with a size-dependent amplitude, so that it cannot line up with a segment.
-std::string synthetic_measurement(const std::string& name, double noise, double send_overhead_s = kOverhead) {
+std::string synthetic_measurement(const std::string& name, double noise, double send_overhead_s = kOverhead,
+                                  double (*truth)(std::int64_t) = true_one_way_s) {
   nlohmann::ordered_json doc;
   doc["clock"] = "wall";
   doc["receiver_delay_s"] = 0.004;
@@ -38,7 +45,7 @@ std::string synthetic_measurement(const std::string& name, double noise, double 
   int i = 0;
   for (std::int64_t bytes : default_size_ladder(2 << 20)) {
     const double e = noise * std::sin(1.7 * ++i) ;
-    const double t = true_one_way_s(bytes) * (1 + e);
+    const double t = truth(bytes) * (1 + e);
     doc["sizes"].push_back({{"bytes", bytes},
                             {"round_trips", 20},
                             {"one_way_median_s", t},
@@ -129,6 +136,26 @@ TEST_CASE("calibrate-network platform carries every value as measured and SMPI r
   for (std::size_t i = 0; i < simulated.size(); ++i) {
     INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, truth " << m.sizes[i].one_way_s << " s");
     CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < 0.01);
+  }
+}
+
+TEST_CASE("calibrate-network keeps a slow first segment from capping the simulated bandwidth") {
+  // SimGrid bounds a flow by its TCP window over twice the route latency: the base latency must be
+  // the quickest segment's, not the first one's 8 ms, or 3 GB/s would be simulated as 0.25 GB/s.
+  const std::string path = synthetic_measurement("netcal_loaded", 0.0, kOverhead, loaded_loopback_one_way_s);
+  const PingPongMeasurement m = load_pingpong_measurement(path);
+  const NetworkFit fit = fit_network(m);
+  CHECK(fit.latency_s == Approx(2e-6).epsilon(1e-2));
+  const std::string dir = test::scratch_directory("netcal_loaded_platform");
+  const PlatformModel p = calibrated_platform(fit, m, 2, "gisim calibrate-network --test", dir + "/net.json");
+  PingPongSettings settings;
+  for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
+  settings.repeats = 3;
+  const std::vector<double> simulated = simulate_pingpong(p, settings, dir + "/sim");
+  REQUIRE(simulated.size() == m.sizes.size());
+  for (std::size_t i = 0; i < simulated.size(); ++i) {
+    INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, measured " << m.sizes[i].one_way_s << " s");
+    CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < 0.02);
   }
 }
 
