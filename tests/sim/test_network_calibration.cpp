@@ -63,6 +63,20 @@ std::string synthetic_measurement(const std::string& name, double noise, double 
 
 double relative_error(double a, double b) { return std::abs(a / b - 1); }
 
+// The ping-pong re-run by SMPI on `platform` gives the measured one-way time at every size.
+void check_simulated_pingpong(const PlatformModel& platform, const PingPongMeasurement& m, const std::string& dir,
+                              double tolerance) {
+  PingPongSettings settings;
+  for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
+  settings.repeats = 3;
+  const std::vector<double> simulated = simulate_pingpong(platform, settings, dir);
+  REQUIRE(simulated.size() == m.sizes.size());
+  for (std::size_t i = 0; i < simulated.size(); ++i) {
+    INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, measured " << m.sizes[i].one_way_s << " s");
+    CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < tolerance);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("calibrate-network fit recovers a piecewise link from exact ping-pong data") {
@@ -128,15 +142,7 @@ TEST_CASE("calibrate-network platform carries every value as measured and SMPI r
   CHECK(back.value("eager_threshold") == 65537);
   CHECK(back.homogeneous_nodes == 4);
 
-  PingPongSettings settings;
-  for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
-  settings.repeats = 3;
-  const std::vector<double> simulated = simulate_pingpong(back, settings, dir + "/sim");
-  REQUIRE(simulated.size() == m.sizes.size());
-  for (std::size_t i = 0; i < simulated.size(); ++i) {
-    INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, truth " << m.sizes[i].one_way_s << " s");
-    CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < 0.01);
-  }
+  check_simulated_pingpong(back, m, dir + "/sim", 0.01);
 }
 
 TEST_CASE("calibrate-network keeps a slow first segment from capping the simulated bandwidth") {
@@ -148,15 +154,7 @@ TEST_CASE("calibrate-network keeps a slow first segment from capping the simulat
   CHECK(fit.latency_s == Approx(2e-6).epsilon(1e-2));
   const std::string dir = test::scratch_directory("netcal_loaded_platform");
   const PlatformModel p = calibrated_platform(fit, m, 2, "gisim calibrate-network --test", dir + "/net.json");
-  PingPongSettings settings;
-  for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
-  settings.repeats = 3;
-  const std::vector<double> simulated = simulate_pingpong(p, settings, dir + "/sim");
-  REQUIRE(simulated.size() == m.sizes.size());
-  for (std::size_t i = 0; i < simulated.size(); ++i) {
-    INFO(m.sizes[i].bytes << " B: simulated " << simulated[i] << " s, measured " << m.sizes[i].one_way_s << " s");
-    CHECK(relative_error(simulated[i], m.sizes[i].one_way_s) < 0.02);
-  }
+  check_simulated_pingpong(p, m, dir + "/sim", 0.02);
 }
 
 TEST_CASE("calibrate-network refuses ping-pong files with sizes out of order or too few") {
