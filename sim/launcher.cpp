@@ -22,13 +22,13 @@
 
 namespace gisim {
 
-namespace {
-
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
+
+namespace {
 
 std::vector<FrameRecord> read_frame_records(const std::string& path) {
   std::ifstream in(path);
@@ -48,6 +48,36 @@ std::string cycle_program_path(Backend backend) {
   const char* env = std::getenv(backend == Backend::Smpi ? "GISIM_CYCLE_SMPI" : "GISIM_CYCLE_MPICH");
   if (env && *env) return env;
   return program_beside_executable(backend == Backend::Smpi ? "gisim_cycle_smpi.so" : "gisim_cycle_mpich");
+}
+
+std::string program_path(const char* environment_variable, const std::string& program_name) {
+  const char* env = std::getenv(environment_variable);
+  return env && *env ? env : program_beside_executable(program_name);
+}
+
+std::string mpiexec_command(const MpichLaunch& mpich, int ranks) {
+  std::string cmd = "mpiexec.mpich";
+  if (!mpich.hostfile.empty()) cmd += " -f " + shell_quote(std::filesystem::absolute(mpich.hostfile));
+  for (const auto& a : mpich.arguments) cmd += " " + shell_quote(a);
+  return cmd + " -n " + std::to_string(ranks);
+}
+
+std::string smpirun_command(const GeneratedPlatform& g, int ranks) {
+  std::ostringstream cmd;
+  // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
+  cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
+      << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+  for (const auto& c : g.smpirun_config) cmd << " --cfg=" << shell_quote(c);
+  cmd << " --log=root.thres:warning";
+  return cmd.str();
+}
+
+double run_command_line(const std::string& command) {
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("command failed (exit status " + std::to_string(status) + "): " + command);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 namespace {
@@ -229,7 +259,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
     for (const auto& c : result.smpirun_cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
     cmd << " --log=root.thres:warning " << shell_quote(fs::absolute(program));
   } else {
-    cmd << "mpiexec.mpich -n " << ranks << " " << shell_quote(fs::absolute(program));
+    cmd << mpiexec_command(options.mpich, ranks) << " " << shell_quote(fs::absolute(program));
   }
   cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 

@@ -44,12 +44,31 @@ struct LaunchStatus {
 };
 using StatusCallback = std::function<void(const LaunchStatus&)>;
 
+// Where and how MPICH's mpiexec starts the ranks on real machines: a hydra hostfile (`-f`) and
+// arguments passed to mpiexec exactly as given (e.g. `-launcher rsh -launcher-exec SCRIPT`,
+// `-genv UCX_TLS tcp,self`). Empty: all ranks on this machine.
+struct MpichLaunch {
+  std::string hostfile;
+  std::vector<std::string> arguments;
+};
+
 struct LaunchOptions {
+  MpichLaunch mpich;               // --backend mpich only
   SmpiOptions smpi;                // the user's smpirun options, over the platform's and gisim's defaults
   StatusCallback status;           // optional
   double status_interval_s = 5.0;  // wall seconds between reports while no frame finishes
   std::string label;               // names this launch among several in status lines
 };
+
+// "mpiexec.mpich [-f HOSTFILE] [ARGUMENTS...] -n RANKS", each word shell-quoted.
+std::string mpiexec_command(const MpichLaunch& mpich, int ranks);
+// "smpirun -platform ... -hostfile ... -np RANKS" with the platform's own configuration, modelled compute only.
+std::string smpirun_command(const GeneratedPlatform& platform, int ranks);
+// Runs a shell command, passing its output through; throws when it exits non-zero. Returns wall seconds.
+double run_command_line(const std::string& command);
+std::string shell_quote(const std::string& s);
+// `environment_variable` when set, else `program_name` beside the gisim executable.
+std::string program_path(const char* environment_variable, const std::string& program_name);
 
 // A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended and its work folder kept.
 class LaunchInterrupted : public std::runtime_error {

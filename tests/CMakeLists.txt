@@ -58,7 +58,7 @@ endif()
 
 # Tests that launch the frame-cycle programs themselves find them beside the test executable, as
 # gisim does (sim/install_paths.hpp).
-foreach(program gisim_cycle_smpi.so gisim_cycle_mpich)
+foreach(program gisim_cycle_smpi.so gisim_cycle_mpich gisim_pingpong_smpi.so gisim_pingpong_mpich)
   file(CREATE_LINK ${PROJECT_BINARY_DIR}/sim/${program} ${CMAKE_CURRENT_BINARY_DIR}/${program} SYMBOLIC)
 endforeach()
 
@@ -139,3 +139,11 @@ add_test(NAME harness:ctest_runs_each_catch2_test_case_once
 add_test(NAME install:the_installed_gisim_runs_the_default_job_from_another_folder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check)
+gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
+add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
+if(TARGET gisim_pingpong_mpich)
+  add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
+                                           $<TARGET_FILE:gisim_pingpong_mpich>)
+  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()

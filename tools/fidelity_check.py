@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Predictions checked against real runs (issue 12): for each setting (localhost, and the
+emulated testbed of tools/testbed.sh at given rates), calibrate a platform with
+`gisim calibrate-network` only, predict the frame time of the worst-case and the physical
+(Cornell box) cycle with SMPI on it, run the same scenarios for real with MPICH (>= 3 times), and
+write results/fidelity/prediction_vs_real.csv with a plot beside it.
+
+usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mbit]
+                               [--slaves 1] [--photons 1000,5000,10000,20000] [--repeats 3]
+                               [--frames 10] [--out results/fidelity] [--append] [--reuse]
+Testbed settings need root (tools/testbed.sh); the testbed is always torn down.
+Clocks: predicted_ms is simulated milliseconds per frame, measured_ms wall milliseconds per frame
+(median over the repeats of each repeat's median frame); spread_ms is max - min of those repeat
+medians; load_1min is the mean 1-minute load average (uptime) taken before each real repeat.
+"""
+import argparse
+import csv
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+GISIM = os.environ.get("GISIM", os.path.join(ROOT, "build-nocuda", "sim", "gisim"))
+TESTBED = os.path.join(ROOT, "tools", "testbed.sh")
+TESTBED_NAME = "fidtb"
+# localhost: both ranks on this machine, UCX over TCP on the loopback (its shared-memory transport
+# busy-polls and, on this shared 2-core machine, gave 100 ms frames where TCP on lo gave 0.5 ms).
+LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-arg=tcp,self",
+                  "--launcher-arg=-genv", "--launcher-arg=UCX_NET_DEVICES", "--launcher-arg=lo",
+                  "--launcher-arg=-genv", "--launcher-arg=UCX_RNDV_THRESH", "--launcher-arg=inf"]
+# A real run that outlives this is taken as hung (UCX's TCP transport can hang in MPI_Finalize,
+# openucx/ucx#8738) and is killed and run again, at most RETRIES times.
+RUN_TIMEOUT_S = 90
+RETRIES = 2
+COLUMNS = ["setting", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
+           "error_pct", "repeats"]
+
+
+def load_1min():
+    with open("/proc/loadavg") as f:
+        return float(f.read().split()[0])
+
+
+HANGS = []
+CURRENT = []  # the child process running now, stopped with its group on SIGTERM
+
+
+def stop_current_and_exit(*_):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # once: the teardown in `finally` must not be cut short
+    for p in CURRENT:
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+    sys.exit(143)
+
+
+def stop_group(p):
+    os.killpg(p.pid, signal.SIGTERM)
+    try:
+        p.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+
+
+def run(cmd, inside_testbed=False, timeout=None, records=None):
+    """Runs cmd; a run that outlives `timeout` is stopped. If by then the frame-cycle program has
+    renamed its frame records into place (`records`: it does so only once they are complete, before
+    MPI_Finalize), the measurement is kept and the hang noted; otherwise the run is tried again."""
+    if inside_testbed:
+        cmd = [TESTBED, "run", "--name", TESTBED_NAME, "--"] + cmd
+    for attempt in range(RETRIES + 1):
+        print("+", " ".join(cmd), flush=True)
+        # Its own process group, so that a hung mpiexec and its proxies can all be stopped.
+        p = subprocess.Popen(cmd, start_new_session=True, stdin=subprocess.DEVNULL)
+        CURRENT[:] = [p]
+        try:
+            rc = p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            stop_group(p)
+            complete = records is not None and os.path.exists(records)
+            HANGS.append(("records complete, kept: " if complete else "no records, run again: ") + " ".join(cmd))
+            print(f"fidelity_check: no end after {timeout} s wall; stopped (attempt {attempt + 1})", flush=True)
+            if complete:
+                return
+            continue
+        if rc != 0:
+            raise subprocess.CalledProcessError(rc, cmd)
+        return
+    raise RuntimeError(f"fidelity_check: {RETRIES + 1} attempts hung: {' '.join(cmd)}")
+
+
+def mpich_args():
+    out = subprocess.run([TESTBED, "mpich-args", "--name", TESTBED_NAME], check=True, capture_output=True, text=True)
+    return out.stdout.split()
+
+
+def worst_case_platform(platform, work):
+    """The calibrated platform as the MPICH worst-case program sees it: that program moves its
+    buffers as they are, so its per-element work is zero (the measured pack/unpack cost stays for
+    the physical cycle, which really packs and unpacks photons)."""
+    with open(platform) as f:
+        p = json.load(f)
+    for name in ("master_element_cost", "slave_element_cost"):
+        p["parameters"][name]["value"] = 0.0
+        p["parameters"][name]["origin"] = ("zero: the worst-case program packs nothing under MPICH "
+                                           "(tools/fidelity_check.py; measured value in " + os.path.basename(platform) + ")")
+    path = os.path.join(work, "worst_case_" + os.path.basename(platform))
+    with open(path, "w") as f:
+        json.dump(p, f, indent=1)
+    return path
+
+
+def scenario(work, tag, cycle, platform, slaves, photons, frames):
+    s = {
+        "name": f"fidelity_{cycle}",
+        "description": "generated by tools/fidelity_check.py",
+        "platform": platform,
+        "sweep": {"machines": [slaves], "photons": photons},
+    }
+    if cycle == "worst_case":
+        s["cycle"] = {"traffic": "worst_case", "variant": "blocking", "bounce_limit": 3, "frames": frames,
+                      "photon_bytes": 36, "hit_bytes": 36}
+    else:
+        cpu = os.path.join(ROOT, "platforms", "devices", "cpu_core.json")
+        s["scene"] = os.path.join(ROOT, "scenarios", "scenes", "cornell_box.json")
+        s["devices"] = {"master": cpu, "slave": cpu}
+        s["cycle"] = {"traffic": "physical", "variant": "blocking", "bounce_limit": 5, "frames": frames,
+                      "wire_format": "float", "seed": 1}
+    path = os.path.join(work, f"{tag}.json")
+    with open(path, "w") as f:
+        json.dump(s, f, indent=1)
+    return path
+
+
+def median_frame_ms(result_dir):
+    """Median frame time per photon count, ms, from the run's frame records (in the result folder,
+    or in its work folder when the run hung after writing them)."""
+    path = os.path.join(result_dir, "frames.jsonl")
+    if not os.path.exists(path):
+        path = result_dir + ".work/frames.jsonl"
+    frames = {}
+    with open(path) as f:
+        for line in f:
+            if line.strip():
+                r = json.loads(line)
+                frames.setdefault(int(r["photons"]), []).append(1e3 * float(r["frame_s"]))
+    return {p: statistics.median(v) for p, v in frames.items()}
+
+
+def check_setting(name, args, out_dir, work):
+    testbed = name.startswith("testbed_")
+    extra = mpich_args() if testbed else LOCALHOST_ARGS
+    # Files of a setting with more than one slave carry the slave count (their own ping-pong too).
+    tag = name if args.slaves == 1 else f"{name}_{args.slaves}slaves"
+    platform = os.path.join(out_dir, f"platform_{tag}.json")
+    pingpong = os.path.join(out_dir, f"pingpong_{tag}.json")
+    calibrate = [GISIM, "calibrate-network", "--out", platform, "--report", os.path.join(out_dir, f"platform_{tag}_fit.md"),
+                 "--nodes", str(args.slaves + 1)]
+    if args.reuse and os.path.exists(pingpong):
+        run(calibrate + ["--from-measurement", pingpong])
+    else:
+        run(calibrate + ["--measurement", pingpong] + extra, testbed, RUN_TIMEOUT_S)
+    rows = []
+    for cycle in ("worst_case", "physical"):
+        cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
+        scen = scenario(work, f"{tag}_{cycle}", cycle, cycle_platform, args.slaves, args.photons, args.frames)
+        sim_dir = os.path.join(work, f"{tag}_{cycle}_predicted")
+        run([GISIM, "run", scen, "--output", sim_dir])
+        predicted = median_frame_ms(sim_dir)
+        measured, loads = {p: [] for p in args.photons}, []
+        for k in range(args.repeats):
+            loads.append(load_1min())
+            real_dir = os.path.join(work, f"{tag}_{cycle}_real{k}")
+            if args.reuse and (os.path.exists(real_dir + "/frames.jsonl") or os.path.exists(real_dir + ".work/frames.jsonl")):
+                loads[-1] = args.kept_loads.get((name, cycle, str(args.slaves)), loads[-1])
+                if os.path.exists(real_dir + ".load"):
+                    loads[-1] = float(open(real_dir + ".load").read())
+                for p, ms in median_frame_ms(real_dir).items():
+                    measured[p].append(ms)
+                continue
+            with open(real_dir + ".load", "w") as f:
+                f.write(f"{loads[-1]}\n")
+            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S,
+                records=real_dir + ".work/frames.jsonl")
+            for p, ms in median_frame_ms(real_dir).items():
+                measured[p].append(ms)
+        for p in args.photons:
+            m = statistics.median(measured[p])
+            rows.append({"setting": name, "cycle": cycle, "slaves": args.slaves, "photons": p,
+                         "predicted_ms": f"{predicted[p]:.4f}", "measured_ms": f"{m:.4f}",
+                         "spread_ms": f"{max(measured[p]) - min(measured[p]):.4f}",
+                         "load_1min": f"{statistics.mean(loads):.2f}",
+                         "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats})
+    return rows
+
+
+def main():
+    # A SIGTERM (e.g. from timeout) unwinds like an exception, so the testbed is still torn down.
+    signal.signal(signal.SIGTERM, stop_current_and_exit)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--settings", default="localhost,testbed_1gbit,testbed_100mbit")
+    ap.add_argument("--slaves", type=int, default=1)
+    ap.add_argument("--photons", default="1000,5000,10000,20000")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--frames", type=int, default=10)
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"))
+    ap.add_argument("--append", action="store_true", help="add rows to an existing CSV (other settings or slaves)")
+    ap.add_argument("--reuse", action="store_true",
+                    help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
+    args = ap.parse_args()
+    args.photons = [int(p) for p in args.photons.split(",")]
+    if args.repeats < 3:
+        sys.exit("fidelity_check: --repeats must be at least 3 (noise)")
+    os.makedirs(args.out, exist_ok=True)
+    work = os.path.join(ROOT, "results", "runs", "fidelity")
+    os.makedirs(work, exist_ok=True)
+    csv_path = os.path.join(args.out, "prediction_vs_real.csv")
+    # Loads as they were when the reused runs were measured.
+    args.kept_loads = {}
+    if args.reuse and os.path.exists(csv_path):
+        with open(csv_path) as f:
+            args.kept_loads = {(r["setting"], r["cycle"], r["slaves"]): float(r["load_1min"]) for r in csv.DictReader(f)}
+    rows = []
+    for name in args.settings.split(","):
+        if name == "localhost":
+            rows += check_setting(name, args, args.out, work)
+        elif name.startswith("testbed_") and args.reuse:
+            rows += check_setting(name, args, args.out, work)
+        elif name.startswith("testbed_"):
+            rate = name[len("testbed_"):]
+            run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME])
+            try:
+                rows += check_setting(name, args, args.out, work)
+            finally:
+                run([TESTBED, "down", "--name", TESTBED_NAME])
+        else:
+            sys.exit(f"fidelity_check: unknown setting '{name}' (localhost or testbed_RATE)")
+    old = []
+    if args.append and os.path.exists(csv_path):
+        with open(csv_path) as f:
+            old = [r for r in csv.DictReader(f)
+                   if not any(r["setting"] == n["setting"] and r["slaves"] == str(n["slaves"]) for n in rows)]
+    with open(csv_path + ".partial", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        w.writerows(old + rows)
+    os.replace(csv_path + ".partial", csv_path)
+    # Debian's matplotlib (python3-matplotlib) lives with the system interpreter.
+    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    subprocess.run([python, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
+    print(f"fidelity_check: {csv_path}")
+    for h in HANGS:
+        print(f"fidelity_check: hung in the end: {h}")
+
+
+if __name__ == "__main__":
+    main()
