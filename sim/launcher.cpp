@@ -62,12 +62,13 @@ std::string mpiexec_command(const MpichLaunch& mpich, int ranks) {
   return cmd + " -n " + std::to_string(ranks);
 }
 
-std::string smpirun_command(const GeneratedPlatform& g, int ranks) {
+std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
+                            const SmpiOptions& cfg) {
   std::ostringstream cmd;
   // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-  cmd << "smpirun -platform " << shell_quote(g.xml_path) << " -hostfile " << shell_quote(g.hostfile_path)
-      << " -np " << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
-  for (const auto& c : g.smpirun_config) cmd << " --cfg=" << shell_quote(c);
+  cmd << "smpirun -platform " << shell_quote(platform_xml) << " -hostfile " << shell_quote(hostfile) << " -np "
+      << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+  for (const auto& c : cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
   cmd << " --log=root.thres:warning";
   return cmd.str();
 }
@@ -226,10 +227,14 @@ void end_process_group(pid_t pid) {
 
 }  // namespace
 
-SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user) {
+SmpiOptions platform_smpi_options(const GeneratedPlatform& generated) {
   SmpiOptions own;
   for (const auto& c : generated.smpirun_config) own.push_back(option_from_cfg(c));
-  return merge_smpi_options(merge_smpi_options(own, scale_smpi_defaults(platform)), user);
+  return own;
+}
+
+SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user) {
+  return merge_smpi_options(merge_smpi_options(platform_smpi_options(generated), scale_smpi_defaults(platform)), user);
 }
 
 LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, const std::string& work_directory,
@@ -252,12 +257,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
     result.smpirun_cfg = smpirun_options(g, platform, options.smpi);
-    // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-    cmd << "smpirun -platform " << shell_quote(fs::path(g.xml_path).filename()) << " -hostfile "
-        << shell_quote(fs::path(g.hostfile_path).filename()) << " -np " << ranks
-        << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
-    for (const auto& c : result.smpirun_cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
-    cmd << " --log=root.thres:warning " << shell_quote(fs::absolute(program));
+    cmd << smpirun_command(fs::path(g.xml_path).filename(), fs::path(g.hostfile_path).filename(), ranks,
+                           result.smpirun_cfg)
+        << " " << shell_quote(fs::absolute(program));
   } else {
     cmd << mpiexec_command(options.mpich, ranks) << " " << shell_quote(fs::absolute(program));
   }

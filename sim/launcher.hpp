@@ -62,8 +62,10 @@ struct LaunchOptions {
 
 // "mpiexec.mpich [-f HOSTFILE] [ARGUMENTS...] -n RANKS", each word shell-quoted.
 std::string mpiexec_command(const MpichLaunch& mpich, int ranks);
-// "smpirun -platform ... -hostfile ... -np RANKS" with the platform's own configuration, modelled compute only.
-std::string smpirun_command(const GeneratedPlatform& platform, int ranks);
+// "smpirun -platform XML -hostfile HOSTFILE -np RANKS --cfg=..." with modelled compute only: the one
+// place gisim spells an smpirun command (the frame cycle and the simulated ping-pong).
+std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
+                            const SmpiOptions& cfg);
 // Runs a shell command, passing its output through; throws when it exits non-zero. Returns wall seconds.
 double run_command_line(const std::string& command);
 std::string shell_quote(const std::string& s);
@@ -87,6 +89,8 @@ std::string cycle_program_path(Backend backend);
 
 // Every --cfg option smpirun gets on `generated` (made from `platform`): the platform's own, gisim's
 // scale defaults, then `user`, later ones replacing earlier ones of the same key.
+// The generated platform's own smpirun options (its network model and factors), as key/value pairs.
+SmpiOptions platform_smpi_options(const GeneratedPlatform& generated);
 SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user);
 
 }  // namespace gisim
