@@ -99,7 +99,19 @@ if(TARGET gisim_pingpong_mpich)
   add_dependencies(gisim_frontend gisim_pingpong_mpich)
 endif()
 
-add_executable(gisim gisim_main.cpp)
+add_executable(gisim
+  gisim_main.cpp
+  cli/calibrate_command.cpp
+  cli/calibrate_network_command.cpp
+  cli/device_commands.cpp
+  cli/docs_command.cpp
+  cli/map_commands.cpp
+  cli/merge_command.cpp
+  cli/platform_command.cpp
+  cli/run_command.cpp
+  cli/smpi_cfg_option.cpp
+  cli/text_output.cpp
+)
 target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(gisim PRIVATE gisim_frontend gisim_kernels gisim_warnings)
 target_compile_definitions(gisim PRIVATE GISIM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,89 @@
+// gisim calibrate-network: a real MPICH ping-pong (or a kept measurement), fitted, re-simulated on
+// the written platform, and reported with residuals per size.
+#include "commands.hpp"
+
+#include "json_reader.hpp"
+#include "network_calibration.hpp"
+#include "pingpong_run.hpp"
+#include "platform_model.hpp"
+#include "result_folder.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace gisim::cli {
+namespace {
+
+struct NetworkCalibrationRequest {
+  std::string out, report, measurement, from_measurement;
+  MpichLaunch mpich;
+  int nodes = 2, repeats = 20;
+  std::int64_t largest_bytes = 2 << 20;
+};
+
+PingPongMeasurement measured_or_kept(const NetworkCalibrationRequest& c, const std::string& stem,
+                                     PingPongSettings& settings) {
+  if (!c.from_measurement.empty()) {
+    PingPongMeasurement m = load_pingpong_measurement(c.from_measurement);
+    settings.sizes.clear();
+    for (const auto& s : m.sizes) settings.sizes.push_back(s.bytes);
+    return m;
+  }
+  const std::string kept = c.measurement.empty() ? stem + "_pingpong.json" : c.measurement;
+  std::printf("gisim calibrate-network: ping-pong over %zu sizes (1 to %lld B) with %s ...\n", settings.sizes.size(),
+              static_cast<long long>(c.largest_bytes), mpiexec_command(c.mpich, 2).c_str());
+  std::fflush(stdout);
+  return measure_pingpong(c.mpich, settings, kept);
+}
+
+int calibrate_network_command(const NetworkCalibrationRequest& c, const std::string& command) {
+  const std::filesystem::path out_path(c.out);
+  const std::string stem = (out_path.parent_path() / out_path.stem()).string();
+  const std::string report = c.report.empty() ? stem + "_fit.md" : c.report;
+  if (!c.mpich.hostfile.empty()) require_regular_file(c.mpich.hostfile, "--hostfile");
+  PingPongSettings settings;
+  settings.sizes = default_size_ladder(c.largest_bytes);
+  settings.repeats = c.repeats;
+  const PingPongMeasurement m = measured_or_kept(c, stem, settings);
+  if (m.clock != "wall") throw InputError(m.file + ": clock: a calibration needs a real (wall-clock) ping-pong");
+  const NetworkFit fit = fit_network(m);
+  const PlatformModel platform = calibrated_platform(fit, m, c.nodes, command, c.out);
+  const std::string scratch = c.out + ".work";
+  make_gisim_folder(scratch);
+  const std::vector<double> simulated = simulate_pingpong(platform, settings, scratch);
+  remove_gisim_folder(scratch);
+  const std::string md = network_fit_report_markdown(fit, m, simulated, command);
+  save_platform_model(platform, c.out);
+  write_text_atomically(report, md);
+  std::cout << md << "\nCalibrated platform: " << c.out << "\nFit report: " << report << "\n";
+  return kExitDone;
+}
+
+}  // namespace
+
+void add_calibrate_network_command(CLI::App& app, Subcommands& out) {
+  auto net = std::make_shared<NetworkCalibrationRequest>();
+  auto* c = app.add_subcommand(
+      "calibrate-network",
+      "Measure a real MPICH ping-pong between two ranks, fit latency, bandwidth, per-message overhead, the "
+      "eager/rendezvous switch and SMPI's size factors, and write a switched_cluster platform (every value measured)");
+  c->add_option("--out", net->out, "platform model JSON to write")->required();
+  c->add_option("--report", net->report, "fit report (Markdown) with residuals per size (default: OUT's stem + _fit.md)");
+  c->add_option("--measurement", net->measurement, "where to keep the raw ping-pong JSON (default: OUT's stem + _pingpong.json)");
+  c->add_option("--from-measurement", net->from_measurement, "fit a ping-pong JSON measured before instead of running one")
+      ->check(CLI::ExistingFile);
+  c->add_option("--hostfile", net->mpich.hostfile, "hydra hostfile placing the two ranks (mpiexec -f)");
+  c->add_option("--launcher-arg", net->mpich.arguments,
+                "one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
+  c->add_option("--nodes", net->nodes, "hosts in the written platform (master included)")
+      ->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  c->add_option("--largest", net->largest_bytes, "largest message size in bytes (ladder from 1 B, 4 sizes per doubling)")
+      ->check(CLI::Range(std::int64_t(64), std::int64_t(1) << 30))->capture_default_str();
+  c->add_option("--repeats", net->repeats, "round trips timed per size (fewer above 64 MiB per size)")
+      ->check(CLI::Range(3, 100000))->capture_default_str();
+  out.push_back({c, [net](const std::string& command) { return calibrate_network_command(*net, command); }});
+}
+
+}  // namespace gisim::cli

@@ -1,0 +1,53 @@
+#pragma once
+// gisim's subcommands, one file each. Every add_*_command registers its options on the front end's
+// CLI::App and returns what to run once the command line is parsed; main (gisim_main.cpp) maps the
+// exceptions a command throws to the exit statuses below, the same for every subcommand.
+#include "smpi_options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace gisim::cli {
+
+// One status per class (README.md).
+constexpr int kExitDone = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;   // nothing ran or was written; the file, key path and range are named
+constexpr int kExitUsage = 64;     // the command line itself (sysexits.h EX_USAGE)
+
+// What a subcommand runs; `command_line` is the invocation as typed, with a UTC time stamp, for
+// outputs that record how they were made.
+using Action = std::function<int(const std::string& command_line)>;
+
+struct Subcommand {
+  CLI::App* parser = nullptr;
+  Action action;
+};
+
+using Subcommands = std::vector<Subcommand>;
+
+void add_run_commands(CLI::App& app, Subcommands& out);  // run, validate
+void add_merge_command(CLI::App& app, Subcommands& out);
+void add_calibrate_command(CLI::App& app, Subcommands& out);
+void add_calibrate_network_command(CLI::App& app, Subcommands& out);
+void add_calibrate_device_command(CLI::App& app, Subcommands& out);
+void add_map_commands(CLI::App& app, Subcommands& out);  // query, render
+void add_docs_command(CLI::App& app, Subcommands& out);
+void add_kernels_info_command(CLI::App& app, Subcommands& out);
+void add_platform_command(CLI::App& app, Subcommands& out);
+
+// The command line's --smpi-cfg options, checked; only the SMPI backend has smpirun options.
+SmpiOptions smpi_cfg_options(const std::vector<std::string>& texts, const std::string& backend);
+
+}  // namespace gisim::cli
+
+namespace gisim::cli {
+
+// Writes `text` to `path` through `path.partial`, renamed into place only once it is complete, so a
+// failed write never leaves a file that looks finished; creates the parent folder. InputError on failure.
+void write_text_atomically(const std::string& path, const std::string& text);
+
+}  // namespace gisim::cli

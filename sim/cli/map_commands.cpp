@@ -1,0 +1,117 @@
+// gisim query and gisim render: a photon map read back by hand (irradiance at points, or a PNG).
+#include "commands.hpp"
+
+#include "json_reader.hpp"
+#include "map_products.hpp"
+#include "photon_map_file.hpp"
+#include "scenario.hpp"
+#include "scene_loader.hpp"
+#include "whole_scene_map.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace gisim::cli {
+namespace {
+
+struct QueryRequest {
+  std::string map_path, points_path, scene_path;
+  std::uint32_t k = 50;
+  double radius = 0;
+  std::uint64_t photons = 0;
+};
+
+struct RenderRequest {
+  std::string input, scene_path, png;
+  std::int64_t photons = 0;
+  std::uint32_t k = 50;
+  bool irradiance_view = false;
+};
+
+// A map file that cannot be read is the user's input, not a failed run.
+PhotonMapFile read_map_input(const std::string& path) {
+  try {
+    return read_photon_map_file(path);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+}
+
+int query_command(const QueryRequest& q) {
+  DensityRule rule;
+  if (q.radius > 0) {
+    rule.kind = DensityRuleKind::FixedRadius;
+    rule.radius = float(q.radius);
+  } else {
+    rule.k = q.k;
+  }
+  if (const std::string problem = density_rule_problem(rule); !problem.empty())
+    throw InputError((q.radius > 0 ? "--radius: " : "--k: ") + problem);
+  const auto points = read_query_points(q.points_path);
+  const PhotonMapFile file = read_map_input(q.map_path);
+  std::optional<Scene> scene;
+  if (!q.scene_path.empty()) {
+    scene = load_scene(q.scene_path);
+    rule.boundary_correction = true;
+  }
+  const PhotonMap map(file.hits);
+  std::cout << irradiance_table_csv(map, scene ? &*scene : nullptr, rule, double(q.photons ? q.photons : file.emitted),
+                                    points);
+  std::fprintf(stderr, "%s: %zu hits, %zu points, %s; irradiance in W per scene unit squared\n", q.map_path.c_str(),
+               map.size(), points.size(), density_rule_label(rule).c_str());
+  return kExitDone;
+}
+
+int render_command(const RenderRequest& q) {
+  if (q.k < kMinDensityNeighbours)
+    throw InputError("--k: " + std::to_string(q.k) + " neighbours; the k-NN estimate needs k >= 3");
+  const bool is_map = q.input.size() > 5 && q.input.substr(q.input.size() - 5) == ".hits";
+  std::vector<Hit> hits;
+  Scene scene;
+  if (is_map) {
+    if (q.scene_path.empty()) throw InputError(q.input + ": a photon map needs --scene SCENE.json to render from");
+    scene = load_scene(q.scene_path);
+    hits = read_map_input(q.input).hits;
+  } else {
+    const Scenario s = load_scenario(q.input);
+    if (s.cycle.traffic != "physical")
+      throw InputError(q.input + ": cycle.traffic is \"" + s.cycle.traffic + "\": no scene to render; use a physical scenario");
+    scene = load_scene(s.physical.scene_file);
+    const std::int64_t n = q.photons > 0 ? q.photons : s.photons.back();
+    hits = trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, s.cycle.bounce_limit);
+  }
+  const PhotonMap map(std::move(hits));
+  render_map_png(scene, map, q.k, q.irradiance_view, q.png);
+  std::printf("%s: %dx%d from the camera of %s, %zu hits, k = %u\n", q.png.c_str(), scene.camera.width,
+              scene.camera.height, scene.source.c_str(), map.size(), q.k);
+  return kExitDone;
+}
+
+}  // namespace
+
+void add_map_commands(CLI::App& app, Subcommands& out) {
+  auto q = std::make_shared<QueryRequest>();
+  auto* query = app.add_subcommand("query", "Print the irradiance a photon map (.hits) estimates at given points (CSV)");
+  query->add_option("MAP", q->map_path, "photon map file written by a run (photon_maps/cellN.hits)")->required();
+  query->add_option("--points", q->points_path, "CSV with the header x,y,z,nx,ny,nz, one point per line")->required();
+  auto* qk = query->add_option("--k", q->k, "k nearest photons per estimate (>= 3)")->capture_default_str();
+  query->add_option("--radius", q->radius, "fixed gather radius (scene units) instead of k nearest")->excludes(qk);
+  query->add_option("--scene", q->scene_path, "scene JSON: clip each gather disc to its surface (boundary correction)");
+  query->add_option("--photons", q->photons, "photons emitted (default: the map's header)");
+  out.push_back({query, [q](const std::string&) { return query_command(*q); }});
+
+  auto r = std::make_shared<RenderRequest>();
+  auto* render = app.add_subcommand("render", "Write a PNG of a photon map (or of a scenario's scene) from the scene's camera");
+  render->add_option("INPUT", r->input, "physical scenario JSON (traces its map here) or a .hits photon map")->required();
+  render->add_option("--scene", r->scene_path, "scene JSON (needed with a .hits map)");
+  render->add_option("--photons", r->photons, "scenario: photons to trace (default: the sweep's largest)")
+      ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 31));
+  render->add_option("--k", r->k, "k nearest photons per pixel (>= 3)")->capture_default_str();
+  render->add_option("--out", r->png, "PNG file to write")->required();
+  render->add_flag("--irradiance", r->irradiance_view, "show E/pi as if every diffuse albedo were 1 (black surfaces too)");
+  out.push_back({render, [r](const std::string&) { return render_command(*r); }});
+}
+
+}  // namespace gisim::cli

@@ -1,0 +1,164 @@
+// gisim run and gisim validate: the same options, so validate refuses exactly what run would.
+#include "commands.hpp"
+
+#include "device_model.hpp"
+#include "install_paths.hpp"
+#include "json_reader.hpp"
+#include "launcher.hpp"
+#include "progress_display.hpp"
+#include "result_folder.hpp"
+#include "run_status.hpp"
+#include "scenario.hpp"
+#include "scenario_run.hpp"
+#include "sweep_shard.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace gisim::cli {
+namespace {
+
+struct RunRequest {
+  std::string scenario_path, backend = "smpi", output, slave_device, shard;
+  std::vector<std::string> smpi_cfg;
+  bool keep_work = false;
+  MpichLaunch mpich;  // --hostfile, --launcher-arg
+};
+
+// Each cell's photon-map error beside its frame time, when the scenario measures accuracy.
+void print_cell_accuracy(const std::vector<CellSummary>& cells) {
+  if (cells.empty() || !cells.front().accuracy) return;
+  std::printf("%8s %9s %14s %13s %9s %12s  %s\n", "slaves", "photons", "frame_ms", "rms_rel_err", "bias",
+              "mean_r_k", "density rule (reference)");
+  for (const auto& c : cells) {
+    const auto& a = *c.accuracy;
+    if (a.points == 0)  // no closed form: the gather radius only
+      std::printf("%8d %9lld %14.3f %13s %9s %12.5g  %s (%s)\n", c.machines, static_cast<long long>(c.photons),
+                  c.mean_ms, "-", "-", a.mean_radius, a.density_rule.c_str(), a.reference.c_str());
+    else
+      std::printf("%8d %9lld %14.3f %13.4f %+9.4f %12.5g  %s (%s)\n", c.machines, static_cast<long long>(c.photons),
+                  c.mean_ms, a.rms_rel_error, a.bias, a.mean_radius, a.density_rule.c_str(), a.reference.c_str());
+  }
+  std::printf("(frame_ms: mean per frame on the %s clock; errors: the last frame's map at %zu points; r_k in scene "
+              "units)\n",
+              cells.front().clock.c_str(), cells.front().accuracy->points);
+}
+
+int run_shard_command(const Scenario& scenario, const ShardSpec& shard, Backend backend, const std::string& scratch,
+                      const std::string& out_dir, const LaunchOptions& options, ProgressDisplay& display) {
+  const ProgressCallback no_cell_progress;  // the status lines say it, with an ETA that excludes setup
+  const auto launch = run_shard(scenario, shard, backend, scratch, no_cell_progress, options);
+  display.finish();
+  write_shard_folder(scenario, shard, backend, launch, out_dir);
+  remove_gisim_folder(scratch);
+  std::printf("shard %d/%d: %zu cells x %d frames, %.2f s wall for the launch.\nShard folder: %s "
+              "(join all %d with gisim merge)\n",
+              shard.index, shard.count, shard_cells(scenario.run_plan().cells.size(), shard).size(),
+              scenario.cycle.frames, launch.wall_s, out_dir.c_str(), shard.count);
+  return kExitDone;
+}
+
+void print_run_result(const Scenario& scenario, const ScenarioResult& result, const std::string& out_dir) {
+  if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
+  print_cell_accuracy(result.cells);
+  for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
+  double clock_total = 0;
+  for (const auto& c : result.cells) clock_total += c.clock_total_s;
+  const std::string clock = result.cells.empty() ? "simulated" : result.cells.front().clock;
+  std::printf("%zu cells x %d frames: %.3f s on the %s clock in all, %.2f s wall for the launch.\nResults: %s\n",
+              result.cells.size(), scenario.cycle.frames, clock_total, clock.c_str(), result.launch_wall_s,
+              out_dir.c_str());
+}
+
+int run_command(const RunRequest& q) {
+  Scenario scenario = load_scenario(q.scenario_path);
+  if (!q.slave_device.empty()) {
+    if (scenario.cycle.traffic != "physical")
+      throw InputError("--slave-device: " + q.scenario_path + " runs worst-case traffic, which uses no device");
+    require_regular_file(q.slave_device, "--slave-device");
+    scenario.physical.slave_device = kernels::load_device_model(q.slave_device);
+  }
+  const Backend backend = q.backend == "mpich" ? Backend::Mpich : Backend::Smpi;
+  if (backend != Backend::Mpich && (!q.mpich.hostfile.empty() || !q.mpich.arguments.empty()))
+    throw InputError("--hostfile and --launcher-arg place real ranks: they need --backend mpich");
+  if (!q.mpich.hostfile.empty()) require_regular_file(q.mpich.hostfile, "--hostfile");
+  LaunchOptions options;
+  options.smpi = smpi_cfg_options(q.smpi_cfg, q.backend);
+  options.mpich = q.mpich;
+  const bool sharded = !q.shard.empty();
+  const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
+  const std::string out_dir = !q.output.empty() ? q.output
+                              : sharded         ? default_shard_directory(scenario, shard)
+                                                : scenario.output_directory;
+  if (!q.output.empty() || sharded) check_result_folder(out_dir, scenario.input_files, "--output");
+  const std::string scratch = out_dir + ".work";
+  make_gisim_folder(scratch);
+  ProgressDisplay display("gisim run " + scenario.name);
+  options.status = [&](const LaunchStatus& s) { display.note(status_line(s)); };
+  ScenarioResult result;
+  try {
+    if (sharded) return run_shard_command(scenario, shard, backend, scratch, out_dir, options, display);
+    result = run_scenario(scenario, backend, scratch, ProgressCallback{}, options);
+  } catch (const LaunchInterrupted&) {
+    throw;  // its message says where the work folder is
+  } catch (...) {
+    // A failed run leaves nothing behind unless asked: the scratch folder is for debugging only.
+    if (q.keep_work)
+      std::fprintf(stderr, "gisim: the failed run's scratch folder is kept (--keep-work): %s\n", scratch.c_str());
+    else
+      remove_gisim_folder(scratch);
+    throw;
+  }
+  display.finish();
+  write_scenario_results(scenario, result, backend, out_dir);
+  remove_gisim_folder(scratch);
+  print_run_result(scenario, result, out_dir);
+  return kExitDone;
+}
+
+int validate_command(const RunRequest& q) {
+  const Scenario s = load_scenario(q.scenario_path);
+  smpi_cfg_options(q.smpi_cfg, q.backend);
+  if (!q.shard.empty()) parse_shard(q.shard, "--shard");
+  std::printf("%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
+              "platform %s (%s, up to %d slaves)\n",
+              q.scenario_path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(),
+              s.machines.size() * s.photons.size(), s.cycle.frames, s.platform.file.c_str(), s.platform.kind.c_str(),
+              s.platform.max_slaves());
+  return kExitDone;
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app, Subcommands& out) {
+  auto req = std::make_shared<RunRequest>();
+  auto* run = app.add_subcommand("run", "Run a scenario (on SimGrid SMPI by default) and write its results");
+  auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
+  run->add_option("SCENARIO", req->scenario_path,
+                  "scenario JSON file (default: the paper's Tables 5 and 6, scenarios/paper_vm_sweep.json in gisim's data)");
+  validate->add_option("SCENARIO", req->scenario_path, "scenario JSON file")->required();
+  for (auto* command : {run, validate}) {
+    command->add_option("--backend", req->backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
+        ->check(CLI::IsMember({"smpi", "mpich"}));
+    command->add_option("--smpi-cfg", req->smpi_cfg,
+                        "an smpirun option KEY:VALUE over the scenario's \"smpi\" (repeatable); settable keys:\n" +
+                            settable_smpi_keys());
+    command->add_option("--shard", req->shard, "run only shard I of N of the sweep's cells (I/N), into a shard folder");
+  }
+  run->add_option("--output", req->output, "results folder (default: the scenario's \"output\")");
+  run->add_flag("--keep-work", req->keep_work, "keep the scratch folder <output>.work of a failed run (and say where)");
+  run->add_option("--slave-device", req->slave_device,
+                  "physical traffic: this device model for the slaves instead of the scenario's");
+  run->add_option("--hostfile", req->mpich.hostfile, "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");
+  run->add_option("--launcher-arg", req->mpich.arguments,
+                  "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
+
+  out.push_back({run, [req](const std::string&) {
+                   if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
+                   return run_command(*req);
+                 }});
+  out.push_back({validate, [req](const std::string&) { return validate_command(*req); }});
+}
+
+}  // namespace gisim::cli
