@@ -30,6 +30,14 @@ void write_records(const std::vector<gisim::FrameRecord>& records, const std::st
   if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
 
+// Each completed cell's records, appended as the cell ends to FRAMES_OUT.cells: what the front end
+// keeps of a run that is interrupted before the whole sweep is written.
+void append_completed_cell(const std::vector<gisim::FrameRecord>& cell_records, const std::string& frames_path) {
+  std::ofstream done(gisim::completed_cells_path(frames_path), std::ios::app);
+  for (const auto& r : cell_records) done << gisim::to_json(r).dump() << "\n";
+  if (!done.flush()) throw std::runtime_error(gisim::completed_cells_path(frames_path) + ": cannot append records");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +67,7 @@ int main(int argc, char** argv) {
       auto cell_records = gisim::run_cell(plan, int(c), cell_comm);
       records.insert(records.end(), cell_records.begin(), cell_records.end());
       if (rank == 0) {
+        append_completed_cell(cell_records, argv[2]);
         // Read by the gisim front end for its progress display.
         std::printf("gisim-progress %zu %zu\n", c + 1, plan.cells.size());
         std::fflush(stdout);

@@ -65,4 +65,8 @@ std::string photon_budget_failure(const PhotonBudget& budget);
 nlohmann::json to_json(const FrameRecord& r, bool with_wall = true);
 FrameRecord frame_record_from_json(const nlohmann::json& j);
 
+// Where the frame-cycle program appends each cell's records as the cell completes (beside the
+// whole run's FRAMES_OUT, written at the end): what an interrupted run keeps.
+inline std::string completed_cells_path(const std::string& frames_path) { return frames_path + ".cells"; }
+
 }  // namespace gisim

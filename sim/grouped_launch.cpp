@@ -42,8 +42,19 @@ LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::
       part.physical.photon_map_directory = maps + "/launch" + std::to_string(g);
       std::filesystem::create_directories(part.physical.photon_map_directory);
     }
-    LaunchResult r = launch_cycle(part, platform, work_directory, backend, overall, o);
-    for (auto& f : r.frames) f.cell = int(ids.at(std::size_t(f.cell)));
+    auto to_scenario_ids = [&](std::vector<FrameRecord>& frames) {
+      for (auto& f : frames) f.cell = int(ids.at(std::size_t(f.cell)));
+    };
+    LaunchResult r;
+    try {
+      r = launch_cycle(part, platform, work_directory, backend, overall, o);
+    } catch (LaunchInterrupted& stop) {
+      // What the earlier launches completed is kept too, in the caller's cell ids.
+      to_scenario_ids(stop.completed_frames);
+      all.frames.insert(all.frames.end(), stop.completed_frames.begin(), stop.completed_frames.end());
+      throw LaunchInterrupted(stop.what(), stop.signal_number, std::move(all.frames), plan.cells.size());
+    }
+    to_scenario_ids(r.frames);
     for (std::size_t k = 0; !maps.empty() && k < ids.size(); ++k) {
       const std::string local = part.physical.photon_map_directory + "/cell" + std::to_string(k) + ".hits";
       if (std::filesystem::exists(local))

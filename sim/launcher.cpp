@@ -4,6 +4,7 @@
 #include "json_reader.hpp"
 #include "process_memory.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -29,6 +30,21 @@ std::string shell_quote(const std::string& s) {
 }
 
 namespace {
+
+// The completed cells' records an interrupted program left (none when it completed no cell). The
+// program was ended at an arbitrary point, so a last line it was still writing is dropped.
+std::vector<FrameRecord> read_completed_cells(const std::string& frames_path) {
+  std::ifstream in(completed_cells_path(frames_path));
+  std::vector<FrameRecord> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) break;
+    out.push_back(frame_record_from_json(j));
+  }
+  return out;
+}
 
 std::vector<FrameRecord> read_frame_records(const std::string& path) {
   std::ifstream in(path);
@@ -169,6 +185,10 @@ class OutputReader {
       pending_.erase(0, eol + 1);
     }
   }
+  // Wall seconds since the program last said a cell or frame began or ended (or since the start).
+  double seconds_since_progress() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_progress_).count();
+  }
   void report() {
     if (!options_.status) return;
     status_.wall_s = seconds_since_start();
@@ -184,6 +204,7 @@ class OutputReader {
     std::size_t done = 0, total = 0;
     int cell = 0, frame = 0;
     double clock_s = 0;
+    if (text.rfind("gisim-", 0) == 0) last_progress_ = std::chrono::steady_clock::now();
     if (std::sscanf(text.c_str(), "gisim-progress %zu %zu", &done, &total) == 2) {
       status_.cells_done = done;
       if (progress_) progress_(done, total);
@@ -208,7 +229,7 @@ class OutputReader {
   const RunPlan& plan_;
   const ProgressCallback& progress_;
   const LaunchOptions& options_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, last_progress_ = start_;
   LaunchStatus status_;
   std::string pending_;
 };
@@ -244,6 +265,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   const std::string plan_path = work_directory + "/run_plan.json";
   const std::string frames_path = work_directory + "/frames.jsonl";
   fs::remove(frames_path);
+  fs::remove(completed_cells_path(frames_path));
   write_run_plan(plan, plan_path);
   const int ranks = plan.max_machines() + 1;
   const std::string program = cycle_program_path(backend);
@@ -270,10 +292,13 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   const ChildProcess child = start_child(cmd.str());
   OutputReader reader(plan, backend, progress, options, start);
   int caught = 0;
+  bool stalled = false;
   auto last_report = start;
+  const double poll_s = options.stall_timeout_s > 0 ? std::min(options.status_interval_s, options.stall_timeout_s / 4)
+                                                    : options.status_interval_s;
   for (;;) {
     pollfd fds[2] = {{child.output_fd, POLLIN, 0}, {signals.fd(), POLLIN, 0}};
-    const int wait_ms = int(options.status_interval_s * 1000);
+    const int wait_ms = std::max(1, int(poll_s * 1000));
     const int ready = poll(fds, signals.fd() >= 0 ? 2 : 1, wait_ms);
     if (ready < 0 && errno != EINTR) break;
     if (ready > 0 && (fds[1].revents & POLLIN)) {
@@ -286,6 +311,10 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
       if (n <= 0) break;  // the program closed its output: it has ended
       reader.take(data, std::size_t(n));
     }
+    if (options.stall_timeout_s > 0 && reader.seconds_since_progress() > options.stall_timeout_s) {
+      stalled = true;
+      break;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_report).count() >= options.status_interval_s) {
       reader.report();
@@ -293,12 +322,18 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
     }
   }
   close(child.output_fd);
-  if (caught) {
+  if (caught || stalled) {
     end_process_group(child.pid);
-    throw LaunchInterrupted(std::string("interrupted by ") + strsignal(caught) + "; the simulation was ended. Its work folder " +
-                                work_directory + " (run plan, platform, hostfile) is kept: look into it, or remove it" +
-                                " (the next run of the same scenario replaces it)",
-                            caught);
+    std::vector<FrameRecord> completed = read_completed_cells(frames_path);
+    const std::size_t cells_done = completed.size() / std::size_t(std::max(1, plan.cycle.frames));
+    const std::string where = " after " + std::to_string(cells_done) + " of " + std::to_string(plan.cells.size()) + " cells";
+    if (stalled)
+      throw std::runtime_error("the frame-cycle program made no progress for " +
+                               std::to_string(int(options.stall_timeout_s)) +
+                               " s of wall clock (a stopped or hung rank?) and was stopped" + where +
+                               "; allowed: --stall-timeout SECONDS, 0 to wait as long as it takes");
+    throw LaunchInterrupted(std::string("interrupted by ") + strsignal(caught) + "; the simulation was ended" + where,
+                            caught, std::move(completed), plan.cells.size());
   }
   int status = 0;
   waitpid(child.pid, &status, 0);

@@ -57,6 +57,10 @@ struct LaunchOptions {
   SmpiOptions smpi;                // the user's smpirun options, over the platform's and gisim's defaults
   StatusCallback status;           // optional
   double status_interval_s = 5.0;  // wall seconds between reports while no frame finishes
+  // Wall seconds without a word from the program (a cell or frame begun or done) after which the
+  // run is stopped and failed: a SIGSTOPped or hung rank would otherwise make MPICH wait forever.
+  // 0: wait as long as it takes.
+  double stall_timeout_s = 0.0;
   std::string label;               // names this launch among several in status lines
 };
 
@@ -72,12 +76,23 @@ std::string shell_quote(const std::string& s);
 // `environment_variable` when set, else `program_name` beside the gisim executable.
 std::string program_path(const char* environment_variable, const std::string& program_name);
 
-// A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended and its work folder kept.
+// The stall timeout of the MPICH backend when the user names none (`gisim run --stall-timeout`).
+// Simulated runs get none: SMPI cannot be stopped from outside, and a big cell's setup may be long.
+inline constexpr double kDefaultMpichStallTimeout_s = 600.0;
+
+// A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended. `completed_frames` holds
+// the records of the cells that had completed (cell ids as in the plan given to the launch).
 class LaunchInterrupted : public std::runtime_error {
  public:
-  LaunchInterrupted(const std::string& message, int signal_number)
-      : std::runtime_error(message), signal_number(signal_number) {}
+  LaunchInterrupted(const std::string& message, int signal_number, std::vector<FrameRecord> completed_frames,
+                    std::size_t cells_planned)
+      : std::runtime_error(message),
+        signal_number(signal_number),
+        completed_frames(std::move(completed_frames)),
+        cells_planned(cells_planned) {}
   int signal_number;
+  std::vector<FrameRecord> completed_frames;
+  std::size_t cells_planned;
 };
 
 // Runs `plan` in `work_directory` (created if missing; it receives the plan, the generated

@@ -94,12 +94,12 @@ ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRec
   return r;
 }
 
-void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
-                            const std::string& directory) {
-  namespace fs = std::filesystem;
-  const std::string partial = directory + ".partial";
-  make_gisim_folder(partial);
+namespace {
 
+// The files every result folder has, complete or partial: the frame records, the per-cell tables
+// and the wall-clock figures. Returns summary.json's common part, for the caller to complete.
+nlohmann::ordered_json write_cell_files(const Scenario& scenario, const ScenarioResult& r, Backend backend,
+                                        const std::string& partial) {
   {
     std::ofstream frames(partial + "/frames.jsonl");
     for (const auto& f : r.frames) frames << to_json(f, false).dump() << "\n";
@@ -130,6 +130,17 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   wall["wall_s_per_frame"] = r.frames.empty() ? 0.0 : wall_total / double(r.frames.size());
   write_text(partial + "/wall_clock.json", wall.dump(2) + "\n");
   write_text(partial + "/cells_wall.csv", cells_wall_csv(r.cells));
+  return summary;
+}
+
+}  // namespace
+
+void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
+                            const std::string& directory) {
+  namespace fs = std::filesystem;
+  const std::string partial = directory + ".partial";
+  make_gisim_folder(partial);
+  nlohmann::ordered_json summary = write_cell_files(scenario, r, backend, partial);
   // The sweep in the paper's layout (photons down, machines across), compared or not.
   write_text(partial + "/table5_fps.csv", paper_table_csv(r.simulated_fps, 2));
   write_text(partial + "/table6_ms.csv", paper_table_csv(r.simulated_ms, 1));
@@ -169,6 +180,30 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
 
   publish_gisim_folder(partial, directory);
+}
+
+std::string write_partial_results(const Scenario& scenario, const LaunchInterrupted& stop, Backend backend,
+                                  const std::string& directory) {
+  ScenarioResult r;
+  r.frames = stop.completed_frames;
+  r.cells = summarise_cells(r.frames);
+  const std::string partial = directory + ".partial";
+  make_gisim_folder(partial);
+  nlohmann::ordered_json summary = write_cell_files(scenario, r, backend, partial);
+  summary["partial"] = true;
+  summary["cells_completed"] = r.cells.size();
+  summary["cells_planned"] = stop.cells_planned;
+  summary["interrupted_by"] = stop.signal_number;
+  write_text(partial + "/summary.json", summary.dump(2) + "\n");
+  write_text(partial + "/PARTIAL.md",
+             "# Partial result: the run was interrupted\n\n" + std::to_string(r.cells.size()) + " of " +
+                 std::to_string(stop.cells_planned) + " cells of scenario `" + scenario.name +
+                 "` completed before the run was interrupted (" + stop.what() +
+                 "). Only those cells are here: frames.jsonl, cells.csv and the per-cell tables. Nothing is "
+                 "compared with the paper and no sweep-wide table (Table 5/6 layout, scaling) is written. `" +
+                 directory + "` was not touched; run the scenario again for a complete result, which replaces "
+                 "this folder.\n");
+  return partial;
 }
 
 }  // namespace gisim

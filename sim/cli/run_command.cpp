@@ -12,6 +12,7 @@
 #include "scenario_run.hpp"
 #include "sweep_shard.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,7 @@ struct RunRequest {
   std::string scenario_path, backend = "smpi", output, slave_device, shard;
   std::vector<std::string> smpi_cfg;
   bool keep_work = false;
+  double stall_timeout_s = -1;  // -1: the backend's default
   MpichLaunch mpich;  // --hostfile, --launcher-arg
 };
 
@@ -71,6 +73,24 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
               out_dir.c_str());
 }
 
+// An interrupted run keeps what it completed, marked partial, beside the results folder it leaves
+// alone; its scratch folder goes unless --keep-work. Rethrows the interrupt with where things are.
+[[noreturn]] void keep_partial_result(const Scenario& scenario, const LaunchInterrupted& stop, Backend backend,
+                                      const std::string& out_dir, const std::string& scratch, bool keep_work) {
+  const std::string kept = write_partial_results(scenario, stop, backend, out_dir);
+  std::string scratch_note = " The scratch folder " + scratch + " is kept (--keep-work).";
+  if (!keep_work) {
+    remove_gisim_folder(scratch);
+    scratch_note.clear();
+  }
+  const std::size_t frames = std::size_t(std::max(1, scenario.cycle.frames));
+  throw LaunchInterrupted(std::string(stop.what()) + ". " + std::to_string(stop.completed_frames.size() / frames) +
+                              " of " + std::to_string(stop.cells_planned) + " cells completed; they are kept in " +
+                              kept + " (a partial result: see its PARTIAL.md); " + out_dir + " was not touched." +
+                              scratch_note,
+                          stop.signal_number, {}, stop.cells_planned);
+}
+
 int run_command(const RunRequest& q) {
   Scenario scenario = load_scenario(q.scenario_path);
   if (!q.slave_device.empty()) {
@@ -86,6 +106,9 @@ int run_command(const RunRequest& q) {
   LaunchOptions options;
   options.smpi = smpi_cfg_options(q.smpi_cfg, q.backend);
   options.mpich = q.mpich;
+  options.stall_timeout_s = q.stall_timeout_s >= 0          ? q.stall_timeout_s
+                            : backend == Backend::Mpich ? kDefaultMpichStallTimeout_s
+                                                        : 0.0;
   const bool sharded = !q.shard.empty();
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
   const std::string out_dir = !q.output.empty() ? q.output
@@ -100,8 +123,9 @@ int run_command(const RunRequest& q) {
   try {
     if (sharded) return run_shard_command(scenario, shard, backend, scratch, out_dir, options, display);
     result = run_scenario(scenario, backend, scratch, ProgressCallback{}, options);
-  } catch (const LaunchInterrupted&) {
-    throw;  // its message says where the work folder is
+  } catch (const LaunchInterrupted& stop) {
+    display.finish();
+    keep_partial_result(scenario, stop, backend, out_dir, scratch, q.keep_work);
   } catch (...) {
     // A failed run leaves nothing behind unless asked: the scratch folder is for debugging only.
     if (q.keep_work)
@@ -148,6 +172,11 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
   }
   run->add_option("--output", req->output, "results folder (default: the scenario's \"output\")");
   run->add_flag("--keep-work", req->keep_work, "keep the scratch folder <output>.work of a failed run (and say where)");
+  run->add_option("--stall-timeout", req->stall_timeout_s,
+                  "fail the run when the program says nothing (no cell or frame begun or done) for this many wall "
+                  "seconds (0: wait as long as it takes; default " +
+                      std::to_string(int(kDefaultMpichStallTimeout_s)) + " for --backend mpich, 0 for smpi)")
+      ->check(CLI::Range(0.0, 1e7));
   run->add_option("--slave-device", req->slave_device,
                   "physical traffic: this device model for the slaves instead of the scenario's");
   run->add_option("--hostfile", req->mpich.hostfile, "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");

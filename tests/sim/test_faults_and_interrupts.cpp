@@ -1,11 +1,13 @@
-// Issue 14's faults: a failed run leaves no <out>.work unless --keep-work, and a space in a path does
-// not break the SMPI backend. (An interrupted run: tests/sim/test_run_progress.cpp.)
+// Issue 14's faults: an interrupted run keeps its completed cells as <out>.partial, a stalled run
+// (a hung program, a SIGSTOPped MPICH rank) fails after --stall-timeout, a failed run leaves no
+// <out>.work unless --keep-work, and a space in a path does not break the SMPI backend.
 #include <catch2/catch.hpp>
 
 #include "sim_test_support.hpp"
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
 
 using namespace gisim;
@@ -19,9 +21,87 @@ std::string worst_case_scenario(const std::string& photons, int frames) {
     "sweep": {"machines": {"from": 1, "to": 8}, "photons": )" + photons + R"(}, "output": "out"})";
 }
 
-// Processes still running in (a folder below) `dir`: none may outlive gisim.
+// Processes whose current folder is `dir` or below it: none may outlive gisim.
+std::string processes_in(const std::string& dir) {
+  std::string found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    std::error_code ec;
+    const std::string cwd = fs::read_symlink(e.path() / "cwd", ec).string();
+    if (!ec && cwd.rfind(dir, 0) == 0) found += e.path().filename().string() + " ";
+  }
+  return found;
+}
 
 }  // namespace
+
+TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out.partial, marked partial") {
+  const std::string dir = test::scratch_directory("fault_sigint");
+  test::write_file(dir + "/scenario.json", worst_case_scenario(R"({"from": 1000, "to": 20000, "step": 1000})", 50));
+  // Interrupt once the first cells are recorded; gisim alone gets the signal, as with `kill -INT`.
+  const auto r = test::run_command("cd " + dir + " && { " + test::gisim_binary() +
+                                   " run scenario.json & p=$!; for i in $(seq 1 600); do [ -s out.work/frames.jsonl.cells ] "
+                                   "&& break; sleep 0.1; done; kill -INT $p; wait $p; echo \"exit=$?\"; }");
+  INFO(r.output);
+  CHECK(r.output.find("exit=130") != std::string::npos);
+  CHECK(r.output.find("interrupted by Interrupt") != std::string::npos);
+  CHECK(r.output.find("cells completed; they are kept in out.partial") != std::string::npos);
+  CHECK(fs::exists(dir + "/out.partial/.gisim-result"));
+  CHECK(fs::exists(dir + "/out.partial/PARTIAL.md"));
+  const std::string summary = test::read_file(dir + "/out.partial/summary.json");
+  CHECK(summary.find("\"partial\": true") != std::string::npos);
+  CHECK(summary.find("\"cells_planned\": 160") != std::string::npos);
+  const std::string cells = test::read_file(dir + "/out.partial/cells.csv");
+  const auto rows = std::count(cells.begin(), cells.end(), '\n') - 1;
+  CHECK(rows >= 1);
+  CHECK(rows < 160);
+  // Each kept cell has all its frames: the records are those of completed cells only.
+  const std::string frames = test::read_file(dir + "/out.partial/frames.jsonl");
+  CHECK(std::count(frames.begin(), frames.end(), '\n') == rows * 50);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK(processes_in(dir).empty());
+}
+
+TEST_CASE("a run whose program says nothing for the stall timeout fails clearly instead of waiting forever") {
+  const std::string dir = test::scratch_directory("fault_stall");
+  test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
+  // A program that waits without a word stands in for any hung launch.
+  test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
+  fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
+  const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
+                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 2");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("made no progress for 2 s of wall clock") != std::string::npos);
+  CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  CHECK(processes_in(dir).empty());
+}
+
+TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every rank is ended") {
+  const std::string dir = test::scratch_directory("fault_sigstop");
+  // Two slaves, many short frames: the run is well under way when one rank is stopped.
+  test::write_file(dir + "/scenario.json", R"({"name": "sigstop", "platform": ")" +
+                                               test::source_path("platforms/vm_alpha.json") + R"(",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 100000},
+    "sweep": {"machines": [2], "photons": [1000]}, "output": "out"})");
+  // Stop one slave rank (a gisim_cycle_mpich process below this folder) once frames are running.
+  const std::string stop_one_rank =
+      "for i in $(seq 1 600); do grep -q 'frame .* done' log 2>/dev/null && break; sleep 0.1; done; "
+      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " + dir + "*) ;; *) continue;; esac; "
+      "case $(readlink $q/exe) in *gisim_cycle_mpich) kill -STOP ${q#/proc/}; echo \"stopped rank ${q#/proc/}\"; break;; esac; done";
+  const auto r = test::run_command("cd " + dir + " && { timeout 300 " + test::gisim_binary() +
+                                   " run scenario.json --backend mpich --stall-timeout 3 > log 2>&1 & p=$!; " +
+                                   stop_one_rank + "; wait $p; echo \"exit=$?\"; cat log; }");
+  INFO(r.output);
+  CHECK(r.output.find("stopped rank") != std::string::npos);
+  CHECK(r.output.find("exit=1") != std::string::npos);
+  CHECK(r.output.find("made no progress for 3 s of wall clock") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK(processes_in(dir).empty());
+}
 
 TEST_CASE("a failed run removes out.work unless --keep-work, which says where it is") {
   const std::string dir = test::scratch_directory("fault_keep_work");

@@ -1,5 +1,5 @@
 // Issue 11: progress inside a cell with an ETA that excludes setup, and an interrupted run that
-// ends its simulation and says where its work folder is.
+// ends its simulation and says what it kept.
 #include <catch2/catch.hpp>
 
 #include "run_status.hpp"
@@ -33,7 +33,7 @@ TEST_CASE("the ETA counts only the wall time since setup ended") {
   CHECK(line.find("about 15 s wall left (setup excluded)") != std::string::npos);
 }
 
-TEST_CASE("an interrupted run ends its simulation and names the work folder it keeps") {
+TEST_CASE("an interrupted run ends its simulation and says where its partial result is") {
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("interrupted_run");
   test::write_file(dir + "/s.json", test::worst_case_scenario("interrupted", test::source_path("platforms/gigabit_cluster.json"),
@@ -50,8 +50,9 @@ TEST_CASE("an interrupted run ends its simulation and names the work folder it k
   INFO(r.output);
   CHECK(r.output.find("frame 1/2000 done") != std::string::npos);
   CHECK(r.output.find("interrupted by Interrupt") != std::string::npos);
-  CHECK(r.output.find("interrupted_out.work") != std::string::npos);
-  CHECK(fs::exists(dir + "/interrupted_out.work/platform.xml"));
+  CHECK(r.output.find("0 of 1 cells completed; they are kept in interrupted_out.partial") != std::string::npos);
+  CHECK(fs::exists(dir + "/interrupted_out.partial/PARTIAL.md"));
+  CHECK_FALSE(fs::exists(dir + "/interrupted_out.work"));
   CHECK_FALSE(fs::exists(dir + "/interrupted_out"));
   // Nothing of the simulation is left running ("[s]" keeps pgrep's own shell from matching).
   const auto ps = test::run_command("pgrep -f '[s]mpimain.*interrupted_out.work/run_plan.json' || true");
