@@ -128,6 +128,7 @@ OutputSpec read_output_spec(const JsonObjectReader& root, const std::string& sce
 }
 
 std::vector<QueryPoint> read_query_points(const std::string& path) {
+  require_regular_file(path);  // a FIFO would block the open, a folder fail mid-read
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the points file");
   std::string line;

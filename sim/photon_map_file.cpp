@@ -1,5 +1,6 @@
 #include "photon_map_file.hpp"
 
+#include "json_reader.hpp"
 #include "wire_format.hpp"
 
 #include <algorithm>
@@ -43,6 +44,7 @@ void write_photon_map(const std::vector<Hit>& hits, const std::string& path, std
 }
 
 PhotonMapFile read_photon_map_file(const std::string& path) {
+  require_regular_file(path);  // a FIFO would block the open, a folder fail mid-read
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read photon map");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

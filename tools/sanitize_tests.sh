@@ -12,9 +12,9 @@ jobs="${GISIM_JOBS:-$(nproc)}"
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 cmake --preset sanitize >/dev/null
-core_targets=(test_core_json test_core_rng_emission test_core_lbvh test_core_bvh_traversal test_core_bounce
-              test_core_photon_map test_core_image test_core_wire_format test_core_kdtree test_core_scene_loader
-              test_core_partitioned_transport test_kernels_twin test_kernels_device_model gisim_fuzz_loaders)
+# Every core and kernels test the build defines (so a new one is never left out), and the fuzz runner.
+core_targets=($(cmake --build build-sanitize --target help | grep -oE '\btest_(core|kernels)_[a-z0-9_]+\b' |
+                grep -v '^test_kernels_gpu$' | sort -u) gisim_fuzz_loaders)
 if [[ "${1:-}" == "--sim" ]]; then
   cmake --build build-sanitize -j"$jobs"
   libasan="$(gcc -print-file-name=libasan.so)"
@@ -22,5 +22,5 @@ if [[ "${1:-}" == "--sim" ]]; then
   LD_PRELOAD="$libasan:$libubsan" ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE gpu
 else
   cmake --build build-sanitize -j"$jobs" --target "${core_targets[@]}"
-  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -R '^(test_core_|test_kernels_twin|test_kernels_device_model|fuzz_loaders)'
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE gpu -R '^(test_core_|test_kernels_|fuzz_loaders)'
 fi

@@ -49,6 +49,8 @@ int query_command(const QueryRequest& q) {
   }
   if (const std::string problem = density_rule_problem(rule); !problem.empty())
     throw InputError((q.radius > 0 ? "--radius: " : "--k: ") + problem);
+  require_regular_file(q.map_path, "MAP");
+  require_regular_file(q.points_path, "--points");
   const auto points = read_query_points(q.points_path);
   const PhotonMapFile file = read_map_input(q.map_path);
   std::optional<Scene> scene;
@@ -72,6 +74,7 @@ int render_command(const RenderRequest& q) {
   Scene scene;
   if (is_map) {
     if (q.scene_path.empty()) throw InputError(q.input + ": a photon map needs --scene SCENE.json to render from");
+    require_regular_file(q.input, "INPUT");
     scene = load_scene(q.scene_path);
     hits = read_map_input(q.input).hits;
   } else {

@@ -3,7 +3,12 @@
 // validate` uses. A loader may accept it or refuse it with InputError (exit 2 in the CLI); any other
 // exception, a crash or a slow load (a hang, an unbounded expansion) is a finding.
 //
-//   gisim_fuzz_loaders [--mutants N] [--first K] [--seed S] [--verbose] [--replay K]
+//   gisim_fuzz_loaders [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM]
+//
+// --run GISIM: every accepted mutant then goes through `GISIM validate` and `GISIM run` on a small
+// scenario that uses it (the mutant scenario itself, or a corpus scenario referring to the mutant
+// file, cut to one cell of at most 8 slaves x 20,000 photons and 2 frames): validate passing and run
+// failing, either crashing, or a run slower than 120 s wall is a finding.
 //
 // Mutant K is always the same file (seed corpus entry K % corpus size, mutations from S and K), so
 // a finding is replayed with --replay K (prints the mutant) or --first K --mutants 1.
@@ -14,6 +19,10 @@
 #include "platform_model.hpp"
 #include "scenario.hpp"
 #include "scene_loader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
@@ -97,8 +106,94 @@ void load(const std::string& root, const Seed& seed) {
 
 struct Tally {
   std::size_t accepted = 0, refused = 0, failed = 0, slow = 0;
+  std::size_t runs = 0, runs_refused_by_validate = 0, run_findings = 0;
   std::map<std::string, std::size_t> by_kind;
 };
+
+// The scenario that puts an accepted mutant to work: the mutant itself, or a small shipped physical
+// scenario (Cornell box, VM platform) pointed at the mutated platform, slave device or scene.
+std::string scenario_using(const std::string& root, const Seed& seed) {
+  if (seed.kind == "scenario") return root + "/" + seed.relative;
+  const std::string scenarios = root + "/scenarios";
+  const std::string mutated = seed.kind == "obj" ? root + "/fuzz_seeds/obj_scene.json" : root + "/" + seed.relative;
+  const std::string reference = fs::relative(mutated, scenarios).string();
+  nlohmann::json j = nlohmann::json::parse(read_all(scenarios + "/physical_cornell_vm.json"));
+  if (seed.kind == "platform") j["platform"] = reference;
+  else if (seed.kind == "device") j["devices"]["slave"] = reference;
+  else j["scene"] = reference;  // scene, or the scene holding the OBJ
+  const std::string path = scenarios + "/fuzz_mutant_user.json";
+  write_all(path, j.dump(2));
+  return path;
+}
+
+// The first value of a sweep axis (a list or a {"from", "to", "step"} range), capped: big values are
+// checked by the loaders' ranges, and the run must stay small.
+nlohmann::json first_of_axis(const nlohmann::json& axis, double cap) {
+  nlohmann::json v = axis.is_array() && !axis.empty() ? axis[0] : axis.is_object() && axis.contains("from") ? axis["from"] : axis;
+  if (v.is_number() && v.get<double>() > cap) v = cap;
+  return nlohmann::json::array({v});
+}
+
+// `scenario` cut to one small cell and 2 frames, its results in `output`, written beside it (so its
+// relative references still hold). Empty when it is not a JSON object with a sweep to cut.
+std::string small_run_of(const std::string& scenario, const std::string& output) {
+  nlohmann::json j = nlohmann::json::parse(read_all(scenario), nullptr, false);
+  if (!j.is_object() || !j.contains("sweep") || !j["sweep"].is_object()) return "";
+  auto& sweep = j["sweep"];
+  if (sweep.contains("machines")) sweep["machines"] = first_of_axis(sweep["machines"], 8);
+  if (sweep.contains("photons")) sweep["photons"] = first_of_axis(sweep["photons"], 20000);
+  if (j.contains("cycle") && j["cycle"].is_object() && j["cycle"].contains("frames") && j["cycle"]["frames"].is_number() &&
+      j["cycle"]["frames"].get<double>() > 2)
+    j["cycle"]["frames"] = 2;
+  j.erase("compare");  // the cut sweep no longer holds the paper's grid
+  j["output"] = output;
+  const std::string path = fs::path(scenario).parent_path().string() + "/fuzz_small_run.json";
+  write_all(path, j.dump(2));
+  return path;
+}
+
+struct Outcome {
+  int exit_code = -1, signal = 0;
+  std::string output;
+};
+
+Outcome run_shell(const std::string& command) {
+  Outcome o;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return o;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) o.output.append(buffer, n);
+  const int status = pclose(pipe);
+  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
+  return o;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// validate, then run when validate accepts: anything but (2, not run) or (0, 0) is a finding.
+void validate_then_run(const std::string& gisim, const std::string& root, const Seed& seed, std::size_t k, Tally& tally) {
+  if (seed.kind == "csv") return;  // a compared table is not run: the small run compares nothing
+  const std::string scenario = scenario_using(root, seed);
+  if (scenario.empty()) return;
+  const std::string small = small_run_of(scenario, root + "/../fuzz_run_out");
+  if (small.empty()) return;
+  ++tally.runs;
+  const Outcome v = run_shell("timeout 60 " + quoted(gisim) + " validate " + quoted(small));
+  auto finding = [&](const std::string& what, const Outcome& o) {
+    ++tally.run_findings;
+    std::fprintf(stderr, "FINDING mutant %zu (%s): %s (exit %d, signal %d): %.600s\n", k, seed.relative.c_str(),
+                 what.c_str(), o.exit_code, o.signal, o.output.c_str());
+  };
+  if (v.exit_code == 2) {
+    ++tally.runs_refused_by_validate;
+    return;
+  }
+  if (v.exit_code != 0) return finding("validate neither accepted nor refused it", v);
+  const Outcome r = run_shell("timeout 120 " + quoted(gisim) + " run " + quoted(small));
+  if (r.exit_code == 124) return finding("run slower than 120 s wall", r);
+  if (r.exit_code != 0) return finding("validate accepted it and run failed", r);
+}
 
 }  // namespace
 
@@ -107,6 +202,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 14;
   bool verbose = false;
   long replay = -1;
+  std::string gisim_binary;  // --run
   const double slow_s = 10.0;  // wall clock; far above any load of a shipped file (4.5 s for 1M triangles)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -116,8 +212,9 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = next();
     else if (a == "--verbose") verbose = true;
     else if (a == "--replay") replay = long(next());
+    else if (a == "--run" && i + 1 < argc) gisim_binary = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM]\n", argv[0]);
       return 2;
     }
   }
@@ -163,6 +260,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "FINDING mutant %zu (%s): %s after %.1f s wall\n", k, s.relative.c_str(), outcome.c_str(), wall_s);
     }
     ++tally.by_kind[s.kind + " " + outcome];
+    if (outcome == "accepted" && !gisim_binary.empty()) validate_then_run(gisim_binary, root, s, k, tally);
     write_all(root + "/" + s.relative, originals[which]);
   }
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -171,5 +269,9 @@ int main(int argc, char** argv) {
               begin, end - 1, static_cast<unsigned long long>(seed), tally.accepted, tally.refused, tally.failed,
               tally.slow, slow_s, total_s);
   for (const auto& [k, n] : tally.by_kind) std::printf("  %-22s %zu\n", k.c_str(), n);
-  return tally.failed + tally.slow == 0 ? 0 : 1;
+  if (!gisim_binary.empty())
+    std::printf("  through gisim: %zu small runs of accepted mutants, %zu refused by validate once cut small, "
+                "%zu findings (validate passes and run fails, a crash, or a run over 120 s wall)\n",
+                tally.runs, tally.runs_refused_by_validate, tally.run_findings);
+  return tally.failed + tally.slow + tally.run_findings == 0 ? 0 : 1;
 }

@@ -151,6 +151,23 @@ TEST_CASE("a directory, FIFO or empty path where an input file is expected fails
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--slave-device: \"" + dir + "\": is a directory") != std::string::npos);
+  // The irradiance points a scenario names, and the files `gisim query` and `render` read.
+  const std::string with_points = replace(base, "\"output\": \"out\"", "\"outputs\": {\"irradiance_points\": \"fifo.json\"}, \"output\": \"out\"");
+  check_refused(dir, {"irradiance points FIFO", with_points, {"scenario.json: outputs.irradiance_points", "is a FIFO"}});
+  check_refused(dir, {"irradiance points folder", replace(with_points, "fifo.json", "."),
+                      {"scenario.json: outputs.irradiance_points", "is a directory"}});
+  test::write_file(dir + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n");
+  for (const std::string& command : {"query " + dir + "/fifo.json --points " + dir + "/points.csv",
+                                     "query " + dir + " --points " + dir + "/points.csv",
+                                     "query " + dir + "/fifo.json --points " + dir + "/fifo.json",
+                                     "render " + dir + "/fifo.json.hits --scene " + test::source_path("scenarios/scenes/cornell_box.json") +
+                                         " --out " + dir + "/x.png"}) {
+    if (command.find(".hits") != std::string::npos) REQUIRE(mkfifo((dir + "/fifo.json.hits").c_str(), 0600) == 0);
+    const auto q = test::run_command("timeout 60 " + test::gisim_binary() + " " + command);
+    INFO(command << ": " << q.output);
+    CHECK(q.exit_code == 2);
+    CHECK((q.output.find("is a FIFO") != std::string::npos || q.output.find("is a directory") != std::string::npos));
+  }
 }
 
 TEST_CASE("a scenario name or output path too long for the file system is refused, not a filesystem error") {
