@@ -136,9 +136,15 @@ add_test(NAME harness:ctest_runs_each_catch2_test_case_once
          COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  "-DEXECUTABLES=${gisim_catch_executable_files}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_discovery.cmake)
+# The installed gisim from another folder: the fast entry validates the default job and runs a
+# 2 x 2-cell version of it; the slow one runs the default job itself (as ./run.sh does).
+add_test(NAME install:the_installed_gisim_validates_the_default_job_and_runs_a_tiny_one_from_another_folder
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check quick)
 add_test(NAME install:the_installed_gisim_runs_the_default_job_from_another_folder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
-                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check)
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check_default_job default-job)
+set_tests_properties(install:the_installed_gisim_runs_the_default_job_from_another_folder PROPERTIES LABELS slow)
 gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
