@@ -231,6 +231,10 @@ std::string JsonObjectReader::string_or(const std::string& key, const std::strin
 }
 
 std::string JsonObjectReader::choice(const std::string& key, std::initializer_list<const char*> allowed) const {
+  return choice(key, std::vector<const char*>(allowed));
+}
+
+std::string JsonObjectReader::choice(const std::string& key, const std::vector<const char*>& allowed) const {
   const std::string s = string(key);
   std::string list;
   for (const char* a : allowed) {

@@ -55,6 +55,7 @@ class JsonObjectReader {
   std::string string_or(const std::string& key, const std::string& fallback) const;
   // A string restricted to a set of choices.
   std::string choice(const std::string& key, std::initializer_list<const char*> allowed) const;
+  std::string choice(const std::string& key, const std::vector<const char*>& allowed) const;
   std::string choice_or(const std::string& key, const std::string& fallback,
                         std::initializer_list<const char*> allowed) const;
   // A list of integers, each within [lo, hi], non-empty.

@@ -86,6 +86,7 @@ add_library(gisim_frontend STATIC
   scaling_analysis.cpp
   scaling_plot.cpp
   scenario.cpp
+  scenario_keys.cpp
   scenario_run.cpp
   smpi_options.cpp
   sweep_shard.cpp

@@ -1,6 +1,7 @@
 #include "accuracy_spec.hpp"
 
 #include "scenario.hpp"
+#include "scenario_keys.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -56,24 +57,24 @@ const Light& first_light(const JsonObjectReader& acc, const Scene& scene, LightK
 
 DensityRule read_density_rule(const JsonObjectReader& d) {
   DensityRule r;
-  const std::string rule = d.choice_or("rule", "fixed_k", {"fixed_k", "growing_k", "fixed_radius", "shrinking_radius"});
+  const std::string rule = read_choice_key(d, "accuracy.density.rule");
   r.kind = rule == "fixed_k"        ? DensityRuleKind::FixedK
            : rule == "growing_k"    ? DensityRuleKind::GrowingK
            : rule == "fixed_radius" ? DensityRuleKind::FixedRadius
                                     : DensityRuleKind::ShrinkingRadius;
   if (r.kind == DensityRuleKind::FixedRadius || r.kind == DensityRuleKind::ShrinkingRadius) {
-    r.radius = float(d.number("radius", 1e-30, kCoord));
+    r.radius = float(read_number_key(d, "accuracy.density.radius"));
   } else {
     if (d.has("k") && d.raw("k").is_number_integer() && d.raw("k").get<std::int64_t>() < 3)
       d.fail("k", std::to_string(d.raw("k").get<std::int64_t>()) +
                       " neighbours: the k-NN estimate's variance is infinite below 3; allowed [3, 1000000]");
-    r.k = std::uint32_t(d.integer_or("k", 50, 3, 1000000));
+    r.k = std::uint32_t(read_integer_key(d, "accuracy.density.k"));
   }
   if (r.kind == DensityRuleKind::GrowingK || r.kind == DensityRuleKind::ShrinkingRadius)
-    r.reference_photons = d.number_or("reference_photons", 1000, 1, 1e12);
-  if (r.kind == DensityRuleKind::GrowingK) r.exponent = d.number_or("exponent", 1, 1e-3, 1);
-  if (r.kind == DensityRuleKind::ShrinkingRadius) r.alpha = d.number_or("alpha", 2.0 / 3.0, 1e-3, 0.999);
-  r.boundary_correction = d.boolean_or("boundary_correction", false);
+    r.reference_photons = read_number_key(d, "accuracy.density.reference_photons");
+  if (r.kind == DensityRuleKind::GrowingK) r.exponent = read_number_key(d, "accuracy.density.exponent");
+  if (r.kind == DensityRuleKind::ShrinkingRadius) r.alpha = read_number_key(d, "accuracy.density.alpha");
+  r.boundary_correction = read_boolean_key(d, "accuracy.density.boundary_correction");
   d.finish();
   return r;
 }
@@ -82,8 +83,7 @@ std::optional<AccuracySpec> read_accuracy_spec(const JsonObjectReader& root, con
   const auto acc = root.optional_object("accuracy");
   if (!acc) return std::nullopt;
   AccuracySpec s;
-  s.reference_name = acc->choice("reference", {"point_light_plane", "area_light", "sphere_furnace", "mirror_ceiling",
-                                               "glass_slab", "none"});
+  s.reference_name = read_choice_key(*acc, "accuracy.reference");
   const std::string& n = s.reference_name;
   s.reference = n == "point_light_plane" ? ReferenceKind::PointLightPlane
                 : n == "area_light"      ? ReferenceKind::AreaLight
@@ -112,11 +112,11 @@ OutputSpec read_output_spec(const JsonObjectReader& root, const std::string& sce
   OutputSpec o;
   const auto out = root.optional_object("outputs");
   if (!out) return o;
-  o.photon_maps = out->boolean_or("photon_maps", false);
-  o.render = out->boolean_or("render", false);
-  o.render_irradiance = out->choice_or("render_view", "radiance", {"radiance", "irradiance"}) == "irradiance";
+  o.photon_maps = read_boolean_key(*out, "outputs.photon_maps");
+  o.render = read_boolean_key(*out, "outputs.render");
+  o.render_irradiance = read_choice_key(*out, "outputs.render_view") == "irradiance";
   if (out->has("irradiance_points")) {
-    o.irradiance_points_file = resolve_relative_to(scenario_file, out->string("irradiance_points"));
+    o.irradiance_points_file = resolve_relative_to(scenario_file, read_string_key(*out, "outputs.irradiance_points"));
     try {
       o.irradiance_points = read_query_points(o.irradiance_points_file);
     } catch (const InputError& e) {

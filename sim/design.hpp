@@ -52,11 +52,6 @@ class Design {
   ComputeMeter meter_;
 };
 
-// The plan's wire format for photons and hits.
-inline WireFormat wire_format_of(const RunPlan& plan) {
-  return plan.physical.wire_format == "compact" ? WireFormat::Compact : WireFormat::Float;
-}
-
 // The back end a role's kernels run on, from the plan's "cpu" | "cuda" | "auto" (kernels/dispatch.hpp;
 // "cuda" where CUDA is not usable throws, naming what is missing).
 inline kernels::Backend role_backend(const std::string& choice) {

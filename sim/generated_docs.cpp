@@ -2,6 +2,7 @@
 
 #include "json_reader.hpp"
 #include "platform_model.hpp"
+#include "scenario_keys.hpp"
 
 #include <sstream>
 #include <string>
@@ -34,17 +35,58 @@ std::string parameter_table(const std::vector<ParameterSpec>& specs) {
   return s.str();
 }
 
+const char* type_text(KeyType t) {
+  switch (t) {
+    case KeyType::Integer: return "integer";
+    case KeyType::Number: return "number";
+    case KeyType::Boolean: return "boolean";
+    case KeyType::String: return "string";
+    case KeyType::Choice: return "string";
+    case KeyType::Path: return "path";
+    case KeyType::Series: return "list or `{from,to,step}`";
+    case KeyType::Object: return "object";
+  }
+  return "?";
+}
+
+// The range or choices the loader checks, then what else it checks, in words.
+std::string allowed_text(const ScenarioKey& k) {
+  std::string out;
+  if (k.type == KeyType::Integer || k.type == KeyType::Number) out = range_text(k.lo, k.hi);
+  if (k.type == KeyType::Series) out = "each in " + range_text(k.lo, k.hi);
+  for (const char* c : k.choices) out += (out.empty() ? "`\"" : ", `\"") + std::string(c) + "\"`";
+  if (k.type == KeyType::Boolean) out = "`true`, `false`";
+  if (out.empty() && !*k.condition) out = "any";
+  if (*k.condition) out += (out.empty() ? "" : "; ") + std::string(k.condition);
+  return out;
+}
+
+std::string default_text(const ScenarioKey& k) {
+  if (k.fallback) return "`" + std::string(k.fallback) + "`";
+  return k.absent ? k.absent : "required";
+}
+
+std::string scenario_keys_table() {
+  std::ostringstream s;
+  s << "| key | type | allowed | default | meaning |\n|---|---|---|---|---|\n";
+  for (const ScenarioKey& k : scenario_keys())
+    s << "| `" << k.path << "` | " << type_text(k.type) << " | " << allowed_text(k) << " | " << default_text(k) << " | "
+      << k.meaning << " |\n";
+  return s.str();
+}
+
 }  // namespace
 
 std::string generated_block(const std::string& name) {
   if (name == "platform costs") return parameter_table(cost_parameter_specs());
+  if (name == "scenario keys") return scenario_keys_table();
   const std::string prefix = "platform ";
   if (name.rfind(prefix, 0) == 0) {
     const auto& specs = kind_parameter_specs(name.substr(prefix.size()));
     if (!specs.empty()) return parameter_table(specs);
   }
   throw InputError("no generated table is called \"" + name +
-                   "\"; allowed: \"platform costs\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
+                   "\"; allowed: \"scenario keys\", \"platform costs\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
 }
 
 std::string with_generated_blocks(const std::string& text, const std::string& file) {

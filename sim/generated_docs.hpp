@@ -4,7 +4,8 @@
 //   <!-- generated: NAME (gisim docs --write FILE) -->
 //   ...table...
 //   <!-- end generated -->
-// NAME is "platform costs" or "platform KIND" (vm_host, switched_cluster).
+// NAME is "scenario keys" (sim/scenario_keys.hpp), "platform costs" or "platform KIND" (vm_host,
+// switched_cluster, fat_tree_cluster).
 #include <string>
 
 namespace gisim {

@@ -24,7 +24,7 @@ MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, s
     e.machines = c.machines;
     e.photons = c.photons;
     if (physical) {
-      const WireFormat f = plan.physical.wire_format == "compact" ? WireFormat::Compact : WireFormat::Float;
+      const WireFormat f = wire_format_of(plan);
       const double n = double(c.photons);
       // A slave takes a whole frame's photons in one buffer and keeps room for every hit of every bounce.
       e.slave_bytes = n * double(photon_bytes(f)) + n * double(plan.cycle.bounce_limit) * double(hit_bytes(f));

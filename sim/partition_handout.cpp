@@ -17,11 +17,6 @@ constexpr int kTagPartition = 15;
 
 }  // namespace
 
-std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons) {
-  return sizeof(SlaveRoundReport) +
-         photons * std::size_t(plan.cycle.bounce_limit) * hit_bytes(wire_format_of(plan));
-}
-
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out;
   out.scene = load_scene(plan.physical.scene_file);
@@ -30,7 +25,6 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
   options.slave_count = std::uint32_t(slaves);
   out.partition = build_partition(out.scene, options);
   out.lights = build_light_table(out.scene.lights, std::uint32_t(photons));
-  const WireFormat format = wire_format_of(plan);
   const auto materials = flatten_materials(out.scene.materials);
   for (std::uint32_t s = 0; s < slaves; ++s) {
     const SlaveScene slave = extract_slave_scene(out.scene, out.partition, s);
@@ -40,16 +34,11 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
     share.spheres = slave.scene.spheres;
     share.materials = materials;
     const std::vector<std::uint8_t> message = encode_partition(share);
-    // Checked against what the slave will hold: its share and its BVH, and its photon buffers.
-    const double needed = held_geometry_bytes(share.triangles.size(), share.spheres.size(), share.materials.size()) +
-                          double(photons) * double(photon_bytes(format) * 2 + sizeof(Photon) * 2) +
-                          double(hits_capacity_bytes(plan, std::size_t(photons)));
-    if (plan.physical.memory_limit_bytes > 0 && needed > plan.physical.memory_limit_bytes)
-      throw std::runtime_error(plan.physical.memory_limit_source + ": slave " + std::to_string(s + 1) + " needs " +
-                               mib_text(needed) + " (its " + std::to_string(share.triangles.size()) + " triangles and " +
-                               std::to_string(share.spheres.size()) +
-                               " spheres, their BVH and photon buffers), more than the limit of " +
-                               mib_text(plan.physical.memory_limit_bytes) + " per rank");
+    // Checked against what the slave will hold: its share and its BVH, and its photon buffers
+    // (validate checks the same, so a validated scenario never gets here).
+    const std::string over = share_over_memory_limit(plan, int(s) + 1, share.triangles.size(), share.spheres.size(),
+                                                     share.materials.size(), photons);
+    if (!over.empty()) throw std::runtime_error(plan.physical.memory_limit_source + ": " + over);
     const std::uint64_t size = message.size();
     channel.send(&size, sizeof size, int(s) + 1, kTagPartition);
     channel.send(message.data(), message.size(), int(s) + 1, kTagPartition);

@@ -6,6 +6,7 @@
 #include "channel.hpp"
 #include "partition_message.hpp"
 #include "run_plan.hpp"
+#include "slave_memory.hpp"
 
 #include "emission.hpp"
 #include "kdtree.hpp"
@@ -25,9 +26,5 @@ struct PartitionedScene {
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons);
 // A slave's side: its share.
 SlavePartition receive_partition(Channel& channel);
-
-// Bytes a slave may need for the hits of `photons` photons of one batch: its round report and at
-// most one hit per bounce of each.
-std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons);
 
 }  // namespace gisim

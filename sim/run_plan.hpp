@@ -2,6 +2,7 @@
 // The run plan: what the gisim front end hands to the MPI frame-cycle program (one JSON file).
 // It holds only resolved values: cells to run, cycle parameters and the host cost model.
 #include "device_model.hpp"
+#include "wire_format.hpp"
 
 #include <cstdint>
 #include <initializer_list>
@@ -62,6 +63,11 @@ struct RunPlan {
   std::vector<Cell> cells;
   int max_machines() const;
 };
+
+// The plan's wire format for photons and hits (physical traffic).
+inline WireFormat wire_format_of(const RunPlan& plan) {
+  return plan.physical.wire_format == "compact" ? WireFormat::Compact : WireFormat::Float;
+}
 
 void write_run_plan(const RunPlan& plan, const std::string& path);
 RunPlan read_run_plan(const std::string& path);

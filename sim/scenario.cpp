@@ -1,15 +1,19 @@
 #include "scenario.hpp"
 
 #include "json_reader.hpp"
+#include "bounce.hpp"
 #include "kdtree.hpp"
 #include "memory_estimate.hpp"
 #include "paper_table.hpp"
 #include "result_folder.hpp"
+#include "scenario_keys.hpp"
 #include "scene_loader.hpp"
 #include "smpi_options.hpp"
 #include "slave_memory.hpp"
+#include "worst_case_traffic.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <filesystem>
 
 namespace gisim {
@@ -29,10 +33,13 @@ namespace {
 constexpr std::int64_t kMaxSeriesEntries = 1024;
 constexpr std::int64_t kMaxCells = 4096;
 
-// A list of integers given either as [a, b, ...] or as {"from": a, "to": b, "step": s}. The entries
-// are counted before any is made: {"from": 1, "to": 1e8} is refused at once, not expanded.
-std::vector<std::int64_t> integer_series(const JsonObjectReader& parent, const std::string& key, std::int64_t lo,
-                                         std::int64_t hi) {
+// A list of integers given either as [a, b, ...] or as {"from": a, "to": b, "step": s}, each in the
+// range scenario_keys.cpp gives `path`. The entries are counted before any is made: {"from": 1,
+// "to": 1e8} is refused at once, not expanded.
+std::vector<std::int64_t> integer_series(const JsonObjectReader& parent, const std::string& path) {
+  const ScenarioKey& spec = scenario_key(path);
+  const std::string key = spec.name();
+  const auto lo = std::int64_t(spec.lo), hi = std::int64_t(spec.hi);
   const std::string limit = "; allowed: at most " + std::to_string(kMaxSeriesEntries) + " entries";
   if (parent.has(key) && parent.raw(key).is_object()) {
     const auto range = parent.object(key);
@@ -66,19 +73,51 @@ void check_compare_table(const JsonObjectReader& compare, const std::string& key
                             " photons that sweep.photons does not run; allowed: rows within the sweep");
 }
 
+Partition partition_among(const Scene& scene, int slaves) {
+  PartitionOptions options;
+  options.leaf_count = std::uint32_t(slaves);
+  options.slave_count = options.leaf_count;
+  return build_partition(scene, options);
+}
+
 // The run's master splits the scene into one k-d leaf per slave; a scene without enough usable
 // primitives (zero-area triangles only, or no shapes) cannot be split, so refuse it now. Splitting
 // is greedy, so the largest machine count succeeding means every smaller one does.
 void check_partition(const Scene& scene, const Scenario& s, const JsonObjectReader& root) {
-  PartitionOptions options;
-  options.leaf_count = std::uint32_t(*std::max_element(s.machines.begin(), s.machines.end()));
-  options.slave_count = options.leaf_count;
+  const int most = *std::max_element(s.machines.begin(), s.machines.end());
   try {
-    build_partition(scene, options);
+    partition_among(scene, most);
   } catch (const std::runtime_error& e) {
-    root.fail("scene", s.physical.scene_file + " cannot be split among " + std::to_string(options.leaf_count) +
+    root.fail("scene", s.physical.scene_file + " cannot be split among " + std::to_string(most) +
                            " slaves (sweep.machines): " + e.what() +
                            "; allowed: a scene with enough primitives of non-zero size");
+  }
+}
+
+// A partitioned design's master refuses, before sending anything, a slave whose share and buffers
+// outgrow memory_limit_per_rank_MiB (partition_handout.cpp): find it now, on the same partition of
+// every machine count, so that the refusal is bad input (exit 2), not a failed run.
+void check_share_memory(const Scene& scene, const Scenario& s, const JsonObjectReader& root) {
+  if (s.physical.memory_limit_bytes <= 0 || s.cycle.distribution == "image_space") return;
+  const RunPlan plan = s.run_plan();
+  const std::int64_t photons = *std::max_element(s.photons.begin(), s.photons.end());  // the need grows with them
+  const std::size_t materials = flatten_materials(scene.materials).size();
+  std::vector<int> counts = s.machines;
+  std::sort(counts.begin(), counts.end());
+  counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+  for (int machines : counts) {
+    const Partition partition = partition_among(scene, machines);
+    for (int slave = 0; slave < machines; ++slave) {
+      // The primitives extract_slave_scene gives the slave: triangles' ids come before spheres'.
+      const std::vector<std::uint32_t> ids = partition.primitives_of_slave(std::uint32_t(slave));
+      const auto triangles = std::size_t(std::count_if(ids.begin(), ids.end(),
+                                                       [&](std::uint32_t id) { return id < scene.triangles.size(); }));
+      const std::string over =
+          share_over_memory_limit(plan, slave + 1, triangles, ids.size() - triangles, materials, photons);
+      if (!over.empty())
+        root.fail("memory_limit_per_rank_MiB", "on " + std::to_string(machines) + " slaves (sweep.machines), " + over +
+                                                   "; allowed: a limit the largest share fits, more slaves or fewer photons");
+    }
   }
 }
 
@@ -99,6 +138,26 @@ void check_memory(const Scenario& s, const Scene& scene, const JsonObjectReader&
                               "; allowed: fewer photons or machines");
 }
 
+// MPI counts a message's bytes in an int: a message over INT_MAX bytes fails the run (channel.cpp).
+// Where the sweep alone fixes a message's size, refuse it now: the worst case's buffer (the first
+// slave's share), and the master design's cell of one slave, which is sent every photon and returns
+// room for all their hits. (Elsewhere the size follows from where the photons fall.)
+void check_message_sizes(const Scenario& s, const JsonObjectReader& sweep) {
+  const RunPlan plan = s.run_plan();
+  for (const Cell& c : plan.cells) {
+    double bytes = 0;
+    if (s.cycle.traffic == "worst_case")
+      bytes = double(photons_for_slave(c.photons, c.machines, 1)) * double(std::max(s.cycle.photon_bytes, s.cycle.hit_bytes));
+    else if (s.cycle.distribution == "master" && c.machines == 1)
+      bytes = std::max(double(c.photons) * double(photon_bytes(wire_format_of(plan))),
+                       double(hits_capacity_bytes(plan, std::size_t(c.photons))));
+    if (bytes > double(INT_MAX))
+      sweep.fail("photons", std::to_string(c.photons) + " photons on " + std::to_string(c.machines) +
+                                " slaves need a message of " + mib_text(bytes) + ", more than MPI's limit of " +
+                                mib_text(double(INT_MAX)) + " (INT_MAX bytes) per message; allowed: fewer photons or more slaves");
+  }
+}
+
 }  // namespace
 
 RunPlan Scenario::run_plan() const {
@@ -116,39 +175,40 @@ Scenario load_scenario(const std::string& path) {
   JsonObjectReader root(doc, path, "");
   Scenario s;
   s.file = path;
-  s.name = root.string("name");
+  s.name = read_string_key(root, "name");
   if (s.name.empty() || s.name.size() > 64 ||
       s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
     root.fail("name", "\"" + s.name.substr(0, 64) + "\" is not allowed; use 1 to 64 lower-case letters, digits, '_' and '-'");
-  s.description = root.string_or("description", "");
+  s.description = read_string_key(root, "description");
 
-  const std::string platform_file = root.input_file("platform");
+  const std::string platform_file = read_path_key(root, "platform");
   s.platform = load_platform_model(platform_file);
 
   const auto cycle = root.object("cycle");
-  s.cycle.traffic = cycle.choice_or("traffic", "worst_case", {"worst_case", "physical"});
-  s.cycle.variant = cycle.choice_or("variant", "blocking", {"blocking", "async"});
-  s.cycle.distribution = cycle.choice_or("distribution", "master", kDistributions);
+  s.cycle.traffic = read_choice_key(cycle, "cycle.traffic");
+  s.cycle.variant = read_choice_key(cycle, "cycle.variant");
+  s.cycle.distribution = read_choice_key(cycle, "cycle.distribution");
   if (s.cycle.distribution != "master" && cycle.has("variant"))
     cycle.fail("variant", "only for distribution \"master\" (blocking or async master); \"" + s.cycle.distribution +
-                              "\" has no master between the slaves");  s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
-  s.cycle.frames = int(cycle.integer_or("frames", 10, 1, 100000));
+                              "\" has no master between the slaves");
+  s.cycle.bounce_limit = int(read_integer_key(cycle, "cycle.bounce_limit"));
+  s.cycle.frames = int(read_integer_key(cycle, "cycle.frames"));
   const bool physical = s.cycle.traffic == "physical";
   Scene scene;
   bool scene_read = false;
   if (physical) {
     for (const char* key : {"photon_bytes", "hit_bytes"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"worst_case\"; physical traffic sizes follow wire_format");
-    s.physical.wire_format = cycle.choice_or("wire_format", "float", {"float", "compact"});
-    s.physical.seed = std::uint32_t(cycle.integer_or("seed", 1, 0, 0xffffffffLL));
+    s.physical.wire_format = read_choice_key(cycle, "cycle.wire_format");
+    s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
     if (cycle.has("gather_map")) {
       if (s.cycle.distribution != "peer_to_peer")
         cycle.fail("gather_map", "only for distribution \"peer_to_peer\" (the other designs bring every hit to the master)");
-      s.physical.gather_map = cycle.boolean_or("gather_map", false);
+      s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
     }
     if (const auto device = cycle.optional_object("device")) {
-      s.physical.master_kernels = device->choice_or("master", "auto", {"cpu", "cuda", "auto"});
-      s.physical.slave_kernels = device->choice_or("slave", "auto", {"cpu", "cuda", "auto"});
+      s.physical.master_kernels = read_choice_key(*device, "cycle.device.master");
+      s.physical.slave_kernels = read_choice_key(*device, "cycle.device.slave");
       device->finish();
     }
   } else {
@@ -157,12 +217,12 @@ Scenario load_scenario(const std::string& path) {
     if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
     if (s.cycle.distribution != "master")
       cycle.fail("distribution", "the worst-case traffic runs the paper's \"master\" design only");
-    s.cycle.photon_bytes = int(cycle.integer_or("photon_bytes", 36, 1, 4096));
-    s.cycle.hit_bytes = int(cycle.integer_or("hit_bytes", 36, 1, 4096));
+    s.cycle.photon_bytes = int(read_integer_key(cycle, "cycle.photon_bytes"));
+    s.cycle.hit_bytes = int(read_integer_key(cycle, "cycle.hit_bytes"));
   }
   cycle.finish();
   if (physical) {
-    s.physical.scene_file = std::filesystem::absolute(root.input_file("scene")).lexically_normal();
+    s.physical.scene_file = std::filesystem::absolute(read_path_key(root, "scene")).lexically_normal();
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
@@ -170,14 +230,14 @@ Scenario load_scenario(const std::string& path) {
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);
     const auto devices = root.object("devices");
-    const std::string master_file = devices.input_file("master");
-    const std::string slave_file = devices.input_file("slave");
+    const std::string master_file = read_path_key(devices, "devices.master");
+    const std::string slave_file = read_path_key(devices, "devices.slave");
     s.physical.master_device = kernels::load_device_model(master_file);
     s.physical.slave_device = kernels::load_device_model(slave_file);
     s.input_files.insert(s.input_files.end(), {s.physical.scene_file, master_file, slave_file});
     devices.finish();
     if (root.has("memory_limit_per_rank_MiB")) {
-      s.physical.memory_limit_bytes = root.number("memory_limit_per_rank_MiB", 1, 1e9) * 1024.0 * 1024.0;
+      s.physical.memory_limit_bytes = read_number_key(root, "memory_limit_per_rank_MiB") * 1024.0 * 1024.0;
       s.physical.memory_limit_source = path + ": memory_limit_per_rank_MiB";
       const double whole = held_geometry_bytes(scene.triangles.size(), scene.spheres.size(), scene.materials.size());
       if (s.cycle.distribution == "image_space" && whole > s.physical.memory_limit_bytes)
@@ -193,25 +253,27 @@ Scenario load_scenario(const std::string& path) {
 
   const auto sweep = root.object("sweep");
   const int max_slaves = s.platform.max_slaves();
-  for (std::int64_t m : integer_series(sweep, "machines", 1, 1 << 20)) {
+  for (std::int64_t m : integer_series(sweep, "sweep.machines")) {
     if (m > max_slaves)
       sweep.fail("machines", std::to_string(m) + " slave machines asked for, but platform " + platform_file +
                                  " holds at most " + std::to_string(max_slaves) + "; allowed [1, " +
                                  std::to_string(max_slaves) + "]");
     s.machines.push_back(int(m));
   }
-  s.photons = integer_series(sweep, "photons", 1, std::int64_t(1) << 31);
+  s.photons = integer_series(sweep, "sweep.photons");
   if (std::int64_t(s.machines.size()) * std::int64_t(s.photons.size()) > kMaxCells)
     sweep.fail("photons", std::to_string(s.machines.size()) + " machine counts x " + std::to_string(s.photons.size()) +
                               " photon counts make " + std::to_string(s.machines.size() * s.photons.size()) +
                               " cells; allowed: at most " + std::to_string(kMaxCells));
   sweep.finish();
   if (scene_read) check_partition(scene, s, root);
-  check_memory(s, scene, sweep);
+  check_memory(s, scene, sweep);  // the lower bound first: it needs no partition
+  check_message_sizes(s, sweep);
+  if (scene_read) check_share_memory(scene, s, root);
 
   if (const auto compare = root.optional_object("compare")) {
-    if (compare->has("table5_fps")) s.compare_table5 = compare->input_file("table5_fps");
-    if (compare->has("table6_ms")) s.compare_table6 = compare->input_file("table6_ms");
+    if (compare->has("table5_fps")) s.compare_table5 = read_path_key(*compare, "compare.table5_fps");
+    if (compare->has("table6_ms")) s.compare_table6 = read_path_key(*compare, "compare.table6_ms");
     compare->finish();
     if (!s.compare_table5.empty()) check_compare_table(*compare, "table5_fps", s.compare_table5, s);
     if (!s.compare_table6.empty()) check_compare_table(*compare, "table6_ms", s.compare_table6, s);
@@ -225,7 +287,7 @@ Scenario load_scenario(const std::string& path) {
       s.smpi.push_back(option);
     }
   }
-  s.output_directory = root.has("output") ? resolve_relative_to(path, root.string("output"))
+  s.output_directory = root.has("output") ? resolve_relative_to(path, read_string_key(root, "output"))
                                           : "results/runs/" + s.name;  // under the current folder
   s.input_files.insert(s.input_files.end(), {path, platform_file, s.compare_table5, s.compare_table6});
   check_result_folder(s.output_directory, s.input_files, path + ": output");

@@ -1,24 +1,11 @@
 #pragma once
-// A scenario: one JSON file that says what to run. Every key is documented in scenarios/README.md
-// and validated here before anything runs (design principle 8).
-//
-// {
-//   "name": "paper_vm_sweep",                  identifier; also the default output folder name
-//   "description": "...",                      free text (optional)
-//   "platform": "../platforms/x.json",         platform model, relative to this file
-//   "cycle": { "traffic": "worst_case" | "physical", "variant": "blocking" | "async", "bounce_limit": 3,
-//              "frames": 10, worst_case: "photon_bytes": 36, "hit_bytes": 36;
-//              physical: "wire_format": "float" | "compact", "seed": 1 },
-//   physical only: "scene": "scenes/x.json", "devices": {"master": "...json", "slave": "...json"},
-//                  "memory_limit_per_rank_MiB": 4096 (optional)
-//   "sweep": { "machines": [1, 2, ...] | {"from": 1, "to": 8, "step": 1},
-//              "photons":  [1000, ...]  | {"from": 1000, "to": 20000, "step": 1000} },
-//   "compare": { "table5_fps": "paper/table5_fps.csv", "table6_ms": "paper/table6_ms.csv" },  optional
-//   physical only, optional: "accuracy": {...}, "outputs": {...} (accuracy_spec.hpp)
-//   "output": "../results/runs/paper_vm_sweep" optional, relative to this file (default:
-//             results/runs/<name> under the current folder, so an installed scenario runs anywhere)
-//   "smpi": {"smpi/barrier": "ompi_tree", ...}  optional smpirun --cfg options (smpi_options.hpp)
-// }
+// A scenario: one JSON file that says what to run, validated here before anything runs (design
+// principle 8). Every key it may hold, with its type, range, default and meaning, is in one table,
+// sim/scenario_keys.cpp, which the loader reads each key through and scenarios/README.md is
+// generated from. In short:
+//   {"name", "description", "platform", "cycle": {traffic, variant, distribution, bounce_limit,
+//    frames, ...}, physical only: "scene", "devices", "memory_limit_per_rank_MiB", "accuracy",
+//    "outputs"; "sweep": {machines, photons}, "compare", "output", "smpi"}
 #include "accuracy_spec.hpp"
 #include "platform_model.hpp"
 #include "run_plan.hpp"

@@ -6,9 +6,11 @@
 #include "generated_docs.hpp"
 #include "json_reader.hpp"
 #include "scenario.hpp"
+#include "scenario_keys.hpp"
 #include "shipped_scenario_check.hpp"
 #include "sim_test_support.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -53,13 +55,18 @@ std::set<std::string> documented_keys(const std::string& prefix) {
   return keys;
 }
 
-// The keys the loader allows in the object at `where` ("" for the root) of the shipped scenario `name`.
-std::set<std::string> loader_keys(const std::string& name, const std::string& where) {
+// The keys the loader allows in the object at `where` ("" for the root, "cycle.device", ...) of the
+// shipped scenario `name`, that object replaced by `extra` first when one is given.
+std::set<std::string> loader_keys(const std::string& name, const std::string& where, const nlohmann::json& extra = {}) {
   const std::string dir = test::scratch_directory("docs_keys_" + name);
   const std::string file = dir + "/scenario.json";
   test::write_corner_cell_scenario(test::source_path("scenarios/" + name + ".json"), file);
   nlohmann::json j = nlohmann::json::parse(test::read_file(file));
-  (where.empty() ? j : j[where])["zz_not_a_key"] = 1;
+  std::string pointer = where.empty() ? "" : "/" + where;
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  nlohmann::json& object = j[nlohmann::json::json_pointer(pointer)];
+  if (extra.is_object()) object = extra;
+  object["zz_not_a_key"] = 1;
   test::write_file(file, j.dump());
   try {
     load_scenario(file);
@@ -86,14 +93,59 @@ TEST_CASE("platforms/README.md's parameter tables are the ones the loader's spec
   CHECK_THROWS_AS(generated_block("platform mainframe"), InputError);
 }
 
+TEST_CASE("scenarios/README.md's key table is the one the scenario key table generates") {
+  const std::string file = test::source_path("scenarios/README.md");
+  const std::string text = test::read_file(file);
+  CHECK(with_generated_blocks(text, file) == text);
+  CHECK(text.find("<!-- generated: scenario keys") != std::string::npos);
+  // The table shows what the loader checks: cycle.frames' range and default, the designs' names.
+  const std::string table = generated_block("scenario keys");
+  CHECK(table.find("| `cycle.frames` | integer | [1, 100000] | `10` |") != std::string::npos);
+  CHECK(table.find("`\"master\"`, `\"peer_to_peer\"`, `\"image_space\"`") != std::string::npos);
+  CHECK(table.find("| `sweep.photons` | list or `{from,to,step}` | each in [1, 2147483648];") != std::string::npos);
+}
+
 TEST_CASE("scenarios/README.md documents exactly the keys the scenario loader knows") {
   for (const std::string name : {"paper_vm_sweep", "physical_cornell_vm"}) {
     INFO(name);
     CHECK(loader_keys(name, "") == documented_keys(""));
     CHECK(loader_keys(name, "cycle") == documented_keys("cycle."));
     CHECK(loader_keys(name, "sweep") == documented_keys("sweep."));
+    CHECK(loader_keys(name, "compare") == documented_keys("compare."));
   }
   CHECK(loader_keys("physical_cornell_vm", "devices") == documented_keys("devices."));
+  CHECK(loader_keys("physical_cornell_vm", "cycle.device") == documented_keys("cycle.device."));
+  CHECK(loader_keys("physical_cornell_vm", "outputs") == documented_keys("outputs."));
+  CHECK(loader_keys("analytic_point_plane", "accuracy") == documented_keys("accuracy."));
+  // The density rule's keys depend on the rule: the loader knows their union.
+  std::set<std::string> density;
+  for (const char* rule : {"fixed_k", "growing_k", "fixed_radius", "shrinking_radius"}) {
+    nlohmann::json extra = {{"rule", rule}};
+    if (std::string(rule).find("radius") != std::string::npos) extra["radius"] = 0.1;
+    for (const auto& key : loader_keys("analytic_point_plane", "accuracy.density", extra)) density.insert(key);
+  }
+  CHECK(density == documented_keys("accuracy.density."));
+}
+
+TEST_CASE("every key in the scenario key table is read from the place its path names") {
+  for (const ScenarioKey& k : scenario_keys()) {
+    INFO(k.path);
+    CHECK_FALSE(std::string(k.meaning).empty());
+  }
+  // A loader reading a key from another object than its path names, or as another type, is a bug.
+  const nlohmann::json cycle = {{"frames", 3}};
+  const JsonObjectReader reader(cycle, "s.json", "cycle");
+  CHECK(read_integer_key(reader, "cycle.frames") == 3);
+  const JsonObjectReader root(cycle, "s.json", "");
+  CHECK_THROWS_AS(read_integer_key(root, "cycle.frames"), std::logic_error);
+  CHECK_THROWS_AS(read_number_key(reader, "cycle.frames"), std::logic_error);
+  CHECK_THROWS_AS(scenario_key("cycle.no_such_key"), std::logic_error);
+  // An absent key takes the table's default; an out-of-range one names the table's range.
+  const nlohmann::json empty = nlohmann::json::object();
+  CHECK(read_integer_key(JsonObjectReader(empty, "s.json", "cycle"), "cycle.frames") == 10);
+  const nlohmann::json big = {{"frames", 100001}};
+  CHECK_THROWS_WITH(read_integer_key(JsonObjectReader(big, "s.json", "cycle"), "cycle.frames"),
+                    Catch::Contains("s.json: cycle.frames: value 100001 is out of range; allowed an integer in [1, 100000]"));
 }
 
 TEST_CASE("every cited design principle is written in docs/principles.md") {

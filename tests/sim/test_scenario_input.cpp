@@ -4,6 +4,8 @@
 
 #include "sim_test_support.hpp"
 
+#include "scene_loader.hpp"
+
 #include <filesystem>
 
 using namespace gisim;
@@ -163,5 +165,48 @@ TEST_CASE("an output folder that gisim did not make is refused and nothing is de
     CHECK(r.exit_code == 0);
     CHECK(fs::exists(dir + "/out/cells.csv"));
     CHECK_FALSE(fs::exists(dir + "/out.previous"));
+  }
+}
+
+// Issue 13: an unknown key's error lists the keys allowed in that object, not the ones already read:
+// each place names an optional key absent from (or taken out of) the file, which the list must hold.
+// Every JSON input gisim reads: scenario (test_docs), platform, device model and scene.
+TEST_CASE("every loader's unknown-key error lists the keys allowed in that object") {
+  struct Place {
+    const char* file;      // under the source tree
+    const char* pointer;   // the object that gets the unknown key
+    const char* optional;  // a key allowed there that the file does not give (erased when it does)
+  };
+  const std::string dir = test::scratch_directory("unknown_keys");
+  const std::vector<Place> places = {
+      {"platforms/vm_alpha.json", "", "message_size_factors"},
+      {"platforms/gigabit_cluster.json", "/nodes", "origin"},
+      {"platforms/devices/gtx680.json", "", "description"},
+      {"scenarios/scenes/cornell_box.json", "/shapes/0", "transform"},
+      {"scenarios/scenes/cornell_box.json", "/camera", "width"},
+      {"scenarios/scenes/cornell_box.json", "/camera", "up"},
+  };
+  for (const Place& p : places) {
+    INFO(p.file << " at \"" << p.pointer << "\"");
+    nlohmann::json j = nlohmann::json::parse(test::read_file(test::source_path(p.file)));
+    nlohmann::json& object = j[nlohmann::json::json_pointer(p.pointer)];
+    object.erase(p.optional);
+    object["zz_not_a_key"] = 1;
+    const std::string file = dir + "/" + std::filesystem::path(p.file).filename().string();
+    test::write_file(file, j.dump());
+    std::string message;
+    try {
+      const std::string f = p.file;
+      if (f.find("devices/") != std::string::npos) kernels::load_device_model(file);
+      else if (f.find("platforms/") != std::string::npos) load_platform_model(file);
+      else load_scene(file);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    INFO(message);
+    CHECK(message.rfind(file + ": ", 0) == 0);
+    const auto at = message.find("zz_not_a_key: unknown key; allowed keys here: ");
+    REQUIRE(at != std::string::npos);
+    CHECK(message.find(p.optional, at) != std::string::npos);
   }
 }

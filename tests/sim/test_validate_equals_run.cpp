@@ -5,6 +5,7 @@
 #include "sim_test_support.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -93,6 +94,54 @@ TEST_CASE("a scene that cannot be split among the slaves is refused by validate 
     "camera": {"position": [0,0,-5], "look_at": [0,0,0], "vertical_fov_deg": 40}})");
   const std::string text = replace(physical_scenario(), test::source_path("scenarios/scenes/cornell_box.json"), dir + "/flat.json");
   check_refused(dir, {"zero-area triangles only", text, {dir + "/scenario.json: scene", "cannot be split among 2 slaves"}});
+}
+
+TEST_CASE("a slave share over memory_limit_per_rank_MiB is refused by validate and run with exit 2 and the figures") {
+  // About 12,000 triangles, 1.6 MiB with their BVH on one slave: only the partition shows that a
+  // 1 MiB limit is too small (the photon and hit buffers of 1,000 photons need far less).
+  const std::string dir = test::scratch_directory("validate_share_memory");
+  test::write_file(dir + "/sphere.json", R"({"materials": [{"name": "w", "type": "diffuse", "albedo": [0.5,0.5,0.5]}],
+    "shapes": [{"type": "sphere_mesh", "material": "w", "center": [0,0,0], "radius": 1, "rings": 61, "segments": 100}],
+    "lights": [{"type": "point", "position": [0,3,0], "power": [1,1,1]}],
+    "camera": {"position": [0,0,-5], "look_at": [0,0,0], "vertical_fov_deg": 40}})");
+  const std::string limited = replace(replace(replace(physical_scenario(), test::source_path("scenarios/scenes/cornell_box.json"),
+                                                      dir + "/sphere.json"),
+                                              "\"output\"", "\"memory_limit_per_rank_MiB\": 1, \"output\""),
+                                      "[1000, 2000]", "[1000]");
+  for (const char* design : {"master", "peer_to_peer"}) {
+    INFO(design);
+    const std::string text = replace(limited, "\"traffic\": \"physical\"",
+                                     std::string("\"traffic\": \"physical\", \"distribution\": \"") + design + "\"");
+    check_refused(dir, {"share over the limit", text,
+                        {dir + "/scenario.json: memory_limit_per_rank_MiB: on 1 slaves (sweep.machines), slave 1 needs",
+                         "triangles and 0 spheres, their BVH and photon buffers for 1000 photons",
+                         "more than the limit of 1.0 MiB per rank"}});
+  }
+  // With room for the share it validates.
+  test::write_file(dir + "/scenario.json", replace(limited, "\"memory_limit_per_rank_MiB\": 1,", "\"memory_limit_per_rank_MiB\": 64,"));
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("a message over MPI's int count is refused by validate and run, not found by the run") {
+  // 60,000,000 photons of 36 bytes on one slave: one 2.0 GiB message, over INT_MAX bytes, while the
+  // buffers (4.0 GiB in all) fit this machine's memory; the old validate let it through to the run.
+  const std::string dir = test::scratch_directory("validate_message_size");
+  const std::string worst_case = R"({"name": "message_case", "platform": ")" +
+                                 test::source_path("platforms/gigabit_beowulf.json") + R"(",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 1},
+    "sweep": {"machines": [1], "photons": [60000000]}, "output": "out"})";
+  std::vector<std::string> fragments{dir + "/scenario.json: sweep.photons"};
+  if (double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE)) > 8.0 * (1 << 30))
+    fragments.insert(fragments.end(), {"60000000 photons on 1 slaves need a message of 2059.9 MiB",
+                                       "more than MPI's limit of 2048.0 MiB (INT_MAX bytes)"});
+  check_refused(dir, {"one message over INT_MAX bytes", worst_case, fragments});
+  // Two slaves halve it: accepted.
+  test::write_file(dir + "/scenario.json", replace(worst_case, "[1]", "[2]"));
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
 }
 
 TEST_CASE("compare tables are read and checked against the sweep by validate") {
