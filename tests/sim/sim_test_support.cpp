@@ -74,12 +74,23 @@ Scenario physical_scenario(const std::string& name, const std::string& scene, co
   const std::string dir = scratch_directory(name);
   const std::string file = dir + "/scenario.json";
   write_file(file, R"({"name": ")" + name + R"(", "platform": ")" + source_path(platform) + R"(", "scene": ")" +
-                       source_path("scenarios/" + scene) + R"(", "devices": {"master": ")" +
+                       (scene.rfind('/', 0) == 0 ? scene : source_path("scenarios/" + scene)) +
+                       R"(", "devices": {"master": ")" +
                        source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
                        source_path("platforms/devices/gtx680.json") +
                        R"("}, "cycle": {"traffic": "physical", "bounce_limit": 4, "frames": 2)" + extra_cycle +
                        R"(}, "sweep": {"machines": [1], "photons": [1000]}})");
   return load_scenario(file);
+}
+
+std::string write_sphere_mesh_scene(const std::string& dir, int rings, int segments) {
+  const std::string file = dir + "/sphere.json";
+  write_file(file, R"({"materials": [{"name": "w", "type": "diffuse", "albedo": [0.5, 0.5, 0.5]}],
+  "shapes": [{"type": "sphere_mesh", "material": "w", "center": [0, 0, 0], "radius": 1, "rings": )" +
+                       std::to_string(rings) + R"(, "segments": )" + std::to_string(segments) + R"(}],
+  "lights": [{"type": "point", "position": [0, 3, 0], "power": [1, 1, 1]}],
+  "camera": {"position": [0, 0, -5], "look_at": [0, 0, 0], "vertical_fov_deg": 40}})");
+  return file;
 }
 
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b) {

@@ -33,10 +33,14 @@ std::string read_file(const std::string& path);
 std::string worst_case_scenario(const std::string& name, const std::string& platform, const std::string& machines,
                                 const std::string& photons, int frames, int bounce_limit, const std::string& output,
                                 const std::string& extra = "");
-// A physical scenario on `scene` (relative to scenarios/), bounce limit 4, 2 frames, written into the
-// test's scratch folder; `extra_cycle` is appended inside "cycle" (e.g. R"(, "variant": "async")").
+// A physical scenario on `scene` (relative to scenarios/, or absolute), bounce limit 4, 2 frames,
+// written into the test's scratch folder; `extra_cycle` is appended inside "cycle" (e.g. R"(, "variant": "async")").
 Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle = "",
                            const std::string& platform = "platforms/vm_alpha_calibrated.json");
+
+// DIR/sphere.json: one sphere of radius 1 tessellated into 2 x rings x segments triangles, lit by a
+// point light; its path. A scene big enough to outgrow a small memory limit, quick to load.
+std::string write_sphere_mesh_scene(const std::string& dir, int rings, int segments);
 
 // Same hits, field by field and bit for bit, in the same order.
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b);

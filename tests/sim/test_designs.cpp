@@ -100,10 +100,11 @@ TEST_CASE("image_space and peer_to_peer under MPICH give the same photon map as 
 }
 
 TEST_CASE("image_space is refused by validate and run when the scene does not fit a slave's memory limit") {
-  const Scenario s = test::physical_scenario("image_space_limit", "scenes/big_sphere_room.json",
-                                             R"(, "distribution": "image_space")");
+  // 12,000 triangles with their BVH: about 4 MiB, over a 1 MiB limit.
+  const std::string sphere = test::write_sphere_mesh_scene(test::scratch_directory("image_space_limit_scene"), 61, 100);
+  const Scenario s = test::physical_scenario("image_space_limit", sphere, R"(, "distribution": "image_space")");
   std::string text = test::read_file(s.file);
-  text.replace(text.rfind('}'), 1, R"(, "memory_limit_per_rank_MiB": 16})");
+  text.replace(text.rfind('}'), 1, R"(, "memory_limit_per_rank_MiB": 1})");
   test::write_file(s.file, text);
   for (const char* command : {" validate ", " run "}) {
     INFO(command);
@@ -116,7 +117,7 @@ TEST_CASE("image_space is refused by validate and run when the scene does not fi
   }
   // The run itself refuses too (a plan made without validation), before any frame.
   RunPlan plan = s.run_plan();
-  plan.physical.memory_limit_bytes = 16.0 * 1024 * 1024;
+  plan.physical.memory_limit_bytes = 1.0 * 1024 * 1024;
   plan.physical.memory_limit_source = "scenario.json: memory_limit_per_rank_MiB";
   CHECK_THROWS(launch_cycle(plan, s.platform, test::scratch_directory("image_space_limit_run"), Backend::Smpi));
 }

@@ -158,21 +158,23 @@ TEST_CASE("bad device models and memory limits fail clearly") {
   CHECK(bad.exit_code != 0);
   CHECK(bad.output.find(dir + "/gtx680.json") != std::string::npos);
   CHECK(bad.output.find("bounce_bvh_nodes_per_s") != std::string::npos);
-  // A 1M-triangle scene on one slave that may hold 16 MiB: refused before any frame, naming the key.
-  const Scenario s = physical_scenario("memory_limit", "scenes/big_sphere_room.json");
+  // A 12,000-triangle scene (4.2 MiB with its BVH and buffers) on one slave that may hold 1 MiB: the
+  // run itself refuses before any frame (a plan made without validation), naming the key.
+  const std::string sphere = test::write_sphere_mesh_scene(test::scratch_directory("memory_limit_scene"), 61, 100);
+  const Scenario s = physical_scenario("memory_limit", sphere);
   RunPlan plan = s.run_plan();
-  plan.physical.memory_limit_bytes = 16.0 * 1024 * 1024;
+  plan.physical.memory_limit_bytes = 1.0 * 1024 * 1024;
   plan.physical.memory_limit_source = "scenario.json: memory_limit_per_rank_MiB";
   CHECK_THROWS(run(plan, "memory_limit", Backend::Smpi, nullptr, &s));
-  // Through the front end the message names the scenario key and the need.
+  // Through the front end validation refuses it first: bad input, naming the scenario key and the need.
   const std::string scenario = test::scratch_directory("memory_limit_cli") + "/scenario.json";
   std::string text = test::read_file(s.file);
-  text.replace(text.rfind('}'), 1, R"(, "memory_limit_per_rank_MiB": 16})");
+  text.replace(text.rfind('}'), 1, R"(, "memory_limit_per_rank_MiB": 1})");
   test::write_file(scenario, text);
   const auto r = test::run_command(test::gisim_binary() + " run " + scenario + " --output " +
                                    test::scratch_directory("memory_limit_cli_out") + "/run");
   INFO(r.output);
-  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code == 2);
   CHECK(r.output.find("memory_limit_per_rank_MiB") != std::string::npos);
-  CHECK(r.output.find("more than the limit of 16") != std::string::npos);
+  CHECK(r.output.find("more than the limit of 1.0 MiB") != std::string::npos);
 }

@@ -97,15 +97,12 @@ TEST_CASE("a scene that cannot be split among the slaves is refused by validate 
 }
 
 TEST_CASE("a slave share over memory_limit_per_rank_MiB is refused by validate and run with exit 2 and the figures") {
-  // About 12,000 triangles, 1.6 MiB with their BVH on one slave: only the partition shows that a
-  // 1 MiB limit is too small (the photon and hit buffers of 1,000 photons need far less).
+  // 12,000 triangles, 4.2 MiB with their BVH and buffers on one slave: only the partition shows that
+  // a 1 MiB limit is too small (the photon and hit buffers of 1,000 photons alone need far less).
   const std::string dir = test::scratch_directory("validate_share_memory");
-  test::write_file(dir + "/sphere.json", R"({"materials": [{"name": "w", "type": "diffuse", "albedo": [0.5,0.5,0.5]}],
-    "shapes": [{"type": "sphere_mesh", "material": "w", "center": [0,0,0], "radius": 1, "rings": 61, "segments": 100}],
-    "lights": [{"type": "point", "position": [0,3,0], "power": [1,1,1]}],
-    "camera": {"position": [0,0,-5], "look_at": [0,0,0], "vertical_fov_deg": 40}})");
+  const std::string sphere = test::write_sphere_mesh_scene(dir, 61, 100);
   const std::string limited = replace(replace(replace(physical_scenario(), test::source_path("scenarios/scenes/cornell_box.json"),
-                                                      dir + "/sphere.json"),
+                                                      sphere),
                                               "\"output\"", "\"memory_limit_per_rank_MiB\": 1, \"output\""),
                                       "[1000, 2000]", "[1000]");
   for (const char* design : {"master", "peer_to_peer"}) {
