@@ -3,8 +3,8 @@
 #   ./test.sh           every entry: the fast suite and the entries labelled "slow" (minutes)
 #   ./test.sh --fast    the fast suite only (every entry but those labelled "slow"): the edit loop,
 #                       meant to take under 30 s after the build on a 2-core machine
-#   ./test.sh --slow    the slow entries only: every shipped scenario's full sweep and the installed
-#                       gisim running the whole default job
+#   ./test.sh --slow    the slow entries only: every shipped scenario's full sweep, the installed
+#                       gisim running the whole default job and the live network testbed
 # Further arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")"

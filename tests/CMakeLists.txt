@@ -151,5 +151,7 @@ add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/t
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
-  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # Slow: 15 s on a quiet machine, up to 75 s when MPI_Finalize hangs over UCX's TCP (the test then
+  # waits out its 60 s mpiexec timeout); ./test.sh and CI still run it.
+  set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS slow)
 endif()
