@@ -10,7 +10,9 @@ set(GISIM_CYCLE_SOURCES
   cycle_main.cpp
   designs/master_async.cpp
   designs/master_blocking.cpp
+  designs/peer_exchange.cpp
   designs/peer_to_peer.cpp
+  designs/replicated.cpp
   designs/image_space.cpp
   designs/registry.cpp
   designs/worst_case.cpp
@@ -86,6 +88,7 @@ add_library(gisim_frontend STATIC
   scaling_analysis.cpp
   scaling_plot.cpp
   scenario.cpp
+  replication_keys.cpp
   scenario_run.cpp
   smpi_options.cpp
   sweep_shard.cpp

@@ -106,6 +106,14 @@ std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
   return sum;
 }
 
+void Channel::all_reduce_sum(std::vector<std::uint64_t>& values) {
+  const double start = now();
+  charge_compute_seconds(message_overhead_s_);
+  const std::vector<std::uint64_t> mine = values;
+  MPI_Allreduce(mine.data(), values.data(), checked_count(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
+  counters_.receive_s += now() - start;
+}
+
 void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
   const double start = now();
   charge_compute_seconds(message_overhead_s_);

@@ -55,6 +55,7 @@ class Channel {
   // MPI time counts as receive time (waiting for the others); one message overhead is charged per
   // call; their bytes are not counted per peer.
   std::uint64_t all_reduce_sum(std::uint64_t mine);
+  void all_reduce_sum(std::vector<std::uint64_t>& values);  // element by element, in place
   void all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive);
   // Rank 0 gets every rank's `mine` in rank order; the others get `all` empty.
   template <class T>

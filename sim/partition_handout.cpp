@@ -22,6 +22,20 @@ std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons) {
          photons * std::size_t(plan.cycle.bounce_limit) * hit_bytes(wire_format_of(plan));
 }
 
+void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t triangles, std::size_t spheres,
+                      std::size_t materials, std::int64_t photons) {
+  // Checked against what the slave will hold: its share and its BVH, and its photon buffers.
+  const WireFormat format = wire_format_of(plan);
+  const double needed = held_geometry_bytes(triangles, spheres, materials) +
+                        double(photons) * double(photon_bytes(format) * 2 + sizeof(Photon) * 2) +
+                        double(hits_capacity_bytes(plan, std::size_t(photons)));
+  if (plan.physical.memory_limit_bytes > 0 && needed > plan.physical.memory_limit_bytes)
+    throw std::runtime_error(plan.physical.memory_limit_source + ": slave " + std::to_string(slave) + " needs " +
+                             mib_text(needed) + " (its " + std::to_string(triangles) + " triangles and " +
+                             std::to_string(spheres) + " spheres, their BVH and photon buffers), more than the limit of " +
+                             mib_text(plan.physical.memory_limit_bytes) + " per rank");
+}
+
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out;
   out.scene = load_scene(plan.physical.scene_file);
@@ -30,7 +44,6 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
   options.slave_count = std::uint32_t(slaves);
   out.partition = build_partition(out.scene, options);
   out.lights = build_light_table(out.scene.lights, std::uint32_t(photons));
-  const WireFormat format = wire_format_of(plan);
   const auto materials = flatten_materials(out.scene.materials);
   for (std::uint32_t s = 0; s < slaves; ++s) {
     const SlaveScene slave = extract_slave_scene(out.scene, out.partition, s);
@@ -40,16 +53,7 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
     share.spheres = slave.scene.spheres;
     share.materials = materials;
     const std::vector<std::uint8_t> message = encode_partition(share);
-    // Checked against what the slave will hold: its share and its BVH, and its photon buffers.
-    const double needed = held_geometry_bytes(share.triangles.size(), share.spheres.size(), share.materials.size()) +
-                          double(photons) * double(photon_bytes(format) * 2 + sizeof(Photon) * 2) +
-                          double(hits_capacity_bytes(plan, std::size_t(photons)));
-    if (plan.physical.memory_limit_bytes > 0 && needed > plan.physical.memory_limit_bytes)
-      throw std::runtime_error(plan.physical.memory_limit_source + ": slave " + std::to_string(s + 1) + " needs " +
-                               mib_text(needed) + " (its " + std::to_string(share.triangles.size()) + " triangles and " +
-                               std::to_string(share.spheres.size()) +
-                               " spheres, their BVH and photon buffers), more than the limit of " +
-                               mib_text(plan.physical.memory_limit_bytes) + " per rank");
+    check_share_fits(plan, s + 1, share.triangles.size(), share.spheres.size(), share.materials.size(), photons);
     const std::uint64_t size = message.size();
     channel.send(&size, sizeof size, int(s) + 1, kTagPartition);
     channel.send(message.data(), message.size(), int(s) + 1, kTagPartition);

@@ -26,6 +26,11 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
 // A slave's side: its share.
 SlavePartition receive_partition(Channel& channel);
 
+// Refuses (std::runtime_error naming the scenario key) a share of `triangles` and `spheres` that, with
+// its BVH and the photon buffers of `photons` photons, exceeds the plan's memory limit per rank.
+void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t triangles, std::size_t spheres,
+                      std::size_t materials, std::int64_t photons);
+
 // Bytes a slave may need for the hits of `photons` photons of one batch: its round report and at
 // most one hit per bounce of each.
 std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons);

@@ -37,6 +37,11 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                      {"photon_map_directory", p.photon_map_directory},
                      {"gather_map", p.gather_map},
                      {"test_drop_every", p.test_drop_every}};
+    const auto& r = p.replication;
+    j["physical"]["replication"] = {{"replicas", r.replicas},           {"leaves_per_partition", r.leaves_per_partition},
+                                    {"rebalance_every", r.rebalance_every}, {"slow_slave", r.slow_slave},
+                                    {"slow_from_frame", r.slow_from_frame}, {"slowdown", r.slowdown},
+                                    {"stop_slave", r.stop_slave},           {"stop_at_frame", r.stop_at_frame}};
   }
   j["cells"] = nlohmann::json::array();
   for (const auto& c : plan.cells) j["cells"].push_back({{"machines", c.machines}, {"photons", c.photons}});
@@ -78,6 +83,17 @@ RunPlan read_run_plan(const std::string& path) {
     plan.physical.photon_map_directory = p.string("photon_map_directory");
     plan.physical.gather_map = p.boolean_or("gather_map", false);
     plan.physical.test_drop_every = int(p.integer("test_drop_every", 0, 1 << 30));
+    const auto r = p.object("replication");
+    auto& rep = plan.physical.replication;
+    rep.replicas = int(r.integer("replicas", 1, 1 << 20));
+    rep.leaves_per_partition = int(r.integer("leaves_per_partition", 1, 1 << 10));
+    rep.rebalance_every = int(r.integer("rebalance_every", 0, 1 << 20));
+    rep.slow_slave = int(r.integer("slow_slave", 0, 1 << 20));
+    rep.slow_from_frame = int(r.integer("slow_from_frame", 0, 1 << 20));
+    rep.slowdown = r.number("slowdown", 1, 1e6);
+    rep.stop_slave = int(r.integer("stop_slave", 0, 1 << 20));
+    rep.stop_at_frame = int(r.integer("stop_at_frame", 0, 1 << 20));
+    r.finish();
     p.finish();
   }
   for (const auto& c : root.object_list("cells")) {

@@ -11,7 +11,7 @@
 namespace gisim {
 
 // The designs a plan may name as cycle.distribution (sim/designs/, one file each).
-constexpr std::initializer_list<const char*> kDistributions = {"master", "peer_to_peer", "image_space"};
+constexpr std::initializer_list<const char*> kDistributions = {"master", "peer_to_peer", "image_space", "replicated"};
 
 struct CycleParameters {
   std::string traffic = "worst_case";  // "worst_case" (the paper's section 5.1) or "physical" (real photons)
@@ -32,6 +32,18 @@ struct HostCosts {
   double slave_element_s = 0.0;         // per photon or hit packed or unpacked by a slave
 };
 
+// The replicated design's keys (cycle.replication, sim/designs/replicated.cpp). Slaves are 1-based.
+struct ReplicationParameters {
+  int replicas = 2;              // slaves holding each partition; the slave count must be a multiple
+  int leaves_per_partition = 4;  // k-d leaves per partition: the grain the load balancing moves
+  int rebalance_every = 2;       // frames between re-choosing partition boundaries; 0: never
+  int slow_slave = 0;            // straggler: this slave's compute takes `slowdown` times as long ...
+  int slow_from_frame = 0;       // ... from this frame on
+  double slowdown = 1.0;
+  int stop_slave = 0;            // fault: this slave stops at frame `stop_at_frame` (0: none)
+  int stop_at_frame = 0;
+};
+
 // What the physical traffic mode needs beyond the cycle: the scene, the wire format, the devices.
 struct PhysicalParameters {
   std::string scene_file;               // absolute path; loaded by the master only
@@ -47,6 +59,7 @@ struct PhysicalParameters {
   std::string memory_limit_source;      // "file: key" named when the limit is exceeded
   std::string photon_map_directory;     // non-empty: the master writes each cell's last photon map here
   bool gather_map = false;              // peer_to_peer: gather the distributed map at the master every frame
+  ReplicationParameters replication;    // distribution "replicated" only
   int test_drop_every = 0;              // test hook: slaves silently lose every k-th returned photon
 };
 

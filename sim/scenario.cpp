@@ -4,6 +4,7 @@
 #include "kdtree.hpp"
 #include "memory_estimate.hpp"
 #include "paper_table.hpp"
+#include "replication_keys.hpp"
 #include "result_folder.hpp"
 #include "scene_loader.hpp"
 #include "smpi_options.hpp"
@@ -134,6 +135,7 @@ Scenario load_scenario(const std::string& path) {
                               "\" has no master between the slaves");  s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   s.cycle.frames = int(cycle.integer_or("frames", 10, 1, 100000));
   const bool physical = s.cycle.traffic == "physical";
+  std::optional<JsonObjectReader> replication;  // checked against the sweep below
   Scene scene;
   bool scene_read = false;
   if (physical) {
@@ -142,17 +144,20 @@ Scenario load_scenario(const std::string& path) {
     s.physical.wire_format = cycle.choice_or("wire_format", "float", {"float", "compact"});
     s.physical.seed = std::uint32_t(cycle.integer_or("seed", 1, 0, 0xffffffffLL));
     if (cycle.has("gather_map")) {
-      if (s.cycle.distribution != "peer_to_peer")
-        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" (the other designs bring every hit to the master)");
+      if (s.cycle.distribution != "peer_to_peer" && s.cycle.distribution != "replicated")
+        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" or \"replicated\" (the other designs bring every hit to the master)");
       s.physical.gather_map = cycle.boolean_or("gather_map", false);
     }
+    if (cycle.has("replication") && s.cycle.distribution != "replicated")
+      cycle.fail("replication", "only for distribution \"replicated\"");
+    replication = cycle.optional_object("replication");
     if (const auto device = cycle.optional_object("device")) {
       s.physical.master_kernels = device->choice_or("master", "auto", {"cpu", "cuda", "auto"});
       s.physical.slave_kernels = device->choice_or("slave", "auto", {"cpu", "cuda", "auto"});
       device->finish();
     }
   } else {
-    for (const char* key : {"wire_format", "seed", "device", "gather_map"})
+    for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
     if (s.cycle.distribution != "master")
@@ -206,6 +211,8 @@ Scenario load_scenario(const std::string& path) {
                               " photon counts make " + std::to_string(s.machines.size() * s.photons.size()) +
                               " cells; allowed: at most " + std::to_string(kMaxCells));
   sweep.finish();
+  if (s.cycle.distribution == "replicated")
+    s.physical.replication = read_replication_keys(cycle, replication, s.cycle.frames, s.machines);
   if (scene_read) check_partition(scene, s, root);
   check_memory(s, scene, sweep);
 

@@ -20,6 +20,7 @@
 #include "designs.hpp"
 
 #include "leaf_bouncer.hpp"
+#include "peer_exchange.hpp"
 #include "partition_handout.hpp"
 
 #include "kd_walk.hpp"
@@ -39,12 +40,6 @@ enum PeerTag : int {
   kTagHits = 43,     // slave -> master, only when the map is gathered
 };
 
-// What one slave's photons became in a frame, gathered at the master at the frame's end.
-struct SlaveCounts {
-  std::uint64_t escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0, left = 0, handed = 0;
-};
-constexpr int kCountFields = int(sizeof(SlaveCounts) / sizeof(std::uint64_t));
-
 class PeerToPeer final : public Design {
  public:
   PeerToPeer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
@@ -54,23 +49,10 @@ class PeerToPeer final : public Design {
     if (rank_ == 0) {
       master_backend_ = role_backend(plan.physical.master_kernels);
       scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
-      const std::uint64_t sizes[2] = {scene_.partition.nodes.size(), scene_.partition.leaves.size()};
-      for (int s = 1; s <= machines_; ++s) {
-        channel_.send(sizes, sizeof sizes, s, kTagTree);
-        channel_.send(scene_.partition.nodes.data(), sizes[0] * sizeof(KdNode), s, kTagTree);
-        channel_.send(scene_.partition.leaves.data(), sizes[1] * sizeof(KdLeaf), s, kTagTree);
-        channel_.send(&scene_.partition.bounds, sizeof(AABB), s, kTagTree);
-      }
+      send_tree(channel_, scene_.partition, machines_, kTagTree);
     } else {
       bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
-      std::uint64_t sizes[2] = {0, 0};
-      channel_.receive(sizes, sizeof sizes, 0, kTagTree);
-      Partition& tree = scene_.partition;
-      tree.nodes.resize(sizes[0]);
-      tree.leaves.resize(sizes[1]);
-      channel_.receive(tree.nodes.data(), sizes[0] * sizeof(KdNode), 0, kTagTree);
-      channel_.receive(tree.leaves.data(), sizes[1] * sizeof(KdLeaf), 0, kTagTree);
-      channel_.receive(&tree.bounds, sizeof(AABB), 0, kTagTree);
+      receive_tree(channel_, scene_.partition, kTagTree);
     }
   }
 
@@ -140,50 +122,25 @@ class PeerToPeer final : public Design {
     outbox_[int(scene_.partition.leaves[e.leaf].slave) + 1].push_back(p);
   }
 
-  // One round's photons: counts to every rank (alltoall), then the photons themselves.
+  // One round's photons: packed per peer, then exchanged (byte counts first: exchange_round).
   void exchange() {
-    int ranks = 0;
-    MPI_Comm_size(channel_.comm(), &ranks);
-    std::vector<std::uint64_t> send_counts(std::size_t(ranks), 0), receive_counts;
-    for (const auto& [peer, photons] : outbox_) send_counts[std::size_t(peer)] = photons.size();
-    channel_.all_to_all(send_counts, receive_counts);
-    const std::size_t pb = photon_bytes(format_);
-    std::size_t incoming = 0;
-    for (std::uint64_t c : receive_counts) incoming += std::size_t(c);
-    if (receive_bytes_.size() < incoming * pb) receive_bytes_.resize(incoming * pb);
-    std::vector<MPI_Request> receives, sends;
-    std::size_t at = 0;
-    for (int r = 0; r < ranks; ++r) {
-      const std::size_t bytes = std::size_t(receive_counts[std::size_t(r)]) * pb;
-      if (bytes == 0) continue;
-      receives.push_back(channel_.post_receive(receive_bytes_.data() + at, bytes, r, kTagPhotons));
-      at += bytes;
-    }
     meter_.start();
     std::size_t packed = 0;
     send_bytes_.clear();
-    std::vector<std::size_t> offsets;
+    std::vector<PeerMessage> messages;
     for (const auto& [peer, photons] : outbox_) {
-      offsets.push_back(send_bytes_.size());
+      const std::size_t offset = send_bytes_.size();
       pack_photons(photons.data(), photons.size(), format_, send_bytes_, counters_);
+      messages.push_back(PeerMessage{peer, offset, send_bytes_.size() - offset});
       packed += photons.size();
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
-    std::size_t i = 0;
-    for (const auto& [peer, photons] : outbox_) {
-      sends.push_back(channel_.post_send(send_bytes_.data() + offsets[i], photons.size() * pb, peer, kTagPhotons));
-      ++i;
-    }
-    for (std::size_t done = 0; done < receives.size(); ++done) {
-      int index = 0;
-      channel_.wait_any_receive(receives, &index);
-    }
-    channel_.wait_sends(sends);
+    const std::vector<ReceivedPart> parts = exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
     outbox_.clear();
     // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
     inbox_.clear();
-    inbox_bytes_ = at;
-    unpack_photons(receive_bytes_.data(), at, format_, inbox_, counters_);
+    inbox_bytes_ = parts.empty() ? 0 : parts.back().offset + parts.back().bytes;
+    unpack_photons(receive_bytes_.data(), inbox_bytes_, format_, inbox_, counters_);
   }
 
   void bounce_and_route(SlaveCounts& mine) {
@@ -207,45 +164,15 @@ class PeerToPeer final : public Design {
   }
 
   void gather_counts(int rounds, const SlaveCounts& mine, FrameRecord& record) {
-    std::vector<SlaveCounts> all;
-    channel_.gather(&mine, sizeof mine, all);
-    if (rank_ != 0) return;
-    record.rounds = rounds;
-    record.photons_left_partition.assign(std::size_t(machines_), 0);
-    for (std::size_t r = 0; r < all.size(); ++r) {
-      const SlaveCounts& c = all[r];
-      record.budget.escaped += c.escaped;
-      record.budget.absorbed += c.absorbed;
-      record.budget.cut_at_limit += c.cut_at_limit;
-      record.budget.numerical += c.numerical;
-      record.budget.hits_stored += c.hits;
-      if (r > 0) record.photons_left_partition[r - 1] = c.left;
-      record.photons_handed_between_slaves += c.handed;
-    }
+    gather_slave_counts(channel_, machines_, mine, record);
+    if (rank_ == 0) record.rounds = rounds;
   }
 
-  // The distributed map to the master, slave by slave, sized by what each stored.
+  // The distributed map to the master (gather_hits).
   void gather_map(FrameRecord& record) {
-    const std::uint64_t mine = rank_ == 0 ? 0 : hits_.size();
-    std::vector<std::uint64_t> counts;
-    channel_.gather(&mine, sizeof mine, counts);
-    if (rank_ != 0) {
-      send_bytes_.clear();
-      pack_hits(hits_.data(), hits_.size(), format_, send_bytes_, counters_);
-      channel_.send(send_bytes_.data(), send_bytes_.size(), 0, kTagHits);
-      return;
-    }
-    photon_map_.clear();
-    for (int s = 1; s <= machines_; ++s) {
-      const std::size_t bytes = std::size_t(counts[std::size_t(s)]) * hit_bytes(format_);
-      if (receive_bytes_.size() < bytes) receive_bytes_.resize(bytes);
-      const ReceivedMessage m = channel_.receive(receive_bytes_.data(), bytes, s, kTagHits);
-      meter_.start();
-      const std::size_t before = photon_map_.size();
-      unpack_hits(receive_bytes_.data(), m.bytes, format_, photon_map_, counters_);
-      meter_.account(plan_.costs.master_element_s * double(photon_map_.size() - before));
-    }
-    record.hits_returned = photon_map_.size();
+    gather_hits(channel_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
+                receive_bytes_, photon_map_, kTagHits);
+    if (rank_ == 0) record.hits_returned = photon_map_.size();
   }
 
   const RunPlan& plan_;

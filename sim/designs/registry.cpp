@@ -16,6 +16,7 @@ std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int m
   if (name == "master_blocking") return designs::master_blocking(plan, channel, machines, photons);
   if (name == "master_async") return designs::master_async(plan, channel, machines, photons);
   if (name == "peer_to_peer") return designs::peer_to_peer(plan, channel, machines, photons);
+  if (name == "replicated") return designs::replicated(plan, channel, machines, photons);
   if (name == "image_space") return designs::image_space(plan, channel, machines, photons);
   throw std::invalid_argument("no frame-cycle design named \"" + name + "\"");
 }
