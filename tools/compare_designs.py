@@ -3,13 +3,16 @@
 as master_blocking / master_async) on the same scenes, platforms, slave counts and photon counts,
 run with `gisim run` (SMPI, simulated clock), one row per cell.
 
-usage: tools/compare_designs.py [--gisim build-nocuda/sim/gisim] [--grid small] [--out results/designs]
+usage: tools/compare_designs.py [--gisim build-nocuda/sim/gisim] [--grid small|full] [--out results/designs]
+
+Beside the CSV it writes fps_<scene>.svg (frames per simulated second per design and cell).
 
 Columns: design, scene, platform, slaves, photons (the issue's names; scene and platform by file
 stem), sim_ms_per_frame and fps (simulated clock), bytes_per_frame (point-to-point bytes every rank
 sent, mean per frame), max_slave_memory_bytes, the mean per-rank breakdown in simulated ms (master,
 and mean over slaves: compute, send, receive, idle), rounds, status ("ok", or "refused: ..." when
-gisim validate refuses the cell, e.g. image_space under a memory limit smaller than the scene).
+gisim validate or the run refuses the cell, e.g. image_space under a memory limit smaller than the scene;
+"not run: ..." for replicated at a slave count its replicas do not divide).
 The scenarios are generated into a temporary folder this tool creates and removes.
 """
 import argparse
@@ -29,14 +32,34 @@ DESIGNS = {
     "master_async": {"distribution": "master", "variant": "async"},
     "peer_to_peer": {"distribution": "peer_to_peer"},
     "peer_to_peer+gather": {"distribution": "peer_to_peer", "gather_map": True},
+    "replicated": {"distribution": "replicated",
+                   "replication": {"replicas": 2, "leaves_per_partition": 4, "rebalance_every": 1}},
+    "replicated+gather": {"distribution": "replicated", "gather_map": True,
+                          "replication": {"replicas": 2, "leaves_per_partition": 4, "rebalance_every": 1}},
     "image_space": {"distribution": "image_space"},
 }
+REPLICAS = 2  # the replicated rows' cycle.replication.replicas: slave counts it does not divide are not run
 # (scene, slave device, wire format, memory limit MiB or None, platforms, slaves, photons)
 GRIDS = {
     "small": [
         ("cornell_mirror_glass", "gtx680", "float", None, ["vm_alpha_calibrated", "gigabit_beowulf"], [1, 2, 4, 8],
          [1000, 20000]),
         ("big_sphere_room", "h100", "compact", 128, ["gigabit_beowulf"], [8], [20000]),
+    ],
+    # Sparse but covering: every design on the three shipped scenes and the 1M-triangle scene, on the
+    # VM host, Gigabit (the 8-slave Beowulf; the switched Gigabit cluster beyond 8) and 10 GbE, 1-64
+    # slaves, 1,000-100,000 photons; the goal cells (Gigabit, 20,000 photons) all there.
+    "full": [
+        ("cornell_mirror_glass", "gtx680", "float", None, ["vm_alpha_calibrated"], [1, 2, 8], [1000, 20000]),
+        ("cornell_mirror_glass", "gtx680", "float", None, ["gigabit_beowulf"], [1, 2, 4, 8], [1000, 20000, 100000]),
+        ("cornell_mirror_glass", "gtx680", "float", None, ["gigabit_cluster", "ten_gbe_cluster"], [8, 64],
+         [20000, 100000]),
+        ("cornell_box", "gtx680", "float", None, ["gigabit_beowulf"], [8], [20000]),
+        ("cornell_box", "gtx680", "float", None, ["ten_gbe_cluster"], [64], [20000]),
+        ("specular_spheres_room", "gtx680", "float", None, ["gigabit_beowulf"], [8], [20000]),
+        ("specular_spheres_room", "gtx680", "float", None, ["ten_gbe_cluster"], [64], [20000]),
+        ("big_sphere_room", "h100", "compact", 128, ["gigabit_beowulf"], [8], [20000]),
+        ("big_sphere_room", "h100", "compact", 128, ["gigabit_cluster", "ten_gbe_cluster"], [64], [20000, 100000]),
     ],
 }
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
@@ -61,6 +84,12 @@ def scenario(name, design, scene, device, wire, limit, platform, slaves, photons
     return s
 
 
+def status_rows(design, scene, platform, slaves, photons, status):
+    """Rows for cells that did not run, with why."""
+    return [dict({k: "" for k in COLUMNS}, design=design, scene=scene, platform=platform, slaves=m, photons=n,
+                 status=status) for m in slaves for n in photons]
+
+
 def rows_of(result, design, scene, platform):
     frames = [json.loads(l) for l in open(os.path.join(result, "frames.jsonl"))]
     cells = list(csv.DictReader(open(os.path.join(result, "cells.csv"))))
@@ -83,6 +112,54 @@ def rows_of(result, design, scene, platform):
     return out
 
 
+def svg_bars(title, groups, series, values, unit):
+    """A grouped bar chart as SVG text: one group per entry of `groups`, one bar per series (log scale)."""
+    import math
+    width, height, left, bottom, top = 900, 420, 70, 90, 40
+    colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#98df8a", "#9467bd", "#c5b0d5", "#d62728"]
+    present = [v for v in values.values() if v and v > 0]
+    lo = 10 ** math.floor(math.log10(min(present))) if present else 1
+    hi = 10 ** math.ceil(math.log10(max(present))) if present else 10
+    y = lambda v: top + (height - top - bottom) * (1 - (math.log10(v) - math.log10(lo)) / (math.log10(hi) - math.log10(lo)))
+    out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (width, height),
+           '<text x="%d" y="20" font-size="14">%s</text>' % (left, title)]
+    d = lo
+    while d <= hi * 1.0001:
+        out.append('<line x1="%d" x2="%d" y1="%.1f" y2="%.1f" stroke="#ddd"/><text x="%d" y="%.1f" text-anchor="end">%g</text>'
+                   % (left, width - 10, y(d), y(d), left - 4, y(d) + 4, d))
+        d *= 10
+    out.append('<text x="14" y="%d" transform="rotate(-90 14 %d)">%s</text>' % (height // 2, height // 2, unit))
+    gw = (width - left - 10) / max(1, len(groups))
+    bw = gw * 0.8 / max(1, len(series))
+    for gi, g in enumerate(groups):
+        x0 = left + gi * gw + gw * 0.1
+        for si, sname in enumerate(series):
+            v = values.get((g, sname))
+            if v and v > 0:
+                out.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"><title>%s %s: %.4g</title></rect>'
+                           % (x0 + si * bw, y(v), bw, height - bottom - y(v), colours[si % len(colours)], g, sname, v))
+        out.append('<text x="%.1f" y="%d" text-anchor="middle">%s</text>' % (x0 + gw * 0.4, height - bottom + 14, g))
+    for si, sname in enumerate(series):
+        out.append('<rect x="%d" y="%d" width="10" height="10" fill="%s"/><text x="%d" y="%d">%s</text>'
+                   % (left + si * 120, height - 40, colours[si % len(colours)], left + si * 120 + 14, height - 31, sname))
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def write_plots(rows, out):
+    """fps_<scene>.svg: frames per simulated second per design, one group per (platform, slaves, photons) cell."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    for scene in sorted({r["scene"] for r in ok}):
+        mine = [r for r in ok if r["scene"] == scene]
+        cells = sorted({(r["platform"], int(r["slaves"]), int(r["photons"])) for r in mine})
+        groups = ["%s %ds %dk" % (p.replace("_calibrated", ""), m, n // 1000) for p, m, n in cells]
+        label = dict(zip(cells, groups))
+        values = {(label[(r["platform"], int(r["slaves"]), int(r["photons"]))], r["design"]): float(r["fps"]) for r in mine}
+        svg = svg_bars("%s: frames per simulated second (log scale)" % scene, groups, list(DESIGNS), values, "FPS (simulated)")
+        with open(os.path.join(out, "fps_%s.svg" % scene), "w") as f:
+            f.write(svg)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--gisim", default=os.path.join(ROOT, "build-nocuda/sim/gisim"))
@@ -92,10 +169,18 @@ def main():
     work = tempfile.mkdtemp(prefix="gisim_designs_")
     rows = []
     try:
-        for scene, device, wire, limit, platforms, slaves, photons in GRIDS[args.grid]:
+        for scene, device, wire, limit, platforms, all_slaves, photons in GRIDS[args.grid]:
             for platform in platforms:
                 for design in DESIGNS:
-                    name = "designs_%s_%s_%s" % (design.replace("+", "_"), scene, platform)
+                    slaves = all_slaves
+                    if DESIGNS[design]["distribution"] == "replicated":
+                        slaves = [m for m in all_slaves if m % REPLICAS == 0]
+                        for m in sorted(set(all_slaves) - set(slaves)):
+                            rows.extend(status_rows(design, scene, platform, [m], photons,
+                                                    "not run: %d slave(s) cannot hold %d replicas" % (m, REPLICAS)))
+                    if not slaves:
+                        continue
+                    name = ("d_%s_%s_%s" % (design.replace("+", "_"), scene, platform))[:64]  # scenario names: at most 64
                     path = os.path.join(work, name + ".json")
                     output = os.path.join(work, name)
                     with open(path, "w") as f:
@@ -104,13 +189,18 @@ def main():
                     if check.returncode != 0:
                         reason = (check.stderr or check.stdout).strip().splitlines()[-1]
                         print("refused:", design, scene, platform, "-", reason, file=sys.stderr)
-                        for m in slaves:
-                            for n in photons:
-                                rows.append(dict({k: "" for k in COLUMNS}, design=design, scene=scene, platform=platform,
-                                                 slaves=m, photons=n, status="refused: " + reason.replace(path, name + ".json")))
+                        rows.extend(status_rows(design, scene, platform, slaves, photons,
+                                                "refused: " + reason.replace(path, name + ".json")))
                         continue
                     print("running", design, scene, platform, file=sys.stderr, flush=True)
-                    subprocess.run([args.gisim, "run", path], check=True, capture_output=True, text=True)
+                    ran = subprocess.run([args.gisim, "run", path], capture_output=True, text=True)
+                    if ran.returncode != 0:  # refused by the run itself (e.g. a partition over the memory limit)
+                        lines = [l for l in (ran.stderr + ran.stdout).splitlines() if "gisim_cycle (rank" in l]
+                        reason = (lines[0].split("): ", 1)[-1] if lines else "exit status %d" % ran.returncode)
+                        print("refused by run:", design, scene, platform, "-", reason, file=sys.stderr)
+                        rows.extend(status_rows(design, scene, platform, slaves, photons,
+                                                "refused: " + reason.replace(path, name + ".json")))
+                        continue
                     rows.extend(rows_of(output, design, scene, platform))
     finally:
         shutil.rmtree(work)
@@ -120,6 +210,7 @@ def main():
         w.writeheader()
         w.writerows(rows)
     print("wrote", os.path.join(args.out, "designs.csv"), len(rows), "rows", file=sys.stderr)
+    write_plots(rows, args.out)
 
 
 if __name__ == "__main__":

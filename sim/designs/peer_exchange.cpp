@@ -2,6 +2,16 @@
 
 namespace gisim::designs {
 
+double emit_frame(const RunPlan& plan, kernels::Backend backend, const LightTable& lights, int frame,
+                  std::int64_t count, kernels::PhotonStreams& streams, std::vector<Photon>& photons,
+                  WorkCounters& counters) {
+  kernels::emit_photons(backend, lights, plan.physical.seed, std::uint32_t(frame), 0, std::uint32_t(count), streams,
+                        counters);
+  photons = streams.to_photons();
+  const auto& dev = plan.physical.master_device;
+  return dev.launch(photons.size(), dev.emit_photons_per_s);
+}
+
 void send_tree(Channel& channel, const Partition& tree, int machines, int tag) {
   const std::uint64_t sizes[2] = {tree.nodes.size(), tree.leaves.size()};
   for (int s = 1; s <= machines; ++s) {

@@ -6,6 +6,10 @@
 #include "channel.hpp"
 #include "compute_meter.hpp"
 #include "frame_record.hpp"
+#include "leaf_bouncer.hpp"
+#include "run_plan.hpp"
+
+#include "emission.hpp"
 
 #include "kdtree.hpp"
 
@@ -43,7 +47,30 @@ std::vector<ReceivedPart> exchange_round(Channel& channel, const std::vector<std
 // What one slave's photons became in a frame, gathered at the master at the frame's end.
 struct SlaveCounts {
   std::uint64_t escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0, left = 0, handed = 0;
+  // Adds what one bounced batch became; its stored hits are appended to `hits_kept`.
+  void take(const BounceBatch& batch, std::vector<Hit>& hits_kept) {
+    hits_kept.insert(hits_kept.end(), batch.hits.begin(), batch.hits.begin() + std::ptrdiff_t(batch.stored));
+    absorbed += batch.report.absorbed;
+    cut_at_limit += batch.report.cut_at_limit;
+    numerical += batch.report.numerical;
+    hits += batch.stored;
+    left += batch.left.size();
+  }
 };
+
+// The master's photons of frame `frame` (the kernels' dispatcher on `backend`) into `photons`;
+// returns the modelled seconds of the emission.
+double emit_frame(const RunPlan& plan, kernels::Backend backend, const LightTable& lights, int frame,
+                  std::int64_t count, kernels::PhotonStreams& streams, std::vector<Photon>& photons,
+                  WorkCounters& counters);
+
+// The leaf a photon's ray enters: the first along it for a fresh photon, else the next one after
+// its t_min; kNoLeaf when it leaves the scene.
+inline LeafEntry entered_leaf(const Partition& tree, const Photon& p, bool fresh, WorkCounters& counters) {
+  const KdTreeView view = tree.view();
+  const Ray ray{p.origin, p.direction};
+  return fresh ? first_leaf(view, ray, &counters) : next_leaf(view, ray, p.t_min, &counters);
+}
 
 // Gathers every rank's counts at the master and adds them to its record's budget, per-slave
 // photons that left a leaf and photons handed between slaves. Collective.

@@ -99,22 +99,17 @@ class PeerToPeer final : public Design {
   void emit_and_bin(int frame, FrameRecord& record, SlaveCounts& mine) {
     const auto& dev = plan_.physical.master_device;
     meter_.start();
-    kernels::emit_photons(master_backend_, scene_.lights, plan_.physical.seed, std::uint32_t(frame), 0,
-                          std::uint32_t(photons_), streams_, counters_);
-    emitted_ = streams_.to_photons();
+    const double emit_s = emit_frame(plan_, master_backend_, scene_.lights, frame, photons_, streams_, emitted_, counters_);
     record.budget.emitted = emitted_.size();
     const std::uint64_t nodes_before = counters_.kd_nodes_visited;
     for (const Photon& p : emitted_) route(p, true, mine);
-    meter_.account(dev.launch(emitted_.size(), dev.emit_photons_per_s) +
-                   dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
+    meter_.account(emit_s + dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
     record.photons_sent = emitted_.size() - mine.escaped;
   }
 
   // Into the outbox of the slave owning the next leaf along the photon's ray, or escaped.
   void route(const Photon& p, bool fresh, SlaveCounts& mine) {
-    const KdTreeView tree = scene_.partition.view();
-    const Ray ray{p.origin, p.direction};
-    const LeafEntry e = fresh ? first_leaf(tree, ray, &counters_) : next_leaf(tree, ray, p.t_min, &counters_);
+    const LeafEntry e = entered_leaf(scene_.partition, p, fresh, counters_);
     if (e.leaf == kNoLeaf) {
       mine.escaped += 1;
       return;
@@ -147,12 +142,7 @@ class PeerToPeer final : public Design {
     const auto& dev = plan_.physical.slave_device;
     meter_.start();
     bouncer_->bounce(inbox_, batch_, counters_);
-    hits_.insert(hits_.end(), batch_.hits.begin(), batch_.hits.begin() + std::ptrdiff_t(batch_.stored));
-    mine.absorbed += batch_.report.absorbed;
-    mine.cut_at_limit += batch_.report.cut_at_limit;
-    mine.numerical += batch_.report.numerical;
-    mine.hits += batch_.stored;
-    mine.left += batch_.left.size();
+    mine.take(batch_, hits_);
     const std::uint64_t nodes_before = counters_.kd_nodes_visited;
     const std::uint64_t escaped_before = mine.escaped;
     for (const Photon& p : batch_.left) route(p, false, mine);

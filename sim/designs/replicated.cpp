@@ -236,9 +236,7 @@ class Replicated final : public Design {
   // Into the parcel of the slave that takes the leaf the ray enters next, or kept (own partition),
   // or escaped.
   void route(const Photon& p, bool fresh, SlaveCounts& mine, Parcel* keep) {
-    const KdTreeView tree = tree_.view();
-    const Ray ray{p.origin, p.direction};
-    const LeafEntry e = fresh ? first_leaf(tree, ray, &counters_) : next_leaf(tree, ray, p.t_min, &counters_);
+    const LeafEntry e = entered_leaf(tree_, p, fresh, counters_);
     if (e.leaf == kNoLeaf) {
       mine.escaped += 1;
       return;
@@ -255,14 +253,11 @@ class Replicated final : public Design {
   void emit_and_bin(int frame, FrameRecord& record, SlaveCounts& mine) {
     const auto& dev = plan_.physical.master_device;
     meter_.start();
-    kernels::emit_photons(master_backend_, lights_, plan_.physical.seed, std::uint32_t(frame), 0,
-                          std::uint32_t(photons_), streams_, counters_);
-    emitted_ = streams_.to_photons();
+    const double emit_s = emit_frame(plan_, master_backend_, lights_, frame, photons_, streams_, emitted_, counters_);
     record.budget.emitted = emitted_.size();
     const std::uint64_t nodes_before = counters_.kd_nodes_visited;
     for (const Photon& p : emitted_) route(p, true, mine, nullptr);
-    meter_.account(dev.launch(emitted_.size(), dev.emit_photons_per_s) +
-                   dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
+    meter_.account(emit_s + dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
     record.photons_sent = emitted_.size() - mine.escaped;
   }
 
@@ -322,12 +317,7 @@ class Replicated final : public Design {
           throw std::logic_error("replicated: slave " + std::to_string(rank_) + " got a photon for leaf " +
                                  std::to_string(leaf) + " it does not hold");
         held->second->bounce(photons, batch_, counters_);
-        hits_.insert(hits_.end(), batch_.hits.begin(), batch_.hits.begin() + std::ptrdiff_t(batch_.stored));
-        mine.absorbed += batch_.report.absorbed;
-        mine.cut_at_limit += batch_.report.cut_at_limit;
-        mine.numerical += batch_.report.numerical;
-        mine.hits += batch_.stored;
-        mine.left += batch_.left.size();
+        mine.take(batch_, hits_);
         leaf_work_[leaf] += batch_.bvh_nodes;
         const std::size_t kept_before = kept.photons.size();
         for (const Photon& p : batch_.left) route(p, false, mine, &kept);

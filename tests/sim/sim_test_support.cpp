@@ -1,5 +1,8 @@
 #include "sim_test_support.hpp"
 
+#include "photon_map_file.hpp"
+
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -7,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <tuple>
 
 namespace gisim::test {
 
@@ -80,6 +84,14 @@ Scenario physical_scenario(const std::string& name, const std::string& scene, co
                        R"("}, "cycle": {"traffic": "physical", "bounce_limit": 4, "frames": 2)" + extra_cycle +
                        R"(}, "sweep": {"machines": [1], "photons": [1000]}})");
   return load_scenario(file);
+}
+
+std::vector<Hit> sorted_photon_map(const std::string& file) {
+  std::vector<Hit> hits = read_photon_map(file);
+  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return std::tie(a.photon_id, a.bounce) < std::tie(b.photon_id, b.bounce);
+  });
+  return hits;
 }
 
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b) {

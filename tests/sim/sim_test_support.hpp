@@ -38,6 +38,10 @@ std::string worst_case_scenario(const std::string& name, const std::string& plat
 Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle = "",
                            const std::string& platform = "platforms/vm_alpha_calibrated.json");
 
+// The photon map in `file` in a canonical order (by photon id, then bounce): designs merge their
+// slaves' hits in different orders.
+std::vector<Hit> sorted_photon_map(const std::string& file);
+
 // Same hits, field by field and bit for bit, in the same order.
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b);
 

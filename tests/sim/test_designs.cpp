@@ -16,15 +16,6 @@ using namespace gisim;
 
 namespace {
 
-// The photon map in a canonical order: designs merge their slaves' hits in different orders.
-std::vector<Hit> sorted_map(const std::string& file) {
-  std::vector<Hit> hits = read_photon_map(file);
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
-    return std::tie(a.photon_id, a.bounce) < std::tie(b.photon_id, b.bounce);
-  });
-  return hits;
-}
-
 struct DesignRun {
   std::vector<FrameRecord> frames;
   std::string maps;  // folder of cellN.hits
@@ -47,14 +38,14 @@ DesignRun run_design(const std::string& name, const std::string& scene, const st
 TEST_CASE("image_space and peer_to_peer give the photon map of one master slave hit for hit, with no photon lost") {
   for (const char* scene : {"scenes/cornell_mirror_glass.json", "scenes/specular_spheres_room.json"}) {
     const DesignRun reference = run_design("designs_ref", scene, "master", {{1, 3000}});
-    const auto expected = sorted_map(reference.maps + "/cell0.hits");
+    const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
     REQUIRE(expected.size() > 1000);
     for (const char* design : {"image_space", "peer_to_peer"}) {
       INFO(scene << ", design " << design);
       const DesignRun run = run_design(std::string("designs_") + design, scene, design, {{1, 3000}, {3, 3000}, {8, 3000}});
       for (int cell = 0; cell < 3; ++cell) {
         INFO("cell " << cell);
-        CHECK(test::same_hits(expected, sorted_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
+        CHECK(test::same_hits(expected, test::sorted_photon_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
       }
       REQUIRE(run.frames.size() == 6);
       for (const auto& f : run.frames) {

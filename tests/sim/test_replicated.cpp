@@ -16,13 +16,6 @@ using namespace gisim;
 
 namespace {
 
-std::vector<Hit> sorted_map(const std::string& file) {
-  std::vector<Hit> hits = read_photon_map(file);
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
-    return std::tie(a.photon_id, a.bounce) < std::tie(b.photon_id, b.bounce);
-  });
-  return hits;
-}
 
 const char* const kScene = "scenes/cornell_mirror_glass.json";
 
@@ -72,12 +65,12 @@ void check_every_frame_accounts(const Run& r, const Run& reference, std::uint64_
 
 TEST_CASE("replicated gives one master slave's photon map hit for hit while its partition boundaries move") {
   const Run reference = run("replicated_ref", "master", {{1, 3000}}, 3);
-  const auto expected = sorted_map(reference.maps + "/cell0.hits");
+  const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
   REQUIRE(expected.size() > 1000);
   const Run r = run("replicated_maps", "replicated", {{2, 3000}, {4, 3000}, {8, 3000}}, 3, replicas(2, 1));
   for (int cell = 0; cell < 3; ++cell) {
     INFO("cell " << cell);
-    CHECK(test::same_hits(expected, sorted_map(r.maps + "/cell" + std::to_string(cell) + ".hits")));
+    CHECK(test::same_hits(expected, test::sorted_photon_map(r.maps + "/cell" + std::to_string(cell) + ".hits")));
   }
   REQUIRE(r.frames.size() == 9);
   check_every_frame_accounts(r, reference, 3000);
@@ -97,7 +90,7 @@ TEST_CASE("replicated gives one master slave's photon map hit for hit while its 
 
 TEST_CASE("a straggling replicated slave is given fewer photons, and the photons of a stopped one are lost by none") {
   const Run reference = run("replicated_fault_ref", "master", {{1, 3000}}, 2);
-  const auto expected = sorted_map(reference.maps + "/cell0.hits");
+  const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
   SECTION("straggler") {
     ReplicationParameters p = replicas(2, 1);
     p.slow_slave = 1;  // partition 0's replicas are slaves 1 and 3 (2 partitions at 4 slaves)
@@ -105,7 +98,7 @@ TEST_CASE("a straggling replicated slave is given fewer photons, and the photons
     p.slowdown = 8;
     const Run r = run("replicated_straggler", "replicated", {{4, 3000}}, 2, p);
     check_every_frame_accounts(r, reference, 3000);
-    CHECK(test::same_hits(expected, sorted_map(r.maps + "/cell0.hits")));
+    CHECK(test::same_hits(expected, test::sorted_photon_map(r.maps + "/cell0.hits")));
     // Frame 0 spreads evenly (nothing measured yet); frame 1 by measured throughput.
     const auto& even = r.frames[0].photons_left_partition;
     const auto& weighted = r.frames[1].photons_left_partition;
@@ -119,7 +112,7 @@ TEST_CASE("a straggling replicated slave is given fewer photons, and the photons
     p.stop_at_frame = 1;
     const Run r = run("replicated_stop", "replicated", {{4, 3000}}, 2, p);
     check_every_frame_accounts(r, reference, 3000);
-    CHECK(test::same_hits(expected, sorted_map(r.maps + "/cell0.hits")));  // the stop frame's map
+    CHECK(test::same_hits(expected, test::sorted_photon_map(r.maps + "/cell0.hits")));  // the stop frame's map
     CHECK(r.frames[0].photons_resent == 0);
     CHECK(r.frames[1].photons_resent > 0);
     CHECK(r.frames[1].rank_bytes_sent[2] == 0);  // it never answered
@@ -132,7 +125,7 @@ TEST_CASE("replicated under MPICH gives the same photon map as under SMPI") {
   const Run mpich = run("mpich_replicated", "replicated", {{4, 2000}}, 2, replicas(2, 1), Backend::Mpich);
   CHECK(mpich.frames.front().clock == "wall");
   CHECK(mpich.frames.back().budget.terminated() == 2000);
-  CHECK(test::same_hits(sorted_map(smpi.maps + "/cell0.hits"), sorted_map(mpich.maps + "/cell0.hits")));
+  CHECK(test::same_hits(test::sorted_photon_map(smpi.maps + "/cell0.hits"), test::sorted_photon_map(mpich.maps + "/cell0.hits")));
 }
 
 TEST_CASE("bad replication keys fail naming the key and what is allowed") {
