@@ -115,7 +115,8 @@ def rows_of(result, design, scene, platform):
 def svg_bars(title, groups, series, values, unit):
     """A grouped bar chart as SVG text: one group per entry of `groups`, one bar per series (log scale)."""
     import math
-    width, height, left, bottom, top = 900, 420, 70, 90, 40
+    height, left, bottom, top = 470, 70, 130, 40
+    width = max(900, left + 10 + 24 * len(series) * len(groups) // 2)
     colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#98df8a", "#9467bd", "#c5b0d5", "#d62728"]
     present = [v for v in values.values() if v and v > 0]
     lo = 10 ** math.floor(math.log10(min(present))) if present else 1
@@ -138,10 +139,11 @@ def svg_bars(title, groups, series, values, unit):
             if v and v > 0:
                 out.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"><title>%s %s: %.4g</title></rect>'
                            % (x0 + si * bw, y(v), bw, height - bottom - y(v), colours[si % len(colours)], g, sname, v))
-        out.append('<text x="%.1f" y="%d" text-anchor="middle">%s</text>' % (x0 + gw * 0.4, height - bottom + 14, g))
+        out.append('<text x="%.1f" y="%d" text-anchor="end" transform="rotate(-35 %.1f %d)">%s</text>'
+                   % (x0 + gw * 0.4, height - bottom + 14, x0 + gw * 0.4, height - bottom + 14, g))
     for si, sname in enumerate(series):
         out.append('<rect x="%d" y="%d" width="10" height="10" fill="%s"/><text x="%d" y="%d">%s</text>'
-                   % (left + si * 120, height - 40, colours[si % len(colours)], left + si * 120 + 14, height - 31, sname))
+                   % (left + si * 120, height - 22, colours[si % len(colours)], left + si * 120 + 14, height - 13, sname))
     out.append("</svg>")
     return "\n".join(out) + "\n"
 
