@@ -17,6 +17,12 @@ constexpr int kTagPartition = 15;
 
 }  // namespace
 
+void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t triangles, std::size_t spheres,
+                      std::size_t materials, std::int64_t photons) {
+  const std::string over = share_over_memory_limit(plan, int(slave), triangles, spheres, materials, photons);
+  if (!over.empty()) throw std::runtime_error(plan.physical.memory_limit_source + ": " + over);
+}
+
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out;
   out.scene = load_scene(plan.physical.scene_file);
@@ -34,11 +40,9 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
     share.spheres = slave.scene.spheres;
     share.materials = materials;
     const std::vector<std::uint8_t> message = encode_partition(share);
-    // Checked against what the slave will hold: its share and its BVH, and its photon buffers
-    // (validate checks the same, so a validated scenario never gets here).
-    const std::string over = share_over_memory_limit(plan, int(s) + 1, share.triangles.size(), share.spheres.size(),
-                                                     share.materials.size(), photons);
-    if (!over.empty()) throw std::runtime_error(plan.physical.memory_limit_source + ": " + over);
+    // Checked against what the slave will hold (validate checks the same, so a validated scenario
+    // never gets here).
+    check_share_fits(plan, s + 1, share.triangles.size(), share.spheres.size(), share.materials.size(), photons);
     const std::uint64_t size = message.size();
     channel.send(&size, sizeof size, int(s) + 1, kTagPartition);
     channel.send(message.data(), message.size(), int(s) + 1, kTagPartition);

@@ -5,6 +5,7 @@
 #include "kdtree.hpp"
 #include "memory_estimate.hpp"
 #include "paper_table.hpp"
+#include "replication_keys.hpp"
 #include "result_folder.hpp"
 #include "scenario_keys.hpp"
 #include "scene_loader.hpp"
@@ -194,6 +195,7 @@ Scenario load_scenario(const std::string& path) {
   s.cycle.bounce_limit = int(read_integer_key(cycle, "cycle.bounce_limit"));
   s.cycle.frames = int(read_integer_key(cycle, "cycle.frames"));
   const bool physical = s.cycle.traffic == "physical";
+  std::optional<JsonObjectReader> replication;  // checked against the sweep below
   Scene scene;
   bool scene_read = false;
   if (physical) {
@@ -202,17 +204,20 @@ Scenario load_scenario(const std::string& path) {
     s.physical.wire_format = read_choice_key(cycle, "cycle.wire_format");
     s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
     if (cycle.has("gather_map")) {
-      if (s.cycle.distribution != "peer_to_peer")
-        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" (the other designs bring every hit to the master)");
+      if (s.cycle.distribution != "peer_to_peer" && s.cycle.distribution != "replicated")
+        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" or \"replicated\" (the other designs bring every hit to the master)");
       s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
     }
+    if (cycle.has("replication") && s.cycle.distribution != "replicated")
+      cycle.fail("replication", "only for distribution \"replicated\"");
+    replication = cycle.optional_object("replication");
     if (const auto device = cycle.optional_object("device")) {
       s.physical.master_kernels = read_choice_key(*device, "cycle.device.master");
       s.physical.slave_kernels = read_choice_key(*device, "cycle.device.slave");
       device->finish();
     }
   } else {
-    for (const char* key : {"wire_format", "seed", "device", "gather_map"})
+    for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
     if (s.cycle.distribution != "master")
@@ -266,6 +271,8 @@ Scenario load_scenario(const std::string& path) {
                               " photon counts make " + std::to_string(s.machines.size() * s.photons.size()) +
                               " cells; allowed: at most " + std::to_string(kMaxCells));
   sweep.finish();
+  if (s.cycle.distribution == "replicated")
+    s.physical.replication = read_replication_keys(cycle, replication, s.cycle.frames, s.machines);
   if (scene_read) check_partition(scene, s, root);
   check_memory(s, scene, sweep);  // the lower bound first: it needs no partition
   check_message_sizes(s, sweep);

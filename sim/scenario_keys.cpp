@@ -72,7 +72,10 @@ std::vector<ScenarioKey> make_table() {
                "paper's (with `cycle.variant`); `peer_to_peer` slaves hand leaving photons straight to the next leaf's "
                "slave, hits stay where they fall (gathered only for a photon map), termination by one allreduce per "
                "round; `image_space` every slave holds the whole scene and traces N/S photons of its own, maps merged "
-               "at the master (refused when `memory_limit_per_rank_MiB` is smaller than the scene)"),
+               "at the master (refused when `memory_limit_per_rank_MiB` is smaller than the scene); `replicated` as "
+               "`peer_to_peer`, but each partition (a run of k-d leaves) is held by `cycle.replication.replicas` slaves, "
+               "photons spread over a partition's replicas by their measured speed, boundaries re-chosen from measured "
+               "per-leaf cost, a straggler or a stopped slave survived (`sim/designs/replicated.cpp`)"),
       K("cycle.device.master", T::Choice)
           .one_of({"cpu", "cuda", "auto"})
           .by_default("\"auto\"")
@@ -87,9 +90,54 @@ std::vector<ScenarioKey> make_table() {
           .doc("where each slave's kernels run, as `cycle.device.master`"),
       K("cycle.gather_map", T::Boolean)
           .by_default("false")
-          .only("physical `peer_to_peer` only")
+          .only("physical `peer_to_peer`, `replicated` only")
           .doc("gather the distributed photon map at the master every frame (its bytes and time count in the frame); "
                "the other designs always bring every hit to the master"),
+      K("cycle.replication.replicas", T::Integer)
+          .range(1, 64)
+          .by_default("2")
+          .only("`replicated` only; a divisor of every `sweep.machines` entry")
+          .doc("slaves holding each partition: slaves / replicas partitions; slave s belongs to partition (s-1) mod "
+               "partitions"),
+      K("cycle.replication.leaves_per_partition", T::Integer)
+          .range(1, 64)
+          .by_default("4")
+          .only("`replicated` only")
+          .doc("k-d leaves per partition: the grain the load balancing moves between partitions"),
+      K("cycle.replication.rebalance_every", T::Integer)
+          .range(0, 100000)
+          .by_default("2")
+          .only("`replicated` only")
+          .doc("every this many frames the partition boundaries are re-chosen from the last frame's measured per-leaf "
+               "cost (BVH nodes visited) against each partition's live replicas' measured speed; leaves that change "
+               "hands are re-sent by the master, their bytes charged in that frame (`partition_bytes_moved` in "
+               "frames.jsonl); 0: never"),
+      K("cycle.replication.straggler.slave", T::Integer)
+          .range(1, kMaxSlaves)
+          .optional("no straggler")
+          .only("`replicated` only; at most the fewest `sweep.machines`")
+          .doc("a slave whose modelled compute takes `slowdown` times as long from `from_frame` on (simulated clock "
+               "only); its replicas get more photons from the next frame on"),
+      K("cycle.replication.straggler.from_frame", T::Integer)
+          .range(0, 99999)
+          .by_default("0")
+          .only("below `cycle.frames`")
+          .doc("the first frame the straggler is slow in"),
+      K("cycle.replication.straggler.slowdown", T::Number)
+          .range(1, 1e6)
+          .only("with `straggler.slave`")
+          .doc("how many times longer the straggler's modelled compute takes"),
+      K("cycle.replication.stop.slave", T::Integer)
+          .range(1, kMaxSlaves)
+          .optional("no slave stops")
+          .only("`replicated` only, with `replicas` >= 2; at most the fewest `sweep.machines`")
+          .doc("a slave that stops at `at_frame`: it takes its first photons and never answers; every sender re-sends "
+               "them to its replicas (`photons_resent` in frames.jsonl), no photon lost. Detection is modelled as free "
+               "(its flag arrives with the next round's allreduce)"),
+      K("cycle.replication.stop.at_frame", T::Integer)
+          .range(0, 99999)
+          .only("with `stop.slave`; below `cycle.frames`")
+          .doc("the frame the slave stops in"),
       K("cycle.bounce_limit", T::Integer).range(1, 64).doc("bounce depth D; D+1 rounds per frame"),
       K("cycle.frames", T::Integer).range(1, 100000).by_default("10").doc("frames per cell (the paper ran 10)"),
       K("cycle.photon_bytes", T::Integer)

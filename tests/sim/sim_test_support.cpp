@@ -1,5 +1,8 @@
 #include "sim_test_support.hpp"
 
+#include "photon_map_file.hpp"
+
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -7,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <tuple>
 
 namespace gisim::test {
 
@@ -91,6 +95,14 @@ std::string write_sphere_mesh_scene(const std::string& dir, int rings, int segme
   "lights": [{"type": "point", "position": [0, 3, 0], "power": [1, 1, 1]}],
   "camera": {"position": [0, 0, -5], "look_at": [0, 0, 0], "vertical_fov_deg": 40}})");
   return file;
+}
+
+std::vector<Hit> sorted_photon_map(const std::string& file) {
+  std::vector<Hit> hits = read_photon_map(file);
+  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return std::tie(a.photon_id, a.bounce) < std::tie(b.photon_id, b.bounce);
+  });
+  return hits;
 }
 
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b) {

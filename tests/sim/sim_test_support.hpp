@@ -42,6 +42,10 @@ Scenario physical_scenario(const std::string& name, const std::string& scene, co
 // point light; its path. A scene big enough to outgrow a small memory limit, quick to load.
 std::string write_sphere_mesh_scene(const std::string& dir, int rings, int segments);
 
+// The photon map in `file` in a canonical order (by photon id, then bounce): designs merge their
+// slaves' hits in different orders.
+std::vector<Hit> sorted_photon_map(const std::string& file);
+
 // Same hits, field by field and bit for bit, in the same order.
 bool same_hits(const std::vector<Hit>& a, const std::vector<Hit>& b);
 
