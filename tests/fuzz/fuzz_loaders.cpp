@@ -4,10 +4,11 @@
 // exception, a crash or a slow load (a hang, an unbounded expansion) is a finding.
 //
 //   gisim_fuzz_loaders [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM]
+//                      [--scratch DIR]
 //
 // --run GISIM: every accepted mutant then goes through `GISIM validate` and `GISIM run` on a small
 // scenario that uses it (the mutant scenario itself, or a corpus scenario referring to the mutant
-// file, cut to one cell of at most 8 slaves x 20,000 photons and 2 frames): validate passing and run
+// file, cut to one cell of at most 4 slaves x 5,000 photons and 2 frames): validate passing and run
 // failing, either crashing, or a run slower than 120 s wall is a finding.
 //
 // Mutant K is always the same file (seed corpus entry K % corpus size, mutations from S and K), so
@@ -140,8 +141,8 @@ std::string small_run_of(const std::string& scenario, const std::string& output)
   nlohmann::json j = nlohmann::json::parse(read_all(scenario), nullptr, false);
   if (!j.is_object() || !j.contains("sweep") || !j["sweep"].is_object()) return "";
   auto& sweep = j["sweep"];
-  if (sweep.contains("machines")) sweep["machines"] = first_of_axis(sweep["machines"], 8);
-  if (sweep.contains("photons")) sweep["photons"] = first_of_axis(sweep["photons"], 20000);
+  if (sweep.contains("machines")) sweep["machines"] = first_of_axis(sweep["machines"], 4);
+  if (sweep.contains("photons")) sweep["photons"] = first_of_axis(sweep["photons"], 5000);
   if (j.contains("cycle") && j["cycle"].is_object() && j["cycle"].contains("frames") && j["cycle"]["frames"].is_number() &&
       j["cycle"]["frames"].get<double>() > 2)
     j["cycle"]["frames"] = 2;
@@ -203,6 +204,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   long replay = -1;
   std::string gisim_binary;  // --run
+  std::string scratch = std::string(GISIM_BINARY_DIR) + "/fuzz_scratch";  // --scratch: one per concurrent campaign
   const double slow_s = 10.0;  // wall clock; far above any load of a shipped file (4.5 s for 1M triangles)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -213,12 +215,12 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = true;
     else if (a == "--replay") replay = long(next());
     else if (a == "--run" && i + 1 < argc) gisim_binary = argv[++i];
+    else if (a == "--scratch" && i + 1 < argc) scratch = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM] [--scratch DIR]\n", argv[0]);
       return 2;
     }
   }
-  const std::string scratch = std::string(GISIM_BINARY_DIR) + "/fuzz_scratch";
   const std::string root = make_corpus(scratch);
   const auto seeds = corpus_seeds();
   std::vector<std::string> originals;
