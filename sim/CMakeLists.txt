@@ -16,6 +16,7 @@ set(GISIM_CYCLE_SOURCES
   designs/worst_case.cpp
   frame_cycle.cpp
   frame_record.cpp
+  host_sharing.cpp
   leaf_bouncer.cpp
   partition_handout.cpp
   run_plan.cpp

@@ -108,16 +108,22 @@ std::string shown_value(double v) {
   return buf;
 }
 
+// The spec of a parameter the model carries (its kind's, or its oversubscription block's), or null.
+const ParameterSpec* fittable_spec(const PlatformModel& m, const std::string& name) {
+  for (const auto& s : parameter_specs(m.kind))
+    if (name == s.name) return &s;
+  if (m.has_oversubscription)
+    for (const auto& s : oversubscription_parameter_specs(m.kind))
+      if (name == s.name) return &s;
+  return nullptr;
+}
+
 class Evaluator {
  public:
   Evaluator(const CalibrationOptions& o, PlatformModel prior)
       : options_(o), model_(std::move(prior)), paper_(load_paper_table(o.table6_file)) {
-    for (const auto& name : o.fitted) {
-      const auto& specs = parameter_specs(model_.kind);
-      bool known = false;
-      for (const auto& s : specs) known |= name == s.name;
-      if (!known) throw InputError("calibrate: \"" + name + "\" is not a parameter of " + model_.file);
-    }
+    for (const auto& name : o.fitted)
+      if (!fittable_spec(model_, name)) throw InputError("calibrate: \"" + name + "\" is not a parameter of " + model_.file);
   }
 
   // Simulated mean frame ms for the cells of `rows`, laid out like the paper's table.
@@ -155,8 +161,8 @@ class Evaluator {
     for (std::size_t i = 0; i < options_.fitted.size(); ++i) {
       const auto& name = options_.fitted[i];
       double v = std::exp(log_values[i]);
-      for (const auto& s : parameter_specs(m.kind))
-        if (name == s.name) v = std::min(std::max(v, s.lo > 0 ? s.lo : 1e-15), s.hi);
+      const ParameterSpec* s = fittable_spec(m, name);
+      v = std::min(std::max(v, s->lo > 0 ? s->lo : 1e-15), s->hi);
       m.parameters[name].value = v;
     }
     return m;
@@ -197,8 +203,10 @@ double mean_abs(const std::vector<double>& r) {
 }  // namespace
 
 CalibrationResult calibrate_platform(const CalibrationOptions& options, const ProgressCallback& progress) {
-  if (options.fitted.empty() || options.fitted.size() > 4)
-    throw InputError("calibrate: fit between 1 and 4 parameters, got " + std::to_string(options.fitted.size()));
+  // At most 5: the bound on the paper-table fit (four network and cost parameters, and the
+  // oversubscription model's poll slice).
+  if (options.fitted.empty() || options.fitted.size() > 5)
+    throw InputError("calibrate: fit between 1 and 5 parameters, got " + std::to_string(options.fitted.size()));
   const auto start = std::chrono::steady_clock::now();
   const PlatformModel prior = load_platform_model(options.platform_file);
   Evaluator eval(options, prior);

@@ -1,5 +1,5 @@
 #pragma once
-// `gisim calibrate`: fits at most four physical parameters of a platform model to the even-photon
+// `gisim calibrate`: fits at most five physical parameters of a platform model to the even-photon
 // rows of the paper's Table 6 by running the simulator itself, so that the odd rows (and Table 5)
 // stay held out as a test of the model.
 //
@@ -24,7 +24,7 @@ struct CalibrationOptions {
   std::string platform_file;        // prior model: parameter values are the starting point
   std::string table6_file;          // paper's mean ms per frame
   std::string table5_file;          // paper's FPS (reported, never fitted)
-  std::vector<std::string> fitted;  // names of the parameters to fit (1 to 4)
+  std::vector<std::string> fitted;  // names of the parameters to fit (1 to 5)
   CycleParameters cycle;            // the paper's cycle: worst case, bounce depth 3
   int max_iterations = 15;
   int polish_median_evaluations = 0;  // > 0: Nelder-Mead on the median error after IRLS, this many runs

@@ -31,7 +31,13 @@ std::uint64_t Channel::bytes_with(int peer) const {
 void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
   charge_compute_seconds(message_overhead_s_);
-  MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
+  if (poll_slice_s_ > 0) {
+    MPI_Request request;
+    MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
+    wait(&request, MPI_STATUS_IGNORE);
+  } else {
+    MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
+  }
   counters_.send_s += now() - start;
   counters_.messages_sent += 1;
   counters_.bytes_sent += bytes;
@@ -51,7 +57,13 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
 ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Status status;
   const double start = now();
-  MPI_Recv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+  if (poll_slice_s_ > 0) {
+    MPI_Request request;
+    MPI_Irecv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+    wait(&request, &status);
+  } else {
+    MPI_Recv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+  }
   ReceivedMessage m;
   count_received(status, &m);
   counters_.receive_s += now() - start;
@@ -79,7 +91,10 @@ MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, 
 void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   if (requests.empty()) return;
   const double start = now();
-  MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  if (poll_slice_s_ > 0)
+    for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
+  else
+    MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   counters_.send_s += now() - start;
   requests.clear();
 }
@@ -87,7 +102,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
 ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, int* index) {
   MPI_Status status;
   const double start = now();
-  MPI_Waitany(int(requests.size()), requests.data(), index, &status);
+  wait_any(requests, index, &status);
   if (*index == MPI_UNDEFINED) throw std::logic_error("wait_any_receive: no active request");
   ReceivedMessage m;
   count_received(status, &m);
@@ -95,7 +110,39 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
   return m;
 }
 
-void Channel::barrier() { MPI_Barrier(comm_); }
+void Channel::barrier() {
+  if (poll_slice_s_ > 0) {
+    MPI_Request request;
+    MPI_Ibarrier(comm_, &request);
+    wait(&request, MPI_STATUS_IGNORE);
+  } else {
+    MPI_Barrier(comm_);
+  }
+}
+
+void Channel::wait(MPI_Request* request, MPI_Status* status) {
+  if (!(poll_slice_s_ > 0)) {
+    MPI_Wait(request, status);
+    return;
+  }
+  for (int done = 0;;) {
+    MPI_Test(request, &done, status);
+    if (done) return;
+    charge_compute_seconds(poll_slice_s_);
+  }
+}
+
+void Channel::wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status) {
+  if (!(poll_slice_s_ > 0)) {
+    MPI_Waitany(int(requests.size()), requests.data(), index, status);
+    return;
+  }
+  for (int done = 0;;) {
+    MPI_Testany(int(requests.size()), requests.data(), index, &done, status);
+    if (done) return;
+    charge_compute_seconds(poll_slice_s_);
+  }
+}
 
 std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
   const double start = now();

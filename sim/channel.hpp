@@ -37,6 +37,9 @@ class Channel {
   // measure_time: keep send_s / receive_s. Each MPI_Wtime is a call into the simulation kernel under
   // SMPI, so the worst-case sweep, which reports no breakdown, leaves it off.
   Channel(MPI_Comm comm, double message_overhead_s, bool measure_time = false);
+  // > 0: every wait busy-polls, MPI_Test then this much CPU charged on the host, as MPICH's
+  // blocking calls spin on an oversubscribed host (sim/host_sharing.hpp says when). 0: blocking waits.
+  void set_poll_slice(double seconds) { poll_slice_s_ = seconds; }
 
   void send(const void* data, std::size_t bytes, int destination, int tag);
   // Receives into a buffer of `capacity` bytes.
@@ -75,9 +78,12 @@ class Channel {
   void count_received(const MPI_Status& status, ReceivedMessage* out);
   void gather_bytes(const void* mine, std::size_t bytes, void* all);
   double now() const { return measure_time_ ? MPI_Wtime() : 0.0; }
+  void wait(MPI_Request* request, MPI_Status* status);
+  void wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status);
 
   MPI_Comm comm_;
   double message_overhead_s_;
+  double poll_slice_s_ = 0.0;
   bool measure_time_;
   TrafficCounters counters_;
 };

@@ -3,6 +3,7 @@
 #include "channel.hpp"
 #include "compute_charge.hpp"
 #include "design.hpp"
+#include "host_sharing.hpp"
 #include "photon_map_file.hpp"
 
 #include <algorithm>
@@ -55,6 +56,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   // SMPI; the worst-case sweep (thousands of cells, no breakdown reported) leaves it off.
   const bool breakdown = plan.cycle.traffic == "physical";
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
+  channel.set_poll_slice(cell_poll_slice(cell_comm, plan.costs.poll_slice_s));
   const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
   std::vector<FrameRecord> records;
   if (rank == 0) {  // for the front end's status line (sim/run_status.hpp)

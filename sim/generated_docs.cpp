@@ -38,13 +38,14 @@ std::string parameter_table(const std::vector<ParameterSpec>& specs) {
 
 std::string generated_block(const std::string& name) {
   if (name == "platform costs") return parameter_table(cost_parameter_specs());
+  if (name == "platform oversubscription") return parameter_table(oversubscription_parameter_specs("switched_cluster"));
   const std::string prefix = "platform ";
   if (name.rfind(prefix, 0) == 0) {
     const auto& specs = kind_parameter_specs(name.substr(prefix.size()));
     if (!specs.empty()) return parameter_table(specs);
   }
   throw InputError("no generated table is called \"" + name +
-                   "\"; allowed: \"platform costs\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
+                   "\"; allowed: \"platform costs\", \"platform oversubscription\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
 }
 
 std::string with_generated_blocks(const std::string& text, const std::string& file) {

@@ -3,6 +3,7 @@
 #include "compute_charge.hpp"
 #include "json_reader.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -51,6 +52,23 @@ const std::vector<ParameterSpec> kFatTreeClusterSpecs = {
     {"switch_ports", "ports", 4, 1024, "ports per switch (even): half down, half up below the top level"},
 };
 
+// The optional "oversubscription" block. A busy-polling rank that has a core to itself costs the
+// others nothing and sees a message within microseconds, so the slice only applies where a host
+// holds more of a cell's ranks than cores (sim/host_sharing.hpp decides per cell).
+constexpr ParameterSpec kPollSliceSpec = {
+    "poll_slice", "s", 0.0, 0.1,
+    "on a machine holding more of a cell's ranks than cores, a rank blocked in MPI busy-polls (as MPICH does) in "
+    "slices of this much CPU (an OS time slice): it takes a core share from busy ranks and sees a message at the end "
+    "of a slice; 0: blocked ranks hold no core"};
+const std::vector<ParameterSpec> kOversubscriptionClusterSpecs = {
+    {"cores_per_host", "cores", 1, 1024, "cores of each machine, shared by the ranks placed on it"},
+    {"ranks_per_host", "ranks", 1, 65536,
+     "ranks placed on one machine, consecutive ranks from the master on (homogeneous `nodes` only; ranks on one "
+     "machine talk through its loopback, which gets the NIC-switch-NIC path's latency and the NIC's bandwidth)"},
+    kPollSliceSpec,
+};
+const std::vector<ParameterSpec> kOversubscriptionVmSpecs = {kPollSliceSpec};
+
 std::string number(double x) {
   std::ostringstream s;
   s << std::setprecision(12) << x;
@@ -89,6 +107,11 @@ nlohmann::ordered_json size_factors_json(const std::vector<SizeFactor>& factors)
   return j;
 }
 
+// A cluster host's core count, written only when it is not SimGrid's default of one.
+std::string core_attribute(const PlatformModel& m) {
+  return m.cores_per_host() == 1 ? "" : " core=\"" + std::to_string(m.cores_per_host()) + "\"";
+}
+
 }  // namespace
 
 std::string simgrid_factor_string(const std::vector<SizeFactor>& factors) {
@@ -125,6 +148,22 @@ const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind) 
   if (kind == "switched_cluster") return kSwitchedClusterSpecs;
   if (kind == "fat_tree_cluster") return kFatTreeClusterSpecs;
   return none;
+}
+
+const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::string& kind) {
+  static const std::vector<ParameterSpec> none;
+  if (kind == "vm_host") return kOversubscriptionVmSpecs;
+  if (kind == "switched_cluster" || kind == "fat_tree_cluster") return kOversubscriptionClusterSpecs;
+  return none;
+}
+
+int PlatformModel::cores_per_host() const {
+  if (kind == "vm_host") return int(value("physical_cores"));
+  return has_oversubscription ? int(value("cores_per_host")) : 1;
+}
+
+int PlatformModel::ranks_per_host() const {
+  return has_oversubscription && kind != "vm_host" ? int(value("ranks_per_host")) : 1;
 }
 
 int PlatformModel::max_slaves() const {
@@ -170,6 +209,7 @@ HostCosts PlatformModel::host_costs() const {
   c.slave_message_s = value("slave_message_overhead");
   c.master_element_s = value("master_element_cost");
   c.slave_element_s = value("slave_element_cost");
+  c.poll_slice_s = has_oversubscription ? value("poll_slice") : 0.0;
   return c;
 }
 
@@ -218,6 +258,17 @@ PlatformModel load_platform_model(const std::string& path) {
   }
   if (const auto factors = root.optional_object("message_size_factors"))
     m.size_factors = read_message_size_factors(*factors);
+  if (const auto block = root.optional_object("oversubscription")) {
+    for (auto& [name, p] : read_documented_parameters(*block, oversubscription_parameter_specs(m.kind)))
+      m.parameters[name] = p;
+    m.has_oversubscription = true;
+    for (const char* whole : {"cores_per_host", "ranks_per_host"})
+      if (m.parameters.count(whole) && m.value(whole) != double(int(m.value(whole))))
+        root.fail(std::string("oversubscription.") + whole + ".value", "must be a whole number");
+    if (m.ranks_per_host() > 1 && (m.kind != "switched_cluster" || m.homogeneous_slaves == 0))
+      root.fail("oversubscription.ranks_per_host.value",
+                "more than 1 rank per host needs a switched_cluster with a homogeneous \"nodes\" block; allowed here: 1");
+  }
   root.finish();
   return m;
 }
@@ -235,6 +286,8 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
       for (const auto& h : m.hosts) j["hosts"].push_back({{"name", h.name}, {"speed", h.speed}});
     }
   }
+  if (m.has_oversubscription)
+    j["oversubscription"] = documented_parameters_json(m.parameters, oversubscription_parameter_specs(m.kind));
   if (!m.size_factors.empty())
     j["message_size_factors"] = {{"latency", size_factors_json(m.size_factors.latency)},
                                  {"bandwidth", size_factors_json(m.size_factors.bandwidth)},
@@ -273,21 +326,34 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
     // node-0 runs the master, node-1..node-N the slaves; any spare nodes the tree's shape needs stay idle.
     const FatTreeShape tree = fat_tree_shape(slaves + 1, int(m.value("switch_ports")));
     xml << "  <cluster id=\"fat_tree\" prefix=\"node-\" suffix=\"\" radical=\"0-" << (tree.nodes - 1)
-        << "\" speed=\"" << number(ref * m.homogeneous_speed) << "f\" bw=\"" << number(m.value("link_bandwidth"))
+        << "\" speed=\"" << number(ref * m.homogeneous_speed) << "f\"" << core_attribute(m) << " bw=\""
+        << number(m.value("link_bandwidth"))
         << "Bps\" lat=\"" << number(m.value("link_latency")) << "s\" topology=\"FAT_TREE\" topo_parameters=\""
         << tree.topo_parameters() << "\" sharing_policy=\"SPLITDUPLEX\"/>\n";
     for (int i = 0; i <= slaves; ++i) hostfile << "node-" << i << "\n";
   } else if (m.homogeneous_slaves > 0) {
-    xml << "  <cluster id=\"switch\" prefix=\"node-\" suffix=\"\" radical=\"0-" << slaves << "\" speed=\""
-        << number(ref * m.homogeneous_speed) << "f\" bw=\"" << number(m.value("nic_bandwidth")) << "Bps\" lat=\""
-        << number(m.value("nic_latency")) << "s\" bb_bw=\"" << number(m.value("switch_bandwidth"))
-        << "Bps\" bb_lat=\"" << number(m.value("switch_latency")) << "s\" sharing_policy=\"SPLITDUPLEX\"/>\n";
-    for (int i = 0; i <= slaves; ++i) hostfile << "node-" << i << "\n";
+    // ranks_per_host consecutive ranks per machine; ranks on one machine talk through its loopback,
+    // which carries the rank-to-rank path a ping-pong measured (NIC, switch, NIC).
+    const int per_host = m.ranks_per_host();
+    const int machines = (slaves + 1 + per_host - 1) / per_host;
+    xml << "  <cluster id=\"switch\" prefix=\"node-\" suffix=\"\" radical=\"0-" << (machines - 1) << "\" speed=\""
+        << number(ref * m.homogeneous_speed) << "f\"" << core_attribute(m) << " bw=\""
+        << number(m.value("nic_bandwidth")) << "Bps\" lat=\"" << number(m.value("nic_latency")) << "s\" bb_bw=\""
+        << number(m.value("switch_bandwidth")) << "Bps\" bb_lat=\"" << number(m.value("switch_latency")) << "s\"";
+    if (per_host > 1)
+      xml << " loopback_bw=\"" << number(m.value("nic_bandwidth")) << "Bps\" loopback_lat=\""
+          << number(2 * m.value("nic_latency") + m.value("switch_latency")) << "s\"";
+    xml << " sharing_policy=\"SPLITDUPLEX\"/>\n";
+    for (int i = 0; i < machines; ++i)
+      if (per_host == 1)
+        hostfile << "node-" << i << "\n";
+      else
+        hostfile << "node-" << i << ":" << std::min(per_host, slaves + 1 - i * per_host) << "\n";
   } else {
     xml << "  <zone id=\"switch\" routing=\"Cluster\">\n";
     for (int i = 0; i <= slaves; ++i) {
       const auto& h = m.hosts[std::size_t(i)];
-      xml << "    <host id=\"" << h.name << "\" speed=\"" << number(ref * h.speed) << "f\"/>\n"
+      xml << "    <host id=\"" << h.name << "\" speed=\"" << number(ref * h.speed) << "f\"" << core_attribute(m) << "/>\n"
           << "    <link id=\"" << h.name << "-nic\" bandwidth=\"" << number(m.value("nic_bandwidth"))
           << "Bps\" latency=\"" << number(m.value("nic_latency")) << "s\" sharing_policy=\"SPLITDUPLEX\"/>\n"
           << "    <host_link id=\"" << h.name << "\" up=\"" << h.name << "-nic_UP\" down=\"" << h.name
@@ -310,6 +376,8 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
                       // way the data crosses when the receiver takes it: the receiving rank's CPU
                       // copies it in, so a master receives from its slaves one at a time.
                       "smpi/send-is-detached-thresh:" + number(m.value("eager_threshold"))};
+  // A polling rank's MPI_Test must cost only the CPU slice it charges, not SMPI's injected sleep.
+  if (m.host_costs().poll_slice_s > 0) g.smpirun_config.push_back("smpi/test:0");
   if (!m.size_factors.empty()) {
     // Measured size factors need SMPI's network model (CM02 plus the factors); its factors
     // fitted on InfiniBand are replaced by the platform's own.

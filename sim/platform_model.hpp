@@ -16,6 +16,11 @@
 //
 // A homogeneous `nodes` block's `count` is the number of SLAVE machines it holds; the master runs
 // on one more machine of the same kind (a run of N slaves has N + 1 hosts).
+//
+// An optional "oversubscription" block models ranks that share cores: cores per host, ranks per
+// host (consecutive ranks fill a host, master first) and the time slice in which a rank blocked in
+// MPI busy-polls (MPICH does) when its host holds more of the cell's ranks than cores. Without it
+// a blocked rank holds no core, SimGrid's default.
 #include "documented_parameters.hpp"
 #include "run_plan.hpp"
 
@@ -61,11 +66,15 @@ struct PlatformModel {
   double homogeneous_speed = 1.0;
   std::string nodes_origin;
   MessageSizeFactors size_factors;  // optional "message_size_factors" block
+  bool has_oversubscription = false;  // optional "oversubscription" block (its values in `parameters`)
 
   double value(const std::string& name) const { return parameters.at(name).value; }
   // How many slaves the platform can hold (one rank per machine; VMs on the vm_host).
   int max_slaves() const;
   HostCosts host_costs() const;
+  // Cores of each machine (vm_host: physical_cores) and ranks placed on one machine.
+  int cores_per_host() const;
+  int ranks_per_host() const;
 };
 
 // Parameter names each kind requires, with their allowed ranges (documented in platforms/README.md).
@@ -73,6 +82,9 @@ const std::vector<ParameterSpec>& parameter_specs(const std::string& kind);
 // The parts of parameter_specs: the costs every kind carries, and those of one kind alone.
 const std::vector<ParameterSpec>& cost_parameter_specs();
 const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind);
+// The optional "oversubscription" block's parameters for a kind (vm_host: the poll slice only, its
+// cores are physical_cores and every rank is on its one host).
+const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::string& kind);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);

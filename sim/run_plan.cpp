@@ -22,7 +22,8 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
   j["costs"] = {{"master_message_s", plan.costs.master_message_s},
                 {"slave_message_s", plan.costs.slave_message_s},
                 {"master_element_s", plan.costs.master_element_s},
-                {"slave_element_s", plan.costs.slave_element_s}};
+                {"slave_element_s", plan.costs.slave_element_s},
+                {"poll_slice_s", plan.costs.poll_slice_s}};
   if (plan.cycle.traffic == "physical") {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
@@ -63,6 +64,7 @@ RunPlan read_run_plan(const std::string& path) {
   plan.costs.slave_message_s = costs.number("slave_message_s", 0, 1);
   plan.costs.master_element_s = costs.number("master_element_s", 0, 1);
   plan.costs.slave_element_s = costs.number("slave_element_s", 0, 1);
+  plan.costs.poll_slice_s = costs.number_or("poll_slice_s", 0.0, 0, 0.1);
   costs.finish();
   if (plan.cycle.traffic == "physical") {
     const auto p = root.object("physical");

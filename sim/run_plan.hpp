@@ -30,6 +30,9 @@ struct HostCosts {
   double slave_message_s = 0.0;   // per message a slave sends or receives
   double master_element_s = 0.0;        // per photon or hit packed or unpacked by the master
   double slave_element_s = 0.0;         // per photon or hit packed or unpacked by a slave
+  // > 0: a rank blocked in MPI on an oversubscribed host busy-polls in CPU slices of this length
+  // (platform "oversubscription" block; sim/host_sharing.hpp).
+  double poll_slice_s = 0.0;
 };
 
 // What the physical traffic mode needs beyond the cycle: the scene, the wire format, the devices.

@@ -81,7 +81,8 @@ TEST_CASE("platforms/README.md's parameter tables are the ones the loader's spec
   std::size_t blocks = 0;
   for (auto at = text.find("<!-- generated: "); at != std::string::npos; at = text.find("<!-- generated: ", at + 1))
     ++blocks;
-  CHECK(blocks == 4);  // costs, vm_host, switched_cluster, fat_tree_cluster
+  CHECK(blocks == 5);  // costs, oversubscription, vm_host, switched_cluster, fat_tree_cluster
+  CHECK(generated_block("platform oversubscription").find("| `poll_slice` | s | [0, 0.1] |") != std::string::npos);
   CHECK(generated_block("platform vm_host").find("| `bridge_latency` | s | [0, 1] |") != std::string::npos);
   CHECK_THROWS_AS(generated_block("platform mainframe"), InputError);
 }
