@@ -8,13 +8,22 @@ write results/fidelity/prediction_vs_real.csv with a plot beside it.
 usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mbit]
                                [--slaves 1] [--photons 1000,5000,10000,20000] [--repeats 3]
                                [--frames 10] [--out results/fidelity] [--append] [--reuse]
+                               [--network-platform P.json] [--oversubscription O.json]
+--network-platform: predict from this calibrate-network platform instead of a new ping-pong (the
+network of one machine does not change with the rank count; what does is CPU sharing).
+--oversubscription: add the oversubscription model fitted by tools/calibrate_oversubscription.py
+(every rank on this machine's cores, waits busy-poll); its rows say `model` oversubscription.
+Real runs hold /work/measure.lock (flock) so that no two measurements overlap.
 Testbed settings need root (tools/testbed.sh); the testbed is always torn down.
 Clocks: predicted_ms is simulated milliseconds per frame, measured_ms wall milliseconds per frame
 (median over the repeats of each repeat's median frame); spread_ms is max - min of those repeat
 medians; load_1min is the mean 1-minute load average (uptime) taken before each real repeat.
 """
 import argparse
+import contextlib
 import csv
+import datetime
+import fcntl
 import json
 import os
 import signal
@@ -35,8 +44,10 @@ LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-
 # openucx/ucx#8738) and is killed and run again, at most RETRIES times.
 RUN_TIMEOUT_S = 90
 RETRIES = 2
-COLUMNS = ["setting", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
-           "error_pct", "repeats"]
+COLUMNS = ["setting", "model", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
+           "error_pct", "repeats", "measured_utc"]
+# Real runs take this lock so that no two engineers' measurements overlap on the shared machine.
+MEASURE_LOCK = "/work/measure.lock"
 
 
 def load_1min():
@@ -67,12 +78,35 @@ def stop_group(p):
         p.wait()
 
 
-def run(cmd, inside_testbed=False, timeout=None, records=None):
+def run(cmd, inside_testbed=False, timeout=None, records=None, measured=False):
     """Runs cmd; a run that outlives `timeout` is stopped. If by then the frame-cycle program has
     renamed its frame records into place (`records`: it does so only once they are complete, before
-    MPI_Finalize), the measurement is kept and the hang noted; otherwise the run is tried again."""
+    MPI_Finalize), the measurement is kept and the hang noted; otherwise the run is tried again.
+    `measured`: a real timing run, which holds MEASURE_LOCK (the wait for it is not timed out)."""
     if inside_testbed:
         cmd = [TESTBED, "run", "--name", TESTBED_NAME, "--"] + cmd
+    with measurement_lock(measured):
+        run_unlocked(cmd, timeout, records)
+
+
+@contextlib.contextmanager
+def measurement_lock(take):
+    """flock(2) on MEASURE_LOCK, the lock `flock /work/measure.lock CMD` takes, held for one real run
+    (the wait for it is not part of the run's timeout)."""
+    # GISIM_MEASURE_LOCK_HELD=1: a caller holds it for a whole batch (flock /work/measure.lock ...),
+    # so that no other measurement slips in between this batch's runs.
+    if not take or os.environ.get("GISIM_MEASURE_LOCK_HELD") == "1" or not os.path.isdir(os.path.dirname(MEASURE_LOCK)):
+        yield
+        return
+    with open(MEASURE_LOCK, "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def run_unlocked(cmd, timeout, records):
     for attempt in range(RETRIES + 1):
         print("+", " ".join(cmd), flush=True)
         # Its own process group, so that a hung mpiexec and its proxies can all be stopped.
@@ -152,50 +186,106 @@ def median_frame_ms(result_dir):
     return {p: statistics.median(v) for p, v in frames.items()}
 
 
+def without_scheduler_waits(p):
+    """The network of a ping-pong platform without the waits for a core it measured: on a loaded
+    machine most sizes' one-way times are scheduler waits (6-10 ms) next to microseconds for others
+    (platform_localhost_fit.md). The oversubscription model prices those waits itself, so the
+    network keeps the least-delayed segment's latency (the smallest latency factor) and the
+    bandwidth of the largest sizes, and drops the size factors."""
+    factors = p.pop("message_size_factors", None)
+    if factors:
+        least = min(f["factor"] for f in factors["latency"])
+        lat = p["parameters"]["nic_latency"]
+        lat["value"] *= least
+        lat["origin"] += (f"; times {least:g}, the least-delayed segment's latency factor: the waits for a core "
+                          "are the oversubscription model's (tools/fidelity_check.py)")
+
+
+def derived_platform(network_platform, slaves, oversubscription, path):
+    """The calibrate-network platform sized for `slaves` slaves, with the oversubscription model of
+    tools/calibrate_oversubscription.py when given: every rank of the run on this machine's cores."""
+    with open(network_platform) as f:
+        p = json.load(f)
+    p["nodes"]["count"] = max(int(p["nodes"]["count"]), slaves)
+    if oversubscription:
+        with open(oversubscription) as f:
+            o = json.load(f)
+        without_scheduler_waits(p)
+        p["oversubscription"] = {
+            "cores_per_host": o["cores_per_host"],
+            "ranks_per_host": {"value": slaves + 1, "unit": "ranks",
+                               "origin": "placement: every rank of the run on this machine (tools/fidelity_check.py)"},
+            "poll_slice": o["poll_slice"]}
+    with open(path, "w") as f:
+        json.dump(p, f, indent=1)
+    return path
+
+
+def predict_ms(platform, cycle, slaves, photons, frames, work, tag):
+    """Median simulated frame ms per photon count of `cycle` on `platform` (SMPI)."""
+    cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
+    scen = scenario(work, f"{tag}_{cycle}", cycle, cycle_platform, slaves, photons, frames)
+    sim_dir = os.path.join(work, f"{tag}_{cycle}_predicted")
+    run([GISIM, "run", scen, "--output", sim_dir])
+    return median_frame_ms(sim_dir), scen
+
+
+def repeat_time(real_dir):
+    """When a real repeat ran: its load file is written just before it starts (runs kept from
+    before load files were written: their frame records' time)."""
+    for path in (real_dir + ".load", os.path.join(real_dir, "frames.jsonl"), real_dir + ".work/frames.jsonl"):
+        if os.path.exists(path):
+            return os.path.getmtime(path)
+    raise FileNotFoundError(f"fidelity_check: {real_dir}: no load file and no frame records")
+
+
 def check_setting(name, args, out_dir, work):
     testbed = name.startswith("testbed_")
     extra = mpich_args() if testbed else LOCALHOST_ARGS
-    # Files of a setting with more than one slave carry the slave count (their own ping-pong too).
+    # Files of a setting with more than one slave carry the slave count.
     tag = name if args.slaves == 1 else f"{name}_{args.slaves}slaves"
-    platform = os.path.join(out_dir, f"platform_{tag}.json")
-    pingpong = os.path.join(out_dir, f"pingpong_{tag}.json")
-    calibrate = [GISIM, "calibrate-network", "--out", platform, "--report", os.path.join(out_dir, f"platform_{tag}_fit.md"),
-                 "--nodes", str(args.slaves + 1)]
-    if args.reuse and os.path.exists(pingpong):
-        run(calibrate + ["--from-measurement", pingpong])
+    model = "oversubscription" if args.oversubscription else "network"
+    if args.network_platform:
+        platform = derived_platform(args.network_platform, args.slaves, args.oversubscription,
+                                    os.path.join(work, f"platform_{tag}_{model}.json"))
     else:
-        run(calibrate + ["--measurement", pingpong] + extra, testbed, RUN_TIMEOUT_S)
+        platform = os.path.join(out_dir, f"platform_{tag}.json")
+        pingpong = os.path.join(out_dir, f"pingpong_{tag}.json")
+        calibrate = [GISIM, "calibrate-network", "--out", platform, "--report",
+                     os.path.join(out_dir, f"platform_{tag}_fit.md"), "--nodes", str(args.slaves + 1)]
+        if args.reuse and os.path.exists(pingpong):
+            run(calibrate + ["--from-measurement", pingpong])
+        else:
+            run(calibrate + ["--measurement", pingpong] + extra, testbed, RUN_TIMEOUT_S, measured=True)
     rows = []
     for cycle in ("worst_case", "physical"):
-        cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
-        scen = scenario(work, f"{tag}_{cycle}", cycle, cycle_platform, args.slaves, args.photons, args.frames)
-        sim_dir = os.path.join(work, f"{tag}_{cycle}_predicted")
-        run([GISIM, "run", scen, "--output", sim_dir])
-        predicted = median_frame_ms(sim_dir)
+        predicted, scen = predict_ms(platform, cycle, args.slaves, args.photons, args.frames, work, f"{tag}_{model}")
         measured, loads = {p: [] for p in args.photons}, []
         for k in range(args.repeats):
-            loads.append(load_1min())
             real_dir = os.path.join(work, f"{tag}_{cycle}_real{k}")
             if args.reuse and (os.path.exists(real_dir + "/frames.jsonl") or os.path.exists(real_dir + ".work/frames.jsonl")):
-                loads[-1] = args.kept_loads.get((name, cycle, str(args.slaves)), loads[-1])
+                loads.append(args.kept_loads.get((name, cycle, str(args.slaves)), float("nan")))
                 if os.path.exists(real_dir + ".load"):
                     loads[-1] = float(open(real_dir + ".load").read())
-                for p, ms in median_frame_ms(real_dir).items():
-                    measured[p].append(ms)
-                continue
-            with open(real_dir + ".load", "w") as f:
-                f.write(f"{loads[-1]}\n")
-            run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed, RUN_TIMEOUT_S,
-                records=real_dir + ".work/frames.jsonl")
+            else:
+                with measurement_lock(True):
+                    loads.append(load_1min())  # taken inside the lock: the load this run met
+                    with open(real_dir + ".load", "w") as f:
+                        f.write(f"{loads[-1]}\n")
+                    run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed,
+                        RUN_TIMEOUT_S, records=real_dir + ".work/frames.jsonl")
             for p, ms in median_frame_ms(real_dir).items():
                 measured[p].append(ms)
+        first = min(repeat_time(os.path.join(work, f"{tag}_{cycle}_real{k}")) for k in range(args.repeats))
+        when = datetime.datetime.fromtimestamp(first, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
         for p in args.photons:
             m = statistics.median(measured[p])
-            rows.append({"setting": name, "cycle": cycle, "slaves": args.slaves, "photons": p,
+            rows.append({"setting": name, "model": model, "cycle": cycle, "slaves": args.slaves, "photons": p,
                          "predicted_ms": f"{predicted[p]:.4f}", "measured_ms": f"{m:.4f}",
                          "spread_ms": f"{max(measured[p]) - min(measured[p]):.4f}",
                          "load_1min": f"{statistics.mean(loads):.2f}",
-                         "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats})
+                         "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats,
+                         "measured_utc": when})
     return rows
 
 
@@ -210,6 +300,8 @@ def main():
     ap.add_argument("--frames", type=int, default=10)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"))
     ap.add_argument("--append", action="store_true", help="add rows to an existing CSV (other settings or slaves)")
+    ap.add_argument("--network-platform", help="a calibrate-network platform to predict from (no new ping-pong)")
+    ap.add_argument("--oversubscription", help="oversubscription model from tools/calibrate_oversubscription.py")
     ap.add_argument("--reuse", action="store_true",
                     help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
     args = ap.parse_args()
@@ -225,6 +317,8 @@ def main():
     if args.reuse and os.path.exists(csv_path):
         with open(csv_path) as f:
             args.kept_loads = {(r["setting"], r["cycle"], r["slaves"]): float(r["load_1min"]) for r in csv.DictReader(f)}
+    if args.oversubscription and not args.network_platform:
+        sys.exit("fidelity_check: --oversubscription needs --network-platform (the network the model adds to)")
     rows = []
     for name in args.settings.split(","):
         if name == "localhost":
@@ -243,8 +337,10 @@ def main():
     old = []
     if args.append and os.path.exists(csv_path):
         with open(csv_path) as f:
-            old = [r for r in csv.DictReader(f)
-                   if not any(r["setting"] == n["setting"] and r["slaves"] == str(n["slaves"]) for n in rows)]
+            old = [dict(r, model=r.get("model") or "network", measured_utc=r.get("measured_utc") or "")
+                   for r in csv.DictReader(f)]
+            old = [r for r in old if not any((r["setting"], r["model"], r["slaves"]) ==
+                                             (n["setting"], n["model"], str(n["slaves"])) for n in rows)]
     with open(csv_path + ".partial", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()

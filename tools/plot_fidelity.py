@@ -15,14 +15,17 @@ path = sys.argv[1]
 rows = list(csv.DictReader(open(path)))
 fig, ax = plt.subplots(figsize=(6.5, 6))
 markers = {"worst_case": "o", "physical": "s"}
-groups = sorted({(r["setting"], r["cycle"], r["slaves"]) for r in rows})
-for setting, cycle, slaves in groups:
-    g = [r for r in rows if (r["setting"], r["cycle"], r["slaves"]) == (setting, cycle, slaves)]
+def key(r):  # rows written before the oversubscription model have no `model` column
+    return r["setting"], r.get("model") or "network", r["cycle"], r["slaves"]
+
+
+for setting, model, cycle, slaves in sorted({key(r) for r in rows}):
+    g = [r for r in rows if key(r) == (setting, model, cycle, slaves)]
     x = [float(r["measured_ms"]) for r in g]
     y = [float(r["predicted_ms"]) for r in g]
     err = [float(r["spread_ms"]) / 2 for r in g]
-    ax.errorbar(x, y, xerr=err, fmt=markers.get(cycle, "^"), ms=5, capsize=2,
-                label=f"{setting}, {cycle}, {slaves} slave(s)")
+    ax.errorbar(x, y, xerr=err, fmt=markers.get(cycle, "^"), ms=5, capsize=2, mfc="none" if model == "network" and int(slaves) > 1 else None,
+                label=f"{setting}, {cycle}, {slaves} slave(s), {model} model")
 values = [float(r[k]) for r in rows for k in ("measured_ms", "predicted_ms")]
 lo, hi = min(values) / 1.5, max(values) * 1.5
 line = [lo, hi]
@@ -36,8 +39,8 @@ ax.set_xlim(lo, hi)
 ax.set_ylim(lo, hi)
 ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
 ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
-ax.set_title("gisim predictions from a ping-pong calibration vs real runs")
-ax.legend(fontsize=7, loc="upper left")
+ax.set_title("gisim predictions (ping-pong calibration; oversubscription model) vs real runs", fontsize=9)
+ax.legend(fontsize=5, loc="upper left", ncol=2)
 fig.tight_layout()
 out = os.path.splitext(path)[0] + ".png"
 fig.savefig(out, dpi=120)

@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""Fits the oversubscription model's poll slice (platforms/README.md, block `oversubscription`) to
+real runs on this machine, never by hand.
+
+usage: tools/calibrate_oversubscription.py [--csv results/fidelity/prediction_vs_real.csv]
+           [--network-platform results/fidelity/platform_localhost.json] [--slaves 2,3,4]
+           [--fit-cycle worst_case] [--frames 5] [--out results/fidelity/oversubscription_localhost.json]
+
+Measurements: the rows of --csv with setting localhost, model network and slaves in --slaves, as
+tools/fidelity_check.py wrote them (each the median of >= 3 real MPICH runs, with spread and load).
+Model: --network-platform (a calibrate-network platform: the network only) plus every rank of a run
+on this machine's cores (os.sched_getaffinity), waits busy-polling in slices of `poll_slice`.
+Fit: poll_slice only, on the --fit-cycle rows; the other cycle's rows are held out. Objective: the
+mean |log(predicted / measured)| (simulated against wall ms per frame); a log-spaced grid from 10 us
+to 30 ms, then scipy's bounded Brent search in log10(slice) around the grid's best.
+Writes OUT (cores_per_host and poll_slice, each with value, unit, origin) and OUT's stem + _fit.md
+(per row: predicted, measured, error; the fitted and held-out medians).
+"""
+import argparse
+import csv
+import datetime
+import json
+import math
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fidelity_check as fc  # noqa: E402  (the same prediction path as the fidelity table)
+
+CYCLES = ("worst_case", "physical")
+
+
+def measured_rows(path, slaves):
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["setting"] == "localhost" and (r.get("model") or "network") == "network"
+                and int(r["slaves"]) in slaves]
+    missing = [n for n in slaves if not any(int(r["slaves"]) == n for r in rows)]
+    if missing:
+        sys.exit(f"calibrate_oversubscription: {path}: no localhost rows (model network) for slaves {missing}; "
+                 "run tools/fidelity_check.py --settings localhost --slaves N --network-platform ... --append first")
+    return rows
+
+
+class Model:
+    """Predictions of the measured rows for a poll slice, one SMPI run per slave count and cycle."""
+
+    def __init__(self, args, rows, cores, work):
+        self.args, self.rows, self.cores, self.work = args, rows, cores, work
+        self.evaluations = []
+
+    def block(self, poll_slice):
+        return {"cores_per_host": {"value": self.cores, "unit": "cores",
+                                   "origin": "measured: os.sched_getaffinity of the process that ran the real runs "
+                                             "(tools/calibrate_oversubscription.py)"},
+                "poll_slice": {"value": poll_slice, "unit": "s", "origin": "candidate of the fit"}}
+
+    def predict(self, poll_slice, cycle):
+        block = os.path.join(self.work, "oversubscription_candidate.json")
+        with open(block, "w") as f:
+            json.dump(self.block(poll_slice), f)
+        out = {}
+        for n in self.args.slaves:
+            tag = f"oversub_fit_{n}slaves"
+            platform = fc.derived_platform(self.args.network_platform, n, block, os.path.join(self.work, f"platform_{tag}.json"))
+            photons = sorted({int(r["photons"]) for r in self.rows if int(r["slaves"]) == n and r["cycle"] == cycle})
+            predicted, _ = fc.predict_ms(platform, cycle, n, photons, self.args.frames, self.work, tag)
+            for p in photons:
+                out[(n, p)] = predicted[p]
+        return out
+
+    def errors(self, poll_slice, cycle):
+        predicted = self.predict(poll_slice, cycle)
+        return [(r, predicted[(int(r["slaves"]), int(r["photons"]))]) for r in self.rows if r["cycle"] == cycle]
+
+    def objective(self, log10_slice):
+        e = self.errors(10 ** log10_slice, self.args.fit_cycle)
+        value = statistics.mean(abs(math.log(pred / float(r["measured_ms"]))) for r, pred in e)
+        self.evaluations.append((10 ** log10_slice, value))
+        print(f"calibrate_oversubscription: poll_slice {10 ** log10_slice:.3e} s: mean |log error| {value:.4f}", flush=True)
+        return value
+
+
+def median_abs_pct(errors):
+    return statistics.median(abs(100 * (pred / float(r["measured_ms"]) - 1)) for r, pred in errors)
+
+
+def report(path, args, cores, best, evaluations, fitted, held_out, command):
+    lines = [f"# Oversubscription model fitted to real runs on this machine\n",
+             f"Command: `{command}` ({datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%MZ}).\n",
+             f"Network: `{os.path.relpath(args.network_platform, fc.ROOT)}` (calibrate-network ping-pong, unchanged). "
+             f"Cores: {cores} (os.sched_getaffinity). Every rank of a run on this machine (`ranks_per_host` = slaves + 1). "
+             f"Fitted: `poll_slice` only, on the {args.fit_cycle} rows of `{os.path.relpath(args.csv, fc.ROOT)}` "
+             f"(slaves {','.join(map(str, args.slaves))}); the other cycle is held out. Objective: mean |log(predicted/measured)|.\n",
+             f"**poll_slice = {best * 1e3:.4g} ms** after {len(evaluations)} evaluations.\n",
+             "| rows | cycle | cells | median abs error | worst |", "|---|---|---:|---:|---:|"]
+    for label, cycle, e in (("fitted", args.fit_cycle, fitted), ("held out", [c for c in CYCLES if c != args.fit_cycle][0], held_out)):
+        worst = max((100 * (pred / float(r["measured_ms"]) - 1) for r, pred in e), key=abs)
+        lines.append(f"| {label} | {cycle} | {len(e)} | {median_abs_pct(e):.1f}% | {worst:+.1f}% |")
+    lines += ["", "| cycle | slaves | photons | predicted ms (simulated) | measured ms (wall, median) | spread ms | load (1-min) | error |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for e in (fitted, held_out):
+        for r, pred in e:
+            lines.append(f"| {r['cycle']} | {r['slaves']} | {r['photons']} | {pred:.2f} | {float(r['measured_ms']):.2f} | "
+                         f"{float(r['spread_ms']):.2f} | {r['load_1min']} | {100 * (pred / float(r['measured_ms']) - 1):+.1f}% |")
+    lines += ["", "## Evaluations", "", "| poll_slice (s) | mean abs log error |", "|---:|---:|"]
+    lines += [f"| {x:.4e} | {v:.4f} |" for x, v in sorted(evaluations)]
+    with open(path + ".partial", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(path + ".partial", path)
+
+
+def main():
+    from scipy.optimize import minimize_scalar  # Debian's python3-scipy
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--csv", default=os.path.join(fc.ROOT, "results", "fidelity", "prediction_vs_real.csv"))
+    ap.add_argument("--network-platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"))
+    ap.add_argument("--slaves", default="2,3,4")
+    ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case")
+    ap.add_argument("--frames", type=int, default=5)
+    ap.add_argument("--out", default=os.path.join(fc.ROOT, "results", "fidelity", "oversubscription_localhost.json"))
+    args = ap.parse_args()
+    args.slaves = [int(n) for n in args.slaves.split(",")]
+    if any(n < 1 for n in args.slaves) or args.frames < 1:
+        sys.exit("calibrate_oversubscription: --slaves must be >= 1 and --frames >= 1")
+    for f in (args.csv, args.network_platform):
+        if not os.path.isfile(f):
+            sys.exit(f"calibrate_oversubscription: {f}: no such file")
+    rows = measured_rows(args.csv, args.slaves)
+    cores = len(os.sched_getaffinity(0))
+    work = os.path.join(fc.ROOT, "results", "runs", "oversubscription_fit")
+    os.makedirs(work, exist_ok=True)
+    model = Model(args, rows, cores, work)
+    grid = [-5 + 0.5 * k for k in range(8)]  # 10 us .. 31.6 ms
+    values = [model.objective(x) for x in grid]
+    k = min(range(len(grid)), key=lambda i: values[i])
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    result = minimize_scalar(model.objective, bounds=(lo, hi), method="bounded", options={"xatol": 0.02, "maxiter": 12})
+    best_log = result.x if result.fun < values[k] else grid[k]
+    best = 10 ** best_log
+    fitted = model.errors(best, args.fit_cycle)
+    held_out = model.errors(best, [c for c in CYCLES if c != args.fit_cycle][0])
+    command = "tools/calibrate_oversubscription.py " + " ".join(sys.argv[1:])
+    report_path = os.path.splitext(args.out)[0] + "_fit.md"
+    report(report_path, args, cores, best, model.evaluations, fitted, held_out, command)
+    block = model.block(best)
+    loads = sorted(float(r["load_1min"]) for r in rows if r["cycle"] == args.fit_cycle)
+    block["poll_slice"]["origin"] = (
+        f"fitted by {command} to {len(fitted)} {args.fit_cycle} cells of real MPICH runs on this machine "
+        f"(slaves {','.join(map(str, args.slaves))}, >= 3 repeats each, 1-minute load {loads[0]:.1f}-{loads[-1]:.1f}); "
+        f"report {os.path.relpath(report_path, fc.ROOT)}")
+    with open(args.out + ".partial", "w") as f:
+        json.dump(block, f, indent=2)
+        f.write("\n")
+    os.replace(args.out + ".partial", args.out)
+    print(f"calibrate_oversubscription: poll_slice {best:.4e} s; fitted median |error| {median_abs_pct(fitted):.1f}%, "
+          f"held-out median |error| {median_abs_pct(held_out):.1f}%; {args.out}")
+
+
+if __name__ == "__main__":
+    main()
