@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The platforms tools/fidelity_check.py derives for more than one slave are ones gisim accepts:
+# the 1-slave ping-pong platform sized for N slaves keeps its measured size factors; with the
+# oversubscription model every rank is on this machine's cores and the network keeps only the
+# least-delayed latency (the waits for a core are the poll slice's).
+# usage: test_fidelity_platforms.sh GISIM
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+gisim=${1:?usage: test_fidelity_platforms.sh GISIM}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+python3 - "$root" "$dir" <<'PY'
+import json, os, sys
+root, work = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(root, "tools"))
+import fidelity_check as fc
+
+net = os.path.join(root, "results", "fidelity", "platform_localhost.json")
+original = json.load(open(net))
+block = os.path.join(work, "oversubscription.json")
+json.dump({"cores_per_host": {"value": 2, "unit": "cores", "origin": "test"},
+           "poll_slice": {"value": 0.002, "unit": "s", "origin": "test"}}, open(block, "w"))
+
+plain = json.load(open(fc.derived_platform(net, 3, None, os.path.join(work, "plain.json"))))
+assert plain["nodes"]["count"] >= 3, plain["nodes"]
+assert plain["message_size_factors"] == original["message_size_factors"]
+assert "oversubscription" not in plain
+
+path = fc.derived_platform(net, 3, block, os.path.join(work, "shared.json"))
+shared = json.load(open(path))
+assert "message_size_factors" not in shared, "the scheduler waits the ping-pong measured must go"
+assert shared["oversubscription"]["ranks_per_host"]["value"] == 4, shared["oversubscription"]
+least = min(f["factor"] for f in original["message_size_factors"]["latency"])
+assert abs(shared["parameters"]["nic_latency"]["value"] - original["parameters"]["nic_latency"]["value"] * least) < 1e-18
+for name, p in (("plain", os.path.join(work, "plain.json")), ("shared", path)):
+    fc.scenario(work, "scenario_" + name, "worst_case", p, 3, [1000], 1)
+print("derived platforms as expected")
+PY
+for name in plain shared; do
+  "$gisim" validate "$dir/scenario_$name.json" > "$dir/$name.log" 2>&1 || { cat "$dir/$name.log"; exit 1; }
+done
+echo "gisim validates both"
