@@ -1,4 +1,4 @@
-// gisim calibrate: fit up to four platform parameters to the even-photon rows of the paper's Table 6.
+// gisim calibrate: fit up to five platform parameters to the even-photon rows of the paper's Table 6.
 // Inputs default to gisim's data; outputs to results/runs/ under the current folder, so a calibration
 // never replaces a committed file unless --out/--report name it.
 #include "commands.hpp"
@@ -58,13 +58,13 @@ void add_calibrate_command(CLI::App& app, Subcommands& out) {
   cal.fitted = {"master_message_overhead", "bridge_latency", "bridge_bandwidth", "master_element_cost"};
   cal.polish_median_evaluations = 120;
   auto* calibrate = app.add_subcommand(
-      "calibrate", "Fit up to four platform parameters to the even-photon rows of the paper's Table 6");
+      "calibrate", "Fit up to five platform parameters to the even-photon rows of the paper's Table 6");
   calibrate->add_option("--platform", cal.platform_file, "prior platform model (default: platforms/vm_alpha.json in gisim's data)");
   calibrate->add_option("--table6", cal.table6_file,
                         "paper's Table 6 (ms per frame) CSV (default: scenarios/paper/table6_ms.csv in gisim's data)");
   calibrate->add_option("--table5", cal.table5_file,
                         "paper's Table 5 (FPS) CSV, reported only (default: scenarios/paper/table5_fps.csv in gisim's data)");
-  calibrate->add_option("--fit", cal.fitted, "parameters to fit (1 to 4)")->delimiter(',')->capture_default_str();
+  calibrate->add_option("--fit", cal.fitted, "parameters to fit (1 to 5; poll_slice needs the platform's oversubscription block)")->delimiter(',')->capture_default_str();
   calibrate->add_option("--out", q->out, "calibrated platform model to write")->capture_default_str();
   calibrate->add_option("--report", q->report, "fit report (Markdown) to write")->capture_default_str();
   calibrate->add_option("--iterations", cal.max_iterations, "maximum IRLS iterations")->check(CLI::Range(1, 100));
