@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 path = sys.argv[1]
 rows = list(csv.DictReader(open(path)))
-fig, ax = plt.subplots(figsize=(6.5, 6))
+fig, ax = plt.subplots(figsize=(11, 6.5))
 markers = {"worst_case": "o", "physical": "s"}
 def key(r):  # rows written before the oversubscription model have no `model` column
     return r["setting"], r.get("model") or "network", r["cycle"], r["slaves"]
@@ -40,7 +40,7 @@ ax.set_ylim(lo, hi)
 ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
 ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
 ax.set_title("gisim predictions (ping-pong calibration; oversubscription model) vs real runs", fontsize=9)
-ax.legend(fontsize=5, loc="upper left", ncol=2)
+ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.01, 0.5))
 fig.tight_layout()
 out = os.path.splitext(path)[0] + ".png"
 fig.savefig(out, dpi=120)
