@@ -31,6 +31,9 @@ struct HostCosts {
   double slave_message_s = 0.0;   // per message a slave sends or receives
   double master_element_s = 0.0;        // per photon or hit packed or unpacked by the master
   double slave_element_s = 0.0;         // per photon or hit packed or unpacked by a slave
+  // > 0: a rank blocked in MPI on an oversubscribed host busy-polls in CPU slices of this length
+  // (platform "oversubscription" block; sim/host_sharing.hpp).
+  double poll_slice_s = 0.0;
 };
 
 // The replicated design's keys (cycle.replication, sim/designs/replicated.cpp). Slaves are 1-based.

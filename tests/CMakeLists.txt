@@ -117,6 +117,9 @@ if(TARGET gisim_cycle_mpich)
   add_dependencies(test_sim_designs gisim_cycle_mpich)
 endif()
 gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transport.cpp LIBS gisim_core)
+# Issue 12: ranks sharing cores (the platforms' oversubscription block).
+gisim_test(test_sim_oversubscription SOURCES sim/test_oversubscription.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_oversubscription gisim gisim_cycle_smpi)
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.
 add_subdirectory(kernels)
@@ -148,6 +151,8 @@ set_tests_properties(install:the_installed_gisim_runs_the_default_job_from_anoth
 gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
+add_test(NAME tools_fidelity_platforms COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_platforms.sh
+                                        $<TARGET_FILE:gisim>)
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
