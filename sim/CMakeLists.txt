@@ -19,6 +19,8 @@ set(GISIM_CYCLE_SOURCES
   leaf_bouncer.cpp
   partition_handout.cpp
   run_plan.cpp
+  sampled_cycle.cpp
+  sampled_traffic.cpp
   slave_memory.cpp
   worst_case_traffic.cpp
 )

@@ -53,7 +53,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   const Cell& cell = plan.cells[std::size_t(cell_index)];
   // The breakdown needs MPI_Wtime around every call, each a call into the simulation kernel under
   // SMPI; the worst-case sweep (thousands of cells, no breakdown reported) leaves it off.
-  const bool breakdown = plan.cycle.traffic == "physical";
+  const bool breakdown = traffic_uses_scene(plan.cycle.traffic);
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
   const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
   std::vector<FrameRecord> records;

@@ -22,7 +22,7 @@ std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons) {
          photons * std::size_t(plan.cycle.bounce_limit) * hit_bytes(wire_format_of(plan));
 }
 
-PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
+PartitionedScene partition_scene(const RunPlan& plan, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out;
   out.scene = load_scene(plan.physical.scene_file);
   PartitionOptions options;
@@ -30,15 +30,26 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
   options.slave_count = std::uint32_t(slaves);
   out.partition = build_partition(out.scene, options);
   out.lights = build_light_table(out.scene.lights, std::uint32_t(photons));
+  return out;
+}
+
+SlavePartition slave_share(const PartitionedScene& whole, std::uint32_t slave,
+                           const std::vector<SurfaceMaterial>& materials) {
+  const SlaveScene part = extract_slave_scene(whole.scene, whole.partition, slave);
+  SlavePartition share;
+  share.leaf_box = whole.partition.leaves[whole.partition.leaves_of_slave(slave).at(0)].box;
+  share.triangles = part.scene.triangles;
+  share.spheres = part.scene.spheres;
+  share.materials = materials;
+  return share;
+}
+
+PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
+  PartitionedScene out = partition_scene(plan, slaves, photons);
   const WireFormat format = wire_format_of(plan);
   const auto materials = flatten_materials(out.scene.materials);
   for (std::uint32_t s = 0; s < slaves; ++s) {
-    const SlaveScene slave = extract_slave_scene(out.scene, out.partition, s);
-    SlavePartition share;
-    share.leaf_box = out.partition.leaves[out.partition.leaves_of_slave(s).at(0)].box;
-    share.triangles = slave.scene.triangles;
-    share.spheres = slave.scene.spheres;
-    share.materials = materials;
+    const SlavePartition share = slave_share(out, s, materials);
     const std::vector<std::uint8_t> message = encode_partition(share);
     // Checked against what the slave will hold: its share and its BVH, and its photon buffers.
     const double needed = held_geometry_bytes(share.triangles.size(), share.spheres.size(), share.materials.size()) +

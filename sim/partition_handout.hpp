@@ -7,6 +7,7 @@
 #include "partition_message.hpp"
 #include "run_plan.hpp"
 
+#include "bounce.hpp"
 #include "emission.hpp"
 #include "kdtree.hpp"
 #include "scene.hpp"
@@ -20,6 +21,12 @@ struct PartitionedScene {
   Partition partition;
   LightTable lights;  // for the frame's photon count
 };
+
+// The plan's scene, partitioned into one k-d leaf per slave, with its light table for `photons`.
+PartitionedScene partition_scene(const RunPlan& plan, std::size_t slaves, std::int64_t photons);
+// What slave `slave` (0-based) holds of `whole`: its leaf box, primitives and the flattened materials.
+SlavePartition slave_share(const PartitionedScene& whole, std::uint32_t slave,
+                           const std::vector<SurfaceMaterial>& materials);
 
 // The master's side (rank 0 of the channel); `photons` sizes the memory check and the light table.
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons);

@@ -18,12 +18,13 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
   j["cycle"] = {{"traffic", plan.cycle.traffic},       {"variant", plan.cycle.variant},
                 {"distribution", plan.cycle.distribution},
                 {"bounce_limit", plan.cycle.bounce_limit}, {"frames", plan.cycle.frames},
-                {"photon_bytes", plan.cycle.photon_bytes}, {"hit_bytes", plan.cycle.hit_bytes}};
+                {"photon_bytes", plan.cycle.photon_bytes}, {"hit_bytes", plan.cycle.hit_bytes},
+                {"sample_fraction", plan.cycle.sample_fraction}};
   j["costs"] = {{"master_message_s", plan.costs.master_message_s},
                 {"slave_message_s", plan.costs.slave_message_s},
                 {"master_element_s", plan.costs.master_element_s},
                 {"slave_element_s", plan.costs.slave_element_s}};
-  if (plan.cycle.traffic == "physical") {
+  if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
                      {"wire_format", p.wire_format},
@@ -50,13 +51,14 @@ RunPlan read_run_plan(const std::string& path) {
   JsonObjectReader root(j, path, "");
   RunPlan plan;
   const auto cycle = root.object("cycle");
-  plan.cycle.traffic = cycle.choice("traffic", {"worst_case", "physical"});
+  plan.cycle.traffic = cycle.choice("traffic", {"worst_case", "physical", "sampled"});
   plan.cycle.variant = cycle.choice("variant", {"blocking", "async"});
   plan.cycle.distribution = cycle.choice("distribution", kDistributions);
   plan.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   plan.cycle.frames = int(cycle.integer("frames", 1, 1000000));
   plan.cycle.photon_bytes = int(cycle.integer("photon_bytes", 1, 4096));
   plan.cycle.hit_bytes = int(cycle.integer("hit_bytes", 1, 4096));
+  plan.cycle.sample_fraction = cycle.number("sample_fraction", kMinSampleFraction, 1);
   cycle.finish();
   const auto costs = root.object("costs");
   plan.costs.master_message_s = costs.number("master_message_s", 0, 1);
@@ -64,7 +66,7 @@ RunPlan read_run_plan(const std::string& path) {
   plan.costs.master_element_s = costs.number("master_element_s", 0, 1);
   plan.costs.slave_element_s = costs.number("slave_element_s", 0, 1);
   costs.finish();
-  if (plan.cycle.traffic == "physical") {
+  if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto p = root.object("physical");
     plan.physical.scene_file = p.string("scene_file");
     plan.physical.wire_format = p.choice("wire_format", {"float", "compact"});

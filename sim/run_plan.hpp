@@ -13,8 +13,13 @@ namespace gisim {
 // The designs a plan may name as cycle.distribution (sim/designs/, one file each).
 constexpr std::initializer_list<const char*> kDistributions = {"master", "peer_to_peer", "image_space"};
 
+// cycle.sample_fraction's range is [kMinSampleFraction, 1].
+constexpr double kMinSampleFraction = 1e-4;
+
 struct CycleParameters {
-  std::string traffic = "worst_case";  // "worst_case" (the paper's section 5.1) or "physical" (real photons)
+  // "worst_case" (the paper's section 5.1), "physical" (real photons) or "sampled" (a fraction of
+  // them bounced for real, the full counts' traffic moved: sim/sampled_cycle.hpp)
+  std::string traffic = "worst_case";
   // The design (sim/designs/): "master" (the paper's), "image_space", "peer_to_peer", "replicated".
   std::string distribution = "master";
   std::string variant = "blocking";    // "blocking" (as the paper implemented, section 4.2) or "async" (its design, 3.2.2)
@@ -22,7 +27,11 @@ struct CycleParameters {
   int frames = 10;
   int photon_bytes = 36;  // one photon on the wire: origin, direction, power as 3 floats each
   int hit_bytes = 36;     // one photon-map hit: position, incoming direction, power as 3 floats each
+  double sample_fraction = 0.1;  // traffic "sampled": the share of each frame's photons bounced for real
 };
+
+// The traffic models that emit and bounce real photons on a scene (all but the worst case).
+inline bool traffic_uses_scene(const std::string& traffic) { return traffic != "worst_case"; }
 
 // Software costs on the reference core (seconds), charged by the cycle as simulated compute.
 struct HostCosts {
@@ -58,7 +67,7 @@ struct Cell {
 struct RunPlan {
   CycleParameters cycle;
   HostCosts costs;
-  PhysicalParameters physical;  // used when cycle.traffic == "physical"
+  PhysicalParameters physical;  // used when traffic_uses_scene(cycle.traffic)
   std::vector<Cell> cells;
   int max_machines() const;
 };

@@ -25,6 +25,19 @@ std::string resolve_relative_to(const std::string& file, const std::string& rela
 
 namespace {
 
+// cycle.sample_fraction, for traffic "sampled" only, and the one design that model replays.
+void read_sampled_traffic(const JsonObjectReader& cycle, CycleParameters& c) {
+  if (c.traffic != "sampled") {
+    if (cycle.has("sample_fraction")) cycle.fail("sample_fraction", "only for traffic \"sampled\"");
+    return;
+  }
+  c.sample_fraction = cycle.number_or("sample_fraction", 0.1, kMinSampleFraction, 1);
+  for (const char* key : {"distribution", "variant"})
+    if (cycle.has(key) && cycle.string(key) != (std::string(key) == "variant" ? "blocking" : "master"))
+      cycle.fail(key, "the sampled traffic model replays the paper's blocking master only "
+                      "(distribution \"master\", variant \"blocking\")");
+}
+
 // Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
 constexpr std::int64_t kMaxSeriesEntries = 1024;
 constexpr std::int64_t kMaxCells = 4096;
@@ -126,14 +139,15 @@ Scenario load_scenario(const std::string& path) {
   s.platform = load_platform_model(platform_file);
 
   const auto cycle = root.object("cycle");
-  s.cycle.traffic = cycle.choice_or("traffic", "worst_case", {"worst_case", "physical"});
+  s.cycle.traffic = cycle.choice_or("traffic", "worst_case", {"worst_case", "physical", "sampled"});
   s.cycle.variant = cycle.choice_or("variant", "blocking", {"blocking", "async"});
   s.cycle.distribution = cycle.choice_or("distribution", "master", kDistributions);
   if (s.cycle.distribution != "master" && cycle.has("variant"))
     cycle.fail("variant", "only for distribution \"master\" (blocking or async master); \"" + s.cycle.distribution +
                               "\" has no master between the slaves");  s.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   s.cycle.frames = int(cycle.integer_or("frames", 10, 1, 100000));
-  const bool physical = s.cycle.traffic == "physical";
+  const bool physical = traffic_uses_scene(s.cycle.traffic);
+  read_sampled_traffic(cycle, s.cycle);
   Scene scene;
   bool scene_read = false;
   if (physical) {
@@ -166,6 +180,9 @@ Scenario load_scenario(const std::string& path) {
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
+    if (s.cycle.traffic == "sampled")
+      for (const char* key : {"accuracy", "outputs"})
+        if (root.has(key)) root.fail(key, "only for cycle.traffic \"physical\": the sampled model bounces a fraction of the photons and keeps no photon map");
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

@@ -6,9 +6,10 @@
 //   "name": "paper_vm_sweep",                  identifier; also the default output folder name
 //   "description": "...",                      free text (optional)
 //   "platform": "../platforms/x.json",         platform model, relative to this file
-//   "cycle": { "traffic": "worst_case" | "physical", "variant": "blocking" | "async", "bounce_limit": 3,
+//   "cycle": { "traffic": "worst_case" | "physical" | "sampled", "variant": "blocking" | "async", "bounce_limit": 3,
 //              "frames": 10, worst_case: "photon_bytes": 36, "hit_bytes": 36;
-//              physical: "wire_format": "float" | "compact", "seed": 1 },
+//              physical and sampled: "wire_format": "float" | "compact", "seed": 1;
+//              sampled: "sample_fraction": 0.1 },
 //   physical only: "scene": "scenes/x.json", "devices": {"master": "...json", "slave": "...json"},
 //                  "memory_limit_per_rank_MiB": 4096 (optional)
 //   "sweep": { "machines": [1, 2, ...] | {"from": 1, "to": 8, "step": 1},

@@ -97,6 +97,8 @@ gisim_test(test_sim_shipped_scenarios HAS_SLOW SOURCES sim/test_shipped_scenario
 gisim_test(test_sim_accuracy SOURCES sim/test_accuracy.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_accuracy gisim gisim_cycle_smpi)
 add_dependencies(test_sim_shipped_scenarios gisim gisim_cycle_smpi)
+gisim_test(test_sim_sampled_traffic SOURCES sim/test_sampled_traffic.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_sampled_traffic gisim gisim_cycle_smpi)
 gisim_test(test_sim_physical SOURCES sim/test_physical_cycle.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_physical gisim_cycle_smpi)
 if(TARGET gisim_cycle_mpich)

@@ -1,0 +1,143 @@
+// cycle.traffic "sampled": a fraction of the photons bounced for real, the full counts' traffic
+// moved through the blocking master cycle, against the physical cycle it stands in for.
+#include <catch2/catch.hpp>
+
+#include "launcher.hpp"
+#include "scenario.hpp"
+#include "sim_test_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace gisim;
+using test::physical_scenario;
+
+namespace {
+
+std::vector<FrameRecord> run(const RunPlan& plan, const Scenario& s, const std::string& name) {
+  return launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), Backend::Smpi).frames;
+}
+
+RunPlan sampled(RunPlan plan, double fraction) {
+  plan.cycle.traffic = "sampled";
+  plan.cycle.sample_fraction = fraction;
+  return plan;
+}
+
+// A sampled scenario's JSON with `cycle_extra` inside "cycle" and `root_extra` at the root.
+std::string sampled_json(const std::string& cycle_extra, const std::string& root_extra = "") {
+  return R"({"name": "sampled_input", "platform": ")" + test::source_path("platforms/vm_alpha_calibrated.json") +
+         R"(", "scene": ")" + test::source_path("scenarios/scenes/cornell_box.json") + R"(", "devices": {"master": ")" +
+         test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+         test::source_path("platforms/devices/gtx680.json") + R"("}, "cycle": {"bounce_limit": 4, "frames": 1)" +
+         cycle_extra + R"(}, "sweep": {"machines": [2], "photons": [1000]})" + root_extra + "}";
+}
+
+std::string refusal(const std::string& json) {
+  const std::string dir = test::scratch_directory("sampled_input");
+  test::write_file(dir + "/s.json", json);
+  try {
+    load_scenario(dir + "/s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("sampled traffic at fraction 1 gives the physical cycle's frame times, rounds and bytes") {
+  for (const char* wire : {"float", "compact"}) {
+    INFO(wire);
+    const Scenario s = physical_scenario(std::string("sampled_exact_") + wire, "scenes/cornell_mirror_glass.json",
+                                         std::string(R"(, "wire_format": ")") + wire + "\"");
+    RunPlan plan = s.run_plan();
+    plan.cells = {{1, 3000}, {4, 3000}};
+    const auto physical = run(plan, s, "sampled_exact_physical");
+    const auto model = run(sampled(plan, 1.0), s, "sampled_exact_sampled");
+    REQUIRE(physical.size() == model.size());
+    for (std::size_t i = 0; i < physical.size(); ++i) {
+      INFO("cell " << physical[i].cell << " frame " << physical[i].frame);
+      // the same charges and messages; the frames start at other absolute simulated times (the setup
+      // messages differ), so the barrier-to-barrier difference may round differently in the last bits
+      CHECK(model[i].frame_s == Approx(physical[i].frame_s).epsilon(1e-12));
+      CHECK(model[i].rounds == physical[i].rounds);
+      CHECK(model[i].master_bytes_sent == physical[i].master_bytes_sent);
+      CHECK(model[i].master_bytes_received == physical[i].master_bytes_received);
+      CHECK(model[i].hits_returned == physical[i].hits_returned);
+      CHECK(model[i].budget.absorbed == physical[i].budget.absorbed);
+      CHECK(model[i].budget.cut_at_limit == physical[i].budget.cut_at_limit);
+    }
+    CHECK(physical[2].rounds > physical[0].rounds);  // 4 slaves hand photons over: the rounds are not trivial
+  }
+}
+
+TEST_CASE("sampled traffic at fraction 0.1 predicts the physical frame time within 15% at 20,000 photons, 7% at 80,000") {
+  // What the sample misses: (round, slave) steps with fewer photons than one sampled photon stands
+  // for (10 here), so a few late rounds and sparse messages; the model under-predicts, more so with
+  // more slaves (more hand-offs) and less so with more photons (bigger rounds). Measured on these
+  // scenes: at most -13.6 % (20,000 photons, 8 slaves), -6.5 % (80,000), -2.0 % (320,000).
+  for (const char* scene : {"scenes/cornell_box.json", "scenes/cornell_mirror_glass.json",
+                            "scenes/specular_spheres_room.json"}) {
+    INFO(scene);
+    const Scenario s = physical_scenario("sampled_bound", scene);
+    RunPlan plan = s.run_plan();
+    plan.cycle.frames = 1;
+    plan.cells = {{1, 20000}, {4, 20000}, {8, 20000}, {8, 80000}};
+    const auto physical = run(plan, s, "sampled_bound_physical");
+    const auto model = run(sampled(plan, 0.1), s, "sampled_bound_sampled");
+    REQUIRE(physical.size() == model.size());
+    std::vector<double> errors;
+    for (std::size_t i = 0; i < physical.size(); ++i) {
+      errors.push_back(model[i].frame_s / physical[i].frame_s - 1);
+      INFO(physical[i].machines << " slaves x " << physical[i].photons << " photons: physical "
+                                << physical[i].frame_s * 1e3 << " ms, sampled " << model[i].frame_s * 1e3
+                                << " ms (simulated clock), error " << errors.back());
+      CHECK(std::abs(errors.back()) < (physical[i].photons == 80000 ? 0.07 : 0.15));
+      CHECK(errors.back() < 0.01);                      // under-predicts, never over by more than 1 %
+      CHECK(model[i].frame_s != physical[i].frame_s);  // a sample, not a copy of the physical run
+    }
+    CHECK(std::abs(errors[3]) < std::abs(errors[2]));  // more photons, a better sample
+  }
+}
+
+TEST_CASE("sampled traffic conserves the modelled counts, and a sample that loses photons is caught") {
+  const Scenario s = physical_scenario("sampled_conservation", "scenes/cornell_mirror_glass.json");
+  RunPlan plan = s.run_plan();
+  plan.cells = {{1, 7001}, {4, 7001}};
+  for (double fraction : {0.1, 0.37}) {
+    INFO("fraction " << fraction);
+    for (const auto& f : run(sampled(plan, fraction), s, "sampled_conservation")) {
+      const auto& b = f.budget;
+      CHECK(b.emitted == 7001);
+      CHECK(b.terminated() == b.emitted);
+      CHECK(b.hits_stored == f.hits_returned);
+      // Every photon a slave got came back or ended there; every one that came back was re-sent or escaped.
+      CHECK(f.photons_sent == f.photons_returned + b.absorbed + b.cut_at_limit + b.numerical);
+      CHECK(b.escaped > 0);
+    }
+  }
+  plan.physical.test_drop_every = 7;
+  CHECK_THROWS_WITH(run(sampled(plan, 0.5), s, "sampled_lossy"), Catch::Contains("frame-cycle program failed"));
+}
+
+TEST_CASE("sampled traffic: the scenario keys it does not take are refused, naming the key and what is allowed") {
+  CHECK(refusal(sampled_json(R"(, "traffic": "sampled", "sample_fraction": 0.25)")) == "accepted");
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "sample_fraction": 0)")),
+             Catch::Contains("cycle.sample_fraction") && Catch::Contains("0.0001"));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "sample_fraction": 1.5)")),
+             Catch::Contains("cycle.sample_fraction"));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "physical", "sample_fraction": 0.5)")),
+             Catch::Contains("cycle.sample_fraction") && Catch::Contains("only for traffic \"sampled\""));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "variant": "async")")),
+             Catch::Contains("cycle.variant") && Catch::Contains("blocking master only"));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "distribution": "peer_to_peer")")),
+             Catch::Contains("cycle.distribution"));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled")", R"(, "outputs": {"photon_maps": true})")),
+             Catch::Contains("outputs") && Catch::Contains("no photon map"));
+  const std::string dir = test::scratch_directory("sampled_validate");
+  test::write_file(dir + "/s.json", sampled_json(R"(, "traffic": "sampled", "sample_fraction": 2)"));
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/s.json");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("cycle.sample_fraction"));
+}
