@@ -62,6 +62,7 @@ endif()
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
   accuracy.cpp
+  accuracy_reference.cpp
   accuracy_spec.cpp
   map_products.cpp
   run_warnings.cpp

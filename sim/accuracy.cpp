@@ -57,7 +57,9 @@ double reference_irradiance(const AccuracySpec& spec, const Scene& scene, int bo
       const Vec3 q{p.position.x - L.position.x, p.position.y, p.position.z - L.position.z};
       return glass_slab_floor_irradiance(L.position.y, power, scene_slab(scene), bounce_limit, q);
     }
-    case ReferenceKind::None: return 0;
+    case ReferenceKind::None:
+    case ReferenceKind::Map:
+    case ReferenceKind::Seeds: return 0;  // not closed forms: accuracy_reference.hpp
   }
   return 0;
 }
@@ -73,7 +75,7 @@ IrradianceEstimate estimate_at(const PhotonMap& map, const Scene& scene, const D
 }
 
 CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int bounce_limit, const PhotonMap& map,
-                              double emitted) {
+                              double emitted, const std::vector<double>* reference) {
   CellAccuracy a;
   a.reference = spec.reference_name;
   a.density_rule = density_rule_label(spec.rule);
@@ -81,11 +83,14 @@ CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int 
   std::vector<Neighbour> scratch;
   WorkCounters counters;
   double s1 = 0, s2 = 0, radius = 0, edge = 0;
-  for (const QueryPoint& p : spec.points) {
+  for (std::size_t i = 0; i < spec.points.size(); ++i) {
+    const QueryPoint& p = spec.points[i];
     const IrradianceEstimate e = estimate_at(map, scene, spec.rule, emitted, p, scratch, counters);
     radius += e.radius;
     a.coincident_estimates += e.coincident;
-    const double exact = spec.reference == ReferenceKind::None ? 0 : reference_irradiance(spec, scene, bounce_limit, p);
+    const double exact = reference                              ? (*reference)[i]
+                         : spec.reference == ReferenceKind::None ? 0
+                                                                 : reference_irradiance(spec, scene, bounce_limit, p);
     const bool open_edge = e.radius > 0.f && disc_area_on_surface(scene, p.position, p.normal, e.radius) <
                                                  0.95 * M_PI * double(e.radius) * e.radius;
     if (!(exact > 0)) continue;

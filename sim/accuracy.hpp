@@ -28,6 +28,7 @@ struct CellAccuracy {
   std::size_t coincident_estimates = 0;
   std::size_t edge_points = 0;  // disc < 95 % on the surface
   double edge_bias = 0;         // mean relative error over those points (0 when none)
+  bool bias_known = true;       // false for the spread across seeds (no reference to be biased against)
 };
 
 // The closed-form irradiance at a point (one channel: the lights' first); bounce_limit as the run's.
@@ -37,8 +38,9 @@ double reference_irradiance(const AccuracySpec& spec, const Scene& scene, int bo
 IrradianceEstimate estimate_at(const PhotonMap& map, const Scene& scene, const DensityRule& rule, double emitted,
                                const QueryPoint& p, std::vector<Neighbour>& scratch, WorkCounters& counters);
 
+// Against `reference` (one value per point) where given, else against the closed form.
 CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int bounce_limit, const PhotonMap& map,
-                              double emitted);
+                              double emitted, const std::vector<double>* reference = nullptr);
 
 // "x,y,z,nx,ny,nz,irradiance_r,irradiance_g,irradiance_b,radius,found" rows (W per scene unit²).
 std::string irradiance_table_csv(const PhotonMap& map, const Scene* scene, const DensityRule& rule, double emitted,

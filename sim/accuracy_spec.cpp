@@ -82,6 +82,26 @@ std::optional<AccuracySpec> read_accuracy_spec(const JsonObjectReader& root, con
   const auto acc = root.optional_object("accuracy");
   if (!acc) return std::nullopt;
   AccuracySpec s;
+  if (acc->has("reference") && acc->raw("reference").is_object()) {
+    const auto ref = acc->object("reference");
+    if (ref.has("photons") == ref.has("seeds"))
+      acc->fail("reference", "an object names either \"photons\" (a reference map of that many photons) or "
+                             "\"seeds\" (the spread across that many maps), not both or neither");
+    if (ref.has("photons")) {
+      s.reference = ReferenceKind::Map;
+      s.reference_photons = ref.integer("photons", kMinReferencePhotons, std::int64_t(1) << 31);
+      s.reference_name = "reference_map_" + std::to_string(s.reference_photons);
+    } else {
+      s.reference = ReferenceKind::Seeds;
+      s.seeds = int(ref.integer("seeds", 2, 64));
+      s.reference_name = "seeds_" + std::to_string(s.seeds);
+    }
+    ref.finish();
+    s.points = read_points(acc->object("points"), scene);
+    if (const auto d = acc->optional_object("density")) s.rule = read_density_rule(*d);
+    acc->finish();
+    return s;
+  }
   s.reference_name = acc->choice("reference", {"point_light_plane", "area_light", "sphere_furnace", "mirror_ceiling",
                                                "glass_slab", "none"});
   const std::string& n = s.reference_name;
@@ -97,7 +117,9 @@ std::optional<AccuracySpec> read_accuracy_spec(const JsonObjectReader& root, con
     case ReferenceKind::GlassSlab:
     case ReferenceKind::SphereFurnace: first_light(*acc, scene, LightKind::Point, "point"); break;
     case ReferenceKind::AreaLight: first_light(*acc, scene, LightKind::Area, "area"); break;
-    case ReferenceKind::None: break;
+    case ReferenceKind::None:
+    case ReferenceKind::Map:
+    case ReferenceKind::Seeds: break;
   }
   if (s.reference == ReferenceKind::SphereFurnace && scene.spheres.size() != 1)
     acc->fail("reference", "sphere_furnace needs exactly one sphere; " + scene.source + " has " +

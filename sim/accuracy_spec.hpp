@@ -3,7 +3,8 @@
 // (documented in scenarios/README.md), read and checked before anything runs.
 //
 //   "accuracy": {
-//     "reference": "point_light_plane" | "area_light" | "sphere_furnace" | "mirror_ceiling" | "glass_slab" | "none",
+//     "reference": "point_light_plane" | "area_light" | "sphere_furnace" | "mirror_ceiling" | "glass_slab" | "none"
+//                  | {"photons": N} | {"seeds": S},
 //     "points": {"corner": [x,y,z], "edge_u": [x,y,z], "edge_v": [x,y,z], "count": [nu, nv], "normal": [x,y,z]}
 //             | {"on_sphere": n}       (n points on the scene's first sphere, normals inwards),
 //     "density": {"rule": "fixed_k" | "growing_k" | "fixed_radius" | "shrinking_radius", "k": 50,
@@ -22,16 +23,23 @@
 
 namespace gisim {
 
-enum class ReferenceKind { None, PointLightPlane, AreaLight, SphereFurnace, MirrorCeiling, GlassSlab };
+// A closed form, a reference map of many more photons, or the spread across seeds
+// (accuracy_reference.hpp); None: the k-NN radius only.
+enum class ReferenceKind { None, PointLightPlane, AreaLight, SphereFurnace, MirrorCeiling, GlassSlab, Map, Seeds };
 
 struct QueryPoint {
   Vec3 position;
   Vec3 normal;  // unit; the estimate counts photons arriving on this side
 };
 
+// accuracy.reference {"photons": N}: N in [kMinReferencePhotons, 2^31].
+constexpr std::int64_t kMinReferencePhotons = 1000;
+
 struct AccuracySpec {
   ReferenceKind reference = ReferenceKind::None;
   std::string reference_name = "none";
+  std::int64_t reference_photons = 0;  // Map: photons of the reference map
+  int seeds = 0;                       // Seeds: maps whose spread is measured
   std::vector<QueryPoint> points;
   DensityRule rule;
 };

@@ -62,8 +62,9 @@ std::string cells_csv(const std::vector<CellSummary>& cells) {
     if (accuracy && c.accuracy) {
       const auto& a = *c.accuracy;
       s << "," << a.reference << "," << a.density_rule << "," << a.k << "," << a.points << ",";
-      if (a.points > 0) s << a.rms_rel_error << "," << a.bias;  // no reference: no error, left empty
+      if (a.points > 0) s << a.rms_rel_error << ",";  // no reference: no error, left empty
       else s << ",";
+      if (a.points > 0 && a.bias_known) s << a.bias;
       s << "," << a.mean_radius;
     }
     s << "\n";

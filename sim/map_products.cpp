@@ -1,5 +1,6 @@
 #include "map_products.hpp"
 
+#include "accuracy_reference.hpp"
 #include "image.hpp"
 #include "json_reader.hpp"
 #include "photon_map_file.hpp"
@@ -29,6 +30,13 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
   const auto& o = scenario.outputs;
   for (const char* sub : {"photon_maps", "irradiance", "render"}) fs::create_directories(products_directory + "/" + sub);
   const DensityRule rule = scenario.accuracy ? scenario.accuracy->rule : DensityRule{};
+  const std::uint32_t seed = scenario.physical.seed;
+  std::vector<double> reference_values;  // a reference map's estimates, once for every cell
+  if (scenario.accuracy && scenario.accuracy->reference == ReferenceKind::Map) {
+    const std::string file = reference_map_file(*scenario.accuracy, seed);
+    reference_values = reference_map_values(*scenario.accuracy, scene, scenario.cycle.bounce_limit, seed,
+                                            scenario.output_directory + "/" + file, products_directory + "/" + file);
+  }
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const std::string name = "cell" + std::to_string(i);
     const std::string raw = raw_map_directory(scratch_directory) + "/" + name + ".hits";
@@ -36,8 +44,12 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
     const double emitted = double(cells[i].photons);
     if (o.photon_maps) write_photon_map(hits, products_directory + "/photon_maps/" + name + ".hits", cells[i].photons);
     const PhotonMap map(std::move(hits));
-    if (scenario.accuracy)
-      cells[i].accuracy = measure_accuracy(*scenario.accuracy, scene, scenario.cycle.bounce_limit, map, emitted);
+    if (scenario.accuracy && scenario.accuracy->reference == ReferenceKind::Seeds)
+      cells[i].accuracy = measure_seed_spread(*scenario.accuracy, scene, scenario.cycle.bounce_limit, seed,
+                                              cells[i].photons, map);
+    else if (scenario.accuracy)
+      cells[i].accuracy = measure_accuracy(*scenario.accuracy, scene, scenario.cycle.bounce_limit, map, emitted,
+                                           reference_values.empty() ? nullptr : &reference_values);
     if (!o.irradiance_points.empty()) {
       std::ofstream out(products_directory + "/irradiance/" + name + ".csv");
       out << irradiance_table_csv(map, &scene, rule, emitted, o.irradiance_points);

@@ -152,7 +152,8 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
     const auto& a = *c.accuracy;
     accuracy.push_back({{"machines", c.machines}, {"photons", c.photons}, {"mean_frame_ms", c.mean_ms},
                         {"clock", c.clock}, {"reference", a.reference}, {"density_rule", a.density_rule}, {"k", a.k},
-                        {"points", a.points}, {"rms_rel_error", a.rms_rel_error}, {"bias", a.bias},
+                        {"points", a.points}, {"rms_rel_error", a.rms_rel_error},
+                        {"bias", a.bias_known ? nlohmann::ordered_json(a.bias) : nlohmann::ordered_json()},
                         {"mean_knn_radius", a.mean_radius}, {"coincident_estimates", a.coincident_estimates},
                         {"edge_points", a.edge_points}});
   }

@@ -2,9 +2,13 @@
 // hit (bounce limit too low, open edges, k < 3), the map outputs and the query / render commands.
 #include <catch2/catch.hpp>
 
+#include "accuracy_reference.hpp"
 #include "photon_map_file.hpp"
+#include "scene_loader.hpp"
 #include "sim_test_support.hpp"
+#include "whole_scene_map.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -231,4 +235,116 @@ TEST_CASE("accuracy: in the sphere furnace the error falls like 1 over sqrt(N) w
   CHECK(slope == Approx(expected).margin(0.1));
   // the disc keeps its size: k / N fixed
   CHECK(std::stod(r.cells[2].at("mean_knn_radius")) == Approx(std::stod(r.cells[0].at("mean_knn_radius"))).epsilon(0.1));
+}
+
+namespace {
+
+// The accuracy spec of a physical scenario over a shipped scene, written to a scratch folder.
+Scenario accuracy_scenario(const std::string& name, const std::string& scene, int bounce_limit, const std::string& acc) {
+  const std::string dir = test::scratch_directory(name);
+  test::write_file(dir + "/s.json", scenario_json(name, test::source_path("scenarios/scenes/" + scene), bounce_limit, acc));
+  return load_scenario(dir + "/s.json");
+}
+
+double rms_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] / b[i] - 1) * (a[i] / b[i] - 1);
+  return std::sqrt(s / double(a.size()));
+}
+
+}  // namespace
+
+TEST_CASE("accuracy: on the point-light plane a reference map's error approaches the closed form's as it grows") {
+  const Scenario s = accuracy_scenario("acc_refmap", "analytic_point_plane.json", 1,
+                                       R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + "}");
+  const Scene scene = load_scene(s.physical.scene_file);
+  AccuracySpec spec = *s.accuracy;
+  std::vector<double> exact;
+  for (const QueryPoint& p : spec.points) exact.push_back(reference_irradiance(spec, scene, 1, p));
+  const PhotonMap run_map(trace_whole_scene_map(scene, 10000, s.physical.seed, 0, 1));
+  const double closed_form_error = measure_accuracy(spec, scene, 1, run_map, 10000).rms_rel_error;
+  spec.reference = ReferenceKind::Map;
+  const std::string dir = test::scratch_directory("acc_refmap_maps");
+  double last_gap = 1, last_spread = 1;
+  for (std::int64_t photons : {20000, 160000, 1280000}) {
+    spec.reference_photons = photons;
+    const auto reference = reference_map_values(spec, scene, 1, s.physical.seed, dir + "/none.hits",
+                                                dir + "/" + std::to_string(photons) + ".hits");
+    const double error = measure_accuracy(spec, scene, 1, run_map, 10000, &reference).rms_rel_error;
+    const double spread = rms_relative_difference(reference, exact), gap = std::fabs(error - closed_form_error);
+    INFO(photons << " reference photons: reference map " << spread << " off the closed form; cell error " << error
+                 << " against it, " << closed_form_error << " against the closed form");
+    CHECK(spread < last_spread);
+    CHECK(gap < last_gap);
+    last_gap = gap;
+    last_spread = spread;
+  }
+  CHECK(last_gap < 0.1 * closed_form_error);
+  // the map is kept where asked, and read back (not traced again) from there
+  spec.reference_photons = 1280000;
+  CHECK(read_photon_map_file(dir + "/1280000.hits").emitted == 1280000u);
+  CHECK(reference_map_values(spec, scene, 1, s.physical.seed, dir + "/1280000.hits", dir + "/again.hits") ==
+        reference_map_values(spec, scene, 1, s.physical.seed, dir + "/none.hits", dir + "/fresh.hits"));
+}
+
+TEST_CASE("accuracy: across seeds the variance of the estimate falls like 1 over N when k grows like N") {
+  const Scenario s = accuracy_scenario("acc_seeds", "analytic_sphere_furnace.json", 3,
+                                       R"("accuracy": {"reference": {"seeds": 8}, "points": {"on_sphere": 200},
+    "density": {"rule": "growing_k", "k": 10, "reference_photons": 2500, "exponent": 1}})");
+  const Scene scene = load_scene(s.physical.scene_file);
+  REQUIRE(s.accuracy->reference == ReferenceKind::Seeds);
+  std::vector<double> variance;
+  for (std::int64_t n : {2500, 10000}) {
+    const PhotonMap map(trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, 3));
+    const CellAccuracy a = measure_seed_spread(*s.accuracy, scene, 3, s.physical.seed, n, map);
+    CHECK(a.points == 200u);
+    CHECK_FALSE(a.bias_known);
+    variance.push_back(a.rms_rel_error * a.rms_rel_error);
+  }
+  // k-NN noise: relative variance 1/(k - 2), k = 10 -> 40: a ratio of 38/8 = 4.75 for 4x the photons;
+  // 200 points x 7 degrees of freedom give each figure about 4 % noise: 20 % is 3.5 sigma
+  INFO("relative variance " << variance[0] << " -> " << variance[1]);
+  CHECK(variance[0] / variance[1] == Approx(38.0 / 8.0).epsilon(0.2));
+}
+
+TEST_CASE("accuracy: gisim run measures cells against a reference map it keeps in the results folder") {
+  const std::string dir = test::scratch_directory("acc_refmap_run");
+  // the Cornell box has no closed form; its back wall is lit directly, away from the blocks' shadows
+  const std::string acc = R"("accuracy": {"reference": {"photons": 200000}, "points": {"corner": [60, 60, 559.2],
+    "edge_u": [430, 0, 0], "edge_v": [0, 430, 0], "count": [8, 8], "normal": [0, 0, -1]},
+    "density": {"rule": "growing_k", "k": 50, "reference_photons": 5000, "exponent": 0.5}})";
+  test::write_file(dir + "/c.json", scenario_json("refmap_run", test::source_path("scenarios/scenes/cornell_box.json"), 4,
+                                                  acc, "[5000, 40000]"));
+  const Run r = run_scenario_file(dir + "/c.json", dir + "/run");
+  INFO(r.result.output);
+  REQUIRE(r.result.exit_code == 0);
+  REQUIRE(r.cells.size() == 2u);
+  CHECK(r.cells[0].at("reference") == "reference_map_200000");
+  // k = 50 -> 141: noise 1/sqrt(k - 2) = 0.144 -> 0.084, over the reference's 0.022 (k = 447)
+  const double e0 = std::stod(r.cells[0].at("rms_rel_error")), e1 = std::stod(r.cells[1].at("rms_rel_error"));
+  INFO("rms_rel_error " << e0 << " -> " << e1);
+  CHECK(e1 < e0);
+  CHECK(e1 > 0.02);
+  CHECK(std::filesystem::exists(r.dir + "/reference/map_200000_seed" + std::to_string(reference_map_seed(1)) + ".hits"));
+  // a second run into the same folder reads the kept map: the same figures
+  const Run again = run_scenario_file(dir + "/c.json", dir + "/run");
+  REQUIRE(again.result.exit_code == 0);
+  CHECK(again.cells[1].at("rms_rel_error") == r.cells[1].at("rms_rel_error"));
+}
+
+TEST_CASE("accuracy: a reference object names photons or seeds, in range") {
+  const std::string dir = test::scratch_directory("acc_ref_input");
+  for (const auto& [reference, expected] :
+       std::vector<std::pair<std::string, std::string>>{{R"({"photons": 10})", "accuracy.reference.photons"},
+                                                        {R"({"seeds": 1})", "accuracy.reference.seeds"},
+                                                        {R"({"seeds": 4, "photons": 100000})", "not both or neither"},
+                                                        {R"({})", "not both or neither"}}) {
+    INFO(reference);
+    test::write_file(dir + "/r.json", scenario_json("ref_input", test::source_path("scenarios/scenes/cornell_box.json"), 4,
+                                                    R"("accuracy": {"reference": )" + reference + R"(, "points": {"corner": [100, 0.01, 100],
+    "edge_u": [350, 0, 0], "edge_v": [0, 0, 350], "count": [2, 2], "normal": [0, 1, 0]}})"));
+    const auto v = test::run_command(test::gisim_binary() + " validate " + dir + "/r.json");
+    CHECK(v.exit_code == 2);
+    CHECK_THAT(v.output, Catch::Contains(expected));
+  }
 }
