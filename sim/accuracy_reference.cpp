@@ -75,6 +75,7 @@ CellAccuracy measure_seed_spread(const AccuracySpec& spec, const Scene& scene, i
   a.density_rule = density_rule_label(spec.rule);
   a.k = neighbours_for(spec.rule, double(photons));
   a.bias_known = false;
+  a.bias = std::nan("");  // no reference to be biased against: printed as nan, left empty in cells.csv
   std::vector<std::vector<double>> maps{estimates(spec, spec.rule, scene, run_map, double(photons), &a.mean_radius)};
   for (int m = 1; m < spec.seeds; ++m)
     maps.push_back(estimates(
