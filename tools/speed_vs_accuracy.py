@@ -6,12 +6,18 @@ usage: /usr/bin/python3 tools/speed_vs_accuracy.py [GISIM] [--quick]
   GISIM    the gisim binary (default build-nocuda/sim/gisim, else build/sim/gisim)
   --quick  photons up to 1e5 only (1e6 points take seconds of wall time each)
   --caustic-only  only the caustic focus study (caustic_focus.csv and .png)
+  --models-only   only the traffic-model study (traffic_models.csv and .png)
+  --skip-models   all but the traffic-model study
 
 Every sim_ms_per_frame is on the simulated clock (the scenario's platform and devices); wall_s is
 the wall-clock time of the run, which depends on this machine and its load. rms_rel_error is the
-last frame's photon map against the scene's closed form at the scenario's points.
+last frame's photon map against the scene's closed form at the scenario's points, or, on the Cornell
+scenes (no closed form), against a reference map of REFERENCE_PHOTONS photons (accuracy.reference
+{"photons": N}) at points on the back wall.
 Also: the simulator's own trade-off, its wall time against its frame-time prediction error for each
-traffic model (worst case against the physical cycle, taken as the truth), in traffic_models.csv.
+traffic model (the worst case and the sampled model at two fractions, against the physical cycle taken
+as the truth), in traffic_models.csv, on the analytic and the Cornell scenes over MODEL_PHOTONS x
+MODEL_SLAVES (a smaller grid than the accuracy study's, to keep the regeneration short).
 """
 import csv
 import json
@@ -29,6 +35,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), ".."))
 SCENES = ["analytic_point_plane", "analytic_area_light", "analytic_sphere_furnace", "analytic_mirror_ceiling",
           "analytic_glass_slab", "analytic_caustic"]
+# Scenes without a closed form, measured against a reference map: scenario, points on the back wall.
+CORNELL = {"physical_cornell_vm": "cornell_box", "physical_cornell_spheres_vm": "cornell_mirror_glass"}
+BACK_WALL = {"corner": [60, 60, 559.2], "edge_u": [430, 0, 0], "edge_v": [0, 430, 0], "count": [6, 6],
+             "normal": [0, 0, -1]}
+REFERENCE_PHOTONS = 2000000
+CORNELL_PHOTONS = [1000, 10000, 100000]  # 20x below the reference map (1e6-photon cells would need a far bigger one)
+MODEL_PHOTONS = [10000, 100000, 1000000]
+MODEL_SLAVES = [1, 8]
+SAMPLE_FRACTIONS = [0.1, 0.01]
 RULES = {"fixed_k(50)": {"rule": "fixed_k", "k": 50},
          "growing_k(20@1000^0.5)": {"rule": "growing_k", "k": 20, "reference_photons": 1000, "exponent": 0.5}}
 COLUMNS = ["scene", "photons", "slaves", "wire_format", "density_rule", "sim_ms_per_frame", "rms_rel_error", "bias",
@@ -54,16 +69,25 @@ def variant(name, work, photons, slaves, **changes):
     s["scene"] = os.path.join(base, s["scene"])
     s["devices"] = {k: os.path.join(base, v) for k, v in s["devices"].items()}
     s["sweep"] = {"machines": slaves, "photons": photons}
+    s["cycle"]["frames"] = 1
     s.pop("outputs", None)
     for key, value in changes.items():
-        if key == "traffic":
+        if key == "traffic" and value == "worst_case":
             s["cycle"] = {"traffic": value, "bounce_limit": s["cycle"]["bounce_limit"], "frames": 1}
             for k in ("scene", "devices", "accuracy"):
-                s.pop(k)
+                s.pop(k, None)
+        elif key == "traffic":  # physical or sampled, without the accuracy measurement
+            s["cycle"]["traffic"] = value
+            s.pop("accuracy", None)
+        elif key == "sample_fraction":
+            s["cycle"]["sample_fraction"] = value
+        elif key == "accuracy":
+            s["accuracy"] = value
         elif key == "wire_format":
             s["cycle"]["wire_format"] = value
         elif key == "density":
             s["accuracy"]["density"] = value
+
     s["name"] = "sva"
     path = os.path.join(work, f"{name}_{len(os.listdir(work))}.json")
     with open(path, "w") as f:
@@ -93,47 +117,75 @@ def main():
         caustic_focus(gisim, photons, dest)
         return
     slaves = [1, 4]
-    rows, models = [], []
+    rows = []
     with tempfile.TemporaryDirectory() as work:
-        for scene in SCENES:
-            for wire in ("float", "compact"):
-                for label, rule in RULES.items():
-                    sc = variant(scene, work, photons, slaves, wire_format=wire, density=rule)
-                    out = os.path.join(work, "out_" + os.path.basename(sc))
-                    wall = run(gisim, sc, out)
-                    for c in read_csv(os.path.join(out, "cells.csv")):
-                        rows.append({"scene": scene.replace("analytic_", ""), "photons": c["photons"],
-                                     "slaves": c["machines"], "wire_format": wire, "density_rule": label,
-                                     "sim_ms_per_frame": c["mean_frame_ms"], "rms_rel_error": c["rms_rel_error"],
-                                     "bias": c["bias"], "mean_knn_radius": c["mean_knn_radius"],
-                                     "rounds": c["rounds"], "wall_s": f"{wall:.2f}"})
-            # the simulator's own trade-off: the worst-case traffic model against the physical cycle
-            cells = {}
-            for traffic in ("physical", "worst_case"):
-                sc = variant(scene, work, photons, slaves, **({"traffic": "worst_case"} if traffic == "worst_case" else {}))
-                out = os.path.join(work, "out_" + os.path.basename(sc))
-                run(gisim, sc, out)
-                walls = {(w["machines"], w["photons"]): w["wall_total_s"] for w in read_csv(os.path.join(out, "cells_wall.csv"))}
-                cells[traffic] = {(c["machines"], c["photons"]): (float(c["mean_frame_ms"]), float(walls[(c["machines"], c["photons"])]))
-                                  for c in read_csv(os.path.join(out, "cells.csv"))}
-            for key, (ms, wall) in cells["physical"].items():
-                for traffic in ("physical", "worst_case"):
-                    tms, twall = cells[traffic][key]
-                    models.append({"scene": scene.replace("analytic_", ""), "slaves": key[0], "photons": key[1],
-                                   "traffic": traffic, "sim_ms_per_frame": tms,
-                                   "frame_time_rel_error": f"{tms / ms - 1:.4f}", "wall_s": f"{twall:.3f}"})
+        if "--models-only" not in sys.argv:
+            for scene in SCENES + list(CORNELL):
+                # the Cornell scenes' runs share one output folder, so the reference map is traced once
+                keep = os.path.join(work, "keep_" + scene)
+                for wire in ("float", "compact"):
+                    for label, rule in RULES.items():
+                        changes = {"wire_format": wire}
+                        if scene in CORNELL:
+                            changes["accuracy"] = {"reference": {"photons": REFERENCE_PHOTONS}, "points": BACK_WALL}
+                        changes["density"] = rule
+                        sc = variant(scene, work, CORNELL_PHOTONS if scene in CORNELL else photons, slaves, **changes)
+                        out = keep if scene in CORNELL else os.path.join(work, "out_" + os.path.basename(sc))
+                        wall = run(gisim, sc, out)
+                        for c in read_csv(os.path.join(out, "cells.csv")):
+                            rows.append({"scene": scene_name(scene), "photons": c["photons"],
+                                         "slaves": c["machines"], "wire_format": wire, "density_rule": label,
+                                         "sim_ms_per_frame": c["mean_frame_ms"], "rms_rel_error": c["rms_rel_error"],
+                                         "bias": c["bias"], "mean_knn_radius": c["mean_knn_radius"],
+                                         "rounds": c["rounds"], "wall_s": f"{wall:.2f}"})
+        models = [] if "--skip-models" in sys.argv else traffic_models(gisim, work)
+    if models:
+        with open(os.path.join(dest, "traffic_models.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, list(models[0].keys()))
+            w.writeheader()
+            w.writerows(models)
+        chart_models(models, os.path.join(dest, "traffic_models.png"))
+    if not rows:
+        print(f"wrote {dest}/traffic_models.csv and its chart")
+        return
     with open(os.path.join(dest, "speed_vs_accuracy.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, COLUMNS)
         w.writeheader()
         w.writerows(rows)
-    with open(os.path.join(dest, "traffic_models.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, list(models[0].keys()))
-        w.writeheader()
-        w.writerows(models)
     caustic_focus(gisim, photons, dest)
     chart(rows, os.path.join(dest, "speed_vs_accuracy.png"))
-    chart_models(models, os.path.join(dest, "traffic_models.png"))
     print(f"wrote {dest}/speed_vs_accuracy.csv ({len(rows)} points), traffic_models.csv and their charts")
+
+
+def scene_name(scenario):
+    return CORNELL.get(scenario, scenario.replace("analytic_", ""))
+
+
+def traffic_models(gisim, work):
+    """The simulator's own trade-off: each traffic model's frame time against the physical cycle's."""
+    models = []
+    kinds = ["physical", "worst_case"] + [f"sampled({f})" for f in SAMPLE_FRACTIONS]
+    for scene in SCENES + list(CORNELL):
+        cells = {}
+        for kind in kinds:
+            if kind.startswith("sampled"):
+                changes = {"traffic": "sampled", "sample_fraction": float(kind[len("sampled("):-1])}
+            else:
+                changes = {"traffic": kind}
+            sc = variant(scene, work, MODEL_PHOTONS, MODEL_SLAVES, **changes)
+            out = os.path.join(work, "out_" + os.path.basename(sc))
+            run(gisim, sc, out)
+            walls = {(w["machines"], w["photons"]): float(w["wall_total_s"])
+                     for w in read_csv(os.path.join(out, "cells_wall.csv"))}
+            cells[kind] = {(c["machines"], c["photons"]): (float(c["mean_frame_ms"]), walls[(c["machines"], c["photons"])])
+                           for c in read_csv(os.path.join(out, "cells.csv"))}
+        for key, (ms, _) in cells["physical"].items():
+            for kind in kinds:
+                tms, twall = cells[kind][key]
+                models.append({"scene": scene_name(scene), "slaves": key[0], "photons": key[1], "traffic": kind,
+                               "sim_ms_per_frame": tms, "frame_time_rel_error": f"{tms / ms - 1:.4f}",
+                               "wall_s": f"{twall:.3f}"})
+    return models
 
 
 def caustic_focus(gisim, photons, dest):
@@ -184,7 +236,7 @@ def caustic_focus(gisim, photons, dest):
 
 def chart(rows, path):
     scenes = sorted({r["scene"] for r in rows if r["rms_rel_error"] not in ("", "0")})
-    fig, axes = plt.subplots(2, 3, figsize=(15, 9))
+    fig, axes = plt.subplots(2, 4, figsize=(19, 9))
     markers = {"float": "o", "compact": "s"}
     colours = {label: c for label, c in zip(RULES, ("tab:blue", "tab:orange"))}
     for ax, scene in zip(axes.flat, scenes):
@@ -197,7 +249,8 @@ def chart(rows, path):
         ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=1, label="Pareto front")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_title(scene)
+        ax.set_title(scene + (f" (against a {REFERENCE_PHOTONS:.0e}-photon reference map)"
+                              if scene in CORNELL.values() else ""), fontsize=9)
         ax.set_xlabel("frame time, ms (simulated clock)")
         ax.set_ylabel("photon-map RMS relative error")
         ax.grid(True, which="both", alpha=0.3)
@@ -208,24 +261,38 @@ def chart(rows, path):
     handles += [plt.Line2D([], [], ls="--", color="k", label="Pareto front"),
                 plt.Line2D([], [], marker="o", ls="", color="grey", markersize=9, label="larger: 4 slaves")]
     fig.legend(handles=handles, loc="lower right")
-    fig.suptitle("Speed against accuracy: photons 1e3-1e6, 1 and 4 slaves, float and compact wire formats")
+    fig.suptitle("Speed against accuracy: photons 1e3-1e6 (Cornell scenes 1e3-1e5), 1 and 4 slaves, float and compact "
+                 "wire formats (analytic scenes against their closed forms, Cornell scenes against a reference map)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
 
 def chart_models(models, path):
-    fig, ax = plt.subplots(figsize=(7, 5))
-    for traffic, colour in (("physical", "tab:green"), ("worst_case", "tab:red")):
-        pts = [m for m in models if m["traffic"] == traffic]
+    """Left: wall time against |frame-time error| per cell; right: the worst error of each model against
+    the photon count (the worst case over scenes and slave counts)."""
+    fig, (ax, worst) = plt.subplots(1, 2, figsize=(13, 5))
+    kinds = sorted({m["traffic"] for m in models}, key=lambda k: (k != "physical", k != "worst_case", k))
+    colours = dict(zip(kinds, ("tab:green", "tab:red", "tab:blue", "tab:purple", "tab:orange")))
+    for kind in kinds:
+        pts = [m for m in models if m["traffic"] == kind]
         ax.scatter([float(m["wall_s"]) for m in pts], [abs(float(m["frame_time_rel_error"])) + 1e-4 for m in pts],
-                   color=colour, label=traffic, alpha=0.7)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("simulator wall time per cell, s (wall clock)")
+                   color=colours[kind], label=kind, alpha=0.7)
+        by_n = {}
+        for m in pts:
+            by_n[int(m["photons"])] = max(by_n.get(int(m["photons"]), 0), abs(float(m["frame_time_rel_error"])))
+        ns = sorted(by_n)
+        worst.plot(ns, [by_n[n] + 1e-4 for n in ns], "o-", color=colours[kind], label=kind)
+    for a in (ax, worst):
+        a.set_xscale("log")
+        a.set_yscale("log")
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=8)
+    ax.set_xlabel("simulator wall time per cell, s (wall clock, frames only)")
     ax.set_ylabel("|frame-time error| against the physical cycle (+1e-4)")
-    ax.set_title("The simulator's trade-off: traffic model cost against its frame-time error")
-    ax.legend()
-    ax.grid(True, which="both", alpha=0.3)
+    ax.set_title("Traffic model cost against its frame-time error, per cell", fontsize=10)
+    worst.set_xlabel("photons per frame")
+    worst.set_ylabel("largest |frame-time error| over scenes and slave counts (+1e-4)")
+    worst.set_title("Worst frame-time error (simulated clock) per photon count", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
