@@ -181,8 +181,11 @@ Scenario load_scenario(const std::string& path) {
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
     if (s.cycle.traffic == "sampled")
-      for (const char* key : {"accuracy", "outputs"})
-        if (root.has(key)) root.fail(key, "only for cycle.traffic \"physical\": the sampled model bounces a fraction of the photons and keeps no photon map");
+      for (const char* key : {"accuracy", "outputs", "memory_limit_per_rank_MiB"})
+        if (root.has(key))
+          root.fail(key, std::string("only for cycle.traffic \"physical\": the sampled model ") +
+                             (key[0] == 'm' ? "holds the whole scene on the master and none on the slaves"
+                                            : "bounces a fraction of the photons and keeps no photon map"));
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

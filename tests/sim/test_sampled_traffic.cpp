@@ -135,6 +135,8 @@ TEST_CASE("sampled traffic: the scenario keys it does not take are refused, nami
              Catch::Contains("cycle.distribution"));
   CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled")", R"(, "outputs": {"photon_maps": true})")),
              Catch::Contains("outputs") && Catch::Contains("no photon map"));
+  CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled")", R"(, "memory_limit_per_rank_MiB": 64)")),
+             Catch::Contains("memory_limit_per_rank_MiB") && Catch::Contains("none on the slaves"));
   const std::string dir = test::scratch_directory("sampled_validate");
   test::write_file(dir + "/s.json", sampled_json(R"(, "traffic": "sampled", "sample_fraction": 2)"));
   const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/s.json");
