@@ -22,6 +22,8 @@ set(GISIM_CYCLE_SOURCES
   leaf_bouncer.cpp
   partition_handout.cpp
   run_plan.cpp
+  sampled_cycle.cpp
+  sampled_traffic.cpp
   slave_memory.cpp
   worst_case_traffic.cpp
 )
@@ -63,6 +65,7 @@ endif()
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
   accuracy.cpp
+  accuracy_reference.cpp
   accuracy_spec.cpp
   map_products.cpp
   run_warnings.cpp

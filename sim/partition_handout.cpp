@@ -23,7 +23,7 @@ void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t tria
   if (!over.empty()) throw std::runtime_error(plan.physical.memory_limit_source + ": " + over);
 }
 
-PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
+PartitionedScene partition_scene(const RunPlan& plan, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out;
   out.scene = load_scene(plan.physical.scene_file);
   PartitionOptions options;
@@ -31,14 +31,26 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
   options.slave_count = std::uint32_t(slaves);
   out.partition = build_partition(out.scene, options);
   out.lights = build_light_table(out.scene.lights, std::uint32_t(photons));
+  return out;
+}
+
+SlavePartition slave_share(const PartitionedScene& whole, std::uint32_t slave,
+                           const std::vector<SurfaceMaterial>& materials) {
+  const SlaveScene part = extract_slave_scene(whole.scene, whole.partition, slave);
+  SlavePartition share;
+  share.leaf_box = whole.partition.leaves[whole.partition.leaves_of_slave(slave).at(0)].box;
+  share.triangles = part.scene.triangles;
+  share.spheres = part.scene.spheres;
+  share.materials = materials;
+  return share;
+}
+
+PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
+  PartitionedScene out = partition_scene(plan, slaves, photons);
+  const WireFormat format = wire_format_of(plan);
   const auto materials = flatten_materials(out.scene.materials);
   for (std::uint32_t s = 0; s < slaves; ++s) {
-    const SlaveScene slave = extract_slave_scene(out.scene, out.partition, s);
-    SlavePartition share;
-    share.leaf_box = out.partition.leaves[out.partition.leaves_of_slave(s).at(0)].box;
-    share.triangles = slave.scene.triangles;
-    share.spheres = slave.scene.spheres;
-    share.materials = materials;
+    const SlavePartition share = slave_share(out, s, materials);
     const std::vector<std::uint8_t> message = encode_partition(share);
     // Checked against what the slave will hold (validate checks the same, so a validated scenario
     // never gets here).

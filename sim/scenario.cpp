@@ -30,6 +30,19 @@ std::string resolve_relative_to(const std::string& file, const std::string& rela
 
 namespace {
 
+// cycle.sample_fraction, for traffic "sampled" only, and the one design that model replays.
+void read_sampled_traffic(const JsonObjectReader& cycle, CycleParameters& c) {
+  if (c.traffic != "sampled") {
+    if (cycle.has("sample_fraction")) cycle.fail("sample_fraction", "only for traffic \"sampled\"");
+    return;
+  }
+  c.sample_fraction = read_number_key(cycle, "cycle.sample_fraction");
+  for (const char* key : {"distribution", "variant"})
+    if (cycle.has(key) && cycle.string(key) != (std::string(key) == "variant" ? "blocking" : "master"))
+      cycle.fail(key, "the sampled traffic model replays the paper's blocking master only "
+                      "(distribution \"master\", variant \"blocking\")");
+}
+
 // Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
 constexpr std::int64_t kMaxSeriesEntries = 1024;
 constexpr std::int64_t kMaxCells = 4096;
@@ -194,7 +207,8 @@ Scenario load_scenario(const std::string& path) {
                               "\" has no master between the slaves");
   s.cycle.bounce_limit = int(read_integer_key(cycle, "cycle.bounce_limit"));
   s.cycle.frames = int(read_integer_key(cycle, "cycle.frames"));
-  const bool physical = s.cycle.traffic == "physical";
+  const bool physical = traffic_uses_scene(s.cycle.traffic);  // physical or sampled
+  read_sampled_traffic(cycle, s.cycle);
   std::optional<JsonObjectReader> replication;  // checked against the sweep below
   Scene scene;
   bool scene_read = false;
@@ -231,6 +245,12 @@ Scenario load_scenario(const std::string& path) {
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
+    if (s.cycle.traffic == "sampled")
+      for (const char* key : {"accuracy", "outputs", "memory_limit_per_rank_MiB"})
+        if (root.has(key))
+          root.fail(key, std::string("only for cycle.traffic \"physical\": the sampled model ") +
+                             (key[0] == 'm' ? "holds the whole scene on the master and none on the slaves"
+                                            : "bounces a fraction of the photons and keeps no photon map"));
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

@@ -4,7 +4,7 @@
 // sim/scenario_keys.cpp, which the loader reads each key through and scenarios/README.md is
 // generated from. In short:
 //   {"name", "description", "platform", "cycle": {traffic, variant, distribution, bounce_limit,
-//    frames, ...}, physical only: "scene", "devices", "memory_limit_per_rank_MiB", "accuracy",
+//    frames, ...}, physical (and sampled) only: "scene", "devices", "memory_limit_per_rank_MiB", "accuracy",
 //    "outputs"; "sweep": {machines, photons}, "compare", "output", "smpi"}
 #include "accuracy_spec.hpp"
 #include "platform_model.hpp"

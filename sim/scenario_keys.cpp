@@ -1,5 +1,6 @@
 #include "scenario_keys.hpp"
 
+#include "accuracy_spec.hpp"
 #include "run_plan.hpp"
 
 #include <stdexcept>
@@ -55,10 +56,21 @@ std::vector<ScenarioKey> make_table() {
       K("description", T::String).by_default("\"\"").doc("free text"),
       K("platform", T::Path).only("a platform model (`platforms/README.md`)").doc("where the cycle runs"),
       K("cycle.traffic", T::Choice)
-          .one_of({"worst_case", "physical"})
+          .one_of({"worst_case", "physical", "sampled"})
           .by_default("\"worst_case\"")
           .doc("worst case: the paper's section 5.1 traffic, every photon returns as one hit plus, below the bounce "
-               "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`"),
+               "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`; sampled: "
+               "`cycle.sample_fraction` of them bounced for real on the master to measure each slave's per-round "
+               "hand-offs and hits, then the full counts' messages and modelled compute run through the blocking "
+               "master cycle (`sim/sampled_cycle.hpp`; the physical keys apply, except `accuracy` and `outputs` (no "
+               "photon map) and `memory_limit_per_rank_MiB` (the master holds the whole scene, the slaves none)). "
+               "Which scenes need which: README, \"Traffic models: which scenes need which\""),
+      K("cycle.sample_fraction", T::Number)
+          .range(kMinSampleFraction, 1)
+          .by_default("0.1")
+          .only("sampled only")
+          .doc("the share of each frame's photons bounced for real (at least one photon); at 1 the frame times are "
+               "the physical cycle's exactly"),
       K("cycle.variant", T::Choice)
           .one_of({"blocking", "async"})
           .by_default("\"blocking\"")
@@ -197,9 +209,23 @@ std::vector<ScenarioKey> make_table() {
           .doc("compare mean ms per frame with this table (read by validate)"),
       K("accuracy.reference", T::Choice)
           .one_of({"point_light_plane", "area_light", "sphere_furnace", "mirror_ceiling", "glass_slab", "none"})
-          .only("physical only; with `accuracy`")
-          .doc("the closed form (`core/analytic_irradiance.hpp`) each cell's last photon map is measured against; "
-               "the scene must match it (e.g. one point light); without `accuracy`, no accuracy is measured"),
+          .only("physical only; with `accuracy`; or an object, `accuracy.reference.photons` or `.seeds`")
+          .doc("what each cell's last photon map is measured against: a closed form (`core/analytic_irradiance.hpp`; "
+               "the scene must match it, e.g. one point light); for scenes without one, a reference map or the "
+               "spread across seeds (the next two keys, `sim/accuracy_reference.hpp`); without `accuracy`, no "
+               "accuracy is measured"),
+      K("accuracy.reference.photons", T::Integer)
+          .range(kMinReferencePhotons, kMaxPhotons)
+          .optional("no reference map")
+          .only("`accuracy.reference` an object holding this key or `seeds`, not both")
+          .doc("a reference map of N photons traced once per run with another seed (same density rule; kept as "
+               "`reference/map_N_seedS.hits` in the results folder and reused by the next run into that folder)"),
+      K("accuracy.reference.seeds", T::Integer)
+          .range(2, 64)
+          .optional("no seed spread")
+          .only("`accuracy.reference` an object holding this key or `photons`, not both")
+          .doc("the spread across S maps of the cell's photon count: rms_rel_error is then the RMS relative "
+               "standard deviation; bias is left empty"),
       K("accuracy.points", T::Object)
           .only("`{\"corner\", \"edge_u\", \"edge_v\": [x,y,z], \"count\": [nu, nv] each [1, 1000], \"normal\": "
                 "[x,y,z]}` or `{\"on_sphere\": n}` (n in [1, 100000], on the scene's sphere, normals inwards); with "
