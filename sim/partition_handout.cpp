@@ -47,7 +47,6 @@ SlavePartition slave_share(const PartitionedScene& whole, std::uint32_t slave,
 
 PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::size_t slaves, std::int64_t photons) {
   PartitionedScene out = partition_scene(plan, slaves, photons);
-  const WireFormat format = wire_format_of(plan);
   const auto materials = flatten_materials(out.scene.materials);
   for (std::uint32_t s = 0; s < slaves; ++s) {
     const SlavePartition share = slave_share(out, s, materials);
