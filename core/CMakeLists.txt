@@ -4,6 +4,7 @@ add_library(gisim_core STATIC
   json_reader.cpp
   kdtree.cpp
   scene_loader.cpp
+  scene_motion.cpp
   emission.cpp
   lbvh.cpp
   bounce.cpp

@@ -21,6 +21,7 @@
 // | shapes[].transform.translate  | [x,y,z]              | default [0,0,0], each abs <= 1e12    | |
 // | shapes[].center               | [x,y,z]              | sphere, required                     | |
 // | shapes[].radius               | number               | sphere, required, [1e-9, 1e12]       | |
+// | shapes[].motion.velocity      | [x,y,z]              | sphere only, optional, each abs <= 1e12 | linear path: displacement per frame, scene units (scene_motion.hpp) |
 // | shapes[].corner               | [x,y,z]              | quad, required                       | parallelogram corner + s*edge_u + t*edge_v, 2 triangles |
 // | shapes[].edge_u, edge_v       | [x,y,z]              | quad, required, not parallel         | normal = cross(edge_u, edge_v) |
 // | shapes[].min, max             | [x,y,z]              | box, required, min < max on each axis | axis-aligned box, 12 triangles, normals outward |
@@ -45,6 +46,8 @@
 // Unknown keys anywhere are errors. Every coordinate (also [x,y,z] keys above) must be finite with
 // abs(value) <= 1e12 (see kCoord). Zero-area mesh triangles are kept here; the k-d partition drops and reports them.
 #include "scene_loader.hpp"
+
+#include "scene_motion.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -289,6 +292,7 @@ void read_shape(const JsonObjectReader& r, const Ctx& ctx, Scene& scene, std::ve
   const std::string type = r.choice("type", {"mesh", "sphere", "quad", "box", "sphere_mesh"});
   const std::uint32_t mat = material_of(r, ctx);
   r.string_or("name", "");
+  read_shape_motion(r, type);  // validated here; the frame cycle reads it (scene_motion.hpp)
   if (type == "mesh") {
     read_mesh(r, ctx, mat, scene);
   } else if (type == "sphere") {

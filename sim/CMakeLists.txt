@@ -19,6 +19,7 @@ set(GISIM_CYCLE_SOURCES
   frame_cycle.cpp
   frame_record.cpp
   leaf_bouncer.cpp
+  moving_spheres.cpp
   partition_handout.cpp
   run_plan.cpp
   slave_memory.cpp

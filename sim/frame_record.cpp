@@ -35,6 +35,9 @@ nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
     // Only designs that move partitions or survive a stop have these (older records lack them).
     if (r.partition_bytes_moved > 0) j["partition_bytes_moved"] = r.partition_bytes_moved;
     if (r.photons_resent > 0) j["photons_resent"] = r.photons_resent;
+    // Only animated scenes whose spheres cross a leaf boundary have these.
+    if (r.spheres_reallocated > 0) j["spheres_reallocated"] = r.spheres_reallocated;
+    if (r.reallocation_bytes > 0) j["reallocation_bytes"] = r.reallocation_bytes;
     j["link_bytes"] = r.link_bytes;
     j["rank_memory_bytes"] = r.rank_memory_bytes;
     j["rank_bytes_sent"] = r.rank_bytes_sent;
@@ -75,6 +78,8 @@ FrameRecord frame_record_from_json(const nlohmann::json& j) {
     r.photons_handed_between_slaves = j.value("photons_handed_between_slaves", std::uint64_t(0));
     r.partition_bytes_moved = j.value("partition_bytes_moved", std::uint64_t(0));
     r.photons_resent = j.value("photons_resent", std::uint64_t(0));
+    r.spheres_reallocated = j.value("spheres_reallocated", std::uint64_t(0));
+    r.reallocation_bytes = j.value("reallocation_bytes", std::uint64_t(0));
     r.link_bytes = j.at("link_bytes").get<std::vector<std::uint64_t>>();
     r.rank_memory_bytes = j.at("rank_memory_bytes").get<std::vector<std::uint64_t>>();
     if (j.contains("rank_bytes_sent")) r.rank_bytes_sent = j.at("rank_bytes_sent").get<std::vector<std::uint64_t>>();

@@ -13,6 +13,12 @@ LeafBouncer::LeafBouncer(const RunPlan& plan, SlavePartition share, kernels::Bac
   for (std::size_t i = 0; i < prim_ids_.size(); ++i) prim_ids_[i] = std::uint32_t(i);
 }
 
+void LeafBouncer::set_spheres(std::vector<Sphere> spheres) {
+  share_.spheres = std::move(spheres);
+  prim_ids_.resize(share_.triangles.size() + share_.spheres.size());
+  for (std::size_t i = 0; i < prim_ids_.size(); ++i) prim_ids_[i] = std::uint32_t(i);
+}
+
 double LeafBouncer::begin_frame(int frame, WorkCounters& counters) {
   const auto& dev = plan_.physical.slave_device;
   const GeometryView geometry{share_.triangles.data(), std::uint32_t(share_.triangles.size()), share_.spheres.data(),

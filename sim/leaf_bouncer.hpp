@@ -46,6 +46,8 @@ class LeafBouncer {
   void bounce(std::vector<Photon>& photons, BounceBatch& out, WorkCounters& counters);
 
   const SlavePartition& share() const { return share_; }
+  // Replaces the share's spheres (moving objects, moving_spheres.hpp); takes effect at begin_frame.
+  void set_spheres(std::vector<Sphere> spheres);
   kernels::Backend backend() const { return backend_; }
   std::size_t memory_bytes() const;  // share, BVH and hit slots
 

@@ -36,6 +36,8 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
     bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
     receive_buffer_.resize(std::size_t(photons_) * photon_bytes(format_));
   }
+  motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_ : nullptr, &partition_,
+                                            bouncer_ ? &bouncer_->share() : nullptr);
 }
 
 std::size_t MasterDesign::memory_bytes() const {
@@ -45,6 +47,7 @@ std::size_t MasterDesign::memory_bytes() const {
   b += held_bytes(scene_.triangles) + held_bytes(scene_.spheres) + held_bytes(partition_.nodes) +
        held_bytes(partition_.leaves) + held_bytes(partition_.leaf_primitives) + held_bytes(emitted_) + held_bytes(emitted_streams_.floats) +
        held_bytes(photon_map_);
+  b += motion_->memory_bytes();
   for (const auto* buffers : {&send_buffers_, &bounced_buffers_, &hit_buffers_})
     for (const auto& v : *buffers) b += held_bytes(v);
   return b;
@@ -55,6 +58,7 @@ std::string MasterDesign::conservation_failure(const FrameRecord& record) const 
 }
 
 void MasterDesign::run_frame(int frame, FrameRecord& record) {
+  motion_->begin_frame(frame, bouncer_.get(), &record, meter_);
   if (rank_ == 0) {
     master_frame(frame, record);
   } else {

@@ -18,6 +18,7 @@
 // bandwidth. Device time does not overlap host time here.
 #include "design.hpp"
 #include "leaf_bouncer.hpp"
+#include "moving_spheres.hpp"
 #include "partition_message.hpp"
 
 #include "emission.hpp"
@@ -91,6 +92,9 @@ class MasterDesign : public Design {
   std::vector<std::uint8_t> receive_buffer_, out_photons_, out_hits_;
   std::vector<Photon> in_photons_;
   BounceBatch batch_;
+
+  // Both: the scene's moving spheres (moving_spheres.hpp), after the partition is handed out.
+  std::unique_ptr<MovingObjects> motion_;
 };
 
 }  // namespace gisim

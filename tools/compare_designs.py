@@ -3,14 +3,17 @@
 as master_blocking / master_async) on the same scenes, platforms, slave counts and photon counts,
 run with `gisim run` (SMPI, simulated clock), one row per cell.
 
-usage: tools/compare_designs.py [--gisim build-nocuda/sim/gisim] [--grid small|full] [--out results/designs]
+usage: tools/compare_designs.py [--gisim build-nocuda/sim/gisim] [--grid small|full|motion] [--out results/designs]
+
+--grid motion --out results/designs/moving_objects: the Cornell box with spheres static and with its
+glass sphere moving (scenes/cornell_moving_sphere.json), Gigabit, 2 and 8 slaves, 20,000 photons.
 
 Beside the CSV it writes fps_<scene>.svg (frames per simulated second per design and cell).
 
 Columns: design, scene, platform, slaves, photons (the issue's names; scene and platform by file
 stem), sim_ms_per_frame and fps (simulated clock), bytes_per_frame (point-to-point bytes every rank
 sent, mean per frame), max_slave_memory_bytes, the mean per-rank breakdown in simulated ms (master,
-and mean over slaves: compute, send, receive, idle), rounds, status ("ok", or "refused: ..." when
+and mean over slaves: compute, send, receive, idle), rounds, reallocation_bytes_per_frame (moving spheres sent between slaves, mean per frame), status ("ok", or "refused: ..." when
 gisim validate or the run refuses the cell, e.g. image_space under a memory limit smaller than the scene;
 "not run: ..." for replicated at a slave count its replicas do not divide).
 The scenarios are generated into a temporary folder this tool creates and removes.
@@ -61,10 +64,16 @@ GRIDS = {
         ("big_sphere_room", "h100", "compact", 128, ["gigabit_beowulf"], [8], [20000]),
         ("big_sphere_room", "h100", "compact", 128, ["gigabit_cluster", "ten_gbe_cluster"], [64], [20000, 100000]),
     ],
+    # Moving objects: the same scene static and with the glass sphere rising 80 mm per frame.
+    "motion": [
+        ("cornell_mirror_glass", "gtx680", "float", None, ["gigabit_beowulf"], [2, 8], [20000]),
+        ("cornell_moving_sphere", "gtx680", "float", None, ["gigabit_beowulf"], [2, 8], [20000]),
+    ],
 }
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
            "max_slave_memory_bytes", "master_compute_ms", "master_send_ms", "master_receive_ms", "master_idle_ms",
-           "slave_compute_ms", "slave_send_ms", "slave_receive_ms", "slave_idle_ms", "rounds", "status"]
+           "slave_compute_ms", "slave_send_ms", "slave_receive_ms", "slave_idle_ms", "rounds",
+           "reallocation_bytes_per_frame", "status"]
 
 
 def scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output):
@@ -108,7 +117,9 @@ def rows_of(result, design, scene, platform):
                     "master_receive_ms": ms("master_receive_s"), "master_idle_ms": ms("master_idle_s"),
                     "slave_compute_ms": ms("slave_compute_s"), "slave_send_ms": ms("slave_send_s"),
                     "slave_receive_ms": ms("slave_receive_s"), "slave_idle_ms": ms("slave_idle_s"),
-                    "rounds": c["rounds"], "status": "ok"})
+                    "rounds": c["rounds"],
+                    "reallocation_bytes_per_frame": "%.0f" % (sum(f.get("reallocation_bytes", 0) for f in mine) / len(mine)),
+                    "status": "ok"})
     return out
 
 

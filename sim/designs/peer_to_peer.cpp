@@ -20,6 +20,7 @@
 #include "designs.hpp"
 
 #include "leaf_bouncer.hpp"
+#include "moving_spheres.hpp"
 #include "peer_exchange.hpp"
 #include "partition_handout.hpp"
 
@@ -54,12 +55,15 @@ class PeerToPeer final : public Design {
       bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
       receive_tree(channel_, scene_.partition, kTagTree);
     }
+    motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
+                                              bouncer_ ? &bouncer_->share() : nullptr);
   }
 
   void run_frame(int frame, FrameRecord& record) override {
     SlaveCounts mine;
     outbox_.clear();
     hits_.clear();
+    motion_->begin_frame(frame, bouncer_.get(), &record, meter_);
     if (rank_ == 0) {
       emit_and_bin(frame, record, mine);
     } else {
@@ -86,7 +90,7 @@ class PeerToPeer final : public Design {
                     held_bytes(emitted_) + held_bytes(inbox_) + held_bytes(batch_.left) + held_bytes(batch_.hits) +
                     held_bytes(hits_) + held_bytes(photon_map_) + held_bytes(send_bytes_) + held_bytes(receive_bytes_);
     for (const auto& [peer, photons] : outbox_) b += held_bytes(photons);
-    return b;
+    return b + motion_->memory_bytes();
   }
 
   std::string conservation_failure(const FrameRecord& record) const override {
@@ -175,6 +179,7 @@ class PeerToPeer final : public Design {
   kernels::Backend master_backend_ = kernels::Backend::CpuTwin;
   PartitionedScene scene_;  // the master: all of it; a slave: the tree only
   std::unique_ptr<LeafBouncer> bouncer_;
+  std::unique_ptr<MovingObjects> motion_;  // the scene's moving spheres
   kernels::PhotonStreams streams_;
   std::vector<Photon> emitted_, inbox_;
   std::size_t inbox_bytes_ = 0;
