@@ -27,7 +27,7 @@ struct MotionRun {
 // `scene` is relative to scenarios/; two frames (0: as loaded, 1: moved once).
 // `design`: "blocking" or "async" (the master's variants) or another cycle.distribution.
 MotionRun run_scene(const std::string& name, const std::string& scene, const std::string& design,
-                    const std::vector<Cell>& cells) {
+                    const std::vector<Cell>& cells, Backend backend = Backend::Smpi) {
   const bool master = design == "blocking" || design == "async";
   const Scenario s = test::physical_scenario(
       name, scene, master ? R"(, "distribution": "master", "variant": ")" + design + "\"" : R"(, "distribution": ")" + design + "\"");
@@ -36,7 +36,7 @@ MotionRun run_scene(const std::string& name, const std::string& scene, const std
   MotionRun r;
   r.maps = test::scratch_directory(name + "_maps");
   plan.physical.photon_map_directory = r.maps;
-  r.frames = launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), Backend::Smpi).frames;
+  r.frames = launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), backend).frames;
   return r;
 }
 
@@ -99,6 +99,20 @@ TEST_CASE("an animated scene gives the photon map of one slave hit for hit, with
       INFO("cell " << cell);
       CHECK(test::same_hits(expected, test::sorted_photon_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
     }
+  }
+}
+
+TEST_CASE("an animated scene under MPICH gives the same photon map and reallocations as under SMPI") {
+  for (const char* design : {"blocking", "peer_to_peer"}) {
+    INFO(design);
+    const MotionRun smpi = run_scene(std::string("motion_smpi_") + design, kMovingScene, design, {{3, 2000}});
+    const MotionRun mpich =
+        run_scene(std::string("motion_mpich_") + design, kMovingScene, design, {{3, 2000}}, Backend::Mpich);
+    REQUIRE(mpich.frames.size() == 2);
+    CHECK(mpich.frames[1].clock == "wall");
+    check_conserved(mpich.frames);
+    CHECK(mpich.frames[1].reallocation_bytes == smpi.frames[1].reallocation_bytes);
+    CHECK(test::same_hits(read_photon_map(smpi.maps + "/cell0.hits"), read_photon_map(mpich.maps + "/cell0.hits")));
   }
 }
 
