@@ -70,6 +70,8 @@ GRIDS = {
         ("cornell_moving_sphere", "gtx680", "float", None, ["gigabit_beowulf"], [2, 8], [20000]),
     ],
 }
+# Grids that run only some designs (the others run every design).
+GRID_DESIGNS = {"motion": ["master_blocking", "master_async", "peer_to_peer", "replicated", "image_space"]}
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
            "max_slave_memory_bytes", "master_compute_ms", "master_send_ms", "master_receive_ms", "master_idle_ms",
            "slave_compute_ms", "slave_send_ms", "slave_receive_ms", "slave_idle_ms", "rounds",
@@ -184,7 +186,7 @@ def main():
     try:
         for scene, device, wire, limit, platforms, all_slaves, photons in GRIDS[args.grid]:
             for platform in platforms:
-                for design in DESIGNS:
+                for design in GRID_DESIGNS.get(args.grid, DESIGNS):
                     slaves = all_slaves
                     if DESIGNS[design]["distribution"] == "replicated":
                         slaves = [m for m in all_slaves if m % REPLICAS == 0]
