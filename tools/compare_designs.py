@@ -205,7 +205,7 @@ def main():
                         reason = (check.stderr or check.stdout).strip().splitlines()[-1]
                         print("refused:", design, scene, platform, "-", reason, file=sys.stderr)
                         rows.extend(status_rows(design, scene, platform, slaves, photons,
-                                                "refused: " + reason.replace(path, name + ".json")))
+                                                "refused: " + reason.replace(path, name + ".json").replace(ROOT + "/", "")))
                         continue
                     print("running", design, scene, platform, file=sys.stderr, flush=True)
                     ran = subprocess.run([args.gisim, "run", path], capture_output=True, text=True)
