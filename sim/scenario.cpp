@@ -172,11 +172,11 @@ Scenario load_scenario(const std::string& path) {
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     scene_read = true;
-    // Moving spheres are reallocated by the master and peer_to_peer designs only (moving_spheres.hpp).
-    if ((s.cycle.distribution == "replicated" || s.cycle.distribution == "image_space") &&
-        !load_sphere_motions(s.physical.scene_file).empty())
+    // Moving spheres: the master and peer_to_peer designs reallocate them (moving_spheres.hpp),
+    // image_space moves them on every slave; replicated does not yet.
+    if (s.cycle.distribution == "replicated" && !load_sphere_motions(s.physical.scene_file).empty())
       root.fail("scene", s.physical.scene_file + " has moving spheres (shapes[].motion), which cycle.distribution \"" +
-                             s.cycle.distribution + "\" does not support yet; allowed: \"master\" or \"peer_to_peer\"");
+                             s.cycle.distribution + "\" does not support yet; allowed: \"master\", \"peer_to_peer\" or \"image_space\"");
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

@@ -19,6 +19,7 @@
 #include "emission.hpp"
 #include "kdtree.hpp"
 #include "scene_loader.hpp"
+#include "scene_motion.hpp"
 #include "wire_format.hpp"
 
 #include <cstring>
@@ -112,6 +113,10 @@ class ImageSpace final : public Design {
     std::vector<std::uint8_t> message(sizes[0]);
     channel_.receive(message.data(), message.size(), 0, kTagScene);
     bouncer_ = std::make_unique<LeafBouncer>(plan_, decode_partition(message), role_backend(plan_.physical.slave_kernels));
+    // Moving spheres: the slave holds the whole scene (spheres in scene order) and moves them
+    // itself every frame; nothing is ever reallocated.
+    motions_ = load_sphere_motions(plan_.physical.scene_file);
+    spheres_at_frame0_ = bouncer_->share().spheres;
     lights_.lights.resize(sizes[1]);
     lights_.first.resize(sizes[2]);
     channel_.receive(lights_.lights.data(), lights_.lights.size() * sizeof(Light), 0, kTagScene);
@@ -124,6 +129,11 @@ class ImageSpace final : public Design {
     std::int64_t first = 0;
     for (int s = 1; s < rank_; ++s) first += photons_for_slave(photons_, machines_, s);
     meter_.start();
+    if (!motions_.empty()) {
+      std::vector<Sphere> spheres = spheres_at_frame0_;
+      for (const SphereMotion& m : motions_) spheres[m.sphere] = sphere_at_frame(spheres_at_frame0_[m.sphere], m.velocity, frame);
+      bouncer_->set_spheres(std::move(spheres));
+    }
     meter_.account(bouncer_->begin_frame(frame, counters_));
     meter_.start();
     kernels::emit_photons(bouncer_->backend(), lights_, plan_.physical.seed, std::uint32_t(frame),
@@ -196,6 +206,8 @@ class ImageSpace final : public Design {
   WorkCounters counters_;
   LightTable lights_;
   std::unique_ptr<LeafBouncer> bouncer_;
+  std::vector<SphereMotion> motions_;       // the scene's moving spheres
+  std::vector<Sphere> spheres_at_frame0_;   // the whole scene's spheres as loaded
   kernels::PhotonStreams streams_;
   std::vector<Photon> photons_buffer_;
   BounceBatch batch_;

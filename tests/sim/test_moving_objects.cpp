@@ -83,18 +83,20 @@ TEST_CASE("a moving sphere is reallocated with charged bytes exactly when it cro
   CHECK(within.frames[1].spheres_reallocated == 0);
 }
 
-TEST_CASE("an animated scene gives the photon map of one slave hit for hit, with master_blocking, master_async and peer_to_peer") {
+TEST_CASE("an animated scene gives the photon map of one slave hit for hit, with master_blocking, master_async, peer_to_peer and image_space") {
   const MotionRun reference = run_scene("motion_ref", kMovingScene, "blocking", {{1, 3000}});
   const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
   REQUIRE(expected.size() > 1000);
   // The map is frame 1's, with the sphere moved: it differs from the static scene's.
   const MotionRun still = run_scene("motion_still", "scenes/cornell_mirror_glass.json", "blocking", {{1, 3000}});
   CHECK_FALSE(test::same_hits(expected, test::sorted_photon_map(still.maps + "/cell0.hits")));
-  for (const char* variant : {"blocking", "async", "peer_to_peer"}) {
+  for (const char* variant : {"blocking", "async", "peer_to_peer", "image_space"}) {
     INFO("design " << variant);
     const MotionRun run = run_scene(std::string("motion_") + variant, kMovingScene, variant, {{3, 3000}, {8, 3000}});
     check_conserved(run.frames);
-    CHECK(run.frames[3].reallocation_bytes > 0);
+    // image_space: every slave holds the whole scene and moves the spheres itself.
+    if (std::string(variant) == "image_space") CHECK(run.frames[3].reallocation_bytes == 0);
+    else CHECK(run.frames[3].reallocation_bytes > 0);
     for (int cell = 0; cell < 2; ++cell) {
       INFO("cell " << cell);
       CHECK(test::same_hits(expected, test::sorted_photon_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
@@ -147,11 +149,7 @@ TEST_CASE("bad motion keys fail naming the key path and the allowed range, in va
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("motion.velocity") != std::string::npos);
 
-  // replicated and image_space do not move spheres: refused, not run static.
-  for (const char* design : {"replicated", "image_space"}) {
-    INFO(design);
-    CHECK_THROWS_WITH(test::physical_scenario(std::string("motion_refused_") + design, kMovingScene,
-                                              std::string(R"(, "distribution": ")") + design + "\""),
-                      Catch::Contains("moving spheres") && Catch::Contains("peer_to_peer"));
-  }
+  // replicated does not move spheres: refused, not run static.
+  CHECK_THROWS_WITH(test::physical_scenario("motion_refused_replicated", kMovingScene, R"(, "distribution": "replicated")"),
+                    Catch::Contains("moving spheres") && Catch::Contains("peer_to_peer"));
 }
