@@ -3,6 +3,7 @@
 // frame, and gives the same map under MPICH as under SMPI.
 #include <catch2/catch.hpp>
 
+#include "design_run.hpp"
 #include "launcher.hpp"
 #include "photon_map_file.hpp"
 #include "sim_test_support.hpp"
@@ -16,21 +17,12 @@ using namespace gisim;
 
 namespace {
 
-struct DesignRun {
-  std::vector<FrameRecord> frames;
-  std::string maps;  // folder of cellN.hits
-};
+using test::DesignRun;
 
 DesignRun run_design(const std::string& name, const std::string& scene, const std::string& distribution,
                      const std::vector<Cell>& cells, Backend backend = Backend::Smpi) {
-  const Scenario s = test::physical_scenario(name, scene, R"(, "distribution": ")" + distribution + "\"");
-  RunPlan plan = s.run_plan();
-  plan.cells = cells;
-  DesignRun r;
-  r.maps = test::scratch_directory(name + "_maps");
-  plan.physical.photon_map_directory = r.maps;
-  r.frames = launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), backend).frames;
-  return r;
+  return test::run_cells(name, test::physical_scenario(name, scene, R"(, "distribution": ")" + distribution + "\""),
+                         cells, backend);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // the photon map of one slave hit for hit at the moved positions; bad motion keys are refused.
 #include <catch2/catch.hpp>
 
+#include "design_run.hpp"
 #include "launcher.hpp"
 #include "photon_map_file.hpp"
 #include "scene_loader.hpp"
@@ -19,10 +20,7 @@ namespace {
 
 const char* kMovingScene = "scenes/cornell_moving_sphere.json";
 
-struct MotionRun {
-  std::vector<FrameRecord> frames;
-  std::string maps;  // folder of cellN.hits (the last frame's map)
-};
+using MotionRun = test::DesignRun;  // maps: the last frame's
 
 // `scene` is relative to scenarios/; two frames (0: as loaded, 1: moved once).
 // `design`: "blocking" or "async" (the master's variants) or another cycle.distribution.
@@ -31,13 +29,7 @@ MotionRun run_scene(const std::string& name, const std::string& scene, const std
   const bool master = design == "blocking" || design == "async";
   const Scenario s = test::physical_scenario(
       name, scene, master ? R"(, "distribution": "master", "variant": ")" + design + "\"" : R"(, "distribution": ")" + design + "\"");
-  RunPlan plan = s.run_plan();
-  plan.cells = cells;
-  MotionRun r;
-  r.maps = test::scratch_directory(name + "_maps");
-  plan.physical.photon_map_directory = r.maps;
-  r.frames = launch_cycle(plan, s.platform, test::scratch_directory(name + "_run"), backend).frames;
-  return r;
+  return test::run_cells(name, s, cells, backend);
 }
 
 // The moving scene with the glass sphere's velocity replaced, written into a scratch folder; the
