@@ -20,6 +20,7 @@ set(GISIM_CYCLE_SOURCES
   frame_record.cpp
   host_sharing.cpp
   leaf_bouncer.cpp
+  moving_spheres.cpp
   partition_handout.cpp
   run_plan.cpp
   sampled_cycle.cpp
