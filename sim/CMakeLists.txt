@@ -6,6 +6,7 @@ set(GISIM_CYCLE_SOURCES
   partition_message.cpp
   photon_map_file.cpp
   physical_cycle.cpp
+  receive_buffer.cpp
   compute_charge.cpp
   cycle_main.cpp
   designs/master_async.cpp

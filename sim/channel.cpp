@@ -14,6 +14,9 @@ int checked_count(std::size_t bytes) {
     throw std::runtime_error("message of " + std::to_string(bytes) + " bytes exceeds MPI's int count limit");
   return int(bytes);
 }
+// A receive's capacity is only a bound: no message is larger than INT_MAX bytes (sends are checked),
+// so a larger bound is offered as INT_MAX.
+int receive_count(std::size_t capacity) { return capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity); }
 }  // namespace
 
 Channel::Channel(MPI_Comm comm, double message_overhead_s, bool measure_time)
@@ -51,7 +54,7 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
 ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Status status;
   const double start = now();
-  MPI_Recv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+  MPI_Recv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &status);
   ReceivedMessage m;
   count_received(status, &m);
   counters_.receive_s += now() - start;
@@ -72,7 +75,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
 
 MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Request request;
-  MPI_Irecv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+  MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
   return request;
 }
 

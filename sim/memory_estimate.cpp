@@ -17,8 +17,6 @@ namespace gisim {
 MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, std::size_t spheres) {
   MemoryEstimate worst;
   const bool physical = plan.cycle.traffic == "physical";
-  std::int64_t largest_share = 1;
-  for (const Cell& c : plan.cells) largest_share = std::max(largest_share, photons_for_slave(c.photons, c.machines, 1));
   for (const Cell& c : plan.cells) {
     MemoryEstimate e;
     e.machines = c.machines;
@@ -26,15 +24,15 @@ MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, s
     if (physical) {
       const WireFormat f = plan.physical.wire_format == "compact" ? WireFormat::Compact : WireFormat::Float;
       const double n = double(c.photons);
-      // A slave takes a whole frame's photons in one buffer and keeps room for every hit of every bounce.
-      e.slave_bytes = n * double(photon_bytes(f)) + n * double(plan.cycle.bounce_limit) * double(hit_bytes(f));
+      // A slave must be able to take a whole frame's photons in one message and one hit per bounce of
+      // each, but holds only what it is sent, which the scenario alone does not bound from below.
+      e.slave_bound_bytes = n * double(photon_bytes(f)) + n * double(plan.cycle.bounce_limit) * double(hit_bytes(f));
       // The master holds the scene and the frame's emitted photons.
       e.master_bytes = double(triangles) * sizeof(Triangle) + double(spheres) * sizeof(Sphere) + n * sizeof(Photon);
     } else {
-      // Every rank of the worst-case cycle holds one buffer for the largest share of the sweep.
+      // The worst-case cycle's ranks of a cell hold one buffer of that cell's largest share each.
       const double element = double(std::max(plan.cycle.photon_bytes, plan.cycle.hit_bytes));
-      e.slave_bytes = e.master_bytes = double(largest_share) * element;
-      e.machines = plan.max_machines();
+      e.slave_bytes = e.master_bytes = double(photons_for_slave(c.photons, c.machines, 1)) * element;
     }
     if (e.total_bytes() > worst.total_bytes() || (e.total_bytes() == worst.total_bytes() && e.slave_bytes > worst.slave_bytes))
       worst = e;

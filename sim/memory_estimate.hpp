@@ -13,8 +13,12 @@ namespace gisim {
 struct MemoryEstimate {
   int machines = 0;           // the cell that needs the most
   std::int64_t photons = 0;
-  double master_bytes = 0;    // rank 0
-  double slave_bytes = 0;     // each slave rank
+  double master_bytes = 0;    // rank 0 holds
+  double slave_bytes = 0;     // each slave rank holds
+  // Physical traffic: the receive bounds each slave must be able to take (every photon of a frame,
+  // one hit per bounce), which a per-rank memory limit is checked against; the bounds are reserved
+  // as address space and held only as far as messages fill them (receive_buffer.hpp).
+  double slave_bound_bytes = 0;
   double total_bytes() const { return master_bytes + slave_bytes * machines; }
 };
 

@@ -9,16 +9,6 @@
 
 namespace gisim {
 
-namespace {
-
-// Makes a receive buffer hold at least `bytes`. Grown, never shrunk: growing a byte vector writes
-// zeros over the new part, and the round sizes go up and down every frame.
-void reserve_receive(std::vector<std::uint8_t>& buffer, std::size_t bytes) {
-  if (buffer.size() < bytes) buffer.resize(bytes);
-}
-
-}  // namespace
-
 MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
     : channel_(channel), slaves_(std::size_t(machines)), plan_(plan), photons_(photons),
       format_(wire_format_of(plan)) {
@@ -34,19 +24,21 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
     hit_buffers_.resize(slaves_ + 1);
   } else {
     bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
-    receive_buffer_.resize(std::size_t(photons_) * photon_bytes(format_));
+    // The master may send one slave every photon of a frame in one round; only what it sends is held.
+    receive_buffer_.reserve(std::size_t(photons_) * photon_bytes(format_));
   }
 }
 
 std::size_t MasterDesign::memory_bytes() const {
-  std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + held_bytes(receive_buffer_) +
+  std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + receive_buffer_.held_bytes() +
                   held_bytes(out_photons_) + held_bytes(out_hits_) + held_bytes(in_photons_) +
                   held_bytes(batch_.left) + held_bytes(batch_.hits);
   b += held_bytes(scene_.triangles) + held_bytes(scene_.spheres) + held_bytes(partition_.nodes) +
        held_bytes(partition_.leaves) + held_bytes(partition_.leaf_primitives) + held_bytes(emitted_) + held_bytes(emitted_streams_.floats) +
        held_bytes(photon_map_);
-  for (const auto* buffers : {&send_buffers_, &bounced_buffers_, &hit_buffers_})
-    for (const auto& v : *buffers) b += held_bytes(v);
+  for (const auto& v : send_buffers_) b += held_bytes(v);
+  for (const auto* buffers : {&bounced_buffers_, &hit_buffers_})
+    for (const auto& v : *buffers) b += v.held_bytes();
   return b;
 }
 
@@ -84,13 +76,14 @@ const std::vector<std::uint8_t>& MasterDesign::pack_for(std::size_t s, const Bin
 
 std::pair<std::size_t, std::size_t> MasterDesign::ready_replies(std::size_t s, std::size_t sent) {
   const std::pair<std::size_t, std::size_t> bytes{sent * photon_bytes(format_), hits_capacity_bytes(plan_, sent)};
-  reserve_receive(bounced_buffers_[s], bytes.first);
-  reserve_receive(hit_buffers_[s], bytes.second);
+  bounced_buffers_[s].reserve(bytes.first);
+  hit_buffers_[s].reserve(bytes.second);
   return bytes;
 }
 
 void MasterDesign::take_bounced(int slave, std::size_t bytes, Bins& next, FrameRecord& record) {
   meter_.start();
+  bounced_buffers_[std::size_t(slave)].note_received(bytes);
   std::vector<Photon> back;  // unpack_* and pack_* append
   unpack_photons(bounced_buffers_[std::size_t(slave)].data(), bytes, format_, back, counters_);
   const std::uint64_t nodes_before = counters_.kd_nodes_visited;
@@ -104,6 +97,7 @@ void MasterDesign::take_bounced(int slave, std::size_t bytes, Bins& next, FrameR
 
 void MasterDesign::take_hits(int slave, std::size_t bytes, FrameRecord& record) {
   meter_.start();
+  hit_buffers_[std::size_t(slave)].note_received(bytes);
   const std::uint8_t* data = hit_buffers_[std::size_t(slave)].data();
   SlaveRoundReport report;
   if (bytes < sizeof report) throw std::runtime_error("hit message without its round report");
@@ -152,7 +146,8 @@ void MasterDesign::slave_frame(int frame) {
   meter_.start();
   meter_.account(bouncer_->begin_frame(frame, counters_));
   for (;;) {
-    const auto msg = channel_.receive(receive_buffer_.data(), receive_buffer_.size(), 0, MPI_ANY_TAG);
+    const auto msg = channel_.receive(receive_buffer_.data(), receive_buffer_.capacity(), 0, MPI_ANY_TAG);
+    receive_buffer_.note_received(msg.bytes);
     if (msg.tag == kTagPhysicalEndFrame) return;
     meter_.start();
     in_photons_.clear();

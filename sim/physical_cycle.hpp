@@ -12,13 +12,16 @@
 // How a round's messages are ordered is the one thing the designs differ in (exchange_round).
 //
 // What each rank holds: the master the whole scene, the k-d tree, the frame's photons and map and
-// one send / reply buffer per slave; a slave its share, its BVH and its batch buffers.
+// one send / reply buffer per slave; a slave its share, its BVH and its batch buffers. Receive
+// buffers reserve their bound as address space and hold what arrives (receive_buffer.hpp): a slave
+// the photons it was really sent, the master a slave's real replies, not one hit per bounce.
 // Compute is charged from the work counters through device models plus the platform's per-element
 // host costs; the copies of photon buffers to and from a slave's device are charged at the device's
 // bandwidth. Device time does not overlap host time here.
 #include "design.hpp"
 #include "leaf_bouncer.hpp"
 #include "partition_message.hpp"
+#include "receive_buffer.hpp"
 
 #include "emission.hpp"
 #include "kdtree.hpp"
@@ -57,14 +60,15 @@ class MasterDesign : public Design {
   // Packs pending[s] into slave s's send buffer (charged); returns it.
   const std::vector<std::uint8_t>& pack_for(std::size_t s, const Bins& pending, FrameRecord& record);
   // The largest replies slave s can send for `sent` photons (bounced photons, then the hit report),
-  // with its reply buffers made that large.
+  // with its reply buffers reserved that large.
   std::pair<std::size_t, std::size_t> ready_replies(std::size_t s, std::size_t sent);
   void take_bounced(int slave, std::size_t bytes, Bins& next, FrameRecord& record);
   void take_hits(int slave, std::size_t bytes, FrameRecord& record);
 
   Channel& channel_;
   std::size_t slaves_;
-  std::vector<std::vector<std::uint8_t>> send_buffers_, bounced_buffers_, hit_buffers_;
+  std::vector<std::vector<std::uint8_t>> send_buffers_;
+  std::vector<ReceiveBuffer> bounced_buffers_, hit_buffers_;
 
  private:
   void master_frame(int frame, FrameRecord& record);
@@ -88,7 +92,8 @@ class MasterDesign : public Design {
 
   // Slave.
   std::unique_ptr<LeafBouncer> bouncer_;
-  std::vector<std::uint8_t> receive_buffer_, out_photons_, out_hits_;
+  ReceiveBuffer receive_buffer_;
+  std::vector<std::uint8_t> out_photons_, out_hits_;
   std::vector<Photon> in_photons_;
   BounceBatch batch_;
 };

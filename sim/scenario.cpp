@@ -87,8 +87,8 @@ void check_partition(const Scene& scene, const Scenario& s, const JsonObjectRead
 void check_memory(const Scenario& s, const Scene& scene, const JsonObjectReader& sweep) {
   const MemoryEstimate e = estimate_run_memory(s.run_plan(), scene.triangles.size(), scene.spheres.size());
   const std::string cell = " at " + std::to_string(e.machines) + " slaves x " + std::to_string(e.photons) + " photons";
-  if (s.physical.memory_limit_bytes > 0 && e.slave_bytes > s.physical.memory_limit_bytes)
-    sweep.fail("photons", "each slave needs at least " + mib_text(e.slave_bytes) + cell +
+  if (s.physical.memory_limit_bytes > 0 && e.slave_bound_bytes > s.physical.memory_limit_bytes)
+    sweep.fail("photons", "each slave needs at least " + mib_text(e.slave_bound_bytes) + cell +
                               " (its photon and hit buffers), more than " + s.physical.memory_limit_source + " = " +
                               mib_text(s.physical.memory_limit_bytes) + " per rank");
   const double ram = physical_memory_bytes();

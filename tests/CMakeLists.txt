@@ -79,6 +79,7 @@ gisim_test(test_sim_faults SOURCES sim/test_faults_and_interrupts.cpp LIBS gisim
 add_dependencies(test_sim_faults gisim gisim_cycle_smpi)
 gisim_test(test_sim_partition_message SOURCES sim/test_partition_message.cpp ../sim/partition_message.cpp LIBS gisim_core)
 target_include_directories(test_sim_partition_message PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+gisim_test(test_sim_receive_buffer SOURCES sim/test_receive_buffer.cpp ../sim/receive_buffer.cpp LIBS gisim_sim_test_support)
 if(TARGET gisim_cycle_mpich)
   gisim_test(test_sim_mpich SOURCES sim/test_mpich.cpp LIBS gisim_sim_test_support)
   add_dependencies(test_sim_mpich gisim_cycle_mpich)

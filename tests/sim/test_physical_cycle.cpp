@@ -5,6 +5,7 @@
 #include "photon_map_file.hpp"
 #include "scenario.hpp"
 #include "sim_test_support.hpp"
+#include "wire_format.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -86,6 +87,37 @@ TEST_CASE("a perfectly absorbing scene needs one round, and the specular room re
   std::uint16_t deepest = 0;
   for (const auto& h : hits) deepest = std::max(deepest, h.bounce);
   CHECK(deepest == room_plan.cycle.bounce_limit);
+}
+
+TEST_CASE("a slave holds the photons it was sent and the master the hits it got, not the bounds") {
+  // The bounds a receive must offer: a slave may be sent every photon of a frame, a batch may store
+  // one hit per bounce of every photon. Held memory follows what arrived instead: 8 slaves together
+  // hold less than 1 slave holds for the same photons plus 6 frames' worth of photon buffers (buffers
+  // sized by the bound would add 7 to the 1 slave's), and the master far less than the hit bound at
+  // bounce limit 32.
+  const Scenario s = physical_scenario("held_memory", "scenes/cornell_box.json");
+  RunPlan plan = s.run_plan();
+  plan.cycle.bounce_limit = 32;
+  plan.cycle.frames = 1;
+  const std::int64_t photons = 20000;
+  plan.cells = {{1, photons}, {8, photons}};
+  const auto frames = run(plan, "held_memory", Backend::Smpi, nullptr, &s);
+  REQUIRE(frames.size() == 2);
+  const auto& one = frames[0].rank_memory_bytes;
+  const auto& eight = frames[1].rank_memory_bytes;
+  REQUIRE(one.size() == 2);
+  REQUIRE(eight.size() == 9);
+  double eight_slaves = 0;
+  for (std::size_t r = 1; r < eight.size(); ++r) eight_slaves += double(eight[r]);
+  const double frame_photons_bytes = double(photons) * double(photon_bytes(WireFormat::Float));
+  INFO("1 slave holds " << one[1] << " B, 8 slaves " << eight_slaves << " B together; a frame's photons "
+                        << frame_photons_bytes << " B");
+  CHECK(eight_slaves < double(one[1]) + 6 * frame_photons_bytes);
+  const double hit_bound_bytes = double(photons) * 32.0 * double(hit_bytes(WireFormat::Float));
+  for (const auto& f : frames) {
+    INFO(f.machines << " slaves: master " << f.rank_memory_bytes[0] << " B; bound of the hits " << hit_bound_bytes << " B");
+    CHECK(double(f.rank_memory_bytes[0]) < hit_bound_bytes / 2);
+  }
 }
 
 TEST_CASE("more photons never take less simulated time on the same platform") {

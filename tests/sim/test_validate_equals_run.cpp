@@ -133,6 +133,19 @@ TEST_CASE("sweeps too large to run are refused at once, with the memory figure w
   check_refused(dir, {"memory limit per rank", limited, {"each slave needs at least", "memory_limit_per_rank_MiB = 1.0 MiB"}});
 }
 
+TEST_CASE("validate accepts 1,024 physical slaves x 1,000,000 photons, whose slaves hold only what they are sent") {
+  // Sized by their bounds (every photon of a frame, one hit per bounce), the slaves' receive buffers
+  // alone would be 1,024 x 268 MB, far above this machine's memory; they hold their real share.
+  const std::string dir = test::scratch_directory("validate_large_physical");
+  std::string text = replace(physical_scenario(), "platforms/gigabit_beowulf.json", "platforms/gigabit_cluster.json");
+  text = replace(replace(text, "[1, 2]", "[1024]"), "[1000, 2000]", "[1000000]");
+  text = replace(text, "\"bounce_limit\": 2", "\"bounce_limit\": 5");
+  test::write_file(dir + "/scenario.json", text);
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+}
+
 TEST_CASE("a directory, FIFO or empty path where an input file is expected fails naming file and key") {
   const std::string dir = test::scratch_directory("validate_not_a_file");
   REQUIRE(mkfifo((dir + "/fifo.json").c_str(), 0600) == 0);
