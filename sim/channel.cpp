@@ -1,7 +1,5 @@
 #include "channel.hpp"
 
-#include "compute_charge.hpp"
-
 #include <climits>
 #include <stdexcept>
 #include <string>
@@ -33,7 +31,8 @@ std::uint64_t Channel::bytes_with(int peer) const {
 
 void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
   counters_.send_s += now() - start;
   counters_.messages_sent += 1;
@@ -44,7 +43,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
 void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
   counters_.messages_received += 1;
   counters_.bytes_received += std::uint64_t(count);
   counters_.bytes_with_peer[status.MPI_SOURCE] += std::uint64_t(count);
@@ -54,6 +53,7 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
 ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Status status;
   const double start = now();
+  pending_.flush();
   MPI_Recv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &status);
   ReceivedMessage m;
   count_received(status, &m);
@@ -63,7 +63,8 @@ ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, i
 
 MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   MPI_Request request;
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   counters_.send_s += now() - start;
@@ -75,6 +76,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
 
 MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Request request;
+  pending_.flush();
   MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
   return request;
 }
@@ -82,6 +84,7 @@ MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, 
 void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   if (requests.empty()) return;
   const double start = now();
+  pending_.flush();
   MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   counters_.send_s += now() - start;
   requests.clear();
@@ -90,6 +93,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
 ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, int* index) {
   MPI_Status status;
   const double start = now();
+  pending_.flush();
   MPI_Waitany(int(requests.size()), requests.data(), index, &status);
   if (*index == MPI_UNDEFINED) throw std::logic_error("wait_any_receive: no active request");
   ReceivedMessage m;
@@ -98,11 +102,15 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
   return m;
 }
 
-void Channel::barrier() { MPI_Barrier(comm_); }
+void Channel::barrier() {
+  pending_.flush();
+  MPI_Barrier(comm_);
+}
 
 std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   std::uint64_t sum = 0;
   MPI_Allreduce(&mine, &sum, 1, MPI_UINT64_T, MPI_SUM, comm_);
   counters_.receive_s += now() - start;
@@ -111,7 +119,8 @@ std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
 
 void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   receive.assign(send.size(), 0);
   MPI_Alltoall(send.data(), 1, MPI_UINT64_T, receive.data(), 1, MPI_UINT64_T, comm_);
   counters_.receive_s += now() - start;
@@ -119,7 +128,8 @@ void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std
 
 void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   MPI_Gather(mine, checked_count(bytes), MPI_BYTE, all, checked_count(bytes), MPI_BYTE, 0, comm_);
   counters_.receive_s += now() - start;
 }

@@ -1,10 +1,13 @@
 #pragma once
 // Point-to-point messages between master and slaves, blocking or non-blocking, with the traffic
 // counted, the time spent in MPI measured on the MPI clock (simulated under SMPI), and the modelled
-// per-message software overhead charged on the calling rank.
+// per-message software overhead charged on the calling rank. The rank's modelled compute is
+// gathered in pending_compute() and run before each MPI call (compute_charge.hpp).
 // Only MPI calls that both SMPI 3.32 and MPICH 4.0 support (design principle 9); no probing or
 // polling, which SMPI charges with growing simulated time: receives go into upper-bound buffers
 // and their sizes are read back with MPI_Get_count.
+#include "compute_charge.hpp"
+
 #include <mpi.h>
 
 #include <cstddef>
@@ -66,6 +69,7 @@ class Channel {
     gather_bytes(mine, bytes, rank == 0 ? all.data() : nullptr);
   }
 
+  PendingCompute& pending_compute() { return pending_; }
   const TrafficCounters& counters() const { return counters_; }
   std::uint64_t bytes_with(int peer) const;  // sent + received with `peer` since the reset
   void reset_counters();
@@ -74,12 +78,20 @@ class Channel {
  private:
   void count_received(const MPI_Status& status, ReceivedMessage* out);
   void gather_bytes(const void* mine, std::size_t bytes, void* all);
-  double now() const { return measure_time_ ? MPI_Wtime() : 0.0; }
+  // The MPI clock when the breakdown is measured, with the compute before it charged.
+  double now() {
+    if (!measure_time_) return 0.0;
+    pending_.flush();
+    return MPI_Wtime();
+  }
+  // The per-message overhead, charged with the compute around it.
+  void charge_overhead() { pending_.add(message_overhead_s_); }
 
   MPI_Comm comm_;
   double message_overhead_s_;
   bool measure_time_;
   TrafficCounters counters_;
+  PendingCompute pending_;
 };
 
 }  // namespace gisim

@@ -18,7 +18,11 @@ class ComputeMeter {
   }
   void account(double modelled_s) {
     if (clock_is_simulated()) {
-      charge_compute_seconds(modelled_s);
+      if (pending_) {
+        pending_->add(modelled_s);
+      } else {
+        charge_compute_seconds(modelled_s);
+      }
       total_s_ += modelled_s;
     } else {
       total_s_ += MPI_Wtime() - start_;
@@ -26,8 +30,12 @@ class ComputeMeter {
   }
   double total_s() const { return total_s_; }
   void reset() { total_s_ = 0; }
+  // Charges from now on go to `pending` (the rank's channel's), which runs them before its next MPI
+  // call; until then each is charged at once.
+  void charge_through(PendingCompute* pending) { pending_ = pending; }
 
  private:
+  PendingCompute* pending_ = nullptr;
   double start_ = 0;
   double total_s_ = 0;
 };

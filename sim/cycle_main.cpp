@@ -51,8 +51,13 @@ int main(int argc, char** argv) {
     for (std::size_t c = 0; c < plan.cells.size(); ++c) {
       const int machines = plan.cells[c].machines;
       if (machines != comm_machines) {
-        if (cell_comm != MPI_COMM_NULL) MPI_Comm_free(&cell_comm);
-        MPI_Comm_split(MPI_COMM_WORLD, rank <= machines ? 0 : MPI_UNDEFINED, rank, &cell_comm);
+        if (cell_comm != MPI_COMM_NULL && cell_comm != MPI_COMM_WORLD) MPI_Comm_free(&cell_comm);
+        // A cell on every rank runs on the world itself: a split costs seconds at thousands of ranks.
+        if (machines + 1 == size) {
+          cell_comm = MPI_COMM_WORLD;
+        } else {
+          MPI_Comm_split(MPI_COMM_WORLD, rank <= machines ? 0 : MPI_UNDEFINED, rank, &cell_comm);
+        }
         comm_machines = machines;
       }
       if (cell_comm == MPI_COMM_NULL) continue;
@@ -64,7 +69,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
-    if (cell_comm != MPI_COMM_NULL) MPI_Comm_free(&cell_comm);
+    if (cell_comm != MPI_COMM_NULL && cell_comm != MPI_COMM_WORLD) MPI_Comm_free(&cell_comm);
     if (rank == 0) write_records(records, argv[2]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gisim_cycle (rank %d): %s\n", rank, e.what());

@@ -56,6 +56,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   const bool breakdown = plan.cycle.traffic == "physical";
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
   const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
+  design->meter().charge_through(&channel.pending_compute());  // back-to-back charges as one (compute_charge.hpp)
   std::vector<FrameRecord> records;
   if (rank == 0) {  // for the front end's status line (sim/run_status.hpp)
     std::printf("gisim-cell-start %d\n", cell_index);
