@@ -13,9 +13,26 @@
 #   4. a worst-case sweep of 1-256 slaves x {20000, SWEEP_BIG_PHOTONS (default 200000; goal 1000000)}:
 #      the share of the launch's wall spent outside frames (setup, allocation), goal < 50%
 # STAGES (default "1 2 3 4") picks stages; REPEAT (default 1) runs each figure that many times and
-# quotes the median. Memory is the peak resident set of the whole process tree (GNU time's maxrss).
+# quotes the median. Memory is the peak resident set of the largest process (GNU time's maxrss;
+# under SMPI every rank lives in the one simulation process). Each run is cut at CASE_TIMEOUT
+# seconds of wall (default 1500) and then reported as not completed.
+#
+#   tools/bench_scale.sh [--long]
+# --long: the goals' own sizes (long: tens of minutes on 2 cores): WC_SLAVES="1024 16384",
+# PHYS_BIG_SLAVES=4096, PHYS_SLAVES=1024, PHYS_PHOTONS=1000000, SWEEP_BIG_PHOTONS=1000000 (each
+# still overridable by its variable).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--long" ]; then
+  WC_SLAVES=${WC_SLAVES:-1024 16384}
+  PHYS_BIG_SLAVES=${PHYS_BIG_SLAVES:-4096}
+  PHYS_SLAVES=${PHYS_SLAVES:-1024}
+  PHYS_PHOTONS=${PHYS_PHOTONS:-1000000}
+  SWEEP_BIG_PHOTONS=${SWEEP_BIG_PHOTONS:-1000000}
+  shift
+fi
+[ $# -eq 0 ] || { echo "usage: tools/bench_scale.sh [--long]" >&2; exit 2; }
+case_timeout=${CASE_TIMEOUT:-1500}
 build=${BUILD:-build}
 gisim=$build/sim/gisim
 skeleton=$build/tests/bench/fanout_skeleton.so
@@ -29,7 +46,8 @@ echo "bench_scale: $(date -u +%FT%TZ), load: $(uptime | sed 's/.*load average/lo
 # Runs "$@" REPEAT times; prints "median_wall_s median_maxrss_kB" (GNU time).
 timed() {
   for _ in $(seq "$repeat"); do
-    /usr/bin/time -f "%e %M" -o "$work/time" "$@" > "$work/log" 2>&1 || { echo "bench_scale: failed: $*" >&2; tail -5 "$work/log" >&2; echo "nan nan"; return; }
+    /usr/bin/time -f "%e %M" -o "$work/time" timeout "$case_timeout" "$@" > "$work/log" 2>&1 ||
+      { echo "bench_scale: failed or cut at $case_timeout s: $*" >&2; tail -5 "$work/log" >&2; echo "nan nan"; return; }
     cat "$work/time"
   done | sort -n | awk '{w[NR]=$1; m[NR]=$2} END {i=int((NR+1)/2); print w[i], m[i]}'
 }
