@@ -5,11 +5,13 @@
 // Who sends where: master -> slave s its share, then every bounced photon back to the slave that
 // returned it. When the frame ends: after round D (the bounce limit), whose photon message carries
 // kTagPhotonsFinal; the slave returns hits only and stops. What each rank holds: one buffer of the
-// largest message (payload contents are irrelevant here).
+// largest message of its cell (payload contents are irrelevant here), reserved without being written
+// (receive_buffer.hpp), so only what messages fill is held and setting up a cell writes nothing.
 // Per slave and frame at bounce limit D: D+1 photon messages out, D bounced-photon messages and
 // D+1 hit messages back (3D+2 messages), and 3D+2 elements per photon (11 at D = 3).
 #include "designs.hpp"
 
+#include "receive_buffer.hpp"
 #include "worst_case_traffic.hpp"
 
 #include <algorithm>
@@ -34,7 +36,7 @@ class WorstCase final : public Design {
     // The master's largest message is slave 1's share (the remainder goes to the first slaves).
     const std::int64_t share = photons_for_slave(photons, machines, std::max(rank_, 1));
     const std::int64_t element = std::max(cycle_.photon_bytes, cycle_.hit_bytes);
-    buffer_.assign(std::size_t(std::max<std::int64_t>(1, share * element)), 0);
+    buffer_.reserve(std::size_t(std::max<std::int64_t>(1, share * element)));
   }
 
   void run_frame(int, FrameRecord& record) override {
@@ -45,7 +47,7 @@ class WorstCase final : public Design {
     }
   }
 
-  std::size_t memory_bytes() const override { return buffer_.capacity(); }
+  std::size_t memory_bytes() const override { return buffer_.held_bytes(); }
 
   std::string conservation_failure(const FrameRecord&) const override { return failure_; }
 
@@ -74,12 +76,12 @@ class WorstCase final : public Design {
         if (sent == 0) continue;
         std::int64_t bounced = 0;
         if (!final_round) {
-          const auto msg = channel_.receive(buffer_.data(), buffer_.size(), s, kTagBounced);
+          const auto msg = receive(s, kTagBounced);
           bounced = std::int64_t(msg.bytes) / cycle_.photon_bytes;
           charge(costs_.master_element_s * double(bounced));  // unpack and re-bin
           record.photons_returned += std::uint64_t(bounced);
         }
-        const auto hits_msg = channel_.receive(buffer_.data(), buffer_.size(), s, kTagHits);
+        const auto hits_msg = receive(s, kTagHits);
         const std::int64_t hits = std::int64_t(hits_msg.bytes) / cycle_.hit_bytes;
         charge(costs_.master_element_s * double(hits));  // add to the photon map
         record.hits_returned += std::uint64_t(hits);
@@ -94,7 +96,7 @@ class WorstCase final : public Design {
 
   void slave_frame() {
     for (;;) {
-      const auto msg = channel_.receive(buffer_.data(), buffer_.size(), 0, MPI_ANY_TAG);
+      const auto msg = receive(0, MPI_ANY_TAG);
       const std::int64_t n = std::int64_t(msg.bytes) / cycle_.photon_bytes;
       const bool final_round = msg.tag == kTagPhotonsFinal;
       charge(costs_.slave_element_s * double(n));  // unpack
@@ -106,6 +108,12 @@ class WorstCase final : public Design {
       channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.hit_bytes), 0, kTagHits);
       if (final_round) return;
     }
+  }
+
+  ReceivedMessage receive(int source, int tag) {
+    const ReceivedMessage m = channel_.receive(buffer_.data(), buffer_.capacity(), source, tag);
+    buffer_.note_received(m.bytes);
+    return m;
   }
 
   // Costs here are modelled per element; the meter charges them (SMPI) or times them (MPICH).
@@ -120,7 +128,7 @@ class WorstCase final : public Design {
   int machines_;
   std::int64_t photons_;
   int rank_ = 0;
-  std::vector<char> buffer_;
+  ReceiveBuffer buffer_;
   std::string failure_;
 };
 
