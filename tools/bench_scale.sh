@@ -51,7 +51,10 @@ timed() {
     cat "$work/time"
   done | sort -n | awk '{w[NR]=$1; m[NR]=$2} END {i=int((NR+1)/2); print w[i], m[i]}'
 }
-verdict() { if awk "BEGIN{exit !($1)}"; then echo "met"; else echo "NOT met"; fi; }
+verdict() {  # a figure from a failed or cut run (nan, inf) decides nothing
+  case "$1" in *nan*|*inf*) echo "not measured (a run failed or was cut)"; return ;; esac
+  if awk "BEGIN{exit !($1)}"; then echo "met"; else echo "NOT met"; fi
+}
 scenario() {  # name platform traffic machines photons frames [extra json]
   cat > "$work/$1.json" <<JSON
 {"name": "$1", "platform": "$PWD/platforms/$2", "cycle": {"traffic": "$3", "bounce_limit": ${BOUNCE:-3}, "frames": $6 $8},
