@@ -1,7 +1,5 @@
 #include "channel.hpp"
 
-#include "compute_charge.hpp"
-
 #include <climits>
 #include <stdexcept>
 #include <string>
@@ -14,6 +12,9 @@ int checked_count(std::size_t bytes) {
     throw std::runtime_error("message of " + std::to_string(bytes) + " bytes exceeds MPI's int count limit");
   return int(bytes);
 }
+// A receive's capacity is only a bound: no message is larger than INT_MAX bytes (sends are checked),
+// so a larger bound is offered as INT_MAX.
+int receive_count(std::size_t capacity) { return capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity); }
 }  // namespace
 
 Channel::Channel(MPI_Comm comm, double message_overhead_s, bool measure_time)
@@ -30,7 +31,8 @@ std::uint64_t Channel::bytes_with(int peer) const {
 
 void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   if (poll_slice_s_ > 0) {
     MPI_Request request;
     MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
@@ -47,7 +49,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
 void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
   counters_.messages_received += 1;
   counters_.bytes_received += std::uint64_t(count);
   counters_.bytes_with_peer[status.MPI_SOURCE] += std::uint64_t(count);
@@ -57,12 +59,13 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
 ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Status status;
   const double start = now();
+  pending_.flush();
   if (poll_slice_s_ > 0) {
     MPI_Request request;
-    MPI_Irecv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+    MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
     wait(&request, &status);
   } else {
-    MPI_Recv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+    MPI_Recv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &status);
   }
   ReceivedMessage m;
   count_received(status, &m);
@@ -72,7 +75,8 @@ ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, i
 
 MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   MPI_Request request;
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   counters_.send_s += now() - start;
@@ -84,13 +88,15 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
 
 MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Request request;
-  MPI_Irecv(data, checked_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+  pending_.flush();
+  MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
   return request;
 }
 
 void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   if (requests.empty()) return;
   const double start = now();
+  pending_.flush();
   if (poll_slice_s_ > 0)
     for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
   else
@@ -102,6 +108,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
 ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, int* index) {
   MPI_Status status;
   const double start = now();
+  pending_.flush();
   wait_any(requests, index, &status);
   if (*index == MPI_UNDEFINED) throw std::logic_error("wait_any_receive: no active request");
   ReceivedMessage m;
@@ -111,6 +118,7 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
 }
 
 void Channel::barrier() {
+  pending_.flush();
   if (poll_slice_s_ > 0) {
     MPI_Request request;
     MPI_Ibarrier(comm_, &request);
@@ -146,7 +154,8 @@ void Channel::wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Statu
 
 std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   std::uint64_t sum = 0;
   MPI_Allreduce(&mine, &sum, 1, MPI_UINT64_T, MPI_SUM, comm_);
   counters_.receive_s += now() - start;
@@ -155,7 +164,8 @@ std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
 
 void Channel::all_reduce_sum(std::vector<std::uint64_t>& values) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   const std::vector<std::uint64_t> mine = values;
   MPI_Allreduce(mine.data(), values.data(), checked_count(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
   counters_.receive_s += now() - start;
@@ -163,7 +173,8 @@ void Channel::all_reduce_sum(std::vector<std::uint64_t>& values) {
 
 void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   receive.assign(send.size(), 0);
   MPI_Alltoall(send.data(), 1, MPI_UINT64_T, receive.data(), 1, MPI_UINT64_T, comm_);
   counters_.receive_s += now() - start;
@@ -171,7 +182,8 @@ void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std
 
 void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
   const double start = now();
-  charge_compute_seconds(message_overhead_s_);
+  charge_overhead();
+  pending_.flush();
   MPI_Gather(mine, checked_count(bytes), MPI_BYTE, all, checked_count(bytes), MPI_BYTE, 0, comm_);
   counters_.receive_s += now() - start;
 }
