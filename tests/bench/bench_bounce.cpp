@@ -162,7 +162,7 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
       r.t = h.t;
     }
   };
-  auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
+  [[maybe_unused]] auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
   auto rate = [&](double seconds) { return rays.size() / seconds / 1e6; };
 #ifdef GISIM_HAVE_EMBREE
   EmbreeScene es(s);
