@@ -84,6 +84,10 @@ TEST_CASE("platform host names that break the generated XML or hostfile are refu
     test::write_file(dir + "/platform.json", replace(platform, "\"value\": 65536", "\"value\": 3e9"));
     check_refused(dir, {"eager_threshold 3e9", worst_case, {"parameters.eager_threshold.value", "2.14748e+09"}});
   }
+  SECTION("eager_threshold not a whole number of bytes (fuzz campaign, mutant 9487 of seed 14)") {
+    test::write_file(dir + "/platform.json", replace(platform, "\"value\": 65536", "\"value\": 3.5"));
+    check_refused(dir, {"eager_threshold 3.5", worst_case, {"parameters.eager_threshold.value", "whole number of bytes"}});
+  }
 }
 
 TEST_CASE("a scene that cannot be split among the slaves is refused by validate with scene and key") {
