@@ -127,6 +127,7 @@ void add_sphere_mesh(Scene& s, Vec3 c, float r, int rings, int segments, std::ui
     const double theta = pi * ring / rings, phi = 2 * pi * (seg % segments) / segments;
     return c + Vec3{float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(std::sin(theta) * std::sin(phi))} * r;
   };
+  s.triangles.reserve(s.triangles.size() + 2 * std::size_t(segments) * std::size_t(rings - 1));  // a million, once
   for (int ring = 0; ring < rings; ++ring)
     for (int seg = 0; seg < segments; ++seg) {
       const Vec3 a = point(ring, seg), b = point(ring, seg + 1), cc = point(ring + 1, seg), d = point(ring + 1, seg + 1);

@@ -40,7 +40,9 @@ class LeafBouncer {
  public:
   LeafBouncer(const RunPlan& plan, SlavePartition share, kernels::Backend backend);
 
-  // Rebuilds the BVH for `frame`; returns the modelled seconds of the build.
+  // Rebuilds the BVH for `frame`; returns the modelled seconds of the build, charged every frame.
+  // On the simulated clock an unchanged share keeps the tree it has (the same bytes), so the host
+  // does the work once while the model still pays a rebuild per frame; an MPICH run really rebuilds.
   double begin_frame(int frame, WorkCounters& counters);
   // Bounces every photon of `photons` inside the leaf (they are updated in place).
   void bounce(std::vector<Photon>& photons, BounceBatch& out, WorkCounters& counters);
@@ -59,6 +61,7 @@ class LeafBouncer {
   kernels::PhotonStreams streams_;
   kernels::BounceOutput output_;
   Lbvh bvh_;
+  bool bvh_built_for_share_ = false;  // false until built, and again when the share's spheres change
   BounceParams params_;
   std::uint64_t returned_count_ = 0;  // for the test hook that loses photons
 };

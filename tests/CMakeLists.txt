@@ -71,7 +71,7 @@ target_include_directories(gisim_sim_test_support PUBLIC sim)
 gisim_test(test_sim_worst_case SOURCES sim/test_worst_case_cycle.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_input SOURCES sim/test_scenario_input.cpp LIBS gisim_sim_test_support)
 # Runs a shipped scenario through the gisim binary and compares with tests/golden/ (Catch2 checks).
-add_library(gisim_shipped_scenario_check STATIC sim/shipped_scenario_check.cpp)
+add_library(gisim_shipped_scenario_check STATIC sim/shipped_scenario_check.cpp sim/analytic_accuracy_check.cpp)
 target_link_libraries(gisim_shipped_scenario_check PUBLIC gisim_sim_test_support Catch2::Catch2 PRIVATE gisim_warnings)
 gisim_test(test_sim_determinism HAS_SLOW SOURCES sim/test_determinism.cpp LIBS gisim_shipped_scenario_check)
 gisim_test(test_sim_validate_equals_run SOURCES sim/test_validate_equals_run.cpp LIBS gisim_sim_test_support)

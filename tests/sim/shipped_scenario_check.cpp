@@ -95,7 +95,7 @@ void write_corner_cell_scenario(const std::string& scenario_file, const std::str
   std::ofstream(out_file) << j.dump(2) << "\n";
 }
 
-void check_shipped_scenario(const std::string& name, SweepExtent extent) {
+ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent) {
   const std::string shipped = source_path("scenarios/" + name + ".json");
   const std::string scratch =
       scratch_directory(std::string(extent == SweepExtent::CornerCells ? "corner_cells_" : "full_sweep_") + name);
@@ -123,6 +123,7 @@ void check_shipped_scenario(const std::string& name, SweepExtent extent) {
     }
     check_csv_matches(expected, scratch + "/run/" + file, tolerance);
   }
+  return ShippedRun{scratch + "/run", r.output};
 }
 
 }  // namespace gisim::test

@@ -30,8 +30,15 @@ std::string golden_directory(SweepExtent extent);
 // no output key; paths made absolute so it runs from anywhere).
 void write_corner_cell_scenario(const std::string& scenario_file, const std::string& out_file);
 
+// What a checked run left: its results folder and what gisim printed.
+struct ShippedRun {
+  std::string results_dir;
+  std::string output;
+};
+
 // Runs scenario `name` at `extent` in a scratch folder and checks (Catch2 assertions) that
-// cells.csv and, for physical traffic, physical_cells.csv match the expected files.
-void check_shipped_scenario(const std::string& name, SweepExtent extent);
+// cells.csv and, for physical traffic, physical_cells.csv match the expected files. The run is
+// returned so that a test can check more of it without running it again.
+ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent);
 
 }  // namespace gisim::test

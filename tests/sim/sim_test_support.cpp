@@ -64,6 +64,27 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
+std::vector<std::map<std::string, std::string>> csv_table(const std::string& text) {
+  std::vector<std::map<std::string, std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::istringstream l(line);
+    std::string f;
+    while (std::getline(l, f, ',')) fields.push_back(f);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < fields.size() && i < header.size(); ++i) row[header[i]] = fields[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 std::string worst_case_scenario(const std::string& name, const std::string& platform, const std::string& machines,
                                 const std::string& photons, int frames, int bounce_limit, const std::string& output,
                                 const std::string& extra) {

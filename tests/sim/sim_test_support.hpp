@@ -6,6 +6,7 @@
 
 #include "photon.hpp"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ std::string gisim_binary();
 std::string source_path(const std::string& relative);
 void write_file(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);
+
+// A CSV text (header first) as rows of column -> value.
+std::vector<std::map<std::string, std::string>> csv_table(const std::string& text);
 
 // A worst-case traffic scenario's JSON on `platform` (a path); `machines` and `photons` are JSON
 // lists; `extra` is appended to the root object (e.g. `, "smpi": {...}`).

@@ -14,30 +14,9 @@
 #include <sstream>
 
 using namespace gisim;
+using gisim::test::csv_table;
 
 namespace {
-
-// cells.csv as rows of column -> value
-std::vector<std::map<std::string, std::string>> csv_table(const std::string& text) {
-  std::vector<std::map<std::string, std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::istringstream l(line);
-    std::string f;
-    while (std::getline(l, f, ',')) fields.push_back(f);
-    if (header.empty()) {
-      header = fields;
-      continue;
-    }
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < fields.size() && i < header.size(); ++i) row[header[i]] = fields[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 // A physical scenario over a shipped or written scene, with the given accuracy block.
 std::string scenario_json(const std::string& name, const std::string& scene, int bounce_limit,
@@ -70,42 +49,8 @@ const char* kFloorGrid =
 
 }  // namespace
 
-TEST_CASE("accuracy: each analytic scenario is within its expected error at 40,000 photons") {
-  // k = 50: one estimate's relative sd is 1/sqrt(48) = 0.144; 0.2 leaves room for a bias of 0.14 RMS
-  // (curvature of E over the gather disc), which these scenes stay well below at 40,000 photons.
-  for (const char* name : {"analytic_point_plane", "analytic_area_light", "analytic_sphere_furnace",
-                           "analytic_mirror_ceiling", "analytic_glass_slab"}) {
-    INFO(name);
-    const Run r = run_scenario_file(test::source_path(std::string("scenarios/") + name + ".json"),
-                                    test::scratch_directory(std::string("acc_") + name) + "/run");
-    INFO(r.result.output);
-    REQUIRE(r.result.exit_code == 0);
-    CHECK(r.result.output.find("rms_rel_err") != std::string::npos);  // printed beside the frame time
-    // a second slave only adds hand-offs on these one-surface scenes: the run says so, with the figures
-    if (std::string(name) == "analytic_point_plane")
-      CHECK(r.result.output.find("2 slaves take") != std::string::npos);
-    REQUIRE(r.cells.size() == 4u);
-    for (const auto& c : r.cells) {
-      INFO("cell " << c.at("machines") << " x " << c.at("photons") << ": rms " << c.at("rms_rel_error") << " bias "
-                   << c.at("bias"));
-      CHECK(c.at("reference") != "none");
-      CHECK(std::stoi(c.at("accuracy_points")) >= 81);
-      if (c.at("photons") == "40000") {
-        CHECK(std::stod(c.at("rms_rel_error")) < 0.2);
-        CHECK(std::fabs(std::stod(c.at("bias"))) < 0.06);
-      }
-    }
-    const std::string summary = test::read_file(r.dir + "/summary.json");
-    CHECK(summary.find("\"rms_rel_error\"") != std::string::npos);
-    for (int cell = 0; cell < 4; ++cell) {
-      CHECK(std::filesystem::exists(r.dir + "/photon_maps/cell" + std::to_string(cell) + ".hits"));
-      CHECK(std::filesystem::exists(r.dir + "/render/cell" + std::to_string(cell) + ".png"));
-    }
-    // float maps: 1 slave (cell 0) and 2 slaves (cell 2) at 10,000 photons give the same bytes
-    CHECK(test::read_file(r.dir + "/photon_maps/cell0.hits") == test::read_file(r.dir + "/photon_maps/cell2.hits"));
-    CHECK(read_photon_map_file(r.dir + "/photon_maps/cell1.hits").emitted == 40000u);
-  }
-}
+// Each analytic scenario's error at 40,000 photons is checked on the run its shipped-scenario entry
+// makes (analytic_accuracy_check.hpp, test_shipped_scenarios.cpp): one run, both checks.
 
 TEST_CASE("accuracy: a mirror ceiling at bounce limit 1 loses the reflected light and the run warns") {
   const std::string dir = test::scratch_directory("acc_mirror_d1");

@@ -5,6 +5,7 @@
 // Regenerate after an intended model change with tools/update_golden.sh, and say why in the commit.
 #include <catch2/catch.hpp>
 
+#include "analytic_accuracy_check.hpp"
 #include "shipped_scenario_check.hpp"
 
 #include "sim_test_support.hpp"
@@ -14,8 +15,12 @@
 
 using namespace gisim::test;
 
-#define GISIM_CORNER_CELLS_TEST(name) \
-  TEST_CASE("shipped scenario " #name " on its corner cells") { check_shipped_scenario(#name, SweepExtent::CornerCells); }
+// An analytic scenario's entry also checks its accuracy on the same run (analytic_accuracy_check.hpp).
+#define GISIM_CORNER_CELLS_TEST(name)                                                  \
+  TEST_CASE("shipped scenario " #name " on its corner cells") {                        \
+    const ShippedRun run = check_shipped_scenario(#name, SweepExtent::CornerCells);    \
+    if (has_accuracy_bound(#name)) check_analytic_accuracy(#name, run);                \
+  }
 GISIM_SHIPPED_SCENARIOS(GISIM_CORNER_CELLS_TEST)
 
 #define GISIM_FULL_SWEEP_TEST(name) \
