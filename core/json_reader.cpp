@@ -47,59 +47,70 @@ void append_excerpt(const nlohmann::json& v, std::string& out, std::size_t max_c
 
 // Checks made while parsing: nesting depth (the DOM, its destructor and dump() recurse) and
 // duplicate keys (nlohmann keeps the last one silently).
-struct StructureCheck {
+// Depth and duplicate keys, checked in a SAX pass of its own before the document is built: a
+// parser callback would do it in one pass, but nlohmann's callback parser rescans the enclosing
+// array at every object's end, which is quadratic (65,536 lights took 1.4 s to refuse).
+class StructureCheck : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  explicit StructureCheck(std::string file) : file_(std::move(file)) {}
+
+  bool null() override { return entry_done(); }
+  bool boolean(bool) override { return entry_done(); }
+  bool number_integer(number_integer_t) override { return entry_done(); }
+  bool number_unsigned(number_unsigned_t) override { return entry_done(); }
+  bool number_float(number_float_t, const string_t&) override { return entry_done(); }
+  bool string(string_t&) override { return entry_done(); }
+  bool binary(binary_t&) override { return entry_done(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    Level& l = levels_.back();
+    l.key = k;
+    if (!l.keys.insert(l.key).second) {
+      levels_.push_back(Level{});  // so that path() names the duplicated key
+      throw InputError(file_ + ": " + path() + ": duplicate key \"" + k + "\"; allowed: each key once per object");
+    }
+    return true;
+  }
+  // A syntax error stops this pass; the parse that builds the document then reports it.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
   struct Level {
     bool array = false;
     std::size_t index = 0;  // array: entries completed so far
     std::string key;        // object: the key being read
     std::set<std::string> keys;
   };
-  std::string file;
-  std::vector<Level> levels;
 
   std::string path() const {
     std::string p;
-    for (std::size_t i = 0; i + 1 < levels.size(); ++i)
-      p += levels[i].array ? "[" + std::to_string(levels[i].index) + "]" : (p.empty() ? "" : ".") + levels[i].key;
+    for (std::size_t i = 0; i + 1 < levels_.size(); ++i)
+      p += levels_[i].array ? "[" + std::to_string(levels_[i].index) + "]" : (p.empty() ? "" : ".") + levels_[i].key;
     return p.empty() ? "(document)" : p;
   }
-
-  void entry_done() {
-    if (!levels.empty() && levels.back().array) ++levels.back().index;
-  }
-
-  bool on_event(nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-      case E::array_start:
-        if (levels.size() >= kMaxJsonDepth)
-          throw InputError(file + ": " + path() + ": nested more than " + std::to_string(kMaxJsonDepth) +
-                           " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
-        levels.push_back(Level{event == E::array_start, 0, {}, {}});
-        break;
-      case E::key: {
-        Level& l = levels.back();
-        l.key = parsed.get<std::string>();
-        if (!l.keys.insert(l.key).second) {
-          const std::string key = l.key;
-          levels.push_back(Level{});  // so that path() names the duplicated key
-          throw InputError(file + ": " + path() + ": duplicate key \"" + key +
-                           "\"; allowed: each key once per object");
-        }
-        break;
-      }
-      case E::object_end:
-      case E::array_end:
-        levels.pop_back();
-        entry_done();
-        break;
-      case E::value:
-        entry_done();
-        break;
+  bool open(bool array) {
+    levels_.push_back(Level{array, 0, {}, {}});
+    if (levels_.size() > kMaxJsonDepth) {
+      levels_.pop_back();
+      throw InputError(file_ + ": " + path() + ": nested more than " + std::to_string(kMaxJsonDepth) +
+                       " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
     }
     return true;
   }
+  bool close() {
+    levels_.pop_back();
+    return entry_done();
+  }
+  bool entry_done() {
+    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
+    return true;
+  }
+
+  std::string file_;
+  std::vector<Level> levels_;
 };
 }  // namespace
 
@@ -136,11 +147,10 @@ nlohmann::json load_json_file(const std::string& path, const std::string& where)
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     throw InputError(path + ": malformed JSON: byte " + std::to_string(nul + 1) +
                      " is a NUL character; allowed: UTF-8 JSON text without NUL bytes");
-  StructureCheck check{path, {}};
   try {
-    return nlohmann::json::parse(text, [&check](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-      return check.on_event(event, parsed);
-    });
+    StructureCheck check{path};
+    nlohmann::json::sax_parse(text, &check);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path + ": malformed JSON: " + e.what());
   } catch (const nlohmann::json::out_of_range& e) {  // e.g. 1e400: "number overflow" (error 406)

@@ -301,6 +301,16 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
   if (std::rename(partial.c_str(), path.c_str()) != 0) throw InputError(path + ": cannot rename into place");
 }
 
+namespace {
+
+// One line per rank: smpirun starts a Python interpreter to unroll "host:count" lines, which cost
+// more wall time than a small simulation.
+void write_host_lines(std::ostream& hostfile, const std::string& host, int ranks) {
+  for (int r = 0; r < ranks; ++r) hostfile << host << "\n";
+}
+
+}  // namespace
+
 GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, const std::string& directory) {
   GeneratedPlatform g;
   g.xml_path = directory + "/platform.xml";
@@ -321,7 +331,7 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
         << number(m.value("bridge_latency")) << "s\" sharing_policy=\"SHARED\"/>\n"
         << "    <route src=\"alpha\" dst=\"alpha\" symmetrical=\"NO\"><link_ctn id=\"virtual_bridge\"/></route>\n"
         << "  </zone>\n";
-    hostfile << "alpha:" << (slaves + 1) << "\n";
+    write_host_lines(hostfile, "alpha", slaves + 1);
   } else if (m.kind == "fat_tree_cluster") {
     // node-0 runs the master, node-1..node-N the slaves; any spare nodes the tree's shape needs stay idle.
     const FatTreeShape tree = fat_tree_shape(slaves + 1, int(m.value("switch_ports")));
@@ -345,10 +355,7 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
           << number(2 * m.value("nic_latency") + m.value("switch_latency")) << "s\"";
     xml << " sharing_policy=\"SPLITDUPLEX\"/>\n";
     for (int i = 0; i < machines; ++i)
-      if (per_host == 1)
-        hostfile << "node-" << i << "\n";
-      else
-        hostfile << "node-" << i << ":" << std::min(per_host, slaves + 1 - i * per_host) << "\n";
+      write_host_lines(hostfile, "node-" + std::to_string(i), std::min(per_host, slaves + 1 - i * per_host));
   } else {
     xml << "  <zone id=\"switch\" routing=\"Cluster\">\n";
     for (int i = 0; i <= slaves; ++i) {

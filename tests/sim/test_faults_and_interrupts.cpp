@@ -69,17 +69,19 @@ TEST_CASE("a run whose program says nothing for the stall timeout fails clearly 
   test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
   fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
   const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
-                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 2");
+                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 1");
   INFO(r.output);
   CHECK(r.exit_code == 1);
-  CHECK(r.output.find("made no progress for 2 s of wall clock") != std::string::npos);
+  CHECK(r.output.find("made no progress for 1 s of wall clock") != std::string::npos);
   CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out.work"));
   CHECK_FALSE(fs::exists(dir + "/out"));
   CHECK(processes_in(dir).empty());
 }
 
-TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every rank is ended") {
+// Slow (5 s of wall clock, most of it waiting out the timeout): the hung-program case above checks
+// the watchdog in the fast suite; this one checks it against real MPICH ranks.
+TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every rank is ended", "[slow]") {
   const std::string dir = test::scratch_directory("fault_sigstop");
   // Two slaves, many short frames: the run is well under way when one rank is stopped.
   test::write_file(dir + "/scenario.json", R"({"name": "sigstop", "platform": ")" +

@@ -71,12 +71,12 @@ TEST_CASE("an oversubscription block puts ranks on shared cores, and the generat
   CHECK(xml.find("core=\"2\"") != std::string::npos);
   // Ranks of one machine talk through its loopback, with the NIC-switch-NIC path's latency.
   CHECK(xml.find("loopback_bw=\"1000000000Bps\" loopback_lat=\"2e-05s\"") != std::string::npos);
-  CHECK(test::read_file(two.hostfile_path) == "node-0:3\n");
+  CHECK(test::read_file(two.hostfile_path) == "node-0\nnode-0\nnode-0\n");  // one line per rank
   CHECK(std::find(two.smpirun_config.begin(), two.smpirun_config.end(), "smpi/test:0") != two.smpirun_config.end());
 
   const auto four = generate_simgrid_platform(m, 4, dir);
   CHECK(test::read_file(four.xml_path).find("radical=\"0-1\"") != std::string::npos);
-  CHECK(test::read_file(four.hostfile_path) == "node-0:3\nnode-1:2\n");
+  CHECK(test::read_file(four.hostfile_path) == "node-0\nnode-0\nnode-0\nnode-1\nnode-1\n");
 
   save_platform_model(m, dir + "/saved.json");
   const PlatformModel again = load_platform_model(dir + "/saved.json");

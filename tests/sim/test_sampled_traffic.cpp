@@ -72,33 +72,45 @@ TEST_CASE("sampled traffic at fraction 1 gives the physical cycle's frame times,
   }
 }
 
-TEST_CASE("sampled traffic at fraction 0.1 predicts the physical frame time within 15% at 20,000 photons, 7% at 80,000") {
-  // What the sample misses: (round, slave) steps with fewer photons than one sampled photon stands
-  // for (10 here), so a few late rounds and sparse messages; the model under-predicts, more so with
-  // more slaves (more hand-offs) and less so with more photons (bigger rounds). Measured on these
-  // scenes: at most -13.6 % (20,000 photons, 8 slaves), -6.5 % (80,000), -2.0 % (320,000).
-  for (const char* scene : {"scenes/cornell_box.json", "scenes/cornell_mirror_glass.json",
-                            "scenes/specular_spheres_room.json"}) {
-    INFO(scene);
-    const Scenario s = physical_scenario("sampled_bound", scene);
-    RunPlan plan = s.run_plan();
-    plan.cycle.frames = 1;
-    plan.cells = {{1, 20000}, {4, 20000}, {8, 20000}, {8, 80000}};
-    const auto physical = run(plan, s, "sampled_bound_physical");
-    const auto model = run(sampled(plan, 0.1), s, "sampled_bound_sampled");
-    REQUIRE(physical.size() == model.size());
-    std::vector<double> errors;
-    for (std::size_t i = 0; i < physical.size(); ++i) {
-      errors.push_back(model[i].frame_s / physical[i].frame_s - 1);
-      INFO(physical[i].machines << " slaves x " << physical[i].photons << " photons: physical "
-                                << physical[i].frame_s * 1e3 << " ms, sampled " << model[i].frame_s * 1e3
-                                << " ms (simulated clock), error " << errors.back());
-      CHECK(std::abs(errors.back()) < (physical[i].photons == 80000 ? 0.07 : 0.15));
-      CHECK(errors.back() < 0.01);                      // under-predicts, never over by more than 1 %
-      CHECK(model[i].frame_s != physical[i].frame_s);  // a sample, not a copy of the physical run
-    }
-    CHECK(std::abs(errors[3]) < std::abs(errors[2]));  // more photons, a better sample
+namespace {
+
+// The bound of the sampled model at fraction 0.1 on one scene. What the sample misses: (round, slave)
+// steps with fewer photons than one sampled photon stands for (10 here), so a few late rounds and
+// sparse messages; the model under-predicts, more so with more slaves (more hand-offs) and less so
+// with more photons (bigger rounds). Measured on the three scenes below: at most -13.6 % (20,000
+// photons, 8 slaves), -6.5 % (80,000), -2.0 % (320,000).
+void check_sample_bound(const std::string& scene) {
+  INFO(scene);
+  const Scenario s = physical_scenario("sampled_bound", scene);
+  RunPlan plan = s.run_plan();
+  plan.cycle.frames = 1;
+  plan.cells = {{1, 20000}, {4, 20000}, {8, 20000}, {8, 80000}};
+  const auto physical = run(plan, s, "sampled_bound_physical");
+  const auto model = run(sampled(plan, 0.1), s, "sampled_bound_sampled");
+  REQUIRE(physical.size() == model.size());
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < physical.size(); ++i) {
+    errors.push_back(model[i].frame_s / physical[i].frame_s - 1);
+    INFO(physical[i].machines << " slaves x " << physical[i].photons << " photons: physical "
+                              << physical[i].frame_s * 1e3 << " ms, sampled " << model[i].frame_s * 1e3
+                              << " ms (simulated clock), error " << errors.back());
+    CHECK(std::abs(errors.back()) < (physical[i].photons == 80000 ? 0.07 : 0.15));
+    CHECK(errors.back() < 0.01);                      // under-predicts, never over by more than 1 %
+    CHECK(model[i].frame_s != physical[i].frame_s);  // a sample, not a copy of the physical run
   }
+  CHECK(std::abs(errors[3]) < std::abs(errors[2]));  // more photons, a better sample
+}
+
+}  // namespace
+
+TEST_CASE("sampled traffic at fraction 0.1 predicts the physical frame time within 15% at 20,000 photons, 7% at 80,000") {
+  check_sample_bound("scenes/cornell_box.json");
+}
+
+// The same bound on the two other scenes (3 s of wall clock): with the slow entries.
+TEST_CASE("sampled traffic at fraction 0.1 keeps its bound on the mirror-glass box and the specular room", "[slow]") {
+  for (const char* scene : {"scenes/cornell_mirror_glass.json", "scenes/specular_spheres_room.json"})
+    check_sample_bound(scene);
 }
 
 TEST_CASE("sampled traffic conserves the modelled counts, and a sample that loses photons is caught") {

@@ -1,7 +1,8 @@
 // Each shipped scenario on its corner cells (fewest and most slaves x fewest and most photons)
 // reproduces its expected cells.csv and physical_cells.csv in tests/golden/corner_cells/.
 // The full sweeps, as shipped, reproduce tests/golden/full_sweep/ (tag [slow], ctest label "slow":
-// `./test.sh` and CI run them with the rest, `./test.sh --slow` alone).
+// `./test.sh` and CI run them with the rest, `./test.sh --slow` alone), and so do the 1M-triangle
+// scene's corner cells.
 // Regenerate after an intended model change with tools/update_golden.sh, and say why in the commit.
 #include <catch2/catch.hpp>
 
@@ -15,11 +16,19 @@
 
 using namespace gisim::test;
 
+namespace {
+// The 1M-triangle scene's corner cells take 5-7 s of wall clock (reading, binning and building the
+// scene in two processes): they run with the slow entries, beside its full sweep.
+const char* corner_cells_tags(const std::string& name) {
+  return name == "physical_big_scene_gigabit" ? "[slow]" : "";
+}
+}  // namespace
+
 // An analytic scenario's entry also checks its accuracy on the same run (analytic_accuracy_check.hpp).
-#define GISIM_CORNER_CELLS_TEST(name)                                                  \
-  TEST_CASE("shipped scenario " #name " on its corner cells") {                        \
-    const ShippedRun run = check_shipped_scenario(#name, SweepExtent::CornerCells);    \
-    if (has_accuracy_bound(#name)) check_analytic_accuracy(#name, run);                \
+#define GISIM_CORNER_CELLS_TEST(name)                                                             \
+  TEST_CASE("shipped scenario " #name " on its corner cells", corner_cells_tags(#name)) {         \
+    const ShippedRun run = check_shipped_scenario(#name, SweepExtent::CornerCells);               \
+    if (has_accuracy_bound(#name)) check_analytic_accuracy(#name, run);                           \
   }
 GISIM_SHIPPED_SCENARIOS(GISIM_CORNER_CELLS_TEST)
 
