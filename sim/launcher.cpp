@@ -13,6 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <optional>
 #include <poll.h>
 #include <spawn.h>
 #include <sstream>
@@ -260,6 +262,10 @@ std::vector<pid_t> descendants_of(pid_t root) {
   return out;
 }
 
+// Wall seconds the MPICH ranks get to leave MPI_Finalize once every record is written; a healthy
+// run takes well under one.
+constexpr double kFinalizeGraceS = 10.0;
+
 // Ends the program, its process group and every process it started: politely first (a stopped rank
 // is continued so that it can take the signal), then for good.
 void end_process_group(pid_t pid) {
@@ -327,6 +333,8 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   OutputReader reader(plan, backend, progress, options, start);
   int caught = 0;
   bool stalled = false;
+  bool hung_after_records = false;
+  std::optional<std::chrono::steady_clock::time_point> records_written;
   auto last_report = start;
   const double poll_s = options.stall_timeout_s > 0 ? std::min(options.status_interval_s, options.stall_timeout_s / 4)
                                                     : options.status_interval_s;
@@ -345,11 +353,17 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
       if (n <= 0) break;  // the program closed its output: it has ended
       reader.take(data, std::size_t(n));
     }
+    const auto now = std::chrono::steady_clock::now();
+    // The program renames its records into place once every cell is done, just before MPI_Finalize.
+    if (backend == Backend::Mpich && !records_written && fs::exists(frames_path)) records_written = now;
+    if (records_written && std::chrono::duration<double>(now - *records_written).count() > kFinalizeGraceS) {
+      hung_after_records = true;
+      break;
+    }
     if (options.stall_timeout_s > 0 && reader.seconds_since_progress() > options.stall_timeout_s) {
       stalled = true;
       break;
     }
-    const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_report).count() >= options.status_interval_s) {
       reader.report();
       last_report = now;
@@ -370,9 +384,16 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
                             caught, std::move(completed), plan.cells.size());
   }
   int status = 0;
-  waitpid(child.pid, &status, 0);
+  if (hung_after_records) {
+    end_process_group(child.pid);
+    std::cerr << "gisim: warning: the MPICH ranks had not ended " << int(kFinalizeGraceS)
+              << " s (wall clock) after writing every cell's frame records: a hang in MPI_Finalize (seen with "
+                 "UCX's TCP transport, openucx/ucx#8738). They were stopped; the records are complete.\n";
+  } else {
+    waitpid(child.pid, &status, 0);
+  }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!hung_after_records && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
     throw std::runtime_error("the frame-cycle program failed (exit status " + std::to_string(status) + "): " + cmd.str());
   result.frames = read_frame_records(frames_path);
   return result;

@@ -80,8 +80,8 @@ def stop_group(p):
 
 def run(cmd, inside_testbed=False, timeout=None, records=None, measured=False):
     """Runs cmd; a run that outlives `timeout` is stopped. If by then the frame-cycle program has
-    renamed its frame records into place (`records`: it does so only once they are complete, before
-    MPI_Finalize), the measurement is kept and the hang noted; otherwise the run is tried again.
+    written every cell's frame records (`records`: the result folder of a gisim run; see
+    complete_records), the measurement is kept and the hang noted; otherwise the run is tried again.
     `measured`: a real timing run, which holds MEASURE_LOCK (the wait for it is not timed out)."""
     if inside_testbed:
         cmd = [TESTBED, "run", "--name", TESTBED_NAME, "--"] + cmd
@@ -116,7 +116,7 @@ def run_unlocked(cmd, timeout, records):
             rc = p.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
             stop_group(p)
-            complete = records is not None and os.path.exists(records)
+            complete = records is not None and complete_records(records) is not None
             HANGS.append(("records complete, kept: " if complete else "no records, run again: ") + " ".join(cmd))
             print(f"fidelity_check: no end after {timeout} s wall; stopped (attempt {attempt + 1})", flush=True)
             if complete:
@@ -171,12 +171,28 @@ def scenario(work, tag, cycle, platform, slaves, photons, frames):
     return path
 
 
+def complete_records(result_dir):
+    """The frame records of a gisim run whose every cell completed, or None. They are in the result
+    folder; or, when the ranks hung in MPI_Finalize after the last cell (the UCX TCP hang, see
+    results/fidelity/README.md) and the run was stopped: in its work folder (programs that write the
+    records at the end) or in `<out>.partial`, which gisim keeps on SIGTERM, with summary.json saying
+    whether every planned cell is there."""
+    for path in (os.path.join(result_dir, "frames.jsonl"), result_dir + ".work/frames.jsonl"):
+        if os.path.exists(path):
+            return path
+    summary = os.path.join(result_dir + ".partial", "summary.json")
+    if os.path.exists(summary):
+        s = json.load(open(summary))
+        if s.get("cells_completed") == s.get("cells_planned"):
+            return os.path.join(result_dir + ".partial", "frames.jsonl")
+    return None
+
+
 def median_frame_ms(result_dir):
-    """Median frame time per photon count, ms, from the run's frame records (in the result folder,
-    or in its work folder when the run hung after writing them)."""
-    path = os.path.join(result_dir, "frames.jsonl")
-    if not os.path.exists(path):
-        path = result_dir + ".work/frames.jsonl"
+    """Median frame time per photon count, ms, from the run's complete frame records."""
+    path = complete_records(result_dir)
+    if path is None:
+        raise FileNotFoundError(f"fidelity_check: {result_dir}: no complete frame records")
     frames = {}
     with open(path) as f:
         for line in f:
@@ -233,8 +249,8 @@ def predict_ms(platform, cycle, slaves, photons, frames, work, tag):
 def repeat_time(real_dir):
     """When a real repeat ran: its load file is written just before it starts (runs kept from
     before load files were written: their frame records' time)."""
-    for path in (real_dir + ".load", os.path.join(real_dir, "frames.jsonl"), real_dir + ".work/frames.jsonl"):
-        if os.path.exists(path):
+    for path in (real_dir + ".load", complete_records(real_dir)):
+        if path and os.path.exists(path):
             return os.path.getmtime(path)
     raise FileNotFoundError(f"fidelity_check: {real_dir}: no load file and no frame records")
 
@@ -263,7 +279,7 @@ def check_setting(name, args, out_dir, work):
         measured, loads = {p: [] for p in args.photons}, []
         for k in range(args.repeats):
             real_dir = os.path.join(work, f"{tag}_{cycle}_real{k}")
-            if args.reuse and (os.path.exists(real_dir + "/frames.jsonl") or os.path.exists(real_dir + ".work/frames.jsonl")):
+            if args.reuse and complete_records(real_dir):
                 loads.append(args.kept_loads.get((name, cycle, str(args.slaves)), float("nan")))
                 if os.path.exists(real_dir + ".load"):
                     loads[-1] = float(open(real_dir + ".load").read())
@@ -273,7 +289,7 @@ def check_setting(name, args, out_dir, work):
                     with open(real_dir + ".load", "w") as f:
                         f.write(f"{loads[-1]}\n")
                     run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed,
-                        RUN_TIMEOUT_S, records=real_dir + ".work/frames.jsonl")
+                        RUN_TIMEOUT_S, records=real_dir)
             for p, ms in median_frame_ms(real_dir).items():
                 measured[p].append(ms)
         first = min(repeat_time(os.path.join(work, f"{tag}_{cycle}_real{k}")) for k in range(args.repeats))

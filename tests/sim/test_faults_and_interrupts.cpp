@@ -105,6 +105,29 @@ TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every ran
   CHECK(processes_in(dir).empty());
 }
 
+// Slow (over 10 s: the grace the ranks get to leave MPI_Finalize).
+TEST_CASE("MPICH ranks that hang in MPI_Finalize after writing every record are stopped and the run completes", "[slow]") {
+  const std::string dir = test::scratch_directory("fault_finalize_hang");
+  const std::string scenario = R"({"name": "finalize_hang", "platform": ")" + test::source_path("platforms/vm_alpha.json") +
+                               R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 2},
+    "sweep": {"machines": [1], "photons": [1000]}, "output": "out"})";
+  test::write_file(dir + "/scenario.json", scenario);
+  // Real records, from a simulated run of the same scenario.
+  auto r = test::run_command("cd " + dir + " && " + test::gisim_binary() + " run scenario.json --output simulated");
+  REQUIRE(r.exit_code == 0);
+  // A program that writes them as the frame-cycle program does, then never leaves (the UCX hang).
+  test::write_file(dir + "/hangs_in_finalize.sh", "#!/bin/sh\ncp " + dir + "/simulated/frames.jsonl \"$2.partial\" && "
+                   "mv \"$2.partial\" \"$2\" 2>/dev/null; sleep 300\n");
+  fs::permissions(dir + "/hangs_in_finalize.sh", fs::perms::owner_all);
+  r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hangs_in_finalize.sh timeout 120 " +
+                        test::gisim_binary() + " run scenario.json --backend mpich");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("a hang in MPI_Finalize") != std::string::npos);
+  CHECK(test::read_file(dir + "/out/cells.csv") == test::read_file(dir + "/simulated/cells.csv"));
+  CHECK(processes_in(dir).empty());
+}
+
 TEST_CASE("a failed run removes out.work unless --keep-work, which says where it is") {
   const std::string dir = test::scratch_directory("fault_keep_work");
   test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
