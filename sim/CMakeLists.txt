@@ -15,6 +15,7 @@ set(GISIM_CYCLE_SOURCES
   designs/peer_to_peer.cpp
   designs/replicated.cpp
   designs/image_space.cpp
+  designs/leaf_motion.cpp
   designs/registry.cpp
   designs/worst_case.cpp
   frame_cycle.cpp

@@ -56,6 +56,7 @@ SphereReallocation::SphereReallocation(std::vector<SphereMotion> motions, const 
     slaves.erase(std::unique(slaves.begin(), slaves.end()), slaves.end());
     holders_.push_back(slaves);
   }
+  placed_ = holders_;
 }
 
 std::vector<std::uint8_t> SphereReallocation::setup_message(std::uint32_t slave) const {
@@ -67,7 +68,7 @@ std::vector<std::uint8_t> SphereReallocation::setup_message(std::uint32_t slave)
       prims.begin());
   std::vector<std::uint8_t> out;
   for (std::size_t i = 0; i < moving_.size(); ++i) {
-    if (!std::binary_search(holders_[i].begin(), holders_[i].end(), slave)) continue;
+    if (!std::binary_search(placed_[i].begin(), placed_[i].end(), slave)) continue;
     const std::uint32_t global = first_sphere_id_ + moving_[i].id;
     const auto at = std::lower_bound(prims.begin(), prims.end(), global);
     append(out, SetupEntry{std::uint32_t(at - prims.begin()) - first_sphere, moving_[i].id, moving_[i].velocity});
@@ -75,14 +76,29 @@ std::vector<std::uint8_t> SphereReallocation::setup_message(std::uint32_t slave)
   return out;
 }
 
-std::vector<std::vector<std::uint8_t>> SphereReallocation::advance(int frame, Scene& scene, std::uint64_t& reallocated) {
+namespace {
+
+// One reallocation message: the counts, the spheres added, the ids removed (empty: no change).
+std::vector<std::uint8_t> encode_reallocation(const std::vector<MovingSphere>& adds, const std::vector<std::uint32_t>& removes) {
+  std::vector<std::uint8_t> out;
+  if (adds.empty() && removes.empty()) return out;
+  append(out, std::uint32_t(adds.size()));
+  append(out, std::uint32_t(removes.size()));
+  for (const MovingSphere& m : adds) append(out, m);
+  for (std::uint32_t id : removes) append(out, id);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::uint8_t>> SphereReallocation::advance(int frame, Scene* scene, std::uint64_t& reallocated) {
   const std::size_t slaves = partition_.slave_count;
   std::vector<std::vector<MovingSphere>> adds(slaves);
   std::vector<std::vector<std::uint32_t>> removes(slaves);
   for (std::size_t i = 0; i < moving_.size(); ++i) {
     const MovingSphere& m = moving_[i];
     const Sphere now = sphere_at_frame(m.at_frame0, m.velocity, frame);
-    scene.spheres[m.id] = now;
+    if (scene) scene->spheres[m.id] = now;
     const AABB box = bounds_of(now);
     std::vector<std::uint32_t> holders;
     for (const KdLeaf& leaf : partition_.leaves)
@@ -97,19 +113,28 @@ std::vector<std::vector<std::uint8_t>> SphereReallocation::advance(int frame, Sc
   }
   std::vector<std::vector<std::uint8_t>> messages(slaves);
   for (std::size_t s = 0; s < slaves; ++s) {
-    if (adds[s].empty() && removes[s].empty()) continue;
     reallocated += adds[s].size() + removes[s].size();
-    append(messages[s], std::uint32_t(adds[s].size()));
-    append(messages[s], std::uint32_t(removes[s].size()));
-    for (const MovingSphere& m : adds[s]) append(messages[s], m);
-    for (std::uint32_t id : removes[s]) append(messages[s], id);
+    messages[s] = encode_reallocation(adds[s], removes[s]);
   }
   return messages;
 }
 
+std::vector<std::uint8_t> SphereReallocation::catch_up_message(std::uint32_t slave) const {
+  std::vector<MovingSphere> adds;
+  std::vector<std::uint32_t> removes;
+  for (std::size_t i = 0; i < moving_.size(); ++i) {
+    const bool placed = std::binary_search(placed_[i].begin(), placed_[i].end(), slave);
+    const bool holds = std::binary_search(holders_[i].begin(), holders_[i].end(), slave);
+    if (holds && !placed) adds.push_back(moving_[i]);
+    if (placed && !holds) removes.push_back(moving_[i].id);
+  }
+  return encode_reallocation(adds, removes);
+}
+
 std::size_t SphereReallocation::memory_bytes() const {
   std::size_t b = moving_.capacity() * sizeof(MovingSphere);
-  for (const auto& h : holders_) b += h.capacity() * sizeof(std::uint32_t);
+  for (const auto* list : {&holders_, &placed_})
+    for (const auto& h : *list) b += h.capacity() * sizeof(std::uint32_t);
   return b;
 }
 
@@ -148,34 +173,18 @@ MovingObjects::MovingObjects(const RunPlan& plan, Channel& channel, Scene* maste
 
 void MovingObjects::begin_frame(int frame, LeafBouncer* bouncer, FrameRecord* record, ComputeMeter& meter) {
   if (!animated_) return;
-  int rank = 0, ranks = 0;
-  MPI_Comm_rank(channel_.comm(), &rank);
-  MPI_Comm_size(channel_.comm(), &ranks);
-  std::vector<std::uint64_t> sizes(std::size_t(ranks), 0);
-  std::vector<std::vector<std::uint8_t>> messages;
   if (reallocation_) {
     meter.start();
     std::uint64_t reallocated = 0;
-    messages = reallocation_->advance(frame, *scene_, reallocated);
+    const auto messages = reallocation_->advance(frame, scene_, reallocated);
     meter.account(plan_.costs.master_element_s * double(reallocated));
-    for (std::size_t s = 0; s < messages.size(); ++s) sizes[s + 1] = messages[s].size();
     record->spheres_reallocated += reallocated;
-  }
-  channel_.all_reduce_sum(sizes);  // who gets a message, and how large
-  if (reallocation_) {
-    for (std::size_t s = 0; s < messages.size(); ++s) {
-      if (messages[s].empty()) continue;
-      channel_.send(messages[s].data(), messages[s].size(), int(s) + 1, kTagMovingReallocation);
-      record->reallocation_bytes += messages[s].size();
-    }
+    record->reallocation_bytes += deliver_from_master(channel_, &messages, buffer_, kTagMovingReallocation);
     return;
   }
-  const std::size_t mine = std::size_t(sizes[std::size_t(rank)]);
+  const std::size_t mine = deliver_from_master(channel_, nullptr, buffer_, kTagMovingReallocation);
   meter.start();
-  if (mine > 0) {
-    const auto msg = channel_.receive(buffer_.data(), mine, 0, kTagMovingReallocation);
-    share_->apply(buffer_.data(), msg.bytes);
-  }
+  if (mine > 0) share_->apply(buffer_.data(), mine);
   bouncer->set_spheres(share_->spheres_at(frame));
   meter.account(plan_.costs.slave_element_s * double(mine > 0));
 }
@@ -186,6 +195,30 @@ std::size_t MovingObjects::memory_bytes() const {
 
 std::size_t reallocation_message_capacity(std::size_t moving) {
   return 2 * sizeof(std::uint32_t) + moving * (sizeof(MovingSphere) + sizeof(std::uint32_t));
+}
+
+std::size_t deliver_from_master(Channel& channel, const std::vector<std::vector<std::uint8_t>>* messages,
+                                std::vector<std::uint8_t>& buffer, int tag) {
+  int rank = 0, ranks = 0;
+  MPI_Comm_rank(channel.comm(), &rank);
+  MPI_Comm_size(channel.comm(), &ranks);
+  std::vector<std::uint64_t> sizes(std::size_t(ranks), 0);
+  if (messages)
+    for (std::size_t s = 0; s < messages->size(); ++s) sizes[s + 1] = (*messages)[s].size();
+  channel.all_reduce_sum(sizes);  // who gets a message, and how large
+  if (messages) {
+    std::size_t sent = 0;
+    for (std::size_t s = 0; s < messages->size(); ++s) {
+      if ((*messages)[s].empty()) continue;
+      channel.send((*messages)[s].data(), (*messages)[s].size(), int(s) + 1, tag);
+      sent += (*messages)[s].size();
+    }
+    return sent;
+  }
+  const std::size_t mine = std::size_t(sizes[std::size_t(rank)]);
+  if (mine == 0) return 0;
+  if (buffer.size() < mine) buffer.resize(mine);
+  return channel.receive(buffer.data(), mine, 0, tag).bytes;
 }
 
 MovingShare::MovingShare(std::vector<Sphere> share_spheres, const std::uint8_t* setup, std::size_t bytes) {

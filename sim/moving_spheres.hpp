@@ -43,12 +43,17 @@ class SphereReallocation {
 
   bool animated() const { return !moving_.empty(); }
 
-  // Slave `slave`'s (0-based) setup message: the moving spheres of its share.
+  // Slave `slave`'s (0-based) setup message: the moving spheres of its share as the partition cut it.
   std::vector<std::uint8_t> setup_message(std::uint32_t slave) const;
 
-  // Moves the animated spheres of `scene` to `frame`; per slave (0-based) its reallocation message
-  // (empty: nothing changes there). `reallocated` counts the spheres added or removed on a slave.
-  std::vector<std::vector<std::uint8_t>> advance(int frame, Scene& scene, std::uint64_t& reallocated);
+  // Moves the animated spheres to `frame` (in `scene` too, unless null); per slave (0-based) its
+  // reallocation message (empty: nothing changes there). `reallocated` counts the spheres added or
+  // removed on a slave.
+  std::vector<std::vector<std::uint8_t>> advance(int frame, Scene* scene, std::uint64_t& reallocated);
+
+  // The reallocation message that brings slave `slave`'s share as setup_message describes it (where
+  // the partition put the spheres) to what it holds now: for a share handed to another rank mid-run.
+  std::vector<std::uint8_t> catch_up_message(std::uint32_t slave) const;
 
   std::size_t memory_bytes() const;
 
@@ -57,6 +62,7 @@ class SphereReallocation {
   std::uint32_t first_sphere_id_;  // primitive id of sphere 0: triangles come first
   std::vector<MovingSphere> moving_;
   std::vector<std::vector<std::uint32_t>> holders_;  // per moving sphere: the slaves holding it, sorted
+  std::vector<std::vector<std::uint32_t>> placed_;   // ... and those the partition gave it (frame 0's setup)
 };
 
 // A slave's side: its static spheres and the moving ones it holds now.
@@ -107,5 +113,12 @@ class MovingObjects {
 
 // The largest reallocation message for a scene with `moving` moving spheres, bytes.
 std::size_t reallocation_message_capacity(std::size_t moving);
+
+// Collective over the channel's communicator: the master (`messages` non-null, one per slave,
+// 0-based) sends each slave its message, if not empty, after one all-reduce of the sizes (8 bytes per
+// rank) tells every slave whether one comes and how large; a slave receives its own into `buffer`.
+// Returns the bytes sent (master) or received (slave, 0: none came).
+std::size_t deliver_from_master(Channel& channel, const std::vector<std::vector<std::uint8_t>>* messages,
+                                std::vector<std::uint8_t>& buffer, int tag);
 
 }  // namespace gisim

@@ -9,7 +9,6 @@
 #include "result_folder.hpp"
 #include "scenario_keys.hpp"
 #include "scene_loader.hpp"
-#include "scene_motion.hpp"
 #include "smpi_options.hpp"
 #include "slave_memory.hpp"
 #include "worst_case_traffic.hpp"
@@ -252,11 +251,6 @@ Scenario load_scenario(const std::string& path) {
           root.fail(key, std::string("only for cycle.traffic \"physical\": the sampled model ") +
                              (key[0] == 'm' ? "holds the whole scene on the master and none on the slaves"
                                             : "bounces a fraction of the photons and keeps no photon map"));
-    // Moving spheres: the master and peer_to_peer designs reallocate them (moving_spheres.hpp),
-    // image_space moves them on every slave; replicated does not yet.
-    if (s.cycle.distribution == "replicated" && !load_sphere_motions(s.physical.scene_file).empty())
-      root.fail("scene", s.physical.scene_file + " has moving spheres (shapes[].motion), which cycle.distribution \"" +
-                             s.cycle.distribution + "\" does not support yet; allowed: \"master\", \"peer_to_peer\" or \"image_space\"");
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

@@ -28,9 +28,13 @@
 // What each rank holds: the master the scene, the tree and the frame's photons; a slave the tree,
 // the shares and BVHs of its partition's leaves (r copies of the scene in all), its round buffers,
 // what it sent last round (kept for a replica's stop) and its part of the map.
+// Moving spheres (leaf_motion.hpp): at a frame's start, before boundaries are re-chosen, the master
+// sends every live replica the spheres entering or leaving its leaves; a leaf changing hands carries
+// its spheres as they are then.
 #include "designs.hpp"
 
 #include "leaf_bouncer.hpp"
+#include "leaf_motion.hpp"
 #include "partition_handout.hpp"
 #include "peer_exchange.hpp"
 #include "slave_memory.hpp"
@@ -123,6 +127,7 @@ class Replicated final : public Design {
       slave_backend_ = role_backend(plan.physical.slave_kernels);
       receive_tree(channel_, tree_, kTagTree);
     }
+    motion_ = std::make_unique<LeafMotion>(plan, rank_ == 0 ? &scene_ : nullptr, tree_);
     leaf_work_.assign(tree_.leaves.size(), 0);
     std::vector<double> references(tree_.leaves.size());
     for (std::size_t l = 0; l < references.size(); ++l) references[l] = 1.0 + tree_.leaves[l].primitive_count;
@@ -131,6 +136,11 @@ class Replicated final : public Design {
   }
 
   void run_frame(int frame, FrameRecord& record) override {
+    // Spheres first (to the leaves' holders as they are), then boundaries (a leaf changing hands
+    // carries its spheres as they are now).
+    motion_->begin_frame(
+        channel_, frame, [&](int r) { return alive_[std::size_t(r)] != 0; },
+        [&](int r, std::uint32_t leaf) { return int(leaf_group_[leaf]) == partition_of_rank(r); }, record, meter_);
     if (frame > 0 && rep_.rebalance_every > 0 && frame % rep_.rebalance_every == 0) rebalance(record);
     slowdown_ = rank_ > 0 && rank_ == rep_.slow_slave && frame >= rep_.slow_from_frame ? rep_.slowdown : 1.0;
     stopping_ = stopping_ || (rank_ > 0 && rank_ == rep_.stop_slave && frame >= rep_.stop_at_frame &&
@@ -147,7 +157,10 @@ class Replicated final : public Design {
     } else if (alive_[std::size_t(rank_)]) {
       meter_.start();
       double build_s = 0;
-      for (auto& [leaf, bouncer] : held_) build_s += bouncer->begin_frame(frame, counters_);
+      for (auto& [leaf, bouncer] : held_) {
+        if (motion_->animated()) bouncer->set_spheres(motion_->spheres_at(leaf, frame));
+        build_s += bouncer->begin_frame(frame, counters_);
+      }
       meter_.account(build_s * slowdown_);
     }
     int rounds = 0;
@@ -176,6 +189,7 @@ class Replicated final : public Design {
           stopping_ = false;
           just_stopped_ = true;
           held_.clear();
+          motion_->drop_all();
           continue;
         }
         bounce_and_route(mine);
@@ -198,6 +212,7 @@ class Replicated final : public Design {
                     held_bytes(batch_.hits) + held_bytes(hits_) + held_bytes(photon_map_) + held_bytes(send_bytes_) +
                     held_bytes(receive_bytes_) + held_bytes(leaf_group_) + held_bytes(leaf_work_);
     for (const auto& [leaf, bouncer] : held_) b += bouncer->memory_bytes();
+    b += motion_->memory_bytes();
     for (const auto* box : {&outbox_, &last_sent_})
       for (const auto& [peer, parcel] : *box) b += parcel.bytes();
     return b;
@@ -432,17 +447,29 @@ class Replicated final : public Design {
           const std::uint64_t size = message.size();
           channel_.send(&size, sizeof size, s, kTagShare);
           channel_.send(message.data(), message.size(), s, kTagShare);
-          if (record) record->partition_bytes_moved += sizeof size + message.size();
+          const std::size_t motion_bytes = motion_->send_leaf(channel_, l, s);
+          if (record) {
+            record->partition_bytes_moved += sizeof size + message.size();
+            record->reallocation_bytes += motion_bytes;
+          }
         }
       } else {
-        for (auto it = held_.begin(); it != held_.end();)
-          it = target[it->first] == partition ? std::next(it) : held_.erase(it);
+        for (auto it = held_.begin(); it != held_.end();) {
+          if (target[it->first] == partition) {
+            ++it;
+            continue;
+          }
+          motion_->drop(it->first);
+          it = held_.erase(it);
+        }
         for (std::uint32_t l : gained) {
           std::uint64_t size = 0;
           channel_.receive(&size, sizeof size, 0, kTagShare);
           std::vector<std::uint8_t> message(size);
           channel_.receive(message.data(), message.size(), 0, kTagShare);
-          held_[l] = std::make_unique<LeafBouncer>(plan_, decode_partition(message), slave_backend_);
+          SlavePartition share = decode_partition(message);
+          motion_->receive_leaf(channel_, l, share.spheres);
+          held_[l] = std::make_unique<LeafBouncer>(plan_, std::move(share), slave_backend_);
         }
       }
     }
@@ -491,6 +518,7 @@ class Replicated final : public Design {
   std::size_t inbox_bytes_ = 0;
   BounceBatch batch_;
   // Both.
+  std::unique_ptr<LeafMotion> motion_;  // the scene's moving spheres, per leaf
   std::map<int, Parcel> outbox_, last_sent_;
   std::vector<Hit> hits_, photon_map_;
   std::vector<std::uint8_t> send_bytes_, receive_bytes_;
