@@ -199,7 +199,9 @@ double rms_relative_difference(const std::vector<double>& a, const std::vector<d
 
 }  // namespace
 
-TEST_CASE("accuracy: on the point-light plane a reference map's error approaches the closed form's as it grows") {
+// Slow (3 s of wall clock: reference maps of up to 1,280,000 photons); the fast suite measures a run
+// against a reference map below ("gisim run measures cells against a reference map ...").
+TEST_CASE("accuracy: on the point-light plane a reference map's error approaches the closed form's as it grows", "[slow]") {
   const Scenario s = accuracy_scenario("acc_refmap", "analytic_point_plane.json", 1,
                                        R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + "}");
   const Scene scene = load_scene(s.physical.scene_file);

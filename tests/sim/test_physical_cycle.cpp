@@ -135,22 +135,34 @@ TEST_CASE("more photons never take less simulated time on the same platform") {
     }
 }
 
-TEST_CASE("the asynchronous variant is never slower than the blocking one") {
-  for (const char* scene : {"scenes/cornell_mirror_glass.json", "scenes/specular_spheres_room.json"}) {
-    double blocking_total = 0, async_total = 0;
-    for (const char* variant : {"blocking", "async"}) {
-      const Scenario s = physical_scenario(std::string("variant_") + variant, scene,
-                                           std::string(R"(, "variant": ")") + variant + "\"");
-      RunPlan plan = s.run_plan();
-      plan.cells = {{2, 5000}, {8, 5000}, {8, 20000}};
-      const auto frames = run(plan, std::string("variant_") + variant, Backend::Smpi, nullptr, &s);
-      for (const auto& f : frames) (std::string(variant) == "async" ? async_total : blocking_total) += f.frame_s;
-    }
-    INFO(scene);
-    WARN(scene << ": blocking " << blocking_total * 1e3 << " ms, async " << async_total * 1e3
-               << " ms (simulated, 6 frames); async saves " << (1 - async_total / blocking_total) * 100 << "%");
-    CHECK(async_total <= blocking_total);
+namespace {
+
+// Async against blocking on one scene, over 2 and 8 slaves and 5,000-20,000 photons.
+void check_async_never_slower(const std::string& scene) {
+  double blocking_total = 0, async_total = 0;
+  for (const char* variant : {"blocking", "async"}) {
+    const Scenario s = physical_scenario(std::string("variant_") + variant, scene,
+                                         std::string(R"(, "variant": ")") + variant + "\"");
+    RunPlan plan = s.run_plan();
+    plan.cells = {{2, 5000}, {8, 5000}, {8, 20000}};
+    const auto frames = run(plan, std::string("variant_") + variant, Backend::Smpi, nullptr, &s);
+    for (const auto& f : frames) (std::string(variant) == "async" ? async_total : blocking_total) += f.frame_s;
   }
+  INFO(scene);
+  WARN(scene << ": blocking " << blocking_total * 1e3 << " ms, async " << async_total * 1e3
+             << " ms (simulated, 6 frames); async saves " << (1 - async_total / blocking_total) * 100 << "%");
+  CHECK(async_total <= blocking_total);
+}
+
+}  // namespace
+
+TEST_CASE("the asynchronous variant is never slower than the blocking one") {
+  check_async_never_slower("scenes/cornell_mirror_glass.json");
+}
+
+// The same on a second scene (1 s of wall clock): with the slow entries.
+TEST_CASE("the asynchronous variant is never slower than the blocking one in the specular room", "[slow]") {
+  check_async_never_slower("scenes/specular_spheres_room.json");
 }
 
 TEST_CASE("the MPICH build runs the physical mode for real and produces the same photon map as SMPI") {
