@@ -74,7 +74,7 @@ gisim_test(test_sim_input SOURCES sim/test_scenario_input.cpp LIBS gisim_sim_tes
 add_library(gisim_shipped_scenario_check STATIC sim/shipped_scenario_check.cpp sim/analytic_accuracy_check.cpp)
 target_link_libraries(gisim_shipped_scenario_check PUBLIC gisim_sim_test_support Catch2::Catch2 PRIVATE gisim_warnings)
 gisim_test(test_sim_determinism HAS_SLOW SOURCES sim/test_determinism.cpp LIBS gisim_shipped_scenario_check)
-gisim_test(test_sim_validate_equals_run SOURCES sim/test_validate_equals_run.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_validate_equals_run SOURCES sim/test_validate_equals_run.cpp LIBS gisim_sim_test_support gisim_kernels)
 gisim_test(test_sim_faults HAS_SLOW SOURCES sim/test_faults_and_interrupts.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_faults gisim gisim_cycle_smpi)
 gisim_test(test_sim_partition_message SOURCES sim/test_partition_message.cpp ../sim/partition_message.cpp LIBS gisim_core)

@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "device_model.hpp"
+#include "dispatch.hpp"
 #include "install_paths.hpp"
 #include "json_reader.hpp"
 #include "launcher.hpp"
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 namespace gisim::cli {
 namespace {
@@ -91,6 +93,29 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
                           stop.signal_number, {}, stop.cells_planned);
 }
 
+// What run refuses about where the ranks run; validate checks the same. A "cuda" device choice
+// needs CUDA where the ranks run: on this machine, unless a hostfile places them elsewhere.
+Backend check_backend(const Scenario& scenario, const RunRequest& q) {
+  const Backend backend = q.backend == "mpich" ? Backend::Mpich : Backend::Smpi;
+  if (backend != Backend::Mpich && (!q.mpich.hostfile.empty() || !q.mpich.arguments.empty()))
+    throw InputError("--hostfile and --launcher-arg place real ranks: they need --backend mpich");
+  if (!q.mpich.hostfile.empty()) {
+    require_regular_file(q.mpich.hostfile, "--hostfile");
+    return backend;
+  }
+  const std::pair<const char*, const std::string&> roles[] = {{"master", scenario.physical.master_kernels},
+                                                              {"slave", scenario.physical.slave_kernels}};
+  for (const auto& [role, choice] : roles) {
+    if (scenario.cycle.traffic != "physical" || choice != "cuda") continue;
+    const kernels::CudaProbe cuda = kernels::probe_cuda();
+    if (!cuda.usable())
+      throw InputError(scenario.file + ": cycle.device." + role + ": \"cuda\", but CUDA is not usable on this machine (" +
+                       cuda.problem + "), where the ranks would run; allowed here: \"cpu\" or \"auto\", or "
+                       "--backend mpich --hostfile placing the ranks on GPU machines");
+  }
+  return backend;
+}
+
 int run_command(const RunRequest& q) {
   Scenario scenario = load_scenario(q.scenario_path);
   if (!q.slave_device.empty()) {
@@ -99,10 +124,7 @@ int run_command(const RunRequest& q) {
     require_regular_file(q.slave_device, "--slave-device");
     scenario.physical.slave_device = kernels::load_device_model(q.slave_device);
   }
-  const Backend backend = q.backend == "mpich" ? Backend::Mpich : Backend::Smpi;
-  if (backend != Backend::Mpich && (!q.mpich.hostfile.empty() || !q.mpich.arguments.empty()))
-    throw InputError("--hostfile and --launcher-arg place real ranks: they need --backend mpich");
-  if (!q.mpich.hostfile.empty()) require_regular_file(q.mpich.hostfile, "--hostfile");
+  const Backend backend = check_backend(scenario, q);
   LaunchOptions options;
   options.smpi = smpi_cfg_options(q.smpi_cfg, q.backend);
   options.mpich = q.mpich;
@@ -143,6 +165,7 @@ int run_command(const RunRequest& q) {
 
 int validate_command(const RunRequest& q) {
   const Scenario s = load_scenario(q.scenario_path);
+  check_backend(s, q);
   smpi_cfg_options(q.smpi_cfg, q.backend);
   if (!q.shard.empty()) parse_shard(q.shard, "--shard");
   std::printf("%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
@@ -179,9 +202,13 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
       ->check(CLI::Range(0.0, 1e7));
   run->add_option("--slave-device", req->slave_device,
                   "physical traffic: this device model for the slaves instead of the scenario's");
-  run->add_option("--hostfile", req->mpich.hostfile, "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");
-  run->add_option("--launcher-arg", req->mpich.arguments,
-                  "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
+  for (auto* command : {run, validate}) {
+    command->add_option("--hostfile", req->mpich.hostfile,
+                        "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");
+    command->add_option("--launcher-arg", req->mpich.arguments,
+                        "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a "
+                        "leading dash)");
+  }
 
   out.push_back({run, [req](const std::string&) {
                    if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";

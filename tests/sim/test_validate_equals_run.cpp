@@ -4,6 +4,8 @@
 
 #include "sim_test_support.hpp"
 
+#include "dispatch.hpp"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -123,6 +125,29 @@ TEST_CASE("a slave share over memory_limit_per_rank_MiB is refused by validate a
   const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
   INFO(r.output);
   CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("a cuda device choice is refused by validate and run where CUDA is not usable and accepted where it is") {
+  const std::string dir = test::scratch_directory("validate_cuda_device");
+  const std::string text = replace(physical_scenario(), "\"frames\": 1", "\"frames\": 1, \"device\": {\"slave\": \"cuda\"}");
+  const kernels::CudaProbe cuda = kernels::probe_cuda();
+  if (!cuda.usable()) {
+    check_refused(dir, {"cuda where CUDA is not usable", text,
+                        {dir + "/scenario.json: cycle.device.slave: \"cuda\", but CUDA is not usable on this machine (" +
+                             cuda.problem + ")",
+                         "allowed here: \"cpu\" or \"auto\""}});
+    // Ranks a hostfile places on other machines are not checked here.
+    test::write_file(dir + "/hosts", "localhost\n");
+    const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json --backend mpich --hostfile " +
+                                     dir + "/hosts");
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+  } else {
+    test::write_file(dir + "/scenario.json", text);
+    const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+  }
 }
 
 TEST_CASE("a message over MPI's int count is refused by validate and run, not found by the run") {
