@@ -158,7 +158,9 @@ TEST_CASE("an animated scene gives the photon map of one slave hit for hit, with
   }
 }
 
-TEST_CASE("an animated scene under MPICH gives the same photon map and reallocations as under SMPI") {
+// Slow (MPICH ranks busy-poll on a small machine): the fast suite checks MPICH against SMPI with
+// image_space and peer_to_peer (test_designs.cpp); CI runs this one too.
+TEST_CASE("an animated scene under MPICH gives the same photon map and reallocations as under SMPI", "[slow]") {
   for (const char* design : {"blocking", "peer_to_peer"}) {
     INFO(design);
     const MotionRun smpi = run_scene(std::string("motion_smpi_") + design, kMovingScene, design, {{3, 2000}});
@@ -282,7 +284,9 @@ TEST_CASE("a stopped replicated slave loses no photon and no moving sphere") {
   }
 }
 
-TEST_CASE("replicated on an animated scene under MPICH gives the same photon map and reallocations as under SMPI") {
+// Slow (MPICH ranks busy-poll on a small machine): the fast suite checks MPICH against SMPI with
+// image_space and peer_to_peer (test_designs.cpp); CI runs this one too.
+TEST_CASE("replicated on an animated scene under MPICH gives the same photon map and reallocations as under SMPI", "[slow]") {
   const MotionRun smpi = run_replicated("motion_smpi_replicated", kMovingScene, {{4, 2000}}, 2, replication(2, 4, 1));
   const MotionRun mpich =
       run_replicated("motion_mpich_replicated", kMovingScene, {{4, 2000}}, 2, replication(2, 4, 1), Backend::Mpich);

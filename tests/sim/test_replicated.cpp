@@ -120,7 +120,9 @@ TEST_CASE("a straggling replicated slave is given fewer photons, and the photons
   }
 }
 
-TEST_CASE("replicated under MPICH gives the same photon map as under SMPI") {
+// Slow (MPICH ranks busy-poll on a small machine): the fast suite checks MPICH against SMPI with
+// image_space and peer_to_peer (test_designs.cpp); CI runs this one too.
+TEST_CASE("replicated under MPICH gives the same photon map as under SMPI", "[slow]") {
   const Run smpi = run("smpi_replicated", "replicated", {{4, 2000}}, 2, replicas(2, 1));
   const Run mpich = run("mpich_replicated", "replicated", {{4, 2000}}, 2, replicas(2, 1), Backend::Mpich);
   CHECK(mpich.frames.front().clock == "wall");
