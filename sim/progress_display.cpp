@@ -26,8 +26,13 @@ void ProgressDisplay::update(std::size_t done, std::size_t total) {
 }
 
 void ProgressDisplay::note(const std::string& line) {
-  std::fprintf(stderr, "%s%s: %s%s", terminal_ ? "\r\033[K" : "", what_.c_str(), line.c_str(), terminal_ ? "" : "\n");
-  std::fflush(stderr);
+  if (!terminal_) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (last_note_s_ >= 0 && elapsed - last_note_s_ < line_interval_s_) return;
+    last_note_s_ = elapsed;
+  }
+  std::fprintf(out_, "%s%s: %s%s", terminal_ ? "\r\033[K" : "", what_.c_str(), line.c_str(), terminal_ ? "" : "\n");
+  std::fflush(out_);
 }
 
 void ProgressDisplay::finish() {

@@ -13,7 +13,8 @@ class ProgressDisplay {
   explicit ProgressDisplay(std::string what, std::FILE* out = stderr, double line_interval_s = 5.0);
   void update(std::size_t done, std::size_t total);
   void finish();
-  // A free-form status line (a launch's progress inside a cell), shown like update()'s.
+  // A free-form status line (a launch's progress inside a cell), shown like update()'s; off a
+  // terminal the first at once (a sign of life), then at most one every `line_interval_s`.
   void note(const std::string& line);
 
  private:
@@ -23,6 +24,7 @@ class ProgressDisplay {
   double line_interval_s_;
   std::chrono::steady_clock::time_point start_;
   double last_line_s_ = -1.0;  // elapsed wall seconds at the last line off a terminal; none yet
+  double last_note_s_ = -1.0;  // the same for note()
 };
 
 }  // namespace gisim

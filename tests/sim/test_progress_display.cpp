@@ -40,3 +40,16 @@ TEST_CASE("off a terminal a fast sweep writes only its last progress line") {
 TEST_CASE("off a terminal with no interval every step writes a line") {
   CHECK(count_lines(lines_written(0.0, 160)) == 160);
 }
+
+TEST_CASE("off a terminal status notes print the first at once and then one every few seconds") {
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  gisim::ProgressDisplay display("gisim run x", f, 5.0);
+  for (int frame = 1; frame <= 100; ++frame) display.note("frame " + std::to_string(frame) + "/100 done");
+  std::rewind(f);
+  std::string text;
+  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
+  std::fclose(f);
+  CHECK(count_lines(text) == 1);
+  CHECK(text == "gisim run x: frame 1/100 done\n");
+}
