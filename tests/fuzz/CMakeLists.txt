@@ -4,9 +4,12 @@ target_link_libraries(gisim_fuzz_loaders PRIVATE gisim_frontend gisim_warnings)
 target_compile_definitions(gisim_fuzz_loaders PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 # The CI run: the first 600 mutants, well under a minute even under ASan (the 10,000-mutant campaign is run by hand).
-add_test(NAME fuzz_loaders:ci COMMAND gisim_fuzz_loaders --mutants 600)
+# Each entry has its own scratch folder: ctest -j runs them side by side, and a mutant written into a
+# shared corpus was read half-written by the other entry's run (a fresh-clone CI run, 2026-12-15).
+add_test(NAME fuzz_loaders:ci COMMAND gisim_fuzz_loaders --mutants 600 --scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scratch_ci)
 set_tests_properties(fuzz_loaders:ci PROPERTIES TIMEOUT 60)
 # Accepted mutants through `gisim validate` and a small `gisim run` (validate passes and run fails is a
 # finding): a few dozen runs, so it is labelled slow; the campaign in the closing note ran 2,000.
-add_test(NAME fuzz_loaders:run COMMAND gisim_fuzz_loaders --mutants 120 --first 600 --run $<TARGET_FILE:gisim>)
+add_test(NAME fuzz_loaders:run COMMAND gisim_fuzz_loaders --mutants 120 --first 600 --run $<TARGET_FILE:gisim>
+         --scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scratch_run)
 set_tests_properties(fuzz_loaders:run PROPERTIES TIMEOUT 600 LABELS slow)
