@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 
 using namespace gisim;
 using test::physical_scenario;
@@ -141,11 +142,12 @@ namespace {
 void check_async_never_slower(const std::string& scene) {
   double blocking_total = 0, async_total = 0;
   for (const char* variant : {"blocking", "async"}) {
-    const Scenario s = physical_scenario(std::string("variant_") + variant, scene,
-                                         std::string(R"(, "variant": ")") + variant + "\"");
+    // Scratch folders named by scene: ctest runs the fast and the slow case side by side.
+    const std::string name = std::string("variant_") + variant + "_" + std::filesystem::path(scene).stem().string();
+    const Scenario s = physical_scenario(name, scene, std::string(R"(, "variant": ")") + variant + "\"");
     RunPlan plan = s.run_plan();
     plan.cells = {{2, 5000}, {8, 5000}, {8, 20000}};
-    const auto frames = run(plan, std::string("variant_") + variant, Backend::Smpi, nullptr, &s);
+    const auto frames = run(plan, name, Backend::Smpi, nullptr, &s);
     for (const auto& f : frames) (std::string(variant) == "async" ? async_total : blocking_total) += f.frame_s;
   }
   INFO(scene);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 using namespace gisim;
 using test::physical_scenario;
@@ -81,12 +82,14 @@ namespace {
 // photons, 8 slaves), -6.5 % (80,000), -2.0 % (320,000).
 void check_sample_bound(const std::string& scene) {
   INFO(scene);
-  const Scenario s = physical_scenario("sampled_bound", scene);
+  // Scratch folders named by scene: ctest runs the fast and the slow case side by side.
+  const std::string name = "sampled_bound_" + std::filesystem::path(scene).stem().string();
+  const Scenario s = physical_scenario(name, scene);
   RunPlan plan = s.run_plan();
   plan.cycle.frames = 1;
   plan.cells = {{1, 20000}, {4, 20000}, {8, 20000}, {8, 80000}};
-  const auto physical = run(plan, s, "sampled_bound_physical");
-  const auto model = run(sampled(plan, 0.1), s, "sampled_bound_sampled");
+  const auto physical = run(plan, s, name + "_physical");
+  const auto model = run(sampled(plan, 0.1), s, name + "_sampled");
   REQUIRE(physical.size() == model.size());
   std::vector<double> errors;
   for (std::size_t i = 0; i < physical.size(); ++i) {
