@@ -236,32 +236,6 @@ class OutputReader {
   std::string pending_;
 };
 
-// Every process below `root` (children, theirs, ...), from /proc: MPI launchers may put ranks in
-// process groups of their own, which a signal to our child's group does not reach.
-std::vector<pid_t> descendants_of(pid_t root) {
-  std::vector<std::pair<pid_t, pid_t>> parent_of;  // (pid, ppid)
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string line;
-    if (!std::getline(stat, line)) continue;
-    const auto close_paren = line.rfind(')');  // the command name may hold spaces and parentheses
-    if (close_paren == std::string::npos) continue;
-    char state = 0;
-    int ppid = 0;
-    if (std::sscanf(line.c_str() + close_paren + 1, " %c %d", &state, &ppid) == 2)
-      parent_of.emplace_back(pid_t(std::stoi(name)), pid_t(ppid));
-  }
-  std::vector<pid_t> out{root};
-  for (std::size_t i = 0; i < out.size(); ++i)
-    for (const auto& [pid, ppid] : parent_of)
-      if (ppid == out[i]) out.push_back(pid);
-  out.erase(out.begin());
-  return out;
-}
-
 // Wall seconds the MPICH ranks get to leave MPI_Finalize once every record is written; a healthy
 // run takes well under one.
 constexpr double kFinalizeGraceS = 10.0;
@@ -269,7 +243,7 @@ constexpr double kFinalizeGraceS = 10.0;
 // Ends the program, its process group and every process it started: politely first (a stopped rank
 // is continued so that it can take the signal), then for good.
 void end_process_group(pid_t pid) {
-  const std::vector<pid_t> started = descendants_of(pid);
+  const std::vector<pid_t> started = process_descendants(pid);
   kill(-pid, SIGTERM);
   for (pid_t p : started) {
     kill(p, SIGTERM);

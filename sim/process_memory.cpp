@@ -31,7 +31,7 @@ std::uint64_t resident_bytes(pid_t pid) {
 
 }  // namespace
 
-std::uint64_t process_tree_resident_bytes(pid_t root) {
+std::vector<pid_t> process_descendants(pid_t root) {
   std::map<pid_t, std::vector<pid_t>> children;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
@@ -42,15 +42,21 @@ std::uint64_t process_tree_resident_bytes(pid_t root) {
     if (!std::getline(stat, line)) continue;  // the process ended meanwhile
     children[parent_of(line)].push_back(pid_t(std::stol(name)));
   }
-  std::uint64_t total = 0;
+  std::vector<pid_t> out;
   std::vector<pid_t> todo{root};
   while (!todo.empty()) {
-    const pid_t pid = todo.back();
+    const auto it = children.find(todo.back());
     todo.pop_back();
-    total += resident_bytes(pid);
-    const auto it = children.find(pid);
-    if (it != children.end()) todo.insert(todo.end(), it->second.begin(), it->second.end());
+    if (it == children.end()) continue;
+    out.insert(out.end(), it->second.begin(), it->second.end());
+    todo.insert(todo.end(), it->second.begin(), it->second.end());
   }
+  return out;
+}
+
+std::uint64_t process_tree_resident_bytes(pid_t root) {
+  std::uint64_t total = resident_bytes(root);
+  for (pid_t pid : process_descendants(root)) total += resident_bytes(pid);
   return total;
 }
 
