@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Runs the gisim test suite: installs what is missing, builds, then ctest. CI (.ci/run) runs this.
-#   ./test.sh           every entry: the fast suite and the entries labelled "slow" (minutes)
-#   ./test.sh --fast    the fast suite only (every entry but those labelled "slow"): the edit loop,
-#                       meant to take under 30 s after the build on a 2-core machine
+# Runs the gisim test suite: installs what is missing, builds, then ctest.
+#   ./test.sh           the fast suite (every entry but those labelled "slow"): the edit loop, meant to
+#                       take under 30 s after the build on a 2-core machine (--fast says the same)
+#   ./test.sh --all     every entry: the fast suite and the slow ones (minutes); CI (.ci/run) runs this
 #   ./test.sh --slow    the slow entries only: every shipped scenario's full sweep, the installed
 #                       gisim running the whole default job and the live network testbed
 # Further arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")"
-labels=()
+labels=(-LE slow)
 case "${1:-}" in
-  --fast) labels=(-LE slow); shift ;;
+  --fast) shift ;;
+  --all) labels=(); shift ;;
   --slow) labels=(-L slow); shift ;;
 esac
 tools/install_deps.sh

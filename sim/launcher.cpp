@@ -349,11 +349,13 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
     std::vector<FrameRecord> completed = read_completed_cells(frames_path);
     const std::size_t cells_done = completed.size() / std::size_t(std::max(1, plan.cycle.frames));
     const std::string where = " after " + std::to_string(cells_done) + " of " + std::to_string(plan.cells.size()) + " cells";
-    if (stalled)
-      throw std::runtime_error("the frame-cycle program made no progress for " +
-                               std::to_string(int(options.stall_timeout_s)) +
+    if (stalled) {
+      std::ostringstream timeout;  // as the user wrote it: --stall-timeout 0.5 says 0.5, not 0
+      timeout << options.stall_timeout_s;
+      throw std::runtime_error("the frame-cycle program made no progress for " + timeout.str() +
                                " s of wall clock (a stopped or hung rank?) and was stopped" + where +
                                "; allowed: --stall-timeout SECONDS, 0 to wait as long as it takes");
+    }
     throw LaunchInterrupted(std::string("interrupted by ") + strsignal(caught) + "; the simulation was ended" + where,
                             caught, std::move(completed), plan.cells.size());
   }

@@ -9,8 +9,8 @@ target_link_libraries(gisim_catch_main PUBLIC Catch2::Catch2)
 set(GISIM_CATCH_ARGS --warn NoTests)
 
 # gisim_test(<name> [HAS_SLOW] SOURCES <files...> LIBS <targets...>)
-# HAS_SLOW: its test cases tagged [slow] get the ctest label "slow" (./test.sh --fast leaves them out,
-# ./test.sh --slow runs only them, ./test.sh and CI run everything).
+# HAS_SLOW: its test cases tagged [slow] get the ctest label "slow" (./test.sh leaves them out,
+# ./test.sh --slow runs only them, ./test.sh --all and CI run everything).
 function(gisim_test name)
   cmake_parse_arguments(T "HAS_SLOW" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:gisim_catch_main>)
@@ -160,6 +160,6 @@ if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
   # Slow: 15 s on a quiet machine, up to 75 s when MPI_Finalize hangs over UCX's TCP (the test then
-  # waits out its 60 s mpiexec timeout); ./test.sh and CI still run it.
+  # waits out its 60 s mpiexec timeout); ./test.sh --all and CI still run it.
   set_tests_properties(tools_testbed_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS slow)
 endif()

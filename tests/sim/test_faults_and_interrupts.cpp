@@ -69,10 +69,10 @@ TEST_CASE("a run whose program says nothing for the stall timeout fails clearly 
   test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
   fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
   const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
-                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 2");
+                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 0.5");
   INFO(r.output);
   CHECK(r.exit_code == 1);
-  CHECK(r.output.find("made no progress for 2 s of wall clock") != std::string::npos);
+  CHECK(r.output.find("made no progress for 0.5 s of wall clock") != std::string::npos);
   CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out.work"));
   CHECK_FALSE(fs::exists(dir + "/out"));

@@ -1,7 +1,7 @@
 // Each shipped scenario on its corner cells (fewest and most slaves x fewest and most photons)
 // reproduces its expected cells.csv and physical_cells.csv in tests/golden/corner_cells/.
 // The full sweeps, as shipped, reproduce tests/golden/full_sweep/ (tag [slow], ctest label "slow":
-// `./test.sh` and CI run them with the rest, `./test.sh --slow` alone), and so do the 1M-triangle
+// `./test.sh --all` and CI run them with the rest, `./test.sh --slow` alone), and so do the 1M-triangle
 // scene's corner cells.
 // Regenerate after an intended model change with tools/update_golden.sh, and say why in the commit.
 #include <catch2/catch.hpp>
