@@ -56,7 +56,8 @@ nlohmann::json param_json(const DeviceParameter& p) {
 
 }  // namespace
 
-DeviceModel device_model_from_figures(const std::string& path, const std::string& source) {
+DeviceModel device_model_from_figures(const std::string& path, const std::string& source,
+                                      const std::string& photon_scene_name) {
   if (source != "gpu" && source != "cpu_twin")
     throw std::invalid_argument("device model source \"" + source + "\" is not one of \"gpu\", \"cpu_twin\"");
   const nlohmann::json doc = load_json_file(path);
@@ -99,14 +100,18 @@ DeviceModel device_model_from_figures(const std::string& path, const std::string
   }
   root.finish();
   if (scenes.empty()) root.fail("scenes", "expected at least one scene");
-  // Per-photon rates from the Cornell box with spheres (or the first scene); LBVH build rate from the
-  // scene with the most primitives.
-  const SceneFigures* photon_scene = &scenes.front();
+  // Per-photon rates from the named scene (default: the Cornell box with spheres, or the first
+  // scene); LBVH build rate from the scene with the most primitives.
+  const std::string wanted = photon_scene_name.empty() ? "cornell_mirror_glass" : photon_scene_name;
+  const SceneFigures* photon_scene = photon_scene_name.empty() ? &scenes.front() : nullptr;
   const SceneFigures* build_scene = &scenes.front();
+  std::string names;
   for (const SceneFigures& s : scenes) {
-    if (s.name == "cornell_mirror_glass") photon_scene = &s;
+    if (s.name == wanted) photon_scene = &s;
     if (s.primitives > build_scene->primitives) build_scene = &s;
+    names += (names.empty() ? "\"" : ", \"") + s.name + "\"";
   }
+  if (!photon_scene) root.fail("scenes", "has no scene named \"" + photon_scene_name + "\"; allowed: " + names);
   const bool gpu = source == "gpu";
   if (gpu && (!link || !photon_scene->has_gpu || !build_scene->has_gpu))
     root.fail(link ? "scenes" : "link", "no GPU figures in this file (device \"" + device +
@@ -196,8 +201,9 @@ DeviceModel device_model_from_json(const JsonObjectReader& root) {
   return m;
 }
 
-DeviceModel calibrate_device(const std::string& figures_path, const std::string& model_path, const std::string& source) {
-  const DeviceModel m = device_model_from_figures(figures_path, source);
+DeviceModel calibrate_device(const std::string& figures_path, const std::string& model_path, const std::string& source,
+                             const std::string& photon_scene) {
+  const DeviceModel m = device_model_from_figures(figures_path, source, photon_scene);
   write_device_model(m, model_path);
   return m;
 }

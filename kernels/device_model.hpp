@@ -66,8 +66,11 @@ DeviceModel device_model_from_json(const JsonObjectReader& root);
 
 // Reads a figures file strictly (gisim::InputError naming file, key path and allowed range for a
 // malformed file, a missing or unknown key, a non-positive figure). source "gpu": the GPU figures
-// (fails when the file has none); "cpu_twin": one CPU core running the twins.
-DeviceModel device_model_from_figures(const std::string& figures_path, const std::string& source = "gpu");
+// (fails when the file has none); "cpu_twin": one CPU core running the twins. photon_scene: the
+// scene whose per-photon rates the model takes (the scene it will price); empty: the Cornell box
+// with spheres when the file has it, else its first scene. A name the file lacks is an InputError.
+DeviceModel device_model_from_figures(const std::string& figures_path, const std::string& source = "gpu",
+                                      const std::string& photon_scene = "");
 
 // Writes the model as JSON (the format above). Throws std::runtime_error when the file cannot be written.
 void write_device_model(const DeviceModel& model, const std::string& path);
@@ -77,6 +80,6 @@ DeviceModel load_device_model(const std::string& path);
 
 // `gisim calibrate-device FIGURES.json OUT.json`: both of the above; returns the model written.
 DeviceModel calibrate_device(const std::string& figures_path, const std::string& model_path,
-                             const std::string& source = "gpu");
+                             const std::string& source = "gpu", const std::string& photon_scene = "");
 
 }  // namespace gisim::kernels

@@ -12,7 +12,7 @@ namespace gisim::cli {
 
 void add_calibrate_device_command(CLI::App& app, Subcommands& out) {
   struct Request {
-    std::string figures_path, out, source = "gpu";
+    std::string figures_path, out, source = "gpu", photon_scene;
   };
   auto q = std::make_shared<Request>();
   auto* c = app.add_subcommand("calibrate-device",
@@ -21,8 +21,11 @@ void add_calibrate_device_command(CLI::App& app, Subcommands& out) {
   c->add_option("--out", q->out, "device model JSON to write")->required();
   c->add_option("--source", q->source, "gpu: the GPU figures; cpu_twin: one CPU core")
       ->check(CLI::IsMember({"gpu", "cpu_twin"}));
+  c->add_option("--photon-scene", q->photon_scene,
+                "the figures' scene whose per-photon rates the model takes, e.g. the scene it will price "
+                "(bench_kernels --scene); default cornell_mirror_glass, else the file's first scene");
   out.push_back({c, [q](const std::string&) {
-                   const auto model = kernels::calibrate_device(q->figures_path, q->out, q->source);
+                   const auto model = kernels::calibrate_device(q->figures_path, q->out, q->source, q->photon_scene);
                    std::printf("%s: device model \"%s\" (%s) written from %s\n", q->out.c_str(), model.name.c_str(),
                                model.kind.c_str(), q->figures_path.c_str());
                    return kExitDone;

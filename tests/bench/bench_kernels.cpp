@@ -5,7 +5,9 @@
 // GPU figures are kernel-only (CUDA events); PCIe copies are measured apart (pinned memory).
 // Writes one figures JSON (kernels/device_model.hpp documents it).
 // Usage: bench_kernels [--out FILE] [--photons N] [--big-photons N] [--repeats R] [--stacks S]
-//                      [--device auto|cuda|cpu]
+//                      [--device auto|cuda|cpu] [--scene SCENE.json]
+// --scene replaces the Cornell box with spheres as the per-photon scene (named by its file's stem), so
+// a device model can be calibrated on the scene it will price (gisim calibrate-device --photon-scene).
 #include "bench_common.hpp"
 #include "bounce.hpp"
 #include "device_model.hpp"
@@ -21,6 +23,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <ctime>
 #include <fstream>
 #include <functional>
@@ -39,6 +42,7 @@ struct Options {
   int repeats = 5;
   int stacks = 501;  // 501 x 1000 stacks x slices: 1,000,000 triangles
   std::string device = "auto";
+  std::string scene = std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/cornell_mirror_glass.json";
 };
 
 double median(std::vector<double> v) {
@@ -252,6 +256,7 @@ int main(int argc, char** argv) {
     else if (a == "--repeats") o.repeats = std::max(1, std::stoi(next()));
     else if (a == "--stacks") o.stacks = std::max(4, std::stoi(next()));
     else if (a == "--device") o.device = next();
+    else if (a == "--scene") o.scene = next();
     else { std::fprintf(stderr, "bench_kernels: unknown argument %s\n", a.c_str()); return 2; }
   }
   try {
@@ -278,8 +283,8 @@ int main(int argc, char** argv) {
                      {"d2h_bandwidth_Bps", fig(lf.d2h_Bps, "B/s")}};
     }
     nlohmann::json scenes = nlohmann::json::array();
-    const Scene cornell = load_scene(std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/cornell_mirror_glass.json");
-    scenes.push_back(run_scene("cornell_mirror_glass", cornell, o.photons, o.repeats, gpu));
+    const Scene photon_scene = load_scene(o.scene);
+    scenes.push_back(run_scene(std::filesystem::path(o.scene).stem().string(), photon_scene, o.photons, o.repeats, gpu));
     Scene big;
     gisim::testing::add_material(big, MaterialKind::Diffuse, {0.8f, 0.8f, 0.8f});
     gisim::testing::add_tessellated_sphere(big, {0, 0, 0}, 1.f, o.stacks, 2 * (o.stacks - 1), 0);

@@ -91,6 +91,28 @@ TEST_CASE("device model: a CPU-only figures file gives a cpu_core model, and ref
   CHECK_THROWS_AS(calibrate_device(in, out, "tpu"), std::invalid_argument);
 }
 
+TEST_CASE("device model: --photon-scene takes the per-photon rates of the named scene, and refuses a name the file lacks") {
+  nlohmann::json doc = good_figures(false);
+  nlohmann::json box = doc["scenes"][0];
+  box["name"] = "cornell_box";
+  box["spheres"] = 0;
+  box["results"]["cpu_twin"] = rates(0.03);
+  doc["scenes"].push_back(box);
+  const std::string in = write_tmp("dm_scenes.json", doc);
+  const std::string out = std::string(GISIM_BINARY_DIR) + "/dm_scenes_model.json";
+  CHECK(calibrate_device(in, out, "cpu_twin").bounce_bvh_nodes_per_s.value == Approx(3e9 * 0.01));
+  const DeviceModel m = calibrate_device(in, out, "cpu_twin", "cornell_box");
+  CHECK(m.bounce_bvh_nodes_per_s.value == Approx(3e9 * 0.03));
+  CHECK(m.emit_photons_per_s.value == Approx(1e9 * 0.03));
+  CHECK_THAT(m.bounce_bvh_nodes_per_s.origin, Catch::Contains("scene cornell_box"));
+  // The LBVH build rate still comes from the scene with the most primitives.
+  CHECK(m.lbvh_build_primitives_per_s.value == Approx(2e8 * 0.01));
+  CHECK_THROWS_AS(calibrate_device(in, out, "cpu_twin", "sponza"), InputError);
+  CHECK_THROWS_WITH(calibrate_device(in, out, "cpu_twin", "sponza"),
+                    Catch::Contains("dm_scenes.json") && Catch::Contains("scenes") && Catch::Contains("\"sponza\"") &&
+                        Catch::Contains("allowed: \"cornell_mirror_glass\", \"tessellated_sphere_1000000\", \"cornell_box\""));
+}
+
 TEST_CASE("device model: bad figures files fail naming the file, the key and what is allowed") {
   const std::string out = std::string(GISIM_BINARY_DIR) + "/dm_bad_model.json";
   SECTION("malformed JSON") {
