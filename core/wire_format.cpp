@@ -19,23 +19,19 @@ void pack_hits(const Hit* hits, std::size_t n, WireFormat f, std::vector<std::ui
   c.bytes_packed += n * rb;
 }
 
-namespace {
-std::size_t records(std::size_t bytes, std::size_t rb, const char* what) {
+std::size_t whole_records(std::size_t bytes, std::size_t rb, const char* what) {
   if (bytes % rb != 0)
     throw std::invalid_argument(std::string("unpack ") + what + ": " + std::to_string(bytes) +
                                 " bytes is not a multiple of the " + std::to_string(rb) + "-byte record");
   return bytes / rb;
 }
-}  // namespace
 
 void unpack_photons(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Photon>& out, WorkCounters& c) {
-  const std::size_t rb = photon_bytes(f), n = records(bytes, rb, "photons");
-  for (std::size_t i = 0; i < n; ++i) out.push_back(unpack_photon(data + i * rb, f));
-  c.bytes_packed += bytes;
+  for_each_photon(data, bytes, f, c, [&out](const Photon& p) { out.push_back(p); });
 }
 
 void unpack_hits(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Hit>& out, WorkCounters& c) {
-  const std::size_t rb = hit_bytes(f), n = records(bytes, rb, "hits");
+  const std::size_t rb = hit_bytes(f), n = whole_records(bytes, rb, "hits");
   for (std::size_t i = 0; i < n; ++i) out.push_back(unpack_hit(data + i * rb, f));
   c.bytes_packed += bytes;
 }

@@ -192,6 +192,19 @@ GISIM_HD inline Hit unpack_hit(const std::uint8_t* p, WireFormat f) {
 }
 
 // ---- buffers (host) ----
+// The number of records of `record_bytes` in a buffer of `bytes`; throws std::invalid_argument naming
+// `what` when the size is not a whole number of records.
+std::size_t whole_records(std::size_t bytes, std::size_t record_bytes, const char* what);
+
+// Calls visit(photon) for each photon record of a buffer, in order, with no vector in between (the
+// master bins returned photons straight from the wire). Throws and counts as unpack_photons.
+template <class Visit>
+void for_each_photon(const std::uint8_t* data, std::size_t bytes, WireFormat f, WorkCounters& c, Visit&& visit) {
+  const std::size_t rb = photon_bytes(f), n = whole_records(bytes, rb, "photons");
+  for (std::size_t i = 0; i < n; ++i) visit(unpack_photon(data + i * rb, f));
+  c.bytes_packed += bytes;
+}
+
 // Appends n records to out; counts bytes_packed.
 void pack_photons(const Photon* photons, std::size_t n, WireFormat f, std::vector<std::uint8_t>& out, WorkCounters& c);
 void pack_hits(const Hit* hits, std::size_t n, WireFormat f, std::vector<std::uint8_t>& out, WorkCounters& c);

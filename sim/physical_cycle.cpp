@@ -88,15 +88,19 @@ std::pair<std::size_t, std::size_t> MasterDesign::ready_replies(std::size_t s, s
 void MasterDesign::take_bounced(int slave, std::size_t bytes, Bins& next, FrameRecord& record) {
   meter_.start();
   bounced_buffers_[std::size_t(slave)].note_received(bytes);
-  std::vector<Photon> back;  // unpack_* and pack_* append
-  unpack_photons(bounced_buffers_[std::size_t(slave)].data(), bytes, format_, back, counters_);
+  // Binned straight from the wire: a vector per reply paid its growth and the first touch of its
+  // pages on every message, ~40x the unpacking itself under MPICH on this machine (2026-12-21).
   const std::uint64_t nodes_before = counters_.kd_nodes_visited;
-  for (const Photon& p : back) bin(p, false, next, record.budget);
-  record.photons_returned += back.size();
-  record.photons_left_partition[std::size_t(slave) - 1] += back.size();
+  std::size_t returned = 0;
+  for_each_photon(bounced_buffers_[std::size_t(slave)].data(), bytes, format_, counters_, [&](const Photon& p) {
+    bin(p, false, next, record.budget);
+    ++returned;
+  });
+  record.photons_returned += returned;
+  record.photons_left_partition[std::size_t(slave) - 1] += returned;
   const auto& dev = plan_.physical.master_device;
   meter_.account(dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s) +
-                 plan_.costs.master_element_s * double(back.size()));
+                 plan_.costs.master_element_s * double(returned));
 }
 
 void MasterDesign::take_hits(int slave, std::size_t bytes, FrameRecord& record) {
@@ -109,12 +113,16 @@ void MasterDesign::take_hits(int slave, std::size_t bytes, FrameRecord& record) 
   record.budget.absorbed += report.absorbed;
   record.budget.cut_at_limit += report.cut_at_limit;
   record.budget.numerical += report.numerical;
-  std::vector<Hit> hits;
-  unpack_hits(data + sizeof report, bytes - sizeof report, format_, hits, counters_);
-  photon_map_.insert(photon_map_.end(), hits.begin(), hits.end());
-  record.hits_returned += hits.size();
-  record.budget.hits_stored += hits.size();
-  meter_.account(plan_.costs.master_element_s * double(hits.size()));
+  // Straight into the map (unpack_hits appends): no vector of its own per message. Grown as a range
+  // insert grows it, so the map holds no more than when the hits came through a vector of their own.
+  const std::size_t before = photon_map_.size();
+  const std::size_t arriving = (bytes - sizeof report) / hit_bytes(format_);
+  if (before + arriving > photon_map_.capacity()) photon_map_.reserve(before + std::max(before, arriving));
+  unpack_hits(data + sizeof report, bytes - sizeof report, format_, photon_map_, counters_);
+  const std::size_t hits = photon_map_.size() - before;
+  record.hits_returned += hits;
+  record.budget.hits_stored += hits;
+  meter_.account(plan_.costs.master_element_s * double(hits));
 }
 
 void MasterDesign::master_frame(int frame, FrameRecord& record) {

@@ -114,7 +114,9 @@ double eager_send_overhead_s(int rank, std::vector<char>& buffer) {
 }
 
 // Rank 0's wall seconds per photon to pack and to unpack the float wire format (median of 5 runs
-// of 100,000 photons).
+// of 100,000 photons). Into buffers kept across the runs after one unmeasured pass, as the frame
+// cycle packs and unpacks into buffers it keeps: a fresh vector per run paid its growth and the
+// first touch of its pages, 295 ns per unpacked photon against 7 ns kept (this machine, 2026-12-21).
 std::pair<double, double> element_costs_s() {
   constexpr std::size_t n = 100000;
   std::vector<gisim::Photon> photons(n);
@@ -125,14 +127,17 @@ std::pair<double, double> element_costs_s() {
   }
   std::vector<double> pack, unpack;
   gisim::WorkCounters counters;
-  for (int r = 0; r < 5; ++r) {
-    std::vector<std::uint8_t> wire;
-    std::vector<gisim::Photon> back;
+  std::vector<std::uint8_t> wire;
+  std::vector<gisim::Photon> back;
+  for (int r = -1; r < 5; ++r) {
+    wire.clear();
+    back.clear();
     const double t0 = MPI_Wtime();
     gisim::pack_photons(photons.data(), n, gisim::WireFormat::Float, wire, counters);
     const double t1 = MPI_Wtime();
     gisim::unpack_photons(wire.data(), wire.size(), gisim::WireFormat::Float, back, counters);
     const double t2 = MPI_Wtime();
+    if (r < 0) continue;  // the pass that sizes the buffers
     pack.push_back((t1 - t0) / double(n));
     unpack.push_back((t2 - t1) / double(n));
   }
