@@ -109,10 +109,15 @@ struct PhotonStreams {
     for (std::uint32_t i = 0; i < v.count; ++i) store_photon(v, i, photons[i]);
     return s;
   }
-  std::vector<Photon> to_photons() {
-    std::vector<Photon> out(id.size());
+  // Into a vector the caller keeps (a frame loop reuses it: no allocation and first touch per frame).
+  void to_photons(std::vector<Photon>& out) {
+    out.resize(id.size());
     const PhotonSoA v = view();
     for (std::uint32_t i = 0; i < v.count; ++i) out[i] = load_photon(v, i);
+  }
+  std::vector<Photon> to_photons() {
+    std::vector<Photon> out;
+    to_photons(out);
     return out;
   }
 };

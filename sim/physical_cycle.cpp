@@ -19,6 +19,8 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
     scene_ = std::move(handed.scene);
     partition_ = std::move(handed.partition);
     lights_ = std::move(handed.lights);
+    pending_.resize(slaves_ + 1);
+    next_.resize(slaves_ + 1);
     send_buffers_.resize(slaves_ + 1);
     bounced_buffers_.resize(slaves_ + 1);
     hit_buffers_.resize(slaves_ + 1);
@@ -133,22 +135,24 @@ void MasterDesign::master_frame(int frame, FrameRecord& record) {
   meter_.start();
   kernels::emit_photons(master_backend_, lights_, plan_.physical.seed, std::uint32_t(frame), 0,
                         std::uint32_t(photons_), emitted_streams_, counters_);
-  emitted_ = emitted_streams_.to_photons();
+  emitted_streams_.to_photons(emitted_);
   record.budget.emitted = emitted_.size();
-  Bins pending(slaves_ + 1);
+  // The bins are kept across rounds and frames: fresh ones paid their growth and the first touch of
+  // their pages every round under MPICH.
+  for (auto& b : pending_) b.clear();
   const std::uint64_t nodes_before = counters_.kd_nodes_visited;
-  for (const Photon& p : emitted_) bin(p, true, pending, record.budget);
+  for (const Photon& p : emitted_) bin(p, true, pending_, record.budget);
   meter_.account(dev.launch(emitted_.size(), dev.emit_photons_per_s) +
                  dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
   // Termination: the master holds every photon in flight, so the frame ends when its bins are empty.
   for (;;) {
     bool any = false;
-    for (const auto& p : pending) any |= !p.empty();
+    for (const auto& p : pending_) any |= !p.empty();
     if (!any) break;
     record.rounds += 1;
-    Bins next(slaves_ + 1);
-    exchange_round(pending, next, record);
-    pending.swap(next);
+    for (auto& b : next_) b.clear();
+    exchange_round(pending_, next_, record);
+    pending_.swap(next_);
   }
   for (std::size_t s = 1; s <= slaves_; ++s) channel_.send(nullptr, 0, int(s), kTagPhysicalEndFrame);
 }

@@ -90,6 +90,7 @@ class MasterDesign : public Design {
   kernels::PhotonStreams emitted_streams_;
   std::vector<Photon> emitted_;
   std::vector<Hit> photon_map_;
+  Bins pending_, next_;  // this round's photons per slave, and the next round's
 
   // Slave.
   std::unique_ptr<LeafBouncer> bouncer_;
