@@ -91,7 +91,7 @@ void MasterDesign::take_bounced(int slave, std::size_t bytes, Bins& next, FrameR
   meter_.start();
   bounced_buffers_[std::size_t(slave)].note_received(bytes);
   // Binned straight from the wire: a vector per reply paid its growth and the first touch of its
-  // pages on every message, ~40x the unpacking itself under MPICH on this machine (2026-12-21).
+  // pages on every message under MPICH, many times the unpacking itself (results/fidelity/README.md).
   const std::uint64_t nodes_before = counters_.kd_nodes_visited;
   std::size_t returned = 0;
   for_each_photon(bounced_buffers_[std::size_t(slave)].data(), bytes, format_, counters_, [&](const Photon& p) {

@@ -116,7 +116,8 @@ double eager_send_overhead_s(int rank, std::vector<char>& buffer) {
 // Rank 0's wall seconds per photon to pack and to unpack the float wire format (median of 5 runs
 // of 100,000 photons). Into buffers kept across the runs after one unmeasured pass, as the frame
 // cycle packs and unpacks into buffers it keeps: a fresh vector per run paid its growth and the
-// first touch of its pages, 295 ns per unpacked photon against 7 ns kept (this machine, 2026-12-21).
+// first touch of its pages (mean of pack and unpack on localhost: 178 ns per photon measured so on
+// 2026-12-15, 6.0 ns kept on 2026-12-21; results/fidelity/README.md).
 std::pair<double, double> element_costs_s() {
   constexpr std::size_t n = 100000;
   std::vector<gisim::Photon> photons(n);

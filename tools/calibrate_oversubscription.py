@@ -64,7 +64,7 @@ class Model:
             tag = f"oversub_fit_{n}slaves"
             platform = fc.derived_platform(self.args.network_platform, n, block, os.path.join(self.work, f"platform_{tag}.json"))
             photons = sorted({int(r["photons"]) for r in self.rows if int(r["slaves"]) == n and r["cycle"] == cycle})
-            predicted, _ = fc.predict_ms(platform, cycle, n, photons, self.args.frames, self.work, tag)
+            predicted, _ = fc.predict_ms(platform, cycle, n, photons, self.args.frames, self.work, tag, self.args.device)
             for p in photons:
                 out[(n, p)] = predicted[p]
         return out
@@ -120,11 +120,12 @@ def main():
     ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case")
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--out", default=os.path.join(fc.ROOT, "results", "fidelity", "oversubscription_localhost.json"))
+    ap.add_argument("--device", default=fc.DEFAULT_DEVICE, help="device model of the physical rows (as fidelity_check.py)")
     args = ap.parse_args()
     args.slaves = [int(n) for n in args.slaves.split(",")]
     if any(n < 1 for n in args.slaves) or args.frames < 1:
         sys.exit("calibrate_oversubscription: --slaves must be >= 1 and --frames >= 1")
-    for f in (args.csv, args.network_platform):
+    for f in (args.csv, args.network_platform, args.device):
         if not os.path.isfile(f):
             sys.exit(f"calibrate_oversubscription: {f}: no such file")
     rows = measured_rows(args.csv, args.slaves)

@@ -19,12 +19,16 @@ def key(r):  # rows written before the oversubscription model have no `model` co
     return r["setting"], r.get("model") or "network", r["cycle"], r["slaves"]
 
 
-for setting, model, cycle, slaves in sorted({key(r) for r in rows}):
+series = sorted({key(r) for r in rows})
+# One colour per series (tab10 repeats after ten; there are up to 18 series here).
+colours = plt.get_cmap("tab20").colors
+for i, (setting, model, cycle, slaves) in enumerate(series):
     g = [r for r in rows if key(r) == (setting, model, cycle, slaves)]
     x = [float(r["measured_ms"]) for r in g]
     y = [float(r["predicted_ms"]) for r in g]
     err = [float(r["spread_ms"]) / 2 for r in g]
     ax.errorbar(x, y, xerr=err, fmt=markers.get(cycle, "^"), ms=5, capsize=2, mfc="none" if model == "network" and int(slaves) > 1 else None,
+                color=colours[i % len(colours)],
                 label=f"{setting}, {cycle}, {slaves} slave(s), {model} model")
 values = [float(r[k]) for r in rows for k in ("measured_ms", "predicted_ms")]
 lo, hi = min(values) / 1.5, max(values) * 1.5

@@ -2,7 +2,8 @@
 # The platforms tools/fidelity_check.py derives for more than one slave are ones gisim accepts:
 # the 1-slave ping-pong platform sized for N slaves keeps its measured size factors; with the
 # oversubscription model every rank is on this machine's cores and the network keeps only the
-# least-delayed latency (the waits for a core are the poll slice's).
+# least-delayed latency (the waits for a core are the poll slice's). The physical scenario names the
+# device model it is given, and a run's frames split into warm-up and judged frames as --warmup-frames says.
 # usage: test_fidelity_platforms.sh GISIM
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -35,6 +36,20 @@ assert abs(shared["parameters"]["nic_latency"]["value"] - original["parameters"]
 for name, p in (("plain", os.path.join(work, "plain.json")), ("shared", path)):
     fc.scenario(work, "scenario_" + name, "worst_case", p, 3, [1000], 1)
 print("derived platforms as expected")
+
+device = os.path.join(root, "results", "fidelity", "cpu_core_cornell_box.json")
+physical = json.load(open(fc.scenario(work, "scenario_physical", "physical", path, 3, [1000], 1, device)))
+assert physical["devices"] == {"master": device, "slave": device}, physical["devices"]
+
+run_dir = os.path.join(work, "real_run")
+os.makedirs(run_dir)
+with open(os.path.join(run_dir, "frames.jsonl"), "w") as f:
+    for frame, ms in enumerate([40, 30, 20, 10, 11, 12, 13]):  # four slow warm-up frames, then steady
+        f.write(json.dumps({"photons": 1000, "frame": frame, "frame_s": ms / 1e3}) + "\n")
+assert fc.median_frame_ms(run_dir) == {1000: 13.0}
+assert fc.median_frame_ms(run_dir, first=4) == {1000: 12.0}
+assert fc.median_frame_ms(run_dir, last=4) == {1000: 25.0}
+print("device model and warm-up split as expected")
 PY
 for name in plain shared; do
   "$gisim" validate "$dir/scenario_$name.json" > "$dir/$name.log" 2>&1 || { cat "$dir/$name.log"; exit 1; }
