@@ -65,14 +65,16 @@ TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out
 TEST_CASE("a run whose program says nothing for the stall timeout fails clearly instead of waiting forever") {
   const std::string dir = test::scratch_directory("fault_stall");
   test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
-  // A program that waits without a word stands in for any hung launch.
+  // A program that waits without a word stands in for any hung launch. 1.5 s, not less: with 0.5 s
+  // this case failed once in a fresh-clone fast suite (ctest -j2; which check, the log did not
+  // keep), not reproduced in 43 runs since; mpiexec may still be starting the ranks that early.
   test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
   fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
   const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
-                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 0.5");
+                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 1.5");
   INFO(r.output);
   CHECK(r.exit_code == 1);
-  CHECK(r.output.find("made no progress for 0.5 s of wall clock") != std::string::npos);
+  CHECK(r.output.find("made no progress for 1.5 s of wall clock") != std::string::npos);
   CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out.work"));
   CHECK_FALSE(fs::exists(dir + "/out"));
