@@ -55,3 +55,18 @@ for name in plain shared; do
   "$gisim" validate "$dir/scenario_$name.json" > "$dir/$name.log" 2>&1 || { cat "$dir/$name.log"; exit 1; }
 done
 echo "gisim validates both"
+
+# Bad arguments are refused before anything runs or is written, naming the option. The system
+# interpreter: Debian's scipy (python3-scipy), which calibrate_oversubscription needs, lives there.
+system_python=/usr/bin/python3; [ -x "$system_python" ] || system_python=python3
+refused() {  # expected-message command...
+  local want=$1; shift
+  if out=$("$@" 2>&1); then echo "accepted: $*"; exit 1; fi
+  grep -qF -- "$want" <<< "$out" || { echo "$*: expected '$want', got: $out"; exit 1; }
+}
+refused "--warmup-frames >= 0" "$system_python" "$root/tools/fidelity_check.py" --warmup-frames -1 --out "$dir/never"
+refused "--frames must be >= 1" "$system_python" "$root/tools/fidelity_check.py" --frames 0 --out "$dir/never"
+refused "--device $dir/missing.json: no such file" "$system_python" "$root/tools/fidelity_check.py" --device "$dir/missing.json" --out "$dir/never"
+refused "$dir/missing.json: no such file" "$system_python" "$root/tools/calibrate_oversubscription.py" --device "$dir/missing.json" --out "$dir/never.json"
+[ ! -e "$dir/never" ] && [ ! -e "$dir/never.json" ] || { echo "a refused run wrote its output"; exit 1; }
+echo "bad arguments refused"
