@@ -338,6 +338,8 @@ def main():
     ap.add_argument("--device", default=DEFAULT_DEVICE,
                     help="device model pricing both roles' compute in the physical cycle (default cpu_core.json; "
                          "results/fidelity/cpu_core_cornell_box.json is calibrated on the cells' scene)")
+    ap.add_argument("--testbed-bucket", type=int,
+                    help="tbf bucket of the testbed's links in bytes (tools/testbed.sh --bucket; default its own)")
     ap.add_argument("--reuse", action="store_true",
                     help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
     args = ap.parse_args()
@@ -367,7 +369,8 @@ def main():
             rows += check_setting(name, args, args.out, work)
         elif name.startswith("testbed_"):
             rate = name[len("testbed_"):]
-            run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME])
+            bucket = ["--bucket", str(args.testbed_bucket)] if args.testbed_bucket else []
+            run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME] + bucket)
             try:
                 rows += check_setting(name, args, args.out, work)
             finally:

@@ -6,13 +6,14 @@
 # hydra's rsh launcher pointed at tools/testbed_rsh.sh, which runs each proxy with `ip netns exec`
 # in the namespace that owns the target address; UCX is forced onto TCP over that namespace's eth0.
 #
-# usage: tools/testbed.sh up SLAVES RATE [--name NAME] [--dry-run]
+# usage: tools/testbed.sh up SLAVES RATE [--name NAME] [--bucket BYTES] [--dry-run]
 #        tools/testbed.sh down [--name NAME] [--dry-run]
 #        tools/testbed.sh run [--name NAME] -- COMMAND [ARGS...]   COMMAND runs in the master's namespace
-#        tools/testbed.sh with SLAVES RATE [--name NAME] -- COMMAND [ARGS...]   up, run, down (always)
+#        tools/testbed.sh with SLAVES RATE [--name NAME] [--bucket BYTES] -- COMMAND [ARGS...]   up, run, down (always)
 #        tools/testbed.sh mpich-args [--name NAME]   gisim options that place ranks on the testbed
 # SLAVES: 1..32. RATE: tc rate, a number and a unit among kbit mbit gbit (e.g. 1gbit, 100mbit).
 # NAME:   a prefix for what it creates (letters, digits; at most 8), default gisimtb.
+# BYTES:  tbf's bucket, 1600 to 16777216 bytes; default 0.4 ms of RATE, at least 4542 (see rate_bytes).
 # Needs root (network namespaces, tc). Creates nothing outside its namespaces except the state
 # folder /run/NAME (hostfile, launcher script's map); `down` removes exactly what `up` recorded.
 # Exit status: 0 done, 2 bad arguments, 3 not root, 1 a command failed (what was created is removed).
@@ -33,7 +34,7 @@ cmd=${1:-}
 shift
 case "$cmd" in up | down | run | with | mpich-args) ;; -h | --help) usage ;; *) fail_args "unknown command '$cmd' (up, down, run, with, mpich-args)" ;; esac
 
-slaves="" rate="" name=gisimtb dry=0
+slaves="" rate="" name=gisimtb dry=0 bucket_arg=
 if [ "$cmd" = up ] || [ "$cmd" = with ]; then
   [ $# -ge 2 ] || fail_args "$cmd needs SLAVES and RATE (e.g. $cmd 1 1gbit)"
   slaves=$1 rate=$2
@@ -51,6 +52,11 @@ while [ $# -gt 0 ]; do
       name=$2
       shift 2
       ;;
+    --bucket)
+      [ $# -ge 2 ] || fail_args "--bucket needs a value"
+      bucket_arg=$2
+      shift 2
+      ;;
     --dry-run)
       dry=1
       shift
@@ -64,6 +70,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$name" =~ ^[a-z][a-z0-9]{0,7}$ ]] || fail_args "--name must be a lowercase letter then up to 7 letters or digits, got '$name'"
+if [ -n "$bucket_arg" ]; then
+  [ "$cmd" = up ] || [ "$cmd" = with ] || fail_args "--bucket is for up and with, not $cmd"
+  [[ "$bucket_arg" =~ ^[0-9]+$ ]] && [ "$bucket_arg" -ge 1600 ] && [ "$bucket_arg" -le 16777216 ] ||
+    fail_args "--bucket must be a whole number of bytes from 1600 to 16777216, got '$bucket_arg'"
+fi
 if [ "$cmd" = run ] || [ "$cmd" = with ]; then
   [ ${#command_args[@]} -gt 0 ] || fail_args "$cmd needs a command after --"
 fi
@@ -73,8 +84,12 @@ switch_ns=$name-sw
 host_ns() { echo "$name-ns$1"; }
 address() { echo "10.231.0.$(($1 + 1))"; }
 
-# The rate in bytes per second, and a bucket of 1 ms of it (at least 64 KiB, so that one
-# segmentation-offload packet always fits: tbf drops what exceeds its bucket).
+# The rate in bytes per second. The default bucket is 0.4 ms of it, at least three full-size
+# frames (4542 B): every byte of bucket is a burst at the veth's speed, which no real link has, and
+# 0.4 ms is the least that kept the rate here across the kernel's timer wake-ups (1gbit, one-way
+# ping-pong bandwidth at 2 MB: 16 KB 92 MB/s, 32 KB 116, 48 KB 120; the TCP goodput of a 1500-byte
+# MTU is 95.6% of the rate, 119.5 MB/s). A 1 ms bucket (125 KB) let 134 MB/s through, more than the
+# line rate. tbf cuts segmentation-offload packets larger than the bucket into segments.
 rate_bytes() {
   local n=${rate%[kmg]bit} unit=${rate: -4}
   local mult
@@ -136,9 +151,11 @@ setup() {
     echo "testbed.sh: '$name' is already up ($state exists); run: tools/testbed.sh down --name $name" >&2
     exit 1
   fi
-  local bucket
-  bucket=$(($(rate_bytes) / 1000))
-  [ "$bucket" -ge 65536 ] || bucket=65536
+  local bucket=$bucket_arg
+  if [ -z "$bucket" ]; then
+    bucket=$(($(rate_bytes) * 4 / 10000))
+    [ "$bucket" -ge 4542 ] || bucket=4542
+  fi
   run_or_echo mkdir -p "$state" || return 1
   record() { [ $dry -eq 1 ] || echo "$1" >>"$state/namespaces"; }
   run_or_echo ip netns add "$switch_ns" && record "$switch_ns" || return 1

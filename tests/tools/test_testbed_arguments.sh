@@ -39,10 +39,19 @@ fi
 # Dry run: master + 3 slaves and the switch = 5 namespaces; each of the 4 links shaped both ways.
 out=$("$tb" up 3 100mbit --name argtest --dry-run 2>&1)
 [ "$(grep -c '^ip netns add ' <<<"$out")" -eq 5 ] || { echo "FAIL: dry run should add 5 namespaces:"; echo "$out"; failures=$((failures + 1)); }
-[ "$(grep -c 'tbf rate 100mbit burst 65536 ' <<<"$out")" -eq 8 ] || { echo "FAIL: dry run should shape 8 link ends at 100mbit:"; echo "$out"; failures=$((failures + 1)); }
+[ "$(grep -c 'tbf rate 100mbit burst 5000 ' <<<"$out")" -eq 8 ] || { echo "FAIL: dry run should shape 8 link ends at 100mbit:"; echo "$out"; failures=$((failures + 1)); }
 grep -q 'ip netns add argtest-ns3' <<<"$out" || { echo "FAIL: no namespace argtest-ns3 in dry run"; failures=$((failures + 1)); }
 out=$("$tb" up 1 1gbit --name argtest --dry-run 2>&1)
-grep -q 'tbf rate 1gbit burst 125000 ' <<<"$out" || { echo "FAIL: 1gbit should get a 125000-byte bucket (1 ms):"; echo "$out"; failures=$((failures + 1)); }
+grep -q 'tbf rate 1gbit burst 50000 ' <<<"$out" || { echo "FAIL: 1gbit should get a 50000-byte bucket (0.4 ms):"; echo "$out"; failures=$((failures + 1)); }
+out=$("$tb" up 1 10mbit --name argtest --dry-run 2>&1)
+grep -q 'tbf rate 10mbit burst 4542 ' <<<"$out" || { echo "FAIL: 10mbit should get the 4542-byte floor:"; echo "$out"; failures=$((failures + 1)); }
+out=$("$tb" up 1 1gbit --name argtest --bucket 20000 --dry-run 2>&1)
+[ "$(grep -c 'tbf rate 1gbit burst 20000 ' <<<"$out")" -eq 4 ] || { echo "FAIL: --bucket 20000 should shape 4 link ends with it:"; echo "$out"; failures=$((failures + 1)); }
+expect 2 '--bucket must be a whole number of bytes from 1600 to 16777216' -- "$tb" up 1 1gbit --bucket 1599 --dry-run
+expect 2 '--bucket must be a whole number of bytes from 1600 to 16777216' -- "$tb" up 1 1gbit --bucket 16777217 --dry-run
+expect 2 '--bucket must be a whole number of bytes from 1600 to 16777216' -- "$tb" with 1 1gbit --bucket 2k -- true
+expect 2 '--bucket needs a value' -- "$tb" up 1 1gbit --bucket
+expect 2 '--bucket is for up and with, not down' -- "$tb" down --bucket 20000
 [ ! -e /run/argtest ] || { echo "FAIL: a dry run created /run/argtest"; failures=$((failures + 1)); }
 expect 0 'UCX_TLS --launcher-arg=tcp,self' -- "$tb" mpich-args --name argtest
 expect 0 '^--hostfile /run/argtest/hostfile ' -- "$tb" mpich-args --name argtest

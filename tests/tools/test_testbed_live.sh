@@ -39,8 +39,8 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 big = [s for s in d["sizes"] if s["bytes"] == 1000000][0]
 t = big["one_way_median_s"]
-print(f"1 MB one way on the 100 Mbit/s testbed: {t*1e3:.1f} ms wall (shaping floor 80 ms, 72 ms allowed for the bucket)")
-sys.exit(0 if t >= 0.072 else 1)
+print(f"1 MB one way on the 100 Mbit/s testbed: {t*1e3:.1f} ms wall (shaping floor 80 ms, 79 ms allowed for two 5000-byte buckets)")
+sys.exit(0 if t >= 0.079 else 1)
 PY
 else
   echo "FAIL: no ping-pong output"; failures=$((failures + 1))
