@@ -4,7 +4,8 @@ real runs on this machine, never by hand.
 
 usage: tools/calibrate_oversubscription.py [--csv results/fidelity/prediction_vs_real.csv]
            [--network-platform results/fidelity/platform_localhost.json] [--slaves 2,3,4]
-           [--fit-cycle worst_case] [--frames 5] [--out results/fidelity/oversubscription_localhost.json]
+           [--fit-cycle worst_case] [--frames 10] [--warmup-frames 4]
+           [--out results/fidelity/oversubscription_localhost.json]
 
 Measurements: the rows of --csv with setting localhost, model network and slaves in --slaves, as
 tools/fidelity_check.py wrote them (each the median of >= 3 real MPICH runs, with spread and load).
@@ -12,7 +13,9 @@ Model: --network-platform (a calibrate-network platform: the network only) plus 
 on this machine's cores (os.sched_getaffinity), waits busy-polling in slices of `poll_slice`.
 Fit: poll_slice only, on the --fit-cycle rows; the other cycle's rows are held out. Objective: the
 mean |log(predicted / measured)| (simulated against wall ms per frame); a log-spaced grid from 10 us
-to 30 ms, then scipy's bounded Brent search in log10(slice) around the grid's best.
+to 30 ms, then scipy's bounded Brent search in log10(slice) around the grid's best. Each prediction
+is the median of --frames simulated frames after --warmup-frames, as the table's rows are judged
+(tools/fidelity_check.py, same defaults).
 Writes OUT (cores_per_host and poll_slice, each with value, unit, origin) and OUT's stem + _fit.md
 (per row: predicted, measured, error; the fitted and held-out medians).
 """
@@ -64,7 +67,8 @@ class Model:
             tag = f"oversub_fit_{n}slaves"
             platform = fc.derived_platform(self.args.network_platform, n, block, os.path.join(self.work, f"platform_{tag}.json"))
             photons = sorted({int(r["photons"]) for r in self.rows if int(r["slaves"]) == n and r["cycle"] == cycle})
-            predicted, _ = fc.predict_ms(platform, cycle, n, photons, self.args.frames, self.work, tag, self.args.device)
+            predicted, _ = fc.predict_ms(platform, cycle, n, photons, self.args.frames, self.work, tag, self.args.device,
+                                         self.args.warmup_frames)
             for p in photons:
                 out[(n, p)] = predicted[p]
         return out
@@ -91,7 +95,8 @@ def report(path, args, cores, best, evaluations, fitted, held_out, command):
              f"Network: `{os.path.relpath(args.network_platform, fc.ROOT)}` (calibrate-network ping-pong, unchanged). "
              f"Cores: {cores} (os.sched_getaffinity). Every rank of a run on this machine (`ranks_per_host` = slaves + 1). "
              f"Fitted: `poll_slice` only, on the {args.fit_cycle} rows of `{os.path.relpath(args.csv, fc.ROOT)}` "
-             f"(slaves {','.join(map(str, args.slaves))}); the other cycle is held out. Objective: mean |log(predicted/measured)|.\n",
+             f"(slaves {','.join(map(str, args.slaves))}); the other cycle is held out. Objective: mean |log(predicted/measured)|. "
+             f"Predictions: median of {args.frames} simulated frames after {args.warmup_frames} warm-up frames.\n",
              f"**poll_slice = {best * 1e3:.4g} ms** after {len(evaluations)} evaluations.\n",
              "| rows | cycle | cells | median abs error | worst |", "|---|---|---:|---:|---:|"]
     for label, cycle, e in (("fitted", args.fit_cycle, fitted), ("held out", [c for c in CYCLES if c != args.fit_cycle][0], held_out)):
@@ -118,13 +123,14 @@ def main():
     ap.add_argument("--network-platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"))
     ap.add_argument("--slaves", default="2,3,4")
     ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case")
-    ap.add_argument("--frames", type=int, default=5)
+    ap.add_argument("--frames", type=int, default=10, help="simulated frames each prediction is the median of")
+    ap.add_argument("--warmup-frames", type=int, default=4, help="simulated frames run first and not judged")
     ap.add_argument("--out", default=os.path.join(fc.ROOT, "results", "fidelity", "oversubscription_localhost.json"))
     ap.add_argument("--device", default=fc.DEFAULT_DEVICE, help="device model of the physical rows (as fidelity_check.py)")
     args = ap.parse_args()
     args.slaves = [int(n) for n in args.slaves.split(",")]
-    if any(n < 1 for n in args.slaves) or args.frames < 1:
-        sys.exit("calibrate_oversubscription: --slaves must be >= 1 and --frames >= 1")
+    if any(n < 1 for n in args.slaves) or args.frames < 1 or args.warmup_frames < 0:
+        sys.exit("calibrate_oversubscription: --slaves must be >= 1, --frames >= 1 and --warmup-frames >= 0")
     for f in (args.csv, args.network_platform, args.device):
         if not os.path.isfile(f):
             sys.exit(f"calibrate_oversubscription: {f}: no such file")

@@ -67,6 +67,7 @@ refused() {  # expected-message command...
 refused "--warmup-frames >= 0" "$system_python" "$root/tools/fidelity_check.py" --warmup-frames -1 --out "$dir/never"
 refused "--frames must be >= 1" "$system_python" "$root/tools/fidelity_check.py" --frames 0 --out "$dir/never"
 refused "--device $dir/missing.json: no such file" "$system_python" "$root/tools/fidelity_check.py" --device "$dir/missing.json" --out "$dir/never"
+refused "--warmup-frames >= 0" "$system_python" "$root/tools/calibrate_oversubscription.py" --warmup-frames -1 --out "$dir/never.json"
 refused "$dir/missing.json: no such file" "$system_python" "$root/tools/calibrate_oversubscription.py" --device "$dir/missing.json" --out "$dir/never.json"
 [ ! -e "$dir/never" ] && [ ! -e "$dir/never.json" ] || { echo "a refused run wrote its output"; exit 1; }
 echo "bad arguments refused"
