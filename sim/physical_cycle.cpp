@@ -42,6 +42,9 @@ std::size_t MasterDesign::memory_bytes() const {
        held_bytes(photon_map_);
   b += motion_->memory_bytes();
   for (const auto& v : send_buffers_) b += held_bytes(v);
+  // The bins are kept across rounds and frames (master_frame), so they are held memory too.
+  for (const Bins* bins : {&pending_, &next_})
+    for (const auto& v : *bins) b += held_bytes(v);
   for (const auto* buffers : {&bounced_buffers_, &hit_buffers_})
     for (const auto& v : *buffers) b += v.held_bytes();
   return b;
