@@ -195,9 +195,9 @@ def complete_records(result_dir):
     return None
 
 
-def median_frame_ms(result_dir, first=0, last=None):
-    """Median frame time per photon count, ms, of frames first..last-1 (all after `first` when last
-    is None), from the run's complete frame records."""
+def frame_ms(result_dir):
+    """Every frame's time, ms, per photon count: {photons: {frame: ms}}, from the run's complete
+    frame records (read once per run)."""
     path = complete_records(result_dir)
     if path is None:
         raise FileNotFoundError(f"fidelity_check: {result_dir}: no complete frame records")
@@ -206,9 +206,21 @@ def median_frame_ms(result_dir, first=0, last=None):
         for line in f:
             if line.strip():
                 r = json.loads(line)
-                if int(r["frame"]) >= first and (last is None or int(r["frame"]) < last):
-                    frames.setdefault(int(r["photons"]), []).append(1e3 * float(r["frame_s"]))
-    return {p: statistics.median(v) for p, v in frames.items()}
+                frames.setdefault(int(r["photons"]), {})[int(r["frame"])] = 1e3 * float(r["frame_s"])
+    return frames
+
+
+def median_frame_ms(frames, first=0, last=None):
+    """Median frame time per photon count, ms, of frames first..last-1 (all after `first` when last
+    is None), from frame_ms's {photons: {frame: ms}} (or a result folder, read with it)."""
+    if isinstance(frames, str):
+        frames = frame_ms(frames)
+    medians = {}
+    for p, by_frame in frames.items():
+        judged = [ms for k, ms in by_frame.items() if k >= first and (last is None or k < last)]
+        if judged:
+            medians[p] = statistics.median(judged)
+    return medians
 
 
 def without_scheduler_waits(p):
@@ -301,10 +313,11 @@ def check_setting(name, args, out_dir, work):
                         f.write(f"{loads[-1]}\n")
                     run([GISIM, "run", scen, "--backend", "mpich", "--output", real_dir] + extra, testbed,
                         RUN_TIMEOUT_S, records=real_dir)
-            for p, ms in median_frame_ms(real_dir, first=args.warmup_frames).items():
+            frames = frame_ms(real_dir)
+            for p, ms in median_frame_ms(frames, first=args.warmup_frames).items():
                 measured[p].append(ms)
             if args.warmup_frames:
-                for p, ms in median_frame_ms(real_dir, last=args.warmup_frames).items():
+                for p, ms in median_frame_ms(frames, last=args.warmup_frames).items():
                     warmup[p].append(ms)
         first = min(repeat_time(os.path.join(work, f"{tag}_{cycle}_real{k}")) for k in range(args.repeats))
         when = datetime.datetime.fromtimestamp(first, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
