@@ -21,6 +21,7 @@ set(GISIM_CYCLE_SOURCES
   frame_cycle.cpp
   frame_record.cpp
   host_sharing.cpp
+  tick_schedule.cpp
   leaf_bouncer.cpp
   moving_spheres.cpp
   partition_handout.cpp

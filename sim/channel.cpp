@@ -33,7 +33,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
   const double start = now();
   charge_overhead();
   pending_.flush();
-  if (poll_slice_s_ > 0) {
+  if (busy_polls()) {
     MPI_Request request;
     MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
     wait(&request, MPI_STATUS_IGNORE);
@@ -60,7 +60,7 @@ ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, i
   MPI_Status status;
   const double start = now();
   pending_.flush();
-  if (poll_slice_s_ > 0) {
+  if (busy_polls()) {
     MPI_Request request;
     MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
     wait(&request, &status);
@@ -97,7 +97,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   if (requests.empty()) return;
   const double start = now();
   pending_.flush();
-  if (poll_slice_s_ > 0)
+  if (busy_polls())
     for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
   else
     MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
@@ -119,7 +119,7 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
 
 void Channel::barrier() {
   pending_.flush();
-  if (poll_slice_s_ > 0) {
+  if (busy_polls()) {
     MPI_Request request;
     MPI_Ibarrier(comm_, &request);
     wait(&request, MPI_STATUS_IGNORE);
@@ -129,26 +129,33 @@ void Channel::barrier() {
 }
 
 void Channel::wait(MPI_Request* request, MPI_Status* status) {
-  if (!(poll_slice_s_ > 0)) {
+  if (!busy_polls()) {
     MPI_Wait(request, status);
     return;
   }
   for (int done = 0;;) {
     MPI_Test(request, &done, status);
     if (done) return;
-    charge_compute_seconds(poll_slice_s_);
+    after_failed_test();
   }
 }
 
+void Channel::after_failed_test() {
+  if (ticks_.active())
+    pause_before_next_test(ticks_);
+  else
+    charge_compute_seconds(poll_slice_s_);
+}
+
 void Channel::wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status) {
-  if (!(poll_slice_s_ > 0)) {
+  if (!busy_polls()) {
     MPI_Waitany(int(requests.size()), requests.data(), index, status);
     return;
   }
   for (int done = 0;;) {
     MPI_Testany(int(requests.size()), requests.data(), index, &done, status);
     if (done) return;
-    charge_compute_seconds(poll_slice_s_);
+    after_failed_test();
   }
 }
 

@@ -40,9 +40,18 @@ class Channel {
   // measure_time: keep send_s / receive_s. Each MPI_Wtime is a call into the simulation kernel under
   // SMPI, so the worst-case sweep, which reports no breakdown, leaves it off.
   Channel(MPI_Comm comm, double message_overhead_s, bool measure_time = false);
+  // Its pending compute points at its tick schedule: not copied or moved.
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
   // > 0: every wait busy-polls, MPI_Test then this much CPU charged on the host, as MPICH's
   // blocking calls spin on an oversubscribed host (sim/host_sharing.hpp says when). 0: blocking waits.
   void set_poll_slice(double seconds) { poll_slice_s_ = seconds; }
+  // The tick model instead (host_sharing.hpp), for this rank's waits and, through pending_compute(),
+  // its compute.
+  void set_tick_schedule(const TickSchedule& ticks) {
+    ticks_ = ticks;
+    pending_.follow(&ticks_);
+  }
 
   void send(const void* data, std::size_t bytes, int destination, int tag);
   // Receives into a buffer of `capacity` bytes.
@@ -90,14 +99,18 @@ class Channel {
   }
   // The per-message overhead, charged with the compute around it.
   void charge_overhead() { pending_.add(message_overhead_s_); }
-  // Under oversubscription (poll_slice_s_ > 0) a blocking wait is MPI_Test plus one poll slice of
-  // CPU charged, repeated until done, as MPICH's busy-polling waits are; else the plain MPI wait.
+  // Under oversubscription (busy_polls()) a blocking wait is MPI_Test, then one poll slice of CPU
+  // charged or a pause until the rank can test again (tick model), repeated until done, as MPICH's
+  // busy-polling waits are; else the plain MPI wait.
+  bool busy_polls() const { return poll_slice_s_ > 0 || ticks_.active(); }
+  void after_failed_test();
   void wait(MPI_Request* request, MPI_Status* status);
   void wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status);
 
   MPI_Comm comm_;
   double message_overhead_s_;
   double poll_slice_s_ = 0.0;
+  TickSchedule ticks_;
   bool measure_time_;
   TrafficCounters counters_;
   PendingCompute pending_;

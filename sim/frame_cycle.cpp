@@ -57,6 +57,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   const bool breakdown = traffic_uses_scene(plan.cycle.traffic);
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
   channel.set_poll_slice(cell_poll_slice(cell_comm, plan.costs.poll_slice_s));
+  channel.set_tick_schedule(cell_tick_schedule(cell_comm, plan.costs.scheduler_tick_s));
   const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
   design->meter().charge_through(&channel.pending_compute());  // back-to-back charges as one (compute_charge.hpp)
   std::vector<FrameRecord> records;

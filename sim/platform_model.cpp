@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -68,6 +69,12 @@ const std::vector<ParameterSpec> kOversubscriptionClusterSpecs = {
     kPollSliceSpec,
 };
 const std::vector<ParameterSpec> kOversubscriptionVmSpecs = {kPollSliceSpec};
+// Optional in a cluster's block: the kernel's tick, measured, never fitted (host_sharing.hpp).
+constexpr ParameterSpec kSchedulerTickSpec = {
+    "scheduler_tick", "s", 0.0, 0.1,
+    "optional; > 0 instead of a poll slice (`poll_slice` then 0): on a machine holding more of a cell's ranks than "
+    "cores, the i-th rank sits on core i mod cores and each core runs its ranks in turn, one tick each (a "
+    "non-preemptive kernel switches only at its tick); a rank computes and sees messages only in its own ticks"};
 
 std::string number(double x) {
   std::ostringstream s;
@@ -157,6 +164,21 @@ const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::st
   return none;
 }
 
+const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::string& kind) {
+  static const std::vector<ParameterSpec> none, cluster = {kSchedulerTickSpec};
+  return kind == "switched_cluster" || kind == "fat_tree_cluster" ? cluster : none;
+}
+
+namespace {
+// The block's parameters as this model holds them: the required ones, and the optional ones given.
+std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind, const std::function<bool(const char*)>& given) {
+  std::vector<ParameterSpec> specs = oversubscription_parameter_specs(kind);
+  for (const auto& o : oversubscription_optional_specs(kind))
+    if (given(o.name)) specs.push_back(o);
+  return specs;
+}
+}  // namespace
+
 int PlatformModel::cores_per_host() const {
   if (kind == "vm_host") return int(value("physical_cores"));
   return has_oversubscription ? int(value("cores_per_host")) : 1;
@@ -210,6 +232,7 @@ HostCosts PlatformModel::host_costs() const {
   c.master_element_s = value("master_element_cost");
   c.slave_element_s = value("slave_element_cost");
   c.poll_slice_s = has_oversubscription ? value("poll_slice") : 0.0;
+  c.scheduler_tick_s = has_oversubscription && parameters.count("scheduler_tick") ? value("scheduler_tick") : 0.0;
   return c;
 }
 
@@ -259,9 +282,12 @@ PlatformModel load_platform_model(const std::string& path) {
   if (const auto factors = root.optional_object("message_size_factors"))
     m.size_factors = read_message_size_factors(*factors);
   if (const auto block = root.optional_object("oversubscription")) {
-    for (auto& [name, p] : read_documented_parameters(*block, oversubscription_parameter_specs(m.kind)))
-      m.parameters[name] = p;
+    const auto specs = oversubscription_specs_of(m.kind, [&](const char* name) { return block->has(name); });
+    for (auto& [name, p] : read_documented_parameters(*block, specs)) m.parameters[name] = p;
     m.has_oversubscription = true;
+    if (m.host_costs().scheduler_tick_s > 0 && m.value("poll_slice") > 0)
+      root.fail("oversubscription.poll_slice.value",
+                "must be 0 where scheduler_tick is above 0 (a waiting rank's cost is then its host's ticks); allowed: 0");
     for (const char* whole : {"cores_per_host", "ranks_per_host"})
       if (m.parameters.count(whole) && m.value(whole) != double(int(m.value(whole))))
         root.fail(std::string("oversubscription.") + whole + ".value", "must be a whole number");
@@ -287,7 +313,8 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
     }
   }
   if (m.has_oversubscription)
-    j["oversubscription"] = documented_parameters_json(m.parameters, oversubscription_parameter_specs(m.kind));
+    j["oversubscription"] = documented_parameters_json(
+        m.parameters, oversubscription_specs_of(m.kind, [&](const char* name) { return m.parameters.count(name) > 0; }));
   if (!m.size_factors.empty())
     j["message_size_factors"] = {{"latency", size_factors_json(m.size_factors.latency)},
                                  {"bandwidth", size_factors_json(m.size_factors.bandwidth)},
@@ -383,8 +410,8 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
                       // way the data crosses when the receiver takes it: the receiving rank's CPU
                       // copies it in, so a master receives from its slaves one at a time.
                       "smpi/send-is-detached-thresh:" + number(m.value("eager_threshold"))};
-  // A polling rank's MPI_Test must cost only the CPU slice it charges, not SMPI's injected sleep.
-  if (m.host_costs().poll_slice_s > 0) g.smpirun_config.push_back("smpi/test:0");
+  // A polling rank's MPI_Test must cost only what the model charges, not SMPI's injected sleep.
+  if (m.host_costs().poll_slice_s > 0 || m.host_costs().scheduler_tick_s > 0) g.smpirun_config.push_back("smpi/test:0");
   if (!m.size_factors.empty()) {
     // Measured size factors need SMPI's network model (CM02 plus the factors); its factors
     // fitted on InfiniBand are replaced by the platform's own.

@@ -85,6 +85,8 @@ const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind);
 // The optional "oversubscription" block's parameters for a kind (vm_host: the poll slice only, its
 // cores are physical_cores and every rank is on its one host).
 const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::string& kind);
+// Those the block may leave out (scheduler_tick), for the kinds that take them.
+const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::string& kind);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);

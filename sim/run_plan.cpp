@@ -24,7 +24,8 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                 {"slave_message_s", plan.costs.slave_message_s},
                 {"master_element_s", plan.costs.master_element_s},
                 {"slave_element_s", plan.costs.slave_element_s},
-                {"poll_slice_s", plan.costs.poll_slice_s}};
+                {"poll_slice_s", plan.costs.poll_slice_s},
+                {"scheduler_tick_s", plan.costs.scheduler_tick_s}};
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
@@ -72,6 +73,7 @@ RunPlan read_run_plan(const std::string& path) {
   plan.costs.master_element_s = costs.number("master_element_s", 0, 1);
   plan.costs.slave_element_s = costs.number("slave_element_s", 0, 1);
   plan.costs.poll_slice_s = costs.number_or("poll_slice_s", 0.0, 0, 0.1);
+  plan.costs.scheduler_tick_s = costs.number_or("scheduler_tick_s", 0.0, 0, 0.1);
   costs.finish();
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto p = root.object("physical");

@@ -43,6 +43,9 @@ struct HostCosts {
   // > 0: a rank blocked in MPI on an oversubscribed host busy-polls in CPU slices of this length
   // (platform "oversubscription" block; sim/host_sharing.hpp).
   double poll_slice_s = 0.0;
+  // > 0 instead: such a rank computes and polls only in its own ticks of its host's cores
+  // (TickSchedule, sim/host_sharing.hpp).
+  double scheduler_tick_s = 0.0;
 };
 
 // The replicated design's keys (cycle.replication, sim/designs/replicated.cpp). Slaves are 1-based.

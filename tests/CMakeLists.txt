@@ -121,7 +121,8 @@ if(TARGET gisim_cycle_mpich)
 endif()
 gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transport.cpp LIBS gisim_core)
 # Issue 12: ranks sharing cores (the platforms' oversubscription block).
-gisim_test(test_sim_oversubscription SOURCES sim/test_oversubscription.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_oversubscription SOURCES sim/test_oversubscription.cpp ${PROJECT_SOURCE_DIR}/sim/tick_schedule.cpp
+           LIBS gisim_sim_test_support)
 add_dependencies(test_sim_oversubscription gisim gisim_cycle_smpi)
 
 # Kernels: CPU twins against core's reference functions (everywhere), and GPU kernel-vs-twin checks.

@@ -1,11 +1,12 @@
-// Issue 12: the oversubscription model. Cores per host, ranks per host and a poll slice in a
-// platform's optional "oversubscription" block; a cell's waits busy-poll only where its host holds
-// more of its ranks than cores.
+// Issue 12: the oversubscription model. Cores per host, ranks per host and a poll slice (or the
+// kernel's scheduler tick) in a platform's optional "oversubscription" block; a cell's waits
+// busy-poll only where its host holds more of its ranks than cores.
 #include <catch2/catch.hpp>
 
 #include "calibration.hpp"
 #include "json_reader.hpp"
 #include "sim_test_support.hpp"
+#include "tick_schedule.hpp"
 
 #include <sstream>
 
@@ -33,6 +34,10 @@ std::string cluster_json(const std::string& oversubscription, int count = 4) {
 std::string block(double cores, double ranks, double slice) {
   return parameter("cores_per_host", cores, "cores") + ", " + parameter("ranks_per_host", ranks, "ranks") + ", " +
          parameter("poll_slice", slice, "s");
+}
+
+std::string tick_block(double cores, double ranks, double tick, double slice = 0) {
+  return block(cores, ranks, slice) + ", " + parameter("scheduler_tick", tick, "s");
 }
 
 // Mean simulated ms per frame of a 2-slave worst-case cell on `platform_text`.
@@ -107,6 +112,50 @@ TEST_CASE("busy-polling waits slow an oversubscribed host and cost nothing where
   CHECK(cores_polling == cores_blocked);
 }
 
+TEST_CASE("under the tick model each core runs its ranks in turn, one tick each") {
+  // 3 ranks on 2 cores, 4 ms ticks: ranks 0 and 2 share core 0, rank 1 has core 1 to itself.
+  TickSchedule master{0.004, 2, 3, 0}, alone{0.004, 2, 3, 1}, sharing{0.004, 2, 3, 2};
+  CHECK(master.ranks_on_my_core() == 2);
+  CHECK(alone.ranks_on_my_core() == 1);
+  CHECK(sharing.ranks_on_my_core() == 2);
+  CHECK(master.holds_core_at(0.001));
+  CHECK_FALSE(sharing.holds_core_at(0.001));
+  CHECK(alone.holds_core_at(0.001));
+  CHECK_FALSE(master.holds_core_at(0.005));
+  CHECK(sharing.holds_core_at(0.005));
+  CHECK(alone.holds_core_at(0.005));
+  // The next turn: now where the rank holds the tick, else the start of its next one.
+  CHECK(master.next_turn(0.001) == 0.001);
+  CHECK(sharing.next_turn(0.001) == Approx(0.004));
+  CHECK(master.next_turn(0.005) == Approx(0.008));
+  CHECK(master.tick_end(0.001) == Approx(0.004));
+  // A time slept until, a tick's start computed as k * tick, falls in tick k.
+  CHECK(sharing.tick_at(3 * 0.004) == 3);
+  CHECK(master.holds_core_at(2 * 0.004));
+  // 5 ranks on 2 cores: core 0 holds ranks 0, 2, 4, each every third tick.
+  TickSchedule fourth{0.004, 2, 5, 4};
+  CHECK(fourth.ranks_on_my_core() == 3);
+  CHECK(fourth.next_turn(0.0) == Approx(0.008));
+  CHECK(fourth.next_turn(0.013) == Approx(0.020));
+  CHECK_FALSE(TickSchedule{}.active());
+}
+
+TEST_CASE("under the tick model waits on an oversubscribed host last until the receiver's tick") {
+  const std::string dir = test::scratch_directory("oversubscription_ticks");
+  const double blocked = std::stod(mean_frame_ms(dir, "blocked", cluster_json(block(2, 3, 0))));
+  const double ticks = std::stod(mean_frame_ms(dir, "ticks", cluster_json(tick_block(2, 3, 0.004))));
+  const double cores_ticks = std::stod(mean_frame_ms(dir, "cores_ticks", cluster_json(tick_block(3, 3, 0.004))));
+  const double cores_blocked = std::stod(mean_frame_ms(dir, "cores_blocked", cluster_json(block(3, 3, 0))));
+  INFO("2 cores: blocked " << blocked << " ms, 4 ms ticks " << ticks << " ms; 3 cores: blocked " << cores_blocked
+                           << " ms, ticks " << cores_ticks << " ms");
+  // 3 ranks on 2 cores: the master shares core 0 with slave 2, so each of the 3 rounds waits at
+  // least one tick for the one of them not holding it: 12 ms or more per frame.
+  CHECK(ticks >= 12.0);
+  CHECK(ticks > 4 * blocked);
+  // 3 ranks on 3 cores: every rank has its core, and the ticks cost nothing.
+  CHECK(cores_ticks == Approx(cores_blocked).epsilon(1e-9));
+}
+
 TEST_CASE("bad oversubscription blocks are refused with the key and what is allowed") {
   const std::string dir = test::scratch_directory("oversubscription_bad");
   auto refused = [&](const std::string& text, const std::string& expected) {
@@ -123,6 +172,10 @@ TEST_CASE("bad oversubscription blocks are refused with the key and what is allo
   refused(cluster_json(block(2, 3, 0.5)), "oversubscription.poll_slice");
   refused(cluster_json(block(2, 3, 0.5)), "[0, 0.1]");
   refused(cluster_json(block(1.5, 3, 1e-3)), "oversubscription.cores_per_host.value: must be a whole number");
+  refused(cluster_json(tick_block(2, 3, 0.004, 1e-3)),
+          "oversubscription.poll_slice.value: must be 0 where scheduler_tick is above 0");
+  refused(cluster_json(tick_block(2, 3, 0.5)), "oversubscription.scheduler_tick");
+  refused(cluster_json(tick_block(2, 3, 0.5)), "[0, 0.1]");
   refused(cluster_json(parameter("cores_per_host", 2, "cores") + ", " + parameter("poll_slice", 1e-3, "s")),
           "ranks_per_host");
   std::string listed = test::read_file(test::source_path("platforms/gigabit_beowulf.json"));
