@@ -18,6 +18,11 @@ is the median of --frames simulated frames after --warmup-frames, as the table's
 (tools/fidelity_check.py, same defaults).
 Writes OUT (cores_per_host and poll_slice, each with value, unit, origin) and OUT's stem + _fit.md
 (per row: predicted, measured, error; the fitted and held-out medians).
+
+--scheduler-tick: the tick model instead (platforms/README.md, `scheduler_tick`), which fits
+nothing: cores and the kernel's tick are measured on this machine (os.sched_getaffinity, and
+time.clock_getres(CLOCK_MONOTONIC_COARSE), which is one jiffy), poll_slice is 0, and every row of
+both cycles is held out. Default OUT: results/fidelity/oversubscription_ticks_localhost.json.
 """
 import argparse
 import csv
@@ -27,6 +32,7 @@ import math
 import os
 import statistics
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fidelity_check as fc  # noqa: E402  (the same prediction path as the fidelity table)
@@ -53,10 +59,16 @@ class Model:
         self.evaluations = []
 
     def block(self, poll_slice):
-        return {"cores_per_host": {"value": self.cores, "unit": "cores",
-                                   "origin": "measured: os.sched_getaffinity of the process that ran the real runs "
-                                             "(tools/calibrate_oversubscription.py)"},
-                "poll_slice": {"value": poll_slice, "unit": "s", "origin": "candidate of the fit"}}
+        b = {"cores_per_host": {"value": self.cores, "unit": "cores",
+                                "origin": "measured: os.sched_getaffinity of the process that ran the real runs "
+                                          "(tools/calibrate_oversubscription.py)"},
+             "poll_slice": {"value": poll_slice, "unit": "s", "origin": "candidate of the fit"}}
+        if self.args.scheduler_tick:
+            b["poll_slice"] = {"value": 0.0, "unit": "s", "origin": "0: the scheduler tick prices the waits"}
+            b["scheduler_tick"] = {"value": kernel_tick(), "unit": "s",
+                                   "origin": "measured: time.clock_getres(CLOCK_MONOTONIC_COARSE), one jiffy of this "
+                                             "machine's kernel (tools/calibrate_oversubscription.py --scheduler-tick)"}
+        return b
 
     def predict(self, poll_slice, cycle):
         block = os.path.join(self.work, "oversubscription_candidate.json")
@@ -85,21 +97,33 @@ class Model:
         return value
 
 
+def kernel_tick():
+    """One jiffy: CLOCK_MONOTONIC_COARSE advances once per kernel tick (1 / CONFIG_HZ)."""
+    # Python 3.11 does not name it; 6 is Linux's id for CLOCK_MONOTONIC_COARSE (<linux/time.h>).
+    return time.clock_getres(getattr(time, "CLOCK_MONOTONIC_COARSE", 6))
+
+
 def median_abs_pct(errors):
     return statistics.median(abs(100 * (pred / float(r["measured_ms"]) - 1)) for r, pred in errors)
 
 
 def report(path, args, cores, best, evaluations, fitted, held_out, command):
-    lines = [f"# Oversubscription model fitted to real runs on this machine\n",
+    title = "checked against" if args.scheduler_tick else "fitted to"
+    lines = [f"# Oversubscription model {title} real runs on this machine\n",
              f"Command: `{command}` ({datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%MZ}).\n",
              f"Network: `{os.path.relpath(args.network_platform, fc.ROOT)}` (calibrate-network ping-pong, unchanged). "
-             f"Cores: {cores} (os.sched_getaffinity). Every rank of a run on this machine (`ranks_per_host` = slaves + 1). "
-             f"Fitted: `poll_slice` only, on the {args.fit_cycle} rows of `{os.path.relpath(args.csv, fc.ROOT)}` "
-             f"(slaves {','.join(map(str, args.slaves))}); the other cycle is held out. Objective: mean |log(predicted/measured)|. "
+             f"Cores: {cores} (os.sched_getaffinity). Every rank of a run on this machine (`ranks_per_host` = slaves + 1). " +
+             (f"Measured rows: `{os.path.relpath(args.csv, fc.ROOT)}` (slaves {','.join(map(str, args.slaves))}); nothing is fitted. "
+              if args.scheduler_tick else
+              f"Fitted: `poll_slice` only, on the {args.fit_cycle} rows of `{os.path.relpath(args.csv, fc.ROOT)}` "
+              f"(slaves {','.join(map(str, args.slaves))}); the other cycle is held out. Objective: mean |log(predicted/measured)|. ") +
              f"Predictions: median of {args.frames} simulated frames after {args.warmup_frames} warm-up frames.\n",
-             f"**poll_slice = {best * 1e3:.4g} ms** after {len(evaluations)} evaluations.\n",
+             (f"**Tick model, nothing fitted: scheduler_tick = {kernel_tick() * 1e3:.4g} ms** (measured), poll_slice 0.\n"
+              if args.scheduler_tick else f"**poll_slice = {best * 1e3:.4g} ms** after {len(evaluations)} evaluations.\n"),
              "| rows | cycle | cells | median abs error | worst |", "|---|---|---:|---:|---:|"]
     for label, cycle, e in (("fitted", args.fit_cycle, fitted), ("held out", [c for c in CYCLES if c != args.fit_cycle][0], held_out)):
+        if args.scheduler_tick:
+            label = "not fitted"
         worst = max((100 * (pred / float(r["measured_ms"]) - 1) for r, pred in e), key=abs)
         lines.append(f"| {label} | {cycle} | {len(e)} | {median_abs_pct(e):.1f}% | {worst:+.1f}% |")
     lines += ["", "| cycle | slaves | photons | predicted ms (simulated) | measured ms (wall, median) | spread ms | load (1-min) | error |",
@@ -115,6 +139,21 @@ def report(path, args, cores, best, evaluations, fitted, held_out, command):
     os.replace(path + ".partial", path)
 
 
+def write_tick_model(args, model, cores):
+    """The tick model: nothing to fit, so both cycles' rows are held out."""
+    fitted = model.errors(0.0, args.fit_cycle)
+    held_out = model.errors(0.0, [c for c in CYCLES if c != args.fit_cycle][0])
+    command = "tools/calibrate_oversubscription.py " + " ".join(sys.argv[1:])
+    report_path = os.path.splitext(args.out)[0] + "_fit.md"
+    report(report_path, args, cores, 0.0, [], fitted, held_out, command)
+    with open(args.out + ".partial", "w") as f:
+        json.dump(model.block(0.0), f, indent=2)
+        f.write("\n")
+    os.replace(args.out + ".partial", args.out)
+    print(f"calibrate_oversubscription: tick model, scheduler_tick {kernel_tick():.4e} s (measured); median |error| "
+          f"{median_abs_pct(fitted):.1f}% ({args.fit_cycle}), {median_abs_pct(held_out):.1f}% (other cycle); {args.out}")
+
+
 def main():
     from scipy.optimize import minimize_scalar  # Debian's python3-scipy
 
@@ -125,10 +164,15 @@ def main():
     ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case")
     ap.add_argument("--frames", type=int, default=10, help="simulated frames each prediction is the median of")
     ap.add_argument("--warmup-frames", type=int, default=4, help="simulated frames run first and not judged")
-    ap.add_argument("--out", default=os.path.join(fc.ROOT, "results", "fidelity", "oversubscription_localhost.json"))
+    ap.add_argument("--out")
+    ap.add_argument("--scheduler-tick", action="store_true",
+                    help="the tick model: measure the kernel's tick and cores, fit nothing (see above)")
     ap.add_argument("--device", default=fc.DEFAULT_DEVICE, help="device model of the physical rows (as fidelity_check.py)")
     args = ap.parse_args()
     args.slaves = [int(n) for n in args.slaves.split(",")]
+    if args.out is None:
+        name = "oversubscription_ticks_localhost.json" if args.scheduler_tick else "oversubscription_localhost.json"
+        args.out = os.path.join(fc.ROOT, "results", "fidelity", name)
     if any(n < 1 for n in args.slaves) or args.frames < 1 or args.warmup_frames < 0:
         sys.exit("calibrate_oversubscription: --slaves must be >= 1, --frames >= 1 and --warmup-frames >= 0")
     for f in (args.csv, args.network_platform, args.device):
@@ -139,6 +183,9 @@ def main():
     work = os.path.join(fc.ROOT, "results", "runs", "oversubscription_fit")
     os.makedirs(work, exist_ok=True)
     model = Model(args, rows, cores, work)
+    if args.scheduler_tick:
+        write_tick_model(args, model, cores)
+        return
     grid = [-5 + 0.5 * k for k in range(8)]  # 10 us .. 31.6 ms
     values = [model.objective(x) for x in grid]
     k = min(range(len(grid)), key=lambda i: values[i])

@@ -12,7 +12,8 @@ usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mb
 --network-platform: predict from this calibrate-network platform instead of a new ping-pong (the
 network of one machine does not change with the rank count; what does is CPU sharing).
 --oversubscription: add the oversubscription model fitted by tools/calibrate_oversubscription.py
-(every rank on this machine's cores, waits busy-poll); its rows say `model` oversubscription.
+(every rank on this machine's cores, waits busy-poll); its rows say `model` oversubscription, or
+scheduler_ticks for the tick model (calibrate_oversubscription.py --scheduler-tick: measured, no fit).
 Real runs hold /work/measure.lock (flock) so that no two measurements overlap.
 Testbed settings need root (tools/testbed.sh); the testbed is always torn down.
 --warmup-frames: each cell runs this many frames before the --frames it is judged on. A real cell's
@@ -238,6 +239,14 @@ def without_scheduler_waits(p):
                           "are the oversubscription model's (tools/fidelity_check.py)")
 
 
+def oversubscription_model_name(path):
+    """The CSV's `model` of an oversubscription block: `scheduler_ticks` for the tick model,
+    `oversubscription` for the poll slice."""
+    with open(path) as f:
+        o = json.load(f)
+    return "scheduler_ticks" if float(o.get("scheduler_tick", {}).get("value", 0)) > 0 else "oversubscription"
+
+
 def derived_platform(network_platform, slaves, oversubscription, path):
     """The calibrate-network platform sized for `slaves` slaves, with the oversubscription model of
     tools/calibrate_oversubscription.py when given: every rank of the run on this machine's cores."""
@@ -253,6 +262,8 @@ def derived_platform(network_platform, slaves, oversubscription, path):
             "ranks_per_host": {"value": slaves + 1, "unit": "ranks",
                                "origin": "placement: every rank of the run on this machine (tools/fidelity_check.py)"},
             "poll_slice": o["poll_slice"]}
+        if "scheduler_tick" in o:  # the tick model (platforms/README.md): measured, not fitted
+            p["oversubscription"]["scheduler_tick"] = o["scheduler_tick"]
     with open(path, "w") as f:
         json.dump(p, f, indent=1)
     return path
@@ -282,7 +293,7 @@ def check_setting(name, args, out_dir, work):
     extra = mpich_args() if testbed else LOCALHOST_ARGS
     # Files of a setting with more than one slave carry the slave count.
     tag = name if args.slaves == 1 else f"{name}_{args.slaves}slaves"
-    model = "oversubscription" if args.oversubscription else "network"
+    model = oversubscription_model_name(args.oversubscription) if args.oversubscription else "network"
     if args.network_platform:
         platform = derived_platform(args.network_platform, args.slaves, args.oversubscription,
                                     os.path.join(work, f"platform_{tag}_{model}.json"))

@@ -15,19 +15,20 @@ path = sys.argv[1]
 rows = list(csv.DictReader(open(path)))
 fig, ax = plt.subplots(figsize=(11, 6.5))
 markers = {"worst_case": "o", "physical": "s"}
+tick_markers = {"worst_case": "D", "physical": "^"}  # the tick model's rows, told apart from the poll slice's
 def key(r):  # rows written before the oversubscription model have no `model` column
     return r["setting"], r.get("model") or "network", r["cycle"], r["slaves"]
 
 
 series = sorted({key(r) for r in rows})
-# One colour per series (tab10 repeats after ten; there are up to 18 series here).
-colours = plt.get_cmap("tab20").colors
+# One colour per series (tab20 alone repeats after twenty; there are up to 26 series here).
+colours = plt.get_cmap("tab20").colors + plt.get_cmap("tab20b").colors
 for i, (setting, model, cycle, slaves) in enumerate(series):
     g = [r for r in rows if key(r) == (setting, model, cycle, slaves)]
     x = [float(r["measured_ms"]) for r in g]
     y = [float(r["predicted_ms"]) for r in g]
     err = [float(r["spread_ms"]) / 2 for r in g]
-    ax.errorbar(x, y, xerr=err, fmt=markers.get(cycle, "^"), ms=5, capsize=2, mfc="none" if model == "network" and int(slaves) > 1 else None,
+    ax.errorbar(x, y, xerr=err, fmt=(tick_markers if model == "scheduler_ticks" else markers).get(cycle, "v"), ms=5, capsize=2, mfc="none" if model == "network" and int(slaves) > 1 else None,
                 color=colours[i % len(colours)],
                 label=f"{setting}, {cycle}, {slaves} slave(s), {model} model")
 values = [float(r[k]) for r in rows for k in ("measured_ms", "predicted_ms")]
@@ -43,7 +44,7 @@ ax.set_xlim(lo, hi)
 ax.set_ylim(lo, hi)
 ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
 ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
-ax.set_title("gisim predictions (ping-pong calibration; oversubscription model) vs real runs", fontsize=9)
+ax.set_title("gisim predictions (ping-pong calibration; oversubscription models) vs real runs", fontsize=9)
 ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.01, 0.5))
 fig.tight_layout()
 out = os.path.splitext(path)[0] + ".png"
