@@ -80,11 +80,8 @@ std::string scenario_keys_table() {
 std::string generated_block(const std::string& name) {
   if (name == "platform costs") return parameter_table(cost_parameter_specs());
   if (name == "scenario keys") return scenario_keys_table();
-  if (name == "platform oversubscription") {
-    auto specs = oversubscription_parameter_specs("switched_cluster");
-    for (const auto& o : oversubscription_optional_specs("switched_cluster")) specs.push_back(o);
-    return parameter_table(specs);
-  }
+  if (name == "platform oversubscription")
+    return parameter_table(oversubscription_specs_of("switched_cluster", [](const char*) { return true; }));
   const std::string prefix = "platform ";
   if (name.rfind(prefix, 0) == 0) {
     const auto& specs = kind_parameter_specs(name.substr(prefix.size()));

@@ -1,6 +1,5 @@
 #include "host_sharing.hpp"
 
-#include <cmath>
 #include <cstring>
 #include <vector>
 

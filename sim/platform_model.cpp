@@ -169,15 +169,12 @@ const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::str
   return kind == "switched_cluster" || kind == "fat_tree_cluster" ? cluster : none;
 }
 
-namespace {
-// The block's parameters as this model holds them: the required ones, and the optional ones given.
 std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind, const std::function<bool(const char*)>& given) {
   std::vector<ParameterSpec> specs = oversubscription_parameter_specs(kind);
   for (const auto& o : oversubscription_optional_specs(kind))
     if (given(o.name)) specs.push_back(o);
   return specs;
 }
-}  // namespace
 
 int PlatformModel::cores_per_host() const {
   if (kind == "vm_host") return int(value("physical_cores"));

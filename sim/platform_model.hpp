@@ -25,6 +25,7 @@
 #include "run_plan.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -87,6 +88,9 @@ const std::vector<ParameterSpec>& kind_parameter_specs(const std::string& kind);
 const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::string& kind);
 // Those the block may leave out (scheduler_tick), for the kinds that take them.
 const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::string& kind);
+// The required ones and those optional ones for which `given` says yes.
+std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind,
+                                                    const std::function<bool(const char*)>& given);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);

@@ -139,19 +139,29 @@ def report(path, args, cores, best, evaluations, fitted, held_out, command):
     os.replace(path + ".partial", path)
 
 
-def write_tick_model(args, model, cores):
-    """The tick model: nothing to fit, so both cycles' rows are held out."""
-    fitted = model.errors(0.0, args.fit_cycle)
-    held_out = model.errors(0.0, [c for c in CYCLES if c != args.fit_cycle][0])
+def write_model(args, model, cores, rows, poll_slice):
+    """Writes OUT and its report for this poll slice (the fitted one; 0 under the tick model, which
+    fits nothing, so both of its cycles' rows are held out)."""
+    other = [c for c in CYCLES if c != args.fit_cycle][0]
+    fitted, held_out = model.errors(poll_slice, args.fit_cycle), model.errors(poll_slice, other)
     command = "tools/calibrate_oversubscription.py " + " ".join(sys.argv[1:])
     report_path = os.path.splitext(args.out)[0] + "_fit.md"
-    report(report_path, args, cores, 0.0, [], fitted, held_out, command)
+    report(report_path, args, cores, poll_slice, model.evaluations, fitted, held_out, command)
+    block = model.block(poll_slice)
+    if not args.scheduler_tick:
+        loads = sorted(float(r["load_1min"]) for r in rows if r["cycle"] == args.fit_cycle)
+        block["poll_slice"]["origin"] = (
+            f"fitted by {command} to {len(fitted)} {args.fit_cycle} cells of real MPICH runs on this machine "
+            f"(slaves {','.join(map(str, args.slaves))}, >= 3 repeats each, 1-minute load {loads[0]:.1f}-{loads[-1]:.1f}); "
+            f"report {os.path.relpath(report_path, fc.ROOT)}")
     with open(args.out + ".partial", "w") as f:
-        json.dump(model.block(0.0), f, indent=2)
+        json.dump(block, f, indent=2)
         f.write("\n")
     os.replace(args.out + ".partial", args.out)
-    print(f"calibrate_oversubscription: tick model, scheduler_tick {kernel_tick():.4e} s (measured); median |error| "
-          f"{median_abs_pct(fitted):.1f}% ({args.fit_cycle}), {median_abs_pct(held_out):.1f}% (other cycle); {args.out}")
+    what = (f"tick model, scheduler_tick {kernel_tick():.4e} s (measured)" if args.scheduler_tick
+            else f"poll_slice {poll_slice:.4e} s")
+    print(f"calibrate_oversubscription: {what}; median |error| {median_abs_pct(fitted):.1f}% ({args.fit_cycle}), "
+          f"{median_abs_pct(held_out):.1f}% ({other}); {args.out}")
 
 
 def main():
@@ -184,7 +194,7 @@ def main():
     os.makedirs(work, exist_ok=True)
     model = Model(args, rows, cores, work)
     if args.scheduler_tick:
-        write_tick_model(args, model, cores)
+        write_model(args, model, cores, rows, 0.0)
         return
     grid = [-5 + 0.5 * k for k in range(8)]  # 10 us .. 31.6 ms
     values = [model.objective(x) for x in grid]
@@ -192,24 +202,7 @@ def main():
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
     result = minimize_scalar(model.objective, bounds=(lo, hi), method="bounded", options={"xatol": 0.02, "maxiter": 12})
     best_log = result.x if result.fun < values[k] else grid[k]
-    best = 10 ** best_log
-    fitted = model.errors(best, args.fit_cycle)
-    held_out = model.errors(best, [c for c in CYCLES if c != args.fit_cycle][0])
-    command = "tools/calibrate_oversubscription.py " + " ".join(sys.argv[1:])
-    report_path = os.path.splitext(args.out)[0] + "_fit.md"
-    report(report_path, args, cores, best, model.evaluations, fitted, held_out, command)
-    block = model.block(best)
-    loads = sorted(float(r["load_1min"]) for r in rows if r["cycle"] == args.fit_cycle)
-    block["poll_slice"]["origin"] = (
-        f"fitted by {command} to {len(fitted)} {args.fit_cycle} cells of real MPICH runs on this machine "
-        f"(slaves {','.join(map(str, args.slaves))}, >= 3 repeats each, 1-minute load {loads[0]:.1f}-{loads[-1]:.1f}); "
-        f"report {os.path.relpath(report_path, fc.ROOT)}")
-    with open(args.out + ".partial", "w") as f:
-        json.dump(block, f, indent=2)
-        f.write("\n")
-    os.replace(args.out + ".partial", args.out)
-    print(f"calibrate_oversubscription: poll_slice {best:.4e} s; fitted median |error| {median_abs_pct(fitted):.1f}%, "
-          f"held-out median |error| {median_abs_pct(held_out):.1f}%; {args.out}")
+    write_model(args, model, cores, rows, 10 ** best_log)
 
 
 if __name__ == "__main__":

@@ -374,6 +374,12 @@ def main():
         sys.exit("fidelity_check: --frames must be >= 1 and --warmup-frames >= 0")
     if not os.path.isfile(args.device):
         sys.exit(f"fidelity_check: --device {args.device}: no such file")
+    if args.testbed_bucket is not None:
+        # testbed.sh's own check of the value (a dry run creates nothing), before anything runs.
+        dry = subprocess.run([TESTBED, "up", "1", "1gbit", "--bucket", str(args.testbed_bucket), "--dry-run"],
+                             capture_output=True, text=True)
+        if dry.returncode != 0:
+            sys.exit(f"fidelity_check: --testbed-bucket: {dry.stderr.strip()}")
     os.makedirs(args.out, exist_ok=True)
     work = os.path.join(ROOT, "results", "runs", "fidelity")
     os.makedirs(work, exist_ok=True)
@@ -393,7 +399,7 @@ def main():
             rows += check_setting(name, args, args.out, work)
         elif name.startswith("testbed_"):
             rate = name[len("testbed_"):]
-            bucket = ["--bucket", str(args.testbed_bucket)] if args.testbed_bucket else []
+            bucket = ["--bucket", str(args.testbed_bucket)] if args.testbed_bucket is not None else []
             run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME] + bucket)
             try:
                 rows += check_setting(name, args, args.out, work)

@@ -67,6 +67,8 @@ refused() {  # expected-message command...
 refused "--warmup-frames >= 0" "$system_python" "$root/tools/fidelity_check.py" --warmup-frames -1 --out "$dir/never"
 refused "--frames must be >= 1" "$system_python" "$root/tools/fidelity_check.py" --frames 0 --out "$dir/never"
 refused "--device $dir/missing.json: no such file" "$system_python" "$root/tools/fidelity_check.py" --device "$dir/missing.json" --out "$dir/never"
+refused "--testbed-bucket: testbed.sh: error: --bucket must be a whole number of bytes from 1600 to 16777216, got '100'" \
+  "$system_python" "$root/tools/fidelity_check.py" --settings testbed_1gbit --testbed-bucket 100 --out "$dir/never"
 refused "--warmup-frames >= 0" "$system_python" "$root/tools/calibrate_oversubscription.py" --warmup-frames -1 --out "$dir/never.json"
 refused "$dir/missing.json: no such file" "$system_python" "$root/tools/calibrate_oversubscription.py" --device "$dir/missing.json" --out "$dir/never.json"
 [ ! -e "$dir/never" ] && [ ! -e "$dir/never.json" ] || { echo "a refused run wrote its output"; exit 1; }
