@@ -243,11 +243,11 @@ constexpr double kFinalizeGraceS = 10.0;
 // Ends the program, its process group and every process it started: politely first (a stopped rank
 // is continued so that it can take the signal), then for good.
 void end_process_group(pid_t pid) {
-  const std::vector<pid_t> started = process_descendants(pid);
+  std::vector<StartedProcess> started = started_processes(process_descendants(pid));
   kill(-pid, SIGTERM);
-  for (pid_t p : started) {
-    kill(p, SIGTERM);
-    kill(p, SIGCONT);
+  for (const auto& p : started) {
+    signal_process(p, SIGTERM);
+    signal_process(p, SIGCONT);
   }
   bool ended = false;
   for (int i = 0; i < 50 && !ended; ++i) {
@@ -255,9 +255,15 @@ void end_process_group(pid_t pid) {
     ended = waitpid(pid, &status, WNOHANG) == pid;
     if (!ended) usleep(100000);
   }
+  // Until it is reaped, `pid` is still the program: a rank it launched since the first look is ended too.
+  if (!ended)
+    for (const auto& p : started_processes(process_descendants(pid))) started.push_back(p);
   kill(-pid, SIGKILL);
-  for (pid_t p : started) kill(p, SIGKILL);
+  for (const auto& p : started) signal_process(p, SIGKILL);
   if (!ended) waitpid(pid, nullptr, 0);
+  // SIGKILL only asks: on a loaded machine a process may wait a while to be scheduled and die.
+  // gisim goes on once none is left, so that nothing it started outlives it (bounded: 10 s).
+  for (int i = 0; i < 1000 && std::any_of(started.begin(), started.end(), process_running); ++i) usleep(10000);
 }
 
 }  // namespace

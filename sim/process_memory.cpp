@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <signal.h>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -12,14 +15,33 @@ namespace gisim {
 
 namespace {
 
-// The parent pid from /proc/PID/stat ("pid (comm) state ppid ..."; comm may hold spaces).
-pid_t parent_of(const std::string& stat_line) {
-  const auto close = stat_line.rfind(')');
-  if (close == std::string::npos) return -1;
+struct StatFields {
   char state = 0;
-  int ppid = -1;
-  if (std::sscanf(stat_line.c_str() + close + 1, " %c %d", &state, &ppid) != 2) return -1;
-  return pid_t(ppid);
+  pid_t parent = -1;
+  std::uint64_t start_ticks = 0;
+};
+
+// Fields of /proc/PID/stat ("pid (comm) state ppid ... starttime ..."; comm may hold spaces).
+StatFields stat_fields(const std::string& stat_line) {
+  StatFields fields;
+  const auto close = stat_line.rfind(')');
+  if (close == std::string::npos) return fields;
+  std::istringstream rest(stat_line.substr(close + 1));
+  long long ppid = -1;
+  rest >> fields.state >> ppid;
+  fields.parent = pid_t(ppid);
+  std::string skipped;
+  for (int field = 5; field < 22 && rest >> skipped; ++field) {
+  }
+  rest >> fields.start_ticks;  // field 22: clock ticks after boot at which the process started
+  return fields;
+}
+
+std::optional<StatFields> read_stat(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return std::nullopt;  // the process has ended and been reaped
+  return stat_fields(line);
 }
 
 std::uint64_t resident_bytes(pid_t pid) {
@@ -40,7 +62,7 @@ std::vector<pid_t> process_descendants(pid_t root) {
     std::ifstream stat(entry.path() / "stat");
     std::string line;
     if (!std::getline(stat, line)) continue;  // the process ended meanwhile
-    children[parent_of(line)].push_back(pid_t(std::stol(name)));
+    children[stat_fields(line).parent].push_back(pid_t(std::stol(name)));
   }
   std::vector<pid_t> out;
   std::vector<pid_t> todo{root};
@@ -52,6 +74,23 @@ std::vector<pid_t> process_descendants(pid_t root) {
     todo.insert(todo.end(), it->second.begin(), it->second.end());
   }
   return out;
+}
+
+std::vector<StartedProcess> started_processes(const std::vector<pid_t>& pids) {
+  std::vector<StartedProcess> out;
+  for (pid_t pid : pids)
+    if (const auto stat = read_stat(pid)) out.push_back({pid, stat->start_ticks});
+  return out;
+}
+
+bool process_running(const StartedProcess& process) {
+  const auto stat = read_stat(process.pid);
+  return stat && stat->start_ticks == process.start_ticks && stat->state != 'Z' && stat->state != 'X' &&
+         stat->state != 'x';
+}
+
+void signal_process(const StartedProcess& process, int signal) {
+  if (process_running(process)) kill(process.pid, signal);
 }
 
 std::uint64_t process_tree_resident_bytes(pid_t root) {

@@ -11,6 +11,23 @@ namespace gisim {
 // MPI launchers may put ranks in process groups of their own, out of reach of a signal to a group.
 std::vector<pid_t> process_descendants(pid_t root);
 
+// A process as gisim saw it start: the pid with its start time, since a pid is reused once the
+// process ends and gisim must never signal a process it did not start.
+struct StartedProcess {
+  pid_t pid = 0;
+  std::uint64_t start_ticks = 0;  // clock ticks after boot, /proc/PID/stat field 22
+};
+
+// The processes among `pids` that exist now, each with its start time.
+std::vector<StartedProcess> started_processes(const std::vector<pid_t>& pids);
+
+// Whether the process still runs: false once it has ended, even while it waits (a zombie) to be
+// reaped, and false where its pid now names another process.
+bool process_running(const StartedProcess& process);
+
+// Sends `signal` to the process if it still runs (not to a process that took over its pid).
+void signal_process(const StartedProcess& process, int signal);
+
 // Sum of the resident set sizes, in bytes, of `root` and all its descendants; 0 where /proc is absent.
 std::uint64_t process_tree_resident_bytes(pid_t root);
 

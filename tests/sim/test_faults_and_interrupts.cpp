@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 using namespace gisim;
 namespace fs = std::filesystem;
@@ -21,13 +22,17 @@ std::string worst_case_scenario(const std::string& photons, int frames) {
     "sweep": {"machines": {"from": 1, "to": 8}, "photons": )" + photons + R"(}, "output": "out"})";
 }
 
-// Processes whose current folder is `dir` or below it: none may outlive gisim.
+// Processes whose current folder is `dir` or below it, as "pid (name) state": none may outlive gisim.
 std::string processes_in(const std::string& dir) {
   std::string found;
   for (const auto& e : fs::directory_iterator("/proc")) {
     std::error_code ec;
     const std::string cwd = fs::read_symlink(e.path() / "cwd", ec).string();
-    if (!ec && cwd.rfind(dir, 0) == 0) found += e.path().filename().string() + " ";
+    if (ec || cwd.rfind(dir, 0) != 0) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string pid, name, state;
+    stat >> pid >> name >> state;
+    found += pid + " " + name + " " + state + "; ";
   }
   return found;
 }
@@ -59,7 +64,7 @@ TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out
   CHECK(std::count(frames.begin(), frames.end(), '\n') == rows * 50);
   CHECK_FALSE(fs::exists(dir + "/out"));
   CHECK_FALSE(fs::exists(dir + "/out.work"));
-  CHECK(processes_in(dir).empty());
+  CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
 TEST_CASE("a run whose program says nothing for the stall timeout fails clearly instead of waiting forever") {
@@ -78,7 +83,7 @@ TEST_CASE("a run whose program says nothing for the stall timeout fails clearly 
   CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out.work"));
   CHECK_FALSE(fs::exists(dir + "/out"));
-  CHECK(processes_in(dir).empty());
+  CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
 // Slow (5 s of wall clock, most of it waiting out the timeout): the hung-program case above checks
@@ -104,7 +109,7 @@ TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every ran
   CHECK(r.output.find("made no progress for 3 s of wall clock") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out"));
   CHECK_FALSE(fs::exists(dir + "/out.work"));
-  CHECK(processes_in(dir).empty());
+  CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
 // Slow (over 10 s: the grace the ranks get to leave MPI_Finalize).
@@ -127,7 +132,7 @@ TEST_CASE("MPICH ranks that hang in MPI_Finalize after writing every record are 
   CHECK(r.exit_code == 0);
   CHECK(r.output.find("a hang in MPI_Finalize") != std::string::npos);
   CHECK(test::read_file(dir + "/out/cells.csv") == test::read_file(dir + "/simulated/cells.csv"));
-  CHECK(processes_in(dir).empty());
+  CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
 TEST_CASE("a failed run removes out.work unless --keep-work, which says where it is") {
