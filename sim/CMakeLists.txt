@@ -88,7 +88,7 @@ add_library(gisim_frontend STATIC
   pingpong_run.cpp
   photon_map_file.cpp
   platform_model.cpp
-  process_memory.cpp
+  process_tree.cpp
   progress_display.cpp
   result_folder.cpp
   run_plan.cpp

@@ -2,7 +2,7 @@
 
 #include "install_paths.hpp"
 #include "json_reader.hpp"
-#include "process_memory.hpp"
+#include "process_tree.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -241,9 +241,9 @@ class OutputReader {
 constexpr double kFinalizeGraceS = 10.0;
 
 // Ends the program, its process group and every process it started: politely first (a stopped rank
-// is continued so that it can take the signal), then for good.
+// is continued so that it can take the signal), then for good. Returns once none of them runs.
 void end_process_group(pid_t pid) {
-  std::vector<StartedProcess> started = started_processes(process_descendants(pid));
+  const std::vector<StartedProcess> started = started_processes(process_descendants(pid));
   kill(-pid, SIGTERM);
   for (const auto& p : started) {
     signal_process(p, SIGTERM);
@@ -255,15 +255,11 @@ void end_process_group(pid_t pid) {
     ended = waitpid(pid, &status, WNOHANG) == pid;
     if (!ended) usleep(100000);
   }
-  // Until it is reaped, `pid` is still the program: a rank it launched since the first look is ended too.
-  if (!ended)
-    for (const auto& p : started_processes(process_descendants(pid))) started.push_back(p);
   kill(-pid, SIGKILL);
-  for (const auto& p : started) signal_process(p, SIGKILL);
+  // The program is gisim's only child, so everything below gisim is the program's: ranks launched
+  // since the first look, and (adopted) ranks whose launcher died, are ended too.
+  kill_every_descendant(10.0);
   if (!ended) waitpid(pid, nullptr, 0);
-  // SIGKILL only asks: on a loaded machine a process may wait a while to be scheduled and die.
-  // gisim goes on once none is left, so that nothing it started outlives it (bounded: 10 s).
-  for (int i = 0; i < 1000 && std::any_of(started.begin(), started.end(), process_running); ++i) usleep(10000);
 }
 
 }  // namespace
@@ -309,6 +305,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
 
   const auto start = std::chrono::steady_clock::now();
   const TerminationSignals signals;
+  const AdoptOrphans adopt_orphans;
   const ChildProcess child = start_child(cmd.str());
   OutputReader reader(plan, backend, progress, options, start);
   int caught = 0;

@@ -37,6 +37,23 @@ std::string processes_in(const std::string& dir) {
   return found;
 }
 
+// Runs the 8-cell scenario in a fresh `case_name` folder with `program` (a shell script) standing in
+// for the MPICH frame-cycle program, under a 1.5 s stall watchdog.
+struct StalledRun {
+  std::string dir;
+  test::CommandResult result;
+};
+StalledRun run_stalling_program(const std::string& case_name, const std::string& program) {
+  const std::string dir = test::scratch_directory(case_name);
+  test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
+  test::write_file(dir + "/hang.sh", "#!/bin/sh\n" + program);
+  fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
+  // 1.5 s, not less: with 0.5 s a case failed once in a fresh-clone fast suite (ctest -j2; which
+  // check, the log did not keep); mpiexec may still be starting the ranks that early.
+  return {dir, test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
+                                 test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 1.5")};
+}
+
 }  // namespace
 
 TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out.partial, marked partial") {
@@ -68,21 +85,25 @@ TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out
 }
 
 TEST_CASE("a run whose program says nothing for the stall timeout fails clearly instead of waiting forever") {
-  const std::string dir = test::scratch_directory("fault_stall");
-  test::write_file(dir + "/scenario.json", worst_case_scenario("[1000]", 1));
-  // A program that waits without a word stands in for any hung launch. 1.5 s, not less: with 0.5 s
-  // this case failed once in a fresh-clone fast suite (ctest -j2; which check, the log did not
-  // keep), not reproduced in 43 runs since; mpiexec may still be starting the ranks that early.
-  test::write_file(dir + "/hang.sh", "#!/bin/sh\nsleep 300\n");
-  fs::permissions(dir + "/hang.sh", fs::perms::owner_all);
-  const auto r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hang.sh timeout 120 " +
-                                   test::gisim_binary() + " run scenario.json --backend mpich --stall-timeout 1.5");
+  // A program that waits without a word stands in for any hung launch.
+  const auto [dir, r] = run_stalling_program("fault_stall", "sleep 300\n");
   INFO(r.output);
   CHECK(r.exit_code == 1);
   CHECK(r.output.find("made no progress for 1.5 s of wall clock") != std::string::npos);
   CHECK(r.output.find("stopped after 0 of 8 cells") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out.work"));
   CHECK_FALSE(fs::exists(dir + "/out"));
+  CHECK(processes_in(dir) == "");  // the expansion names any left
+}
+
+TEST_CASE("a stalled run ends a process the program starts as it is being stopped, in a session of its own") {
+  // Told to end, this program starts a process out of its group and its tree's first snapshot
+  // (setsid), as a launcher's cleanup might: gisim must end it too, not leave it to init.
+  const auto [dir, r] =
+      run_stalling_program("fault_late_process", "trap 'setsid sleep 300 &' TERM\nwhile :; do sleep 300 & wait $!; done\n");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("made no progress for 1.5 s of wall clock") != std::string::npos);
   CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 

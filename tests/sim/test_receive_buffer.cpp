@@ -1,7 +1,7 @@
 // ReceiveBuffer: a bound reserved as address space, memory held only where messages wrote.
 #include <catch2/catch.hpp>
 
-#include "process_memory.hpp"
+#include "process_tree.hpp"
 #include "receive_buffer.hpp"
 
 #include <unistd.h>

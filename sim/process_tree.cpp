@@ -1,13 +1,16 @@
-#include "process_memory.hpp"
+#include "process_tree.hpp"
 
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <signal.h>
 #include <sstream>
 #include <string>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -91,6 +94,35 @@ bool process_running(const StartedProcess& process) {
 
 void signal_process(const StartedProcess& process, int signal) {
   if (process_running(process)) kill(process.pid, signal);
+}
+
+AdoptOrphans::AdoptOrphans() {
+  prctl(PR_GET_CHILD_SUBREAPER, &was_subreaper_);
+  prctl(PR_SET_CHILD_SUBREAPER, 1);
+}
+
+AdoptOrphans::~AdoptOrphans() {
+  // An adopted process that ended is a zombie of ours: reap it (only children can be waited for).
+  for (const pid_t pid : process_descendants(getpid())) waitpid(pid, nullptr, WNOHANG);
+  prctl(PR_SET_CHILD_SUBREAPER, was_subreaper_);
+}
+
+void kill_every_descendant(double limit_s) {
+  const int tries = std::max(1, int(limit_s / 0.01));
+  for (int i = 0; i < tries; ++i) {
+    bool any_running = false;
+    for (const auto& process : started_processes(process_descendants(getpid()))) {
+      if (!process_running(process)) {
+        waitpid(process.pid, nullptr, WNOHANG);
+        continue;
+      }
+      any_running = true;
+      kill(process.pid, SIGKILL);
+    }
+    // SIGKILL only asks: on a loaded machine a process may wait a while to be scheduled and die.
+    if (!any_running) return;
+    usleep(10000);
+  }
 }
 
 std::uint64_t process_tree_resident_bytes(pid_t root) {

@@ -7,7 +7,8 @@
 
 namespace gisim {
 
-// Every process below `root` (children, theirs, ...), not `root` itself; empty where /proc is absent.
+// Every process below `root` (children, theirs, ...), not `root` itself, zombies included; empty
+// where /proc is absent.
 // MPI launchers may put ranks in process groups of their own, out of reach of a signal to a group.
 std::vector<pid_t> process_descendants(pid_t root);
 
@@ -27,6 +28,24 @@ bool process_running(const StartedProcess& process);
 
 // Sends `signal` to the process if it still runs (not to a process that took over its pid).
 void signal_process(const StartedProcess& process, int signal);
+
+// While it lives, this process adopts every orphan among its descendants (Linux's child subreaper),
+// so that a rank whose launcher has died is still found below it, and not lost to init.
+class AdoptOrphans {
+ public:
+  AdoptOrphans();
+  ~AdoptOrphans();  // reaps the adopted processes that have ended, then restores the old setting
+  AdoptOrphans(const AdoptOrphans&) = delete;
+  AdoptOrphans& operator=(const AdoptOrphans&) = delete;
+
+ private:
+  int was_subreaper_ = 0;
+};
+
+// Kills every process below this one and reaps those that were its children, until none runs or
+// `limit_s` of wall clock has passed; with AdoptOrphans alive, orphaned ranks are among them.
+// Only for a process whose every child is one it means to end (gisim's launch, single-threaded).
+void kill_every_descendant(double limit_s);
 
 // Sum of the resident set sizes, in bytes, of `root` and all its descendants; 0 where /proc is absent.
 std::uint64_t process_tree_resident_bytes(pid_t root);
