@@ -37,6 +37,10 @@ for name in physical_cornell_vm physical_cornell_spheres_vm physical_specular_ro
 done
 /usr/bin/python3 tools/plot_physical.py "$phys"
 /usr/bin/python3 tools/paper_consistency.py scenarios/paper "$dest/paper_vm_sweep" "$dest/paper_consistency.md"
+# The polling calibration's sweep is results/calibration/paper_vm_sweep_polling/ (results/fidelity/README.md).
+/usr/bin/python3 tools/paper_held_out_floor.py scenarios/paper "$dest/held_out_floor.md" \
+  "vm_alpha_calibrated.json, 4 parameters (the default job)=$dest/paper_vm_sweep" \
+  "vm_alpha_polling_calibrated.json, 5 parameters (with the poll slice)=results/calibration/paper_vm_sweep_polling"
 # Speed against accuracy on the analytic scenes (about 20 minutes of wall time on 2 busy cores) and the
 # renders of the shipped scenes.
 /usr/bin/python3 tools/speed_vs_accuracy.py "$gisim"
