@@ -194,7 +194,12 @@ class OutputReader {
   void report() {
     if (!options_.status) return;
     status_.wall_s = seconds_since_start();
-    status_.memory_bytes = process_tree_resident_bytes(getpid());
+    // Reading every process's /proc entries costs milliseconds of CPU: once a frame, it took a core
+    // from the MPICH ranks of real runs on a small machine and lengthened their frames. Once a second.
+    if (last_memory_sample_s_ < 0 || status_.wall_s - last_memory_sample_s_ >= kMemorySampleInterval_s) {
+      status_.memory_bytes = process_tree_resident_bytes(getpid());
+      last_memory_sample_s_ = status_.wall_s;
+    }
     options_.status(status_);
   }
 
@@ -232,6 +237,8 @@ class OutputReader {
   const ProgressCallback& progress_;
   const LaunchOptions& options_;
   std::chrono::steady_clock::time_point start_, last_progress_ = start_;
+  static constexpr double kMemorySampleInterval_s = 1.0;  // wall clock
+  double last_memory_sample_s_ = -1;
   LaunchStatus status_;
   std::string pending_;
 };
