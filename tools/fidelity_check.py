@@ -53,7 +53,8 @@ LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-
 RUN_TIMEOUT_S = 90
 RETRIES = 2
 COLUMNS = ["setting", "model", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
-           "error_pct", "repeats", "measured_utc", "warmup_frames", "warmup_ms"]
+           "error_pct", "repeats", "measured_utc", "warmup_frames", "warmup_ms", "master_compute_predicted_ms",
+           "master_compute_measured_ms", "slave_compute_predicted_ms", "slave_compute_measured_ms"]
 # Real runs take this lock so that no two engineers' measurements overlap on the shared machine.
 MEASURE_LOCK = "/work/measure.lock"
 
@@ -196,9 +197,9 @@ def complete_records(result_dir):
     return None
 
 
-def frame_ms(result_dir):
-    """Every frame's time, ms, per photon count: {photons: {frame: ms}}, from the run's complete
-    frame records (read once per run)."""
+def frame_values(result_dir, value):
+    """value(record) of every frame, per photon count: {photons: {frame: value}}, from the run's
+    complete frame records (read once per call); frames whose record lacks it (None) are left out."""
     path = complete_records(result_dir)
     if path is None:
         raise FileNotFoundError(f"fidelity_check: {result_dir}: no complete frame records")
@@ -207,8 +208,27 @@ def frame_ms(result_dir):
         for line in f:
             if line.strip():
                 r = json.loads(line)
-                frames.setdefault(int(r["photons"]), {})[int(r["frame"])] = 1e3 * float(r["frame_s"])
+                v = value(r)
+                if v is not None:
+                    frames.setdefault(int(r["photons"]), {})[int(r["frame"])] = v
     return frames
+
+
+def frame_ms(result_dir):
+    """Every frame's time, ms, per photon count: {photons: {frame: ms}}."""
+    return frame_values(result_dir, lambda r: 1e3 * float(r["frame_s"]))
+
+
+def master_compute_ms(record):
+    """The master's compute in a frame, ms (physical cycle records; None where not recorded)."""
+    times = record.get("rank_times")
+    return 1e3 * float(times[0]["compute_s"]) if times else None
+
+
+def slave_compute_ms(record):
+    """The busiest slave's compute in a frame, ms (None where not recorded)."""
+    times = record.get("rank_times")
+    return 1e3 * max(float(t["compute_s"]) for t in times[1:]) if times and len(times) > 1 else None
 
 
 def median_frame_ms(frames, first=0, last=None):
@@ -279,6 +299,21 @@ def predict_ms(platform, cycle, slaves, photons, frames, work, tag, device=DEFAU
     return median_frame_ms(sim_dir, first=warmup_frames), scen
 
 
+def predicted_compute_ms(platform, cycle, slaves, warmup_frames, work, tag):
+    """Per photon count, the median master and busiest-slave compute (ms, simulated clock) of the
+    prediction predict_ms made for the same arguments: {photons: (master, slave)}, {} without them."""
+    return compute_medians([os.path.join(work, f"{tag}_{cycle}_predicted")], warmup_frames)
+
+
+def compute_medians(result_dirs, first):
+    """{photons: (master ms, slave ms)}: per run the median over frames from `first` on, then the
+    median over the runs; {} where the records carry no per-rank times (the worst-case cycle)."""
+    per_run = [[median_frame_ms(frame_values(d, f), first) for f in (master_compute_ms, slave_compute_ms)]
+               for d in result_dirs]
+    photons = set.intersection(*(set(m) & set(s) for m, s in per_run)) if per_run else set()
+    return {p: tuple(statistics.median(run[k][p] for run in per_run) for k in (0, 1)) for p in photons}
+
+
 def repeat_time(real_dir):
     """When a real repeat ran: its load file is written just before it starts (runs kept from
     before load files were written: their frame records' time)."""
@@ -330,7 +365,11 @@ def check_setting(name, args, out_dir, work):
             if args.warmup_frames:
                 for p, ms in median_frame_ms(frames, last=args.warmup_frames).items():
                     warmup[p].append(ms)
-        first = min(repeat_time(os.path.join(work, f"{tag}_{cycle}_real{k}")) for k in range(args.repeats))
+        real_dirs = [os.path.join(work, f"{tag}_{cycle}_real{k}") for k in range(args.repeats)]
+        # Compute alone, predicted and measured: what of the error is the device model's.
+        compute_pred = predicted_compute_ms(platform, cycle, args.slaves, args.warmup_frames, work, f"{tag}_{model}")
+        compute_real = compute_medians(real_dirs, args.warmup_frames)
+        first = min(repeat_time(d) for d in real_dirs)
         when = datetime.datetime.fromtimestamp(first, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
         for p in args.photons:
             m = statistics.median(measured[p])
@@ -341,6 +380,9 @@ def check_setting(name, args, out_dir, work):
                          "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats,
                          "measured_utc": when, "warmup_frames": args.warmup_frames,
                          "warmup_ms": f"{statistics.median(warmup[p]):.4f}" if warmup[p] else ""})
+            for k, who in enumerate(("master", "slave")):
+                rows[-1][f"{who}_compute_predicted_ms"] = f"{compute_pred[p][k]:.4f}" if p in compute_pred else ""
+                rows[-1][f"{who}_compute_measured_ms"] = f"{compute_real[p][k]:.4f}" if p in compute_real else ""
     return rows
 
 

@@ -50,6 +50,24 @@ assert fc.median_frame_ms(run_dir) == {1000: 13.0}
 assert fc.median_frame_ms(run_dir, first=4) == {1000: 12.0}
 assert fc.median_frame_ms(run_dir, last=4) == {1000: 25.0}
 print("device model and warm-up split as expected")
+
+# Compute alone, per rank: the master's, and the busiest slave's, medians over the judged frames of
+# each run, then over runs; records without per-rank times (the worst-case cycle) give none.
+runs = []
+for k, scale in enumerate([1.0, 2.0, 3.0]):
+    d = os.path.join(work, f"compute_run{k}")
+    os.makedirs(d)
+    runs.append(d)
+    with open(os.path.join(d, "frames.jsonl"), "w") as f:
+        for frame in range(6):
+            slow = 10.0 if frame < 2 else 1.0  # two warm-up frames
+            times = [{"compute_s": scale * slow * 1e-3}, {"compute_s": scale * slow * 2e-3},
+                     {"compute_s": scale * slow * 5e-3}]
+            f.write(json.dumps({"photons": 5000, "frame": frame, "frame_s": 0.01, "rank_times": times}) + "\n")
+got = fc.compute_medians(runs, 2)
+assert set(got) == {5000} and abs(got[5000][0] - 2.0) < 1e-9 and abs(got[5000][1] - 10.0) < 1e-9, got
+assert fc.compute_medians([run_dir], 4) == {}, "records without rank_times have no compute"
+print("compute medians as expected")
 PY
 for name in plain shared; do
   "$gisim" validate "$dir/scenario_$name.json" > "$dir/$name.log" 2>&1 || { cat "$dir/$name.log"; exit 1; }
