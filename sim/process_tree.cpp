@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <utility>
 #include <signal.h>
 #include <sstream>
 #include <string>
@@ -47,6 +48,33 @@ std::optional<StatFields> read_stat(pid_t pid) {
   return stat_fields(line);
 }
 
+// Ended: a zombie waiting to be reaped, or dead.
+bool has_ended(const StatFields& stat) { return stat.state == 'Z' || stat.state == 'X' || stat.state == 'x'; }
+
+// Every process below `root` with its /proc/PID/stat fields, from one pass over /proc.
+std::vector<std::pair<pid_t, StatFields>> descendant_stats(pid_t root) {
+  std::map<pid_t, std::vector<std::pair<pid_t, StatFields>>> children;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = pid_t(std::stol(name));
+    if (const auto stat = read_stat(pid)) children[stat->parent].push_back({pid, *stat});
+  }
+  std::vector<std::pair<pid_t, StatFields>> out;
+  std::vector<pid_t> todo{root};
+  while (!todo.empty()) {
+    const auto it = children.find(todo.back());
+    todo.pop_back();
+    if (it == children.end()) continue;
+    for (const auto& child : it->second) {
+      out.push_back(child);
+      todo.push_back(child.first);
+    }
+  }
+  return out;
+}
+
 std::uint64_t resident_bytes(pid_t pid) {
   std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
   std::uint64_t size = 0, resident = 0;
@@ -57,25 +85,8 @@ std::uint64_t resident_bytes(pid_t pid) {
 }  // namespace
 
 std::vector<pid_t> process_descendants(pid_t root) {
-  std::map<pid_t, std::vector<pid_t>> children;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string line;
-    if (!std::getline(stat, line)) continue;  // the process ended meanwhile
-    children[stat_fields(line).parent].push_back(pid_t(std::stol(name)));
-  }
   std::vector<pid_t> out;
-  std::vector<pid_t> todo{root};
-  while (!todo.empty()) {
-    const auto it = children.find(todo.back());
-    todo.pop_back();
-    if (it == children.end()) continue;
-    out.insert(out.end(), it->second.begin(), it->second.end());
-    todo.insert(todo.end(), it->second.begin(), it->second.end());
-  }
+  for (const auto& [pid, stat] : descendant_stats(root)) out.push_back(pid);
   return out;
 }
 
@@ -88,8 +99,7 @@ std::vector<StartedProcess> started_processes(const std::vector<pid_t>& pids) {
 
 bool process_running(const StartedProcess& process) {
   const auto stat = read_stat(process.pid);
-  return stat && stat->start_ticks == process.start_ticks && stat->state != 'Z' && stat->state != 'X' &&
-         stat->state != 'x';
+  return stat && stat->start_ticks == process.start_ticks && !has_ended(*stat);
 }
 
 void signal_process(const StartedProcess& process, int signal) {
@@ -111,13 +121,13 @@ void kill_every_descendant(double limit_s) {
   const int tries = std::max(1, int(limit_s / 0.01));
   for (int i = 0; i < tries; ++i) {
     bool any_running = false;
-    for (const auto& process : started_processes(process_descendants(getpid()))) {
-      if (!process_running(process)) {
-        waitpid(process.pid, nullptr, WNOHANG);
-        continue;
+    for (const auto& [pid, stat] : descendant_stats(getpid())) {
+      if (has_ended(stat)) {
+        waitpid(pid, nullptr, WNOHANG);  // reaps it where it is our child (adopted or not)
+      } else {
+        any_running = true;
+        kill(pid, SIGKILL);
       }
-      any_running = true;
-      kill(process.pid, SIGKILL);
     }
     // SIGKILL only asks: on a loaded machine a process may wait a while to be scheduled and die.
     if (!any_running) return;
