@@ -197,26 +197,28 @@ def complete_records(result_dir):
     return None
 
 
-def frame_values(result_dir, value):
-    """value(record) of every frame, per photon count: {photons: {frame: value}}, from the run's
-    complete frame records (read once per call); frames whose record lacks it (None) are left out."""
+def frame_values(result_dir, *values):
+    """For each function in `values`, value(record) of every frame per photon count, {photons:
+    {frame: value}}, from one read of the run's complete frame records; a frame whose record lacks
+    it (None) is left out."""
     path = complete_records(result_dir)
     if path is None:
         raise FileNotFoundError(f"fidelity_check: {result_dir}: no complete frame records")
-    frames = {}
+    out = [{} for _ in values]
     with open(path) as f:
         for line in f:
             if line.strip():
                 r = json.loads(line)
-                v = value(r)
-                if v is not None:
-                    frames.setdefault(int(r["photons"]), {})[int(r["frame"])] = v
-    return frames
+                for frames, value in zip(out, values):
+                    v = value(r)
+                    if v is not None:
+                        frames.setdefault(int(r["photons"]), {})[int(r["frame"])] = v
+    return out
 
 
 def frame_ms(result_dir):
     """Every frame's time, ms, per photon count: {photons: {frame: ms}}."""
-    return frame_values(result_dir, lambda r: 1e3 * float(r["frame_s"]))
+    return frame_values(result_dir, lambda r: 1e3 * float(r["frame_s"]))[0]
 
 
 def master_compute_ms(record):
@@ -294,21 +296,20 @@ def predict_ms(platform, cycle, slaves, photons, frames, work, tag, device=DEFAU
     after the warm-up (the scenario runs warmup_frames + frames, as the real runs do)."""
     cycle_platform = worst_case_platform(platform, work) if cycle == "worst_case" else platform
     scen = scenario(work, f"{tag}_{cycle}", cycle, cycle_platform, slaves, photons, warmup_frames + frames, device)
-    sim_dir = os.path.join(work, f"{tag}_{cycle}_predicted")
+    sim_dir = prediction_dir(work, tag, cycle)
     run([GISIM, "run", scen, "--output", sim_dir])
     return median_frame_ms(sim_dir, first=warmup_frames), scen
 
 
-def predicted_compute_ms(platform, cycle, slaves, warmup_frames, work, tag):
-    """Per photon count, the median master and busiest-slave compute (ms, simulated clock) of the
-    prediction predict_ms made for the same arguments: {photons: (master, slave)}, {} without them."""
-    return compute_medians([os.path.join(work, f"{tag}_{cycle}_predicted")], warmup_frames)
+def prediction_dir(work, tag, cycle):
+    """Where predict_ms keeps the simulated run of `cycle` under `tag`."""
+    return os.path.join(work, f"{tag}_{cycle}_predicted")
 
 
 def compute_medians(result_dirs, first):
     """{photons: (master ms, slave ms)}: per run the median over frames from `first` on, then the
     median over the runs; {} where the records carry no per-rank times (the worst-case cycle)."""
-    per_run = [[median_frame_ms(frame_values(d, f), first) for f in (master_compute_ms, slave_compute_ms)]
+    per_run = [[median_frame_ms(frames, first) for frames in frame_values(d, master_compute_ms, slave_compute_ms)]
                for d in result_dirs]
     photons = set.intersection(*(set(m) & set(s) for m, s in per_run)) if per_run else set()
     return {p: tuple(statistics.median(run[k][p] for run in per_run) for k in (0, 1)) for p in photons}
@@ -367,7 +368,7 @@ def check_setting(name, args, out_dir, work):
                     warmup[p].append(ms)
         real_dirs = [os.path.join(work, f"{tag}_{cycle}_real{k}") for k in range(args.repeats)]
         # Compute alone, predicted and measured: what of the error is the device model's.
-        compute_pred = predicted_compute_ms(platform, cycle, args.slaves, args.warmup_frames, work, f"{tag}_{model}")
+        compute_pred = compute_medians([prediction_dir(work, f"{tag}_{model}", cycle)], args.warmup_frames)
         compute_real = compute_medians(real_dirs, args.warmup_frames)
         first = min(repeat_time(d) for d in real_dirs)
         when = datetime.datetime.fromtimestamp(first, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
