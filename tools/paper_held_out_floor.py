@@ -11,8 +11,9 @@ freedom, each fitted to each table on its own with the same even rows:
 
   neighbours  a held-out cell is the mean of the measured cells above and below it (the first
               row, which has one neighbour, is extrapolated from the two even rows after it);
-  affine      a + b x photons per machine count: 16 parameters a table;
-  quadratic   a + b x photons + c x photons^2 per machine count: 24 parameters a table.
+  affine      a + b x photons per machine count: 2 parameters a machine count (16 for the
+              paper's 8 columns);
+  quadratic   a + b x photons + c x photons^2 per machine count: 3 a machine count (24).
 
 Frame times are compared in ms (Table 5 through 1000 / FPS); errors are those gisim reports:
 predicted ms / measured ms - 1 for Table 6, predicted FPS / measured FPS - 1 for Table 5. The
@@ -58,6 +59,13 @@ def load_table(path, positive=True):
     return photons, machines, values
 
 
+def load_errors(path, photons, machines):
+    p, m, errors = load_table(path, positive=False)
+    if (p, m) != (photons, machines):
+        raise TableError(f"{path}: rows or columns differ from the paper's tables")
+    return errors
+
+
 def held_out_rows(photons):
     """gisim's split (sim/paper_table.cpp row_in_set): odd thousands are held out."""
     return np.array([(p // 1000) % 2 == 1 for p in photons])
@@ -101,9 +109,10 @@ def polynomial(degree):
     return fit
 
 
+# name, parameters per machine count, fit
 REFERENCES = [("neighbours (measured fitted rows)", 0, neighbours),
-              ("affine per machine count", 16, polynomial(1)),
-              ("quadratic per machine count", 24, polynomial(2))]
+              ("affine per machine count", 2, polynomial(1)),
+              ("quadratic per machine count", 3, polynomial(2))]
 
 
 def errors_of(pred_ms, table, is_fps):
@@ -116,13 +125,14 @@ def stats(errors, held, columns):
 
 
 def fewest_outside(x, lo, hi):
-    """Fewest cells whose interval [lo, hi] a line a + b x must miss (exact for distinct x).
+    """The cells (indices) whose interval [lo, hi] a line a + b x must miss, as few as possible
+    (exact for distinct x).
 
     The best line can be moved until it touches two interval ends of different cells, so trying
     every line through two such ends finds it."""
     n = len(x)
     if n <= 2:
-        return 0, []
+        return []
     ends = [(x[i], v, i) for i in range(n) for v in (lo[i], hi[i])]
     best = None
     for (x0, y0, i), (x1, y1, j) in itertools.combinations(ends, 2):
@@ -133,7 +143,7 @@ def fewest_outside(x, lo, hi):
         missed = [k for k in range(n) if not (lo[k] * (1 - 1e-12) <= line[k] <= hi[k] * (1 + 1e-12))]
         if best is None or len(missed) < len(best):
             best = missed
-    return len(best), best
+    return best
 
 
 def most_cells_over(n, share=0.9):
@@ -181,9 +191,9 @@ def main(argv):
     rows = []
     for label, e6, e5 in run_errors:
         rows.append((f"gisim: {label}", "see its report", [e6, e5]))
-    for label, params, fit in REFERENCES:
+    for label, params_per_column, fit in REFERENCES:
         per_table = [errors_of(fit(x, as_ms, held), table, is_fps) for _, table, as_ms, is_fps in tables]
-        rows.append((label, str(params) if params else "none", per_table))
+        rows.append((label, str(params_per_column * len(machines)) if params_per_column else "none", per_table))
 
     with open(out, "w") as f:
         f.write("# How well the paper's held-out rows can be predicted from its fitted rows\n\n")
@@ -221,7 +231,7 @@ def main(argv):
             hi = 1000.0 / ((1 - GOAL_P90) * table) if is_fps else (1 + GOAL_P90) * table
             missed = []
             for c in every:
-                _, which = fewest_outside(x[held], lo[held, c], hi[held, c])
+                which = fewest_outside(x[held], lo[held, c], hi[held, c])
                 missed += [f"{machines[c]} x {int(x[held][k])}" for k in which]
             cells = int(held.sum()) * len(machines)
             allowed = most_cells_over(cells)
@@ -237,13 +247,6 @@ def main(argv):
                                       f"no line per machine count meets the goal's p90, whatever it is fitted to; {found}."))
         f.write("\n")
     return 0
-
-
-def load_errors(path, photons, machines):
-    p, m, errors = load_table(path, positive=False)
-    if (p, m) != (photons, machines):
-        raise TableError(f"{path}: rows or columns differ from the paper's tables")
-    return errors
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-# Tables of 20 rows x 3 machine counts: ms = 4 + m + 0.005 x photons; Table 5 is 1000 / ms.
+# Tables of 20 rows x 3 machine counts (so 6 and 9 parameters for the line and the parabola): ms = 4 + m + 0.005 x photons; Table 5 is 1000 / ms.
 # `spike` doubles the ms of one held-out cell (5,000 photons, 2 machines) in both tables.
 make_tables() {  # folder spike(0|1)
   mkdir -p "$1"
@@ -32,7 +32,7 @@ PY
 
 make_tables "$dir/affine" 0
 $tool "$dir/affine" "$dir/affine.md"
-for ref in "neighbours (measured fitted rows) | none" "affine per machine count | 16" "quadratic per machine count | 24"; do
+for ref in "neighbours (measured fitted rows) | none" "affine per machine count | 6" "quadratic per machine count | 9"; do
   grep -qF "| $ref | 0.0% | 0.0% | 0.0% | 0.0% | yes |" "$dir/affine.md" || fail "$ref is not exact on affine tables"
 done
 [ "$(grep -c '| 0: none |' "$dir/affine.md")" = 2 ] || fail "affine tables need no cell outside the band"
@@ -64,6 +64,9 @@ cut -d, -f1-3 "$dir/affine/table5_fps.csv" > "$dir/t5" && mkdir "$dir/narrow" &&
   mv "$dir/t5" "$dir/narrow/table5_fps.csv"
 out=$($tool "$dir/narrow" "$dir/x.md" 2>&1); rc=$?
 [ $rc = 2 ] && grep -qF "$dir/narrow/table5_fps.csv: rows or columns differ" <<<"$out" || fail "tables that differ: rc $rc: $out"
+mkdir "$dir/words" && cp "$dir/affine/table5_fps.csv" "$dir/words/" && sed '3s/,[0-9.]*$/,fast/' "$dir/affine/table6_ms.csv" > "$dir/words/table6_ms.csv"
+out=$($tool "$dir/words" "$dir/x.md" 2>&1); rc=$?
+[ $rc = 2 ] && grep -qF "$dir/words/table6_ms.csv: not a table of numbers" <<<"$out" || fail "a word in a table: rc $rc: $out"
 out=$($tool "$dir/affine" "$dir/x.md" "no-equals-sign" 2>&1); rc=$?
 [ $rc = 2 ] && grep -qF "expected LABEL=RUN_DIR" <<<"$out" || fail "a run without a label: rc $rc: $out"
 [ ! -e "$dir/x.md" ] || fail "a refused call wrote its report"
