@@ -74,7 +74,8 @@ for name in plain shared; do
 done
 echo "gisim validates both"
 
-# Bad arguments are refused before anything runs or is written, naming the option. The system
+# Bad arguments are refused before anything runs or is written, naming the option (fidelity_check,
+# calibrate_oversubscription, ab_real_runs). The system
 # interpreter: Debian's scipy (python3-scipy), which calibrate_oversubscription needs, lives there.
 system_python=/usr/bin/python3; [ -x "$system_python" ] || system_python=python3
 refused() {  # expected-message command...
@@ -89,5 +90,11 @@ refused "--testbed-bucket: testbed.sh: error: --bucket must be a whole number of
   "$system_python" "$root/tools/fidelity_check.py" --settings testbed_1gbit --testbed-bucket 100 --out "$dir/never"
 refused "--warmup-frames >= 0" "$system_python" "$root/tools/calibrate_oversubscription.py" --warmup-frames -1 --out "$dir/never.json"
 refused "$dir/missing.json: no such file" "$system_python" "$root/tools/calibrate_oversubscription.py" --device "$dir/missing.json" --out "$dir/never.json"
+ab="$system_python $root/tools/ab_real_runs.py --a $gisim --b $gisim"
+refused "--repeats 0: allowed 1-50" $ab --repeats 0
+refused "--a $dir/missing: not an executable file" "$system_python" "$root/tools/ab_real_runs.py" --a "$dir/missing" --b "$gisim"
+refused "'fast': allowed cycles are physical, worst_case" $ab --cycles physical,fast
+refused "'0,1000': every value must be at least 1" $ab --photons 0,1000
+refused "--device $dir/missing.json: no such file" $ab --device "$dir/missing.json"
 [ ! -e "$dir/never" ] && [ ! -e "$dir/never.json" ] || { echo "a refused run wrote its output"; exit 1; }
 echo "bad arguments refused"
