@@ -84,6 +84,8 @@ add_library(gisim_frontend STATIC
   launcher.cpp
   memory_estimate.cpp
   network_calibration.cpp
+  output_guard.cpp
+  output_lock.cpp
   paper_table.cpp
   pingpong_run.cpp
   photon_map_file.cpp

@@ -1,6 +1,7 @@
 #include "result_folder.hpp"
 
 #include "json_reader.hpp"
+#include "output_guard.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -11,20 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Absolute, with "." and ".." and links resolved as far as the path exists.
-fs::path resolved(const std::string& path) { return fs::weakly_canonical(fs::absolute(path)); }
-
-// True when `inner` is `outer` or lies below it.
-bool is_within(const fs::path& inner, const fs::path& outer) {
-  auto i = inner.begin();
-  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
-    if (o->empty()) continue;  // a trailing separator
-    if (i == inner.end() || *i != *o) return false;
-  }
-  return true;
-}
-
-void refuse(const std::string& where, const std::string& folder, const std::string& why) {
+[[noreturn]] void refuse(const std::string& where, const std::string& folder, const std::string& why) {
   throw InputError(where + ": \"" + folder + "\" " + why +
                    "; allowed: a new folder, or one that an earlier gisim run wrote (it holds " + kResultFolderMarker +
                    "), outside the run's inputs and the current folder");
@@ -46,11 +34,8 @@ void check_result_folder_paths(const std::string& folder, const std::vector<std:
   const std::string name = lexical.filename().string();
   if (lexical == "/" || name == "." || name == ".." || lexical.filename().empty())
     refuse(where, folder, "names no folder of its own");
-  const fs::path target = resolved(folder);
-  if (is_within(resolved("."), target)) refuse(where, folder, "is the current folder or one above it");
-  for (const auto& input : inputs)
-    if (!input.empty() && is_within(resolved(input), target))
-      refuse(where, folder, "holds " + input + ", an input of this run");
+  if (holds_path(folder, ".")) refuse(where, folder, "is the current folder or one above it");
+  check_outputs_apart_from_inputs(folder_output(folder, where), named_inputs(inputs, "input"));
   for (const std::string& path : {folder, folder + ".partial", folder + ".work"}) {
     std::error_code ec;
     if (fs::exists(fs::symlink_status(path, ec)) && !is_gisim_folder(path))
@@ -60,11 +45,21 @@ void check_result_folder_paths(const std::string& folder, const std::vector<std:
   }
 }
 
+// `folder` resolved, relative to the current folder when it lies below it.
+std::string resolved_folder(const std::string& folder) {
+  const fs::path full = fs::weakly_canonical(fs::absolute(folder));
+  const fs::path relative = full.lexically_proximate(fs::current_path());
+  const bool below = !relative.empty() && *relative.begin() != "..";
+  return (below ? relative : full).string();
+}
+
 }  // namespace
 
-void check_result_folder(const std::string& folder, const std::vector<std::string>& inputs, const std::string& where) {
+std::string check_result_folder(const std::string& folder, const std::vector<std::string>& inputs,
+                                const std::string& where) {
   try {
     check_result_folder_paths(folder, inputs, where);
+    return resolved_folder(folder);
   } catch (const fs::filesystem_error& e) {  // a name too long, a component that is a file...
     refuse(where, folder.substr(0, 200), "cannot be used as a folder (" + e.code().message() + ")");
   }

@@ -11,10 +11,13 @@ namespace gisim {
 inline constexpr const char* kResultFolderMarker = ".gisim-result";
 
 // Throws InputError, naming `where` (e.g. "scenarios/x.json: output"), unless `folder` is a safe
-// place for results: not empty, not "/", ".", "..", not the current folder or one above it, not a
-// folder holding any of `inputs`, and — where it, its ".partial" or its ".work" sibling exists
-// already — a folder gisim made.
-void check_result_folder(const std::string& folder, const std::vector<std::string>& inputs, const std::string& where);
+// place for results: not empty, not "/", ".", "..", not the current folder or one above it, apart
+// from every one of `inputs` (output_guard.hpp), and — where it, its ".partial" or its ".work"
+// sibling exists already — a folder gisim made. Returns the folder to write: `folder` with "." and
+// ".." resolved (relative to the current folder where it lies below it), so "res/../res" creates no
+// stray "res" before the run and names the folder that is checked.
+[[nodiscard]] std::string check_result_folder(const std::string& folder, const std::vector<std::string>& inputs,
+                                              const std::string& where);
 
 // True when `folder` is a directory carrying the marker.
 bool is_gisim_folder(const std::string& folder);

@@ -11,6 +11,7 @@
 #include "scene_loader.hpp"
 #include "smpi_options.hpp"
 #include "slave_memory.hpp"
+#include "whole_scene_map.hpp"
 #include "worst_case_traffic.hpp"
 
 #include <algorithm>
@@ -69,7 +70,13 @@ std::vector<std::int64_t> integer_series(const JsonObjectReader& parent, const s
   }
   if (parent.has(key) && parent.raw(key).is_array() && std::int64_t(parent.raw(key).size()) > kMaxSeriesEntries)
     parent.fail(key, "the list has " + std::to_string(parent.raw(key).size()) + " entries" + limit);
-  return parent.integer_list(key, lo, hi);
+  const std::vector<std::int64_t> values = parent.integer_list(key, lo, hi);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (values[i] == values[j])  // a repeated value would run the same cells twice, in two table columns
+        parent.fail(key, std::to_string(values[i]) + " is listed twice (entries " + std::to_string(j + 1) + " and " +
+                             std::to_string(i + 1) + "); allowed: each value once");
+  return values;
 }
 
 // The compared paper table must exist, parse, and lie on the sweep's grid, or the run would fail
@@ -133,6 +140,17 @@ void check_share_memory(const Scene& scene, const Scenario& s, const JsonObjectR
                                                    "; allowed: a limit the largest share fits, more slaves or fewer photons");
     }
   }
+}
+
+// Refuses, with the figures, a reference map that cannot fit this machine's memory: it is traced
+// in the front end after the sweep, so without this the run would end in std::bad_alloc.
+void check_reference_map_memory(const Scenario& s, const Scene& scene, const JsonObjectReader& root) {
+  if (!s.accuracy || s.accuracy->reference != ReferenceKind::Map) return;
+  const std::string problem =
+      whole_scene_map_memory_problem(scene, std::uint64_t(s.accuracy->reference_photons), s.physical.seed,
+                                     s.cycle.bounce_limit, kReferenceMapBytesPerHit);
+  if (!problem.empty())
+    root.object("accuracy").object("reference").fail("photons", problem + "; allowed: fewer photons");
 }
 
 // Refuses, with the figures, a sweep whose buffers alone exceed the memory limit per rank or this
@@ -294,6 +312,7 @@ Scenario load_scenario(const std::string& path) {
   if (s.cycle.distribution == "replicated")
     s.physical.replication = read_replication_keys(cycle, replication, s.cycle.frames, s.machines);
   if (scene_read) check_partition(scene, s, root);
+  if (scene_read) check_reference_map_memory(s, scene, root);
   check_memory(s, scene, sweep);  // the lower bound first: it needs no partition
   check_message_sizes(s, sweep);
   if (scene_read) check_share_memory(scene, s, root);
@@ -317,7 +336,7 @@ Scenario load_scenario(const std::string& path) {
   s.output_directory = root.has("output") ? resolve_relative_to(path, read_string_key(root, "output"))
                                           : "results/runs/" + s.name;  // under the current folder
   s.input_files.insert(s.input_files.end(), {path, platform_file, s.compare_table5, s.compare_table6});
-  check_result_folder(s.output_directory, s.input_files, path + ": output");
+  s.output_directory = check_result_folder(s.output_directory, s.input_files, path + ": output");
   root.finish();
   return s;
 }

@@ -111,7 +111,9 @@ gisim_test(test_sim_smpi_options SOURCES sim/test_smpi_options.cpp LIBS gisim_si
 gisim_test(test_sim_scaling SOURCES sim/test_scaling_analysis.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_shard_merge SOURCES sim/test_shard_merge.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_run_progress SOURCES sim/test_run_progress.cpp LIBS gisim_sim_test_support)
-foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test_sim_shard_merge test_sim_run_progress)
+gisim_test(test_sim_output_safety SOURCES sim/test_output_safety.cpp LIBS gisim_sim_test_support)
+foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test_sim_shard_merge test_sim_run_progress
+          test_sim_output_safety)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
 gisim_test(test_sim_designs HAS_SLOW SOURCES sim/test_designs.cpp sim/test_replicated.cpp sim/test_moving_objects.cpp sim/design_run.cpp LIBS gisim_sim_test_support)

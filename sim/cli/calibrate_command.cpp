@@ -5,6 +5,7 @@
 
 #include "calibration.hpp"
 #include "install_paths.hpp"
+#include "output_guard.hpp"
 #include "platform_model.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
@@ -35,6 +36,12 @@ void default_inputs_to_data(CalibrationOptions& options) {
 
 int calibrate_command(CalibrateRequest q) {
   default_inputs_to_data(q.options);
+  std::vector<NamedPath> outputs = file_output(q.out, "--out");
+  for (auto& written : {file_output(q.report, "--report"), folder_output(q.out + ".work", "--out")})
+    outputs.insert(outputs.end(), written.begin(), written.end());
+  check_outputs_apart_from_inputs(outputs, {{q.options.platform_file, "--platform"},
+                                            {q.options.table6_file, "--table6"},
+                                            {q.options.table5_file, "--table5"}});
   q.options.scratch_directory = q.out + ".work";
   make_gisim_folder(q.options.scratch_directory);
   q.options.report_file = q.report;

@@ -4,6 +4,7 @@
 
 #include "json_reader.hpp"
 #include "network_calibration.hpp"
+#include "output_guard.hpp"
 #include "pingpong_run.hpp"
 #include "platform_model.hpp"
 #include "result_folder.hpp"
@@ -42,6 +43,13 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   const std::filesystem::path out_path(c.out);
   const std::string stem = (out_path.parent_path() / out_path.stem()).string();
   const std::string report = c.report.empty() ? stem + "_fit.md" : c.report;
+  const std::string kept_measurement =
+      !c.from_measurement.empty() ? "" : c.measurement.empty() ? stem + "_pingpong.json" : c.measurement;
+  std::vector<NamedPath> outputs = file_output(c.out, "--out");
+  for (auto& written : {file_output(report, "--report"), file_output(kept_measurement, "--measurement"),
+                        folder_output(c.out + ".work", "--out")})
+    outputs.insert(outputs.end(), written.begin(), written.end());
+  check_outputs_apart_from_inputs(outputs, {{c.from_measurement, "--from-measurement"}, {c.mpich.hostfile, "--hostfile"}});
   if (!c.mpich.hostfile.empty()) require_regular_file(c.mpich.hostfile, "--hostfile");
   PingPongSettings settings;
   settings.sizes = default_size_ladder(c.largest_bytes);

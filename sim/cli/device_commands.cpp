@@ -3,6 +3,7 @@
 
 #include "device_model.hpp"
 #include "kernels_info.hpp"
+#include "output_guard.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -25,6 +26,7 @@ void add_calibrate_device_command(CLI::App& app, Subcommands& out) {
                 "the figures' scene whose per-photon rates the model takes, e.g. the scene it will price "
                 "(bench_kernels --scene); default cornell_mirror_glass, else the file's first scene");
   out.push_back({c, [q](const std::string&) {
+                   check_outputs_apart_from_inputs(file_output(q->out, "--out"), {{q->figures_path, "FIGURES"}});
                    const auto model = kernels::calibrate_device(q->figures_path, q->out, q->source, q->photon_scene);
                    std::printf("%s: device model \"%s\" (%s) written from %s\n", q->out.c_str(), model.name.c_str(),
                                model.kind.c_str(), q->figures_path.c_str());

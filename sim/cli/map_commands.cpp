@@ -3,12 +3,17 @@
 
 #include "json_reader.hpp"
 #include "map_products.hpp"
+#include "memory_estimate.hpp"
+#include "output_guard.hpp"
 #include "photon_map_file.hpp"
 #include "scenario.hpp"
 #include "scene_loader.hpp"
+#include "slave_memory.hpp"
 #include "whole_scene_map.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -20,6 +25,7 @@ struct QueryRequest {
   std::string map_path, points_path, scene_path;
   std::uint32_t k = 50;
   double radius = 0;
+  bool radius_given = false;
   std::uint64_t photons = 0;
 };
 
@@ -32,6 +38,12 @@ struct RenderRequest {
 
 // A map file that cannot be read is the user's input, not a failed run.
 PhotonMapFile read_map_input(const std::string& path) {
+  require_regular_file(path, "MAP");
+  // The file's bytes and its hits are held at once: refuse, with the figure, what cannot fit.
+  const double need = double(std::filesystem::file_size(path)) * (1.0 + double(sizeof(Hit)) / double(kFloatHitBytes));
+  if (const double ram = physical_memory_bytes(); ram > 0 && need > ram)
+    throw InputError(path + ": reading this photon map takes at least " + mib_text(need) +
+                     ", more than this machine's memory of " + mib_text(ram));
   try {
     return read_photon_map_file(path);
   } catch (const std::runtime_error& e) {
@@ -41,14 +53,17 @@ PhotonMapFile read_map_input(const std::string& path) {
 
 int query_command(const QueryRequest& q) {
   DensityRule rule;
-  if (q.radius > 0) {
+  if (q.radius_given && !(std::isfinite(q.radius) && q.radius > 0 && q.radius <= 1e30))
+    throw InputError("--radius: " + std::to_string(q.radius) +
+                     "; allowed: a finite gather radius > 0 in scene units (or --k for the k nearest photons)");
+  if (q.radius_given) {
     rule.kind = DensityRuleKind::FixedRadius;
     rule.radius = float(q.radius);
   } else {
     rule.k = q.k;
   }
   if (const std::string problem = density_rule_problem(rule); !problem.empty())
-    throw InputError((q.radius > 0 ? "--radius: " : "--k: ") + problem);
+    throw InputError((q.radius_given ? "--radius: " : "--k: ") + problem);
   require_regular_file(q.map_path, "MAP");
   require_regular_file(q.points_path, "--points");
   const auto points = read_query_points(q.points_path);
@@ -72,6 +87,8 @@ int render_command(const RenderRequest& q) {
   const bool is_map = q.input.size() > 5 && q.input.substr(q.input.size() - 5) == ".hits";
   std::vector<Hit> hits;
   Scene scene;
+  const std::vector<NamedPath> png = file_output(q.png, "--out");
+  check_outputs_apart_from_inputs(png, {{q.input, "INPUT"}, {q.scene_path, "--scene"}});
   if (is_map) {
     if (q.scene_path.empty()) throw InputError(q.input + ": a photon map needs --scene SCENE.json to render from");
     require_regular_file(q.input, "INPUT");
@@ -79,14 +96,24 @@ int render_command(const RenderRequest& q) {
     hits = read_map_input(q.input).hits;
   } else {
     const Scenario s = load_scenario(q.input);
+    check_outputs_apart_from_inputs(png, named_inputs(s.input_files, "input of " + q.input));
     if (s.cycle.traffic != "physical")
       throw InputError(q.input + ": cycle.traffic is \"" + s.cycle.traffic + "\": no scene to render; use a physical scenario");
     scene = load_scene(s.physical.scene_file);
     const std::int64_t n = q.photons > 0 ? q.photons : s.photons.back();
+    if (const std::string problem = whole_scene_map_memory_problem(scene, std::uint64_t(n), s.physical.seed,
+                                                                   s.cycle.bounce_limit, kRenderMapBytesPerHit);
+        !problem.empty())
+      throw InputError((q.photons > 0 ? "--photons: " : q.input + ": sweep.photons: ") + problem +
+                       "; allowed: fewer photons (--photons N)");
     hits = trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, s.cycle.bounce_limit);
   }
   const PhotonMap map(std::move(hits));
-  render_map_png(scene, map, q.k, q.irradiance_view, q.png);
+  const std::string partial = q.png + ".partial";  // a failed render leaves no PNG that looks finished
+  render_map_png(scene, map, q.k, q.irradiance_view, partial);
+  std::error_code renamed;
+  std::filesystem::rename(partial, q.png, renamed);
+  if (renamed) throw std::runtime_error(q.png + ": cannot rename " + partial + " into place: " + renamed.message());
   std::printf("%s: %dx%d from the camera of %s, %zu hits, k = %u\n", q.png.c_str(), scene.camera.width,
               scene.camera.height, scene.source.c_str(), map.size(), q.k);
   return kExitDone;
@@ -100,7 +127,9 @@ void add_map_commands(CLI::App& app, Subcommands& out) {
   query->add_option("MAP", q->map_path, "photon map file written by a run (photon_maps/cellN.hits)")->required();
   query->add_option("--points", q->points_path, "CSV with the header x,y,z,nx,ny,nz, one point per line")->required();
   auto* qk = query->add_option("--k", q->k, "k nearest photons per estimate (>= 3)")->capture_default_str();
-  query->add_option("--radius", q->radius, "fixed gather radius (scene units) instead of k nearest")->excludes(qk);
+  query->add_option("--radius", q->radius, "fixed gather radius (scene units, > 0) instead of k nearest")
+      ->excludes(qk)
+      ->each([q](const std::string&) { q->radius_given = true; });
   query->add_option("--scene", q->scene_path, "scene JSON: clip each gather disc to its surface (boundary correction)");
   query->add_option("--photons", q->photons, "photons emitted (default: the map's header)");
   out.push_back({query, [q](const std::string&) { return query_command(*q); }});

@@ -2,12 +2,14 @@
 #include "commands.hpp"
 
 #include "json_reader.hpp"
+#include "output_lock.hpp"
 #include "result_folder.hpp"
 #include "scenario.hpp"
 #include "scenario_run.hpp"
 #include "sweep_shard.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -21,11 +23,18 @@ struct MergeRequest {
 
 int merge_command(const MergeRequest& q) {
   const Scenario scenario = load_scenario(q.scenario_path);
-  const std::string out_dir = q.output.empty() ? scenario.output_directory : q.output;
-  if (!q.output.empty()) check_result_folder(out_dir, scenario.input_files, "--output");
-  for (const auto& dir : q.shards)
+  std::vector<std::string> inputs = scenario.input_files;
+  inputs.insert(inputs.end(), q.shards.begin(), q.shards.end());
+  const std::string out_dir = check_result_folder(q.output.empty() ? scenario.output_directory : q.output, inputs,
+                                                  q.output.empty() ? q.scenario_path + ": output" : "--output");
+  for (const auto& dir : q.shards) {
     if (!is_gisim_folder(dir))
       throw InputError(dir + ": not a shard folder gisim wrote (no " + std::string(kResultFolderMarker) + ")");
+    if (std::filesystem::exists(dir + "/PARTIAL.md"))
+      throw InputError(dir + ": the partial result of an interrupted shard (see its PARTIAL.md), not a complete shard "
+                       "folder; run that shard again (gisim run SCENARIO --shard I/N) and merge its folder");
+  }
+  const OutputLock lock(out_dir);
   auto merged = merge_shard_folders(scenario, q.shards);
   const auto result =
       summarise_scenario(scenario, std::move(merged.frames), merged.launch_wall_s, std::move(merged.smpirun_cfg));

@@ -25,14 +25,14 @@ int platform_command(const PlatformRequest& q) {
   if (q.slaves > model.max_slaves())
     throw InputError("--slaves: " + q.platform_file + " holds at most " + std::to_string(model.max_slaves()) +
                      " slaves; allowed [1, " + std::to_string(model.max_slaves()) + "]");
-  check_result_folder(q.directory, {q.platform_file}, "--out");  // never over a user's own files
-  make_gisim_folder(q.directory);
-  const auto g = generate_simgrid_platform(model, q.slaves, q.directory);
-  std::ofstream out(q.directory + "/smpirun_cfg.txt");
+  const std::string directory = check_result_folder(q.directory, {q.platform_file}, "--out");
+  make_gisim_folder(directory);
+  const auto g = generate_simgrid_platform(model, q.slaves, directory);
+  std::ofstream out(directory + "/smpirun_cfg.txt");
   for (const auto& o : smpirun_options(g, model, smpi_cfg_options(q.smpi_cfg, "smpi")))
     out << "--cfg=" << o.key << ":" << o.value << "\n";
-  if (!out) throw InputError(q.directory + "/smpirun_cfg.txt: cannot write");
-  std::printf("%s\n%s\n%s/smpirun_cfg.txt\n", g.xml_path.c_str(), g.hostfile_path.c_str(), q.directory.c_str());
+  if (!out) throw InputError(directory + "/smpirun_cfg.txt: cannot write");
+  std::printf("%s\n%s\n%s/smpirun_cfg.txt\n", g.xml_path.c_str(), g.hostfile_path.c_str(), directory.c_str());
   return kExitDone;
 }
 

@@ -6,6 +6,7 @@
 #include "install_paths.hpp"
 #include "json_reader.hpp"
 #include "launcher.hpp"
+#include "output_lock.hpp"
 #include "progress_display.hpp"
 #include "result_folder.hpp"
 #include "run_status.hpp"
@@ -133,10 +134,17 @@ int run_command(const RunRequest& q) {
                                                         : 0.0;
   const bool sharded = !q.shard.empty();
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
-  const std::string out_dir = !q.output.empty() ? q.output
-                              : sharded         ? default_shard_directory(scenario, shard)
-                                                : scenario.output_directory;
-  if (!q.output.empty() || sharded) check_result_folder(out_dir, scenario.input_files, "--output");
+  std::vector<std::string> inputs = scenario.input_files;
+  inputs.insert(inputs.end(), {q.slave_device, q.mpich.hostfile});
+  const std::string out_dir =
+      check_result_folder(!q.output.empty() ? q.output
+                          : sharded         ? default_shard_directory(scenario, shard)
+                                            : scenario.output_directory,
+                          inputs, q.output.empty() ? q.scenario_path + ": output" : "--output");
+  const OutputLock lock(out_dir);  // before the scratch reset: a second run must not touch the first's
+  if (lock.stale_holder() != 0)
+    std::fprintf(stderr, "gisim: %s: taking over the lock a stopped run (pid %ld) left\n", lock.path().c_str(),
+                 lock.stale_holder());
   const std::string scratch = out_dir + ".work";
   make_gisim_folder(scratch);
   ProgressDisplay display("gisim run " + scenario.name);
