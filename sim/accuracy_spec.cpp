@@ -31,6 +31,7 @@ std::vector<QueryPoint> read_points(const JsonObjectReader& points, const Scene&
       const Vec3 d{float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)};
       out.push_back(QueryPoint{s.center + d * s.radius, -d});
     }
+    points.finish();  // the sphere form has no other key: a grid key beside it is a mistake too
     return out;
   }
   const Vec3 corner = vec(points.triple("corner", -kCoord, kCoord));
@@ -38,6 +39,7 @@ std::vector<QueryPoint> read_points(const JsonObjectReader& points, const Scene&
   const auto count = points.integer_list("count", 1, 1000);
   if (count.size() != 2) points.fail("count", "expected [nu, nv], two integers in [1, 1000]");
   const Vec3 n = unit_normal(points, "normal");
+  points.finish();
   for (std::int64_t i = 0; i < count[0]; ++i)
     for (std::int64_t j = 0; j < count[1]; ++j) {
       const float s = count[0] == 1 ? 0.5f : float(i) / float(count[0] - 1);
@@ -155,7 +157,8 @@ std::vector<QueryPoint> read_query_points(const std::string& path) {
   if (!in) throw InputError(path + ": cannot read the points file");
   std::string line;
   std::getline(in, line);
-  if (line.rfind("x,y,z,nx,ny,nz", 0) != 0)
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "x,y,z,nx,ny,nz")
     throw InputError(path + ": line 1: expected the header x,y,z,nx,ny,nz, got \"" + line + "\"");
   std::vector<QueryPoint> pts;
   for (int no = 2; std::getline(in, line); ++no) {
@@ -165,6 +168,7 @@ std::vector<QueryPoint> read_query_points(const std::string& path) {
     char comma;
     bool ok = true;
     for (int i = 0; i < 6 && ok; ++i) ok = bool(s >> v[i]) && (i == 5 || (s >> comma && comma == ','));
+    ok = ok && (s >> std::ws).eof();  // a seventh column, or anything after the sixth, is not a point
     for (double x : v) ok = ok && std::isfinite(x) && std::fabs(x) <= kCoord;
     const Vec3 n{float(v[3]), float(v[4]), float(v[5])};
     if (!ok || !(length(n) > 0.f))

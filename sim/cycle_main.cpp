@@ -8,6 +8,7 @@
 #include "frame_cycle.hpp"
 #include "frame_record.hpp"
 #include "run_plan.hpp"
+#include "write_failure.hpp"
 
 #include <mpi.h>
 
@@ -25,7 +26,8 @@ void write_records(const std::vector<gisim::FrameRecord>& records, const std::st
   {
     std::ofstream out(partial);
     for (const auto& r : records) out << gisim::to_json(r).dump() << "\n";
-    if (!out) throw std::runtime_error(partial + ": cannot write frame records");
+    out.flush();
+    if (!out) gisim::throw_write_failure(partial, "frame records");
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
@@ -35,7 +37,7 @@ void write_records(const std::vector<gisim::FrameRecord>& records, const std::st
 void append_completed_cell(const std::vector<gisim::FrameRecord>& cell_records, const std::string& frames_path) {
   std::ofstream done(gisim::completed_cells_path(frames_path), std::ios::app);
   for (const auto& r : cell_records) done << gisim::to_json(r).dump() << "\n";
-  if (!done.flush()) throw std::runtime_error(gisim::completed_cells_path(frames_path) + ": cannot append records");
+  if (!done.flush()) gisim::throw_write_failure(gisim::completed_cells_path(frames_path), "completed cells' records");
 }
 
 }  // namespace

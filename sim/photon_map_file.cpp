@@ -2,8 +2,10 @@
 
 #include "json_reader.hpp"
 #include "wire_format.hpp"
+#include "write_failure.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -38,9 +40,10 @@ void write_photon_map(const std::vector<Hit>& hits, const std::string& path, std
   {
     std::ofstream out(partial, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!out) throw std::runtime_error(path + ": cannot write photon map");
+    out.flush();
+    if (!out) throw_write_failure(path, "photon map");
   }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot write photon map");
+  if (std::rename(partial.c_str(), path.c_str()) != 0) throw_write_failure(path, "photon map");
 }
 
 PhotonMapFile read_photon_map_file(const std::string& path) {
@@ -59,11 +62,20 @@ PhotonMapFile read_photon_map_file(const std::string& path) {
   if (version != kVersion || record != kFloatHitBytes)
     throw std::runtime_error(path + ": photon map version " + std::to_string(version) + " with " + std::to_string(record) +
                              "-byte records; this gisim reads version 1, 44-byte records");
-  if (bytes.size() - kHeaderBytes != n * kFloatHitBytes)
+  const std::size_t record_bytes = bytes.size() - kHeaderBytes;
+  if (record_bytes % kFloatHitBytes != 0 || record_bytes / kFloatHitBytes != n)  // no product to overflow
     throw std::runtime_error(path + ": photon map header says " + std::to_string(n) + " hits but the file holds " +
                              std::to_string(bytes.size() - kHeaderBytes) + " record bytes (truncated?)");
   WorkCounters unused;
   unpack_hits(bytes.data() + kHeaderBytes, bytes.size() - kHeaderBytes, WireFormat::Float, f.hits, unused);
+  for (std::size_t i = 0; i < f.hits.size(); ++i) {
+    const Hit& h = f.hits[i];
+    for (const auto& [v, what] : {std::pair{h.position, "position"}, {h.incoming, "direction"}, {h.normal, "normal"},
+                                  {h.power, "power"}})
+      if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
+        throw std::runtime_error(path + ": hit " + std::to_string(i) + " (photon " + std::to_string(h.photon_id) +
+                                 ") has a non-finite " + what + "; a photon map gisim wrote holds finite numbers only");
+  }
   return f;
 }
 

@@ -192,11 +192,11 @@ std::vector<ScenarioKey> make_table() {
                "photons; image_space: the whole scene"),
       K("sweep.machines", T::Series)
           .range(1, kMaxSlaves)
-          .only("at most the platform's slaves; at most 1024 entries")
+          .only("at most the platform's slaves; at most 1024 entries, each once")
           .doc("slave counts"),
       K("sweep.photons", T::Series)
           .range(1, kMaxPhotons)
-          .only("at most 1024 entries, 4096 cells in all")
+          .only("at most 1024 entries, each once, 4096 cells in all")
           .doc("photons emitted per frame; validate refuses a sweep whose photon and hit buffers alone exceed "
                "`memory_limit_per_rank_MiB` or this machine's memory, with the figure"),
       K("compare.table5_fps", T::Path)

@@ -7,6 +7,7 @@
 #include "run_warnings.hpp"
 #include "scaling_analysis.hpp"
 #include "scaling_plot.hpp"
+#include "write_failure.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,8 @@ namespace {
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-  if (!out) throw InputError(path + ": cannot write result file");
+  out.flush();
+  if (!out) throw_write_failure(path, "result file");
 }
 
 nlohmann::ordered_json stats_json(const PaperTable& errors) {

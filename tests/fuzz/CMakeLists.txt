@@ -13,3 +13,18 @@ set_tests_properties(fuzz_loaders:ci PROPERTIES TIMEOUT 60)
 add_test(NAME fuzz_loaders:run COMMAND gisim_fuzz_loaders --mutants 120 --first 600 --run $<TARGET_FILE:gisim>
          --scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scratch_run)
 set_tests_properties(fuzz_loaders:run PROPERTIES TIMEOUT 600 LABELS slow)
+
+# Every command under mutation: inputs mutated, outputs aimed at inputs, maps past this machine's
+# memory, two runs into one folder. A short sample in the fast suite, a longer one labelled slow;
+# a campaign of 10,000 is run by hand (gisim_fuzz_commands --mutants 10000).
+add_executable(gisim_fuzz_commands fuzz_commands.cpp mutation.cpp)
+target_link_libraries(gisim_fuzz_commands PRIVATE gisim_frontend gisim_warnings)
+target_compile_definitions(gisim_fuzz_commands PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                        GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(gisim_fuzz_commands gisim gisim_cycle_smpi)
+add_test(NAME fuzz_commands:ci COMMAND gisim_fuzz_commands --gisim $<TARGET_FILE:gisim> --mutants 120
+         --scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_commands_ci)
+set_tests_properties(fuzz_commands:ci PROPERTIES TIMEOUT 300)
+add_test(NAME fuzz_commands:long COMMAND gisim_fuzz_commands --gisim $<TARGET_FILE:gisim> --mutants 1200 --first 120
+         --scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_commands_long)
+set_tests_properties(fuzz_commands:long PROPERTIES TIMEOUT 1200 LABELS slow)

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -294,4 +295,51 @@ TEST_CASE("accuracy: a reference object names photons or seeds, in range") {
     CHECK(v.exit_code == 2);
     CHECK_THAT(v.output, Catch::Contains(expected));
   }
+}
+
+TEST_CASE("query and render refuse a radius that is not a length, a points row of seven columns, a map with a "
+          "non-finite hit and a render too large for memory") {
+  const std::string dir = test::scratch_directory("acc_map_input");
+  const std::string scene = test::source_path("scenarios/scenes/analytic_point_plane.json");
+  const std::vector<Hit> hits = trace_whole_scene_map(load_scene(scene), 2000, 1, 0, 2);
+  REQUIRE(hits.size() > 100u);
+  write_photon_map(hits, dir + "/map.hits", 2000);
+  test::write_file(dir + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n");
+  const std::string g = test::gisim_binary();
+  const std::string query = g + " query " + dir + "/map.hits --points ";
+  REQUIRE(test::run_command(query + dir + "/points.csv --radius 0.5").exit_code == 0);
+  for (const char* radius : {"0", "-1", "nan", "inf"}) {
+    INFO("--radius " << radius);
+    const auto r = test::run_command(query + dir + "/points.csv --radius " + radius);
+    INFO(r.output);
+    CHECK((r.exit_code == 2 || r.exit_code == 64));
+    CHECK(r.output.find("--radius") != std::string::npos);
+    CHECK(r.output.find("fixed_k") == std::string::npos);  // never the k-NN estimate in its place
+  }
+  test::write_file(dir + "/seven.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0,7\n");
+  auto r = test::run_command(query + dir + "/seven.csv");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("seven.csv: line 2: expected six finite numbers") != std::string::npos);
+
+  std::vector<Hit> bad = hits;
+  bad[7].position.y = std::numeric_limits<float>::quiet_NaN();
+  write_photon_map(bad, dir + "/nan.hits", 2000);
+  r = test::run_command(g + " query " + dir + "/nan.hits --points " + dir + "/points.csv");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("nan.hits: hit") != std::string::npos);
+  CHECK(r.output.find("non-finite position") != std::string::npos);
+  r = test::run_command(g + " render " + dir + "/nan.hits --scene " + scene + " --out " + dir + "/nan.png");
+  CHECK(r.exit_code == 2);
+  CHECK_FALSE(std::filesystem::exists(dir + "/nan.png"));
+
+  // 2^31 photons: tens of GiB of hits, refused from a sample before any tracing.
+  test::write_file(dir + "/s.json", scenario_json("render_big", scene, 2, R"("outputs": {})"));
+  r = test::run_command("timeout 60 " + g + " render " + dir + "/s.json --photons 2147483648 --out " + dir + "/big.png");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--photons: 2147483648 photons make about") != std::string::npos);
+  CHECK(r.output.find("more than this machine's memory of") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/big.png"));
 }

@@ -4,6 +4,7 @@
 
 #include "sim_test_support.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -100,4 +101,80 @@ TEST_CASE("a malformed shard is refused by validate and run before anything runs
       CHECK(r.output.find("1 <= I <= N") != std::string::npos);
       CHECK_FALSE(std::filesystem::exists(dir + "/out.shard-4-of-3"));
     }
+}
+
+namespace {
+
+// Copies `from` to `to` without cell `cell`: dropped from shard.json's list and its frame records
+// from frames.jsonl, or (keep_listed) still listed but without its frame records.
+void copy_shard_without_cell(const std::string& from, const std::string& to, int cell, bool keep_listed) {
+  namespace fs = std::filesystem;
+  fs::copy(from, to, fs::copy_options::recursive);
+  if (!keep_listed) {
+    auto j = nlohmann::json::parse(test::read_file(to + "/shard.json"));
+    auto& cells = j.at("cells");
+    cells.erase(std::remove(cells.begin(), cells.end(), cell), cells.end());
+    test::write_file(to + "/shard.json", j.dump(2) + "\n");
+  }
+  std::istringstream in(test::read_file(to + "/frames.jsonl"));
+  std::string kept;
+  for (std::string line; std::getline(in, line);)
+    if (nlohmann::json::parse(line).at("cell").get<int>() != cell) kept += line + "\n";
+  test::write_file(to + "/frames.jsonl", kept);
+}
+
+}  // namespace
+
+TEST_CASE("merge refuses shards that miss a cell although every shard folder is there: first, middle or last") {
+  namespace fs = std::filesystem;
+  const std::string dir = test::scratch_directory("shard_missing_cell");
+  // 6 cells in 2 shards: shard 1 runs cells 0, 2, 4 and shard 2 cells 1, 3, 5.
+  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_missing", test::source_path("platforms/gigabit_cluster.json"),
+                                                              "[1, 2, 3]", "[1000, 2000]", 1, 3, "whole"));
+  const std::string g = test::gisim_binary();
+  for (int i = 1; i <= 2; ++i) {
+    const auto r = test::run_command(g + " run " + dir + "/s.json --shard " + std::to_string(i) + "/2");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+  }
+  struct Case {
+    int cell;
+    bool keep_listed;
+    const char* says;
+  };
+  for (const Case& c : {Case{0, false, "no shard folder ran cell 0"}, Case{3, false, "no shard folder ran cell 3"},
+                        Case{5, false, "no shard folder ran cell 5"}, Case{5, true, "cell 5 has 0 frame records"}}) {
+    INFO("cell " << c.cell << (c.keep_listed ? ", listed without its frames" : ", not listed"));
+    const std::string owner = c.cell % 2 == 0 ? "whole.shard-1-of-2" : "whole.shard-2-of-2";
+    const std::string other = c.cell % 2 == 0 ? "whole.shard-2-of-2" : "whole.shard-1-of-2";
+    const std::string cut = dir + "/cut_" + std::to_string(c.cell) + (c.keep_listed ? "_listed" : "");
+    copy_shard_without_cell(dir + "/" + owner, cut, c.cell, c.keep_listed);
+    const auto r = test::run_command(g + " merge " + dir + "/s.json " + cut + " " + dir + "/" + other + " --output " + cut +
+                                     "_merged");
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(c.says) != std::string::npos);
+    CHECK_FALSE(fs::exists(cut + "_merged"));
+  }
+  const auto whole = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-2 " + dir +
+                                       "/whole.shard-2-of-2 --output " + dir + "/merged");
+  INFO(whole.output);
+  CHECK(whole.exit_code == 0);
+}
+
+TEST_CASE("merge names an interrupted shard's .partial folder as a partial result, not a missing file") {
+  const std::string dir = test::scratch_directory("shard_partial");
+  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_partial", test::source_path("platforms/gigabit_cluster.json"),
+                                                              "[1, 2]", "[1000]", 1, 3, "whole"));
+  const std::string g = test::gisim_binary();
+  for (int i = 1; i <= 2; ++i) REQUIRE(test::run_command(g + " run " + dir + "/s.json --shard " + std::to_string(i) + "/2").exit_code == 0);
+  // What an interrupt leaves: the folder's records as <folder>.partial with PARTIAL.md, no shard.json.
+  std::filesystem::rename(dir + "/whole.shard-2-of-2", dir + "/whole.shard-2-of-2.partial");
+  std::filesystem::remove(dir + "/whole.shard-2-of-2.partial/shard.json");
+  test::write_file(dir + "/whole.shard-2-of-2.partial/PARTIAL.md", "interrupted\n");
+  const auto r = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-2 " + dir +
+                                   "/whole.shard-2-of-2.partial --output " + dir + "/merged");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("whole.shard-2-of-2.partial: the partial result of an interrupted shard") != std::string::npos);
 }

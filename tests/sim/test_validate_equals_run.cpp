@@ -266,3 +266,23 @@ TEST_CASE("a scenario name or output path too long for the file system is refuse
   check_refused(dir, {"output of 5000 characters", replace(base, "\"out\"", "\"" + std::string(5000, 'o') + "\""),
                       {"scenario.json: output", "cannot be used as a folder"}});
 }
+
+TEST_CASE("validate refuses a repeated sweep value, an unknown key among the accuracy points and a reference map too large") {
+  const std::string dir = test::scratch_directory("validate_campaign_findings");
+  const std::string base = physical_scenario();
+  check_refused(dir, {"machines listed twice", replace(base, "[1, 2]", "[1, 1, 2]"),
+                      {"sweep.machines: 1 is listed twice (entries 1 and 2); allowed: each value once"}});
+  check_refused(dir, {"photons listed twice", replace(base, "[1000, 2000]", "[1000, 2000, 1000]"),
+                      {"sweep.photons: 1000 is listed twice (entries 1 and 3)"}});
+  const std::string grid = R"("points": {"corner": [0.1, 0.01, 0.1], "edge_u": [0.3, 0, 0], "edge_v": [0, 0, 0.3], "count": [2, 2], "normal": [0, 1, 0]})";
+  const std::string with_map = replace(base, "\"output\"", "\"accuracy\": {\"reference\": {\"photons\": 1000}, " + grid + "}, \"output\"");
+  check_refused(dir, {"unknown key in the grid form", replace(with_map, "\"normal\": [0, 1, 0]", "\"normal\": [0, 1, 0], \"bogus_key\": 1"),
+                      {"scenario.json: accuracy.points", "bogus_key"}});
+  const std::string sphere = replace(replace(base, "scenarios/scenes/cornell_box.json", "scenarios/scenes/analytic_sphere_furnace.json"),
+                                     "\"output\"", "\"accuracy\": {\"reference\": \"sphere_furnace\", \"points\": {\"on_sphere\": 8, "
+                                                   "\"bogus_key\": 1}}, \"output\"");
+  check_refused(dir, {"unknown key in the sphere form", sphere, {"scenario.json: accuracy.points", "bogus_key"}});
+  // 2^31 photons, the key's documented maximum: a map of hundreds of GiB; refused from a sample.
+  check_refused(dir, {"reference map of 2^31 photons", replace(with_map, "\"photons\": 1000}", "\"photons\": 2147483648}"),
+                      {"accuracy.reference.photons: 2147483648 photons make about", "more than this machine's memory of"}});
+}
