@@ -16,6 +16,7 @@
 #include <iostream>
 #include <optional>
 #include <poll.h>
+#include <regex>
 #include <spawn.h>
 #include <sstream>
 #include <stdexcept>
@@ -78,6 +79,65 @@ std::string mpiexec_command(const MpichLaunch& mpich, int ranks) {
   if (!mpich.hostfile.empty()) cmd += " -f " + shell_quote(std::filesystem::absolute(mpich.hostfile));
   for (const auto& a : mpich.arguments) cmd += " " + shell_quote(a);
   return cmd + " -n " + std::to_string(ranks);
+}
+
+namespace {
+
+// A raw wait status in words: "killed by signal 9 (Killed)" or "exited with status 3".
+std::string wait_status_words(int status) {
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "ended (wait status " + std::to_string(status) + ")";
+}
+
+struct ProcessEnd {
+  std::string who;  // "rank 2 (slave)", or "process 1 on HOST" when the ranks span several hosts
+  int status = 0;   // raw wait status
+};
+
+}  // namespace
+
+std::string describe_program_end(int wait_status, const std::string& exit_codes, bool mpich) {
+  const std::regex group(R"(\[([^\]]+)\]\s+(-?[0-9]+(,-?[0-9]+)*))");
+  std::vector<std::pair<std::string, std::vector<int>>> hosts;
+  for (auto it = std::sregex_iterator(exit_codes.begin(), exit_codes.end(), group); it != std::sregex_iterator(); ++it) {
+    std::vector<int> statuses;
+    std::stringstream list((*it)[2].str());
+    for (std::string item; std::getline(list, item, ',');) statuses.push_back(std::stoi(item));
+    hosts.emplace_back((*it)[1].str(), std::move(statuses));
+  }
+  std::vector<ProcessEnd> bad;
+  for (const auto& [host, statuses] : hosts)
+    for (std::size_t i = 0; i < statuses.size(); ++i) {
+      if (statuses[i] == 0) continue;
+      // One host: its processes are the ranks in order. Several: hydra's placement decides which
+      // rank each is, so the host and local index are named instead.
+      const std::string who = hosts.size() == 1 ? "rank " + std::to_string(i) + (i == 0 ? " (master)" : " (slave)")
+                                                : "process " + std::to_string(i) + " on " + host;
+      bad.push_back({who, statuses[i]});
+    }
+  if (bad.empty()) {
+    const std::string launcher = mpich ? "mpiexec" : "smpirun";
+    if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) > 128)  // sh reports a killed command as 128 + N
+      return launcher + " killed by signal " + std::to_string(WEXITSTATUS(wait_status) - 128) + " (" +
+             strsignal(WEXITSTATUS(wait_status) - 128) + ")";
+    return launcher + " " + wait_status_words(wait_status);
+  }
+  // mpiexec ends the other ranks with SIGKILL: a rank that exited, or died of another signal, ended
+  // by itself and is the cause; only SIGKILLs leave the first one unknown.
+  std::vector<ProcessEnd> cause;
+  for (const auto& e : bad)
+    if (!(WIFSIGNALED(e.status) && WTERMSIG(e.status) == SIGKILL)) cause.push_back(e);
+  if (cause.empty()) cause = bad;
+  std::string out;
+  for (std::size_t i = 0; i < cause.size(); ++i) {
+    if (i > 0) out += i + 1 == cause.size() ? " and " : ", ";
+    out += cause[i].who + " " + wait_status_words(cause[i].status);
+  }
+  if (cause.size() > 1)
+    out += " (mpiexec kills every other rank with SIGKILL once one ends and does not say which ended first)";
+  return out;
 }
 
 std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
@@ -187,6 +247,8 @@ class OutputReader {
       pending_.erase(0, eol + 1);
     }
   }
+  // What mpiexec printed after "Exit codes:" (each rank's raw wait status, per host).
+  const std::string& exit_codes() const { return exit_codes_; }
   // Wall seconds since the program last said a cell or frame began or ended (or since the start).
   double seconds_since_progress() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_progress_).count();
@@ -212,6 +274,19 @@ class OutputReader {
     int cell = 0, frame = 0;
     double clock_s = 0;
     if (text.rfind("gisim-", 0) == 0) last_progress_ = std::chrono::steady_clock::now();
+    // mpiexec -print-all-exitcodes: "[mpiexec@HOST] Exit codes: [HOST] S0,S1,..." (a line per host
+    // after the first), kept for the failure message, not shown.
+    const auto codes_at = text.find("] Exit codes: ");
+    if (text.rfind("[mpiexec@", 0) == 0 && codes_at != std::string::npos) {
+      exit_codes_ += text.substr(codes_at + 14);
+      in_exit_codes_ = true;
+      return;
+    }
+    if (in_exit_codes_ && std::regex_match(text, host_codes_)) {
+      exit_codes_ += text;
+      return;
+    }
+    in_exit_codes_ = false;
     if (std::sscanf(text.c_str(), "gisim-progress %zu %zu", &done, &total) == 2) {
       status_.cells_done = done;
       if (progress_) progress_(done, total);
@@ -241,6 +316,9 @@ class OutputReader {
   double last_memory_sample_s_ = -1;
   LaunchStatus status_;
   std::string pending_;
+  std::string exit_codes_;
+  bool in_exit_codes_ = false;
+  const std::regex host_codes_{R"(\[[^\]]+\]\s+-?[0-9]+(,-?[0-9]+)*\s*)"};
 };
 
 // Wall seconds the MPICH ranks get to leave MPI_Finalize once every record is written; a healthy
@@ -306,7 +384,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
                            result.smpirun_cfg)
         << " " << shell_quote(fs::absolute(program));
   } else {
-    cmd << mpiexec_command(options.mpich, ranks) << " " << shell_quote(fs::absolute(program));
+    // Each rank's own wait status, printed by mpiexec as it ends: which rank failed, and how.
+    cmd << "mpiexec.mpich -print-all-exitcodes" << mpiexec_command(options.mpich, ranks).substr(std::strlen("mpiexec.mpich"))
+        << " " << shell_quote(fs::absolute(program));
   }
   cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 
@@ -380,7 +460,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!hung_after_records && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
-    throw std::runtime_error("the frame-cycle program failed (exit status " + std::to_string(status) + "): " + cmd.str());
+    throw std::runtime_error("the frame-cycle program failed: " +
+                             describe_program_end(status, reader.exit_codes(), backend == Backend::Mpich) +
+                             " (its messages are above): " + cmd.str());
   result.frames = read_frame_records(frames_path);
   return result;
 }

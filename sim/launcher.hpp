@@ -66,6 +66,14 @@ struct LaunchOptions {
 
 // "mpiexec.mpich [-f HOSTFILE] [ARGUMENTS...] -n RANKS", each word shell-quoted.
 std::string mpiexec_command(const MpichLaunch& mpich, int ranks);
+
+// Why a frame-cycle program ended badly, in words ("rank 2 (slave) killed by signal 9 (Killed)"),
+// never as a raw wait status. `wait_status` is the launch's (sh -c ...) as waitpid gave it;
+// `exit_codes` what mpiexec printed after "Exit codes:" (-print-all-exitcodes: per host, each local
+// process's raw wait status, "[HOST] S0,S1,..."), empty when there is none (SMPI, or mpiexec
+// itself ended). mpiexec kills every other rank with SIGKILL once one ends, so a second rank killed
+// by signal 9 may be its doing: then every candidate is named and the doubt said.
+std::string describe_program_end(int wait_status, const std::string& exit_codes, bool mpich);
 // "smpirun -platform XML -hostfile HOSTFILE -np RANKS --cfg=..." with modelled compute only: the one
 // place gisim spells an smpirun command (the frame cycle and the simulated ping-pong).
 std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,

@@ -3,9 +3,11 @@
 // <out>.work unless --keep-work, and a space in a path does not break the SMPI backend.
 #include <catch2/catch.hpp>
 
+#include "launcher.hpp"
 #include "sim_test_support.hpp"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -130,6 +132,53 @@ TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every ran
   CHECK(r.output.find("made no progress for 3 s of wall clock") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out"));
   CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK(processes_in(dir) == "");  // the expansion names any left
+}
+
+TEST_CASE("a failed frame-cycle program is described by rank and cause, never by a raw wait status") {
+  const int exited_9 = 9 << 8;  // what sh reports when mpiexec exits with status 9
+  // mpiexec -print-all-exitcodes gives each rank's raw wait status: 9 is SIGKILL, 768 exit(3).
+  CHECK(describe_program_end(exited_9, "[vm] 0,0,9\n", true) == "rank 2 (slave) killed by signal 9 (Killed)");
+  CHECK(describe_program_end(exited_9, "[vm] 0,768,9\n", true) == "rank 1 (slave) exited with status 3");
+  CHECK(describe_program_end(exited_9, "[vm] 11,9,0\n", true) == "rank 0 (master) killed by signal 11 (Segmentation fault)");
+  // Two SIGKILLs: one may be mpiexec's own cleanup, so both are named and the doubt said.
+  CHECK(describe_program_end(exited_9, "[vm] 9,0,9\n", true) ==
+        "rank 0 (master) killed by signal 9 (Killed) and rank 2 (slave) killed by signal 9 (Killed) (mpiexec kills "
+        "every other rank with SIGKILL once one ends and does not say which ended first)");
+  // Several hosts: hydra's placement decides which rank a process is, so it is named by host.
+  CHECK(describe_program_end(exited_9, "[a] 0,0 [b] 0,9\n", true) == "process 1 on b killed by signal 9 (Killed)");
+  // No per-rank statuses: the launcher's own end, decoded.
+  CHECK(describe_program_end(exited_9, "", true) == "mpiexec exited with status 9");
+  CHECK(describe_program_end((128 + SIGKILL) << 8, "", true) == "mpiexec killed by signal 9 (Killed)");
+  CHECK(describe_program_end(SIGTERM, "", false) == "smpirun killed by signal 15 (Terminated)");
+  CHECK(describe_program_end(1 << 8, "", false) == "smpirun exited with status 1");
+}
+
+// Slow (a few seconds of wall clock: MPICH start-up and frames before the kill).
+TEST_CASE("a SIGKILLed MPICH slave rank fails the run with exit 1, named by rank and signal", "[slow]") {
+  const std::string dir = test::scratch_directory("fault_sigkill");
+  test::write_file(dir + "/scenario.json", R"({"name": "sigkill", "platform": ")" +
+                                               test::source_path("platforms/vm_alpha.json") + R"(",
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 100000},
+    "sweep": {"machines": [2], "photons": [1000]}, "output": "out"})");
+  // Kill rank 2 (hydra's PMI_RANK in its environment) once frames are running.
+  const std::string kill_rank_2 =
+      "for i in $(seq 1 600); do grep -q 'frame .* done' log 2>/dev/null && break; sleep 0.1; done; "
+      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " + dir + "*) ;; *) continue;; esac; "
+      "case $(readlink $q/exe) in *gisim_cycle_mpich) ;; *) continue;; esac; "
+      "tr '\\0' '\\n' < $q/environ | grep -qx PMI_RANK=2 || continue; "
+      "kill -KILL ${q#/proc/}; echo \"killed rank 2\"; break; done";
+  const auto r = test::run_command("cd " + dir + " && { timeout 300 " + test::gisim_binary() +
+                                   " run scenario.json --backend mpich --stall-timeout 60 > log 2>&1 & p=$!; " +
+                                   kill_rank_2 + "; wait $p; echo \"exit=$?\"; cat log; }");
+  INFO(r.output);
+  CHECK(r.output.find("killed rank 2") != std::string::npos);
+  CHECK(r.output.find("exit=1") != std::string::npos);
+  // Alone, or beside a rank that mpiexec's cleanup killed first (then both are named).
+  CHECK(r.output.find("the frame-cycle program failed: ") != std::string::npos);
+  CHECK(r.output.find("rank 2 (slave) killed by signal 9 (Killed)") != std::string::npos);
+  CHECK(r.output.find("exit status") == std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
   CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
