@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -178,9 +179,10 @@ IrradianceEstimate PhotonMap::irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::v
         last = static_cast<std::size_t>(first_apart - scratch.begin());
         break;
       }
-      if (scratch.size() < grown) {  // all matching hits sit on q: no distance to divide by
-        IrradianceEstimate e;
-        e.found = static_cast<std::uint32_t>(scratch.size());
+      if (scratch.size() < grown) {  // all matching hits sit on q: power on a point, unbounded irradiance
+        IrradianceEstimate e = estimate(scratch, 0.f);
+        const auto unbounded = [](float power) { return power > 0.f ? std::numeric_limits<float>::infinity() : 0.f; };
+        e.irradiance = Vec3{unbounded(e.power_sum.x), unbounded(e.power_sum.y), unbounded(e.power_sum.z)};
         e.coincident = true;
         return e;
       }

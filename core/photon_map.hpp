@@ -18,7 +18,9 @@
 // Coincident photons: when the k-th distance is 0 (k or more hits on one spot, e.g. a quantised
 // direction), the search grows to the first neighbour at a positive distance r and uses the hits
 // inside it: E = (sum of the powers of those closer than r) / (π r²); the estimate says so
-// (coincident = true) instead of returning 0.
+// (coincident = true) instead of returning 0. When every matching hit sits on the query point there
+// is no distance to divide by: the power falls on a point and the irradiance there is unbounded,
+// returned as +infinity per channel that gathered power (0 where none), coincident = true, radius 0.
 // Fixed radius: E = (sum of the powers of the hits within r) / (π r²).
 // k < 3 is refused (std::invalid_argument): the (k−1)/(π r_k²) estimate's variance is infinite there.
 // Counts knn_queries and knn_nodes_visited.

@@ -113,7 +113,7 @@ CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int 
 }
 
 std::string irradiance_table_csv(const PhotonMap& map, const Scene* scene, const DensityRule& rule, double emitted,
-                                 const std::vector<QueryPoint>& points) {
+                                 const std::vector<QueryPoint>& points, std::size_t* unbounded_points) {
   std::ostringstream s;
   s.precision(9);
   s << "x,y,z,nx,ny,nz,irradiance_r,irradiance_g,irradiance_b,radius,found\n";
@@ -122,6 +122,7 @@ std::string irradiance_table_csv(const PhotonMap& map, const Scene* scene, const
   const Scene empty;
   for (const QueryPoint& p : points) {
     const IrradianceEstimate e = estimate_at(map, scene ? *scene : empty, rule, emitted, p, scratch, counters);
+    if (unbounded_points && std::isinf(e.irradiance.x + e.irradiance.y + e.irradiance.z)) ++*unbounded_points;
     s << p.position.x << "," << p.position.y << "," << p.position.z << "," << p.normal.x << "," << p.normal.y << ","
       << p.normal.z << "," << e.irradiance.x << "," << e.irradiance.y << "," << e.irradiance.z << "," << e.radius << ","
       << e.found << "\n";

@@ -43,7 +43,9 @@ CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int 
                               double emitted, const std::vector<double>* reference = nullptr);
 
 // "x,y,z,nx,ny,nz,irradiance_r,irradiance_g,irradiance_b,radius,found" rows (W per scene unit²).
+// A point where every photon gathered sits on the point itself has an unbounded irradiance ("inf",
+// radius 0); `unbounded_points`, when given, counts such points.
 std::string irradiance_table_csv(const PhotonMap& map, const Scene* scene, const DensityRule& rule, double emitted,
-                                 const std::vector<QueryPoint>& points);
+                                 const std::vector<QueryPoint>& points, std::size_t* unbounded_points = nullptr);
 
 }  // namespace gisim

@@ -74,8 +74,15 @@ int query_command(const QueryRequest& q) {
     rule.boundary_correction = true;
   }
   const PhotonMap map(file.hits);
+  std::size_t unbounded = 0;
   std::cout << irradiance_table_csv(map, scene ? &*scene : nullptr, rule, double(q.photons ? q.photons : file.emitted),
-                                    points);
+                                    points, &unbounded);
+  if (unbounded > 0)
+    std::fprintf(stderr,
+                 "%s: warning: at %zu of %zu points every photon gathered lies on the point itself (radius 0): the "
+                 "power falls on a point, so the irradiance there is unbounded (inf); --radius R gives its mean over "
+                 "a disc of radius R\n",
+                 q.map_path.c_str(), unbounded, points.size());
   std::fprintf(stderr, "%s: %zu hits, %zu points, %s; irradiance in W per scene unit squared\n", q.map_path.c_str(),
                map.size(), points.size(), density_rule_label(rule).c_str());
   return kExitDone;

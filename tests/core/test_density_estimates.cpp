@@ -204,11 +204,16 @@ TEST_CASE("density: coincident photons grow to the next distinct radius instead 
   // the 40 stacked photons, and no more than a few spread ones, inside the first positive distance
   CHECK(e.irradiance.x >= 0.9999 * 40 / (M_PI * e.radius * e.radius));
   CHECK(std::isfinite(e.irradiance.x));
-  // a map that is one spot only: no distance to divide by, said so
+  // a map that is one spot only: power on a point, an unbounded irradiance there, said so (never 0)
   std::vector<Hit> one(5, hits.back());
-  const IrradianceEstimate z = PhotonMap(one).irradiance({0.5f, 0.5f, 0}, {0, 0, 1}, 3, s, wc);
-  CHECK(z.coincident);
-  CHECK(z.irradiance.x == 0.f);
+  for (std::uint32_t k : {3u, 5u, 50u}) {
+    const IrradianceEstimate z = PhotonMap(one).irradiance({0.5f, 0.5f, 0}, {0, 0, 1}, k, s, wc);
+    CHECK(z.coincident);
+    CHECK(z.radius == 0.f);
+    CHECK(z.found == 5u);
+    CHECK(std::isinf(z.irradiance.x));
+    CHECK(z.irradiance.x > 0.f);
+  }
 }
 
 TEST_CASE("density: open edges and corners bias k-NN low, and clipping the disc to the surface corrects it") {

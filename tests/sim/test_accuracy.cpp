@@ -343,3 +343,29 @@ TEST_CASE("query and render refuse a radius that is not a length, a points row o
   CHECK(r.output.find("more than this machine's memory of") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/big.png"));
 }
+
+TEST_CASE("query where every photon lies on one point says the irradiance there is unbounded, never 0") {
+  // What a 1e-9 degree spot light 1 m over a plane makes: 10,000 hits on one point.
+  const std::string dir = test::scratch_directory("acc_coincident");
+  Hit h;
+  h.position = Vec3{0, 0, 0};
+  h.incoming = Vec3{0, -1, 0};
+  h.normal = Vec3{0, 1, 0};
+  h.power = Vec3{0.01f, 0.01f, 0.01f};
+  write_photon_map(std::vector<Hit>(10000, h), dir + "/spot.hits", 10000);
+  test::write_file(dir + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n0.1,0,0,0,1,0\n");
+  for (const char* k : {"3", "50", "10000"}) {
+    INFO("--k " << k);
+    const auto r = test::run_command(test::gisim_binary() + " query " + dir + "/spot.hits --points " + dir +
+                                     "/points.csv --k " + k);
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    const auto rows = csv_table(r.output.substr(r.output.find("x,y,z")));
+    REQUIRE(rows.size() >= 2u);
+    CHECK(rows.at(0).at("irradiance_r") == "inf");
+    CHECK(rows.at(0).at("radius") == "0");
+    CHECK(std::isfinite(std::stod(rows.at(1).at("irradiance_r"))));  // 0.1 away: all of them within 0.1
+    CHECK(std::stod(rows.at(1).at("irradiance_r")) > 0);
+    CHECK(r.output.find("at 1 of 2 points every photon gathered lies on the point itself") != std::string::npos);
+  }
+}
