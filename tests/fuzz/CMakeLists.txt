@@ -1,5 +1,5 @@
 # The loader fuzz harness (issue 14): a deterministic mutation corpus runner over the shipped inputs.
-add_executable(gisim_fuzz_loaders fuzz_loaders.cpp mutation.cpp)
+add_executable(gisim_fuzz_loaders fuzz_loaders.cpp fuzz_support.cpp mutation.cpp)
 target_link_libraries(gisim_fuzz_loaders PRIVATE gisim_frontend gisim_warnings)
 target_compile_definitions(gisim_fuzz_loaders PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -17,7 +17,7 @@ set_tests_properties(fuzz_loaders:run PROPERTIES TIMEOUT 600 LABELS slow)
 # Every command under mutation: inputs mutated, outputs aimed at inputs, maps past this machine's
 # memory, two runs into one folder. A short sample in the fast suite, a longer one labelled slow;
 # a campaign of 10,000 is run by hand (gisim_fuzz_commands --mutants 10000).
-add_executable(gisim_fuzz_commands fuzz_commands.cpp mutation.cpp)
+add_executable(gisim_fuzz_commands fuzz_commands.cpp fuzz_support.cpp mutation.cpp)
 target_link_libraries(gisim_fuzz_commands PRIVATE gisim_frontend gisim_warnings)
 target_compile_definitions(gisim_fuzz_commands PRIVATE GISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                         GISIM_BINARY_DIR="${PROJECT_BINARY_DIR}")

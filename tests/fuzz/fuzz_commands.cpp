@@ -12,12 +12,11 @@
 //
 // Mutant K is always the same command line and the same mutant, so a finding replays with
 // --first K --mutants 1 --verbose.
+#include "fuzz_support.hpp"
 #include "mutation.hpp"
 #include "photon_map_file.hpp"
 #include "scene_loader.hpp"
 #include "whole_scene_map.hpp"
-
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
@@ -31,34 +30,12 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using gisim::fuzz::Outcome;
+using gisim::fuzz::read_all;
+using gisim::fuzz::run_shell;
+using gisim::fuzz::write_all;
 
 namespace {
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_all(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-struct Outcome {
-  int exit_code = -1, signal = 0;
-  std::string output;
-};
-
-Outcome run_shell(const std::string& command) {
-  Outcome o;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return o;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) o.output.append(buffer, n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
-  return o;
-}
 
 // One command line: `arguments` with OUT standing for its output path; the inputs it reads (files,
 // or shard folders), relative to the corpus; whether OUT is a folder.

@@ -15,6 +15,7 @@
 // a finding is replayed with --replay K (prints the mutant) or --first K --mutants 1.
 #include "device_model.hpp"
 #include "json_reader.hpp"
+#include "fuzz_support.hpp"
 #include "mutation.hpp"
 #include "paper_table.hpp"
 #include "platform_model.hpp"
@@ -22,8 +23,6 @@
 #include "scene_loader.hpp"
 
 #include <nlohmann/json.hpp>
-
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
@@ -37,6 +36,10 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using gisim::fuzz::Outcome;
+using gisim::fuzz::read_all;
+using gisim::fuzz::run_shell;
+using gisim::fuzz::write_all;
 
 namespace {
 
@@ -62,15 +65,6 @@ std::vector<Seed> corpus_seeds() {
   for (const char* t : {"table5_fps", "table6_ms"}) seeds.push_back({"csv", std::string("scenarios/paper/") + t + ".csv"});
   return seeds;
 }
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_all(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 // A private copy of the inputs, so mutants keep their relative references and the tree stays clean.
 std::string make_corpus(const std::string& scratch) {
@@ -151,23 +145,6 @@ std::string small_run_of(const std::string& scenario, const std::string& output)
   const std::string path = fs::path(scenario).parent_path().string() + "/fuzz_small_run.json";
   write_all(path, j.dump(2));
   return path;
-}
-
-struct Outcome {
-  int exit_code = -1, signal = 0;
-  std::string output;
-};
-
-Outcome run_shell(const std::string& command) {
-  Outcome o;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return o;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) o.output.append(buffer, n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) o.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
-  return o;
 }
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
