@@ -11,7 +11,6 @@
 #include "scene_loader.hpp"
 #include "smpi_options.hpp"
 #include "slave_memory.hpp"
-#include "whole_scene_map.hpp"
 #include "worst_case_traffic.hpp"
 
 #include <algorithm>
