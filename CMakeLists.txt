@@ -60,7 +60,7 @@ add_subdirectory(kernels)
 add_subdirectory(sim)
 add_subdirectory(tests)
 
-# Data beside the programs, found relative to the executable (sim/install_paths.hpp), never by a
+# Data beside the programs, found relative to the executable (sim/frontend/input/install_paths.hpp), never by a
 # baked path: the build tree gets build/share/gisim/ linking to the sources, an install gets
 #   PREFIX/bin/gisim, PREFIX/libexec/gisim/gisim_cycle_{smpi.so,mpich}, PREFIX/share/gisim/{platforms,scenarios}
 # (fixed relative folders, because the lookup is relative to bin/).

@@ -1,35 +1,35 @@
 # The MPI frame-cycle program, built twice from the same sources (design principle 9), and the
 # gisim command-line front end.
 set(GISIM_CYCLE_SOURCES
-  channel.cpp
-  documented_parameters.cpp
-  partition_message.cpp
-  photon_map_file.cpp
-  physical_cycle.cpp
-  receive_buffer.cpp
-  compute_charge.cpp
-  cycle_main.cpp
-  designs/master_async.cpp
-  designs/master_blocking.cpp
-  designs/peer_exchange.cpp
-  designs/peer_to_peer.cpp
-  designs/replicated.cpp
-  designs/image_space.cpp
-  designs/leaf_motion.cpp
-  designs/registry.cpp
-  designs/worst_case.cpp
-  frame_cycle.cpp
-  frame_record.cpp
-  host_sharing.cpp
-  tick_schedule.cpp
-  leaf_bouncer.cpp
-  moving_spheres.cpp
-  partition_handout.cpp
-  run_plan.cpp
-  sampled_cycle.cpp
-  sampled_traffic.cpp
-  slave_memory.cpp
-  worst_case_traffic.cpp
+  rank/channel.cpp
+  common/documented_parameters.cpp
+  common/partition_message.cpp
+  common/photon_map_file.cpp
+  rank/designs/master_design.cpp
+  rank/receive_buffer.cpp
+  rank/compute_charge.cpp
+  rank/cycle_main.cpp
+  rank/designs/master_async.cpp
+  rank/designs/master_blocking.cpp
+  rank/designs/peer_exchange.cpp
+  rank/designs/peer_to_peer.cpp
+  rank/designs/replicated.cpp
+  rank/designs/image_space.cpp
+  rank/designs/leaf_motion.cpp
+  rank/designs/registry.cpp
+  rank/designs/worst_case.cpp
+  rank/frame_cycle.cpp
+  common/frame_record.cpp
+  rank/host_sharing.cpp
+  rank/tick_schedule.cpp
+  rank/leaf_bouncer.cpp
+  rank/moving_spheres.cpp
+  rank/partition_handout.cpp
+  common/run_plan.cpp
+  rank/traffic/sampled_blocking_master.cpp
+  rank/traffic/sampled_traffic.cpp
+  common/slave_memory.cpp
+  common/worst_case_traffic.cpp
 )
 
 # SMPI: a shared object that smpirun dlopens. SimGrid's smpi/ include directory must come before
@@ -55,56 +55,56 @@ endif()
 
 # The ping-pong behind `gisim calibrate-network`, built for MPICH (the measurement) and for SMPI
 # (the same program re-run on the calibrated platform).
-add_library(gisim_pingpong_smpi SHARED pingpong_main.cpp)
+add_library(gisim_pingpong_smpi SHARED rank/pingpong_main.cpp)
 set_target_properties(gisim_pingpong_smpi PROPERTIES PREFIX "" OUTPUT_NAME "gisim_pingpong_smpi")
 target_include_directories(gisim_pingpong_smpi BEFORE PRIVATE ${SIMGRID_INCLUDEDIR}/smpi)
 target_compile_options(gisim_pingpong_smpi PRIVATE -include ${SIMGRID_INCLUDEDIR}/smpi/smpi_helpers.h)
 target_compile_definitions(gisim_pingpong_smpi PRIVATE GISIM_SMPI=1)
 target_link_libraries(gisim_pingpong_smpi PRIVATE gisim_core PkgConfig::SIMGRID gisim_warnings)
 if(MPI_CXX_FOUND)
-  add_executable(gisim_pingpong_mpich pingpong_main.cpp)
+  add_executable(gisim_pingpong_mpich rank/pingpong_main.cpp)
   target_link_libraries(gisim_pingpong_mpich PRIVATE gisim_core MPI::MPI_CXX gisim_warnings)
 endif()
 
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
-  accuracy.cpp
-  accuracy_reference.cpp
-  accuracy_spec.cpp
-  map_products.cpp
-  run_warnings.cpp
-  whole_scene_map.cpp
-  calibration.cpp
-  cell_summary.cpp
-  documented_parameters.cpp
-  frame_record.cpp
-  generated_docs.cpp
-  install_paths.cpp
-  grouped_launch.cpp
-  launcher.cpp
-  memory_estimate.cpp
-  network_calibration.cpp
-  output_guard.cpp
-  output_lock.cpp
-  paper_table.cpp
-  pingpong_run.cpp
-  photon_map_file.cpp
-  platform_model.cpp
-  process_tree.cpp
-  progress_display.cpp
-  result_folder.cpp
-  run_plan.cpp
-  run_status.cpp
-  scaling_analysis.cpp
-  scaling_plot.cpp
-  scenario.cpp
-  scenario_keys.cpp
-  replication_keys.cpp
-  scenario_run.cpp
-  smpi_options.cpp
-  sweep_shard.cpp
-  slave_memory.cpp
-  worst_case_traffic.cpp
+  frontend/analysis/accuracy.cpp
+  frontend/analysis/accuracy_reference.cpp
+  frontend/input/accuracy_spec.cpp
+  frontend/analysis/map_products.cpp
+  frontend/analysis/run_warnings.cpp
+  common/whole_scene_map.cpp
+  frontend/calibration/paper_fit.cpp
+  frontend/analysis/cell_summary.cpp
+  common/documented_parameters.cpp
+  common/frame_record.cpp
+  frontend/analysis/generated_docs.cpp
+  frontend/input/install_paths.cpp
+  frontend/launch/grouped_launch.cpp
+  frontend/launch/launcher.cpp
+  frontend/input/memory_estimate.cpp
+  frontend/calibration/network_fit.cpp
+  frontend/input/output_guard.cpp
+  frontend/launch/output_lock.cpp
+  frontend/analysis/paper_table.cpp
+  frontend/calibration/pingpong_run.cpp
+  common/photon_map_file.cpp
+  frontend/input/platform_model.cpp
+  frontend/launch/process_tree.cpp
+  frontend/launch/progress_display.cpp
+  frontend/input/result_folder.cpp
+  common/run_plan.cpp
+  frontend/launch/run_status.cpp
+  frontend/analysis/scaling_analysis.cpp
+  frontend/analysis/scaling_plot.cpp
+  frontend/input/scenario.cpp
+  frontend/input/scenario_keys.cpp
+  frontend/input/replication_keys.cpp
+  frontend/launch/scenario_run.cpp
+  frontend/input/smpi_options.cpp
+  frontend/launch/sweep_shard.cpp
+  common/slave_memory.cpp
+  common/worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL)
@@ -114,7 +114,7 @@ if(TARGET gisim_pingpong_mpich)
 endif()
 
 add_executable(gisim
-  gisim_main.cpp
+  cli/gisim_main.cpp
   cli/calibrate_command.cpp
   cli/calibrate_network_command.cpp
   cli/device_commands.cpp

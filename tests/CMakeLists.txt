@@ -57,7 +57,7 @@ if(GISIM_HAVE_CUDA)
 endif()
 
 # Tests that launch the frame-cycle programs themselves find them beside the test executable, as
-# gisim does (sim/install_paths.hpp).
+# gisim does (sim/frontend/input/install_paths.hpp).
 foreach(program gisim_cycle_smpi.so gisim_cycle_mpich gisim_pingpong_smpi.so gisim_pingpong_mpich)
   file(CREATE_LINK ${PROJECT_BINARY_DIR}/sim/${program} ${CMAKE_CURRENT_BINARY_DIR}/${program} SYMBOLIC)
 endforeach()
@@ -77,9 +77,9 @@ gisim_test(test_sim_determinism HAS_SLOW SOURCES sim/test_determinism.cpp LIBS g
 gisim_test(test_sim_validate_equals_run SOURCES sim/test_validate_equals_run.cpp LIBS gisim_sim_test_support gisim_kernels)
 gisim_test(test_sim_faults HAS_SLOW SOURCES sim/test_faults_and_interrupts.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_faults gisim gisim_cycle_smpi)
-gisim_test(test_sim_partition_message SOURCES sim/test_partition_message.cpp ../sim/partition_message.cpp LIBS gisim_core)
+gisim_test(test_sim_partition_message SOURCES sim/test_partition_message.cpp ../sim/common/partition_message.cpp LIBS gisim_core)
 target_include_directories(test_sim_partition_message PRIVATE ${PROJECT_SOURCE_DIR}/sim)
-gisim_test(test_sim_receive_buffer SOURCES sim/test_receive_buffer.cpp ../sim/receive_buffer.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_receive_buffer SOURCES sim/test_receive_buffer.cpp ../sim/rank/receive_buffer.cpp LIBS gisim_sim_test_support)
 if(TARGET gisim_cycle_mpich)
   gisim_test(test_sim_mpich SOURCES sim/test_mpich.cpp LIBS gisim_sim_test_support)
   add_dependencies(test_sim_mpich gisim_cycle_mpich)
@@ -123,7 +123,7 @@ if(TARGET gisim_cycle_mpich)
 endif()
 gisim_test(test_core_partitioned_transport SOURCES core/test_partitioned_transport.cpp LIBS gisim_core)
 # Issue 12: ranks sharing cores (the platforms' oversubscription block).
-gisim_test(test_sim_oversubscription SOURCES sim/test_oversubscription.cpp ${PROJECT_SOURCE_DIR}/sim/tick_schedule.cpp
+gisim_test(test_sim_oversubscription SOURCES sim/test_oversubscription.cpp ${PROJECT_SOURCE_DIR}/sim/rank/tick_schedule.cpp
            LIBS gisim_sim_test_support)
 add_dependencies(test_sim_oversubscription gisim gisim_cycle_smpi)
 

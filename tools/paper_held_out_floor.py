@@ -67,7 +67,7 @@ def load_errors(path, photons, machines):
 
 
 def held_out_rows(photons):
-    """gisim's split (sim/paper_table.cpp row_in_set): odd thousands are held out."""
+    """gisim's split (sim/frontend/analysis/paper_table.cpp row_in_set): odd thousands are held out."""
     return np.array([(p // 1000) % 2 == 1 for p in photons])
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a gisim sweep sharded over a Slurm cluster: one job-array task per shard, then one merge job
 # that starts when every task succeeded. Each task runs `gisim run --shard I/N` on one node; the
-# merge joins the shard folders into the results an unsharded run writes (sim/sweep_shard.hpp).
+# merge joins the shard folders into the results an unsharded run writes (sim/frontend/launch/sweep_shard.hpp).
 #
 #   tools/slurm_shards.sh submit SCENARIO N [sbatch options...]   submit N shard tasks + the merge
 #   tools/slurm_shards.sh task SCENARIO                           one shard (what each array task runs;

@@ -1,14 +1,14 @@
 // gisim calibrate: fit up to five platform parameters to the even-photon rows of the paper's Table 6.
 // Inputs default to gisim's data; outputs to results/runs/ under the current folder, so a calibration
 // never replaces a committed file unless --out/--report name it.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
-#include "calibration.hpp"
-#include "install_paths.hpp"
-#include "output_guard.hpp"
-#include "platform_model.hpp"
-#include "progress_display.hpp"
-#include "result_folder.hpp"
+#include "frontend/calibration/paper_fit.hpp"
+#include "frontend/input/install_paths.hpp"
+#include "frontend/input/output_guard.hpp"
+#include "frontend/input/platform_model.hpp"
+#include "frontend/launch/progress_display.hpp"
+#include "frontend/input/result_folder.hpp"
 
 #include <iostream>
 #include <memory>

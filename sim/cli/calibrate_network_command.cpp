@@ -1,13 +1,13 @@
 // gisim calibrate-network: a real MPICH ping-pong (or a kept measurement), fitted, re-simulated on
 // the written platform, and reported with residuals per size.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "json_reader.hpp"
-#include "network_calibration.hpp"
-#include "output_guard.hpp"
-#include "pingpong_run.hpp"
-#include "platform_model.hpp"
-#include "result_folder.hpp"
+#include "frontend/calibration/network_fit.hpp"
+#include "frontend/input/output_guard.hpp"
+#include "frontend/calibration/pingpong_run.hpp"
+#include "frontend/input/platform_model.hpp"
+#include "frontend/input/result_folder.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -2,7 +2,7 @@
 // gisim's subcommands, one file each. Every add_*_command registers its options on the front end's
 // CLI::App and returns what to run once the command line is parsed; main (gisim_main.cpp) maps the
 // exceptions a command throws to the exit statuses below, the same for every subcommand.
-#include "smpi_options.hpp"
+#include "frontend/input/smpi_options.hpp"
 
 #include <CLI/CLI.hpp>
 

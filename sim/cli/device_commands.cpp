@@ -1,9 +1,9 @@
 // gisim calibrate-device and gisim kernels-info: the kernels' side of the front end.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "device_model.hpp"
 #include "kernels_info.hpp"
-#include "output_guard.hpp"
+#include "frontend/input/output_guard.hpp"
 
 #include <cstdio>
 #include <iostream>

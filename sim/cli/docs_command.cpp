@@ -1,7 +1,7 @@
 // gisim docs: the READMEs' tables generated from the loaders' specs, checked or rewritten in place.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
-#include "generated_docs.hpp"
+#include "frontend/analysis/generated_docs.hpp"
 #include "json_reader.hpp"
 
 #include <cstdio>

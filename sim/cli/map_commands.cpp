@@ -1,15 +1,15 @@
 // gisim query and gisim render: a photon map read back by hand (irradiance at points, or a PNG).
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "json_reader.hpp"
-#include "map_products.hpp"
-#include "memory_estimate.hpp"
-#include "output_guard.hpp"
-#include "photon_map_file.hpp"
-#include "scenario.hpp"
+#include "frontend/analysis/map_products.hpp"
+#include "frontend/input/memory_estimate.hpp"
+#include "frontend/input/output_guard.hpp"
+#include "common/photon_map_file.hpp"
+#include "frontend/input/scenario.hpp"
 #include "scene_loader.hpp"
-#include "slave_memory.hpp"
-#include "whole_scene_map.hpp"
+#include "common/slave_memory.hpp"
+#include "common/whole_scene_map.hpp"
 
 #include <cmath>
 #include <cstdio>

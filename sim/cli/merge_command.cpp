@@ -1,12 +1,12 @@
 // gisim merge: the shard folders of `gisim run --shard` joined into the results one run gives.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "json_reader.hpp"
-#include "output_lock.hpp"
-#include "result_folder.hpp"
-#include "scenario.hpp"
-#include "scenario_run.hpp"
-#include "sweep_shard.hpp"
+#include "frontend/launch/output_lock.hpp"
+#include "frontend/input/result_folder.hpp"
+#include "frontend/input/scenario.hpp"
+#include "frontend/launch/scenario_run.hpp"
+#include "frontend/launch/sweep_shard.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,11 +1,11 @@
 // gisim platform: the SimGrid platform, hostfile and smpirun options gisim would use for N slaves, so
 // another SMPI program (tests/bench/fanout_skeleton) can run on exactly the same.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "json_reader.hpp"
-#include "launcher.hpp"
-#include "platform_model.hpp"
-#include "result_folder.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "frontend/input/platform_model.hpp"
+#include "frontend/input/result_folder.hpp"
 
 #include <cstdio>
 #include <fstream>

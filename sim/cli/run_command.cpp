@@ -1,18 +1,18 @@
 // gisim run and gisim validate: the same options, so validate refuses exactly what run would.
-#include "commands.hpp"
+#include "cli/commands.hpp"
 
 #include "device_model.hpp"
 #include "dispatch.hpp"
-#include "install_paths.hpp"
+#include "frontend/input/install_paths.hpp"
 #include "json_reader.hpp"
-#include "launcher.hpp"
-#include "output_lock.hpp"
-#include "progress_display.hpp"
-#include "result_folder.hpp"
-#include "run_status.hpp"
-#include "scenario.hpp"
-#include "scenario_run.hpp"
-#include "sweep_shard.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "frontend/launch/output_lock.hpp"
+#include "frontend/launch/progress_display.hpp"
+#include "frontend/input/result_folder.hpp"
+#include "frontend/launch/run_status.hpp"
+#include "frontend/input/scenario.hpp"
+#include "frontend/launch/scenario_run.hpp"
+#include "frontend/launch/sweep_shard.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -14,9 +14,9 @@
 // --first K --mutants 1 --verbose.
 #include "fuzz_support.hpp"
 #include "mutation.hpp"
-#include "photon_map_file.hpp"
+#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
-#include "whole_scene_map.hpp"
+#include "common/whole_scene_map.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -17,9 +17,9 @@
 #include "json_reader.hpp"
 #include "fuzz_support.hpp"
 #include "mutation.hpp"
-#include "paper_table.hpp"
-#include "platform_model.hpp"
-#include "scenario.hpp"
+#include "frontend/analysis/paper_table.hpp"
+#include "frontend/input/platform_model.hpp"
+#include "frontend/input/scenario.hpp"
 #include "scene_loader.hpp"
 
 #include <nlohmann/json.hpp>

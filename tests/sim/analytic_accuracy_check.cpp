@@ -1,6 +1,6 @@
 #include "analytic_accuracy_check.hpp"
 
-#include "photon_map_file.hpp"
+#include "common/photon_map_file.hpp"
 #include "sim_test_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
 #include "shipped_scenario_check.hpp"
 
-#include "scenario.hpp"
+#include "frontend/input/scenario.hpp"
 #include "sim_test_support.hpp"
 
 #include <catch2/catch.hpp>

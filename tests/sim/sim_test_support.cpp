@@ -1,6 +1,6 @@
 #include "sim_test_support.hpp"
 
-#include "photon_map_file.hpp"
+#include "common/photon_map_file.hpp"
 
 #include <algorithm>
 #include <cstdio>

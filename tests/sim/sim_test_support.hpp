@@ -1,8 +1,8 @@
 #pragma once
 // Shared helpers for the frame-cycle tests: scratch folders, platform models built in code,
 // running the gisim binary and capturing what it printed.
-#include "platform_model.hpp"
-#include "scenario.hpp"
+#include "frontend/input/platform_model.hpp"
+#include "frontend/input/scenario.hpp"
 
 #include "photon.hpp"
 

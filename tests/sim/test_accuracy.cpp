@@ -2,11 +2,11 @@
 // hit (bounce limit too low, open edges, k < 3), the map outputs and the query / render commands.
 #include <catch2/catch.hpp>
 
-#include "accuracy_reference.hpp"
-#include "photon_map_file.hpp"
+#include "frontend/analysis/accuracy_reference.hpp"
+#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
-#include "whole_scene_map.hpp"
+#include "common/whole_scene_map.hpp"
 
 #include <cmath>
 #include <filesystem>

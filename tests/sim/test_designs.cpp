@@ -1,11 +1,11 @@
-// The frame-cycle designs beyond the paper's master (sim/designs/): each gives the photon map of one
+// The frame-cycle designs beyond the paper's master (sim/rank/designs/): each gives the photon map of one
 // slave of the master design, hit for hit with the float wire format, accounts for every photon each
 // frame, and gives the same map under MPICH as under SMPI.
 #include <catch2/catch.hpp>
 
 #include "design_run.hpp"
-#include "launcher.hpp"
-#include "photon_map_file.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "common/photon_map_file.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>

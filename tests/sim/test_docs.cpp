@@ -3,10 +3,10 @@
 // knows, and every "design principle N" a comment cites is written in docs/principles.md.
 #include <catch2/catch.hpp>
 
-#include "generated_docs.hpp"
+#include "frontend/analysis/generated_docs.hpp"
 #include "json_reader.hpp"
-#include "scenario.hpp"
-#include "scenario_keys.hpp"
+#include "frontend/input/scenario.hpp"
+#include "frontend/input/scenario_keys.hpp"
 #include "shipped_scenario_check.hpp"
 #include "sim_test_support.hpp"
 

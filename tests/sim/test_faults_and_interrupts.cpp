@@ -3,7 +3,7 @@
 // <out>.work unless --keep-work, and a space in a path does not break the SMPI backend.
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
 #include <sys/stat.h>

@@ -6,8 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include "design_run.hpp"
-#include "launcher.hpp"
-#include "photon_map_file.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
 

@@ -2,7 +2,7 @@
 // the messages and bytes that the simulation of the same plan moves.
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
 using namespace gisim;

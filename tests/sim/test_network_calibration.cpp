@@ -3,8 +3,8 @@
 // re-simulated by SMPI against that truth.
 #include <catch2/catch.hpp>
 
-#include "network_calibration.hpp"
-#include "pingpong_run.hpp"
+#include "frontend/calibration/network_fit.hpp"
+#include "frontend/calibration/pingpong_run.hpp"
 #include "sim_test_support.hpp"
 
 #include <nlohmann/json.hpp>

@@ -3,10 +3,10 @@
 // first cell runs. Each refusal exits 2, names both paths and leaves every input byte for byte.
 #include <catch2/catch.hpp>
 
-#include "photon_map_file.hpp"
+#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
-#include "whole_scene_map.hpp"
+#include "common/whole_scene_map.hpp"
 
 #include <filesystem>
 

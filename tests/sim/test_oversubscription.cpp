@@ -3,10 +3,10 @@
 // busy-poll only where its host holds more of its ranks than cores.
 #include <catch2/catch.hpp>
 
-#include "calibration.hpp"
+#include "frontend/calibration/paper_fit.hpp"
 #include "json_reader.hpp"
 #include "sim_test_support.hpp"
-#include "tick_schedule.hpp"
+#include "rank/tick_schedule.hpp"
 
 #include <sstream>
 

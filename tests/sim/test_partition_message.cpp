@@ -3,7 +3,7 @@
 // where a leaf had no spheres). The sanitize preset (tools/sanitize_tests.sh) makes that a failure.
 #include <catch2/catch.hpp>
 
-#include "partition_message.hpp"
+#include "common/partition_message.hpp"
 
 using namespace gisim;
 

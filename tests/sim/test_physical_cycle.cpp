@@ -1,9 +1,9 @@
 // The physical frame cycle: the real photon core inside SMPI ranks.
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
-#include "photon_map_file.hpp"
-#include "scenario.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "common/photon_map_file.hpp"
+#include "frontend/input/scenario.hpp"
 #include "sim_test_support.hpp"
 #include "wire_format.hpp"
 

@@ -2,7 +2,7 @@
 // line per cell (a 160-cell sweep in a CI log was 160 lines).
 #include <catch2/catch.hpp>
 
-#include "progress_display.hpp"
+#include "frontend/launch/progress_display.hpp"
 
 #include <cstdio>
 #include <string>

@@ -1,8 +1,8 @@
 // ReceiveBuffer: a bound reserved as address space, memory held only where messages wrote.
 #include <catch2/catch.hpp>
 
-#include "process_tree.hpp"
-#include "receive_buffer.hpp"
+#include "frontend/launch/process_tree.hpp"
+#include "rank/receive_buffer.hpp"
 
 #include <unistd.h>
 

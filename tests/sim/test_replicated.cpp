@@ -1,11 +1,11 @@
-// The replicated design (sim/designs/replicated.cpp): every partition held by r slaves, photons
+// The replicated design (sim/rank/designs/replicated.cpp): every partition held by r slaves, photons
 // spread over the replicas, boundaries re-chosen from measured costs, a straggler and a stopped
 // slave survived. With the float wire format it gives one master slave's photon map hit for hit,
 // and accounts for every photon each frame (the frame cycle ends the run otherwise).
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
-#include "photon_map_file.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "common/photon_map_file.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>

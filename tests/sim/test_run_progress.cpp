@@ -2,7 +2,7 @@
 // ends its simulation and says what it kept.
 #include <catch2/catch.hpp>
 
-#include "run_status.hpp"
+#include "frontend/launch/run_status.hpp"
 #include "sim_test_support.hpp"
 
 #include <filesystem>

@@ -2,8 +2,8 @@
 // moved through the blocking master cycle, against the physical cycle it stands in for.
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
-#include "scenario.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "frontend/input/scenario.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>

@@ -2,7 +2,7 @@
 // slave, the optimum slave count per photon count, Amdahl and Gustafson serial fractions.
 #include <catch2/catch.hpp>
 
-#include "scaling_analysis.hpp"
+#include "frontend/analysis/scaling_analysis.hpp"
 #include "sim_test_support.hpp"
 
 #include <cmath>

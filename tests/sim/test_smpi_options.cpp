@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "sim_test_support.hpp"
-#include "smpi_options.hpp"
+#include "frontend/input/smpi_options.hpp"
 
 #include <filesystem>
 

@@ -2,9 +2,9 @@
 // the platform's latency and bandwidth as the model predicts.
 #include <catch2/catch.hpp>
 
-#include "launcher.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
-#include "worst_case_traffic.hpp"
+#include "common/worst_case_traffic.hpp"
 
 #include <cmath>
 

@@ -1,0 +1,64 @@
+// gisim: the command-line front end. Thin by design: it parses, validates, launches and writes;
+// the model lives in the frame-cycle program and the platform files. Each subcommand is one file
+// under cli/; this file only puts them together and maps what they throw to the exit statuses,
+// one per class (README.md): 0 done, 1 the run failed, 2 bad input (nothing ran or was written),
+// 64 usage error (the command line itself).
+#include "cli/commands.hpp"
+#include "json_reader.hpp"
+#include "frontend/launch/launcher.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <ctime>
+#include <string>
+
+namespace {
+
+// The invocation as typed, time-stamped, for outputs that record the command that made them.
+std::string command_text(int argc, char** argv) {
+  std::string out = "gisim";
+  for (int i = 1; i < argc; ++i) out += std::string(" ") + argv[i];
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return out + " (" + stamp + ")";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = gisim::cli;
+  CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "gisim " GISIM_VERSION);
+  app.footer("Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
+             "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
+
+  cli::Subcommands subcommands;
+  for (auto add : {cli::add_run_commands, cli::add_calibrate_network_command, cli::add_merge_command,
+                   cli::add_calibrate_command, cli::add_calibrate_device_command, cli::add_map_commands,
+                   cli::add_docs_command, cli::add_kernels_info_command, cli::add_platform_command})
+    add(app, subcommands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // prints --help, --version or the usage error
+    return status == 0 ? cli::kExitDone : cli::kExitUsage;
+  }
+  try {
+    for (const auto& subcommand : subcommands)
+      if (subcommand.parser->parsed()) return subcommand.action(command_text(argc, argv));
+  } catch (const gisim::LaunchInterrupted& e) {
+    std::fprintf(stderr, "\ngisim: %s\n", e.what());
+    return 128 + e.signal_number;
+  } catch (const gisim::InputError& e) {
+    std::fprintf(stderr, "gisim: error: %s\n", e.what());
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gisim: failed: %s\n", e.what());
+    return cli::kExitRunFailed;
+  }
+  return cli::kExitDone;
+}

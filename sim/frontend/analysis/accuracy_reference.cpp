@@ -1,0 +1,100 @@
+#include "frontend/analysis/accuracy_reference.hpp"
+
+#include "common/photon_map_file.hpp"
+#include "common/whole_scene_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace gisim {
+
+namespace {
+
+// The estimate (first channel) at every point of the spec from `map` of `emitted` photons.
+std::vector<double> estimates(const AccuracySpec& spec, const DensityRule& rule, const Scene& scene,
+                              const PhotonMap& map, double emitted, double* mean_radius = nullptr) {
+  std::vector<double> out;
+  std::vector<Neighbour> scratch;
+  WorkCounters counters;
+  double radius = 0;
+  for (const QueryPoint& p : spec.points) {
+    const IrradianceEstimate e = estimate_at(map, scene, rule, emitted, p, scratch, counters);
+    out.push_back(e.irradiance.x);
+    radius += e.radius;
+  }
+  if (mean_radius && !spec.points.empty()) *mean_radius = radius / double(spec.points.size());
+  return out;
+}
+
+}  // namespace
+
+std::uint32_t reference_map_seed(std::uint32_t run_seed) { return run_seed ^ 0x9e3779b9u; }
+std::uint32_t spread_seed(std::uint32_t run_seed, int map) { return run_seed + 0x632be5abu * std::uint32_t(map); }
+
+std::string reference_map_file(const AccuracySpec& spec, std::uint32_t run_seed) {
+  return "reference/map_" + std::to_string(spec.reference_photons) + "_seed" +
+         std::to_string(reference_map_seed(run_seed)) + ".hits";
+}
+
+std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& scene, int bounce_limit,
+                                         std::uint32_t run_seed, const std::string& cached, const std::string& keep) {
+  std::vector<Hit> hits;
+  bool read = false;
+  if (std::filesystem::is_regular_file(cached)) {
+    try {
+      const PhotonMapFile f = read_photon_map_file(cached);
+      if (f.emitted == std::uint64_t(spec.reference_photons)) {
+        hits = f.hits;
+        read = true;
+      }
+    } catch (const std::runtime_error&) {
+      // a truncated or foreign file: traced again below
+    }
+  }
+  if (!read)
+    hits = trace_whole_scene_map(scene, std::uint32_t(spec.reference_photons), reference_map_seed(run_seed), 0,
+                                 bounce_limit);
+  std::filesystem::create_directories(std::filesystem::path(keep).parent_path());
+  write_photon_map(hits, keep, std::uint64_t(spec.reference_photons));
+  return estimates(spec, reference_rule(spec), scene, PhotonMap(std::move(hits)), double(spec.reference_photons));
+}
+
+DensityRule reference_rule(const AccuracySpec& spec) {
+  DensityRule r;
+  r.kind = DensityRuleKind::FixedK;
+  r.k = std::max(kMinDensityNeighbours, std::uint32_t(std::lround(std::sqrt(double(spec.reference_photons)))));
+  r.boundary_correction = spec.rule.boundary_correction;
+  return r;
+}
+
+CellAccuracy measure_seed_spread(const AccuracySpec& spec, const Scene& scene, int bounce_limit, std::uint32_t run_seed,
+                                 std::int64_t photons, const PhotonMap& run_map) {
+  CellAccuracy a;
+  a.reference = spec.reference_name;
+  a.density_rule = density_rule_label(spec.rule);
+  a.k = neighbours_for(spec.rule, double(photons));
+  a.bias_known = false;
+  a.bias = std::nan("");  // no reference to be biased against: printed as nan, left empty in cells.csv
+  std::vector<std::vector<double>> maps{estimates(spec, spec.rule, scene, run_map, double(photons), &a.mean_radius)};
+  for (int m = 1; m < spec.seeds; ++m)
+    maps.push_back(estimates(
+        spec, spec.rule, scene,
+        PhotonMap(trace_whole_scene_map(scene, std::uint32_t(photons), spread_seed(run_seed, m), 0, bounce_limit)),
+        double(photons)));
+  double sum = 0;
+  for (std::size_t p = 0; p < spec.points.size(); ++p) {
+    double mean = 0, var = 0;
+    for (const auto& m : maps) mean += m[p];
+    mean /= double(maps.size());
+    if (!(mean > 0)) continue;  // no light reaches the point in any map
+    for (const auto& m : maps) var += (m[p] - mean) * (m[p] - mean);
+    var /= double(maps.size() - 1);
+    sum += var / (mean * mean);
+    ++a.points;
+  }
+  if (a.points > 0) a.rms_rel_error = std::sqrt(sum / double(a.points));
+  return a;
+}
+
+}  // namespace gisim

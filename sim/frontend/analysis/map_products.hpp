@@ -1,0 +1,26 @@
+#pragma once
+// After a physical run: each cell's last photon map becomes its accuracy figures and the outputs the
+// scenario asked for (map file with its emitted count, irradiance table, PNG render), written into a
+// products folder that write_scenario_results moves into the results.
+#include "frontend/analysis/accuracy.hpp"
+#include "frontend/analysis/cell_summary.hpp"
+#include "frontend/input/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace gisim {
+
+// The folder the cycle writes its maps to (inside the run's scratch folder).
+std::string raw_map_directory(const std::string& scratch_directory);
+
+// Reads every cell's map from raw_map_directory, sets cells[i].accuracy when the scenario has an
+// "accuracy" key, and writes photon_maps/, irradiance/ and render/ under products_directory.
+void make_map_products(const Scenario& scenario, const std::string& scratch_directory,
+                       const std::string& products_directory, std::vector<CellSummary>& cells);
+
+// Renders a photon map from the scene's camera to a PNG (k nearest per pixel).
+void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, bool irradiance_view,
+                    const std::string& png_path);
+
+}  // namespace gisim

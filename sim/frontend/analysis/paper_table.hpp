@@ -1,0 +1,43 @@
+#pragma once
+// Tables in the paper's CSV layout (photons down, machines_1..machines_N across), their
+// comparison cell by cell, and the error statistics the reproduction is judged by.
+#include "frontend/analysis/cell_summary.hpp"
+
+#include <string>
+#include <vector>
+
+namespace gisim {
+
+struct PaperTable {
+  std::vector<std::int64_t> photons;    // rows
+  std::vector<int> machines;            // columns
+  std::vector<std::vector<double>> values;  // values[row][column]
+};
+
+PaperTable load_paper_table(const std::string& path);
+std::string paper_table_csv(const PaperTable& table, int precision);
+
+enum class TableMetric { Fps, MeanMs };
+// The sweep's cells laid out like `layout`; throws if a cell of the layout was not run.
+PaperTable table_from_cells(const std::vector<CellSummary>& cells, const PaperTable& layout, TableMetric metric);
+
+// Relative error (simulated - paper) / paper, per cell.
+PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper);
+
+struct ErrorStats {
+  std::size_t cells = 0;
+  double median = 0, p90 = 0, max = 0;  // of |relative error|
+};
+// Statistics over all cells, or only rows whose photon count / 1000 is odd (held out of calibration)
+// or even (fitted).
+enum class RowSet { All, Odd, Even };
+ErrorStats error_stats(const PaperTable& relative_errors, RowSet rows);
+bool row_in_set(std::int64_t photons, RowSet rows);
+
+// Markdown: paper and simulated values side by side with the error per cell.
+std::string side_by_side_markdown(const PaperTable& paper, const PaperTable& simulated, const std::string& title,
+                                  int precision);
+
+double percentile(std::vector<double> values, double p);
+
+}  // namespace gisim

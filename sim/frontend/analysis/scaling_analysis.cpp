@@ -1,0 +1,118 @@
+#include "frontend/analysis/scaling_analysis.hpp"
+
+#include <gsl/gsl_fit.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace gisim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fits y = s x by least squares (gsl_fit_mul) and scores the speedups the model gives.
+template <typename SpeedupOf>
+SerialFractionFit fit_through_origin(const std::vector<double>& x, const std::vector<double>& y,
+                                     const std::vector<double>& measured, SpeedupOf speedup_of) {
+  SerialFractionFit fit{kNaN, kNaN, kNaN};
+  if (x.empty()) return fit;
+  double s = 0, variance = 0, sum_squares = 0;
+  gsl_fit_mul(x.data(), 1, y.data(), 1, x.size(), &s, &variance, &sum_squares);
+  fit.serial_fraction = s;
+  fit.standard_error = x.size() > 1 ? std::sqrt(variance) : kNaN;
+  double sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double e = speedup_of(i, s) / measured[i] - 1.0;
+    sum += e * e;
+  }
+  fit.rms_relative_error = std::sqrt(sum / double(x.size()));
+  return fit;
+}
+
+// "" for a value that does not exist (NaN), so a spreadsheet shows an empty cell, not "nan".
+std::string field(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells) {
+  std::map<std::int64_t, std::vector<const CellSummary*>> by_photons;
+  for (const auto& c : cells) by_photons[c.photons].push_back(&c);
+  ScalingAnalysis a;
+  for (auto& [photons, row] : by_photons) {
+    std::sort(row.begin(), row.end(), [](const CellSummary* l, const CellSummary* r) { return l->machines < r->machines; });
+    const CellSummary& base = *row.front();
+    PhotonCountScaling count;
+    count.photons = photons;
+    count.baseline_slaves = base.machines;
+    count.clock = base.clock;
+    const CellSummary* fastest = &base;
+    std::vector<double> ratio, amdahl_x, amdahl_y, gustafson_x, gustafson_y, measured;
+    for (const CellSummary* c : row) {
+      ScalingPoint p;
+      p.photons = photons;
+      p.slaves = c->machines;
+      p.baseline_slaves = base.machines;
+      p.clock = c->clock;
+      p.mean_frame_ms = c->mean_ms;
+      const double r = double(c->machines) / double(base.machines);
+      p.speedup = base.mean_ms / c->mean_ms;
+      p.efficiency = p.speedup / r;
+      p.karp_flatt = r > 1 ? (1.0 / p.speedup - 1.0 / r) / (1.0 - 1.0 / r) : kNaN;
+      a.points.push_back(p);
+      if (c->mean_ms < fastest->mean_ms) fastest = c;
+      if (r > 1) {
+        ratio.push_back(r);
+        measured.push_back(p.speedup);
+        amdahl_x.push_back(1.0 - 1.0 / r);                // T/T1 - 1/r = s (1 - 1/r)
+        amdahl_y.push_back(1.0 / p.speedup - 1.0 / r);
+        gustafson_x.push_back(r - 1.0);                   // r - S = s (r - 1)
+        gustafson_y.push_back(r - p.speedup);
+      }
+    }
+    count.optimum_slaves = fastest->machines;
+    count.optimum_mean_frame_ms = fastest->mean_ms;
+    count.optimum_speedup = base.mean_ms / fastest->mean_ms;
+    count.points = int(ratio.size());
+    count.amdahl = fit_through_origin(amdahl_x, amdahl_y, measured,
+                                      [&](std::size_t i, double s) { return 1.0 / (s + (1.0 - s) / ratio[i]); });
+    count.gustafson = fit_through_origin(gustafson_x, gustafson_y, measured,
+                                         [&](std::size_t i, double s) { return ratio[i] - s * (ratio[i] - 1.0); });
+    a.counts.push_back(count);
+  }
+  return a;
+}
+
+std::string scaling_csv(const ScalingAnalysis& a) {
+  std::ostringstream s;
+  s << "photons,slaves,baseline_slaves,clock,mean_frame_ms,speedup,efficiency,karp_flatt_serial_fraction\n";
+  for (const auto& p : a.points)
+    s << p.photons << "," << p.slaves << "," << p.baseline_slaves << "," << p.clock << "," << field(p.mean_frame_ms)
+      << "," << field(p.speedup) << "," << field(p.efficiency) << "," << field(p.karp_flatt) << "\n";
+  return s.str();
+}
+
+std::string scaling_fits_csv(const ScalingAnalysis& a) {
+  std::ostringstream s;
+  s << "photons,baseline_slaves,clock,optimum_slaves,optimum_mean_frame_ms,optimum_speedup,points,"
+       "amdahl_serial_fraction,amdahl_serial_fraction_stderr,amdahl_rms_speedup_rel_error,"
+       "gustafson_serial_fraction,gustafson_serial_fraction_stderr,gustafson_rms_speedup_rel_error\n";
+  for (const auto& c : a.counts)
+    s << c.photons << "," << c.baseline_slaves << "," << c.clock << "," << c.optimum_slaves << ","
+      << field(c.optimum_mean_frame_ms) << "," << field(c.optimum_speedup) << "," << c.points << ","
+      << field(c.amdahl.serial_fraction) << "," << field(c.amdahl.standard_error) << ","
+      << field(c.amdahl.rms_relative_error) << "," << field(c.gustafson.serial_fraction) << ","
+      << field(c.gustafson.standard_error) << "," << field(c.gustafson.rms_relative_error) << "\n";
+  return s.str();
+}
+
+}  // namespace gisim

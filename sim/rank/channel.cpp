@@ -1,0 +1,198 @@
+#include "rank/channel.hpp"
+
+#include <climits>
+#include <stdexcept>
+#include <string>
+
+namespace gisim {
+
+namespace {
+int checked_count(std::size_t bytes) {
+  if (bytes > std::size_t(INT_MAX))
+    throw std::runtime_error("message of " + std::to_string(bytes) + " bytes exceeds MPI's int count limit");
+  return int(bytes);
+}
+// A receive's capacity is only a bound: no message is larger than INT_MAX bytes (sends are checked),
+// so a larger bound is offered as INT_MAX.
+int receive_count(std::size_t capacity) { return capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity); }
+}  // namespace
+
+Channel::Channel(MPI_Comm comm, double message_overhead_s, bool measure_time)
+    : comm_(comm), message_overhead_s_(message_overhead_s), measure_time_(measure_time) {
+  reset_counters();
+}
+
+void Channel::reset_counters() { counters_ = TrafficCounters{}; }
+
+std::uint64_t Channel::bytes_with(int peer) const {
+  const auto it = counters_.bytes_with_peer.find(peer);
+  return it == counters_.bytes_with_peer.end() ? 0 : it->second;
+}
+
+void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  if (busy_polls()) {
+    MPI_Request request;
+    MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
+    wait(&request, MPI_STATUS_IGNORE);
+  } else {
+    MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
+  }
+  counters_.send_s += now() - start;
+  counters_.messages_sent += 1;
+  counters_.bytes_sent += bytes;
+  counters_.bytes_with_peer[destination] += bytes;
+}
+
+void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
+  int count = 0;
+  MPI_Get_count(&status, MPI_BYTE, &count);
+  charge_overhead();
+  counters_.messages_received += 1;
+  counters_.bytes_received += std::uint64_t(count);
+  counters_.bytes_with_peer[status.MPI_SOURCE] += std::uint64_t(count);
+  *out = ReceivedMessage{std::size_t(count), status.MPI_TAG, status.MPI_SOURCE};
+}
+
+ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
+  MPI_Status status;
+  const double start = now();
+  pending_.flush();
+  if (busy_polls()) {
+    MPI_Request request;
+    MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+    wait(&request, &status);
+  } else {
+    MPI_Recv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+  }
+  ReceivedMessage m;
+  count_received(status, &m);
+  counters_.receive_s += now() - start;
+  return m;
+}
+
+MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destination, int tag) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  MPI_Request request;
+  MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
+  counters_.send_s += now() - start;
+  counters_.messages_sent += 1;
+  counters_.bytes_sent += bytes;
+  counters_.bytes_with_peer[destination] += bytes;
+  return request;
+}
+
+MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, int tag) {
+  MPI_Request request;
+  pending_.flush();
+  MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+  return request;
+}
+
+void Channel::wait_sends(std::vector<MPI_Request>& requests) {
+  if (requests.empty()) return;
+  const double start = now();
+  pending_.flush();
+  if (busy_polls())
+    for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
+  else
+    MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  counters_.send_s += now() - start;
+  requests.clear();
+}
+
+ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, int* index) {
+  MPI_Status status;
+  const double start = now();
+  pending_.flush();
+  wait_any(requests, index, &status);
+  if (*index == MPI_UNDEFINED) throw std::logic_error("wait_any_receive: no active request");
+  ReceivedMessage m;
+  count_received(status, &m);
+  counters_.receive_s += now() - start;
+  return m;
+}
+
+void Channel::barrier() {
+  pending_.flush();
+  if (busy_polls()) {
+    MPI_Request request;
+    MPI_Ibarrier(comm_, &request);
+    wait(&request, MPI_STATUS_IGNORE);
+  } else {
+    MPI_Barrier(comm_);
+  }
+}
+
+void Channel::wait(MPI_Request* request, MPI_Status* status) {
+  if (!busy_polls()) {
+    MPI_Wait(request, status);
+    return;
+  }
+  for (int done = 0;;) {
+    MPI_Test(request, &done, status);
+    if (done) return;
+    after_failed_test();
+  }
+}
+
+void Channel::after_failed_test() {
+  if (ticks_.active())
+    pause_before_next_test(ticks_);
+  else
+    charge_compute_seconds(poll_slice_s_);
+}
+
+void Channel::wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status) {
+  if (!busy_polls()) {
+    MPI_Waitany(int(requests.size()), requests.data(), index, status);
+    return;
+  }
+  for (int done = 0;;) {
+    MPI_Testany(int(requests.size()), requests.data(), index, &done, status);
+    if (done) return;
+    after_failed_test();
+  }
+}
+
+std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  std::uint64_t sum = 0;
+  MPI_Allreduce(&mine, &sum, 1, MPI_UINT64_T, MPI_SUM, comm_);
+  counters_.receive_s += now() - start;
+  return sum;
+}
+
+void Channel::all_reduce_sum(std::vector<std::uint64_t>& values) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  const std::vector<std::uint64_t> mine = values;
+  MPI_Allreduce(mine.data(), values.data(), checked_count(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
+  counters_.receive_s += now() - start;
+}
+
+void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  receive.assign(send.size(), 0);
+  MPI_Alltoall(send.data(), 1, MPI_UINT64_T, receive.data(), 1, MPI_UINT64_T, comm_);
+  counters_.receive_s += now() - start;
+}
+
+void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
+  const double start = now();
+  charge_overhead();
+  pending_.flush();
+  MPI_Gather(mine, checked_count(bytes), MPI_BYTE, all, checked_count(bytes), MPI_BYTE, 0, comm_);
+  counters_.receive_s += now() - start;
+}
+
+}  // namespace gisim

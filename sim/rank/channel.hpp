@@ -1,0 +1,119 @@
+#pragma once
+// Point-to-point messages between master and slaves, blocking or non-blocking, with the traffic
+// counted, the time spent in MPI measured on the MPI clock (simulated under SMPI), and the modelled
+// per-message software overhead charged on the calling rank. The rank's modelled compute is
+// gathered in pending_compute() and run before each MPI call (compute_charge.hpp).
+// Only MPI calls that both SMPI 3.32 and MPICH 4.0 support (design principle 9); no probing or
+// polling, which SMPI charges with growing simulated time: receives go into upper-bound buffers
+// and their sizes are read back with MPI_Get_count.
+#include "rank/compute_charge.hpp"
+
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace gisim {
+
+struct TrafficCounters {
+  std::uint64_t messages_sent = 0;
+  std::uint64_t messages_received = 0;
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+  double send_s = 0;     // MPI clock seconds inside sends and waits for sends
+  double receive_s = 0;  // MPI clock seconds inside receives and waits for receives
+  // Sent + received, per peer this rank exchanged with: only the peers it met, so a slave that
+  // talks to its master holds one entry, not one per rank (no N^2 state at thousands of ranks).
+  std::unordered_map<int, std::uint64_t> bytes_with_peer;
+};
+
+struct ReceivedMessage {
+  std::size_t bytes = 0;
+  int tag = 0;
+  int source = 0;
+};
+
+class Channel {
+ public:
+  // measure_time: keep send_s / receive_s. Each MPI_Wtime is a call into the simulation kernel under
+  // SMPI, so the worst-case sweep, which reports no breakdown, leaves it off.
+  Channel(MPI_Comm comm, double message_overhead_s, bool measure_time = false);
+  // Its pending compute points at its tick schedule: not copied or moved.
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
+  // > 0: every wait busy-polls, MPI_Test then this much CPU charged on the host, as MPICH's
+  // blocking calls spin on an oversubscribed host (sim/rank/host_sharing.hpp says when). 0: blocking waits.
+  void set_poll_slice(double seconds) { poll_slice_s_ = seconds; }
+  // The tick model instead (host_sharing.hpp), for this rank's waits and, through pending_compute(),
+  // its compute.
+  void set_tick_schedule(const TickSchedule& ticks) {
+    ticks_ = ticks;
+    pending_.follow(&ticks_);
+  }
+
+  void send(const void* data, std::size_t bytes, int destination, int tag);
+  // Receives into a buffer of `capacity` bytes.
+  ReceivedMessage receive(void* data, std::size_t capacity, int source, int tag);
+
+  // Non-blocking forms for the asynchronous cycle. A posted receive is counted when it completes.
+  MPI_Request post_send(const void* data, std::size_t bytes, int destination, int tag);
+  MPI_Request post_receive(void* data, std::size_t capacity, int source, int tag);
+  void wait_sends(std::vector<MPI_Request>& requests);
+  // Waits for any of `requests` (receives) to complete; returns it and its index.
+  ReceivedMessage wait_any_receive(std::vector<MPI_Request>& requests, int* index);
+
+  void barrier();
+
+  // Collectives over the whole communicator (peer_to_peer's termination, counts and gathers). Their
+  // MPI time counts as receive time (waiting for the others); one message overhead is charged per
+  // call; their bytes are not counted per peer.
+  std::uint64_t all_reduce_sum(std::uint64_t mine);
+  void all_reduce_sum(std::vector<std::uint64_t>& values);  // element by element, in place
+  void all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive);
+  // Rank 0 gets every rank's `mine` in rank order; the others get `all` empty.
+  template <class T>
+  void gather(const T* mine, std::size_t bytes, std::vector<T>& all) {
+    int rank = 0, size = 0;
+    MPI_Comm_rank(comm_, &rank);
+    MPI_Comm_size(comm_, &size);
+    all.assign(rank == 0 ? std::size_t(size) : 0, T{});
+    gather_bytes(mine, bytes, rank == 0 ? all.data() : nullptr);
+  }
+
+  PendingCompute& pending_compute() { return pending_; }
+  const TrafficCounters& counters() const { return counters_; }
+  std::uint64_t bytes_with(int peer) const;  // sent + received with `peer` since the reset
+  void reset_counters();
+  MPI_Comm comm() const { return comm_; }
+
+ private:
+  void count_received(const MPI_Status& status, ReceivedMessage* out);
+  void gather_bytes(const void* mine, std::size_t bytes, void* all);
+  // The MPI clock when the breakdown is measured, with the compute before it charged.
+  double now() {
+    if (!measure_time_) return 0.0;
+    pending_.flush();
+    return MPI_Wtime();
+  }
+  // The per-message overhead, charged with the compute around it.
+  void charge_overhead() { pending_.add(message_overhead_s_); }
+  // Under oversubscription (busy_polls()) a blocking wait is MPI_Test, then one poll slice of CPU
+  // charged or a pause until the rank can test again (tick model), repeated until done, as MPICH's
+  // busy-polling waits are; else the plain MPI wait.
+  bool busy_polls() const { return poll_slice_s_ > 0 || ticks_.active(); }
+  void after_failed_test();
+  void wait(MPI_Request* request, MPI_Status* status);
+  void wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status);
+
+  MPI_Comm comm_;
+  double message_overhead_s_;
+  double poll_slice_s_ = 0.0;
+  TickSchedule ticks_;
+  bool measure_time_;
+  TrafficCounters counters_;
+  PendingCompute pending_;
+};
+
+}  // namespace gisim

@@ -1,0 +1,52 @@
+#pragma once
+// Charging modelled compute time to the simulated host (design principle 2).
+// Under SMPI the seconds are turned into flops of the reference core and executed on the current
+// host, so a slower host takes proportionally longer and shared cores are shared. Under MPICH
+// nothing is charged: the program runs for real and its times are measured, not modelled.
+
+#include "rank/tick_schedule.hpp"
+
+namespace gisim {
+
+// Speed, in flop/s, of the reference core on which every modelled cost is expressed. Platform
+// generators give each host its speed relative to this reference.
+constexpr double kReferenceCoreFlops = 1e9;
+
+void charge_compute_seconds(double reference_seconds);
+
+// The same work done only in the ticks this rank holds (TickSchedule): it runs at a full core's speed
+// in each of its ticks and waits through the others.
+void charge_compute_in_ticks(double reference_seconds, const TickSchedule& schedule);
+
+// After a failed MPI test under the tick model: a rank that holds its core polls again a moment
+// later; one that does not sees nothing before its next tick.
+void pause_before_next_test(const TickSchedule& schedule);
+
+// One rank's modelled compute not yet charged. Charges that follow each other with no MPI call
+// between them are charged as one: the host is busy for the same simulated time either way, but the
+// simulation kernel runs one activity (and one switch to it and back) instead of several, which is
+// most of its work per message in the worst-case cycle. Whoever makes an MPI call flushes first
+// (sim/rank/channel.cpp), so no message, receive or clock reading moves.
+class PendingCompute {
+ public:
+  void add(double reference_seconds) { pending_s_ += reference_seconds; }
+  void flush() {
+    const double s = pending_s_;
+    pending_s_ = 0;
+    if (ticks_ != nullptr && ticks_->active())
+      charge_compute_in_ticks(s, *ticks_);
+    else
+      charge_compute_seconds(s);
+  }
+  // Charges from now on follow `ticks` (the rank's, owned by its channel) where it is active.
+  void follow(const TickSchedule* ticks) { ticks_ = ticks; }
+
+ private:
+  double pending_s_ = 0;
+  const TickSchedule* ticks_ = nullptr;
+};
+
+// True when running inside SimGrid SMPI (simulated clock), false under MPICH (wall clock).
+bool clock_is_simulated();
+
+}  // namespace gisim

@@ -1,0 +1,68 @@
+#pragma once
+// A distribution design: one way of running a frame over the ranks of a cell (rank 0 the master,
+// ranks 1..N the slaves). Each design lives in its own file under sim/rank/designs/ and answers three
+// questions there: who sends a photon where, when a frame is finished (termination), and what each
+// rank holds (memory). The rest is shared and written once in frame_cycle.cpp: the frame loop and
+// its barriers, the clocks, the traffic counters copied into the record, the per-rank breakdown and
+// the conservation check.
+#include "rank/channel.hpp"
+#include "rank/compute_meter.hpp"
+#include "common/frame_record.hpp"
+#include "common/run_plan.hpp"
+
+#include "dispatch.hpp"
+
+#include "photon.hpp"
+#include "wire_format.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gisim {
+
+// Bytes a vector holds (its capacity), for memory_bytes().
+template <class T, class Allocator>
+std::size_t held_bytes(const std::vector<T, Allocator>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+class Design {
+ public:
+  virtual ~Design() = default;
+
+  // Runs frame `frame` on this rank; on the master it fills the design's counts in `record`
+  // (rounds, elements moved, photon budget). Traffic and times are filled by the frame cycle.
+  virtual void run_frame(int frame, FrameRecord& record) = 0;
+
+  // What this rank holds now (geometry, trees, buffers), bytes.
+  virtual std::size_t memory_bytes() const = 0;
+
+  // Why the master's `record` does not account for every photon or element ("" when it does).
+  virtual std::string conservation_failure(const FrameRecord& record) const = 0;
+
+  // Master: the last frame's photon map, or nullptr for a design that keeps none (worst case).
+  virtual const std::vector<Hit>* photon_map() const { return nullptr; }
+
+  // Compute time this rank spent in the frame, on the run's clock.
+  ComputeMeter& meter() { return meter_; }
+
+ protected:
+  ComputeMeter meter_;
+};
+
+// The back end a role's kernels run on, from the plan's "cpu" | "cuda" | "auto" (kernels/dispatch.hpp;
+// "cuda" where CUDA is not usable throws, naming what is missing).
+inline kernels::Backend role_backend(const std::string& choice) {
+  return kernels::select_backend(kernels::parse_device(choice), nullptr);
+}
+
+// The design the plan names (cycle.traffic, cycle.distribution, cycle.variant), built on every
+// rank of `channel`'s communicator (collective: designs hand out the scene here).
+std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
+
+// The design's name as results call it: worst_case, master_blocking, master_async, ...
+std::string design_name(const CycleParameters& cycle);
+
+}  // namespace gisim

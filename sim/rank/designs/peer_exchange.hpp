@@ -1,0 +1,85 @@
+#pragma once
+// What the designs whose slaves hand photons to each other share (peer_to_peer, replicated): one
+// synchronous exchange of a round's messages between any ranks, sized beforehand by one alltoall of
+// byte counts (no probing, see channel.hpp); the terminal counts every slave gathers at the master
+// at a frame's end; and the distributed photon map brought to the master when it is asked for.
+#include "rank/channel.hpp"
+#include "rank/compute_meter.hpp"
+#include "common/frame_record.hpp"
+#include "rank/leaf_bouncer.hpp"
+#include "common/run_plan.hpp"
+
+#include "emission.hpp"
+
+#include "kdtree.hpp"
+
+#include "photon.hpp"
+#include "wire_format.hpp"
+#include "work_counters.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace gisim::designs {
+
+// The k-d tree's node and leaf arrays and bounds, master -> every slave, so each can route a photon
+// to the next leaf's owner itself (a few KiB at a few leaves per slave).
+void send_tree(Channel& channel, const Partition& tree, int machines, int tag);
+void receive_tree(Channel& channel, Partition& tree, int tag);
+
+// One message of a round: `bytes` bytes at `offset` of the round's send buffer, to rank `peer`.
+struct PeerMessage {
+  int peer = 0;
+  std::size_t offset = 0, bytes = 0;
+};
+// One received message: from rank `source`, at `offset` of the receive buffer.
+struct ReceivedPart {
+  int source = 0;
+  std::size_t offset = 0, bytes = 0;
+};
+
+// Sends `messages` out of `send` and receives what every rank sends this one into `receive` (grown
+// as needed), in rank order whatever order they arrive in. Collective over the channel.
+std::vector<ReceivedPart> exchange_round(Channel& channel, const std::vector<std::uint8_t>& send,
+                                         const std::vector<PeerMessage>& messages, std::vector<std::uint8_t>& receive,
+                                         int tag);
+
+// What one slave's photons became in a frame, gathered at the master at the frame's end.
+struct SlaveCounts {
+  std::uint64_t escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0, left = 0, handed = 0;
+  // Adds what one bounced batch became; its stored hits are appended to `hits_kept`.
+  void take(const BounceBatch& batch, std::vector<Hit>& hits_kept) {
+    hits_kept.insert(hits_kept.end(), batch.hits.begin(), batch.hits.begin() + std::ptrdiff_t(batch.stored));
+    absorbed += batch.report.absorbed;
+    cut_at_limit += batch.report.cut_at_limit;
+    numerical += batch.report.numerical;
+    hits += batch.stored;
+    left += batch.left.size();
+  }
+};
+
+// The master's photons of frame `frame` (the kernels' dispatcher on `backend`) into `photons`;
+// returns the modelled seconds of the emission.
+double emit_frame(const RunPlan& plan, kernels::Backend backend, const LightTable& lights, int frame,
+                  std::int64_t count, kernels::PhotonStreams& streams, std::vector<Photon>& photons,
+                  WorkCounters& counters);
+
+// The leaf a photon's ray enters: the first along it for a fresh photon, else the next one after
+// its t_min; kNoLeaf when it leaves the scene.
+inline LeafEntry entered_leaf(const Partition& tree, const Photon& p, bool fresh, WorkCounters& counters) {
+  const KdTreeView view = tree.view();
+  const Ray ray{p.origin, p.direction};
+  return fresh ? first_leaf(view, ray, &counters) : next_leaf(view, ray, p.t_min, &counters);
+}
+
+// Gathers every rank's counts at the master and adds them to its record's budget, per-slave
+// photons that left a leaf and photons handed between slaves. Collective.
+void gather_slave_counts(Channel& channel, int machines, const SlaveCounts& mine, FrameRecord& record);
+
+// Every slave's `hits` to the master, slave by slave, sized by what each stored; the master's
+// `map` gets them in slave order (its unpacking charged at `element_s` per hit). Collective.
+void gather_hits(Channel& channel, int machines, const std::vector<Hit>& hits, WireFormat format, double element_s,
+                 ComputeMeter& meter, WorkCounters& counters, std::vector<std::uint8_t>& send,
+                 std::vector<std::uint8_t>& receive, std::vector<Hit>& map, int tag);
+
+}  // namespace gisim::designs

@@ -1,0 +1,198 @@
+// peer_to_peer: the master emits and bins once; slaves hand photons that leave their leaf straight
+// to the slave that owns the next leaf along the ray (every slave holds the k-d tree: with one leaf
+// per slave its top levels are the whole tree, a few KiB); hits stay on the slave whose partition
+// they fall in (a distributed photon map), gathered at the master only when the scenario asks
+// (cycle.gather_map) or a photon map is written, which then adds its bytes to the frame.
+//
+// Who sends a photon where: master -> slave of the photon's first leaf, once; slave -> slave of the
+// next leaf, every round; nobody sends photons to the master.
+// When a frame ends (distributed termination): rounds are synchronous; at the start of each round
+// every rank contributes the photons it is about to send to one MPI_Allreduce (sum, 8 bytes); zero
+// means no photon is in flight anywhere, and every rank leaves the loop in the same round. A round
+// that continues then tells each rank what it will receive with one MPI_Alltoall of photon counts (8
+// bytes per rank pair), so receives are sized by what comes (no probing, see channel.hpp). Cost per
+// round: two collectives over the N+1 ranks (an allreduce and an alltoall) besides the photons; at
+// the end one gather of each slave's counts (and, when asked, of its hits). Chosen over a token ring
+// because its latency is O(log N) collectives per round, not O(N) hops, and its state is per round.
+// What each rank holds: the master the scene, the tree and the frame's emitted photons; a slave its
+// share, its BVH, the tree, its round buffers and its part of the map. The alltoall's count arrays
+// are N+1 entries per rank, the one piece of per-peer state (for the frame's length only).
+#include "rank/designs/designs.hpp"
+
+#include "rank/leaf_bouncer.hpp"
+#include "rank/moving_spheres.hpp"
+#include "rank/designs/peer_exchange.hpp"
+#include "rank/partition_handout.hpp"
+
+#include "kd_walk.hpp"
+#include "wire_format.hpp"
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace gisim::designs {
+
+namespace {
+
+enum PeerTag : int {
+  kTagTree = 41,     // master -> slave, once: the k-d tree's node and leaf arrays
+  kTagPhotons = 42,  // any rank -> slave: photons entering its leaf
+  kTagHits = 43,     // slave -> master, only when the map is gathered
+};
+
+class PeerToPeer final : public Design {
+ public:
+  PeerToPeer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
+      : plan_(plan), channel_(channel), machines_(machines), photons_(photons),
+        format_(wire_format_of(plan)) {
+    MPI_Comm_rank(channel.comm(), &rank_);
+    if (rank_ == 0) {
+      master_backend_ = role_backend(plan.physical.master_kernels);
+      scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
+      send_tree(channel_, scene_.partition, machines_, kTagTree);
+    } else {
+      bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+      receive_tree(channel_, scene_.partition, kTagTree);
+    }
+    motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
+                                              bouncer_ ? &bouncer_->share() : nullptr);
+  }
+
+  void run_frame(int frame, FrameRecord& record) override {
+    SlaveCounts mine;
+    outbox_.clear();
+    hits_.clear();
+    motion_->begin_frame(frame, bouncer_.get(), &record, meter_);
+    if (rank_ == 0) {
+      emit_and_bin(frame, record, mine);
+    } else {
+      meter_.start();
+      meter_.account(bouncer_->begin_frame(frame, counters_));
+    }
+    int rounds = 0;
+    for (;;) {
+      std::uint64_t outgoing = 0;
+      for (const auto& [peer, photons] : outbox_) outgoing += photons.size();
+      if (channel_.all_reduce_sum(outgoing) == 0) break;  // nothing in flight anywhere: the frame is done
+      ++rounds;
+      exchange();
+      if (rank_ > 0 && !inbox_.empty()) bounce_and_route(mine);
+    }
+    gather_counts(rounds, mine, record);
+    if (plan_.physical.gather_map || !plan_.physical.photon_map_directory.empty()) gather_map(record);
+  }
+
+  std::size_t memory_bytes() const override {
+    std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + held_bytes(scene_.scene.triangles) +
+                    held_bytes(scene_.scene.spheres) + held_bytes(scene_.partition.nodes) +
+                    held_bytes(scene_.partition.leaves) + held_bytes(scene_.partition.leaf_primitives) +
+                    held_bytes(emitted_) + held_bytes(inbox_) + held_bytes(batch_.left) + held_bytes(batch_.hits) +
+                    held_bytes(hits_) + held_bytes(photon_map_) + held_bytes(send_bytes_) + held_bytes(receive_bytes_);
+    for (const auto& [peer, photons] : outbox_) b += held_bytes(photons);
+    return b + motion_->memory_bytes();
+  }
+
+  std::string conservation_failure(const FrameRecord& record) const override {
+    return photon_budget_failure(record.budget);
+  }
+
+  const std::vector<Hit>* photon_map() const override { return &photon_map_; }
+
+ private:
+  void emit_and_bin(int frame, FrameRecord& record, SlaveCounts& mine) {
+    const auto& dev = plan_.physical.master_device;
+    meter_.start();
+    const double emit_s = emit_frame(plan_, master_backend_, scene_.lights, frame, photons_, streams_, emitted_, counters_);
+    record.budget.emitted = emitted_.size();
+    const std::uint64_t nodes_before = counters_.kd_nodes_visited;
+    for (const Photon& p : emitted_) route(p, true, mine);
+    meter_.account(emit_s + dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
+    record.photons_sent = emitted_.size() - mine.escaped;
+  }
+
+  // Into the outbox of the slave owning the next leaf along the photon's ray, or escaped.
+  void route(const Photon& p, bool fresh, SlaveCounts& mine) {
+    const LeafEntry e = entered_leaf(scene_.partition, p, fresh, counters_);
+    if (e.leaf == kNoLeaf) {
+      mine.escaped += 1;
+      return;
+    }
+    outbox_[int(scene_.partition.leaves[e.leaf].slave) + 1].push_back(p);
+  }
+
+  // One round's photons: packed per peer, then exchanged (byte counts first: exchange_round).
+  void exchange() {
+    meter_.start();
+    std::size_t packed = 0;
+    send_bytes_.clear();
+    std::vector<PeerMessage> messages;
+    for (const auto& [peer, photons] : outbox_) {
+      const std::size_t offset = send_bytes_.size();
+      pack_photons(photons.data(), photons.size(), format_, send_bytes_, counters_);
+      messages.push_back(PeerMessage{peer, offset, send_bytes_.size() - offset});
+      packed += photons.size();
+    }
+    meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
+    const std::vector<ReceivedPart> parts = exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+    outbox_.clear();
+    // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
+    inbox_.clear();
+    inbox_bytes_ = parts.empty() ? 0 : parts.back().offset + parts.back().bytes;
+    unpack_photons(receive_bytes_.data(), inbox_bytes_, format_, inbox_, counters_);
+  }
+
+  void bounce_and_route(SlaveCounts& mine) {
+    const auto& dev = plan_.physical.slave_device;
+    meter_.start();
+    bouncer_->bounce(inbox_, batch_, counters_);
+    mine.take(batch_, hits_);
+    const std::uint64_t nodes_before = counters_.kd_nodes_visited;
+    const std::uint64_t escaped_before = mine.escaped;
+    for (const Photon& p : batch_.left) route(p, false, mine);
+    mine.handed += batch_.left.size() - (mine.escaped - escaped_before);
+    meter_.account(dev.to_device(inbox_bytes_) + dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) +
+                   dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s) +
+                   dev.to_host(batch_.left.size() * photon_bytes(format_)) +
+                   plan_.costs.slave_element_s * double(inbox_.size() + batch_.stored));
+  }
+
+  void gather_counts(int rounds, const SlaveCounts& mine, FrameRecord& record) {
+    gather_slave_counts(channel_, machines_, mine, record);
+    if (rank_ == 0) record.rounds = rounds;
+  }
+
+  // The distributed map to the master (gather_hits).
+  void gather_map(FrameRecord& record) {
+    gather_hits(channel_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
+                receive_bytes_, photon_map_, kTagHits);
+    if (rank_ == 0) record.hits_returned = photon_map_.size();
+  }
+
+  const RunPlan& plan_;
+  Channel& channel_;
+  int machines_;
+  std::int64_t photons_;
+  int rank_ = 0;
+  WireFormat format_;
+  WorkCounters counters_;
+  kernels::Backend master_backend_ = kernels::Backend::CpuTwin;
+  PartitionedScene scene_;  // the master: all of it; a slave: the tree only
+  std::unique_ptr<LeafBouncer> bouncer_;
+  std::unique_ptr<MovingObjects> motion_;  // the scene's moving spheres
+  kernels::PhotonStreams streams_;
+  std::vector<Photon> emitted_, inbox_;
+  std::size_t inbox_bytes_ = 0;
+  std::map<int, std::vector<Photon>> outbox_;  // only the peers this round sends to
+  BounceBatch batch_;
+  std::vector<Hit> hits_, photon_map_;
+  std::vector<std::uint8_t> send_bytes_, receive_bytes_;
+};
+
+}  // namespace
+
+std::unique_ptr<Design> peer_to_peer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
+  return std::make_unique<PeerToPeer>(plan, channel, machines, photons);
+}
+
+}  // namespace gisim::designs
