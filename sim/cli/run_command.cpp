@@ -76,22 +76,35 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
               out_dir.c_str());
 }
 
-// An interrupted run keeps what it completed, marked partial, beside the results folder it leaves
-// alone; its scratch folder goes unless --keep-work. Rethrows the interrupt with where things are.
-[[noreturn]] void keep_partial_result(const Scenario& scenario, const LaunchInterrupted& stop, Backend backend,
+// A run that ended early keeps the cells it completed, marked partial, beside the results folder
+// it leaves alone: an interrupted run always, a failed one when a cell had completed. The scratch
+// folder goes first unless --keep-work (on a full disk its space is what lets the cells be kept).
+// Rethrows with where things are: an interrupt as an interrupt, a failure as a failed run.
+[[noreturn]] void keep_partial_result(const Scenario& scenario, const LaunchStopped& stop, Backend backend,
                                       const std::string& out_dir, const std::string& scratch, bool keep_work) {
-  const std::string kept = write_partial_results(scenario, stop, backend, out_dir);
-  std::string scratch_note = " The scratch folder " + scratch + " is kept (--keep-work).";
+  const auto* interrupt = dynamic_cast<const LaunchInterrupted*>(&stop);
+  std::string scratch_note = " The scratch folder is kept (--keep-work): " + scratch;
   if (!keep_work) {
     remove_gisim_folder(scratch);
     scratch_note.clear();
   }
   const std::size_t frames = std::size_t(std::max(1, scenario.cycle.frames));
-  throw LaunchInterrupted(std::string(stop.what()) + ". " + std::to_string(stop.completed_frames.size() / frames) +
-                              " of " + std::to_string(stop.cells_planned) + " cells completed; they are kept in " +
-                              kept + " (a partial result: see its PARTIAL.md); " + out_dir + " was not touched." +
-                              scratch_note,
-                          stop.signal_number, {}, stop.cells_planned);
+  const std::string done = std::to_string(stop.completed_frames.size() / frames) + " of " +
+                           std::to_string(stop.cells_planned) + " cells completed";
+  std::string kept_note = " No cell had completed.";
+  if (interrupt || !stop.completed_frames.empty()) {
+    try {
+      const std::string kept = write_partial_results(scenario, stop, backend, out_dir);
+      kept_note = " " + done + "; they are kept in " + kept + " (a partial result: see its PARTIAL.md).";
+    } catch (const std::exception& e) {  // a full disk, say: leave no half-written partial result
+      remove_gisim_folder(out_dir + ".partial");
+      kept_note = " " + done + " but could not be kept (" + e.what() + ").";
+    }
+  }
+  const std::string message = std::string(stop.what()) + "." + kept_note + " " + out_dir + " was not touched." +
+                              scratch_note;
+  if (interrupt) throw LaunchInterrupted(message, interrupt->signal_number, {}, stop.cells_planned);
+  throw std::runtime_error(message);
 }
 
 // What run refuses about where the ranks run; validate checks the same. A "cuda" device choice
@@ -153,7 +166,7 @@ int run_command(const RunRequest& q) {
   try {
     if (sharded) return run_shard_command(scenario, shard, backend, scratch, out_dir, options, display);
     result = run_scenario(scenario, backend, scratch, ProgressCallback{}, options);
-  } catch (const LaunchInterrupted& stop) {
+  } catch (const LaunchStopped& stop) {
     display.finish();
     keep_partial_result(scenario, stop, backend, out_dir, scratch, q.keep_work);
   } catch (...) {

@@ -6,8 +6,11 @@
 #include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -234,4 +237,56 @@ TEST_CASE("a space in the scenario and output paths does not break the SMPI back
   INFO(r.output);
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir + "/out folder/cells.csv"));
+}
+
+namespace {
+
+// A tmpfs of `size` mounted on `dir` for the test's life (root only; mounted() says whether it is).
+class SmallDisk {
+ public:
+  SmallDisk(const std::string& dir, const std::string& size) : dir_(dir) {
+    fs::create_directories(dir);
+    mounted_ = geteuid() == 0 && test::run_command("mount -t tmpfs -o size=" + size + " tmpfs '" + dir + "'").exit_code == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) test::run_command("umount -l '" + dir_ + "'");
+  }
+  bool mounted() const { return mounted_; }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("a run that fills its disk names the path and the reason, and keeps its completed cells in out.partial") {
+  const std::string dir = test::scratch_directory("fault_disk_full");
+  const SmallDisk disk(dir + "/disk", "1m");
+  if (!disk.mounted()) {
+    WARN("not run: mounting a 1 MiB tmpfs needs root");
+    return;
+  }
+  // 16 cells whose photon maps (~90-130 KB each) outgrow 1 MiB after about half of them.
+  test::write_file(dir + "/s.json", R"({"name": "disk_full", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
+                                        R"(", "scene": ")" + test::source_path("scenarios/scenes/analytic_point_plane.json") +
+                                        R"(", "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") +
+                                        R"(", "slave": ")" + test::source_path("platforms/devices/gtx680.json") + R"("},
+    "cycle": {"traffic": "physical", "bounce_limit": 2, "frames": 1},
+    "sweep": {"machines": {"from": 1, "to": 8}, "photons": [4000, 6000]},
+    "outputs": {"photon_maps": true}, "output": "disk/out"})");
+  const auto r = test::run_command("cd '" + dir + "' && timeout 120 " + test::gisim_binary() + " run s.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("disk/out.work/maps/") != std::string::npos);
+  CHECK(r.output.find("No space left on device") != std::string::npos);
+  CHECK(r.output.find("cells completed; they are kept in disk/out.partial") != std::string::npos);
+  REQUIRE(fs::exists(dir + "/disk/out.partial/PARTIAL.md"));
+  CHECK(test::read_file(dir + "/disk/out.partial/PARTIAL.md").find("the run failed") != std::string::npos);
+  const auto summary = nlohmann::json::parse(test::read_file(dir + "/disk/out.partial/summary.json"));
+  CHECK(summary.at("partial") == true);
+  CHECK(summary.at("cells_completed").get<int>() >= 1);
+  CHECK(summary.at("cells_completed").get<int>() < 16);
+  CHECK_FALSE(fs::exists(dir + "/disk/out"));
+  CHECK_FALSE(fs::exists(dir + "/disk/out.work"));
 }

@@ -48,11 +48,14 @@ LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::
     LaunchResult r;
     try {
       r = launch_cycle(part, platform, work_directory, backend, overall, o);
-    } catch (LaunchInterrupted& stop) {
-      // What the earlier launches completed is kept too, in the caller's cell ids.
+    } catch (LaunchStopped& stop) {
+      // What the earlier launches completed is kept too, in the caller's cell ids; rethrown as it is
+      // (interrupted or failed), with the whole sweep's cells.
       to_scenario_ids(stop.completed_frames);
       all.frames.insert(all.frames.end(), stop.completed_frames.begin(), stop.completed_frames.end());
-      throw LaunchInterrupted(stop.what(), stop.signal_number, std::move(all.frames), plan.cells.size());
+      stop.completed_frames = std::move(all.frames);
+      stop.cells_planned = plan.cells.size();
+      throw;
     }
     to_scenario_ids(r.frames);
     for (std::size_t k = 0; !maps.empty() && k < ids.size(); ++k) {

@@ -49,11 +49,13 @@ std::vector<FrameRecord> read_completed_cells(const std::string& frames_path) {
   return out;
 }
 
-std::vector<FrameRecord> read_frame_records(const std::string& path) {
+std::vector<FrameRecord> read_frame_records(const std::string& path, std::size_t cells_planned) {
   std::ifstream in(path);
   // SMPI exits 0 even after MPI_Abort; the records, renamed into place only when complete, tell.
-  if (!in) throw std::runtime_error("the frame-cycle program failed: it wrote no frame records to " + path +
-                                    " (its messages are above)");
+  if (!in)
+    throw LaunchFailed("the frame-cycle program failed before it wrote the sweep's frame records to " + path +
+                           " (its messages are above)",
+                       read_completed_cells(path), cells_planned);
   std::vector<FrameRecord> out;
   std::string line;
   while (std::getline(in, line))
@@ -442,9 +444,10 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
     if (stalled) {
       std::ostringstream timeout;  // as the user wrote it: --stall-timeout 0.5 says 0.5, not 0
       timeout << options.stall_timeout_s;
-      throw std::runtime_error("the frame-cycle program made no progress for " + timeout.str() +
-                               " s of wall clock (a stopped or hung rank?) and was stopped" + where +
-                               "; allowed: --stall-timeout SECONDS, 0 to wait as long as it takes");
+      throw LaunchFailed("the frame-cycle program made no progress for " + timeout.str() +
+                             " s of wall clock (a stopped or hung rank?) and was stopped" + where +
+                             "; allowed: --stall-timeout SECONDS, 0 to wait as long as it takes",
+                         std::move(completed), plan.cells.size());
     }
     throw LaunchInterrupted(std::string("interrupted by ") + strsignal(caught) + "; the simulation was ended" + where,
                             caught, std::move(completed), plan.cells.size());
@@ -460,10 +463,11 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!hung_after_records && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
-    throw std::runtime_error("the frame-cycle program failed: " +
-                             describe_program_end(status, reader.exit_codes(), backend == Backend::Mpich) +
-                             " (its messages are above): " + cmd.str());
-  result.frames = read_frame_records(frames_path);
+    throw LaunchFailed("the frame-cycle program failed: " +
+                           describe_program_end(status, reader.exit_codes(), backend == Backend::Mpich) +
+                           " (its messages are above): " + cmd.str(),
+                       read_completed_cells(frames_path), plan.cells.size());
+  result.frames = read_frame_records(frames_path, plan.cells.size());
   return result;
 }
 

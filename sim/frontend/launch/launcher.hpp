@@ -88,19 +88,29 @@ std::string program_path(const char* environment_variable, const std::string& pr
 // Simulated runs get none: SMPI cannot be stopped from outside, and a big cell's setup may be long.
 inline constexpr double kDefaultMpichStallTimeout_s = 600.0;
 
-// A launch stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended. `completed_frames` holds
-// the records of the cells that had completed (cell ids as in the plan given to the launch).
-class LaunchInterrupted : public std::runtime_error {
+// A launch that ended before its last cell. `completed_frames` holds the records of the cells that
+// had completed (cell ids as in the plan given to the launch), which the caller may keep.
+class LaunchStopped : public std::runtime_error {
+ public:
+  LaunchStopped(const std::string& message, std::vector<FrameRecord> completed_frames, std::size_t cells_planned)
+      : std::runtime_error(message), completed_frames(std::move(completed_frames)), cells_planned(cells_planned) {}
+  std::vector<FrameRecord> completed_frames;
+  std::size_t cells_planned;
+};
+
+// Stopped by SIGINT, SIGTERM or SIGHUP: the simulation was ended (exit status 128 + the signal).
+class LaunchInterrupted : public LaunchStopped {
  public:
   LaunchInterrupted(const std::string& message, int signal_number, std::vector<FrameRecord> completed_frames,
                     std::size_t cells_planned)
-      : std::runtime_error(message),
-        signal_number(signal_number),
-        completed_frames(std::move(completed_frames)),
-        cells_planned(cells_planned) {}
+      : LaunchStopped(message, std::move(completed_frames), cells_planned), signal_number(signal_number) {}
   int signal_number;
-  std::vector<FrameRecord> completed_frames;
-  std::size_t cells_planned;
+};
+
+// The program failed (a rank's error, a full disk, a stall): a failed run (exit status 1).
+class LaunchFailed : public LaunchStopped {
+ public:
+  using LaunchStopped::LaunchStopped;
 };
 
 // Runs `plan` in `work_directory` (created if missing; it receives the plan, the generated

@@ -185,8 +185,10 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   publish_gisim_folder(partial, directory);
 }
 
-std::string write_partial_results(const Scenario& scenario, const LaunchInterrupted& stop, Backend backend,
+std::string write_partial_results(const Scenario& scenario, const LaunchStopped& stop, Backend backend,
                                   const std::string& directory) {
+  const auto* interrupt = dynamic_cast<const LaunchInterrupted*>(&stop);
+  const std::string ended = interrupt ? "was interrupted" : "failed";
   ScenarioResult r;
   r.frames = stop.completed_frames;
   r.cells = summarise_cells(r.frames);
@@ -196,12 +198,13 @@ std::string write_partial_results(const Scenario& scenario, const LaunchInterrup
   summary["partial"] = true;
   summary["cells_completed"] = r.cells.size();
   summary["cells_planned"] = stop.cells_planned;
-  summary["interrupted_by"] = stop.signal_number;
+  if (interrupt) summary["interrupted_by"] = interrupt->signal_number;
+  else summary["failed"] = stop.what();
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
   write_text(partial + "/PARTIAL.md",
-             "# Partial result: the run was interrupted\n\n" + std::to_string(r.cells.size()) + " of " +
+             "# Partial result: the run " + ended + "\n\n" + std::to_string(r.cells.size()) + " of " +
                  std::to_string(stop.cells_planned) + " cells of scenario `" + scenario.name +
-                 "` completed before the run was interrupted (" + stop.what() +
+                 "` completed before the run " + ended + " (" + stop.what() +
                  "). Only those cells are here: frames.jsonl, cells.csv and the per-cell tables. Nothing is "
                  "compared with the paper and no sweep-wide table (Table 5/6 layout, scaling) is written. `" +
                  directory + "` was not touched; run the scenario again for a complete result, which replaces "

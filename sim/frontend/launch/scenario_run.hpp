@@ -43,7 +43,7 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& resu
 // After an interrupt: the completed cells' records and per-cell tables in "<directory>.partial",
 // which says in summary.json ("partial": true, cells_completed, cells_planned) and in PARTIAL.md
 // that it is incomplete; `directory` itself is not touched. Returns the folder written.
-std::string write_partial_results(const Scenario& scenario, const LaunchInterrupted& stop, Backend backend,
+std::string write_partial_results(const Scenario& scenario, const LaunchStopped& stop, Backend backend,
                                   const std::string& directory);
 
 }  // namespace gisim
