@@ -41,6 +41,19 @@ int main(int argc, char** argv) {
                    cli::add_docs_command, cli::add_kernels_info_command, cli::add_platform_command})
     add(app, subcommands);
 
+  // CLI11 reports a mistyped subcommand as "A subcommand is required": name it, and the choices.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* s : app.get_subcommands({})) {
+      known = known || s->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "gisim: unknown command \"%s\"; the commands: %s (gisim --help)\n", argv[1], names.c_str());
+      return cli::kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

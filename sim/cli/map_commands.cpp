@@ -3,6 +3,7 @@
 
 #include "json_reader.hpp"
 #include "frontend/analysis/map_products.hpp"
+#include "frontend/input/install_paths.hpp"
 #include "frontend/input/memory_estimate.hpp"
 #include "frontend/input/output_guard.hpp"
 #include "common/photon_map_file.hpp"
@@ -102,7 +103,7 @@ int render_command(const RenderRequest& q) {
     scene = load_scene(q.scene_path);
     hits = read_map_input(q.input).hits;
   } else {
-    const Scenario s = load_scenario(q.input);
+    const Scenario s = load_scenario(scenario_argument(q.input));
     check_outputs_apart_from_inputs(png, named_inputs(s.input_files, "input of " + q.input));
     if (s.cycle.traffic != "physical")
       throw InputError(q.input + ": cycle.traffic is \"" + s.cycle.traffic + "\": no scene to render; use a physical scenario");

@@ -1,6 +1,7 @@
 // gisim merge: the shard folders of `gisim run --shard` joined into the results one run gives.
 #include "cli/commands.hpp"
 
+#include "frontend/input/install_paths.hpp"
 #include "json_reader.hpp"
 #include "frontend/launch/output_lock.hpp"
 #include "frontend/input/result_folder.hpp"
@@ -22,7 +23,7 @@ struct MergeRequest {
 };
 
 int merge_command(const MergeRequest& q) {
-  const Scenario scenario = load_scenario(q.scenario_path);
+  const Scenario scenario = load_scenario(scenario_argument(q.scenario_path));
   std::vector<std::string> inputs = scenario.input_files;
   inputs.insert(inputs.end(), q.shards.begin(), q.shards.end());
   const std::string out_dir = check_result_folder(q.output.empty() ? scenario.output_directory : q.output, inputs,

@@ -131,7 +131,7 @@ Backend check_backend(const Scenario& scenario, const RunRequest& q) {
 }
 
 int run_command(const RunRequest& q) {
-  Scenario scenario = load_scenario(q.scenario_path);
+  Scenario scenario = load_scenario(scenario_argument(q.scenario_path));
   if (!q.slave_device.empty()) {
     if (scenario.cycle.traffic != "physical")
       throw InputError("--slave-device: " + q.scenario_path + " runs worst-case traffic, which uses no device");
@@ -185,15 +185,20 @@ int run_command(const RunRequest& q) {
 }
 
 int validate_command(const RunRequest& q) {
-  const Scenario s = load_scenario(q.scenario_path);
+  const std::string path = scenario_argument(q.scenario_path);
+  const Scenario s = load_scenario(path);
   check_backend(s, q);
   smpi_cfg_options(q.smpi_cfg, q.backend);
-  if (!q.shard.empty()) parse_shard(q.shard, "--shard");
+  const std::size_t cells = s.machines.size() * s.photons.size();
   std::printf("%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
               "platform %s (%s, up to %d slaves)\n",
-              q.scenario_path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(),
-              s.machines.size() * s.photons.size(), s.cycle.frames, s.platform.file.c_str(), s.platform.kind.c_str(),
-              s.platform.max_slaves());
+              path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(), cells, s.cycle.frames,
+              s.platform.file.c_str(), s.platform.kind.c_str(), s.platform.max_slaves());
+  if (!q.shard.empty()) {
+    const ShardSpec shard = parse_shard(q.shard, "--shard");
+    std::printf("shard %d/%d runs %zu of those %zu cells (cell k when k mod %d = %d)\n", shard.index, shard.count,
+                shard_cells(cells, shard).size(), cells, shard.count, shard.index - 1);
+  }
   return kExitDone;
 }
 
@@ -205,7 +210,8 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
   run->add_option("SCENARIO", req->scenario_path,
                   "scenario JSON file (default: the paper's Tables 5 and 6, scenarios/paper_vm_sweep.json in gisim's data)");
-  validate->add_option("SCENARIO", req->scenario_path, "scenario JSON file")->required();
+  validate->add_option("SCENARIO", req->scenario_path,
+                       "scenario JSON file (default: the paper's Tables 5 and 6, as for run)");
   for (auto* command : {run, validate}) {
     command->add_option("--backend", req->backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
         ->check(CLI::IsMember({"smpi", "mpich"}));
@@ -235,7 +241,10 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
                    if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
                    return run_command(*req);
                  }});
-  out.push_back({validate, [req](const std::string&) { return validate_command(*req); }});
+  out.push_back({validate, [req](const std::string&) {
+                   if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
+                   return validate_command(*req);
+                 }});
 }
 
 }  // namespace gisim::cli

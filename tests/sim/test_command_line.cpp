@@ -21,7 +21,7 @@ TEST_CASE("gisim --version prints the project version") {
 }
 
 TEST_CASE("usage errors exit 64 and say what is wrong") {
-  for (const char* arguments : {"", "frobnicate", "run --backend nowhere x.json", "validate", "run x.json --no-such-option",
+  for (const char* arguments : {"", "frobnicate", "run --backend nowhere x.json", "run x.json --no-such-option",
                                 "kernels-info tpu", "calibrate --iterations 0"}) {
     INFO("gisim " << arguments);
     const auto r = run_gisim(arguments);
@@ -30,6 +30,34 @@ TEST_CASE("usage errors exit 64 and say what is wrong") {
   }
   CHECK(run_gisim("--help").exit_code == 0);
   CHECK(run_gisim("run --help").exit_code == 0);
+}
+
+TEST_CASE("a mistyped command is named with the commands there are") {
+  const auto r = run_gisim("rnu x");
+  INFO(r.output);
+  CHECK(r.exit_code == 64);
+  CHECK(r.output.find("unknown command \"rnu\"; the commands: run, validate") != std::string::npos);
+}
+
+TEST_CASE("validate takes the default job as run does, reports a shard's own cells and finds shipped scenarios") {
+  const auto whole = run_gisim("validate");
+  INFO(whole.output);
+  CHECK(whole.exit_code == 0);
+  CHECK(whole.output.find("valid scenario \"paper_vm_sweep\"") != std::string::npos);
+  const auto shard = run_gisim("validate --shard 2/4");
+  INFO(shard.output);
+  CHECK(shard.exit_code == 0);
+  CHECK(shard.output.find("shard 2/4 runs 40 of those 160 cells (cell k when k mod 4 = 1)") != std::string::npos);
+  // A relative scenario path that is not under the current folder is looked up in gisim's data.
+  const std::string dir = test::scratch_directory("scenario_from_data");
+  const auto shipped = test::run_command("cd '" + dir + "' && " + test::gisim_binary() +
+                                         " validate scenarios/analytic_caustic.json");
+  INFO(shipped.output);
+  CHECK(shipped.exit_code == 0);
+  CHECK(shipped.output.find("valid scenario \"analytic_caustic\"") != std::string::npos);
+  const auto missing = test::run_command("cd '" + dir + "' && " + test::gisim_binary() + " validate scenarios/nowhere.json");
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.output.find("scenarios/nowhere.json") != std::string::npos);
 }
 
 TEST_CASE("bad input exits 2 naming the file") {

@@ -31,4 +31,15 @@ std::string program_beside_executable(const std::string& file_name) {
   return (exe / ".." / "libexec" / "gisim" / file_name).lexically_normal().string();
 }
 
+std::string scenario_argument(const std::string& path) {
+  std::error_code ec;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(fs::symlink_status(path, ec))) return path;
+  try {
+    const fs::path in_data = fs::path(data_directory()) / path;
+    if (fs::exists(in_data, ec)) return in_data.string();
+  } catch (const InputError&) {  // no data folder: the path as given, whose absence the loader names
+  }
+  return path;
+}
+
 }  // namespace gisim

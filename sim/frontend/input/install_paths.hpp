@@ -14,6 +14,11 @@ std::string executable_directory();
 // GISIM_DATA_DIR, else EXE/../share/gisim; throws InputError naming both when neither has platforms/.
 std::string data_directory();
 
+// A scenario named on the command line: `path` as given when it exists or is absolute, else the
+// same relative path inside gisim's data folder when it is there (so `gisim run
+// scenarios/analytic_caustic.json` works from any folder), else `path` (whose absence the loader reports).
+std::string scenario_argument(const std::string& path);
+
 // The first of `file_name` beside the executable and in EXE/../libexec/gisim that exists, else the
 // latter (whose absence the caller reports).
 std::string program_beside_executable(const std::string& file_name);
