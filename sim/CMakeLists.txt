@@ -87,6 +87,7 @@ add_library(gisim_frontend STATIC
   frontend/input/output_guard.cpp
   frontend/launch/output_lock.cpp
   frontend/analysis/paper_table.cpp
+  frontend/input/paper_table_file.cpp
   frontend/calibration/pingpong_run.cpp
   common/photon_map_file.cpp
   frontend/input/platform_model.cpp

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "rank/leaf_bouncer.hpp"
+#include "common/round_report.hpp"
 
 #include "bounce.hpp"
 #include "lbvh.hpp"

@@ -4,13 +4,10 @@
 // host, so a slower host takes proportionally longer and shared cores are shared. Under MPICH
 // nothing is charged: the program runs for real and its times are measured, not modelled.
 
+#include "common/reference_core.hpp"
 #include "rank/tick_schedule.hpp"
 
 namespace gisim {
-
-// Speed, in flop/s, of the reference core on which every modelled cost is expressed. Platform
-// generators give each host its speed relative to this reference.
-constexpr double kReferenceCoreFlops = 1e9;
 
 void charge_compute_seconds(double reference_seconds);
 

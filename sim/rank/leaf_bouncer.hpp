@@ -5,6 +5,7 @@
 // slave back end is CUDA, their CPU twins elsewhere; the same bodies give the same photon map.
 // Which ranks the photons came from and go to is the design's business; this is the work.
 #include "common/partition_message.hpp"
+#include "common/round_report.hpp"
 #include "common/slave_memory.hpp"
 #include "common/run_plan.hpp"
 
@@ -18,13 +19,6 @@
 #include <vector>
 
 namespace gisim {
-
-// Terminal photons a slave counted in one batch, sent ahead of its hits.
-struct SlaveRoundReport {
-  std::uint64_t absorbed = 0;
-  std::uint64_t cut_at_limit = 0;
-  std::uint64_t numerical = 0;
-};
 
 // What one batch gave: photons that left the leaf, the hits stored (in photon order) and the
 // terminal counts.

@@ -17,7 +17,7 @@
 #include "json_reader.hpp"
 #include "fuzz_support.hpp"
 #include "mutation.hpp"
-#include "frontend/analysis/paper_table.hpp"
+#include "frontend/input/paper_table_file.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/scenario.hpp"
 #include "scene_loader.hpp"

@@ -1,21 +1,14 @@
 #pragma once
-// Tables in the paper's CSV layout (photons down, machines_1..machines_N across), their
-// comparison cell by cell, and the error statistics the reproduction is judged by.
+// Tables in the paper's layout (frontend/input/paper_table_file.hpp reads and writes them): the
+// sweep's cells laid out as one, their comparison cell by cell, and the error statistics the
+// reproduction is judged by.
 #include "frontend/analysis/cell_summary.hpp"
+#include "frontend/input/paper_table_file.hpp"
 
 #include <string>
 #include <vector>
 
 namespace gisim {
-
-struct PaperTable {
-  std::vector<std::int64_t> photons;    // rows
-  std::vector<int> machines;            // columns
-  std::vector<std::vector<double>> values;  // values[row][column]
-};
-
-PaperTable load_paper_table(const std::string& path);
-std::string paper_table_csv(const PaperTable& table, int precision);
 
 enum class TableMetric { Fps, MeanMs };
 // The sweep's cells laid out like `layout`; throws if a cell of the layout was not run.

@@ -1,6 +1,6 @@
 #include "frontend/input/platform_model.hpp"
 
-#include "rank/compute_charge.hpp"
+#include "common/reference_core.hpp"
 #include "json_reader.hpp"
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 #include "bounce.hpp"
 #include "kdtree.hpp"
 #include "frontend/input/memory_estimate.hpp"
-#include "frontend/analysis/paper_table.hpp"
+#include "frontend/input/paper_table_file.hpp"
 #include "frontend/input/replication_keys.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario_keys.hpp"
