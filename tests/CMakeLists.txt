@@ -94,6 +94,8 @@ foreach(t test_sim_worst_case test_sim_input test_sim_determinism test_sim_comma
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
 gisim_test(test_docs SOURCES sim/test_docs.cpp LIBS gisim_shipped_scenario_check)
+# Reads sim/ at run time: every include against the layer table (sim/README.md) fails.
+gisim_test(test_sim_layering SOURCES sim/test_layering.cpp)
 gisim_test(test_sim_shipped_scenarios HAS_SLOW SOURCES sim/test_shipped_scenarios.cpp LIBS gisim_shipped_scenario_check)
 gisim_test(test_sim_accuracy HAS_SLOW SOURCES sim/test_accuracy.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_accuracy gisim gisim_cycle_smpi)
