@@ -31,6 +31,7 @@
 //     decodes to an isotropic source again, and a re-sent photon (same id, bounce, bin) decodes to
 //     the same direction, so hand-offs do not make it wander.
 #include "hd.hpp"
+#include "kd_walk.hpp"
 #include "photon.hpp"
 #include "rng.hpp"
 #include "work_counters.hpp"
@@ -50,6 +51,11 @@ constexpr std::size_t kCompactHitBytes = 20;
 constexpr float kRgbeMaxRelativeError = 1.f / 255.f;
 constexpr float kDirectionMaxErrorRad = 0.79f * 3.14159265358979f / 180.f;        // hits (bin centre)
 constexpr float kPhotonDirectionMaxErrorRad = 1.58f * 3.14159265358979f / 180.f;  // photons (spread in the bin)
+// Where a compact photon lands: its resume point is sent as float32, so the only positional error
+// is its direction's. At flight length L the decoded ray lies within 2 L sin(1.58 deg / 2) = 0.0276 L
+// of the sent one (2.76 cm per metre), on a surface hit at incidence i up to that / cos(i). A light
+// narrower than the angular bound (a spot's half-angle below it) is widened to the bins it falls in.
+constexpr float kPhotonSpreadPerLength = 0.02757f;  // 2 sin(kPhotonDirectionMaxErrorRad / 2), length per length
 constexpr std::uint32_t kDirectionSpreadKey = 0x73707264u;  // "sprd": a Philox key no photon path uses
 
 inline std::size_t photon_bytes(WireFormat f) { return f == WireFormat::Float ? kFloatPhotonBytes : kCompactPhotonBytes; }
@@ -189,6 +195,26 @@ GISIM_HD inline Hit unpack_hit(const std::uint8_t* p, WireFormat f) {
   }
   h.normal = -h.incoming;
   return h;
+}
+
+// The photon as the rank it is sent to unpacks it. Float: the photon itself (the format is lossless).
+// Compact: origin at the resume point, t_min = 0, power and direction as decoded. Whoever picks the
+// receiver by the photon's ray must pick it by this ray, or the receiver gets photons whose ray does
+// not enter its leaf.
+GISIM_HD inline Photon as_received(const Photon& p, WireFormat f) {
+  if (f == WireFormat::Float) return p;
+  std::uint8_t record[kCompactPhotonBytes];
+  pack_photon(p, f, record);
+  return unpack_photon(record, f);
+}
+
+// The leaf a photon sent in format f enters as its receiver decodes it: the first along its ray when
+// fresh, else the next after its t_min (kd_walk.hpp). Float: exactly the binning of the float ray.
+GISIM_HD inline LeafEntry leaf_entered_on_arrival(const KdTreeView& tree, const Photon& p, bool fresh, WireFormat f,
+                                                  WorkCounters* counters) {
+  const Photon q = as_received(p, f);
+  const Ray ray{q.origin, q.direction};
+  return fresh ? first_leaf(tree, ray, counters) : next_leaf(tree, ray, q.t_min, counters);
 }
 
 // ---- buffers (host) ----

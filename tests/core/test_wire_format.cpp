@@ -1,9 +1,13 @@
 #include <catch2/catch.hpp>
 
+#include "kdtree.hpp"
 #include "rng.hpp"
 #include "sampling.hpp"
+#include "test_scenes.hpp"
 #include "wire_format.hpp"
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -144,4 +148,74 @@ TEST_CASE("wire format: compact quantisation errors stay within the documented b
   CHECK(q.bounce == p.bounce);
   CHECK(angle(q.direction, p.direction) <= kPhotonDirectionMaxErrorRad);  // photons: spread over the bin
   CHECK(std::fabs(length(q.direction) - 1.f) < 1e-6f);
+}
+
+TEST_CASE("wire format: a compact photon's direction and landing point stay within the documented bounds") {
+  // Measured over many photons: the decoded direction against the sent one, and how far apart the
+  // decoded and the sent ray are one unit of length past the resume point.
+  double max_angle = 0, max_spread = 0;
+  for (std::uint32_t i = 0; i < 400000; ++i) {
+    Photon p = random_photon(i);
+    p.origin = Vec3{uni(i, 10) * 20 - 10, uni(i, 11) * 20 - 10, uni(i, 12) * 20 - 10};  // metres
+    const Photon q = as_received(p, WireFormat::Compact);
+    const Vec3 resume = p.origin + p.direction * p.t_min;
+    CHECK(q.origin == resume);  // positions travel as float32: no error of their own
+    max_angle = std::max(max_angle, angle(q.direction, p.direction));
+    const Vec3 gap = (q.origin + q.direction) - (resume + p.direction);
+    max_spread = std::max(max_spread, double(length(gap)));
+  }
+  WARN("compact photon measured: direction error up to " << max_angle * 180 / M_PI << " degrees, landing point up to "
+       << max_spread * 100 << " cm per metre of flight");
+  CHECK(max_angle <= kPhotonDirectionMaxErrorRad);
+  CHECK(max_angle > 0.9 * kPhotonDirectionMaxErrorRad);  // the bound is nearly reached: not vacuous
+  CHECK(max_spread <= kPhotonSpreadPerLength);
+  CHECK(max_spread > 0.9 * kPhotonSpreadPerLength);
+  // The float format is lossless: what the receiver unpacks is the photon itself, bit for bit.
+  for (std::uint32_t i = 0; i < 1000; ++i) {
+    const Photon p = random_photon(i), q = as_received(p, WireFormat::Float);
+    CHECK(std::memcmp(&p.origin, &q.origin, 12) == 0);
+    CHECK(std::memcmp(&p.direction, &q.direction, 12) == 0);
+    CHECK(std::memcmp(&p.t_min, &q.t_min, 4) == 0);
+  }
+}
+
+TEST_CASE("wire format: a compact photon binned by its decoded ray enters the leaf it is sent to") {
+  // A point light 1 m over a flat 20 m x 20 m plane cut into 8 leaves: every leaf box is flat, so a
+  // ray meets one leaf's box only where it crosses that leaf's footprint.
+  Scene s;
+  const std::uint32_t black = testing::add_material(s, MaterialKind::Diffuse, Vec3{0, 0, 0});
+  testing::add_quad(s, Vec3{-10, 0, -10}, Vec3{-10, 0, 10}, Vec3{10, 0, 10}, Vec3{10, 0, -10}, black);
+  const Partition part = build_partition(s, 8);
+  REQUIRE(part.leaves.size() == 8);
+  const KdTreeView tree = part.view();
+  std::size_t by_float_ray_missed = 0, by_decoded_ray_missed = 0, binned = 0, rebinned = 0;
+  for (std::uint32_t i = 0; i < 200000; ++i) {
+    Photon p;
+    p.origin = Vec3{0.f, 1.f, 0.f};
+    p.direction = sample_sphere(uni(i, 30), uni(i, 31));
+    p.id = i;
+    const Photon q = as_received(p, WireFormat::Compact);
+    const Ray decoded{q.origin, q.direction};
+    float t0, t1;
+    const LeafEntry old_rule = first_leaf(tree, Ray{p.origin, p.direction}, nullptr);
+    if (old_rule.leaf != kNoLeaf && !intersect_box(part.leaves[old_rule.leaf].box, decoded, 0.f, FLT_MAX, &t0, &t1))
+      ++by_float_ray_missed;
+    const LeafEntry e = leaf_entered_on_arrival(tree, p, true, WireFormat::Compact, nullptr);
+    if (e.leaf == kNoLeaf) continue;
+    ++binned;
+    if (e.leaf != old_rule.leaf) ++rebinned;
+    if (!intersect_box(part.leaves[e.leaf].box, decoded, 0.f, FLT_MAX, &t0, &t1)) ++by_decoded_ray_missed;
+  }
+  INFO(binned << " photons binned, " << rebinned << " to another leaf than their float ray's");
+  CHECK(by_float_ray_missed > 100);  // the old rule sent these to a slave whose leaf they miss
+  CHECK(by_decoded_ray_missed == 0);
+  CHECK(rebinned > 0);
+  // Float: the very binning of the float ray.
+  for (std::uint32_t i = 0; i < 1000; ++i) {
+    Photon p;
+    p.origin = Vec3{0.f, 1.f, 0.f};
+    p.direction = sample_sphere(uni(i, 30), uni(i, 31));
+    CHECK(leaf_entered_on_arrival(tree, p, true, WireFormat::Float, nullptr).leaf ==
+          first_leaf(tree, Ray{p.origin, p.direction}, nullptr).leaf);
+  }
 }
