@@ -5,9 +5,12 @@
 #include "common/photon_map_file.hpp"
 #include "frontend/input/scenario.hpp"
 #include "sim_test_support.hpp"
+#include "emission.hpp"
+#include "scene_loader.hpp"
 #include "wire_format.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -223,4 +226,94 @@ TEST_CASE("bad device models and memory limits fail clearly") {
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("memory_limit_per_rank_MiB") != std::string::npos);
   CHECK(r.output.find("more than the limit of 1.0 MiB") != std::string::npos);
+}
+
+namespace {
+
+// How many of frame `frame`'s photons meet analytic_point_plane's floor (y = 0, |x|, |z| <= 10 m)
+// along their ray as the slave unpacks it from `format`: what the map must hold, bounce limit 1 or
+// more, since the floor is black. Also how many of them differ from the float rays' verdict.
+struct PlaneCount {
+  std::uint64_t hits = 0, differ_from_float = 0;
+};
+PlaneCount plane_hits(const Scene& scene, std::uint32_t seed, int frame, std::uint32_t photons, WireFormat format) {
+  const auto meets = [](const Photon& p) {
+    if (!(p.direction.y < 0.f)) return false;
+    const double t = -double(p.origin.y) / double(p.direction.y);
+    const double x = p.origin.x + t * p.direction.x, z = p.origin.z + t * p.direction.z;
+    return std::fabs(x) <= 10.0 && std::fabs(z) <= 10.0;
+  };
+  std::vector<Photon> emitted;
+  WorkCounters counters;
+  emit_photons(build_light_table(scene.lights, photons), seed, std::uint32_t(frame), 0, photons, emitted, counters);
+  PlaneCount c;
+  for (const Photon& p : emitted) {
+    const bool received = meets(as_received(p, format));
+    c.hits += received;
+    c.differ_from_float += received != meets(p);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("compact wire format: each photon goes to the slave whose leaf its decoded ray enters and none is lost") {
+  // A point light 1 m over a black plane: every photon whose ray meets the plane stores one hit in
+  // the leaf it enters first. Binned by the float ray, a compact photon whose decoded ray meets the
+  // plane but whose float ray does not was counted escaped (fewer hits than the decoded rays that
+  // meet it), and one whose decoded ray misses the leaf it was sent to came back.
+  const std::string scene_file = test::source_path("scenarios/scenes/analytic_point_plane.json");
+  const Scene scene = load_scene(scene_file);
+  const std::uint32_t photons = 100000;
+  const std::vector<std::pair<std::string, std::string>> designs = {
+      {"blocking master", R"(, "variant": "blocking")"},
+      {"async master", R"(, "variant": "async")"},
+      {"peer_to_peer", R"(, "distribution": "peer_to_peer")"},
+      {"replicated", R"(, "distribution": "replicated", "replication": {"replicas": 1})"}};
+  for (const auto& [design, keys] : designs) {
+    INFO(design);
+    const std::string name = "compact_routing_" + std::to_string(&design - &designs.front().first);
+    const Scenario s = physical_scenario(name, scene_file, keys + R"(, "wire_format": "compact")");
+    RunPlan plan = s.run_plan();
+    plan.cells = {{1, photons}, {8, photons}};
+    plan.cycle.bounce_limit = 1;
+    if (design == "replicated") {
+      plan.physical.replication.replicas = 2;
+      plan.physical.replication.leaves_per_partition = 2;
+      plan.cells = {{2, photons}, {8, photons}};
+    }
+    const auto frames = run(plan, name, Backend::Smpi, nullptr, &s);
+    REQUIRE(frames.size() == 4);
+    for (const auto& f : frames) {
+      INFO(f.machines << " slaves, frame " << f.frame);
+      const PlaneCount expected = plane_hits(scene, s.physical.seed, f.frame, photons, WireFormat::Compact);
+      CHECK(f.budget.emitted == photons);
+      CHECK(f.budget.terminated() == f.budget.emitted);  // nothing dropped
+      CHECK(f.budget.hits_stored == expected.hits);      // nothing lost at a leaf boundary
+      std::uint64_t left = 0;
+      for (auto v : f.photons_left_partition) left += v;
+      CHECK(left == 0);  // no photon was sent to a slave whose leaf its ray does not enter
+    }
+  }
+  // Against the float format's run: the two differ only by the photons whose quantised ray falls on
+  // the other side of the plane's edge, each one way or the other, so by about their square root.
+  const Scenario compact = physical_scenario("compact_routing_c", scene_file, R"(, "wire_format": "compact")");
+  const Scenario floats = physical_scenario("compact_routing_f", scene_file, R"(, "wire_format": "float")");
+  std::vector<std::vector<FrameRecord>> runs;
+  for (const Scenario* sc : {&compact, &floats}) {
+    RunPlan plan = sc->run_plan();
+    plan.cells = {{8, photons}};
+    plan.cycle.bounce_limit = 1;
+    runs.push_back(run(plan, sc->name, Backend::Smpi, nullptr, sc));
+    REQUIRE(runs.back().size() == 2);
+  }
+  for (int frame = 0; frame < 2; ++frame) {
+    const std::uint64_t c = runs[0][std::size_t(frame)].budget.hits_stored, f = runs[1][std::size_t(frame)].budget.hits_stored;
+    const PlaneCount quantised = plane_hits(scene, compact.physical.seed, frame, photons, WireFormat::Compact);
+    INFO("frame " << frame << ": compact " << c << " hits, float " << f << ", " << quantised.differ_from_float
+                  << " photons whose quantised ray changes sides of the edge");
+    CHECK(f == plane_hits(scene, floats.physical.seed, frame, photons, WireFormat::Float).hits);
+    CHECK(quantised.differ_from_float > 0);
+    CHECK(std::fabs(double(c) - double(f)) <= 3.0 * std::sqrt(double(quantised.differ_from_float)));
+  }
 }

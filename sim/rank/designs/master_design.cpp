@@ -64,9 +64,10 @@ void MasterDesign::run_frame(int frame, FrameRecord& record) {
 }
 
 void MasterDesign::bin(const Photon& p, bool fresh, Bins& pending, PhotonBudget& budget) {
-  const KdTreeView tree = partition_.view();
-  const Ray ray{p.origin, p.direction};
-  const LeafEntry e = fresh ? first_leaf(tree, ray, &counters_) : next_leaf(tree, ray, p.t_min, &counters_);
+  // By the ray the slave will unpack: binned by the float ray, a compact photon whose decoded ray
+  // meets the scene but whose float ray does not was counted escaped, never sent (hits lost), and
+  // one whose decoded ray misses its leaf came back for another round.
+  const LeafEntry e = leaf_entered_on_arrival(partition_.view(), p, fresh, format_, &counters_);
   if (e.leaf == kNoLeaf) {
     budget.escaped += 1;
     return;

@@ -65,11 +65,11 @@ double emit_frame(const RunPlan& plan, kernels::Backend backend, const LightTabl
                   WorkCounters& counters);
 
 // The leaf a photon's ray enters: the first along it for a fresh photon, else the next one after
-// its t_min; kNoLeaf when it leaves the scene.
-inline LeafEntry entered_leaf(const Partition& tree, const Photon& p, bool fresh, WorkCounters& counters) {
-  const KdTreeView view = tree.view();
-  const Ray ray{p.origin, p.direction};
-  return fresh ? first_leaf(view, ray, &counters) : next_leaf(view, ray, p.t_min, &counters);
+// its t_min; kNoLeaf when it leaves the scene. The ray is the one the receiver unpacks from `format`
+// (leaf_entered_on_arrival); a photon that stays on this rank keeps its own ray (Float).
+inline LeafEntry entered_leaf(const Partition& tree, const Photon& p, bool fresh, WireFormat format,
+                              WorkCounters& counters) {
+  return leaf_entered_on_arrival(tree.view(), p, fresh, format, &counters);
 }
 
 // Gathers every rank's counts at the master and adds them to its record's budget, per-slave

@@ -113,7 +113,7 @@ class PeerToPeer final : public Design {
 
   // Into the outbox of the slave owning the next leaf along the photon's ray, or escaped.
   void route(const Photon& p, bool fresh, SlaveCounts& mine) {
-    const LeafEntry e = entered_leaf(scene_.partition, p, fresh, counters_);
+    const LeafEntry e = entered_leaf(scene_.partition, p, fresh, format_, counters_);
     if (e.leaf == kNoLeaf) {
       mine.escaped += 1;
       return;

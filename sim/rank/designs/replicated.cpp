@@ -250,15 +250,25 @@ class Replicated final : public Design {
 
   // Into the parcel of the slave that takes the leaf the ray enters next, or kept (own partition),
   // or escaped.
+  // A photon kept goes on with its own float ray; one handed on is routed by the ray its receiver
+  // unpacks (entered_leaf), so it never reaches a leaf that ray does not enter.
   void route(const Photon& p, bool fresh, SlaveCounts& mine, Parcel* keep) {
-    const LeafEntry e = entered_leaf(tree_, p, fresh, counters_);
+    if (keep && format_ != WireFormat::Float) {
+      const LeafEntry own = entered_leaf(tree_, p, fresh, WireFormat::Float, counters_);
+      if (own.leaf != kNoLeaf && int(leaf_group_[own.leaf]) == partition_of_rank(rank_)) {
+        keep->add(p, own.leaf);
+        return;
+      }
+    }
+    const LeafEntry e = entered_leaf(tree_, p, fresh, format_, counters_);
     if (e.leaf == kNoLeaf) {
       mine.escaped += 1;
       return;
     }
     const int partition = int(leaf_group_[e.leaf]);
     if (keep && partition == partition_of_rank(rank_)) {
-      keep->add(p, e.leaf);
+      // Compact: the sent ray comes back into this partition; keep that ray, the one e is on.
+      keep->add(as_received(p, format_), e.leaf);
       return;
     }
     outbox_[pick_replica(partition)].add(p, e.leaf);

@@ -68,8 +68,8 @@ SampledFrame SampledTrafficModel::measure(int frame) {
   // k-d nodes that took.
   const auto bin = [&](const Photon& p, bool fresh, Bins& into, std::uint64_t& escaped) {
     const std::uint64_t before = counters_.kd_nodes_visited;
-    const Ray ray{p.origin, p.direction};
-    const LeafEntry e = fresh ? first_leaf(tree, ray, &counters_) : next_leaf(tree, ray, p.t_min, &counters_);
+    // By the ray the slave bounces after through_wire, as the physical cycle bins.
+    const LeafEntry e = leaf_entered_on_arrival(tree, p, fresh, format, &counters_);
     const std::uint64_t w = weights.weight_of_id(p.id);
     if (e.leaf == kNoLeaf) {
       escaped += w;
