@@ -181,6 +181,7 @@ int validate_command(const RunRequest& q) {
               q.scenario_path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(),
               s.machines.size() * s.photons.size(), s.cycle.frames, s.platform.file.c_str(), s.platform.kind.c_str(),
               s.platform.max_slaves());
+  for (const auto& w : s.warnings) std::printf("warning: %s\n", w.c_str());
   return kExitDone;
 }
 

@@ -210,3 +210,54 @@ TEST_CASE("every loader's unknown-key error lists the keys allowed in that objec
     CHECK(message.find(p.optional, at) != std::string::npos);
   }
 }
+
+TEST_CASE("validate and run warn when the compact wire format cannot resolve a light's beam") {
+  const std::string dir = test::scratch_directory("narrow_light");
+  const auto scene = [&](const char* half_angle_deg) {
+    test::write_file(dir + "/spot.json", std::string(R"({
+    "materials": [{"name": "grey", "type": "diffuse", "albedo": [0.5, 0.5, 0.5]}],
+    "shapes": [{"type": "quad", "material": "grey", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0]}],
+    "lights": [{"type": "point", "position": [0, 2, 0], "power": [1, 1, 1]},
+               {"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "half_angle_deg": )") +
+                                         half_angle_deg + R"(, "power": [1, 1, 1]}],
+    "camera": {"position": [0, 1, -3], "look_at": [0, 0, 0], "vertical_fov_deg": 60}})");
+  };
+  const auto scenario = [&](const char* wire) {
+    test::write_file(dir + "/scenario.json", std::string(R"({"name": "narrow_light", "platform": ")") +
+                                                 test::source_path("platforms/vm_alpha_calibrated.json") +
+                                                 R"(", "scene": "spot.json", "devices": {"master": ")" +
+                                                 test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+                                                 test::source_path("platforms/devices/gtx680.json") +
+                                                 R"("}, "cycle": {"traffic": "physical", "bounce_limit": 1, "frames": 1, "wire_format": ")" +
+                                                 wire + R"("}, "sweep": {"machines": [1], "photons": [1000]}, "output": "out"})");
+  };
+  const std::string validate = test::gisim_binary() + " validate " + dir + "/scenario.json";
+  scene("0.5");
+  scenario("compact");
+  auto r = test::run_command(validate);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("warning: ") != std::string::npos);
+  CHECK(r.output.find("lights[1] is a spot light of half-angle 0.5 degrees") != std::string::npos);
+  CHECK(r.output.find("up to 1.58 degrees off") != std::string::npos);
+  CHECK(r.output.find("cm per metre of flight") != std::string::npos);
+  CHECK(r.output.find("lights[0]") == std::string::npos);  // a point light is as wide as can be
+  // run: the same warning among the run's warnings, printed and in the summary
+  r = test::run_command("cd " + dir + " && " + test::gisim_binary() + " run scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("warning: " + dir) != std::string::npos);
+  CHECK(r.output.find("lights[1] is a spot light of half-angle 0.5 degrees") != std::string::npos);
+  const std::string summary = test::read_file(dir + "/out/summary.json");
+  CHECK(summary.find("lights[1] is a spot light of half-angle 0.5 degrees") != std::string::npos);
+  // No warning with the float format, or for a cone wider than the bound.
+  scenario("float");
+  r = test::run_command(validate);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("warning: ") == std::string::npos);
+  scene("5");
+  scenario("compact");
+  r = test::run_command(validate);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("warning: ") == std::string::npos);
+}

@@ -9,12 +9,15 @@
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario_keys.hpp"
 #include "scene_loader.hpp"
+#include "wire_format.hpp"
 #include "frontend/input/smpi_options.hpp"
 #include "common/slave_memory.hpp"
 #include "common/worst_case_traffic.hpp"
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace gisim {
@@ -103,6 +106,26 @@ Partition partition_among(const Scene& scene, int slaves) {
 // The run's master splits the scene into one k-d leaf per slave; a scene without enough usable
 // primitives (zero-area triangles only, or no shapes) cannot be split, so refuse it now. Splitting
 // is greedy, so the largest machine count succeeding means every smaller one does.
+// The compact format decodes a photon's direction anywhere in its (theta, phi) bin: a spot light
+// whose half-angle is below that bound is widened to the bins, not resolved.
+void warn_narrow_lights(const Scene& scene, Scenario& s) {
+  if (s.physical.wire_format != "compact") return;
+  const double bound_deg = double(kPhotonDirectionMaxErrorRad) * 180.0 / M_PI;
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& l = scene.lights[i];
+    if (l.kind != LightKind::Spot) continue;
+    const double half_deg = std::acos(std::min(1.0, double(l.cos_cutoff))) * 180.0 / M_PI;
+    if (half_deg >= bound_deg) continue;
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "%s: lights[%zu] is a spot light of half-angle %.3g degrees, narrower than cycle.wire_format "
+                  "\"compact\" resolves: a photon's direction is decoded up to %.2f degrees off, so its beam "
+                  "spreads by up to %.2f cm per metre of flight; use \"float\" for this light",
+                  s.physical.scene_file.c_str(), i, half_deg, bound_deg, 100.0 * double(kPhotonSpreadPerLength));
+    s.warnings.push_back(text);
+  }
+}
+
 void check_partition(const Scene& scene, const Scenario& s, const JsonObjectReader& root) {
   const int most = *std::max_element(s.machines.begin(), s.machines.end());
   try {
@@ -261,6 +284,7 @@ Scenario load_scenario(const std::string& path) {
     s.physical.scene_file = std::filesystem::absolute(read_path_key(root, "scene")).lexically_normal();
     scene = load_scene(s.physical.scene_file);  // fails here, naming the scene file, before anything runs
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
+    warn_narrow_lights(scene, s);
     scene_read = true;
     if (s.cycle.traffic == "sampled")
       for (const char* key : {"accuracy", "outputs", "memory_limit_per_rank_MiB"})

@@ -34,6 +34,9 @@ struct Scenario {
   SmpiOptions smpi;  // the scenario's smpirun options, validated
 
   std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
+  // What loading found worth a warning but not a refusal (validate prints them, run adds them to
+  // its own): each with the figure behind it.
+  std::vector<std::string> warnings;
 
   RunPlan run_plan() const;  // every (machines, photons) cell, machines-major
 };

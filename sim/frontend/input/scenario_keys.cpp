@@ -167,7 +167,9 @@ std::vector<ScenarioKey> make_table() {
           .by_default("\"float\"")
           .only("physical only")
           .doc("photons 48 / 24 bytes, hits 44 / 20 bytes (`core/wire_format.hpp`); only float keeps \"partitioned "
-               "equals whole\" bit for bit"),
+               "equals whole\" bit for bit. Compact keeps positions as float32 but decodes a photon's direction up "
+               "to 1.58 degrees off (a hit's incoming direction 0.79 degrees), so a photon lands up to 2.76 cm per "
+               "metre of flight from its float path; validate warns for a spot light of half-angle below 1.58 degrees"),
       K("cycle.seed", T::Integer)
           .range(0, kUint32Max)
           .by_default("1")

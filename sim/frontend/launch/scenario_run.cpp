@@ -66,7 +66,11 @@ ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRec
     r.map_products_directory = map_scratch_directory + "/products";
     make_map_products(scenario, map_scratch_directory, r.map_products_directory, r.cells);
   }
-  if (scenario.cycle.traffic == "physical") r.warnings = run_warnings(r.cells, r.frames, scenario.cycle.bounce_limit);
+  r.warnings = scenario.warnings;  // what validate warned about, before what the run itself found
+  if (scenario.cycle.traffic == "physical") {
+    const auto found = run_warnings(r.cells, r.frames, scenario.cycle.bounce_limit);
+    r.warnings.insert(r.warnings.end(), found.begin(), found.end());
+  }
   PaperTable grid;
   grid.photons = scenario.photons;
   grid.machines = scenario.machines;
