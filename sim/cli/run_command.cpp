@@ -199,6 +199,7 @@ int validate_command(const RunRequest& q) {
     std::printf("shard %d/%d runs %zu of those %zu cells (cell k when k mod %d = %d)\n", shard.index, shard.count,
                 shard_cells(cells, shard).size(), cells, shard.count, shard.index - 1);
   }
+  for (const auto& w : s.warnings) std::printf("warning: %s\n", w.c_str());
   return kExitDone;
 }
 
