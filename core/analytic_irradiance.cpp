@@ -78,8 +78,8 @@ double mirror_point_light_irradiance(Vec3 light, double power, const PlanarMirro
   const D3 o = d3(q), d = sub(image, o);
   bool on_mirror = false;
   for (std::size_t i = 0; i + 2 < mirror.triangles.size(); i += 3)
-    on_mirror = on_mirror || segment_hits(o, d, d3(mirror.triangles[i]), d3(mirror.triangles[i + 1]),
-                                          d3(mirror.triangles[i + 2]));
+    on_mirror = on_mirror ||
+                segment_hits(o, d, d3(mirror.triangles[i]), d3(mirror.triangles[i + 1]), d3(mirror.triangles[i + 2]));
   if (on_mirror)
     e += mirror.reflectance * point_light_irradiance(Vec3{float(image.x), float(image.y), float(image.z)}, power, q, n);
   return e;

@@ -34,9 +34,9 @@
 //     HitBufferFull with the photon as it was before that interaction (deterministic: a later call
 //     redoes it identically). Capacity >= max_bounces - photon.bounce is always enough.
 // Counts photons_bounced (flights traced), bvh_nodes_visited, primitives_tested, hits_stored.
+#include "bvh_traversal.hpp"
 #include "geometry.hpp"
 #include "hd.hpp"
-#include "bvh_traversal.hpp"
 #include "photon.hpp"
 #include "rng.hpp"
 #include "sampling.hpp"
@@ -107,8 +107,10 @@ GISIM_HD inline Vec3 offset_origin(Vec3 p, Vec3 n, float dist) {
   Vec3 q = p + n * dist;
   // Guarantee movement in each axis where n has a component, even if dist is below an ulp of p.
   for (int a = 0; a < 3; ++a) {
-    if (n[a] > 0.f && q[a] <= p[a]) q[a] = p[a] == 0.f ? FLT_MIN : (p[a] > 0.f ? float_as_bits_offset(p[a], 1) : float_as_bits_offset(p[a], -1));
-    if (n[a] < 0.f && q[a] >= p[a]) q[a] = p[a] == 0.f ? -FLT_MIN : (p[a] > 0.f ? float_as_bits_offset(p[a], -1) : float_as_bits_offset(p[a], 1));
+    if (n[a] > 0.f && q[a] <= p[a])
+      q[a] = p[a] == 0.f ? FLT_MIN : (p[a] > 0.f ? float_as_bits_offset(p[a], 1) : float_as_bits_offset(p[a], -1));
+    if (n[a] < 0.f && q[a] >= p[a])
+      q[a] = p[a] == 0.f ? -FLT_MIN : (p[a] > 0.f ? float_as_bits_offset(p[a], -1) : float_as_bits_offset(p[a], 1));
   }
   return q;
 }
@@ -164,7 +166,10 @@ GISIM_HD inline Vec3 reflect(Vec3 d, Vec3 n) { return d - n * (2.f * dot(d, n));
 // eta = n_incident / n_transmitted. Writes cos_t (0 under total internal reflection).
 GISIM_HD inline float fresnel_dielectric(float cos_i, float eta, float* cos_t_out) {
   const float sin2_t = eta * eta * fmaxf(0.f, 1.f - cos_i * cos_i);
-  if (sin2_t >= 1.f) { *cos_t_out = 0.f; return 1.f; }
+  if (sin2_t >= 1.f) {
+    *cos_t_out = 0.f;
+    return 1.f;
+  }
   const float cos_t = sqrtf(1.f - sin2_t);
   const float rs = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
   const float rp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
@@ -177,11 +182,20 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
                                            WorkCounters& counters) {
   BounceResult res;
   for (;;) {
-    if (photon.bounce >= params.max_bounces) { res.outcome = BounceOutcome::CutAtLimit; return res; }
-    if (!(max_component(photon.power) > 0.f)) { res.outcome = BounceOutcome::Absorbed; return res; }
+    if (photon.bounce >= params.max_bounces) {
+      res.outcome = BounceOutcome::CutAtLimit;
+      return res;
+    }
+    if (!(max_component(photon.power) > 0.f)) {
+      res.outcome = BounceOutcome::Absorbed;
+      return res;
+    }
     const Ray ray{photon.origin, photon.direction};
     float t0, t1;
-    if (!intersect_box(leaf.box, ray, 0.f, FLT_MAX, &t0, &t1)) { res.outcome = BounceOutcome::LeftLeaf; return res; }
+    if (!intersect_box(leaf.box, ray, 0.f, FLT_MAX, &t0, &t1)) {
+      res.outcome = BounceOutcome::LeftLeaf;
+      return res;
+    }
     counters.photons_bounced += 1;
     const ClosestHit h = bvh_closest_hit(leaf.bvh, scene.geometry, ray, 0.f, t1, counters);
     if (h.prim == kNoPrimitive) {
@@ -213,7 +227,10 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
     Vec3 new_power = photon.power;
     bool absorbed = false;
     if (m.kind == MaterialKind::Diffuse) {
-      if (res.hits_written >= hit_capacity) { res.outcome = BounceOutcome::HitBufferFull; return res; }
+      if (res.hits_written >= hit_capacity) {
+        res.outcome = BounceOutcome::HitBufferFull;
+        return res;
+      }
       Hit& hit = hits[res.hits_written++];
       hit.position = sp.position;
       hit.incoming = d;
@@ -254,7 +271,10 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
     }
     photon.bounce = static_cast<std::uint16_t>(b);
     res.interactions += 1;
-    if (absorbed) { res.outcome = BounceOutcome::Absorbed; return res; }
+    if (absorbed) {
+      res.outcome = BounceOutcome::Absorbed;
+      return res;
+    }
     // The sampled direction must leave on `side`; a rounding-degenerate sample is pushed off the plane.
     if (!(dot(new_dir, side) > 0.f)) new_dir = normalize(new_dir + side * 1e-3f);
     // Pulled into the triangle by the same bound too: a hit within an ulp of an edge can round onto the
@@ -270,7 +290,10 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
       res.outcome = BounceOutcome::Absorbed;
       return res;
     }
-    if (photon.bounce >= params.max_bounces) { res.outcome = BounceOutcome::CutAtLimit; return res; }
+    if (photon.bounce >= params.max_bounces) {
+      res.outcome = BounceOutcome::CutAtLimit;
+      return res;
+    }
   }
 }
 

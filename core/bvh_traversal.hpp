@@ -237,15 +237,18 @@ inline void bvh_test_triangles_sse(ClosestHit& best, const Ray& ray, float t_min
   const __m128 sx = _mm_sub_ps(_mm_set1_ps(ray.origin.x), ax);
   const __m128 sy = _mm_sub_ps(_mm_set1_ps(ray.origin.y), ay);
   const __m128 sz = _mm_sub_ps(_mm_set1_ps(ray.origin.z), az);
-  const __m128 u = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(sx, px), _mm_mul_ps(sy, py)), _mm_mul_ps(sz, pz)), inv_det);
+  const __m128 u =
+      _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(sx, px), _mm_mul_ps(sy, py)), _mm_mul_ps(sz, pz)), inv_det);
   ok = _mm_andnot_ps(_mm_or_ps(_mm_cmplt_ps(u, zero), _mm_cmpgt_ps(u, one)), ok);
   // q = cross(s, e1); v = dot(d, q) / det; t = dot(e2, q) / det
   const __m128 qx = _mm_sub_ps(_mm_mul_ps(sy, bz), _mm_mul_ps(sz, by));
   const __m128 qy = _mm_sub_ps(_mm_mul_ps(sz, bx), _mm_mul_ps(sx, bz));
   const __m128 qz = _mm_sub_ps(_mm_mul_ps(sx, by), _mm_mul_ps(sy, bx));
-  const __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, qx), _mm_mul_ps(dy, qy)), _mm_mul_ps(dz, qz)), inv_det);
+  const __m128 v =
+      _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, qx), _mm_mul_ps(dy, qy)), _mm_mul_ps(dz, qz)), inv_det);
   ok = _mm_andnot_ps(_mm_or_ps(_mm_cmplt_ps(v, zero), _mm_cmpgt_ps(_mm_add_ps(u, v), one)), ok);
-  const __m128 t = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, qx), _mm_mul_ps(cy, qy)), _mm_mul_ps(cz, qz)), inv_det);
+  const __m128 t =
+      _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, qx), _mm_mul_ps(cy, qy)), _mm_mul_ps(cz, qz)), inv_det);
   const float hi = best.prim == kNoPrimitive ? best.t : next_float_up(best.t);
   ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(t, _mm_set1_ps(t_min)), _mm_cmplt_ps(t, _mm_set1_ps(hi))));
   const int hit_lanes = _mm_movemask_ps(ok) & ((1 << count) - 1);
@@ -338,7 +341,11 @@ GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhVie
         const int c = lowest_set_bit(m);
         const float t = entry[c];
         int j = nh++;
-        while (j > 0 && ct[j - 1] > t) { ct[j] = ct[j - 1]; cr[j] = cr[j - 1]; --j; }
+        while (j > 0 && ct[j - 1] > t) {
+          ct[j] = ct[j - 1];
+          cr[j] = cr[j - 1];
+          --j;
+        }
         ct[j] = t;
         cr[j] = n.child[c];
       }

@@ -8,10 +8,14 @@ namespace gisim {
 
 const char* density_rule_name(DensityRuleKind kind) {
   switch (kind) {
-    case DensityRuleKind::FixedK: return "fixed_k";
-    case DensityRuleKind::GrowingK: return "growing_k";
-    case DensityRuleKind::FixedRadius: return "fixed_radius";
-    case DensityRuleKind::ShrinkingRadius: return "shrinking_radius";
+    case DensityRuleKind::FixedK:
+      return "fixed_k";
+    case DensityRuleKind::GrowingK:
+      return "growing_k";
+    case DensityRuleKind::FixedRadius:
+      return "fixed_radius";
+    case DensityRuleKind::ShrinkingRadius:
+      return "shrinking_radius";
   }
   return "?";
 }
@@ -22,7 +26,8 @@ std::string density_rule_label(const DensityRule& rule) {
   if (rule.kind == DensityRuleKind::FixedK) s << rule.k;
   if (rule.kind == DensityRuleKind::GrowingK) s << rule.k << "@" << rule.reference_photons << "^" << rule.exponent;
   if (rule.kind == DensityRuleKind::FixedRadius) s << rule.radius;
-  if (rule.kind == DensityRuleKind::ShrinkingRadius) s << rule.radius << "@" << rule.reference_photons << "^" << rule.alpha;
+  if (rule.kind == DensityRuleKind::ShrinkingRadius)
+    s << rule.radius << "@" << rule.reference_photons << "^" << rule.alpha;
   s << ")" << (rule.boundary_correction ? "+edge" : "");
   return s.str();
 }
@@ -30,7 +35,8 @@ std::string density_rule_label(const DensityRule& rule) {
 std::string density_rule_problem(const DensityRule& rule) {
   const bool radius_rule = rule.kind == DensityRuleKind::FixedRadius || rule.kind == DensityRuleKind::ShrinkingRadius;
   if (!radius_rule && rule.k < kMinDensityNeighbours)
-    return "k = " + std::to_string(rule.k) + " neighbours: the k-NN estimate's variance is infinite below 3; allowed k >= 3";
+    return "k = " + std::to_string(rule.k) +
+           " neighbours: the k-NN estimate's variance is infinite below 3; allowed k >= 3";
   if (rule.kind == DensityRuleKind::GrowingK || rule.kind == DensityRuleKind::ShrinkingRadius)
     if (!(rule.reference_photons >= 1)) return "reference_photons must be >= 1";
   if (rule.kind == DensityRuleKind::ShrinkingRadius && !(rule.alpha > 0 && rule.alpha < 1))

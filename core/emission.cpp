@@ -35,7 +35,10 @@ std::vector<std::uint32_t> allocate_photons(const std::vector<Light>& lights, st
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rem[a] > rem[b]; });
   // given <= total always; the loop hands out the rest (fewer than lights.size()), skipping powerless lights.
   for (std::size_t j = 0; given < total; j = (j + 1) % order.size()) {
-    if (w[order[j]] > 0.0) { ++n[order[j]]; ++given; }
+    if (w[order[j]] > 0.0) {
+      ++n[order[j]];
+      ++given;
+    }
   }
   return n;
 }

@@ -57,7 +57,8 @@ GISIM_HD inline std::uint32_t light_of_photon(const LightTableView& t, std::uint
   std::uint32_t lo = 0, hi = t.light_count;  // invariant: first[lo] <= id < first[hi]
   while (hi - lo > 1) {
     const std::uint32_t mid = (lo + hi) / 2;
-    if (t.first[mid] <= photon_id) lo = mid; else hi = mid;
+    if (t.first[mid] <= photon_id) lo = mid;
+    else hi = mid;
   }
   return lo;
 }
@@ -85,7 +86,10 @@ GISIM_HD inline Photon emit_photon(const LightTableView& table, std::uint32_t se
     p.direction = normalize(to_world(sample_cone(u.u[2], u.u[3], L.cos_cutoff), normalize(L.direction)));
   } else {
     float s = u.u[0], t = u.u[1];
-    if (L.triangle_emitter && s + t > 1.f) { s = 1.f - s; t = 1.f - t; }
+    if (L.triangle_emitter && s + t > 1.f) {
+      s = 1.f - s;
+      t = 1.f - t;
+    }
     p.origin = L.position + L.edge_u * s + L.edge_v * t;
     const Vec3 nrm = normalize(cross(L.edge_u, L.edge_v));
     p.direction = normalize(to_world(sample_cosine_hemisphere(u.u[2], u.u[3]), nrm));

@@ -19,8 +19,14 @@ struct AABB {
   Vec3 lo{FLT_MAX, FLT_MAX, FLT_MAX};
   Vec3 hi{-FLT_MAX, -FLT_MAX, -FLT_MAX};
 
-  GISIM_HD void expand(Vec3 p) { lo = vmin(lo, p); hi = vmax(hi, p); }
-  GISIM_HD void expand(const AABB& b) { lo = vmin(lo, b.lo); hi = vmax(hi, b.hi); }
+  GISIM_HD void expand(Vec3 p) {
+    lo = vmin(lo, p);
+    hi = vmax(hi, p);
+  }
+  GISIM_HD void expand(const AABB& b) {
+    lo = vmin(lo, b.lo);
+    hi = vmax(hi, b.hi);
+  }
   GISIM_HD bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
   GISIM_HD Vec3 extent() const { return hi - lo; }
   GISIM_HD Vec3 centre() const { return (lo + hi) * 0.5f; }
@@ -56,7 +62,11 @@ GISIM_HD inline bool intersect_box(const AABB& box, const Ray& ray, float t_min,
     }
     float t_near = (box.lo[axis] - ray.origin[axis]) * inv;
     float t_far = (box.hi[axis] - ray.origin[axis]) * inv;
-    if (t_near > t_far) { const float s = t_near; t_near = t_far; t_far = s; }
+    if (t_near > t_far) {
+      const float s = t_near;
+      t_near = t_far;
+      t_far = s;
+    }
     t_far *= 1.f + 2.f * rounding_gamma(3);
     // A NaN (origin on the slab plane with a zero direction component) must not shrink the interval.
     t0 = t_near > t0 ? t_near : t0;

@@ -59,7 +59,8 @@ RadianceImage render_radiance(const Scene& scene, const WholeScene& whole, const
         }
         if (m.kind == MaterialKind::Mirror) {
           weight = weight * m.albedo;
-          ray = Ray{offset_origin(sp.position + sp.inward * off, facing, off), normalize(reflect(ray.direction, facing))};
+          ray =
+              Ray{offset_origin(sp.position + sp.inward * off, facing, off), normalize(reflect(ray.direction, facing))};
           continue;
         }
         const float eta = dn < 0.f ? 1.f / m.ior : m.ior;
@@ -67,7 +68,8 @@ RadianceImage render_radiance(const Scene& scene, const WholeScene& whole, const
         float cos_t;
         const float F = fresnel_dielectric(cos_i, eta, &cos_t);
         if (F >= 1.f) {
-          ray = Ray{offset_origin(sp.position + sp.inward * off, facing, off), normalize(reflect(ray.direction, facing))};
+          ray =
+              Ray{offset_origin(sp.position + sp.inward * off, facing, off), normalize(reflect(ray.direction, facing))};
         } else {
           weight = weight * m.albedo * (1.f - F);
           ray = Ray{offset_origin(sp.position + sp.inward * off, -facing, off),
@@ -84,7 +86,10 @@ std::vector<std::uint8_t> tone_map(const RadianceImage& image) {
   std::size_t n = 0;
   for (const Vec3& p : image.pixels) {
     const double lum = 0.2126 * p.x + 0.7152 * p.y + 0.0722 * p.z;
-    if (lum > 0 && std::isfinite(lum)) { sum += lum; ++n; }
+    if (lum > 0 && std::isfinite(lum)) {
+      sum += lum;
+      ++n;
+    }
   }
   const double scale = n > 0 ? 0.18 / (sum / n) : 1.0;
   std::vector<std::uint8_t> out(image.pixels.size() * 3);

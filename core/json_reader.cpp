@@ -121,7 +121,10 @@ void require_regular_file(const std::string& path, const std::string& where) {
   if (::stat(path.c_str(), &st) != 0) throw InputError(who + ": cannot open file (missing or unreadable)");
   // A directory fails mid-read and a FIFO blocks the open forever: refuse both before opening.
   if (!S_ISREG(st.st_mode))
-    throw InputError(who + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO" : "not a regular file") +
+    throw InputError(who + ": is " +
+                     (S_ISDIR(st.st_mode)    ? "a directory"
+                      : S_ISFIFO(st.st_mode) ? "a FIFO"
+                                             : "not a regular file") +
                      "; allowed: a regular file");
 }
 

@@ -29,7 +29,7 @@ struct KdLeaf {
   AABB box;
   std::uint32_t first_primitive = 0;  // into Partition::leaf_primitives
   std::uint32_t primitive_count = 0;
-  std::uint32_t slave = 0;            // 0-based slave index (rank = slave + 1 in the MPI program)
+  std::uint32_t slave = 0;  // 0-based slave index (rank = slave + 1 in the MPI program)
   std::uint32_t depth = 0;
 };
 
@@ -125,8 +125,7 @@ GISIM_HD inline LeafEntry first_leaf(const KdTreeView& tree, const Ray& ray, Wor
 // overlap the box after t_from.
 GISIM_HD inline float leaf_exit(const KdTreeView& tree, std::uint32_t leaf, const Ray& ray, float t_from) {
   float t0 = 0.f, t1 = 0.f;
-  if (leaf >= tree.leaf_count || !intersect_box(tree.leaves[leaf].box, ray, t_from, FLT_MAX, &t0, &t1))
-    return t_from;
+  if (leaf >= tree.leaf_count || !intersect_box(tree.leaves[leaf].box, ray, t_from, FLT_MAX, &t0, &t1)) return t_from;
   return t1;
 }
 

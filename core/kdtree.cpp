@@ -79,10 +79,10 @@ SplitChoice best_sah_split(const BuildLeaf& leaf, const PartitionOptions& opt, s
       AABB l = leaf.box, r = leaf.box;
       l.hi[axis] = plane;
       r.lo[axis] = plane;
-      const double cost = parent_area > 0.0
-                              ? opt.traversal_cost +
-                                    opt.intersection_cost * (area_of(l) * n_left + area_of(r) * n_right) / parent_area
-                              : opt.traversal_cost + opt.intersection_cost * 0.5 * (n_left + n_right);
+      const double cost =
+          parent_area > 0.0
+              ? opt.traversal_cost + opt.intersection_cost * (area_of(l) * n_left + area_of(r) * n_right) / parent_area
+              : opt.traversal_cost + opt.intersection_cost * 0.5 * (n_left + n_right);
       if (!best.found || cost < best.cost) {
         best.found = true;
         best.axis = axis;
@@ -220,9 +220,9 @@ void assign_slaves(std::vector<KdLeaf>& leaves, std::uint32_t slaves) {
   std::uint64_t acc = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (i > 0) {
-      const std::size_t leaves_left = n - i;                    // including leaf i
-      const std::uint32_t slaves_after = slaves - slave - 1;   // slaves not yet given a leaf
-      const bool must_advance = leaves_left == slaves_after;   // one leaf left per remaining slave
+      const std::size_t leaves_left = n - i;                  // including leaf i
+      const std::uint32_t slaves_after = slaves - slave - 1;  // slaves not yet given a leaf
+      const bool must_advance = leaves_left == slaves_after;  // one leaf left per remaining slave
       const bool want_advance = slaves_after > 0 && acc + leaves[i].primitive_count > cap;
       if (must_advance || want_advance) {
         ++slave;
@@ -328,8 +328,8 @@ Partition build_impl(const std::vector<AABB>& bounds, const std::vector<bool>& d
     QueueItem q;
     q.index = index;
     q.seq = l.seq;
-    const bool refinable = l.depth < depth_bound && l.bad_refines < std::uint32_t(opt.max_bad_refines) &&
-                           l.refs.size() >= 2;
+    const bool refinable =
+        l.depth < depth_bound && l.bad_refines < std::uint32_t(opt.max_bad_refines) && l.refs.size() >= 2;
     q.tier = refinable ? 1 : 0;
     // Forced splits only make up the leaf count: prefer big leaves with few references, since each
     // reference of the split leaf is duplicated when no plane separates them.

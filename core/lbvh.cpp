@@ -19,7 +19,7 @@ constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;  // below this, the
 
 void* bvh_allocate(std::size_t bytes) {
   if (bytes < kHugeThreshold) {
-    void* p = ::operator new(bytes, std::align_val_t{64});
+    void* p = ::operator new (bytes, std::align_val_t{64});
     return p;
   }
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
@@ -33,15 +33,15 @@ void* bvh_allocate(std::size_t bytes) {
 
 void bvh_deallocate(void* p, std::size_t bytes) {
   if (bytes < kHugeThreshold) {
-    ::operator delete(p, std::align_val_t{64});
+    ::operator delete (p, std::align_val_t{64});
     return;
   }
   std::free(p);
 }
 
 GeometryView geometry_view(const Scene& scene) {
-  return GeometryView{scene.triangles.data(), static_cast<std::uint32_t>(scene.triangles.size()),
-                      scene.spheres.data(), static_cast<std::uint32_t>(scene.spheres.size())};
+  return GeometryView{scene.triangles.data(), static_cast<std::uint32_t>(scene.triangles.size()), scene.spheres.data(),
+                      static_cast<std::uint32_t>(scene.spheres.size())};
 }
 
 namespace {
@@ -82,7 +82,8 @@ struct Builder {
       std::uint32_t lo = first, hi = last;  // code(lo) has the prefix, code(hi) does not
       while (hi - lo > 1) {
         const std::uint32_t mid = lo + (hi - lo) / 2;
-        if (clz32(cf ^ code(mid)) > prefix) lo = mid; else hi = mid;
+        if (clz32(cf ^ code(mid)) > prefix) lo = mid;
+        else hi = mid;
       }
       split = lo;
     }
@@ -122,7 +123,10 @@ struct Collapser {
       int pick = -1;
       float area = -1.f;
       for (int c = 0; c < n; ++c)
-        if (ref[c].count == 0 && box[c].surface_area() > area) { area = box[c].surface_area(); pick = c; }
+        if (ref[c].count == 0 && box[c].surface_area() > area) {
+          area = box[c].surface_area();
+          pick = c;
+        }
       if (pick < 0) break;
       const Node2& m = n2[ref[pick].index];
       box[pick] = m.box[0];
@@ -135,15 +139,23 @@ struct Collapser {
     out.push_back(BvhNode{});
     BvhRef final_ref[kBvhWidth];
     for (int c = 0; c < kBvhWidth; ++c) {
-      if (c >= n) { final_ref[c] = BvhRef{0, kBvhNoChild}; continue; }
+      if (c >= n) {
+        final_ref[c] = BvhRef{0, kBvhNoChild};
+        continue;
+      }
       final_ref[c] = ref[c].count == 0 ? BvhRef{collapse(ref[c].index, depth + 1), 0} : ref[c];
     }
     BvhNode& node = out[index];
     for (int c = 0; c < kBvhWidth; ++c) {
       AABB b = box[c < n ? c : 0];
-      if (c >= n) b = AABB{Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}};  // missed by every ray
-      node.lo_x[c] = b.lo.x; node.lo_y[c] = b.lo.y; node.lo_z[c] = b.lo.z;
-      node.hi_x[c] = b.hi.x; node.hi_y[c] = b.hi.y; node.hi_z[c] = b.hi.z;
+      if (c >= n)
+        b = AABB{Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}};  // missed by every ray
+      node.lo_x[c] = b.lo.x;
+      node.lo_y[c] = b.lo.y;
+      node.lo_z[c] = b.lo.z;
+      node.hi_x[c] = b.hi.x;
+      node.hi_y[c] = b.hi.y;
+      node.hi_z[c] = b.hi.z;
       node.child[c] = final_ref[c];
     }
     return index;
@@ -160,7 +172,8 @@ void collapse_into(const std::vector<Node2>& nodes2, std::uint32_t root, Lbvh& o
   out.root = BvhRef{c.collapse(root, 1), 0};
   if (out.nodes.capacity() > out.nodes.size() + out.nodes.size() / 4) out.nodes.shrink_to_fit();
   if ((kBvhWidth - 1) * c.max_depth + 1 > kBvhStackSize)
-    throw std::runtime_error(std::string(who) + ": depth " + std::to_string(c.max_depth) + " exceeds the traversal stack");
+    throw std::runtime_error(std::string(who) + ": depth " + std::to_string(c.max_depth) +
+                             " exceeds the traversal stack");
 }
 
 }  // namespace

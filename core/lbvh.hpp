@@ -94,9 +94,13 @@ struct BvhAllocator {
   T* allocate(std::size_t n) { return static_cast<T*>(bvh_allocate(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) { bvh_deallocate(p, n * sizeof(T)); }
   template <class U>
-  bool operator==(const BvhAllocator<U>&) const { return true; }
+  bool operator==(const BvhAllocator<U>&) const {
+    return true;
+  }
   template <class U>
-  bool operator!=(const BvhAllocator<U>&) const { return false; }
+  bool operator!=(const BvhAllocator<U>&) const {
+    return false;
+  }
 };
 
 struct Lbvh {

@@ -8,8 +8,8 @@ namespace gisim {
 
 struct Photon {
   Vec3 origin;
-  Vec3 direction;  // unit
-  Vec3 power;      // RGB watts carried
+  Vec3 direction;            // unit
+  Vec3 power;                // RGB watts carried
   std::uint32_t id = 0;      // emission index within the frame: keys its random numbers
   std::uint16_t bounce = 0;  // surface interactions so far
   std::uint16_t flags = 0;

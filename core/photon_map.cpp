@@ -60,9 +60,10 @@ std::uint32_t PhotonMap::build(std::uint32_t begin, std::uint32_t end, std::vect
   for (int a = 1; a < 3; ++a)
     if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(pts.begin() + begin, pts.begin() + mid, pts.begin() + end, [axis](const BuildPoint& a, const BuildPoint& b) {
-    return a.p[axis] < b.p[axis] || (a.p[axis] == b.p[axis] && a.index < b.index);
-  });
+  std::nth_element(pts.begin() + begin, pts.begin() + mid, pts.begin() + end,
+                   [axis](const BuildPoint& a, const BuildPoint& b) {
+                     return a.p[axis] < b.p[axis] || (a.p[axis] == b.p[axis] && a.index < b.index);
+                   });
   n.axis = static_cast<std::uint32_t>(axis);
   n.split = pts[mid].p[axis];  // left range <= split <= right range
   n.left = build(begin, mid, pts);
@@ -86,8 +87,8 @@ void PhotonMap::within(Vec3 q, float radius, const Vec3* front_normal, std::vect
   search(q, 0, radius * radius, front_normal, out, counters);
 }
 
-void PhotonMap::search(Vec3 q, std::uint32_t k, float max_dist2, const Vec3* front_normal,
-                       std::vector<Neighbour>& out, WorkCounters& counters) const {
+void PhotonMap::search(Vec3 q, std::uint32_t k, float max_dist2, const Vec3* front_normal, std::vector<Neighbour>& out,
+                       WorkCounters& counters) const {
   if (nodes_.empty()) return;
   // k > 0: max-heap on (dist2, index), out.front() is the current k-th; k = 0: plain list
   float worst = max_dist2;
@@ -172,9 +173,10 @@ IrradianceEstimate PhotonMap::irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::v
   if (!(scratch[last].dist2 > 0.f)) {
     // r_k = 0: grow until a neighbour lies at a positive distance (or the map runs out)
     coincident = true;
-    for (std::uint32_t grown = 2 * k; ; grown *= 2) {
+    for (std::uint32_t grown = 2 * k;; grown *= 2) {
       knn(q, grown, &n, scratch, counters);
-      const auto first_apart = std::find_if(scratch.begin(), scratch.end(), [](const Neighbour& nb) { return nb.dist2 > 0.f; });
+      const auto first_apart =
+          std::find_if(scratch.begin(), scratch.end(), [](const Neighbour& nb) { return nb.dist2 > 0.f; });
       if (first_apart != scratch.end()) {
         last = static_cast<std::size_t>(first_apart - scratch.begin());
         break;
@@ -199,12 +201,14 @@ IrradianceEstimate PhotonMap::irradiance(Vec3 q, Vec3 n, std::uint32_t k, std::v
 IrradianceEstimate PhotonMap::irradiance_within(Vec3 q, Vec3 n, float radius, std::vector<Neighbour>& scratch,
                                                 WorkCounters& counters) const {
   if (!(radius > 0.f) || !std::isfinite(radius))
-    throw std::invalid_argument("photon map: gather radius " + std::to_string(radius) + " is not a positive finite length");
+    throw std::invalid_argument("photon map: gather radius " + std::to_string(radius) +
+                                " is not a positive finite length");
   within(q, radius, &n, scratch, counters);
   return estimate(scratch, radius * radius);
 }
 
-std::vector<Neighbour> brute_force_knn(const std::vector<Hit>& hits, Vec3 q, std::uint32_t k, const Vec3* front_normal) {
+std::vector<Neighbour> brute_force_knn(const std::vector<Hit>& hits, Vec3 q, std::uint32_t k,
+                                       const Vec3* front_normal) {
   std::vector<Neighbour> all;
   for (std::size_t i = 0; i < hits.size(); ++i) {
     if (front_normal && !(dot(hits[i].incoming, *front_normal) < 0.f)) continue;

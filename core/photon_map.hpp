@@ -40,9 +40,9 @@ struct Neighbour {
 };
 
 struct IrradianceEstimate {
-  Vec3 irradiance;        // W/m² per channel (scene units: W per unit² of the scene's length)
-  Vec3 power_sum;         // watts gathered; irradiance = power_sum / (π radius²)
-  float radius = 0.f;     // r_k (or the fixed radius)
+  Vec3 irradiance;          // W/m² per channel (scene units: W per unit² of the scene's length)
+  Vec3 power_sum;           // watts gathered; irradiance = power_sum / (π radius²)
+  float radius = 0.f;       // r_k (or the fixed radius)
   std::uint32_t found = 0;  // neighbours used (k unless fewer matched; more when coincident)
   bool coincident = false;  // r_k was 0: grown to the next distinct distance
 };
@@ -79,7 +79,7 @@ class PhotonMap {
  private:
   struct Node {
     float split = 0.f;
-    std::uint32_t axis = 0;  // 0..2 interior, 3 leaf
+    std::uint32_t axis = 0;            // 0..2 interior, 3 leaf
     std::uint32_t begin = 0, end = 0;  // hit range
     std::uint32_t left = 0, right = 0;
   };

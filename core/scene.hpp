@@ -36,8 +36,8 @@ enum class LightKind : std::uint8_t { Point = 0, Spot = 1, Area = 2 };
 
 struct Light {
   LightKind kind = LightKind::Point;
-  Vec3 power{1.f, 1.f, 1.f};  // RGB radiant power, watts
-  Vec3 position;              // point/spot position; area: corner of the emitter
+  Vec3 power{1.f, 1.f, 1.f};       // RGB radiant power, watts
+  Vec3 position;                   // point/spot position; area: corner of the emitter
   Vec3 direction{0.f, -1.f, 0.f};  // spot axis (unit); area: unused (normal = normalize(cross(edge_u, edge_v)))
   float cos_cutoff = 0.f;          // spot: cosine of the half-angle of the cone
   Vec3 edge_u, edge_v;             // area: emitter spans position + s*edge_u + t*edge_v

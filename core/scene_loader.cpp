@@ -86,8 +86,8 @@ Vec3 read_colour(const JsonObjectReader& r, const std::string& key, const char* 
     if (!std::isfinite(x) || x < 0.0)
       r.fail(key, std::string("negative ") + what + " " + excerpt(v) + "; allowed: each channel in [0, 1]");
     if (x > 1.0)
-      r.fail(key, std::string(what) + " " + excerpt(v) +
-                      " above 1 (would create energy); allowed: each channel in [0, 1]");
+      r.fail(key,
+             std::string(what) + " " + excerpt(v) + " above 1 (would create energy); allowed: each channel in [0, 1]");
   }
   return to_vec(r.triple(key, 0.0, 1.0));
 }
@@ -111,7 +111,8 @@ struct Ctx {
 std::uint32_t material_of(const JsonObjectReader& r, const Ctx& ctx) {
   const std::string name = r.string("material");
   auto it = ctx.materials.find(name);
-  if (it == ctx.materials.end()) r.fail("material", "unknown material \"" + name + "\"; defined: " + ctx.material_names);
+  if (it == ctx.materials.end())
+    r.fail("material", "unknown material \"" + name + "\"; defined: " + ctx.material_names);
   return it->second;
 }
 
@@ -125,12 +126,15 @@ void add_sphere_mesh(Scene& s, Vec3 c, float r, int rings, int segments, std::ui
   const double pi = 3.14159265358979323846;
   auto point = [&](int ring, int seg) {
     const double theta = pi * ring / rings, phi = 2 * pi * (seg % segments) / segments;
-    return c + Vec3{float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(std::sin(theta) * std::sin(phi))} * r;
+    return c + Vec3{float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                    float(std::sin(theta) * std::sin(phi))} *
+                   r;
   };
   s.triangles.reserve(s.triangles.size() + 2 * std::size_t(segments) * std::size_t(rings - 1));  // a million, once
   for (int ring = 0; ring < rings; ++ring)
     for (int seg = 0; seg < segments; ++seg) {
-      const Vec3 a = point(ring, seg), b = point(ring, seg + 1), cc = point(ring + 1, seg), d = point(ring + 1, seg + 1);
+      const Vec3 a = point(ring, seg), b = point(ring, seg + 1), cc = point(ring + 1, seg),
+                 d = point(ring + 1, seg + 1);
       if (ring > 0) s.triangles.push_back(Triangle{a, b, cc, m});
       if (ring < rings - 1) s.triangles.push_back(Triangle{b, d, cc, m});
     }
@@ -207,12 +211,12 @@ std::string checked_obj_text(const JsonObjectReader& r, const std::string& path)
         // Positive indices count from the file's first vertex; negative ones back from the last read.
         const bool ok_syntax = is_integer_token(index) && index.size() <= 19;
         const long long i = ok_syntax ? std::strtoll(index.c_str(), nullptr, 10) : 0;
-        const bool in_range = ok_syntax && ((i > 0 && std::size_t(i) <= vertex_total) ||
-                                            (i < 0 && std::size_t(-i) <= vertices_so_far));
+        const bool in_range =
+            ok_syntax && ((i > 0 && std::size_t(i) <= vertex_total) || (i < 0 && std::size_t(-i) <= vertices_so_far));
         if (!in_range)
-          line_error(line_no, line, "has vertex index \"" + index + "\"; allowed: an integer in [1, " +
-                                        std::to_string(vertex_total) + "] or in [-" + std::to_string(vertices_so_far) +
-                                        ", -1] (relative)");
+          line_error(line_no, line,
+                     "has vertex index \"" + index + "\"; allowed: an integer in [1, " + std::to_string(vertex_total) +
+                         "] or in [-" + std::to_string(vertices_so_far) + ", -1] (relative)");
       }
       if (corners < 3) line_error(line_no, line, "has fewer than 3 corners; allowed: a polygon of 3 or more");
     }
@@ -255,7 +259,8 @@ void read_mesh(const JsonObjectReader& r, const Ctx& ctx, std::uint32_t mat, Sce
     }
     idx = r.integer_list("indices", 0, std::int64_t(verts.size()) - 1);
     if (idx.size() % 3 != 0)
-      r.fail("indices", "has " + std::to_string(idx.size()) + " entries; allowed: a multiple of 3 (one triple per triangle)");
+      r.fail("indices",
+             "has " + std::to_string(idx.size()) + " entries; allowed: a multiple of 3 (one triple per triangle)");
   } else {
     const std::string path = r.input_file("file");
     const std::string text = checked_obj_text(r, path);
@@ -321,16 +326,16 @@ void read_shape(const JsonObjectReader& r, const Ctx& ctx, Scene& scene, std::ve
     if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) r.fail("max", "must exceed min on every axis");
     const Vec3 e = hi - lo;
     const Vec3 ex{e.x, 0, 0}, ey{0, e.y, 0}, ez{0, 0, e.z};
-    add_quad(scene, lo, ez, ey, mat);               // x = lo, normal -x
+    add_quad(scene, lo, ez, ey, mat);                      // x = lo, normal -x
     add_quad(scene, Vec3{hi.x, lo.y, lo.z}, ey, ez, mat);  // x = hi, normal +x
-    add_quad(scene, lo, ex, ez, mat);               // y = lo, normal -y
+    add_quad(scene, lo, ex, ez, mat);                      // y = lo, normal -y
     add_quad(scene, Vec3{lo.x, hi.y, lo.z}, ez, ex, mat);  // y = hi, normal +y
-    add_quad(scene, lo, ey, ex, mat);               // z = lo, normal -z
+    add_quad(scene, lo, ey, ex, mat);                      // z = lo, normal -z
     add_quad(scene, Vec3{lo.x, lo.y, hi.z}, ex, ey, mat);  // z = hi, normal +z
   }
   if (scene.triangles.size() > kMaxTriangles)
-    r.fail("type", "the scene has " + std::to_string(scene.triangles.size()) + " triangles after this shape; allowed: at most " +
-                       std::to_string(kMaxTriangles));
+    r.fail("type", "the scene has " + std::to_string(scene.triangles.size()) +
+                       " triangles after this shape; allowed: at most " + std::to_string(kMaxTriangles));
   r.finish();
 }
 
@@ -387,7 +392,8 @@ Light read_light(const JsonObjectReader& r) {
     l.position = read_point(r, "corner");
     l.edge_u = read_point(r, "edge_u");
     l.edge_v = read_point(r, "edge_v");
-    if (parallel(l.edge_u, l.edge_v)) r.fail("edge_v", "parallel to edge_u (zero area); allowed: two non-parallel edges");
+    if (parallel(l.edge_u, l.edge_v))
+      r.fail("edge_v", "parallel to edge_u (zero area); allowed: two non-parallel edges");
     l.direction = normalize(cross(l.edge_u, l.edge_v));
   }
   r.finish();
@@ -445,7 +451,8 @@ Scene scene_from_json(const nlohmann::json& doc, const std::string& file) {
   for (const auto& s : root.object_list("shapes")) read_shape(s, ctx, scene, spheres);
   scene.spheres = std::move(spheres);
   if (root.has("lights") && root.raw("lights").is_array() && root.raw("lights").size() > kMaxLights)
-    root.fail("lights", std::to_string(root.raw("lights").size()) + " lights; allowed: at most " + std::to_string(kMaxLights));
+    root.fail("lights",
+              std::to_string(root.raw("lights").size()) + " lights; allowed: at most " + std::to_string(kMaxLights));
   const auto lights = root.object_list("lights");
   if (lights.empty()) root.fail("lights", "empty list; allowed: at least one light");
   for (const auto& l : lights) scene.lights.push_back(read_light(l));

@@ -32,10 +32,8 @@ double edge_piece(double r, const double p[2], const double q[2]) {
     const double b[2] = {p[0] + d[0] * ts[i + 1], p[1] + d[1] * ts[i + 1]};
     const double tm = 0.5 * (ts[i] + ts[i + 1]);
     const double m[2] = {p[0] + d[0] * tm, p[1] + d[1] * tm};
-    if (m[0] * m[0] + m[1] * m[1] <= r * r)
-      area += 0.5 * cross2(a, b);
-    else
-      area += 0.5 * r * r * std::atan2(cross2(a, b), a[0] * b[0] + a[1] * b[1]);
+    if (m[0] * m[0] + m[1] * m[1] <= r * r) area += 0.5 * cross2(a, b);
+    else area += 0.5 * r * r * std::atan2(cross2(a, b), a[0] * b[0] + a[1] * b[1]);
   }
   return area;
 }
@@ -55,7 +53,8 @@ double disc_area_on_surface(const Scene& scene, Vec3 q, Vec3 n, double r) {
   const Vec3 v = cross(n, u);
   float extent = 0;
   for (const Triangle& t : scene.triangles)
-    for (const Vec3& p : {t.v0, t.v1, t.v2}) extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    for (const Vec3& p : {t.v0, t.v1, t.v2})
+      extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
   const double plane_tol = 1e-5 * std::max(1.0f, extent);
   double area = 0;
   bool on_surface = false;

@@ -1,8 +1,8 @@
 #pragma once
 // Minimal 3-vector for per-photon code. GLM 0.9.9 (Debian 12) refuses to compile under
 // CUDA 13's nvcc, so kernel bodies use this struct; host-only code may still use GLM.
-#include "hd.hpp"
 #include <cmath>
+#include "hd.hpp"
 
 namespace gisim {
 
@@ -21,8 +21,14 @@ GISIM_HD inline Vec3 operator*(Vec3 a, float s) { return {a.x * s, a.y * s, a.z 
 GISIM_HD inline Vec3 operator*(float s, Vec3 a) { return a * s; }
 GISIM_HD inline Vec3 operator*(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 GISIM_HD inline Vec3 operator/(Vec3 a, float s) { return {a.x / s, a.y / s, a.z / s}; }
-GISIM_HD inline Vec3& operator+=(Vec3& a, Vec3 b) { a = a + b; return a; }
-GISIM_HD inline Vec3& operator*=(Vec3& a, float s) { a = a * s; return a; }
+GISIM_HD inline Vec3& operator+=(Vec3& a, Vec3 b) {
+  a = a + b;
+  return a;
+}
+GISIM_HD inline Vec3& operator*=(Vec3& a, float s) {
+  a = a * s;
+  return a;
+}
 GISIM_HD inline bool operator==(Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
 GISIM_HD inline float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }

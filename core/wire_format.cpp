@@ -26,7 +26,8 @@ std::size_t whole_records(std::size_t bytes, std::size_t rb, const char* what) {
   return bytes / rb;
 }
 
-void unpack_photons(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Photon>& out, WorkCounters& c) {
+void unpack_photons(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Photon>& out,
+                    WorkCounters& c) {
   for_each_photon(data, bytes, f, c, [&out](const Photon& p) { out.push_back(p); });
 }
 

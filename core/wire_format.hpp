@@ -55,10 +55,12 @@ constexpr float kPhotonDirectionMaxErrorRad = 1.58f * 3.14159265358979f / 180.f;
 // is its direction's. At flight length L the decoded ray lies within 2 L sin(1.58 deg / 2) = 0.0276 L
 // of the sent one (2.76 cm per metre), on a surface hit at incidence i up to that / cos(i). A light
 // narrower than the angular bound (a spot's half-angle below it) is widened to the bins it falls in.
-constexpr float kPhotonSpreadPerLength = 0.02757f;  // 2 sin(kPhotonDirectionMaxErrorRad / 2), length per length
+constexpr float kPhotonSpreadPerLength = 0.02757f;          // 2 sin(kPhotonDirectionMaxErrorRad / 2), length per length
 constexpr std::uint32_t kDirectionSpreadKey = 0x73707264u;  // "sprd": a Philox key no photon path uses
 
-inline std::size_t photon_bytes(WireFormat f) { return f == WireFormat::Float ? kFloatPhotonBytes : kCompactPhotonBytes; }
+inline std::size_t photon_bytes(WireFormat f) {
+  return f == WireFormat::Float ? kFloatPhotonBytes : kCompactPhotonBytes;
+}
 inline std::size_t hit_bytes(WireFormat f) { return f == WireFormat::Float ? kFloatHitBytes : kCompactHitBytes; }
 
 // ---- per-record bodies (host+device) ----
@@ -68,12 +70,21 @@ GISIM_HD inline void rgbe_encode(Vec3 c, std::uint8_t out[4]) {
   float g = (c.y > 0.f && is_finite(c.y)) ? c.y : 0.f;
   float b = (c.z > 0.f && is_finite(c.z)) ? c.z : 0.f;
   const float m = fmaxf(r, fmaxf(g, b));
-  if (!(m > 1e-38f)) { out[0] = out[1] = out[2] = out[3] = 0; return; }
+  if (!(m > 1e-38f)) {
+    out[0] = out[1] = out[2] = out[3] = 0;
+    return;
+  }
   int e;
   frexpf(m, &e);  // m = f * 2^e, f in [0.5, 1)
   float scale = ldexpf(1.f, 8 - e);
-  if (floorf(m * scale + 0.5f) > 255.f) { ++e; scale = ldexpf(1.f, 8 - e); }
-  if (e < -127) { out[0] = out[1] = out[2] = out[3] = 0; return; }
+  if (floorf(m * scale + 0.5f) > 255.f) {
+    ++e;
+    scale = ldexpf(1.f, 8 - e);
+  }
+  if (e < -127) {
+    out[0] = out[1] = out[2] = out[3] = 0;
+    return;
+  }
   if (e > 127) e = 127;  // clamps absurd powers
   out[0] = static_cast<std::uint8_t>(fminf(255.f, floorf(r * scale + 0.5f)));
   out[1] = static_cast<std::uint8_t>(fminf(255.f, floorf(g * scale + 0.5f)));
@@ -125,24 +136,65 @@ GISIM_HD inline Vec3 photon_direction_decode(const std::uint8_t in[2], std::uint
   return direction_decode_in_bin(in, 0.001f + 0.998f * u.u[0], 0.001f + 0.998f * u.u[1]);
 }
 
-GISIM_HD inline void put_f32(std::uint8_t*& p, float v) { std::memcpy(p, &v, 4); p += 4; }
-GISIM_HD inline void put_vec(std::uint8_t*& p, Vec3 v) { put_f32(p, v.x); put_f32(p, v.y); put_f32(p, v.z); }
-GISIM_HD inline void put_u32(std::uint8_t*& p, std::uint32_t v) { std::memcpy(p, &v, 4); p += 4; }
-GISIM_HD inline void put_u16(std::uint8_t*& p, std::uint16_t v) { std::memcpy(p, &v, 2); p += 2; }
-GISIM_HD inline float get_f32(const std::uint8_t*& p) { float v; std::memcpy(&v, p, 4); p += 4; return v; }
-GISIM_HD inline Vec3 get_vec(const std::uint8_t*& p) { Vec3 v; v.x = get_f32(p); v.y = get_f32(p); v.z = get_f32(p); return v; }
-GISIM_HD inline std::uint32_t get_u32(const std::uint8_t*& p) { std::uint32_t v; std::memcpy(&v, p, 4); p += 4; return v; }
-GISIM_HD inline std::uint16_t get_u16(const std::uint8_t*& p) { std::uint16_t v; std::memcpy(&v, p, 2); p += 2; return v; }
+GISIM_HD inline void put_f32(std::uint8_t*& p, float v) {
+  std::memcpy(p, &v, 4);
+  p += 4;
+}
+GISIM_HD inline void put_vec(std::uint8_t*& p, Vec3 v) {
+  put_f32(p, v.x);
+  put_f32(p, v.y);
+  put_f32(p, v.z);
+}
+GISIM_HD inline void put_u32(std::uint8_t*& p, std::uint32_t v) {
+  std::memcpy(p, &v, 4);
+  p += 4;
+}
+GISIM_HD inline void put_u16(std::uint8_t*& p, std::uint16_t v) {
+  std::memcpy(p, &v, 2);
+  p += 2;
+}
+GISIM_HD inline float get_f32(const std::uint8_t*& p) {
+  float v;
+  std::memcpy(&v, p, 4);
+  p += 4;
+  return v;
+}
+GISIM_HD inline Vec3 get_vec(const std::uint8_t*& p) {
+  Vec3 v;
+  v.x = get_f32(p);
+  v.y = get_f32(p);
+  v.z = get_f32(p);
+  return v;
+}
+GISIM_HD inline std::uint32_t get_u32(const std::uint8_t*& p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  p += 4;
+  return v;
+}
+GISIM_HD inline std::uint16_t get_u16(const std::uint8_t*& p) {
+  std::uint16_t v;
+  std::memcpy(&v, p, 2);
+  p += 2;
+  return v;
+}
 GISIM_HD inline std::uint8_t saturate_u8(std::uint16_t v) { return static_cast<std::uint8_t>(v > 255 ? 255 : v); }
 
 GISIM_HD inline void pack_photon(const Photon& ph, WireFormat f, std::uint8_t* p) {
   if (f == WireFormat::Float) {
-    put_vec(p, ph.origin); put_vec(p, ph.direction); put_vec(p, ph.power); put_f32(p, ph.t_min);
-    put_u32(p, ph.id); put_u16(p, ph.bounce); put_u16(p, ph.flags);
+    put_vec(p, ph.origin);
+    put_vec(p, ph.direction);
+    put_vec(p, ph.power);
+    put_f32(p, ph.t_min);
+    put_u32(p, ph.id);
+    put_u16(p, ph.bounce);
+    put_u16(p, ph.flags);
   } else {
     put_vec(p, ph.origin + ph.direction * ph.t_min);
-    rgbe_encode(ph.power, p); p += 4;
-    direction_encode(ph.direction, p); p += 2;
+    rgbe_encode(ph.power, p);
+    p += 4;
+    direction_encode(ph.direction, p);
+    p += 2;
     put_u32(p, ph.id);
     *p++ = saturate_u8(ph.bounce);
     *p++ = saturate_u8(ph.flags);
@@ -152,12 +204,19 @@ GISIM_HD inline void pack_photon(const Photon& ph, WireFormat f, std::uint8_t* p
 GISIM_HD inline Photon unpack_photon(const std::uint8_t* p, WireFormat f) {
   Photon ph;
   if (f == WireFormat::Float) {
-    ph.origin = get_vec(p); ph.direction = get_vec(p); ph.power = get_vec(p); ph.t_min = get_f32(p);
-    ph.id = get_u32(p); ph.bounce = get_u16(p); ph.flags = get_u16(p);
+    ph.origin = get_vec(p);
+    ph.direction = get_vec(p);
+    ph.power = get_vec(p);
+    ph.t_min = get_f32(p);
+    ph.id = get_u32(p);
+    ph.bounce = get_u16(p);
+    ph.flags = get_u16(p);
   } else {
     ph.origin = get_vec(p);
-    ph.power = rgbe_decode(p); p += 4;
-    const std::uint8_t* dir = p; p += 2;
+    ph.power = rgbe_decode(p);
+    p += 4;
+    const std::uint8_t* dir = p;
+    p += 2;
     ph.id = get_u32(p);
     ph.bounce = *p++;
     ph.direction = photon_direction_decode(dir, ph.id, ph.bounce);
@@ -169,12 +228,18 @@ GISIM_HD inline Photon unpack_photon(const std::uint8_t* p, WireFormat f) {
 
 GISIM_HD inline void pack_hit(const Hit& h, WireFormat f, std::uint8_t* p) {
   if (f == WireFormat::Float) {
-    put_vec(p, h.position); put_vec(p, h.incoming); put_vec(p, h.power);
-    put_u32(p, h.photon_id); put_u16(p, h.bounce); put_u16(p, h.flags);
+    put_vec(p, h.position);
+    put_vec(p, h.incoming);
+    put_vec(p, h.power);
+    put_u32(p, h.photon_id);
+    put_u16(p, h.bounce);
+    put_u16(p, h.flags);
   } else {
     put_vec(p, h.position);
-    rgbe_encode(h.power, p); p += 4;
-    direction_encode(h.incoming, p); p += 2;
+    rgbe_encode(h.power, p);
+    p += 4;
+    direction_encode(h.incoming, p);
+    p += 2;
     *p++ = saturate_u8(h.bounce);
     *p++ = saturate_u8(h.flags);
   }
@@ -183,12 +248,18 @@ GISIM_HD inline void pack_hit(const Hit& h, WireFormat f, std::uint8_t* p) {
 GISIM_HD inline Hit unpack_hit(const std::uint8_t* p, WireFormat f) {
   Hit h;
   if (f == WireFormat::Float) {
-    h.position = get_vec(p); h.incoming = get_vec(p); h.power = get_vec(p);
-    h.photon_id = get_u32(p); h.bounce = get_u16(p); h.flags = get_u16(p);
+    h.position = get_vec(p);
+    h.incoming = get_vec(p);
+    h.power = get_vec(p);
+    h.photon_id = get_u32(p);
+    h.bounce = get_u16(p);
+    h.flags = get_u16(p);
   } else {
     h.position = get_vec(p);
-    h.power = rgbe_decode(p); p += 4;
-    h.incoming = direction_decode(p); p += 2;
+    h.power = rgbe_decode(p);
+    p += 4;
+    h.incoming = direction_decode(p);
+    p += 2;
     h.bounce = *p++;
     h.flags = *p++;
     h.photon_id = 0;
@@ -236,7 +307,8 @@ void pack_photons(const Photon* photons, std::size_t n, WireFormat f, std::vecto
 void pack_hits(const Hit* hits, std::size_t n, WireFormat f, std::vector<std::uint8_t>& out, WorkCounters& c);
 // Appends the records of a buffer; throws std::invalid_argument when its size is not a whole number of
 // records. Counts bytes_packed (bytes read).
-void unpack_photons(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Photon>& out, WorkCounters& c);
+void unpack_photons(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Photon>& out,
+                    WorkCounters& c);
 void unpack_hits(const std::uint8_t* data, std::size_t bytes, WireFormat f, std::vector<Hit>& out, WorkCounters& c);
 
 }  // namespace gisim

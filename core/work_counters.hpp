@@ -9,13 +9,13 @@ namespace gisim {
 
 struct WorkCounters {
   std::uint64_t photons_emitted = 0;
-  std::uint64_t kd_nodes_visited = 0;     // k-d tree nodes traversed (master binning)
-  std::uint64_t bvh_nodes_visited = 0;    // BVH nodes traversed (slave bounce)
-  std::uint64_t primitives_tested = 0;    // ray-primitive intersection tests
-  std::uint64_t photons_bounced = 0;      // photons processed by a bounce step
+  std::uint64_t kd_nodes_visited = 0;   // k-d tree nodes traversed (master binning)
+  std::uint64_t bvh_nodes_visited = 0;  // BVH nodes traversed (slave bounce)
+  std::uint64_t primitives_tested = 0;  // ray-primitive intersection tests
+  std::uint64_t photons_bounced = 0;    // photons processed by a bounce step
   std::uint64_t hits_stored = 0;
-  std::uint64_t bytes_packed = 0;         // wire-format bytes written or read
-  std::uint64_t bvh_primitives_built = 0; // primitives put into a BVH build
+  std::uint64_t bytes_packed = 0;          // wire-format bytes written or read
+  std::uint64_t bvh_primitives_built = 0;  // primitives put into a BVH build
   std::uint64_t knn_queries = 0;
   std::uint64_t knn_nodes_visited = 0;
 

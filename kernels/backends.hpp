@@ -6,14 +6,14 @@
 
 namespace gisim::kernels {
 
-#define GISIM_KERNEL_OPS                                                                                         \
-  void emit_photons(const LightTable& lights, std::uint32_t seed, std::uint32_t frame, std::uint32_t first_id,   \
-                    std::uint32_t count, PhotonStreams& out, WorkCounters& counters, KernelTiming* timing);      \
-  void bin_photons(const KdTreeView& tree, PhotonStreams& photons, bool skip_empty, BinOutput& out,              \
-                   WorkCounters& counters, KernelTiming* timing);                                                \
-  void bounce_photons(const AABB& leaf_box, const Lbvh& bvh, const SceneView& scene, const BounceParams& params,  \
-                      std::uint32_t hit_slots, PhotonStreams& photons, BounceOutput& out, WorkCounters& counters, \
-                      KernelTiming* timing);                                                                     \
+#define GISIM_KERNEL_OPS                                                                                            \
+  void emit_photons(const LightTable& lights, std::uint32_t seed, std::uint32_t frame, std::uint32_t first_id,      \
+                    std::uint32_t count, PhotonStreams& out, WorkCounters& counters, KernelTiming* timing);         \
+  void bin_photons(const KdTreeView& tree, PhotonStreams& photons, bool skip_empty, BinOutput& out,                 \
+                   WorkCounters& counters, KernelTiming* timing);                                                   \
+  void bounce_photons(const AABB& leaf_box, const Lbvh& bvh, const SceneView& scene, const BounceParams& params,    \
+                      std::uint32_t hit_slots, PhotonStreams& photons, BounceOutput& out, WorkCounters& counters,   \
+                      KernelTiming* timing);                                                                        \
   Lbvh build_lbvh(const GeometryView& geometry, const std::vector<std::uint32_t>& prim_ids, WorkCounters& counters, \
                   KernelTiming* timing);
 
@@ -24,7 +24,7 @@ namespace cuda {
 CudaProbe probe();
 LinkFigures measure_link(std::size_t bytes, int repeats);
 GISIM_KERNEL_OPS
-}
+}  // namespace cuda
 
 #undef GISIM_KERNEL_OPS
 

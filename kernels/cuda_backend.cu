@@ -5,10 +5,10 @@
 #include "backends.hpp"
 #include "kernel_bodies.hpp"
 
+#include <cuda_runtime.h>
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
-#include <cuda_runtime.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -47,7 +47,10 @@ class DeviceArray {
     if (ptr_) cudaFree(ptr_);
   }
   void allocate(std::size_t count) {
-    if (ptr_) { cudaFree(ptr_); ptr_ = nullptr; }
+    if (ptr_) {
+      cudaFree(ptr_);
+      ptr_ = nullptr;
+    }
     count_ = count;
     if (count) check(cudaMalloc(reinterpret_cast<void**>(&ptr_), count * sizeof(T)), "cudaMalloc");
   }
@@ -153,11 +156,12 @@ __global__ void bin_kernel(KdTreeView tree, PhotonSoA photons, bool skip_empty, 
 }
 
 __global__ void bounce_kernel(LeafView leaf, SceneView scene, BounceParams params, PhotonSoA photons, Hit* slots,
-                              std::uint32_t nslots, std::uint8_t* outcome, std::uint32_t* hits_written,
-                              std::uint32_t n, WorkCounters* counters) {
+                              std::uint32_t nslots, std::uint8_t* outcome, std::uint32_t* hits_written, std::uint32_t n,
+                              WorkCounters* counters) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   WorkCounters c;
-  if (i < n) bounce_body(i, leaf, scene, params, photons, slots + std::size_t(i) * nslots, nslots, outcome, hits_written, c);
+  if (i < n)
+    bounce_body(i, leaf, scene, params, photons, slots + std::size_t(i) * nslots, nslots, outcome, hits_written, c);
   commit_counters(counters, c);
 }
 
@@ -180,7 +184,8 @@ __global__ void lbvh_morton_kernel(const AABB* boxes, Vec3 lo, Vec3 inv, std::ui
   if (i < n) lbvh_morton_body(i, boxes, lo, inv, keys);
 }
 
-__global__ void lbvh_split_kernel(std::uint32_t begin, std::uint32_t width, LbvhBuildNodes nd, const std::uint64_t* keys) {
+__global__ void lbvh_split_kernel(std::uint32_t begin, std::uint32_t width, LbvhBuildNodes nd,
+                                  const std::uint64_t* keys) {
   const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < width) lbvh_split_body(begin + k, nd, keys);
 }
@@ -196,8 +201,8 @@ __global__ void lbvh_size_kernel(std::uint32_t begin, std::uint32_t width, LbvhB
   if (k < width) lbvh_size_body(begin + k, nd);
 }
 
-__global__ void lbvh_place_kernel(std::uint32_t begin, std::uint32_t width, LbvhBuildNodes nd, const std::uint64_t* keys,
-                                  const AABB* boxes, BinaryBvhNode* nodes) {
+__global__ void lbvh_place_kernel(std::uint32_t begin, std::uint32_t width, LbvhBuildNodes nd,
+                                  const std::uint64_t* keys, const AABB* boxes, BinaryBvhNode* nodes) {
   const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < width) lbvh_place_body(begin + k, nd, keys, boxes, nodes);
 }
@@ -229,13 +234,20 @@ struct DevicePhotons {
   DeviceArray<std::uint32_t> id;
   DeviceArray<std::uint16_t> bounce, flags;
   std::uint32_t n = 0;
-  explicit DevicePhotons(std::uint32_t count) : floats(10 * std::size_t(count)), id(count), bounce(count), flags(count), n(count) {}
+  explicit DevicePhotons(std::uint32_t count)
+      : floats(10 * std::size_t(count)), id(count), bounce(count), flags(count), n(count) {}
   PhotonSoA view() const {
     PhotonSoA v;
     float* f = floats.get();
-    v.ox = f; v.oy = f + n; v.oz = f + 2 * std::size_t(n);
-    v.dx = f + 3 * std::size_t(n); v.dy = f + 4 * std::size_t(n); v.dz = f + 5 * std::size_t(n);
-    v.pr = f + 6 * std::size_t(n); v.pg = f + 7 * std::size_t(n); v.pb = f + 8 * std::size_t(n);
+    v.ox = f;
+    v.oy = f + n;
+    v.oz = f + 2 * std::size_t(n);
+    v.dx = f + 3 * std::size_t(n);
+    v.dy = f + 4 * std::size_t(n);
+    v.dz = f + 5 * std::size_t(n);
+    v.pr = f + 6 * std::size_t(n);
+    v.pg = f + 7 * std::size_t(n);
+    v.pb = f + 8 * std::size_t(n);
     v.t_min = f + 9 * std::size_t(n);
     v.id = id.get();
     v.bounce = bounce.get();
@@ -451,7 +463,8 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   DeviceArray<std::uint32_t> d_pid(n);
   DeviceArray<PackedPrim> d_prims(n);
   std::size_t reduce_bytes = 0, sort_bytes = 0, scan_bytes = 0;
-  check(cub::DeviceReduce::Reduce(nullptr, reduce_bytes, d_boxes.get(), d_red.get(), n, AabbUnion{}, AABB{}), "cub reduce size");
+  check(cub::DeviceReduce::Reduce(nullptr, reduce_bytes, d_boxes.get(), d_red.get(), n, AabbUnion{}, AABB{}),
+        "cub reduce size");
   check(cub::DeviceRadixSort::SortKeys(nullptr, sort_bytes, d_keys.get(), d_sorted.get(), n, 0, 62), "cub sort size");
   check(cub::DeviceScan::ExclusiveSum(nullptr, scan_bytes, d_size.get(), d_pre.get(), cap), "cub scan size");
   const std::size_t temp_bytes = std::max(reduce_bytes, std::max(sort_bytes, scan_bytes));
@@ -468,7 +481,8 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   std::size_t tb = temp_bytes;
   check(cub::DeviceReduce::Reduce(d_temp.get(), tb, d_boxes.get(), d_red.get(), n, AabbUnion{}, AABB{}), "cub reduce");
   tb = temp_bytes;
-  check(cub::DeviceReduce::Reduce(d_temp.get(), tb, d_cbox.get(), d_red.get() + 1, n, AabbUnion{}, AABB{}), "cub reduce");
+  check(cub::DeviceReduce::Reduce(d_temp.get(), tb, d_cbox.get(), d_red.get() + 1, n, AabbUnion{}, AABB{}),
+        "cub reduce");
   launches += 3;
   std::uint32_t bad = 0;
   AABB red[2];

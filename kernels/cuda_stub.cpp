@@ -7,7 +7,8 @@ namespace gisim::kernels::cuda {
 
 namespace {
 [[noreturn]] void unavailable(const char* what) {
-  throw BackendUnavailable(std::string(what) + ": gisim was built without CUDA (no nvcc found, or GISIM_WITH_CUDA=OFF)");
+  throw BackendUnavailable(std::string(what) +
+                           ": gisim was built without CUDA (no nvcc found, or GISIM_WITH_CUDA=OFF)");
 }
 }  // namespace
 

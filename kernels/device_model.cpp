@@ -48,7 +48,9 @@ struct SceneFigures {
   Rates gpu, twin, plain;
 };
 
-DeviceParameter param(double v, const char* unit, const std::string& origin) { return DeviceParameter{v, unit, origin}; }
+DeviceParameter param(double v, const char* unit, const std::string& origin) {
+  return DeviceParameter{v, unit, origin};
+}
 
 nlohmann::json param_json(const DeviceParameter& p) {
   return nlohmann::json{{"value", p.value}, {"unit", p.unit}, {"origin", p.origin}};
@@ -118,11 +120,13 @@ DeviceModel device_model_from_figures(const std::string& path, const std::string
                                             "\"): it was written without a CUDA device; use source cpu_twin");
   const Rates& p = gpu ? photon_scene->gpu : photon_scene->twin;
   const Rates& b = gpu ? build_scene->gpu : build_scene->twin;
-  const std::string who = std::string("measured by bench_kernels") + (gpu ? " in tests/gpu/check.sh" : "") + " with the " +
-                          std::string(gpu ? "CUDA kernels" : "CPU twin, one core") + " on " + (gpu ? device : host) +
-                          " " + date;
-  const std::string on_photons = who + ", scene " + photon_scene->name + ", " + std::to_string(photon_scene->photons) + " photons";
-  const std::string on_build = who + ", scene " + build_scene->name + ", " + std::to_string(build_scene->primitives) + " primitives";
+  const std::string who = std::string("measured by bench_kernels") + (gpu ? " in tests/gpu/check.sh" : "") +
+                          " with the " + std::string(gpu ? "CUDA kernels" : "CPU twin, one core") + " on " +
+                          (gpu ? device : host) + " " + date;
+  const std::string on_photons =
+      who + ", scene " + photon_scene->name + ", " + std::to_string(photon_scene->photons) + " photons";
+  const std::string on_build =
+      who + ", scene " + build_scene->name + ", " + std::to_string(build_scene->primitives) + " primitives";
   DeviceModel m;
   m.kind = gpu ? "gpu" : "cpu_core";
   m.name = gpu ? device : "one core of " + host;

@@ -41,8 +41,7 @@ struct DeviceModel {
   std::string name;
   std::string description;
   DeviceParameter kernel_launch_latency_s, emit_photons_per_s, bin_photons_per_s, bin_kd_nodes_per_s,
-      bounce_photons_per_s, bounce_bvh_nodes_per_s, lbvh_build_primitives_per_s, h2d_bandwidth_Bps,
-      d2h_bandwidth_Bps;
+      bounce_photons_per_s, bounce_bvh_nodes_per_s, lbvh_build_primitives_per_s, h2d_bandwidth_Bps, d2h_bandwidth_Bps;
 
   // What the frame cycle charges, in seconds. A batch of n items in one launch costs launch latency
   // + n / rate: throughput at full occupancy, which flatters a GPU on small batches; the launch

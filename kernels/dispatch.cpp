@@ -15,9 +15,12 @@ DeviceChoice parse_device(const std::string& text) {
 
 const char* device_choice_name(DeviceChoice c) {
   switch (c) {
-    case DeviceChoice::Auto: return "auto";
-    case DeviceChoice::Cuda: return "cuda";
-    case DeviceChoice::Cpu: return "cpu";
+    case DeviceChoice::Auto:
+      return "auto";
+    case DeviceChoice::Cuda:
+      return "cuda";
+    case DeviceChoice::Cpu:
+      return "cpu";
   }
   return "?";
 }
@@ -76,8 +79,7 @@ LbvhInput lbvh_input(const GeometryView& g, const std::vector<std::uint32_t>& pr
   const std::uint32_t count = static_cast<std::uint32_t>(prim_ids.size());
   const std::uint32_t total = g.triangle_count + g.sphere_count;
   for (std::uint32_t id : prim_ids)
-    if (id >= total)
-      throw std::invalid_argument("build_lbvh: primitive id " + std::to_string(id) + " out of range");
+    if (id >= total) throw std::invalid_argument("build_lbvh: primitive id " + std::to_string(id) + " out of range");
   if (std::is_sorted(prim_ids.begin(), prim_ids.end())) return LbvhInput{prim_ids.data(), count};
   storage = prim_ids;
   std::sort(storage.begin(), storage.end());

@@ -36,7 +36,7 @@ struct CudaProbe {
   int device_count = 0;
   std::string device_name;  // of device 0 when present
   int sm_major = 0, sm_minor = 0;
-  std::string problem;      // why CUDA is not usable ("" when usable)
+  std::string problem;  // why CUDA is not usable ("" when usable)
   bool usable() const { return compiled && driver_ok && device_count > 0; }
 };
 CudaProbe probe_cuda();

@@ -113,7 +113,8 @@ GISIM_HD inline std::uint32_t lbvh_split(const std::uint64_t* keys, std::uint32_
   std::uint32_t lo = first, hi = last;
   while (hi - lo > 1) {
     const std::uint32_t mid = lo + (hi - lo) / 2;
-    if (clz32(cf ^ lbvh_code(keys, mid)) > prefix) lo = mid; else hi = mid;
+    if (clz32(cf ^ lbvh_code(keys, mid)) > prefix) lo = mid;
+    else hi = mid;
   }
   return lo;
 }
@@ -122,7 +123,7 @@ GISIM_HD inline std::uint32_t lbvh_split(const std::uint64_t* keys, std::uint32_
 // scratch while the levels are built: `size` holds a node's interior flag until the size pass, and
 // `preorder` the level's exclusive prefix sum of those flags until the place pass.
 struct LbvhBuildNodes {
-  std::uint32_t* first;     // sorted range [first, last]
+  std::uint32_t* first;  // sorted range [first, last]
   std::uint32_t* last;
   std::uint32_t* link;      // split pass: last index of the left range; after the children pass: BFS index
                             // of the left child (right = left + 1); leaf: kNoPrimitive throughout

@@ -90,9 +90,15 @@ struct PhotonStreams {
     PhotonSoA v;
     const std::size_t n = id.size();
     float* f = floats.data();
-    v.ox = f; v.oy = f + n; v.oz = f + 2 * n;
-    v.dx = f + 3 * n; v.dy = f + 4 * n; v.dz = f + 5 * n;
-    v.pr = f + 6 * n; v.pg = f + 7 * n; v.pb = f + 8 * n;
+    v.ox = f;
+    v.oy = f + n;
+    v.oz = f + 2 * n;
+    v.dx = f + 3 * n;
+    v.dy = f + 4 * n;
+    v.dz = f + 5 * n;
+    v.pr = f + 6 * n;
+    v.pg = f + 7 * n;
+    v.pb = f + 8 * n;
     v.t_min = f + 9 * n;
     v.id = id.data();
     v.bounce = bounce.data();

@@ -108,7 +108,10 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
     levels.emplace_back(begin, end);
     for (std::uint32_t j = begin; j < end; ++j) lbvh_split_body(j, nd, keys.data());
     std::uint32_t sum = 0;
-    for (std::uint32_t j = begin; j < end; ++j) { preorder[j] = sum; sum += size[j]; }
+    for (std::uint32_t j = begin; j < end; ++j) {
+      preorder[j] = sum;
+      sum += size[j];
+    }
     for (std::uint32_t j = begin; j < end; ++j) lbvh_children_body(j, end, nd);
     begin = end;
     end = end + 2 * sum;
@@ -120,7 +123,8 @@ Lbvh build_lbvh(const GeometryView& g, const std::vector<std::uint32_t>& prim_id
   std::vector<BinaryBvhNode> binary(end);
   preorder[0] = 0;
   for (const auto& lv : levels)
-    for (std::uint32_t j = lv.first; j < lv.second; ++j) lbvh_place_body(j, nd, keys.data(), boxes.data(), binary.data());
+    for (std::uint32_t j = lv.first; j < lv.second; ++j)
+      lbvh_place_body(j, nd, keys.data(), boxes.data(), binary.data());
   for (std::size_t l = levels.size(); l-- > 0;)
     for (std::uint32_t j = levels[l].first; j < levels[l].second; ++j) lbvh_box_body(j, nd, binary.data());
   out.prim_ids.resize(n);

@@ -7,8 +7,8 @@
 #include "frontend/input/install_paths.hpp"
 #include "frontend/input/output_guard.hpp"
 #include "frontend/input/platform_model.hpp"
-#include "frontend/launch/progress_display.hpp"
 #include "frontend/input/result_folder.hpp"
+#include "frontend/launch/progress_display.hpp"
 
 #include <iostream>
 #include <memory>
@@ -66,17 +66,24 @@ void add_calibrate_command(CLI::App& app, Subcommands& out) {
   cal.polish_median_evaluations = 120;
   auto* calibrate = app.add_subcommand(
       "calibrate", "Fit up to five platform parameters to the even-photon rows of the paper's Table 6");
-  calibrate->add_option("--platform", cal.platform_file, "prior platform model (default: platforms/vm_alpha.json in gisim's data)");
+  calibrate->add_option("--platform", cal.platform_file,
+                        "prior platform model (default: platforms/vm_alpha.json in gisim's data)");
   calibrate->add_option("--table6", cal.table6_file,
                         "paper's Table 6 (ms per frame) CSV (default: scenarios/paper/table6_ms.csv in gisim's data)");
-  calibrate->add_option("--table5", cal.table5_file,
-                        "paper's Table 5 (FPS) CSV, reported only (default: scenarios/paper/table5_fps.csv in gisim's data)");
-  calibrate->add_option("--fit", cal.fitted, "parameters to fit (1 to 5; poll_slice needs the platform's oversubscription block)")->delimiter(',')->capture_default_str();
+  calibrate->add_option(
+      "--table5", cal.table5_file,
+      "paper's Table 5 (FPS) CSV, reported only (default: scenarios/paper/table5_fps.csv in gisim's data)");
+  calibrate
+      ->add_option("--fit", cal.fitted,
+                   "parameters to fit (1 to 5; poll_slice needs the platform's oversubscription block)")
+      ->delimiter(',')
+      ->capture_default_str();
   calibrate->add_option("--out", q->out, "calibrated platform model to write")->capture_default_str();
   calibrate->add_option("--report", q->report, "fit report (Markdown) to write")->capture_default_str();
   calibrate->add_option("--iterations", cal.max_iterations, "maximum IRLS iterations")->check(CLI::Range(1, 100));
-  calibrate->add_option("--polish-median", cal.polish_median_evaluations,
-                        "then up to this many simulator runs of Nelder-Mead on the median error (0: none)")
+  calibrate
+      ->add_option("--polish-median", cal.polish_median_evaluations,
+                   "then up to this many simulator runs of Nelder-Mead on the median error (0: none)")
       ->check(CLI::Range(0, 2000));
   out.push_back({calibrate, [q](const std::string&) { return calibrate_command(*q); }});
 }

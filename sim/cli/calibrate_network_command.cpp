@@ -2,12 +2,12 @@
 // the written platform, and reported with residuals per size.
 #include "cli/commands.hpp"
 
-#include "json_reader.hpp"
 #include "frontend/calibration/network_fit.hpp"
-#include "frontend/input/output_guard.hpp"
 #include "frontend/calibration/pingpong_run.hpp"
+#include "frontend/input/output_guard.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/result_folder.hpp"
+#include "json_reader.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -43,13 +43,15 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   const std::filesystem::path out_path(c.out);
   const std::string stem = (out_path.parent_path() / out_path.stem()).string();
   const std::string report = c.report.empty() ? stem + "_fit.md" : c.report;
-  const std::string kept_measurement =
-      !c.from_measurement.empty() ? "" : c.measurement.empty() ? stem + "_pingpong.json" : c.measurement;
+  const std::string kept_measurement = !c.from_measurement.empty() ? ""
+                                       : c.measurement.empty()     ? stem + "_pingpong.json"
+                                                                   : c.measurement;
   std::vector<NamedPath> outputs = file_output(c.out, "--out");
   for (auto& written : {file_output(report, "--report"), file_output(kept_measurement, "--measurement"),
                         folder_output(c.out + ".work", "--out")})
     outputs.insert(outputs.end(), written.begin(), written.end());
-  check_outputs_apart_from_inputs(outputs, {{c.from_measurement, "--from-measurement"}, {c.mpich.hostfile, "--hostfile"}});
+  check_outputs_apart_from_inputs(outputs,
+                                  {{c.from_measurement, "--from-measurement"}, {c.mpich.hostfile, "--hostfile"}});
   if (!c.mpich.hostfile.empty()) require_regular_file(c.mpich.hostfile, "--hostfile");
   PingPongSettings settings;
   settings.sizes = default_size_ladder(c.largest_bytes);
@@ -78,19 +80,26 @@ void add_calibrate_network_command(CLI::App& app, Subcommands& out) {
       "Measure a real MPICH ping-pong between two ranks, fit latency, bandwidth, per-message overhead, the "
       "eager/rendezvous switch and SMPI's size factors, and write a switched_cluster platform (every value measured)");
   c->add_option("--out", net->out, "platform model JSON to write")->required();
-  c->add_option("--report", net->report, "fit report (Markdown) with residuals per size (default: OUT's stem + _fit.md)");
-  c->add_option("--measurement", net->measurement, "where to keep the raw ping-pong JSON (default: OUT's stem + _pingpong.json)");
-  c->add_option("--from-measurement", net->from_measurement, "fit a ping-pong JSON measured before instead of running one")
+  c->add_option("--report", net->report,
+                "fit report (Markdown) with residuals per size (default: OUT's stem + _fit.md)");
+  c->add_option("--measurement", net->measurement,
+                "where to keep the raw ping-pong JSON (default: OUT's stem + _pingpong.json)");
+  c->add_option("--from-measurement", net->from_measurement,
+                "fit a ping-pong JSON measured before instead of running one")
       ->check(CLI::ExistingFile);
   c->add_option("--hostfile", net->mpich.hostfile, "hydra hostfile placing the two ranks (mpiexec -f)");
   c->add_option("--launcher-arg", net->mpich.arguments,
                 "one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a leading dash)");
   c->add_option("--nodes", net->nodes, "hosts in the written platform (master included)")
-      ->check(CLI::Range(2, 1 << 20))->capture_default_str();
-  c->add_option("--largest", net->largest_bytes, "largest message size in bytes (ladder from 1 B, 4 sizes per doubling)")
-      ->check(CLI::Range(std::int64_t(64), std::int64_t(1) << 30))->capture_default_str();
+      ->check(CLI::Range(2, 1 << 20))
+      ->capture_default_str();
+  c->add_option("--largest", net->largest_bytes,
+                "largest message size in bytes (ladder from 1 B, 4 sizes per doubling)")
+      ->check(CLI::Range(std::int64_t(64), std::int64_t(1) << 30))
+      ->capture_default_str();
   c->add_option("--repeats", net->repeats, "round trips timed per size (fewer above 64 MiB per size)")
-      ->check(CLI::Range(3, 100000))->capture_default_str();
+      ->check(CLI::Range(3, 100000))
+      ->capture_default_str();
   out.push_back({c, [net](const std::string& command) { return calibrate_network_command(*net, command); }});
 }
 

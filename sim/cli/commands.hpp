@@ -15,8 +15,8 @@ namespace gisim::cli {
 // One status per class (README.md).
 constexpr int kExitDone = 0;
 constexpr int kExitRunFailed = 1;
-constexpr int kExitBadInput = 2;   // nothing ran or was written; the file, key path and range are named
-constexpr int kExitUsage = 64;     // the command line itself (sysexits.h EX_USAGE)
+constexpr int kExitBadInput = 2;  // nothing ran or was written; the file, key path and range are named
+constexpr int kExitUsage = 64;    // the command line itself (sysexits.h EX_USAGE)
 
 // What a subcommand runs; `command_line` is the invocation as typed, with a UTC time stamp, for
 // outputs that record how they were made.

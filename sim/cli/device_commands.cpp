@@ -2,8 +2,8 @@
 #include "cli/commands.hpp"
 
 #include "device_model.hpp"
-#include "kernels_info.hpp"
 #include "frontend/input/output_guard.hpp"
+#include "kernels_info.hpp"
 
 #include <cstdio>
 #include <iostream>

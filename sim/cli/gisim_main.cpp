@@ -4,8 +4,8 @@
 // one per class (README.md): 0 done, 1 the run failed, 2 bad input (nothing ran or was written),
 // 64 usage error (the command line itself).
 #include "cli/commands.hpp"
-#include "json_reader.hpp"
 #include "frontend/launch/launcher.hpp"
+#include "json_reader.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -32,8 +32,9 @@ int main(int argc, char** argv) {
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gisim " GISIM_VERSION);
-  app.footer("Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
-             "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
+  app.footer(
+      "Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
+      "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
 
   cli::Subcommands subcommands;
   for (auto add : {cli::add_run_commands, cli::add_calibrate_network_command, cli::add_merge_command,

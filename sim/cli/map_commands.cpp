@@ -1,16 +1,16 @@
 // gisim query and gisim render: a photon map read back by hand (irradiance at points, or a PNG).
 #include "cli/commands.hpp"
 
-#include "json_reader.hpp"
+#include "common/photon_map_file.hpp"
+#include "common/slave_memory.hpp"
+#include "common/whole_scene_map.hpp"
 #include "frontend/analysis/map_products.hpp"
 #include "frontend/input/install_paths.hpp"
 #include "frontend/input/memory_estimate.hpp"
 #include "frontend/input/output_guard.hpp"
-#include "common/photon_map_file.hpp"
 #include "frontend/input/scenario.hpp"
+#include "json_reader.hpp"
 #include "scene_loader.hpp"
-#include "common/slave_memory.hpp"
-#include "common/whole_scene_map.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -106,7 +106,8 @@ int render_command(const RenderRequest& q) {
     const Scenario s = load_scenario(scenario_argument(q.input));
     check_outputs_apart_from_inputs(png, named_inputs(s.input_files, "input of " + q.input));
     if (s.cycle.traffic != "physical")
-      throw InputError(q.input + ": cycle.traffic is \"" + s.cycle.traffic + "\": no scene to render; use a physical scenario");
+      throw InputError(q.input + ": cycle.traffic is \"" + s.cycle.traffic +
+                       "\": no scene to render; use a physical scenario");
     scene = load_scene(s.physical.scene_file);
     const std::int64_t n = q.photons > 0 ? q.photons : s.photons.back();
     if (const std::string problem = whole_scene_map_memory_problem(scene, std::uint64_t(n), s.physical.seed,
@@ -131,7 +132,8 @@ int render_command(const RenderRequest& q) {
 
 void add_map_commands(CLI::App& app, Subcommands& out) {
   auto q = std::make_shared<QueryRequest>();
-  auto* query = app.add_subcommand("query", "Print the irradiance a photon map (.hits) estimates at given points (CSV)");
+  auto* query =
+      app.add_subcommand("query", "Print the irradiance a photon map (.hits) estimates at given points (CSV)");
   query->add_option("MAP", q->map_path, "photon map file written by a run (photon_maps/cellN.hits)")->required();
   query->add_option("--points", q->points_path, "CSV with the header x,y,z,nx,ny,nz, one point per line")->required();
   auto* qk = query->add_option("--k", q->k, "k nearest photons per estimate (>= 3)")->capture_default_str();
@@ -143,14 +145,17 @@ void add_map_commands(CLI::App& app, Subcommands& out) {
   out.push_back({query, [q](const std::string&) { return query_command(*q); }});
 
   auto r = std::make_shared<RenderRequest>();
-  auto* render = app.add_subcommand("render", "Write a PNG of a photon map (or of a scenario's scene) from the scene's camera");
-  render->add_option("INPUT", r->input, "physical scenario JSON (traces its map here) or a .hits photon map")->required();
+  auto* render =
+      app.add_subcommand("render", "Write a PNG of a photon map (or of a scenario's scene) from the scene's camera");
+  render->add_option("INPUT", r->input, "physical scenario JSON (traces its map here) or a .hits photon map")
+      ->required();
   render->add_option("--scene", r->scene_path, "scene JSON (needed with a .hits map)");
   render->add_option("--photons", r->photons, "scenario: photons to trace (default: the sweep's largest)")
       ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 31));
   render->add_option("--k", r->k, "k nearest photons per pixel (>= 3)")->capture_default_str();
   render->add_option("--out", r->png, "PNG file to write")->required();
-  render->add_flag("--irradiance", r->irradiance_view, "show E/pi as if every diffuse albedo were 1 (black surfaces too)");
+  render->add_flag("--irradiance", r->irradiance_view,
+                   "show E/pi as if every diffuse albedo were 1 (black surfaces too)");
   out.push_back({render, [r](const std::string&) { return render_command(*r); }});
 }
 

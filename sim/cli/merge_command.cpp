@@ -2,12 +2,12 @@
 #include "cli/commands.hpp"
 
 #include "frontend/input/install_paths.hpp"
-#include "json_reader.hpp"
-#include "frontend/launch/output_lock.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario.hpp"
+#include "frontend/launch/output_lock.hpp"
 #include "frontend/launch/scenario_run.hpp"
 #include "frontend/launch/sweep_shard.hpp"
+#include "json_reader.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +32,8 @@ int merge_command(const MergeRequest& q) {
     if (!is_gisim_folder(dir))
       throw InputError(dir + ": not a shard folder gisim wrote (no " + std::string(kResultFolderMarker) + ")");
     if (std::filesystem::exists(dir + "/PARTIAL.md"))
-      throw InputError(dir + ": the partial result of an interrupted shard (see its PARTIAL.md), not a complete shard "
+      throw InputError(dir +
+                       ": the partial result of an interrupted shard (see its PARTIAL.md), not a complete shard "
                        "folder; run that shard again (gisim run SCENARIO --shard I/N) and merge its folder");
   }
   const OutputLock lock(out_dir);
@@ -41,7 +42,8 @@ int merge_command(const MergeRequest& q) {
       summarise_scenario(scenario, std::move(merged.frames), merged.launch_wall_s, std::move(merged.smpirun_cfg));
   write_scenario_results(scenario, result, merged.backend, out_dir);
   if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
-  std::printf("%zu cells from %zu shard folders.\nResults: %s\n", result.cells.size(), q.shards.size(), out_dir.c_str());
+  std::printf("%zu cells from %zu shard folders.\nResults: %s\n", result.cells.size(), q.shards.size(),
+              out_dir.c_str());
   return kExitDone;
 }
 

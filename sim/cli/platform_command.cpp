@@ -2,10 +2,10 @@
 // another SMPI program (tests/bench/fanout_skeleton) can run on exactly the same.
 #include "cli/commands.hpp"
 
-#include "json_reader.hpp"
-#include "frontend/launch/launcher.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/result_folder.hpp"
+#include "frontend/launch/launcher.hpp"
+#include "json_reader.hpp"
 
 #include <cstdio>
 #include <fstream>

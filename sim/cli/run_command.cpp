@@ -4,15 +4,15 @@
 #include "device_model.hpp"
 #include "dispatch.hpp"
 #include "frontend/input/install_paths.hpp"
-#include "json_reader.hpp"
+#include "frontend/input/result_folder.hpp"
+#include "frontend/input/scenario.hpp"
 #include "frontend/launch/launcher.hpp"
 #include "frontend/launch/output_lock.hpp"
 #include "frontend/launch/progress_display.hpp"
-#include "frontend/input/result_folder.hpp"
 #include "frontend/launch/run_status.hpp"
-#include "frontend/input/scenario.hpp"
 #include "frontend/launch/scenario_run.hpp"
 #include "frontend/launch/sweep_shard.hpp"
+#include "json_reader.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -28,14 +28,14 @@ struct RunRequest {
   std::vector<std::string> smpi_cfg;
   bool keep_work = false;
   double stall_timeout_s = -1;  // -1: the backend's default
-  MpichLaunch mpich;  // --hostfile, --launcher-arg
+  MpichLaunch mpich;            // --hostfile, --launcher-arg
 };
 
 // Each cell's photon-map error beside its frame time, when the scenario measures accuracy.
 void print_cell_accuracy(const std::vector<CellSummary>& cells) {
   if (cells.empty() || !cells.front().accuracy) return;
-  std::printf("%8s %9s %14s %13s %9s %12s  %s\n", "slaves", "photons", "frame_ms", "rms_rel_err", "bias",
-              "mean_r_k", "density rule (reference)");
+  std::printf("%8s %9s %14s %13s %9s %12s  %s\n", "slaves", "photons", "frame_ms", "rms_rel_err", "bias", "mean_r_k",
+              "density rule (reference)");
   for (const auto& c : cells) {
     const auto& a = *c.accuracy;
     if (a.points == 0)  // no closed form: the gather radius only
@@ -45,9 +45,10 @@ void print_cell_accuracy(const std::vector<CellSummary>& cells) {
       std::printf("%8d %9lld %14.3f %13.4f %+9.4f %12.5g  %s (%s)\n", c.machines, static_cast<long long>(c.photons),
                   c.mean_ms, a.rms_rel_error, a.bias, a.mean_radius, a.density_rule.c_str(), a.reference.c_str());
   }
-  std::printf("(frame_ms: mean per frame on the %s clock; errors: the last frame's map at %zu points; r_k in scene "
-              "units)\n",
-              cells.front().clock.c_str(), cells.front().accuracy->points);
+  std::printf(
+      "(frame_ms: mean per frame on the %s clock; errors: the last frame's map at %zu points; r_k in scene "
+      "units)\n",
+      cells.front().clock.c_str(), cells.front().accuracy->points);
 }
 
 int run_shard_command(const Scenario& scenario, const ShardSpec& shard, Backend backend, const std::string& scratch,
@@ -57,10 +58,11 @@ int run_shard_command(const Scenario& scenario, const ShardSpec& shard, Backend 
   display.finish();
   write_shard_folder(scenario, shard, backend, launch, out_dir);
   remove_gisim_folder(scratch);
-  std::printf("shard %d/%d: %zu cells x %d frames, %.2f s wall for the launch.\nShard folder: %s "
-              "(join all %d with gisim merge)\n",
-              shard.index, shard.count, shard_cells(scenario.run_plan().cells.size(), shard).size(),
-              scenario.cycle.frames, launch.wall_s, out_dir.c_str(), shard.count);
+  std::printf(
+      "shard %d/%d: %zu cells x %d frames, %.2f s wall for the launch.\nShard folder: %s "
+      "(join all %d with gisim merge)\n",
+      shard.index, shard.count, shard_cells(scenario.run_plan().cells.size(), shard).size(), scenario.cycle.frames,
+      launch.wall_s, out_dir.c_str(), shard.count);
   return kExitDone;
 }
 
@@ -101,8 +103,8 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
       kept_note = " " + done + " but could not be kept (" + e.what() + ").";
     }
   }
-  const std::string message = std::string(stop.what()) + "." + kept_note + " " + out_dir + " was not touched." +
-                              scratch_note;
+  const std::string message =
+      std::string(stop.what()) + "." + kept_note + " " + out_dir + " was not touched." + scratch_note;
   if (interrupt) throw LaunchInterrupted(message, interrupt->signal_number, {}, stop.cells_planned);
   throw std::runtime_error(message);
 }
@@ -123,8 +125,9 @@ Backend check_backend(const Scenario& scenario, const RunRequest& q) {
     if (scenario.cycle.traffic != "physical" || choice != "cuda") continue;
     const kernels::CudaProbe cuda = kernels::probe_cuda();
     if (!cuda.usable())
-      throw InputError(scenario.file + ": cycle.device." + role + ": \"cuda\", but CUDA is not usable on this machine (" +
-                       cuda.problem + "), where the ranks would run; allowed here: \"cpu\" or \"auto\", or "
+      throw InputError(scenario.file + ": cycle.device." + role +
+                       ": \"cuda\", but CUDA is not usable on this machine (" + cuda.problem +
+                       "), where the ranks would run; allowed here: \"cpu\" or \"auto\", or "
                        "--backend mpich --hostfile placing the ranks on GPU machines");
   }
   return backend;
@@ -142,18 +145,17 @@ int run_command(const RunRequest& q) {
   LaunchOptions options;
   options.smpi = smpi_cfg_options(q.smpi_cfg, q.backend);
   options.mpich = q.mpich;
-  options.stall_timeout_s = q.stall_timeout_s >= 0          ? q.stall_timeout_s
+  options.stall_timeout_s = q.stall_timeout_s >= 0      ? q.stall_timeout_s
                             : backend == Backend::Mpich ? kDefaultMpichStallTimeout_s
                                                         : 0.0;
   const bool sharded = !q.shard.empty();
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
   std::vector<std::string> inputs = scenario.input_files;
   inputs.insert(inputs.end(), {q.slave_device, q.mpich.hostfile});
-  const std::string out_dir =
-      check_result_folder(!q.output.empty() ? q.output
-                          : sharded         ? default_shard_directory(scenario, shard)
-                                            : scenario.output_directory,
-                          inputs, q.output.empty() ? q.scenario_path + ": output" : "--output");
+  const std::string out_dir = check_result_folder(!q.output.empty() ? q.output
+                                                  : sharded         ? default_shard_directory(scenario, shard)
+                                                                    : scenario.output_directory,
+                                                  inputs, q.output.empty() ? q.scenario_path + ": output" : "--output");
   const OutputLock lock(out_dir);  // before the scratch reset: a second run must not touch the first's
   if (lock.stale_holder() != 0)
     std::fprintf(stderr, "gisim: %s: taking over the lock a stopped run (pid %ld) left\n", lock.path().c_str(),
@@ -173,8 +175,7 @@ int run_command(const RunRequest& q) {
     // A failed run leaves nothing behind unless asked: the scratch folder is for debugging only.
     if (q.keep_work)
       std::fprintf(stderr, "gisim: the failed run's scratch folder is kept (--keep-work): %s\n", scratch.c_str());
-    else
-      remove_gisim_folder(scratch);
+    else remove_gisim_folder(scratch);
     throw;
   }
   display.finish();
@@ -190,10 +191,11 @@ int validate_command(const RunRequest& q) {
   check_backend(s, q);
   smpi_cfg_options(q.smpi_cfg, q.backend);
   const std::size_t cells = s.machines.size() * s.photons.size();
-  std::printf("%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
-              "platform %s (%s, up to %d slaves)\n",
-              path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(), cells, s.cycle.frames,
-              s.platform.file.c_str(), s.platform.kind.c_str(), s.platform.max_slaves());
+  std::printf(
+      "%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
+      "platform %s (%s, up to %d slaves)\n",
+      path.c_str(), s.name.c_str(), s.machines.size(), s.photons.size(), cells, s.cycle.frames, s.platform.file.c_str(),
+      s.platform.kind.c_str(), s.platform.max_slaves());
   if (!q.shard.empty()) {
     const ShardSpec shard = parse_shard(q.shard, "--shard");
     std::printf("shard %d/%d runs %zu of those %zu cells (cell k when k mod %d = %d)\n", shard.index, shard.count,
@@ -209,12 +211,14 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
   auto req = std::make_shared<RunRequest>();
   auto* run = app.add_subcommand("run", "Run a scenario (on SimGrid SMPI by default) and write its results");
   auto* validate = app.add_subcommand("validate", "Check a scenario and its platform without running anything");
-  run->add_option("SCENARIO", req->scenario_path,
-                  "scenario JSON file (default: the paper's Tables 5 and 6, scenarios/paper_vm_sweep.json in gisim's data)");
+  run->add_option(
+      "SCENARIO", req->scenario_path,
+      "scenario JSON file (default: the paper's Tables 5 and 6, scenarios/paper_vm_sweep.json in gisim's data)");
   validate->add_option("SCENARIO", req->scenario_path,
                        "scenario JSON file (default: the paper's Tables 5 and 6, as for run)");
   for (auto* command : {run, validate}) {
-    command->add_option("--backend", req->backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
+    command
+        ->add_option("--backend", req->backend, "smpi: simulated clock on the scenario's platform; mpich: run for real")
         ->check(CLI::IsMember({"smpi", "mpich"}));
     command->add_option("--smpi-cfg", req->smpi_cfg,
                         "an smpirun option KEY:VALUE over the scenario's \"smpi\" (repeatable); settable keys:\n" +
@@ -233,17 +237,20 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
   for (auto* command : {run, validate}) {
     command->add_option("--hostfile", req->mpich.hostfile,
                         "--backend mpich: hydra hostfile (mpiexec -f), one host[:ranks] per line");
-    command->add_option("--launcher-arg", req->mpich.arguments,
-                        "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a "
-                        "leading dash)");
+    command->add_option(
+        "--launcher-arg", req->mpich.arguments,
+        "--backend mpich: one argument passed to mpiexec as is (repeat; write --launcher-arg=-genv for a "
+        "leading dash)");
   }
 
   out.push_back({run, [req](const std::string&) {
-                   if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
+                   if (req->scenario_path.empty())
+                     req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
                    return run_command(*req);
                  }});
   out.push_back({validate, [req](const std::string&) {
-                   if (req->scenario_path.empty()) req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
+                   if (req->scenario_path.empty())
+                     req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
                    return validate_command(*req);
                  }});
 }

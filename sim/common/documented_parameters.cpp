@@ -15,8 +15,8 @@ std::map<std::string, DocumentedParameter> read_documented_parameters(const Json
     value.value = p.number("value", spec.lo, spec.hi);
     // A byte count reaches SimGrid as an integer option: 3.5 B passed the range and aborted the run.
     if (std::string(spec.unit) == "B" && value.value != std::floor(value.value))
-      p.fail("value", "is not a whole number of bytes; allowed: an integer in [" + std::to_string(std::int64_t(spec.lo)) +
-                          ", " + std::to_string(std::int64_t(spec.hi)) + "]");
+      p.fail("value", "is not a whole number of bytes; allowed: an integer in [" +
+                          std::to_string(std::int64_t(spec.lo)) + ", " + std::to_string(std::int64_t(spec.hi)) + "]");
     value.unit = p.choice("unit", {spec.unit});
     value.origin = p.string("origin");
     if (value.origin.empty())

@@ -11,24 +11,24 @@ std::string photon_budget_failure(const PhotonBudget& b) {
 
 nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
   nlohmann::json j = {{"cell", r.cell},
-          {"frame", r.frame},
-          {"machines", r.machines},
-          {"photons", r.photons},
-          {"clock", r.clock},
-          {"frame_s", r.frame_s},
-          {"wall_s", r.wall_s},
-          {"rounds", r.rounds},
-          {"master_messages_sent", r.master_messages_sent},
-          {"master_messages_received", r.master_messages_received},
-          {"master_bytes_sent", r.master_bytes_sent},
-          {"master_bytes_received", r.master_bytes_received},
-          {"photons_sent", r.photons_sent},
-          {"photons_returned", r.photons_returned},
-          {"hits_returned", r.hits_returned}};
+                      {"frame", r.frame},
+                      {"machines", r.machines},
+                      {"photons", r.photons},
+                      {"clock", r.clock},
+                      {"frame_s", r.frame_s},
+                      {"wall_s", r.wall_s},
+                      {"rounds", r.rounds},
+                      {"master_messages_sent", r.master_messages_sent},
+                      {"master_messages_received", r.master_messages_received},
+                      {"master_bytes_sent", r.master_bytes_sent},
+                      {"master_bytes_received", r.master_bytes_received},
+                      {"photons_sent", r.photons_sent},
+                      {"photons_returned", r.photons_returned},
+                      {"hits_returned", r.hits_returned}};
   if (!with_wall) j.erase("wall_s");
   if (r.budget.emitted > 0) {
     const auto& b = r.budget;
-    j["budget"] = {{"emitted", b.emitted},   {"escaped", b.escaped},     {"absorbed", b.absorbed},
+    j["budget"] = {{"emitted", b.emitted},           {"escaped", b.escaped},     {"absorbed", b.absorbed},
                    {"cut_at_limit", b.cut_at_limit}, {"numerical", b.numerical}, {"hits_stored", b.hits_stored}};
     j["photons_left_partition"] = r.photons_left_partition;
     j["photons_handed_between_slaves"] = r.photons_handed_between_slaves;
@@ -43,7 +43,8 @@ nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
     j["rank_bytes_sent"] = r.rank_bytes_sent;
     nlohmann::json times = nlohmann::json::array();
     for (const auto& t : r.rank_times)
-      times.push_back({{"compute_s", t.compute_s}, {"send_s", t.send_s}, {"receive_s", t.receive_s}, {"idle_s", t.idle_s}});
+      times.push_back(
+          {{"compute_s", t.compute_s}, {"send_s", t.send_s}, {"receive_s", t.receive_s}, {"idle_s", t.idle_s}});
     j["rank_times"] = times;
   }
   return j;

@@ -20,11 +20,11 @@ struct RankTime {
 // The photon budget of a physical frame: every emitted photon ends in exactly one terminal state.
 struct PhotonBudget {
   std::uint64_t emitted = 0;
-  std::uint64_t escaped = 0;        // left the scene (no leaf along its ray), decided by the master
-  std::uint64_t absorbed = 0;       // ended by Russian roulette on a diffuse surface (or zero power)
-  std::uint64_t cut_at_limit = 0;   // survived its bounce-limit-th interaction
-  std::uint64_t numerical = 0;      // ended for a non-finite value (counted, never propagated)
-  std::uint64_t hits_stored = 0;    // photon-map entries (a photon may store several)
+  std::uint64_t escaped = 0;       // left the scene (no leaf along its ray), decided by the master
+  std::uint64_t absorbed = 0;      // ended by Russian roulette on a diffuse surface (or zero power)
+  std::uint64_t cut_at_limit = 0;  // survived its bounce-limit-th interaction
+  std::uint64_t numerical = 0;     // ended for a non-finite value (counted, never propagated)
+  std::uint64_t hits_stored = 0;   // photon-map entries (a photon may store several)
   std::uint64_t terminated() const { return escaped + absorbed + cut_at_limit + numerical; }
 };
 
@@ -33,17 +33,17 @@ struct FrameRecord {
   int frame = 0;
   int machines = 0;
   std::int64_t photons = 0;
-  std::string clock;          // "simulated" (SMPI) or "wall" (MPICH run for real)
-  double frame_s = 0.0;       // frame time on `clock`, seconds: barrier to barrier at the master
-  double wall_s = 0.0;        // wall-clock seconds this frame took to simulate (or run)
-  int rounds = 0;             // send/receive rounds until no photon was left
+  std::string clock;     // "simulated" (SMPI) or "wall" (MPICH run for real)
+  double frame_s = 0.0;  // frame time on `clock`, seconds: barrier to barrier at the master
+  double wall_s = 0.0;   // wall-clock seconds this frame took to simulate (or run)
+  int rounds = 0;        // send/receive rounds until no photon was left
   std::uint64_t master_messages_sent = 0;
   std::uint64_t master_messages_received = 0;
   std::uint64_t master_bytes_sent = 0;
   std::uint64_t master_bytes_received = 0;
-  std::uint64_t photons_sent = 0;       // photon elements master -> slaves
-  std::uint64_t photons_returned = 0;   // bounced photon elements slaves -> master
-  std::uint64_t hits_returned = 0;      // photon-map hits slaves -> master
+  std::uint64_t photons_sent = 0;      // photon elements master -> slaves
+  std::uint64_t photons_returned = 0;  // bounced photon elements slaves -> master
+  std::uint64_t hits_returned = 0;     // photon-map hits slaves -> master
 
   // Physical traffic only (empty or zero otherwise):
   PhotonBudget budget;

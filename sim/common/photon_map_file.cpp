@@ -1,8 +1,8 @@
 #include "common/photon_map_file.hpp"
 
+#include "common/write_failure.hpp"
 #include "json_reader.hpp"
 #include "wire_format.hpp"
-#include "common/write_failure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -60,8 +60,8 @@ PhotonMapFile read_photon_map_file(const std::string& path) {
   std::memcpy(&n, p, 8);
   std::memcpy(&f.emitted, p + 8, 8);
   if (version != kVersion || record != kFloatHitBytes)
-    throw std::runtime_error(path + ": photon map version " + std::to_string(version) + " with " + std::to_string(record) +
-                             "-byte records; this gisim reads version 1, 44-byte records");
+    throw std::runtime_error(path + ": photon map version " + std::to_string(version) + " with " +
+                             std::to_string(record) + "-byte records; this gisim reads version 1, 44-byte records");
   const std::size_t record_bytes = bytes.size() - kHeaderBytes;
   if (record_bytes % kFloatHitBytes != 0 || record_bytes / kFloatHitBytes != n)  // no product to overflow
     throw std::runtime_error(path + ": photon map header says " + std::to_string(n) + " hits but the file holds " +
@@ -70,8 +70,8 @@ PhotonMapFile read_photon_map_file(const std::string& path) {
   unpack_hits(bytes.data() + kHeaderBytes, bytes.size() - kHeaderBytes, WireFormat::Float, f.hits, unused);
   for (std::size_t i = 0; i < f.hits.size(); ++i) {
     const Hit& h = f.hits[i];
-    for (const auto& [v, what] : {std::pair{h.position, "position"}, {h.incoming, "direction"}, {h.normal, "normal"},
-                                  {h.power, "power"}})
+    for (const auto& [v, what] :
+         {std::pair{h.position, "position"}, {h.incoming, "direction"}, {h.normal, "normal"}, {h.power, "power"}})
       if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
         throw std::runtime_error(path + ": hit " + std::to_string(i) + " (photon " + std::to_string(h.photon_id) +
                                  ") has a non-finite " + what + "; a photon map gisim wrote holds finite numbers only");

@@ -15,17 +15,17 @@ int RunPlan::max_machines() const {
 
 void write_run_plan(const RunPlan& plan, const std::string& path) {
   nlohmann::json j;
-  j["cycle"] = {{"traffic", plan.cycle.traffic},       {"variant", plan.cycle.variant},
+  j["cycle"] = {{"traffic", plan.cycle.traffic},
+                {"variant", plan.cycle.variant},
                 {"distribution", plan.cycle.distribution},
-                {"bounce_limit", plan.cycle.bounce_limit}, {"frames", plan.cycle.frames},
-                {"photon_bytes", plan.cycle.photon_bytes}, {"hit_bytes", plan.cycle.hit_bytes},
+                {"bounce_limit", plan.cycle.bounce_limit},
+                {"frames", plan.cycle.frames},
+                {"photon_bytes", plan.cycle.photon_bytes},
+                {"hit_bytes", plan.cycle.hit_bytes},
                 {"sample_fraction", plan.cycle.sample_fraction}};
-  j["costs"] = {{"master_message_s", plan.costs.master_message_s},
-                {"slave_message_s", plan.costs.slave_message_s},
-                {"master_element_s", plan.costs.master_element_s},
-                {"slave_element_s", plan.costs.slave_element_s},
-                {"poll_slice_s", plan.costs.poll_slice_s},
-                {"scheduler_tick_s", plan.costs.scheduler_tick_s}};
+  j["costs"] = {{"master_message_s", plan.costs.master_message_s}, {"slave_message_s", plan.costs.slave_message_s},
+                {"master_element_s", plan.costs.master_element_s}, {"slave_element_s", plan.costs.slave_element_s},
+                {"poll_slice_s", plan.costs.poll_slice_s},         {"scheduler_tick_s", plan.costs.scheduler_tick_s}};
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
@@ -41,10 +41,14 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                      {"gather_map", p.gather_map},
                      {"test_drop_every", p.test_drop_every}};
     const auto& r = p.replication;
-    j["physical"]["replication"] = {{"replicas", r.replicas},           {"leaves_per_partition", r.leaves_per_partition},
-                                    {"rebalance_every", r.rebalance_every}, {"slow_slave", r.slow_slave},
-                                    {"slow_from_frame", r.slow_from_frame}, {"slowdown", r.slowdown},
-                                    {"stop_slave", r.stop_slave},           {"stop_at_frame", r.stop_at_frame}};
+    j["physical"]["replication"] = {{"replicas", r.replicas},
+                                    {"leaves_per_partition", r.leaves_per_partition},
+                                    {"rebalance_every", r.rebalance_every},
+                                    {"slow_slave", r.slow_slave},
+                                    {"slow_from_frame", r.slow_from_frame},
+                                    {"slowdown", r.slowdown},
+                                    {"stop_slave", r.stop_slave},
+                                    {"stop_at_frame", r.stop_at_frame}};
   }
   j["cells"] = nlohmann::json::array();
   for (const auto& c : plan.cells) j["cells"].push_back({{"machines", c.machines}, {"photons", c.photons}});

@@ -23,11 +23,12 @@ struct CycleParameters {
   std::string traffic = "worst_case";
   // The design (sim/rank/designs/): "master" (the paper's), "image_space", "peer_to_peer", "replicated".
   std::string distribution = "master";
-  std::string variant = "blocking";    // "blocking" (as the paper implemented, section 4.2) or "async" (its design, 3.2.2)
+  std::string variant =
+      "blocking";  // "blocking" (as the paper implemented, section 4.2) or "async" (its design, 3.2.2)
   int bounce_limit = 3;
   int frames = 10;
-  int photon_bytes = 36;  // one photon on the wire: origin, direction, power as 3 floats each
-  int hit_bytes = 36;     // one photon-map hit: position, incoming direction, power as 3 floats each
+  int photon_bytes = 36;         // one photon on the wire: origin, direction, power as 3 floats each
+  int hit_bytes = 36;            // one photon-map hit: position, incoming direction, power as 3 floats each
   double sample_fraction = 0.1;  // traffic "sampled": the share of each frame's photons bounced for real
 };
 
@@ -38,8 +39,8 @@ inline bool traffic_uses_scene(const std::string& traffic) { return traffic != "
 struct HostCosts {
   double master_message_s = 0.0;  // per message the master sends or receives (MPI + TCP stack)
   double slave_message_s = 0.0;   // per message a slave sends or receives
-  double master_element_s = 0.0;        // per photon or hit packed or unpacked by the master
-  double slave_element_s = 0.0;         // per photon or hit packed or unpacked by a slave
+  double master_element_s = 0.0;  // per photon or hit packed or unpacked by the master
+  double slave_element_s = 0.0;   // per photon or hit packed or unpacked by a slave
   // > 0: a rank blocked in MPI on an oversubscribed host busy-polls in CPU slices of this length
   // (platform "oversubscription" block; sim/rank/host_sharing.hpp).
   double poll_slice_s = 0.0;
@@ -56,31 +57,31 @@ struct ReplicationParameters {
   int slow_slave = 0;            // straggler: this slave's compute takes `slowdown` times as long ...
   int slow_from_frame = 0;       // ... from this frame on
   double slowdown = 1.0;
-  int stop_slave = 0;            // fault: this slave stops at frame `stop_at_frame` (0: none)
+  int stop_slave = 0;  // fault: this slave stops at frame `stop_at_frame` (0: none)
   int stop_at_frame = 0;
 };
 
 // What the physical traffic mode needs beyond the cycle: the scene, the wire format, the devices.
 struct PhysicalParameters {
-  std::string scene_file;               // absolute path; loaded by the master only
-  std::string wire_format = "float";    // "float" (lossless) or "compact" (Jensen-style)
+  std::string scene_file;             // absolute path; loaded by the master only
+  std::string wire_format = "float";  // "float" (lossless) or "compact" (Jensen-style)
   std::uint32_t seed = 1;
-  kernels::DeviceModel master_device;   // emission and binning
-  kernels::DeviceModel slave_device;    // LBVH build and bounce (and emission in image_space)
+  kernels::DeviceModel master_device;  // emission and binning
+  kernels::DeviceModel slave_device;   // LBVH build and bounce (and emission in image_space)
   // Where each role's kernels run (kernels/dispatch.hpp): "cpu" (the CPU twins), "cuda", "auto".
   // Only the wall clock and the back end differ; the photon map and the modelled times do not.
   std::string master_kernels = "auto";
   std::string slave_kernels = "auto";
-  double memory_limit_bytes = 0;        // per rank; 0: no limit
-  std::string memory_limit_source;      // "file: key" named when the limit is exceeded
-  std::string photon_map_directory;     // non-empty: the master writes each cell's last photon map here
-  bool gather_map = false;              // peer_to_peer: gather the distributed map at the master every frame
-  ReplicationParameters replication;    // distribution "replicated" only
-  int test_drop_every = 0;              // test hook: slaves silently lose every k-th returned photon
+  double memory_limit_bytes = 0;      // per rank; 0: no limit
+  std::string memory_limit_source;    // "file: key" named when the limit is exceeded
+  std::string photon_map_directory;   // non-empty: the master writes each cell's last photon map here
+  bool gather_map = false;            // peer_to_peer: gather the distributed map at the master every frame
+  ReplicationParameters replication;  // distribution "replicated" only
+  int test_drop_every = 0;            // test hook: slaves silently lose every k-th returned photon
 };
 
 struct Cell {
-  int machines = 1;        // slave machines (ranks 1..machines); rank 0 is the master
+  int machines = 1;  // slave machines (ranks 1..machines); rank 0 is the master
   std::int64_t photons = 1000;
 };
 

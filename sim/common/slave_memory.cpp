@@ -10,14 +10,13 @@
 namespace gisim {
 
 double held_geometry_bytes(std::size_t triangles, std::size_t spheres, std::size_t materials) {
-  const std::size_t flat = sizeof(AABB) + triangles * sizeof(Triangle) + spheres * sizeof(Sphere) +
-                           materials * sizeof(SurfaceMaterial);
+  const std::size_t flat =
+      sizeof(AABB) + triangles * sizeof(Triangle) + spheres * sizeof(Sphere) + materials * sizeof(SurfaceMaterial);
   return double(flat) + double(triangles + spheres) * (sizeof(BvhNode) + sizeof(PackedPrim) + sizeof(std::uint32_t));
 }
 
 std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons) {
-  return sizeof(SlaveRoundReport) +
-         photons * std::size_t(plan.cycle.bounce_limit) * hit_bytes(wire_format_of(plan));
+  return sizeof(SlaveRoundReport) + photons * std::size_t(plan.cycle.bounce_limit) * hit_bytes(wire_format_of(plan));
 }
 
 double partitioned_slave_bytes(const RunPlan& plan, std::size_t triangles, std::size_t spheres, std::size_t materials,

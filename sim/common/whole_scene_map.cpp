@@ -15,8 +15,8 @@ std::vector<Hit> trace_whole_scene_map(const Scene& scene, std::uint32_t photons
   std::vector<Hit> hits, buffer(std::size_t(bounce_limit) + 1);
   for (std::uint32_t i = 0; i < photons; ++i) {
     Photon p = emit_photon(table.view(), seed, frame, i);
-    const BounceResult r = bounce_whole_scene(p, whole.leaf_view(), view, params, buffer.data(),
-                                              std::uint32_t(buffer.size()), counters);
+    const BounceResult r =
+        bounce_whole_scene(p, whole.leaf_view(), view, params, buffer.data(), std::uint32_t(buffer.size()), counters);
     hits.insert(hits.end(), buffer.begin(), buffer.begin() + r.hits_written);
   }
   return hits;

@@ -99,8 +99,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   pending_.flush();
   if (busy_polls())
     for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
-  else
-    MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  else MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   counters_.send_s += now() - start;
   requests.clear();
 }
@@ -141,10 +140,8 @@ void Channel::wait(MPI_Request* request, MPI_Status* status) {
 }
 
 void Channel::after_failed_test() {
-  if (ticks_.active())
-    pause_before_next_test(ticks_);
-  else
-    charge_compute_seconds(poll_slice_s_);
+  if (ticks_.active()) pause_before_next_test(ticks_);
+  else charge_compute_seconds(poll_slice_s_);
 }
 
 void Channel::wait_any(std::vector<MPI_Request>& requests, int* index, MPI_Status* status) {

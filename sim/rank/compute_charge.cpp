@@ -46,10 +46,8 @@ void pause_before_next_test(const TickSchedule& schedule) {
   // per tick in the hundreds while costing nothing against millisecond ticks.
   constexpr double kOnCoreRetest_s = 1e-5;
   const double now = simgrid_get_clock();
-  if (schedule.holds_core_at(now))
-    sg_actor_sleep_for(kOnCoreRetest_s);
-  else
-    sg_actor_sleep_until(schedule.next_turn(now));
+  if (schedule.holds_core_at(now)) sg_actor_sleep_for(kOnCoreRetest_s);
+  else sg_actor_sleep_until(schedule.next_turn(now));
 #else
   (void)schedule;
 #endif

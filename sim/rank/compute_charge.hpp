@@ -30,10 +30,8 @@ class PendingCompute {
   void flush() {
     const double s = pending_s_;
     pending_s_ = 0;
-    if (ticks_ != nullptr && ticks_->active())
-      charge_compute_in_ticks(s, *ticks_);
-    else
-      charge_compute_seconds(s);
+    if (ticks_ != nullptr && ticks_->active()) charge_compute_in_ticks(s, *ticks_);
+    else charge_compute_seconds(s);
   }
   // Charges from now on follow `ticks` (the rank's, owned by its channel) where it is active.
   void follow(const TickSchedule* ticks) { ticks_ = ticks; }

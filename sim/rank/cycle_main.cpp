@@ -5,10 +5,10 @@
 //
 // usage: gisim_cycle RUN_PLAN.json FRAMES_OUT.jsonl
 // A cell with m machines uses ranks 0..m; the other ranks wait for the next cell.
-#include "rank/frame_cycle.hpp"
 #include "common/frame_record.hpp"
 #include "common/run_plan.hpp"
 #include "common/write_failure.hpp"
+#include "rank/frame_cycle.hpp"
 
 #include <mpi.h>
 

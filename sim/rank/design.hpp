@@ -5,10 +5,10 @@
 // rank holds (memory). The rest is shared and written once in frame_cycle.cpp: the frame loop and
 // its barriers, the clocks, the traffic counters copied into the record, the per-rank breakdown and
 // the conservation check.
-#include "rank/channel.hpp"
-#include "rank/compute_meter.hpp"
 #include "common/frame_record.hpp"
 #include "common/run_plan.hpp"
+#include "rank/channel.hpp"
+#include "rank/compute_meter.hpp"
 
 #include "dispatch.hpp"
 

@@ -1,10 +1,10 @@
 #include "rank/frame_cycle.hpp"
 
+#include "common/photon_map_file.hpp"
 #include "rank/channel.hpp"
 #include "rank/compute_charge.hpp"
 #include "rank/design.hpp"
 #include "rank/host_sharing.hpp"
-#include "common/photon_map_file.hpp"
 
 #include <algorithm>
 #include <chrono>

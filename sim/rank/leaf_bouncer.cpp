@@ -52,7 +52,8 @@ void LeafBouncer::bounce(std::vector<Photon>& photons, BounceBatch& out, WorkCou
     switch (BounceOutcome(output_.outcome[i])) {
       case BounceOutcome::LeftLeaf:
         // Test hook: a lossy slave, so that the master's conservation check is seen to fail.
-        if (plan_.physical.test_drop_every > 0 && ++returned_count_ % std::uint64_t(plan_.physical.test_drop_every) == 0)
+        if (plan_.physical.test_drop_every > 0 &&
+            ++returned_count_ % std::uint64_t(plan_.physical.test_drop_every) == 0)
           break;
         out.left.push_back(p);
         break;

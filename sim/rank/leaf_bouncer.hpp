@@ -6,8 +6,8 @@
 // Which ranks the photons came from and go to is the design's business; this is the work.
 #include "common/partition_message.hpp"
 #include "common/round_report.hpp"
-#include "common/slave_memory.hpp"
 #include "common/run_plan.hpp"
+#include "common/slave_memory.hpp"
 
 #include "dispatch.hpp"
 

@@ -42,7 +42,8 @@ struct SetupEntry {
 
 }  // namespace
 
-SphereReallocation::SphereReallocation(std::vector<SphereMotion> motions, const Scene& scene, const Partition& partition)
+SphereReallocation::SphereReallocation(std::vector<SphereMotion> motions, const Scene& scene,
+                                       const Partition& partition)
     : partition_(partition), first_sphere_id_(std::uint32_t(scene.triangles.size())) {
   const std::uint32_t first_sphere = first_sphere_id_;
   for (const SphereMotion& m : motions) {
@@ -50,7 +51,8 @@ SphereReallocation::SphereReallocation(std::vector<SphereMotion> motions, const 
     std::vector<std::uint32_t> slaves;
     for (std::uint32_t l = 0; l < partition.leaves.size(); ++l) {
       const auto prims = partition.primitives_of_leaf(l);
-      if (std::binary_search(prims.begin(), prims.end(), first_sphere + m.sphere)) slaves.push_back(partition.leaves[l].slave);
+      if (std::binary_search(prims.begin(), prims.end(), first_sphere + m.sphere))
+        slaves.push_back(partition.leaves[l].slave);
     }
     std::sort(slaves.begin(), slaves.end());
     slaves.erase(std::unique(slaves.begin(), slaves.end()), slaves.end());
@@ -63,9 +65,9 @@ std::vector<std::uint8_t> SphereReallocation::setup_message(std::uint32_t slave)
   // The share holds the slave's spheres in ascending id (extract_slave_scene), so a moving sphere's
   // local index is how many of the slave's spheres come before it.
   const std::vector<std::uint32_t> prims = partition_.primitives_of_slave(slave);
-  const std::uint32_t first_sphere = std::uint32_t(
-      std::find_if(prims.begin(), prims.end(), [&](std::uint32_t id) { return id >= first_sphere_id_; }) -
-      prims.begin());
+  const std::uint32_t first_sphere =
+      std::uint32_t(std::find_if(prims.begin(), prims.end(), [&](std::uint32_t id) { return id >= first_sphere_id_; }) -
+                    prims.begin());
   std::vector<std::uint8_t> out;
   for (std::size_t i = 0; i < moving_.size(); ++i) {
     if (!std::binary_search(placed_[i].begin(), placed_[i].end(), slave)) continue;
@@ -79,7 +81,8 @@ std::vector<std::uint8_t> SphereReallocation::setup_message(std::uint32_t slave)
 namespace {
 
 // One reallocation message: the counts, the spheres added, the ids removed (empty: no change).
-std::vector<std::uint8_t> encode_reallocation(const std::vector<MovingSphere>& adds, const std::vector<std::uint32_t>& removes) {
+std::vector<std::uint8_t> encode_reallocation(const std::vector<MovingSphere>& adds,
+                                              const std::vector<std::uint32_t>& removes) {
   std::vector<std::uint8_t> out;
   if (adds.empty() && removes.empty()) return out;
   append(out, std::uint32_t(adds.size()));
@@ -91,7 +94,8 @@ std::vector<std::uint8_t> encode_reallocation(const std::vector<MovingSphere>& a
 
 }  // namespace
 
-std::vector<std::vector<std::uint8_t>> SphereReallocation::advance(int frame, Scene* scene, std::uint64_t& reallocated) {
+std::vector<std::vector<std::uint8_t>> SphereReallocation::advance(int frame, Scene* scene,
+                                                                   std::uint64_t& reallocated) {
   const std::size_t slaves = partition_.slave_count;
   std::vector<std::vector<MovingSphere>> adds(slaves);
   std::vector<std::vector<std::uint32_t>> removes(slaves);
@@ -190,7 +194,8 @@ void MovingObjects::begin_frame(int frame, LeafBouncer* bouncer, FrameRecord* re
 }
 
 std::size_t MovingObjects::memory_bytes() const {
-  return (reallocation_ ? reallocation_->memory_bytes() : 0) + (share_ ? share_->memory_bytes() : 0) + buffer_.capacity();
+  return (reallocation_ ? reallocation_->memory_bytes() : 0) + (share_ ? share_->memory_bytes() : 0) +
+         buffer_.capacity();
 }
 
 std::size_t reallocation_message_capacity(std::size_t moving) {
@@ -225,7 +230,8 @@ MovingShare::MovingShare(std::vector<Sphere> share_spheres, const std::uint8_t* 
   std::vector<bool> moves(share_spheres.size(), false);
   for (std::size_t at = 0; at < bytes;) {
     const auto e = take<SetupEntry>(setup, bytes, at);
-    if (e.local_index >= share_spheres.size()) throw std::runtime_error("moving spheres: setup names a sphere the share lacks");
+    if (e.local_index >= share_spheres.size())
+      throw std::runtime_error("moving spheres: setup names a sphere the share lacks");
     moves[e.local_index] = true;
     moving_.push_back(MovingSphere{e.id, share_spheres[e.local_index], e.velocity});
   }

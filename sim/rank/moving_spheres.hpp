@@ -11,11 +11,11 @@
 // message per slave that gains or loses a sphere, charged like any message. The slaves learn which
 // messages come from one all-reduce of the message sizes (8 bytes per rank) per frame, in animated
 // scenes only. The leaves' boxes stay those of the k-d build (the master bins photons by them).
+#include "common/frame_record.hpp"
+#include "common/run_plan.hpp"
 #include "rank/channel.hpp"
 #include "rank/compute_meter.hpp"
-#include "common/frame_record.hpp"
 #include "rank/leaf_bouncer.hpp"
-#include "common/run_plan.hpp"
 
 #include "kdtree.hpp"
 #include "scene.hpp"
@@ -105,7 +105,7 @@ class MovingObjects {
   const RunPlan& plan_;
   Channel& channel_;
   bool animated_ = false;
-  Scene* scene_ = nullptr;  // the master's
+  Scene* scene_ = nullptr;                            // the master's
   std::unique_ptr<SphereReallocation> reallocation_;  // master
   std::unique_ptr<MovingShare> share_;                // slave
   std::vector<std::uint8_t> buffer_;

@@ -1,8 +1,8 @@
 #include "rank/partition_handout.hpp"
 
+#include "common/slave_memory.hpp"
 #include "rank/design.hpp"
 #include "rank/leaf_bouncer.hpp"
-#include "common/slave_memory.hpp"
 
 #include "scene_loader.hpp"
 #include "wire_format.hpp"

@@ -3,10 +3,10 @@
 // the scene, partitions it with the SAH k-d tree into one leaf per slave and sends each slave its
 // leaf's primitives (design principle 5); a per-rank memory limit the share would exceed is refused
 // before anything is sent, naming the scenario key.
-#include "rank/channel.hpp"
 #include "common/partition_message.hpp"
 #include "common/run_plan.hpp"
 #include "common/slave_memory.hpp"
+#include "rank/channel.hpp"
 
 #include "bounce.hpp"
 #include "emission.hpp"

@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
   doc["receiver_delay_s"] = kReceiverDelay_s;
   doc["send_overhead_s"] = eager_send_overhead_s(rank, buffer);
   for (std::size_t bytes : sizes) {
-    const int n = int(std::max<std::size_t>(3, std::min<std::size_t>(std::size_t(repeats), kBytesPerSize / std::max<std::size_t>(1, bytes))));
+    const int n = int(std::max<std::size_t>(
+        3, std::min<std::size_t>(std::size_t(repeats), kBytesPerSize / std::max<std::size_t>(1, bytes))));
     MPI_Barrier(MPI_COMM_WORLD);
     const std::vector<double> s = one_way_samples(rank, buffer, bytes, n);
     const double late = late_receiver_send_s(rank, buffer, bytes);

@@ -26,7 +26,8 @@ std::size_t whole_pages(std::size_t bytes) {
 ReceiveBuffer::~ReceiveBuffer() { release(); }
 
 ReceiveBuffer::ReceiveBuffer(ReceiveBuffer&& other) noexcept
-    : data_(std::exchange(other.data_, nullptr)), capacity_(std::exchange(other.capacity_, 0)),
+    : data_(std::exchange(other.data_, nullptr)),
+      capacity_(std::exchange(other.capacity_, 0)),
       written_(std::exchange(other.written_, 0)) {}
 
 ReceiveBuffer& ReceiveBuffer::operator=(ReceiveBuffer&& other) noexcept {

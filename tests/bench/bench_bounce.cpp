@@ -4,16 +4,16 @@
 // Embree is compared through both its single-ray call and its ray-stream call; GISIM_EMBREE_CONFIG
 // (e.g. "threads=1,verbose=3") replaces Embree's device configuration, verbose=3 printing its BVH's
 // statistics (node counts, surface-area cost) beside gisim's own.
+#include "../core/test_scenes.hpp"
 #include "bench_common.hpp"
 #include "bounce.hpp"
 #include "bvh_traversal.hpp"
 #include "emission.hpp"
-#include "../core/test_scenes.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 
 #ifdef GISIM_HAVE_EMBREE
@@ -55,8 +55,10 @@ struct EmbreeScene {
     scene = rtcNewScene(device);
     if (!s.triangles.empty()) {
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-      float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * s.triangles.size()));
-      unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), s.triangles.size()));
+      float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                             3 * sizeof(float), 3 * s.triangles.size()));
+      unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                     3 * sizeof(unsigned), s.triangles.size()));
       for (std::size_t i = 0; i < s.triangles.size(); ++i) {
         const Triangle& t = s.triangles[i];
         const Vec3 vs[3] = {t.v0, t.v1, t.v2};
@@ -73,7 +75,8 @@ struct EmbreeScene {
     }
     if (!s.spheres.empty()) {
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-      float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), s.spheres.size()));
+      float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                             4 * sizeof(float), s.spheres.size()));
       for (std::size_t i = 0; i < s.spheres.size(); ++i) {
         v[4 * i] = s.spheres[i].center.x;
         v[4 * i + 1] = s.spheres[i].center.y;
@@ -105,10 +108,13 @@ void print_tree_cost(const Lbvh& bvh) {
       if (n.child[c].count == kBvhNoChild) continue;
       const double a = n.box(c).surface_area() / root;
       if (n.child[c].count == 0) nodes += a;
-      else { leaves += a * ((n.child[c].count + 3) / 4); ++leaf_count; }
+      else {
+        leaves += a * ((n.child[c].count + 3) / 4);
+        ++leaf_count;
+      }
     }
-  std::printf("LBVH surface-area cost (Embree's convention): interior %.3f + leaves %.3f = %.3f; %zu leaves\n", 1.0 + nodes, leaves,
-              1.0 + nodes + leaves, leaf_count);
+  std::printf("LBVH surface-area cost (Embree's convention): interior %.3f + leaves %.3f = %.3f; %zu leaves\n",
+              1.0 + nodes, leaves, 1.0 + nodes + leaves, leaf_count);
 }
 
 void run(const std::string& name, const Scene& s, std::uint32_t photons, int repeats) {
@@ -134,10 +140,11 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
     }
     flights = bc.photons_bounced;
   });
-  std::printf("bounce (emit + trace + material + RNG): %.4f s wall, %llu flights = %.3f M bounces/s; "
-              "%.1f nodes and %.1f primitives per flight\n",
-              bounce, static_cast<unsigned long long>(flights), flights / bounce / 1e6,
-              double(bc.bvh_nodes_visited) / flights, double(bc.primitives_tested) / flights);
+  std::printf(
+      "bounce (emit + trace + material + RNG): %.4f s wall, %llu flights = %.3f M bounces/s; "
+      "%.1f nodes and %.1f primitives per flight\n",
+      bounce, static_cast<unsigned long long>(flights), flights / bounce / 1e6, double(bc.bvh_nodes_visited) / flights,
+      double(bc.primitives_tested) / flights);
   // Record the rays of one run (each flight's ray and the leaf-box limit), then trace them alone.
   std::vector<RecordedRay> rays;
   rays.reserve(flights);
@@ -162,18 +169,30 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
       r.t = h.t;
     }
   };
-  [[maybe_unused]] auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
+  [[maybe_unused]] auto med = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   auto rate = [&](double seconds) { return rays.size() / seconds / 1e6; };
 #ifdef GISIM_HAVE_EMBREE
   EmbreeScene es(s);
-  std::printf("Embree 3 build (1 thread): %.4f s wall = %.2f M primitives/s\n", es.build_s, s.primitive_count() / es.build_s / 1e6);
+  std::printf("Embree 3 build (1 thread): %.4f s wall = %.2f M primitives/s\n", es.build_s,
+              s.primitive_count() / es.build_s / 1e6);
   std::vector<RTCRayHit> embree_rays(rays.size());
   for (std::size_t i = 0; i < rays.size(); ++i) {
     RTCRayHit& rh = embree_rays[i];
     const RecordedRay& r = rays[i];
-    rh.ray.org_x = r.ray.origin.x; rh.ray.org_y = r.ray.origin.y; rh.ray.org_z = r.ray.origin.z;
-    rh.ray.dir_x = r.ray.direction.x; rh.ray.dir_y = r.ray.direction.y; rh.ray.dir_z = r.ray.direction.z;
-    rh.ray.tnear = 0.f; rh.ray.tfar = r.t_max; rh.ray.mask = 0xffffffffu; rh.ray.flags = 0; rh.ray.time = 0.f;
+    rh.ray.org_x = r.ray.origin.x;
+    rh.ray.org_y = r.ray.origin.y;
+    rh.ray.org_z = r.ray.origin.z;
+    rh.ray.dir_x = r.ray.direction.x;
+    rh.ray.dir_y = r.ray.direction.y;
+    rh.ray.dir_z = r.ray.direction.z;
+    rh.ray.tnear = 0.f;
+    rh.ray.tfar = r.t_max;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0.f;
     rh.ray.id = static_cast<unsigned>(i);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -206,24 +225,31 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
   std::size_t agree = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const RTCRayHit& rh = embree_work[i];
-    const std::uint32_t prim = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kNoPrimitive
-                               : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
+    const std::uint32_t prim =
+        rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
+            ? kNoPrimitive
+            : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
     agree += prim == rays[i].prim;
   }
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", med(t_ours), rays.size(), rate(med(t_ours)));
+  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", med(t_ours), rays.size(),
+              rate(med(t_ours)));
   std::printf("Embree 3 rtcIntersect1, 1 thread: %.4f s wall = %.3f M rays/s\n", med(t_emb), rate(med(t_emb)));
-  std::printf("Embree 3 rtcIntersect1M (ray stream), 1 thread: %.4f s wall = %.3f M rays/s; same primitive as gisim for %.4f %% of rays\n",
-              med(t_emb_m), rate(med(t_emb_m)), 100.0 * agree / rays.size());
+  std::printf(
+      "Embree 3 rtcIntersect1M (ray stream), 1 thread: %.4f s wall = %.3f M rays/s; same primitive as gisim for %.4f "
+      "%% of rays\n",
+      med(t_emb_m), rate(med(t_emb_m)), 100.0 * agree / rays.size());
   auto range = [&](const char* what, const std::vector<double>& r) {
-    std::printf("ratio gisim / Embree %s (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f)\n", what, repeats,
-                med(r), *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+    std::printf("ratio gisim / Embree %s (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f)\n", what,
+                repeats, med(r), *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
   };
   range("rtcIntersect1", ratio);
   range("rtcIntersect1M", ratio_stream);
 #else
   const double ours = median_seconds(repeats, trace_ours);
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(), rate(ours));
-  std::printf("Embree 3 not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
+  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(),
+              rate(ours));
+  std::printf(
+      "Embree 3 not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
 #endif
 }
 

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
       const double med = t[t.size() / 2];
       std::printf("  %10zu %8u %5s %12.4f %14.2f %12zu %10.1f %8zu\n", tris, leaves, clip ? "exact" : "box", med,
                   med * 1e9 / (double(tris) * std::log2(double(tris))), p.report.total_references,
-                  100.0 * double(p.report.straddling_references) / double(p.report.valid_primitives), p.report.max_depth);
+                  100.0 * double(p.report.straddling_references) / double(p.report.valid_primitives),
+                  p.report.max_depth);
       std::fflush(stdout);
     }
   }
@@ -111,7 +112,8 @@ int main(int argc, char** argv) {
       std::sort(t.begin(), t.end());
       const double med = t[t.size() / 2];
       std::printf("  %10zu %8u %12.4f %12.1f %14.2f   (checksum %llu)\n", s.triangles.size(), leaves, med,
-                  rays.size() / med * 1e-6, double(wc.kd_nodes_visited) / rays.size(), (unsigned long long)(sink % 1000));
+                  rays.size() / med * 1e-6, double(wc.kd_nodes_visited) / rays.size(),
+                  (unsigned long long)(sink % 1000));
     }
   }
   return 0;

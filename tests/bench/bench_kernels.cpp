@@ -8,6 +8,7 @@
 //                      [--device auto|cuda|cpu] [--scene SCENE.json]
 // --scene replaces the Cornell box with spheres as the per-photon scene (named by its file's stem), so
 // a device model can be calibrated on the scene it will price (gisim calibrate-device --photon-scene).
+#include "../core/test_scenes.hpp"
 #include "bench_common.hpp"
 #include "bounce.hpp"
 #include "device_model.hpp"
@@ -16,15 +17,14 @@
 #include "kdtree.hpp"
 #include "lbvh.hpp"
 #include "scene_loader.hpp"
-#include "../core/test_scenes.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -96,87 +96,97 @@ AllRates run_all(const Scene& s, const Partition& part, const LightTable& lt, co
   std::vector<Photon> plain_emitted;
   WorkCounters c;
   if (gpu) emit_photons(Backend::Cuda, lt, 1, 0, 0, photons, emitted, c, &kt);  // warm-up: context, modules
-  interleave([&](int v) {
-    if (v == 1) return timed([&] { emit_photons(lt, 1, 0, 0, photons, plain_emitted, c); });
-    emit_photons(backend(v), lt, 1, 0, 0, photons, emitted, c, &kt);
-    return kt.kernel_s;
-  }, &Rates::emit_s);
+  interleave(
+      [&](int v) {
+        if (v == 1) return timed([&] { emit_photons(lt, 1, 0, 0, photons, plain_emitted, c); });
+        emit_photons(backend(v), lt, 1, 0, 0, photons, emitted, c, &kt);
+        return kt.kernel_s;
+      },
+      &Rates::emit_s);
 
   const KdTreeView tree = part.view();
   BinOutput bins;
   std::vector<LeafEntry> leaf(photons);
-  interleave([&](int v) {
-    WorkCounters k;
-    double dt;
-    if (v == 1) {
-      dt = timed([&] {
-        for (std::uint32_t i = 0; i < photons; ++i)
-          leaf[i] = first_leaf(tree, Ray{plain_emitted[i].origin, plain_emitted[i].direction}, 0.f, FLT_MAX, &k);
-      });
-    } else {
-      bin_photons(backend(v), tree, emitted, false, bins, k, &kt);
-      dt = kt.kernel_s;
-    }
-    rates_of(v).kd_nodes = k.kd_nodes_visited;
-    return dt;
-  }, &Rates::bin_s);
+  interleave(
+      [&](int v) {
+        WorkCounters k;
+        double dt;
+        if (v == 1) {
+          dt = timed([&] {
+            for (std::uint32_t i = 0; i < photons; ++i)
+              leaf[i] = first_leaf(tree, Ray{plain_emitted[i].origin, plain_emitted[i].direction}, 0.f, FLT_MAX, &k);
+          });
+        } else {
+          bin_photons(backend(v), tree, emitted, false, bins, k, &kt);
+          dt = kt.kernel_s;
+        }
+        rates_of(v).kd_nodes = k.kd_nodes_visited;
+        return dt;
+      },
+      &Rates::bin_s);
 
   const BounceParams bp{1, 0, 8};
   const LeafView lv = w.leaf_view();
   BounceOutput bo;
   std::vector<Hit> hits, buf(8);
   std::vector<std::uint8_t> outcome(photons);
-  interleave([&](int v) {
-    WorkCounters k;
-    double dt;
-    if (v == 1) {
-      std::vector<Photon> ph = plain_emitted;
-      hits.clear();
-      dt = timed([&] {
-        for (std::uint32_t i = 0; i < photons; ++i) {
-          const BounceResult br = bounce_photon(ph[i], lv, sv, bp, buf.data(), 8, k);
-          outcome[i] = static_cast<std::uint8_t>(br.outcome);
-          hits.insert(hits.end(), buf.begin(), buf.begin() + br.hits_written);
+  interleave(
+      [&](int v) {
+        WorkCounters k;
+        double dt;
+        if (v == 1) {
+          std::vector<Photon> ph = plain_emitted;
+          hits.clear();
+          dt = timed([&] {
+            for (std::uint32_t i = 0; i < photons; ++i) {
+              const BounceResult br = bounce_photon(ph[i], lv, sv, bp, buf.data(), 8, k);
+              outcome[i] = static_cast<std::uint8_t>(br.outcome);
+              hits.insert(hits.end(), buf.begin(), buf.begin() + br.hits_written);
+            }
+          });
+        } else {
+          PhotonStreams st = emitted;
+          bounce_photons(backend(v), w.box, w.bvh, sv, bp, 8, st, bo, k, &kt);
+          dt = kt.kernel_s;
         }
-      });
-    } else {
-      PhotonStreams st = emitted;
-      bounce_photons(backend(v), w.box, w.bvh, sv, bp, 8, st, bo, k, &kt);
-      dt = kt.kernel_s;
-    }
-    rates_of(v).bvh_nodes = k.bvh_nodes_visited;
-    return dt;
-  }, &Rates::bounce_s);
+        rates_of(v).bvh_nodes = k.bvh_nodes_visited;
+        return dt;
+      },
+      &Rates::bounce_s);
 
   std::vector<std::uint32_t> ids(s.primitive_count());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = std::uint32_t(i);
   // Small scenes: one CPU build takes microseconds, so time `inner` builds and divide.
   const int inner = std::max<int>(1, int(200000 / std::max<std::size_t>(1, ids.size())));
-  interleave([&](int v) {
-    if (v == 1)
-      return timed([&] {
-               for (int k = 0; k < inner; ++k) {
-                 WorkCounters wc;
-                 const Lbvh l = gisim::build_lbvh(geometry_view(s), ids, wc);
-               }
-             }) / inner;
-    const int m = v == 2 ? 1 : inner;
-    double sum = 0;
-    for (int k = 0; k < m; ++k) {
-      WorkCounters wc;
-      const Lbvh l = build_lbvh(backend(v), geometry_view(s), ids, wc, &kt);
-      sum += kt.kernel_s;
-    }
-    return sum / m;
-  }, &Rates::lbvh_s);
+  interleave(
+      [&](int v) {
+        if (v == 1)
+          return timed([&] {
+                   for (int k = 0; k < inner; ++k) {
+                     WorkCounters wc;
+                     const Lbvh l = gisim::build_lbvh(geometry_view(s), ids, wc);
+                   }
+                 }) /
+                 inner;
+        const int m = v == 2 ? 1 : inner;
+        double sum = 0;
+        for (int k = 0; k < m; ++k) {
+          WorkCounters wc;
+          const Lbvh l = build_lbvh(backend(v), geometry_view(s), ids, wc, &kt);
+          sum += kt.kernel_s;
+        }
+        return sum / m;
+      },
+      &Rates::lbvh_s);
   return r;
 }
 
 void print_rates(const char* who, const Rates& r, std::uint32_t photons, std::size_t prims) {
-  std::printf("  %-10s emit %8.3f Mphotons/s | bin %8.3f Mphotons/s (%7.2f Mnodes/s) | bounce %8.3f Mphotons/s "
-              "(%7.2f Mnodes/s) | LBVH build %7.3f Mprims/s\n",
-              who, photons / r.emit_s / 1e6, photons / r.bin_s / 1e6, r.kd_nodes / r.bin_s / 1e6,
-              photons / r.bounce_s / 1e6, r.bvh_nodes / r.bounce_s / 1e6, prims / r.lbvh_s / 1e6);
+  std::printf(
+      "  %-10s emit %8.3f Mphotons/s | bin %8.3f Mphotons/s (%7.2f Mnodes/s) | bounce %8.3f Mphotons/s "
+      "(%7.2f Mnodes/s) | LBVH build %7.3f Mprims/s\n",
+      who, photons / r.emit_s / 1e6, photons / r.bin_s / 1e6, r.kd_nodes / r.bin_s / 1e6, photons / r.bounce_s / 1e6,
+      r.bvh_nodes / r.bounce_s / 1e6, prims / r.lbvh_s / 1e6);
   std::printf("  %-10s medians, wall s: emit %.4g, bin %.4g, bounce %.4g, LBVH %.4g\n", "", r.emit_s, r.bin_s,
               r.bounce_s, r.lbvh_s);
 }
@@ -202,7 +212,8 @@ nlohmann::json run_scene(const std::string& name, const Scene& s, std::uint32_t 
   print_rates("plain_core", p, photons, s.primitive_count());
   results["cpu_twin"] = rates_json(t, photons, s.primitive_count());
   results["plain_core"] = rates_json(p, photons, s.primitive_count());
-  const double re = t.emit_s / p.emit_s, rb = t.bin_s / p.bin_s, rbo = t.bounce_s / p.bounce_s, rl = t.lbvh_s / p.lbvh_s;
+  const double re = t.emit_s / p.emit_s, rb = t.bin_s / p.bin_s, rbo = t.bounce_s / p.bounce_s,
+               rl = t.lbvh_s / p.lbvh_s;
   std::printf("  twin / plain time (1 core; <= 1.10 wanted): emit %.3f, bin %.3f, bounce %.3f, LBVH %.3f%s\n", re, rb,
               rbo, rl, std::max(std::max(re, rb), std::max(rbo, rl)) > 1.10 ? "  ** over 1.10 **" : "");
   if (t.kd_nodes != p.kd_nodes || t.bvh_nodes != p.bvh_nodes)
@@ -247,7 +258,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "bench_kernels: %s needs a value\n", a.c_str()); std::exit(2); }
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_kernels: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
       return argv[++i];
     };
     if (a == "--out") o.out = next();
@@ -257,7 +271,10 @@ int main(int argc, char** argv) {
     else if (a == "--stacks") o.stacks = std::max(4, std::stoi(next()));
     else if (a == "--device") o.device = next();
     else if (a == "--scene") o.scene = next();
-    else { std::fprintf(stderr, "bench_kernels: unknown argument %s\n", a.c_str()); return 2; }
+    else {
+      std::fprintf(stderr, "bench_kernels: unknown argument %s\n", a.c_str());
+      return 2;
+    }
   }
   try {
     std::string note;
@@ -265,7 +282,8 @@ int main(int argc, char** argv) {
     if (!note.empty()) std::printf("%s\n", note.c_str());
     const bool gpu = b == Backend::Cuda;
     const CudaProbe probe = probe_cuda();
-    std::printf("bench_kernels: GPU %s; CPU %s; wall clock\n", gpu ? probe.device_name.c_str() : "none", cpu_model().c_str());
+    std::printf("bench_kernels: GPU %s; CPU %s; wall clock\n", gpu ? probe.device_name.c_str() : "none",
+                cpu_model().c_str());
     nlohmann::json doc{{"schema", "gisim-kernel-figures/1"},
                        {"device", gpu ? probe.device_name : std::string("none")},
                        {"host", cpu_model()},
@@ -284,7 +302,8 @@ int main(int argc, char** argv) {
     }
     nlohmann::json scenes = nlohmann::json::array();
     const Scene photon_scene = load_scene(o.scene);
-    scenes.push_back(run_scene(std::filesystem::path(o.scene).stem().string(), photon_scene, o.photons, o.repeats, gpu));
+    scenes.push_back(
+        run_scene(std::filesystem::path(o.scene).stem().string(), photon_scene, o.photons, o.repeats, gpu));
     Scene big;
     gisim::testing::add_material(big, MaterialKind::Diffuse, {0.8f, 0.8f, 0.8f});
     gisim::testing::add_tessellated_sphere(big, {0, 0, 0}, 1.f, o.stacks, 2 * (o.stacks - 1), 0);
@@ -292,8 +311,8 @@ int main(int argc, char** argv) {
     L.position = {0.1f, -0.2f, 0.05f};
     L.power = {1, 1, 1};
     big.lights.push_back(L);
-    scenes.push_back(run_scene("tessellated_sphere_" + std::to_string(big.triangles.size()), big, o.big_photons,
-                               o.repeats, gpu));
+    scenes.push_back(
+        run_scene("tessellated_sphere_" + std::to_string(big.triangles.size()), big, o.big_photons, o.repeats, gpu));
     doc["scenes"] = scenes;
     const auto slash = o.out.find_last_of('/');
     if (slash != std::string::npos) std::system(("mkdir -p '" + o.out.substr(0, slash) + "'").c_str());

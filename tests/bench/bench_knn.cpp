@@ -1,11 +1,11 @@
 // k-NN queries per second (k = 50) on a 1M-photon map, beside nanoflann; bytes per photon and per hit
 // in both wire formats. Wall seconds, medians. Usage: bench_knn [hits] [queries] [repeats]
+#include "../core/test_scenes.hpp"
 #include "bench_common.hpp"
 #include "bounce.hpp"
 #include "emission.hpp"
 #include "photon_map.hpp"
 #include "wire_format.hpp"
-#include "../core/test_scenes.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +24,9 @@ struct Cloud {
   std::size_t kdtree_get_point_count() const { return hits->size(); }
   float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*hits)[i].position[static_cast<int>(d)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 }  // namespace
 
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
     const BounceResult r = bounce_whole_scene(p, w.leaf_view(), sv, BounceParams{1, 0, 8}, buf.data(), 9, wc);
     for (std::uint32_t j = 0; j < r.hits_written && hits.size() < target; ++j) hits.push_back(buf[j]);
   }
-  std::printf("== photon map: %zu hits (Cornell box), %zu queries at hit positions, k = %u, 1 thread ==\n", hits.size(), nq, k);
+  std::printf("== photon map: %zu hits (Cornell box), %zu queries at hit positions, k = %u, 1 thread ==\n", hits.size(),
+              nq, k);
   PhotonMap map;
   const double build = median_seconds(repeats, [&] { map = PhotonMap(hits); });
   std::printf("gisim k-d build: %.4f s wall (median of %d)\n", build, repeats);
@@ -106,11 +109,13 @@ int main(int argc, char** argv) {
               nq / nf, nf / nq * 1e6, same_kth);
   std::printf("ratio gisim / nanoflann (queries/s): %.2f\n", nf / ours);
 #else
-  std::printf("nanoflann not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
+  std::printf(
+      "nanoflann not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
 #endif
-  std::printf("wire formats: float photon %zu B, float hit %zu B, compact photon %zu B (incl. 4-byte id), compact hit %zu B\n",
-              photon_bytes(WireFormat::Float), hit_bytes(WireFormat::Float), photon_bytes(WireFormat::Compact),
-              hit_bytes(WireFormat::Compact));
+  std::printf(
+      "wire formats: float photon %zu B, float hit %zu B, compact photon %zu B (incl. 4-byte id), compact hit %zu B\n",
+      photon_bytes(WireFormat::Float), hit_bytes(WireFormat::Float), photon_bytes(WireFormat::Compact),
+      hit_bytes(WireFormat::Compact));
   std::vector<std::uint8_t> wire;
   WorkCounters pc;
   pack_hits(hits.data(), hits.size(), WireFormat::Compact, wire, pc);

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   if (argc != 5 || size < 2) {
-    if (rank == 0) std::fprintf(stderr, "usage: fanout_skeleton PHOTONS FRAMES BOUNCE_LIMIT ELEMENT_BYTES (2+ ranks)\n");
+    if (rank == 0)
+      std::fprintf(stderr, "usage: fanout_skeleton PHOTONS FRAMES BOUNCE_LIMIT ELEMENT_BYTES (2+ ranks)\n");
     MPI_Abort(MPI_COMM_WORLD, 2);
   }
   const long long photons = std::atoll(argv[1]);
@@ -42,7 +43,8 @@ int main(int argc, char** argv) {
         const bool final_round = round == limit;
         for (int s = 1; s <= slaves; ++s) {
           const long long n = share_of(photons, slaves, s);
-          if (n > 0) MPI_Send(buffer.data(), int(n * bytes), MPI_BYTE, s, final_round ? tag_final : tag_photons, MPI_COMM_WORLD);
+          if (n > 0)
+            MPI_Send(buffer.data(), int(n * bytes), MPI_BYTE, s, final_round ? tag_final : tag_photons, MPI_COMM_WORLD);
         }
         for (int s = 1; s <= slaves; ++s) {
           if (share_of(photons, slaves, s) == 0) continue;

@@ -22,8 +22,8 @@ struct Traced {
 Traced trace_whole(const WholeScene& w, const SceneView& sv, const BounceParams& bp, Photon p, WorkCounters& wc) {
   Traced t;
   t.hits.resize(bp.max_bounces + 1);
-  const BounceResult r = bounce_whole_scene(p, w.leaf_view(), sv, bp, t.hits.data(),
-                                            static_cast<std::uint32_t>(t.hits.size()), wc);
+  const BounceResult r =
+      bounce_whole_scene(p, w.leaf_view(), sv, bp, t.hits.data(), static_cast<std::uint32_t>(t.hits.size()), wc);
   t.hits.resize(r.hits_written);
   t.last = p;
   t.outcome = r.outcome;
@@ -31,7 +31,8 @@ Traced trace_whole(const WholeScene& w, const SceneView& sv, const BounceParams&
 }
 
 bool same_bits(const Hit& a, const Hit& b) {
-  return std::memcmp(&a.position, &b.position, sizeof(Vec3)) == 0 && std::memcmp(&a.incoming, &b.incoming, sizeof(Vec3)) == 0 &&
+  return std::memcmp(&a.position, &b.position, sizeof(Vec3)) == 0 &&
+         std::memcmp(&a.incoming, &b.incoming, sizeof(Vec3)) == 0 &&
          std::memcmp(&a.normal, &b.normal, sizeof(Vec3)) == 0 && std::memcmp(&a.power, &b.power, sizeof(Vec3)) == 0 &&
          a.photon_id == b.photon_id && a.bounce == b.bounce && a.flags == b.flags;
 }
@@ -50,10 +51,11 @@ struct StandInPartition {
     c.push_back(hi);
     return c;
   }
-  StandInPartition(const Scene& s, const AABB& outer, std::vector<float> xs, std::vector<float> ys, std::vector<float> zs,
-                   WorkCounters& wc) {
+  StandInPartition(const Scene& s, const AABB& outer, std::vector<float> xs, std::vector<float> ys,
+                   std::vector<float> zs, WorkCounters& wc) {
     const GeometryView g = geometry_view(s);
-    const auto cx = cuts(outer.lo.x, outer.hi.x, xs), cy = cuts(outer.lo.y, outer.hi.y, ys), cz = cuts(outer.lo.z, outer.hi.z, zs);
+    const auto cx = cuts(outer.lo.x, outer.hi.x, xs), cy = cuts(outer.lo.y, outer.hi.y, ys),
+               cz = cuts(outer.lo.z, outer.hi.z, zs);
     for (std::size_t i = 0; i + 1 < cx.size(); ++i)
       for (std::size_t j = 0; j + 1 < cy.size(); ++j)
         for (std::size_t k = 0; k + 1 < cz.size(); ++k) {
@@ -89,11 +91,19 @@ struct StandInPartition {
     std::vector<Hit> buf(bp.max_bounces + 1);
     for (int guard = 0; guard < 10000; ++guard) {
       const int b = next_box(p);
-      if (b < 0) { t.outcome = BounceOutcome::Escaped; t.last = p; return t; }
+      if (b < 0) {
+        t.outcome = BounceOutcome::Escaped;
+        t.last = p;
+        return t;
+      }
       const BounceResult r = bounce_photon(p, LeafView{boxes[b], bvhs[b].view()}, sv, bp, buf.data(),
                                            static_cast<std::uint32_t>(buf.size()), wc);
       t.hits.insert(t.hits.end(), buf.begin(), buf.begin() + r.hits_written);
-      if (r.outcome != BounceOutcome::LeftLeaf) { t.outcome = r.outcome; t.last = p; return t; }
+      if (r.outcome != BounceOutcome::LeftLeaf) {
+        t.outcome = r.outcome;
+        t.last = p;
+        return t;
+      }
       ++handoffs;
     }
     FAIL("photon handed on forever");
@@ -241,7 +251,8 @@ Scene specular_zoo() {
   const std::uint32_t glass = add_material(s, MaterialKind::Glass, {0.9f, 0.95f, 1.0f}, 1.7f);
   const std::uint32_t glass_clear = add_material(s, MaterialKind::Glass, {1, 1, 1}, 1.33f);
   for (int i = 0; i < 12; ++i)
-    s.spheres.push_back(Sphere{{60.f + 40.f * i, 60.f + 35.f * (i % 5), 80.f + 30.f * (i % 7)}, 15.f + 3.f * (i % 4),
+    s.spheres.push_back(Sphere{{60.f + 40.f * i, 60.f + 35.f * (i % 5), 80.f + 30.f * (i % 7)},
+                               15.f + 3.f * (i % 4),
                                i % 3 == 0 ? mirror : (i % 3 == 1 ? glass : glass_clear)});
   // a glass prism (closed tetrahedron, outward winding) and a thin double-sided glass pane
   const Vec3 A{200, 200, 300}, B{300, 200, 300}, C{250, 200, 390}, D{250, 300, 330};
@@ -289,11 +300,12 @@ TEST_CASE("bounce: no photon gains power and no NaN or Inf in specular scenes") 
     if (!all_finite(t.last.power) || !all_finite(t.last.direction) || !all_finite(t.last.origin)) ++bad;
     if (t.last.flags & kPhotonFlagNumericalError) ++bad;
   }
-  INFO("hits " << hits << " escaped " << outcomes[BounceOutcome::Escaped] << " absorbed " << outcomes[BounceOutcome::Absorbed]
-               << " cut " << outcomes[BounceOutcome::CutAtLimit]);
+  INFO("hits " << hits << " escaped " << outcomes[BounceOutcome::Escaped] << " absorbed "
+               << outcomes[BounceOutcome::Absorbed] << " cut " << outcomes[BounceOutcome::CutAtLimit]);
   CHECK(bad == 0u);
   CHECK(hits > N / 2);
-  CHECK(outcomes[BounceOutcome::Escaped] + outcomes[BounceOutcome::Absorbed] + outcomes[BounceOutcome::CutAtLimit] == N);
+  CHECK(outcomes[BounceOutcome::Escaped] + outcomes[BounceOutcome::Absorbed] + outcomes[BounceOutcome::CutAtLimit] ==
+        N);
   CHECK(outcomes[BounceOutcome::Escaped] > 0u);  // the open front lets some out
   CHECK(outcomes[BounceOutcome::CutAtLimit] > 0u);
 }
@@ -305,9 +317,12 @@ TEST_CASE("bounce: partitioned bouncing with hand-offs equals whole-scene bounci
   const WholeScene w = build_whole_scene(s, wc);
   const SceneView sv = w.scene_view(s);
   const AABB outer = w.box;
-  struct Cut { std::vector<float> xs, ys, zs; };
+  struct Cut {
+    std::vector<float> xs, ys, zs;
+  };
   // 2x2x2 through the middle (and the point light), and 3x1x2 with planes in block faces and a wall.
-  const std::vector<Cut> layouts = {{{278.f}, {274.4f}, {279.6f}}, {{150.f, 290.f}, {}, {250.f}}, {{556.f * 0.37f}, {330.f}, {}}};
+  const std::vector<Cut> layouts = {
+      {{278.f}, {274.4f}, {279.6f}}, {{150.f, 290.f}, {}, {250.f}}, {{556.f * 0.37f}, {330.f}, {}}};
   const std::uint32_t N = 20000;
   const LightTable lt = build_light_table(s.lights, N);
   const BounceParams bp{77, 2, 12};
@@ -372,7 +387,10 @@ TEST_CASE("bounce: no self-intersection far from the origin (coordinates near 1e
     for (std::uint32_t limit = 1; limit <= 30; ++limit) {
       Hit hb[2];
       const BounceResult r = bounce_whole_scene(p, w.leaf_view(), sv, BounceParams{1, 0, limit}, hb, 2, wc);
-      if (r.outcome == BounceOutcome::Escaped) { ++escaped; break; }
+      if (r.outcome == BounceOutcome::Escaped) {
+        ++escaped;
+        break;
+      }
       if (r.interactions == 0) break;
       ++interactions;
       // where the interaction happened: the stored hit, else (specular) the new origin

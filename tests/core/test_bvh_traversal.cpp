@@ -109,7 +109,8 @@ TEST_CASE("bvh traversal: rays with +0 and -0 components on node faces equal bru
     const unsigned pattern = ((i & 16) ? 2u : 1u) << (2 * axis) | ((i & 32) ? (2u << (2 * ((axis + 1) % 3))) : 0u);
     const Ray r{o, direction_with_zeros(i, pattern)};
     const ClosestHit a = bvh_closest_hit(bvh.view(), g, r, 0.f, FLT_MAX, wc);
-    const ClosestHit e = brute_force_closest_hit(g, ids.data(), static_cast<std::uint32_t>(ids.size()), r, 0.f, FLT_MAX);
+    const ClosestHit e =
+        brute_force_closest_hit(g, ids.data(), static_cast<std::uint32_t>(ids.size()), r, 0.f, FLT_MAX);
     CHECK(a.prim == e.prim);
     CHECK(same_bits(a.t, e.t));
     hits += e.prim != kNoPrimitive;
@@ -178,10 +179,13 @@ TEST_CASE("bvh traversal: the SSE leaf test equals the one-by-one test bit for b
     t.v0 = Vec3{uni(i, 50), uni(i, 51), uni(i, 52)} * 4.f - Vec3{2, 2, 2};
     t.v1 = Vec3{uni(i, 53), uni(i, 54), uni(i, 55)} * 4.f - Vec3{2, 2, 2};
     t.v2 = Vec3{uni(i, 56), uni(i, 57), uni(i, 58)} * 4.f - Vec3{2, 2, 2};
-    if (i % 10 == 1) t.v2 = t.v1;                                   // zero area
-    if (i % 10 == 2) t.v2 = t.v0 + (t.v1 - t.v0) * 0.5f;            // collinear
-    if (i % 10 == 3) { t.v1 = t.v1 * 1e19f; t.v2 = t.v2 * 1e19f; }  // det = inf
-    if (i % 10 == 5) t = s.triangles.back();                        // duplicate of the previous one
+    if (i % 10 == 1) t.v2 = t.v1;                         // zero area
+    if (i % 10 == 2) t.v2 = t.v0 + (t.v1 - t.v0) * 0.5f;  // collinear
+    if (i % 10 == 3) {
+      t.v1 = t.v1 * 1e19f;
+      t.v2 = t.v2 * 1e19f;
+    }                                         // det = inf
+    if (i % 10 == 5) t = s.triangles.back();  // duplicate of the previous one
     s.triangles.push_back(t);
   }
   const GeometryView g = geometry_view(s);
@@ -199,7 +203,10 @@ TEST_CASE("bvh traversal: the SSE leaf test equals the one-by-one test bit for b
     if (!(length(d) > 0.f) || (i % 17) == 0) d = direction_with_zeros(i, (i >> 3) % 64u);
     const Ray ray{o, normalize(d)};
     ClosestHit start;  // no hit yet, or one found earlier in the traversal
-    if (i % 5 == 1) { start.t = uni(i, 63) * 6.f; start.prim = 1000000u; }
+    if (i % 5 == 1) {
+      start.t = uni(i, 63) * 6.f;
+      start.prim = 1000000u;
+    }
     if (i % 5 == 2) start.t = uni(i, 64) * 6.f;  // a t_max bound, no primitive
     ClosestHit a = start, b = start;
     const float t_min = (i % 7 == 0) ? 1e-3f : 0.f;

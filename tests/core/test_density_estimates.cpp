@@ -66,11 +66,11 @@ MapError plane_error(const Light& light, std::uint32_t photons, WireFormat wire,
   for (int i = 0; i < 15; ++i)
     for (int j = 0; j < 15; ++j) {
       const Vec3 q{(i / 7.f - 1) * half_width, 0, (j / 7.f - 1) * half_width};
-      const double exact = light.kind == LightKind::Point
-                               ? point_light_irradiance(light.position, light.power.x, q, {0, 1, 0})
-                               // spot: uniform over the cone's solid angle 2π(1 − cos_cutoff)
-                               : point_light_irradiance(light.position, light.power.x, q, {0, 1, 0}) * 2 /
-                                     (1 - light.cos_cutoff);
+      const double exact =
+          light.kind == LightKind::Point
+              ? point_light_irradiance(light.position, light.power.x, q, {0, 1, 0})
+              // spot: uniform over the cone's solid angle 2π(1 − cos_cutoff)
+              : point_light_irradiance(light.position, light.power.x, q, {0, 1, 0}) * 2 / (1 - light.cos_cutoff);
       const double est = map.irradiance(q, {0, 1, 0}, k, scratch, wc).irradiance.x;
       s2 += (est / exact - 1) * (est / exact - 1);
       ++n;
@@ -138,8 +138,9 @@ TEST_CASE("density: compact-format maps of point and spot lights are within 1.5x
     const float half = light.kind == LightKind::Point ? 1.f : 0.4f;
     const MapError f = plane_error(light, 200000, WireFormat::Float, half, 10);
     const MapError c = plane_error(light, 200000, WireFormat::Compact, half, 10);
-    INFO((light.kind == LightKind::Point ? "point" : "spot") << ": float RMS " << f.rms << " (" << f.distinct << " of "
-         << f.hits << " positions distinct), compact RMS " << c.rms << " (" << c.distinct << " distinct)");
+    INFO((light.kind == LightKind::Point ? "point" : "spot")
+         << ": float RMS " << f.rms << " (" << f.distinct << " of " << f.hits << " positions distinct), compact RMS "
+         << c.rms << " (" << c.distinct << " distinct)");
     CHECK(f.rms < 0.5);
     CHECK(c.rms < 1.5 * f.rms);
     CHECK(double(c.distinct) > 0.99 * double(c.hits));
@@ -331,7 +332,9 @@ TEST_CASE("density: closed forms agree with direct integration") {
   CHECK(sphere_furnace_irradiance(1, 2, 0.5, 3) == Approx(1.75 / (16 * M_PI)));
 }
 
-TEST_CASE("density: a shrinking radius (progressive schedule) gathers N^alpha photons and its noise falls like N^(-alpha/2)") {
+TEST_CASE(
+    "density: a shrinking radius (progressive schedule) gathers N^alpha photons and its noise falls like "
+    "N^(-alpha/2)") {
   DensityRule rule;
   rule.kind = DensityRuleKind::ShrinkingRadius;
   rule.radius = 0.1f;

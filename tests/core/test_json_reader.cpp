@@ -111,7 +111,8 @@ TEST_CASE("a key given twice in an object is refused with its path") {
   CHECK(e.find(path) != std::string::npos);
   CHECK(e.find("cycle.frames: duplicate key \"frames\"") != std::string::npos);
   // The same key in sibling objects, or in objects inside a list, is fine.
-  CHECK_NOTHROW(gisim::load_json_file(write_scratch("sibling_keys_test.json", R"({"a": [{"k": 1}, {"k": 2}], "b": {"k": 3}})")));
+  CHECK_NOTHROW(
+      gisim::load_json_file(write_scratch("sibling_keys_test.json", R"({"a": [{"k": 1}, {"k": 2}], "b": {"k": 3}})")));
   const std::string in_list = error_of([&] {
     gisim::load_json_file(write_scratch("duplicate_in_list_test.json", R"({"a": [{"k": 1}, {"k": 2, "k": 3}]})"));
   });
@@ -148,8 +149,9 @@ TEST_CASE("input_file resolves beside the reader's file and names file and key")
   const json doc = {{"ok", "sub/p.json"}, {"folder", "sub"}, {"none", "nope.json"}, {"empty", ""}};
   JsonObjectReader root(doc, dir + "/s.json", "");
   CHECK(root.input_file("ok") == dir + "/sub/p.json");
-  CHECK(error_of([&] { root.input_file("folder"); }).find(dir + "/s.json: folder: \"" + dir + "/sub\": is a directory") !=
-        std::string::npos);
+  CHECK(error_of([&] {
+          root.input_file("folder");
+        }).find(dir + "/s.json: folder: \"" + dir + "/sub\": is a directory") != std::string::npos);
   CHECK(error_of([&] { root.input_file("none"); }).find("s.json: none") != std::string::npos);
   CHECK(error_of([&] { root.input_file("empty"); }).find("s.json: empty: empty path") != std::string::npos);
 }

@@ -40,8 +40,8 @@ Brute brute_first_leaf(const Partition& p, const Ray& ray, float t_min, float t_
     if (!intersect_box(p.leaves[i].box, ray, t_min, t_max, &t0, &t1)) continue;
     const bool entered = t1 - t0 > tol * std::fabs(t1);
     b.any_entered = b.any_entered || entered;
-    const bool better = b.entry.leaf == kNoLeaf || t0 < b.entry.t_enter ||
-                        (t0 == b.entry.t_enter && entered && !best_entered);
+    const bool better =
+        b.entry.leaf == kNoLeaf || t0 < b.entry.t_enter || (t0 == b.entry.t_enter && entered && !best_entered);
     if (better) {
       b.entry.leaf = i;
       b.entry.t_enter = t0;
@@ -113,7 +113,8 @@ Scene room_scene(unsigned seed) {
     s.triangles.push_back(Triangle{m, m + Vec3{0, 0.5f, 0}, m + Vec3{0, 0, 0.5f}, 0});
   }
   (void)hi;
-  for (int i = 0; i < 20; ++i) s.spheres.push_back(Sphere{Vec3{1 + 8 * u(rng), 1 + 8 * u(rng), 1 + 8 * u(rng)}, 0.4f, 0});
+  for (int i = 0; i < 20; ++i)
+    s.spheres.push_back(Sphere{Vec3{1 + 8 * u(rng), 1 + 8 * u(rng), 1 + 8 * u(rng)}, 0.4f, 0});
   return s;
 }
 
@@ -133,11 +134,11 @@ std::vector<Ray> test_rays(const Partition& p, std::size_t n_random, unsigned se
     Vec3 o = random_in(rng, p.bounds, 0.f);
     o[nd.axis()] = nd.split;
     Vec3 d = random_unit(rng);
-    rays.push_back(Ray{o, d});                      // origin on a split plane
+    rays.push_back(Ray{o, d});  // origin on a split plane
     Vec3 in_plane = d;
     in_plane[nd.axis()] = 0.f;
     if (length(in_plane) > 0.f) rays.push_back(Ray{o, normalize(in_plane)});  // lying in the plane (grazing)
-    rays.push_back(Ray{o, axes[axis_pick(rng)]});   // axis aligned from a plane
+    rays.push_back(Ray{o, axes[axis_pick(rng)]});                             // axis aligned from a plane
     Vec3 o2 = random_in(rng, p.bounds, 0.2f);
     rays.push_back(Ray{o2, axes[axis_pick(rng)]});  // axis aligned
     // Outside the bounds aiming through a point on the plane, and grazing along a shared face edge.
@@ -185,8 +186,8 @@ std::size_t check_binning(const Partition& p, const std::vector<Ray>& rays) {
       continue;
     }
     INFO("ray o=(" << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z << ") d=(" << ray.direction.x << ","
-                   << ray.direction.y << "," << ray.direction.z << ") want leaf " << want.entry.leaf << " t0="
-                   << want.entry.t_enter << " got leaf " << got.leaf << " t0=" << got.t_enter);
+                   << ray.direction.y << "," << ray.direction.z << ") want leaf " << want.entry.leaf
+                   << " t0=" << want.entry.t_enter << " got leaf " << got.leaf << " t0=" << got.t_enter);
     REQUIRE(got.leaf != kNoLeaf);
     if (!want.any_entered) {  // only touches: accept any leaf touched at the same entry
       float t0, t1;
@@ -228,7 +229,10 @@ void check_coverage(const Scene& s, const Partition& p, unsigned seed) {
       pts = {t.v0, t.v1, t.v2, (t.v0 + t.v1) * 0.5f, (t.v0 + t.v1 + t.v2) * (1.f / 3.f)};
       for (int k = 0; k < 6; ++k) {
         float a = u(rng), b = u(rng);
-        if (a + b > 1.f) { a = 1.f - a; b = 1.f - b; }
+        if (a + b > 1.f) {
+          a = 1.f - a;
+          b = 1.f - b;
+        }
         pts.push_back(t.v0 + (t.v1 - t.v0) * a + (t.v2 - t.v0) * b);
       }
     } else {
@@ -249,7 +253,8 @@ void check_coverage(const Scene& s, const Partition& p, unsigned seed) {
         for (int a = 0; a < 3 && must; ++a)
           if ((q[a] == lb.lo[a] || q[a] == lb.hi[a]) && bb.lo[a] != bb.hi[a]) must = false;
         if (must) {
-          INFO("primitive " << id << " point inside (or flat on a face of) leaf " << l << " which does not reference it");
+          INFO("primitive " << id << " point inside (or flat on a face of) leaf " << l
+                            << " which does not reference it");
           REQUIRE(has);
         }
       }
@@ -322,7 +327,8 @@ TEST_CASE("k-d partition honours requested leaf counts and covers every primitiv
   // Deterministic.
   const Partition q = build_partition(s, o);
   REQUIRE(q.leaf_primitives == p.leaf_primitives);
-  for (std::size_t i = 0; i < p.nodes.size(); ++i) REQUIRE((q.nodes[i].meta == p.nodes[i].meta && q.nodes[i].split == p.nodes[i].split));
+  for (std::size_t i = 0; i < p.nodes.size(); ++i)
+    REQUIRE((q.nodes[i].meta == p.nodes[i].meta && q.nodes[i].split == p.nodes[i].split));
 }
 
 TEST_CASE("first leaf equals brute force over all leaf boxes") {
@@ -384,8 +390,9 @@ TEST_CASE("walking leaf_exit and next_leaf visits the entered leaves in order, o
       // A ray lying in a split plane belongs to the lower side: skip leaves it only grazes on their lower face.
       bool grazes_lower_face = false;
       for (int a = 0; a < 3; ++a)
-        grazes_lower_face = grazes_lower_face || (!is_finite(1.f / ray.direction[a]) && ray.origin[a] == p.leaves[l].box.lo[a] &&
-                                                  p.leaves[l].box.lo[a] > p.bounds.lo[a]);
+        grazes_lower_face =
+            grazes_lower_face || (!is_finite(1.f / ray.direction[a]) && ray.origin[a] == p.leaves[l].box.lo[a] &&
+                                  p.leaves[l].box.lo[a] > p.bounds.lo[a]);
       if (!grazes_lower_face) want.emplace_back(t0, l);
     }
     std::vector<std::uint32_t> walk;
@@ -457,7 +464,8 @@ TEST_CASE("degenerate scenes build in bounded time, report what was dropped, and
   SECTION("10,000 identical triangles") {
     Scene s;
     s.materials.push_back(Material{});
-    for (int i = 0; i < 10000; ++i) s.triangles.push_back(Triangle{Vec3{0, 0, 0}, Vec3{1, 0.2f, 0}, Vec3{0.3f, 1, 0.5f}, 0});
+    for (int i = 0; i < 10000; ++i)
+      s.triangles.push_back(Triangle{Vec3{0, 0, 0}, Vec3{1, 0.2f, 0}, Vec3{0.3f, 1, 0.5f}, 0});
     const auto t0 = clock::now();
     const Partition p = build_partition(s, 64);
     CHECK(std::chrono::duration<double>(clock::now() - t0).count() < 5.0);
@@ -473,8 +481,8 @@ TEST_CASE("degenerate scenes build in bounded time, report what was dropped, and
     s.triangles[3].v1.x = NAN;
     s.triangles[10].v2.y = INFINITY;
     s.triangles[11].v0.z = -INFINITY;
-    s.triangles[20].v2 = s.triangles[20].v1;                                    // two equal vertices
-    s.triangles[21].v2 = (s.triangles[21].v0 + s.triangles[21].v1) * 0.5f;     // collinear (exact midpoint)
+    s.triangles[20].v2 = s.triangles[20].v1;                                // two equal vertices
+    s.triangles[21].v2 = (s.triangles[21].v0 + s.triangles[21].v1) * 0.5f;  // collinear (exact midpoint)
     s.triangles[21].v2 = Vec3{s.triangles[21].v0.x, s.triangles[21].v0.y, s.triangles[21].v0.z};
     s.spheres.push_back(Sphere{Vec3{0.5f, 0.5f, 0.5f}, 0.f, 0});
     s.spheres.push_back(Sphere{Vec3{NAN, 0.5f, 0.5f}, 0.1f, 0});
@@ -682,8 +690,7 @@ TEST_CASE("first leaf agrees with an independent point location in double precis
       for (int a = 0; a < 3; ++a) inside = inside && q[a] >= b.lo[a] && q[a] <= b.hi[a];
       if (!inside) continue;
       found = l;
-      for (int a = 0; a < 3; ++a)
-        near_face = near_face || q[a] - b.lo[a] < 2 * delta || b.hi[a] - q[a] < 2 * delta;
+      for (int a = 0; a < 3; ++a) near_face = near_face || q[a] - b.lo[a] < 2 * delta || b.hi[a] - q[a] < 2 * delta;
     }
     if (near_face) {
       ++skipped;

@@ -22,11 +22,13 @@ Scene random_soup(int tris, int spheres) {
   add_quad(s, {-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}, 0);
   add_quad(s, {0, -10, -10}, {0, 10, -10}, {0, 10, 10}, {0, -10, 10}, 0);
   for (int i = 0; i < spheres; ++i)
-    s.spheres.push_back(Sphere{{uni(i, 12) * 20 - 10, uni(i, 13) * 20 - 10, uni(i, 14) * 20 - 10}, 0.2f + uni(i, 15), 0});
+    s.spheres.push_back(
+        Sphere{{uni(i, 12) * 20 - 10, uni(i, 13) * 20 - 10, uni(i, 14) * 20 - 10}, 0.2f + uni(i, 15), 0});
   return s;
 }
 
-void check_same(const Lbvh& bvh, const GeometryView& g, const std::vector<std::uint32_t>& all, const Ray& r, int& misses) {
+void check_same(const Lbvh& bvh, const GeometryView& g, const std::vector<std::uint32_t>& all, const Ray& r,
+                int& misses) {
   WorkCounters wc;
   const ClosestHit a = bvh_closest_hit(bvh.view(), g, r, 0.f, FLT_MAX, wc);
   const ClosestHit b = brute_force_closest_hit(g, all.data(), static_cast<std::uint32_t>(all.size()), r, 0.f, FLT_MAX);
@@ -89,7 +91,8 @@ TEST_CASE("lbvh: structure covers every primitive once and boxes nest") {
   (void)s8;
   const Triangle& t7 = s.triangles[7];
   const Vec3 c7 = (t7.v0 + t7.v1 + t7.v2) * (1.f / 3.f);
-  const ClosestHit h7 = bvh_closest_hit(one.view(), g, Ray{c7 + triangle_normal(t7) * 5.f, -triangle_normal(t7)}, 0.f, FLT_MAX, oc);
+  const ClosestHit h7 =
+      bvh_closest_hit(one.view(), g, Ray{c7 + triangle_normal(t7) * 5.f, -triangle_normal(t7)}, 0.f, FLT_MAX, oc);
   CHECK((h7.prim == 7u || h7.prim == 8u));
   // a subset build holds exactly that subset; order of the id list does not change the tree
   std::vector<std::uint32_t> sub{5, 3, 2999, 3000, 3051, 17, 1000};

@@ -67,7 +67,8 @@ Traced trace_partitioned(const PartitionedScene& p, Photon photon, const BounceP
 }
 
 bool same_bits(const Hit& a, const Hit& b) {
-  return std::memcmp(&a.position, &b.position, sizeof(Vec3)) == 0 && std::memcmp(&a.power, &b.power, sizeof(Vec3)) == 0 &&
+  return std::memcmp(&a.position, &b.position, sizeof(Vec3)) == 0 &&
+         std::memcmp(&a.power, &b.power, sizeof(Vec3)) == 0 &&
          std::memcmp(&a.incoming, &b.incoming, sizeof(Vec3)) == 0 && a.photon_id == b.photon_id && a.bounce == b.bounce;
 }
 
@@ -83,7 +84,8 @@ double solid_angle(const double o[3], const double pa[3], const double pb[3], co
 
 }  // namespace
 
-TEST_CASE("partitioned equals whole: leaf-by-leaf bouncing across a real k-d partition gives the same hits bit for bit") {
+TEST_CASE(
+    "partitioned equals whole: leaf-by-leaf bouncing across a real k-d partition gives the same hits bit for bit") {
   const Scene s = cornell_with_spheres();
   WorkCounters wc;
   const WholeScene whole = build_whole_scene(s, wc);

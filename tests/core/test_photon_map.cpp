@@ -52,7 +52,8 @@ TEST_CASE("photon map: k-NN equals brute force with exact order and all k neighb
     REQUIRE(got.size() == ref.size());
     CHECK(got.size() == k);
     bool same = true;
-    for (std::size_t i = 0; i < got.size(); ++i) same = same && got[i].index == ref[i].index && got[i].dist2 == ref[i].dist2;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      same = same && got[i].index == ref[i].index && got[i].dist2 == ref[i].dist2;
     CHECK(same);
     for (std::size_t i = 1; i < got.size(); ++i) CHECK(got[i - 1].dist2 <= got[i].dist2);
   }

@@ -28,7 +28,8 @@ Tally trace_closed(const Scene& s, Vec3 light) {
     const double z = 1.0 - (2.0 * i + 1.0) / 1000.0, phi = 2.399963 * i;
     Photon p;
     p.origin = light;
-    p.direction = normalize(Vec3{float(std::sqrt(1 - z * z) * std::cos(phi)), float(z), float(std::sqrt(1 - z * z) * std::sin(phi))});
+    p.direction = normalize(
+        Vec3{float(std::sqrt(1 - z * z) * std::cos(phi)), float(z), float(std::sqrt(1 - z * z) * std::sin(phi))});
     p.power = Vec3{1.f, 1.f, 1.f};
     p.id = std::uint32_t(i);
     Hit hits[8];
@@ -69,11 +70,11 @@ const char* kCamera = R"("camera": {"position": [0, 0, 0.1], "look_at": [0, 0, 0
 TEST_CASE("closed diffuse boxes keep every photon at every accepted scale") {
   for (double h : {1e-3, 1.0, 1e3, 1e6, 1e9, 3e9, 1e10, 1e11, 1e12}) {
     INFO("half-size " << h);
-    const Scene s = load_text("box", std::string("{") + kMaterial + R"(, "shapes": [{"type": "box", "material": "w", "min": [)" +
-                                         num(-h) + "," + num(-h) + "," + num(-h) + "], \"max\": [" + num(h) + "," + num(h) +
-                                         "," + num(h) + "]}], \"lights\": [{\"type\": \"point\", \"position\": [" +
-                                         num(0.1 * h) + "," + num(0.2 * h) + "," + num(0.05 * h) +
-                                         "], \"power\": [1, 1, 1]}], " + kCamera + "}");
+    const Scene s =
+        load_text("box", std::string("{") + kMaterial + R"(, "shapes": [{"type": "box", "material": "w", "min": [)" +
+                             num(-h) + "," + num(-h) + "," + num(-h) + "], \"max\": [" + num(h) + "," + num(h) + "," +
+                             num(h) + "]}], \"lights\": [{\"type\": \"point\", \"position\": [" + num(0.1 * h) + "," +
+                             num(0.2 * h) + "," + num(0.05 * h) + "], \"power\": [1, 1, 1]}], " + kCamera + "}");
     check_every_photon_kept(s);
   }
 }
@@ -81,9 +82,11 @@ TEST_CASE("closed diffuse boxes keep every photon at every accepted scale") {
 TEST_CASE("a diffuse sphere enclosing the light keeps every photon at every accepted scale") {
   for (double r : {1e-3, 1.0, 1e6, 3e9, 1e11, 1e12}) {
     INFO("radius " << r);
-    const Scene s = load_text("sphere", std::string("{") + kMaterial + R"(, "shapes": [{"type": "sphere", "material": "w", "center": [0, 0, 0], "radius": )" +
-                                            num(r) + "}], \"lights\": [{\"type\": \"point\", \"position\": [" + num(0.3 * r) +
-                                            ",0,0], \"power\": [1, 1, 1]}], " + kCamera + "}");
+    const Scene s =
+        load_text("sphere", std::string("{") + kMaterial +
+                                R"(, "shapes": [{"type": "sphere", "material": "w", "center": [0, 0, 0], "radius": )" +
+                                num(r) + "}], \"lights\": [{\"type\": \"point\", \"position\": [" + num(0.3 * r) +
+                                ",0,0], \"power\": [1, 1, 1]}], " + kCamera + "}");
     check_every_photon_kept(s);
   }
 }
@@ -92,12 +95,16 @@ TEST_CASE("beyond the robust range the loader refuses the scene instead of losin
   const auto refused = [](const std::string& name, const std::string& shape) {
     try {
       load_text(name, std::string("{") + kMaterial + ", \"shapes\": [" + shape +
-                          R"(], "lights": [{"type": "point", "position": [0,0,0], "power": [1,1,1]}], )" + kCamera + "}");
+                          R"(], "lights": [{"type": "point", "position": [0,0,0], "power": [1,1,1]}], )" + kCamera +
+                          "}");
     } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("(accepted)");
   };
-  CHECK(refused("box_1e13", R"({"type": "box", "material": "w", "min": [-1e13,-1,-1], "max": [1,1,1]})").find("shapes[0].min: value [-10000000000000.0,-1,-1] out of range; expected three numbers, each in [-1e+12, 1e+12]") != std::string::npos);
-  CHECK(refused("sphere_1e30", R"({"type": "sphere", "material": "w", "center": [0,0,0], "radius": 1e30})").find("shapes[0].radius") != std::string::npos);
+  CHECK(refused("box_1e13", R"({"type": "box", "material": "w", "min": [-1e13,-1,-1], "max": [1,1,1]})")
+            .find("shapes[0].min: value [-10000000000000.0,-1,-1] out of range; expected three numbers, each in "
+                  "[-1e+12, 1e+12]") != std::string::npos);
+  CHECK(refused("sphere_1e30", R"({"type": "sphere", "material": "w", "center": [0,0,0], "radius": 1e30})")
+            .find("shapes[0].radius") != std::string::npos);
 }

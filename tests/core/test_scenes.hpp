@@ -61,11 +61,11 @@ inline Scene cornell_with_spheres() {
   const std::uint32_t mirror = add_material(s, MaterialKind::Mirror, {0.95f, 0.95f, 0.95f});
   const std::uint32_t glass = add_material(s, MaterialKind::Glass, {1.f, 1.f, 1.f}, 1.5f);
   const float W = 556.f, H = 548.8f, D = 559.2f;
-  add_quad(s, {0, 0, 0}, {0, 0, D}, {W, 0, D}, {W, 0, 0}, white);      // floor, normal +y
-  add_quad(s, {0, H, 0}, {W, H, 0}, {W, H, D}, {0, H, D}, white);      // ceiling, normal -y
-  add_quad(s, {0, 0, D}, {0, H, D}, {W, H, D}, {W, 0, D}, white);      // back, normal -z
-  add_quad(s, {W, 0, 0}, {W, 0, D}, {W, H, D}, {W, H, 0}, red);        // x = W, normal -x
-  add_quad(s, {0, 0, 0}, {0, H, 0}, {0, H, D}, {0, 0, D}, green);      // x = 0, normal +x
+  add_quad(s, {0, 0, 0}, {0, 0, D}, {W, 0, D}, {W, 0, 0}, white);  // floor, normal +y
+  add_quad(s, {0, H, 0}, {W, H, 0}, {W, H, D}, {0, H, D}, white);  // ceiling, normal -y
+  add_quad(s, {0, 0, D}, {0, H, D}, {W, H, D}, {W, 0, D}, white);  // back, normal -z
+  add_quad(s, {W, 0, 0}, {W, 0, D}, {W, H, D}, {W, H, 0}, red);    // x = W, normal -x
+  add_quad(s, {0, 0, 0}, {0, H, 0}, {0, H, D}, {0, 0, D}, green);  // x = 0, normal +x
   // open front (z = 0): photons may escape
   // a block 160 x 160 x 330
   {

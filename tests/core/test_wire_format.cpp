@@ -45,7 +45,8 @@ Hit random_hit(std::uint32_t i) {
 
 double angle(Vec3 a, Vec3 b) {
   const double c = (double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z) /
-                   std::sqrt((double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z) * (double(b.x) * b.x + double(b.y) * b.y + double(b.z) * b.z));
+                   std::sqrt((double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z) *
+                             (double(b.x) * b.x + double(b.y) * b.y + double(b.z) * b.z));
   // atan2 form would be better near 0; acos of a clamped cosine is fine at the 1e-3 rad scale tested
   return std::acos(std::min(1.0, std::max(-1.0, c)));
 }
@@ -105,7 +106,8 @@ TEST_CASE("wire format: compact quantisation errors stay within the documented b
   std::vector<Vec3> dirs;
   for (std::uint32_t i = 0; i < 200000; ++i) dirs.push_back(sample_sphere(uni(i, 20), uni(i, 21)));
   // poles, axes, bin edges and phi = +-pi
-  for (Vec3 d : {Vec3{0, 0, 1}, Vec3{0, 0, -1}, Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{-1, -0.f, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}})
+  for (Vec3 d :
+       {Vec3{0, 0, 1}, Vec3{0, 0, -1}, Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{-1, -0.f, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}})
     dirs.push_back(d);
   for (Vec3 d : dirs) {
     std::uint8_t b[2];
@@ -123,7 +125,8 @@ TEST_CASE("wire format: compact quantisation errors stay within the documented b
     for (int k = 0; k < 3; ++k) max_abs_rel_to_max = std::max(max_abs_rel_to_max, std::fabs(double(d[k]) - c[k]) / m);
   }
   WARN("compact format measured: largest-channel relative error " << max_rel << ", any channel error / max channel "
-       << max_abs_rel_to_max << ", direction error " << max_angle * 180 / M_PI << " degrees");
+                                                                  << max_abs_rel_to_max << ", direction error "
+                                                                  << max_angle * 180 / M_PI << " degrees");
   CHECK(max_rel <= kRgbeMaxRelativeError);
   CHECK(max_abs_rel_to_max <= kRgbeMaxRelativeError);
   CHECK(max_angle <= kDirectionMaxErrorRad);
@@ -165,7 +168,7 @@ TEST_CASE("wire format: a compact photon's direction and landing point stay with
     max_spread = std::max(max_spread, double(length(gap)));
   }
   WARN("compact photon measured: direction error up to " << max_angle * 180 / M_PI << " degrees, landing point up to "
-       << max_spread * 100 << " cm per metre of flight");
+                                                         << max_spread * 100 << " cm per metre of flight");
   CHECK(max_angle <= kPhotonDirectionMaxErrorRad);
   CHECK(max_angle > 0.9 * kPhotonDirectionMaxErrorRad);  // the bound is nearly reached: not vacuous
   CHECK(max_spread <= kPhotonSpreadPerLength);

@@ -12,11 +12,11 @@
 //
 // Mutant K is always the same command line and the same mutant, so a finding replays with
 // --first K --mutants 1 --verbose.
+#include "common/photon_map_file.hpp"
+#include "common/whole_scene_map.hpp"
 #include "fuzz_support.hpp"
 #include "mutation.hpp"
-#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
-#include "common/whole_scene_map.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -47,21 +47,24 @@ struct Command {
 };
 
 std::vector<Command> commands() {
-  const std::vector<std::string> physical = {"s.json", "scene.json", "platform.json", "cpu_core.json", "gtx680.json",
-                                             "points.csv"};
+  const std::vector<std::string> physical = {"s.json",        "scene.json",  "platform.json",
+                                             "cpu_core.json", "gtx680.json", "points.csv"};
   return {
       {"validate", "validate s.json", physical},
       {"run", "run s.json --output OUT", physical, true, 120},
       {"render map", "render map.hits --scene scene.json --out OUT", {"map.hits", "scene.json"}},
       {"render scenario", "render s.json --photons 1000 --out OUT", physical},
       {"query", "query map.hits --points points.csv --k 10", {"map.hits", "points.csv"}},
-      {"query scene", "query map.hits --points points.csv --scene scene.json --radius 0.2",
+      {"query scene",
+       "query map.hits --points points.csv --scene scene.json --radius 0.2",
        {"map.hits", "points.csv", "scene.json"}},
       {"calibrate-network", "calibrate-network --from-measurement m.json --out OUT", {"m.json"}, false, 120},
       {"calibrate-device", "calibrate-device figures.json --source cpu_twin --out OUT", {"figures.json"}},
       {"platform", "platform cluster.json --slaves 3 --out OUT", {"cluster.json"}, true},
-      {"merge", "merge w.json w.shard-1-of-2 w.shard-2-of-2 --output OUT",
-       {"w.json", "cluster.json", "w.shard-1-of-2", "w.shard-2-of-2"}, true},
+      {"merge",
+       "merge w.json w.shard-1-of-2 w.shard-2-of-2 --output OUT",
+       {"w.json", "cluster.json", "w.shard-1-of-2", "w.shard-2-of-2"},
+       true},
       {"run shard", "run w.json --shard 2/2 --output OUT", {"w.json", "cluster.json"}, true, 120},
       {"validate sweep", "validate w.json", {"w.json", "cluster.json"}},
   };
@@ -80,11 +83,13 @@ std::string source(const std::string& relative) { return std::string(GISIM_SOURC
 void make_corpus(const std::string& gisim, const std::string& root) {
   fs::remove_all(root);
   fs::create_directories(root);
-  const std::pair<const char*, const char*> copies[] = {
-      {"scenarios/scenes/analytic_point_plane.json", "scene.json"}, {"platforms/gigabit_beowulf.json", "platform.json"},
-      {"platforms/gigabit_cluster.json", "cluster.json"},          {"platforms/devices/cpu_core.json", "cpu_core.json"},
-      {"platforms/devices/gtx680.json", "gtx680.json"},            {"results/fidelity/pingpong_localhost.json", "m.json"},
-      {"results/kernels/cpu_twin_figures.json", "figures.json"}};
+  const std::pair<const char*, const char*> copies[] = {{"scenarios/scenes/analytic_point_plane.json", "scene.json"},
+                                                        {"platforms/gigabit_beowulf.json", "platform.json"},
+                                                        {"platforms/gigabit_cluster.json", "cluster.json"},
+                                                        {"platforms/devices/cpu_core.json", "cpu_core.json"},
+                                                        {"platforms/devices/gtx680.json", "gtx680.json"},
+                                                        {"results/fidelity/pingpong_localhost.json", "m.json"},
+                                                        {"results/kernels/cpu_twin_figures.json", "figures.json"}};
   for (const auto& [from, to] : copies) fs::copy_file(source(from), root + "/" + to);
   write_all(root + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n0.5,0,0.5,0,1,0\n");
   write_all(root + "/s.json", R"({"name": "fuzz_commands", "platform": "platform.json", "scene": "scene.json",
@@ -132,7 +137,6 @@ std::map<std::string, std::string> inputs_snapshot(const std::string& root, cons
   return s;
 }
 
-
 enum class Mode { MutateInput, OutputOverInput, Oversized, TwoRuns, Plain };
 
 struct Tally {
@@ -154,10 +158,10 @@ Mutant draw(std::size_t k, const std::vector<Command>& all, std::mt19937_64& rng
   m.command = &all[k % all.size()];
   // Each command meets every mode: the slot turns once more each time the commands come round.
   const std::size_t round = k / all.size(), slot = (k + round) % 10;
-  m.mode = slot < 4    ? Mode::MutateInput
-           : slot < 7  ? Mode::OutputOverInput
-           : slot == 7 ? Mode::Oversized
-           : slot == 8 ? Mode::Plain
+  m.mode = slot < 4         ? Mode::MutateInput
+           : slot < 7       ? Mode::OutputOverInput
+           : slot == 7      ? Mode::Oversized
+           : slot == 8      ? Mode::Plain
            : round % 4 == 0 ? Mode::TwoRuns
                             : Mode::MutateInput;
   const Command& c = *m.command;
@@ -169,7 +173,7 @@ Mutant draw(std::size_t k, const std::vector<Command>& all, std::mt19937_64& rng
       const std::string& input = c.inputs[rng() % c.inputs.size()];
       const bool folder_input = input.find("shard") != std::string::npos;
       const int relation = int(rng() % 3);
-      const std::string aimed = relation == 0                ? input
+      const std::string aimed = relation == 0                   ? input
                                 : relation == 1 && folder_input ? input + "/inside"
                                 : relation == 1                 ? "./" + input
                                                                 : "sub/../" + input;
@@ -193,11 +197,16 @@ Mutant draw(std::size_t k, const std::vector<Command>& all, std::mt19937_64& rng
 
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::MutateInput: return "mutated input";
-    case Mode::OutputOverInput: return "output over input";
-    case Mode::Oversized: return "oversized map";
-    case Mode::TwoRuns: return "two runs, one folder";
-    case Mode::Plain: return "unmutated";
+    case Mode::MutateInput:
+      return "mutated input";
+    case Mode::OutputOverInput:
+      return "output over input";
+    case Mode::Oversized:
+      return "oversized map";
+    case Mode::TwoRuns:
+      return "two runs, one folder";
+    case Mode::Plain:
+      return "unmutated";
   }
   return "";
 }
@@ -243,7 +252,8 @@ int main(int argc, char** argv) {
       m.mutant_text = gisim::fuzz::mutate(read_all(root + "/" + m.mutated), rng);
       write_all(root + "/" + m.mutated, m.mutant_text);
     }
-    const std::string prefix = "cd '" + root + "' && timeout " + std::to_string(m.command->timeout_s) + " '" + gisim + "' ";
+    const std::string prefix =
+        "cd '" + root + "' && timeout " + std::to_string(m.command->timeout_s) + " '" + gisim + "' ";
     Outcome o;
     std::string second_output;
     if (m.mode == Mode::TwoRuns) {
@@ -252,8 +262,11 @@ int main(int argc, char** argv) {
         "worst_case", "bounce_limit": 3, "frames": 20}, "sweep": {"machines": {"from": 1, "to": 8}, "photons":
         {"from": 1000, "to": 20000, "step": 1000}}, "output": "long_out"})");
       m.arguments = "run long.json";
-      o = run_shell("cd '" + root + "' && { '" + gisim + "' run long.json >/dev/null 2>&1 & p=$!; for i in $(seq 1 600); do "
-                    "[ -e long_out.work ] && break; sleep 0.05; done; timeout 60 '" + gisim + "' run long.json; s=$?; "
+      o = run_shell("cd '" + root + "' && { '" + gisim +
+                    "' run long.json >/dev/null 2>&1 & p=$!; for i in $(seq 1 600); do "
+                    "[ -e long_out.work ] && break; sleep 0.05; done; timeout 60 '" +
+                    gisim +
+                    "' run long.json; s=$?; "
                     "kill -INT $p; wait $p; exit $s; }");
     } else {
       o = run_shell(prefix + m.arguments);

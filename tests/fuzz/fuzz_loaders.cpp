@@ -14,12 +14,12 @@
 // Mutant K is always the same file (seed corpus entry K % corpus size, mutations from S and K), so
 // a finding is replayed with --replay K (prints the mutant) or --first K --mutants 1.
 #include "device_model.hpp"
-#include "json_reader.hpp"
-#include "fuzz_support.hpp"
-#include "mutation.hpp"
 #include "frontend/input/paper_table_file.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/scenario.hpp"
+#include "fuzz_support.hpp"
+#include "json_reader.hpp"
+#include "mutation.hpp"
 #include "scene_loader.hpp"
 
 #include <nlohmann/json.hpp>
@@ -57,12 +57,14 @@ std::vector<Seed> corpus_seeds() {
     seeds.push_back({"scenario", std::string("scenarios/") + s + ".json"});
   for (const char* p : {"vm_alpha", "vm_alpha_calibrated", "gigabit_beowulf"})
     seeds.push_back({"platform", std::string("platforms/") + p + ".json"});
-  for (const char* d : {"cpu_core", "gtx680", "h100"}) seeds.push_back({"device", std::string("platforms/devices/") + d + ".json"});
+  for (const char* d : {"cpu_core", "gtx680", "h100"})
+    seeds.push_back({"device", std::string("platforms/devices/") + d + ".json"});
   for (const char* s : {"cornell_box", "cornell_mirror_glass", "specular_spheres_room", "big_sphere_room"})
     seeds.push_back({"scene", std::string("scenarios/scenes/") + s + ".json"});
   seeds.push_back({"obj", "fuzz_seeds/cube.obj"});
   seeds.push_back({"scene", "fuzz_seeds/obj_scene.json"});
-  for (const char* t : {"table5_fps", "table6_ms"}) seeds.push_back({"csv", std::string("scenarios/paper/") + t + ".csv"});
+  for (const char* t : {"table5_fps", "table6_ms"})
+    seeds.push_back({"csv", std::string("scenarios/paper/") + t + ".csv"});
   return seeds;
 }
 
@@ -124,7 +126,9 @@ std::string scenario_using(const std::string& root, const Seed& seed) {
 // The first value of a sweep axis (a list or a {"from", "to", "step"} range), capped: big values are
 // checked by the loaders' ranges, and the run must stay small.
 nlohmann::json first_of_axis(const nlohmann::json& axis, double cap) {
-  nlohmann::json v = axis.is_array() && !axis.empty() ? axis[0] : axis.is_object() && axis.contains("from") ? axis["from"] : axis;
+  nlohmann::json v = axis.is_array() && !axis.empty()            ? axis[0]
+                     : axis.is_object() && axis.contains("from") ? axis["from"]
+                                                                 : axis;
   if (v.is_number() && v.get<double>() > cap) v = cap;
   return nlohmann::json::array({v});
 }
@@ -137,8 +141,8 @@ std::string small_run_of(const std::string& scenario, const std::string& output)
   auto& sweep = j["sweep"];
   if (sweep.contains("machines")) sweep["machines"] = first_of_axis(sweep["machines"], 4);
   if (sweep.contains("photons")) sweep["photons"] = first_of_axis(sweep["photons"], 5000);
-  if (j.contains("cycle") && j["cycle"].is_object() && j["cycle"].contains("frames") && j["cycle"]["frames"].is_number() &&
-      j["cycle"]["frames"].get<double>() > 2)
+  if (j.contains("cycle") && j["cycle"].is_object() && j["cycle"].contains("frames") &&
+      j["cycle"]["frames"].is_number() && j["cycle"]["frames"].get<double>() > 2)
     j["cycle"]["frames"] = 2;
   j.erase("compare");  // the cut sweep no longer holds the paper's grid
   j["output"] = output;
@@ -150,7 +154,8 @@ std::string small_run_of(const std::string& scenario, const std::string& output)
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 // validate, then run when validate accepts: anything but (2, not run) or (0, 0) is a finding.
-void validate_then_run(const std::string& gisim, const std::string& root, const Seed& seed, std::size_t k, Tally& tally) {
+void validate_then_run(const std::string& gisim, const std::string& root, const Seed& seed, std::size_t k,
+                       Tally& tally) {
   if (seed.kind == "csv") return;  // a compared table is not run: the small run compares nothing
   const std::string scenario = scenario_using(root, seed);
   if (scenario.empty()) return;
@@ -180,7 +185,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 14;
   bool verbose = false;
   long replay = -1;
-  std::string gisim_binary;  // --run
+  std::string gisim_binary;                                               // --run
   std::string scratch = std::string(GISIM_BINARY_DIR) + "/fuzz_scratch";  // --scratch: one per concurrent campaign
   const double slow_s = 10.0;  // wall clock; far above any load of a shipped file (4.5 s for 1M triangles)
   for (int i = 1; i < argc; ++i) {
@@ -194,7 +199,10 @@ int main(int argc, char** argv) {
     else if (a == "--run" && i + 1 < argc) gisim_binary = argv[++i];
     else if (a == "--scratch" && i + 1 < argc) scratch = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM] [--scratch DIR]\n", argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--mutants N] [--first K] [--seed S] [--verbose] [--replay K] [--run GISIM] [--scratch DIR]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -236,21 +244,24 @@ int main(int argc, char** argv) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (wall_s > slow_s) {
       ++tally.slow;
-      std::fprintf(stderr, "FINDING mutant %zu (%s): %s after %.1f s wall\n", k, s.relative.c_str(), outcome.c_str(), wall_s);
+      std::fprintf(stderr, "FINDING mutant %zu (%s): %s after %.1f s wall\n", k, s.relative.c_str(), outcome.c_str(),
+                   wall_s);
     }
     ++tally.by_kind[s.kind + " " + outcome];
     if (outcome == "accepted" && !gisim_binary.empty()) validate_then_run(gisim_binary, root, s, k, tally);
     write_all(root + "/" + s.relative, originals[which]);
   }
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("fuzz: mutants %zu..%zu (seed %llu): %zu accepted, %zu refused with InputError, %zu failed otherwise, "
-              "%zu slower than %.0f s; %.1f s wall\n",
-              begin, end - 1, static_cast<unsigned long long>(seed), tally.accepted, tally.refused, tally.failed,
-              tally.slow, slow_s, total_s);
+  std::printf(
+      "fuzz: mutants %zu..%zu (seed %llu): %zu accepted, %zu refused with InputError, %zu failed otherwise, "
+      "%zu slower than %.0f s; %.1f s wall\n",
+      begin, end - 1, static_cast<unsigned long long>(seed), tally.accepted, tally.refused, tally.failed, tally.slow,
+      slow_s, total_s);
   for (const auto& [k, n] : tally.by_kind) std::printf("  %-22s %zu\n", k.c_str(), n);
   if (!gisim_binary.empty())
-    std::printf("  through gisim: %zu small runs of accepted mutants, %zu refused by validate once cut small, "
-                "%zu findings (validate passes and run fails, a crash, or a run over 120 s wall)\n",
-                tally.runs, tally.runs_refused_by_validate, tally.run_findings);
+    std::printf(
+        "  through gisim: %zu small runs of accepted mutants, %zu refused by validate once cut small, "
+        "%zu findings (validate passes and run fails, a crash, or a run over 120 s wall)\n",
+        tally.runs, tally.runs_refused_by_validate, tally.run_findings);
   return tally.failed + tally.slow + tally.run_findings == 0 ? 0 : 1;
 }

@@ -9,16 +9,43 @@ namespace gisim::fuzz {
 
 namespace {
 
-const std::vector<std::string> kNumbers = {
-    "0",    "-0",   "-1",        "1",          "3.5",       "1e30",       "1.0000001e30",        "-1e30",
-    "3e9",  "1e31", "1e-45",     "1e-300",     "1e308",     "1e400",      "2147483647",          "2147483648",
-    "-2147483649", "4294967296", "9223372036854775807", "18446744073709551616", "nan", "inf", "\"7\"", "null",
-    "[]",   "{}",   "[1,2,3]",   "true",       "65536",     "100000000",  "1.5",                 "1e-9"};
+const std::vector<std::string> kNumbers = {"0",
+                                           "-0",
+                                           "-1",
+                                           "1",
+                                           "3.5",
+                                           "1e30",
+                                           "1.0000001e30",
+                                           "-1e30",
+                                           "3e9",
+                                           "1e31",
+                                           "1e-45",
+                                           "1e-300",
+                                           "1e308",
+                                           "1e400",
+                                           "2147483647",
+                                           "2147483648",
+                                           "-2147483649",
+                                           "4294967296",
+                                           "9223372036854775807",
+                                           "18446744073709551616",
+                                           "nan",
+                                           "inf",
+                                           "\"7\"",
+                                           "null",
+                                           "[]",
+                                           "{}",
+                                           "[1,2,3]",
+                                           "true",
+                                           "65536",
+                                           "100000000",
+                                           "1.5",
+                                           "1e-9"};
 
 const std::vector<std::string> kStrings = {
-    "\"\"", "\".\"", "\"..\"", "\"/\"", "\"a b\"", "\"node:2\"", "\"<&>\"", "\"x\\\"y\"", "\"\\u0000\"",
-    "\"/dev/null\"", "\"/proc\"", "\"missing.json\"", "\"../\"", "\"nan\"", "\"diffuse\"", "\"mesh\"", "\"physical\"",
-    "\"sphere_mesh\"", "\"area\"", "\"compact\"", "\"async\""};
+    "\"\"",        "\".\"",       "\"..\"",        "\"/\"",           "\"a b\"",          "\"node:2\"",  "\"<&>\"",
+    "\"x\\\"y\"",  "\"\\u0000\"", "\"/dev/null\"", "\"/proc\"",       "\"missing.json\"", "\"../\"",     "\"nan\"",
+    "\"diffuse\"", "\"mesh\"",    "\"physical\"",  "\"sphere_mesh\"", "\"area\"",         "\"compact\"", "\"async\""};
 
 const std::string kBytes = "\"[]{},:-.e0\\\n\r\t \x01\xff";
 
@@ -60,7 +87,8 @@ std::string one_mutation(std::string t, std::mt19937_64& rng) {
     case 2:  // insert a structural byte
       t.insert(at, 1, kBytes[pick(rng, kBytes.size())]);
       break;
-    case 3: case 4: {  // a number becomes an edge value
+    case 3:
+    case 4: {  // a number becomes an edge value
       const auto s = spans(t, true);
       if (!s.empty()) {
         const auto [from, n] = s[pick(rng, s.size())];

@@ -16,7 +16,9 @@
 
 namespace gisim::kernels::testing {
 
-inline Scene cornell_scene() { return load_scene(std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/cornell_mirror_glass.json"); }
+inline Scene cornell_scene() {
+  return load_scene(std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/cornell_mirror_glass.json");
+}
 
 inline std::uint32_t float_bits(float x) {
   std::uint32_t u;
@@ -39,7 +41,10 @@ inline std::int64_t ulp_distance(float a, float b) {
 inline std::int64_t ulp_distance(Vec3 a, Vec3 b) {
   return std::max(ulp_distance(a.x, b.x), std::max(ulp_distance(a.y, b.y), ulp_distance(a.z, b.z)));
 }
-inline bool same_bits(Vec3 a, Vec3 b) { return ulp_distance(a, b) == 0 && std::signbit(a.x) == std::signbit(b.x) && std::signbit(a.y) == std::signbit(b.y) && std::signbit(a.z) == std::signbit(b.z); }
+inline bool same_bits(Vec3 a, Vec3 b) {
+  return ulp_distance(a, b) == 0 && std::signbit(a.x) == std::signbit(b.x) && std::signbit(a.y) == std::signbit(b.y) &&
+         std::signbit(a.z) == std::signbit(b.z);
+}
 
 inline bool same_photon(const Photon& a, const Photon& b) {
   return same_bits(a.origin, b.origin) && same_bits(a.direction, b.direction) && same_bits(a.power, b.power) &&
@@ -77,7 +82,8 @@ inline std::size_t lbvh_differences(const Lbvh& a, const Lbvh& b, bool zero_sign
   std::size_t d = 0;
   if (a.nodes.size() != b.nodes.size() || a.prims.size() != b.prims.size()) return SIZE_MAX;
   for (std::size_t i = 0; i < a.nodes.size(); ++i) d += !same_node(a.nodes[i], b.nodes[i], zero_sign);
-  for (std::size_t i = 0; i < a.prims.size(); ++i) d += !same_prim(a.prims[i], b.prims[i]) || a.prim_ids[i] != b.prim_ids[i];
+  for (std::size_t i = 0; i < a.prims.size(); ++i)
+    d += !same_prim(a.prims[i], b.prims[i]) || a.prim_ids[i] != b.prim_ids[i];
   d += !same_box(a.bounds, b.bounds, zero_sign);
   d += a.root.index != b.root.index || a.root.count != b.root.count;
   return d;

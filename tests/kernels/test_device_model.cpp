@@ -27,8 +27,12 @@ nlohmann::json rates(double scale) {
 }
 
 nlohmann::json good_figures(bool with_gpu) {
-  nlohmann::json cornell = {{"name", "cornell_mirror_glass"}, {"triangles", 10}, {"spheres", 2}, {"photons", 1000000},
-                            {"max_bounces", 8}, {"leaves", 16},
+  nlohmann::json cornell = {{"name", "cornell_mirror_glass"},
+                            {"triangles", 10},
+                            {"spheres", 2},
+                            {"photons", 1000000},
+                            {"max_bounces", 8},
+                            {"leaves", 16},
                             {"results", {{"cpu_twin", rates(0.01)}, {"plain_core", rates(0.0105)}}},
                             {"twin_over_plain_time", {{"emit", 1.0}, {"bin", 0.9}, {"bounce", 1.02}, {"lbvh", 1.0}}}};
   nlohmann::json big = cornell;
@@ -39,11 +43,16 @@ nlohmann::json good_figures(bool with_gpu) {
     cornell["results"]["gpu"] = rates(1.0);
     big["results"]["gpu"] = rates(0.5);
   }
-  nlohmann::json doc = {{"schema", "gisim-kernel-figures/1"}, {"device", with_gpu ? "NVIDIA H100 80GB HBM3" : "none"},
-                        {"host", "Test CPU"}, {"date", "2026-12-14T18:00:00Z"}, {"clock", "wall"}, {"notes", "test"},
+  nlohmann::json doc = {{"schema", "gisim-kernel-figures/1"},
+                        {"device", with_gpu ? "NVIDIA H100 80GB HBM3" : "none"},
+                        {"host", "Test CPU"},
+                        {"date", "2026-12-14T18:00:00Z"},
+                        {"clock", "wall"},
+                        {"notes", "test"},
                         {"scenes", {cornell, big}}};
   if (with_gpu)
-    doc["link"] = {{"kernel_launch_latency_s", fig(2.5e-6, "s")}, {"h2d_bandwidth_Bps", fig(2.4e10, "B/s")},
+    doc["link"] = {{"kernel_launch_latency_s", fig(2.5e-6, "s")},
+                   {"h2d_bandwidth_Bps", fig(2.4e10, "B/s")},
                    {"d2h_bandwidth_Bps", fig(2.6e10, "B/s")}};
   return doc;
 }
@@ -67,11 +76,12 @@ TEST_CASE("device model: a good GPU figures file converts, and the model reads b
   CHECK(m.kernel_launch_latency_s.value == 2.5e-6);
   CHECK(m.h2d_bandwidth_Bps.value == 2.4e10);
   CHECK(m.d2h_bandwidth_Bps.value == 2.6e10);
-  CHECK(m.emit_photons_per_s.value == 1e9);         // from the Cornell box
+  CHECK(m.emit_photons_per_s.value == 1e9);  // from the Cornell box
   CHECK(m.bounce_bvh_nodes_per_s.value == 3e9);
   CHECK(m.lbvh_build_primitives_per_s.value == 1e8);  // from the scene with the most primitives
   CHECK_THAT(m.bounce_photons_per_s.origin, Catch::Contains("measured by bench_kernels in tests/gpu/check.sh") &&
-                                                Catch::Contains("NVIDIA H100 80GB HBM3") && Catch::Contains("2026-12-14"));
+                                                Catch::Contains("NVIDIA H100 80GB HBM3") &&
+                                                Catch::Contains("2026-12-14"));
   const DeviceModel back = load_device_model(out);
   CHECK(back.kind == "gpu");
   CHECK(back.bin_photons_per_s.value == m.bin_photons_per_s.value);
@@ -87,11 +97,13 @@ TEST_CASE("device model: a CPU-only figures file gives a cpu_core model, and ref
   CHECK(m.kernel_launch_latency_s.value == 0.0);
   CHECK(m.emit_photons_per_s.value == 1e7);
   CHECK(load_device_model(out).kind == "cpu_core");
-  CHECK_THROWS_WITH(calibrate_device(in, out, "gpu"), Catch::Contains("dm_cpu.json") && Catch::Contains("no GPU figures"));
+  CHECK_THROWS_WITH(calibrate_device(in, out, "gpu"),
+                    Catch::Contains("dm_cpu.json") && Catch::Contains("no GPU figures"));
   CHECK_THROWS_AS(calibrate_device(in, out, "tpu"), std::invalid_argument);
 }
 
-TEST_CASE("device model: --photon-scene takes the per-photon rates of the named scene, and refuses a name the file lacks") {
+TEST_CASE(
+    "device model: --photon-scene takes the per-photon rates of the named scene, and refuses a name the file lacks") {
   nlohmann::json doc = good_figures(false);
   nlohmann::json box = doc["scenes"][0];
   box["name"] = "cornell_box";
@@ -108,9 +120,10 @@ TEST_CASE("device model: --photon-scene takes the per-photon rates of the named 
   // The LBVH build rate still comes from the scene with the most primitives.
   CHECK(m.lbvh_build_primitives_per_s.value == Approx(2e8 * 0.01));
   CHECK_THROWS_AS(calibrate_device(in, out, "cpu_twin", "sponza"), InputError);
-  CHECK_THROWS_WITH(calibrate_device(in, out, "cpu_twin", "sponza"),
-                    Catch::Contains("dm_scenes.json") && Catch::Contains("scenes") && Catch::Contains("\"sponza\"") &&
-                        Catch::Contains("allowed: \"cornell_mirror_glass\", \"tessellated_sphere_1000000\", \"cornell_box\""));
+  CHECK_THROWS_WITH(
+      calibrate_device(in, out, "cpu_twin", "sponza"),
+      Catch::Contains("dm_scenes.json") && Catch::Contains("scenes") && Catch::Contains("\"sponza\"") &&
+          Catch::Contains("allowed: \"cornell_mirror_glass\", \"tessellated_sphere_1000000\", \"cornell_box\""));
 }
 
 TEST_CASE("device model: bad figures files fail naming the file, the key and what is allowed") {
@@ -118,7 +131,8 @@ TEST_CASE("device model: bad figures files fail naming the file, the key and wha
   SECTION("malformed JSON") {
     const std::string in = write_tmp("dm_malformed.json", std::string("{\"schema\": \"gisim-kernel-figures/1\", "));
     CHECK_THROWS_AS(calibrate_device(in, out), InputError);
-    CHECK_THROWS_WITH(calibrate_device(in, out), Catch::Contains("dm_malformed.json") && Catch::Contains("malformed JSON"));
+    CHECK_THROWS_WITH(calibrate_device(in, out),
+                      Catch::Contains("dm_malformed.json") && Catch::Contains("malformed JSON"));
   }
   SECTION("missing file") {
     CHECK_THROWS_WITH(calibrate_device(std::string(GISIM_BINARY_DIR) + "/no_such_figures.json", out),
@@ -172,7 +186,8 @@ TEST_CASE("device model: the shipped models in platforms/devices read strictly, 
   const DeviceModel h100 = load_device_model(std::string(GISIM_SOURCE_DIR) + "/platforms/devices/h100.json");
   CHECK_THAT(h100.emit_photons_per_s.origin, Catch::Contains("not measured"));
   // A model with a negative bandwidth or an unknown parameter is refused.
-  nlohmann::json d = nlohmann::json::parse(std::ifstream(std::string(GISIM_SOURCE_DIR) + "/platforms/devices/h100.json"));
+  nlohmann::json d =
+      nlohmann::json::parse(std::ifstream(std::string(GISIM_SOURCE_DIR) + "/platforms/devices/h100.json"));
   d["parameters"]["h2d_bandwidth_Bps"]["value"] = -1;
   CHECK_THROWS_WITH(load_device_model(write_tmp("dm_model_neg.json", d)), Catch::Contains("h2d_bandwidth_Bps.value"));
   d = nlohmann::json::parse(std::ifstream(std::string(GISIM_SOURCE_DIR) + "/platforms/devices/h100.json"));

@@ -3,8 +3,8 @@
 // differ from libm by ulps). Registered with ctest LABEL gpu; without a usable CUDA device main()
 // prints "SKIPPED: no CUDA device ..." and exits 77, which ctest shows as skipped (SKIP_RETURN_CODE).
 #define CATCH_CONFIG_RUNNER
-#include "kernel_test_support.hpp"
 #include "../core/test_scenes.hpp"
+#include "kernel_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -85,7 +85,8 @@ TEST_CASE("gpu binning: same leaf ids and node counts as the twin, entry distanc
   }
 }
 
-TEST_CASE("gpu bounce: first interaction identical to the twin, and full paths agree for almost all photons", "[bounce]") {
+TEST_CASE("gpu bounce: first interaction identical to the twin, and full paths agree for almost all photons",
+          "[bounce]") {
   const Scene s = cornell_scene();
   const auto materials = flatten_materials(s.materials);
   const SceneView sv{geometry_view(s), materials.data(), static_cast<std::uint32_t>(materials.size())};
@@ -120,7 +121,8 @@ TEST_CASE("gpu bounce: first interaction identical to the twin, and full paths a
     bounce_photons(Backend::CpuTwin, w.box, w.bvh, sv, bp, 8, b, t, tc);
     std::size_t agree = 0;
     for (std::uint32_t i = 0; i < a.size(); ++i)
-      agree += g.outcome[i] == t.outcome[i] && g.hits_written[i] == t.hits_written[i] && a.get(i).bounce == b.get(i).bounce;
+      agree +=
+          g.outcome[i] == t.outcome[i] && g.hits_written[i] == t.hits_written[i] && a.get(i).bounce == b.get(i).bounce;
     CHECK(agree >= a.size() - a.size() / 200);  // ulp-level direction differences may re-route a few paths
     const double hits_ratio = double(g.hits.size()) / double(t.hits.size());
     CHECK(hits_ratio > 0.995);
@@ -186,7 +188,8 @@ TEST_CASE("gpu LBVH: the kernel build equals the twin's (and core's) tree node f
     REQUIRE(lbvh_differences(build_lbvh(Backend::Cuda, geometry_view(s), {300}, a),
                              build_lbvh(Backend::CpuTwin, geometry_view(s), {300}, b), false) == 0);
     ids.push_back(301);
-    CHECK_THROWS_WITH(build_lbvh(Backend::Cuda, geometry_view(s), ids, a), Catch::Contains("primitive 301 has non-finite bounds"));
+    CHECK_THROWS_WITH(build_lbvh(Backend::Cuda, geometry_view(s), ids, a),
+                      Catch::Contains("primitive 301 has non-finite bounds"));
   }
 }
 

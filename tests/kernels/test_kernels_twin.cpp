@@ -1,6 +1,6 @@
 // CPU twins against core's reference functions, and the run-time device choice. Runs everywhere.
-#include "kernel_test_support.hpp"
 #include "../core/test_scenes.hpp"
+#include "kernel_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -39,7 +39,8 @@ TEST_CASE("device: cpu is always the twin, and without a usable GPU auto says wh
     CHECK_THAT(note, Catch::Contains("CPU twin") && Catch::Contains(p.problem));
     CHECK(select_backend(DeviceChoice::Auto, nullptr) == Backend::CpuTwin);
     CHECK_THROWS_AS(select_backend(DeviceChoice::Cuda, &note), BackendUnavailable);
-    CHECK_THROWS_WITH(select_backend(DeviceChoice::Cuda, &note), Catch::Contains("\"cuda\"") && Catch::Contains(p.problem));
+    CHECK_THROWS_WITH(select_backend(DeviceChoice::Cuda, &note),
+                      Catch::Contains("\"cuda\"") && Catch::Contains(p.problem));
     // The stubbed / unusable CUDA entry points refuse instead of crashing.
     CHECK_THROWS_AS(measure_cuda_link(1024, 1), BackendUnavailable);
   }
@@ -111,7 +112,8 @@ TEST_CASE("twin binning: same leaves, entry distances and node counts as calling
 namespace {
 // Plain loop over bounce_photon (the reference the twin must equal).
 void reference_bounce(std::vector<Photon>& ph, const LeafView& leaf, const SceneView& sv, const BounceParams& bp,
-                      std::uint32_t slots, std::vector<std::uint8_t>& outcome, std::vector<Hit>& hits, WorkCounters& c) {
+                      std::uint32_t slots, std::vector<std::uint8_t>& outcome, std::vector<Hit>& hits,
+                      WorkCounters& c) {
   std::vector<Hit> buf(slots + 1);
   outcome.resize(ph.size());
   hits.clear();
@@ -153,7 +155,8 @@ TEST_CASE("twin bounce: same photons, outcomes, hits and counters as a plain loo
       }
       for (std::size_t i = 0; i < ref_hits.size(); ++i) REQUIRE(same_hit(out.hits[i], ref_hits[i]));
       CHECK(same_counters(c, rc));
-      const bool full = std::count(out.outcome.begin(), out.outcome.end(), std::uint8_t(BounceOutcome::HitBufferFull)) > 0;
+      const bool full =
+          std::count(out.outcome.begin(), out.outcome.end(), std::uint8_t(BounceOutcome::HitBufferFull)) > 0;
       CHECK(full == (slots < 8));
     }
   }

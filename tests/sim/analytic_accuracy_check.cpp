@@ -47,7 +47,8 @@ void check_analytic_accuracy(const std::string& name, const ShippedRun& run) {
     CHECK(std::filesystem::exists(run.results_dir + "/render/cell" + std::to_string(cell) + ".png"));
   }
   // float maps: 1 slave (cell 0) and 2 slaves (cell 2) at 10,000 photons give the same bytes
-  CHECK(read_file(run.results_dir + "/photon_maps/cell0.hits") == read_file(run.results_dir + "/photon_maps/cell2.hits"));
+  CHECK(read_file(run.results_dir + "/photon_maps/cell0.hits") ==
+        read_file(run.results_dir + "/photon_maps/cell2.hits"));
   CHECK(read_photon_map_file(run.results_dir + "/photon_maps/cell1.hits").emitted == 40000u);
 }
 

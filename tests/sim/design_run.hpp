@@ -1,8 +1,8 @@
 #pragma once
 // Running one physical scenario's design on given cells, keeping each cell's last photon map: what the
 // design tests (test_designs.cpp, test_moving_objects.cpp) compare.
-#include "frontend/launch/launcher.hpp"
 #include "frontend/input/scenario.hpp"
+#include "frontend/launch/launcher.hpp"
 
 #include <string>
 #include <vector>

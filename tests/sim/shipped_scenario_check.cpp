@@ -47,10 +47,8 @@ void check_csv_matches(const std::string& expected_file, const std::string& actu
       char* end = nullptr;
       const double e = std::strtod(expected[i][j].c_str(), &end);
       const bool numeric = !expected[i][j].empty() && end && *end == '\0';  // an empty field (no error figure) is text
-      if (i > 0 && numeric)
-        CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(relative_tolerance));
-      else
-        CHECK(actual[i][j] == expected[i][j]);
+      if (i > 0 && numeric) CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(relative_tolerance));
+      else CHECK(actual[i][j] == expected[i][j]);
     }
   }
 }

@@ -9,12 +9,15 @@
 
 // The shipped scenarios, one ctest entry each (so ctest -j runs them side by side); a test checks
 // that this list is exactly scenarios/*.json.
+// One line per group of names (clang-format would stair-step the continuation lines).
+// clang-format off
 #define GISIM_SHIPPED_SCENARIOS(X)                                                                    \
   X(analytic_area_light) X(analytic_caustic) X(analytic_glass_slab) X(analytic_mirror_ceiling)       \
   X(analytic_point_plane) X(analytic_sphere_furnace)                                                 \
   X(paper_gigabit_sweep) X(paper_vm_sweep) X(physical_big_scene_gigabit) X(physical_cornell_gigabit) \
   X(physical_cornell_spheres_gigabit) X(physical_cornell_spheres_vm) X(physical_cornell_vm)          \
   X(physical_specular_room_gigabit) X(physical_specular_room_vm)
+// clang-format on
 
 namespace gisim::test {
 

@@ -2,6 +2,7 @@
 
 #include "common/photon_map_file.hpp"
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -9,7 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/wait.h>
 #include <tuple>
 
 namespace gisim::test {
@@ -100,9 +100,8 @@ Scenario physical_scenario(const std::string& name, const std::string& scene, co
   const std::string file = dir + "/scenario.json";
   write_file(file, R"({"name": ")" + name + R"(", "platform": ")" + source_path(platform) + R"(", "scene": ")" +
                        (scene.rfind('/', 0) == 0 ? scene : source_path("scenarios/" + scene)) +
-                       R"(", "devices": {"master": ")" +
-                       source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
-                       source_path("platforms/devices/gtx680.json") +
+                       R"(", "devices": {"master": ")" + source_path("platforms/devices/cpu_core.json") +
+                       R"(", "slave": ")" + source_path("platforms/devices/gtx680.json") +
                        R"("}, "cycle": {"traffic": "physical", "bounce_limit": 4, "frames": 2)" + extra_cycle +
                        R"(}, "sweep": {"machines": [1], "photons": [1000]}})");
   return load_scenario(file);

@@ -2,11 +2,11 @@
 // hit (bounce limit too low, open edges, k < 3), the map outputs and the query / render commands.
 #include <catch2/catch.hpp>
 
-#include "frontend/analysis/accuracy_reference.hpp"
 #include "common/photon_map_file.hpp"
+#include "common/whole_scene_map.hpp"
+#include "frontend/analysis/accuracy_reference.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
-#include "common/whole_scene_map.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -26,9 +26,10 @@ std::string scenario_json(const std::string& name, const std::string& scene, int
   return R"({"name": ")" + name + R"(", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
          R"(", "scene": ")" + scene + R"(", "devices": {"master": ")" +
          test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
-         test::source_path("platforms/devices/gtx680.json") + R"("}, "cycle": {"traffic": "physical", "bounce_limit": )" +
-         std::to_string(bounce_limit) + R"(, "frames": 1}, "sweep": {"machines": )" + machines + R"(, "photons": )" +
-         photons + "}, " + accuracy + ", \"output\": \"out\"}";
+         test::source_path("platforms/devices/gtx680.json") +
+         R"("}, "cycle": {"traffic": "physical", "bounce_limit": )" + std::to_string(bounce_limit) +
+         R"(, "frames": 1}, "sweep": {"machines": )" + machines + R"(, "photons": )" + photons + "}, " + accuracy +
+         ", \"output\": \"out\"}";
 }
 
 struct Run {
@@ -56,7 +57,9 @@ const char* kFloorGrid =
 TEST_CASE("accuracy: a mirror ceiling at bounce limit 1 loses the reflected light and the run warns") {
   const std::string dir = test::scratch_directory("acc_mirror_d1");
   const std::string acc = R"("accuracy": {"reference": "mirror_ceiling", )" + std::string(kFloorGrid) + "}";
-  test::write_file(dir + "/d1.json", scenario_json("mirror_d1", test::source_path("scenarios/scenes/analytic_mirror_ceiling.json"), 1, acc));
+  test::write_file(
+      dir + "/d1.json",
+      scenario_json("mirror_d1", test::source_path("scenarios/scenes/analytic_mirror_ceiling.json"), 1, acc));
   const Run r = run_scenario_file(dir + "/d1.json", dir + "/run");
   INFO(r.result.output);
   REQUIRE(r.result.exit_code == 0);
@@ -75,7 +78,8 @@ TEST_CASE("accuracy: open-edge points warn, and boundary correction removes thei
     "shapes": [{"type": "quad", "material": "black", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]}],
     "lights": [{"type": "point", "power": [100, 100, 100], "position": [0, 2, 0]}],
     "camera": {"position": [0, 3, -3], "look_at": [0, 0, 0], "vertical_fov_deg": 60, "width": 16, "height": 16}})");
-  const std::string edge_points = R"("points": {"corner": [-0.8, 0, -1], "edge_u": [1.6, 0, 0], "edge_v": [0, 0, 0], "count": [9, 1], "normal": [0, 1, 0]})";
+  const std::string edge_points =
+      R"("points": {"corner": [-0.8, 0, -1], "edge_u": [1.6, 0, 0], "edge_v": [0, 0, 0], "count": [9, 1], "normal": [0, 1, 0]})";
   for (bool corrected : {false, true}) {
     const std::string acc = R"("accuracy": {"reference": "point_light_plane", )" + edge_points +
                             R"(, "density": {"k": 50, "boundary_correction": )" + (corrected ? "true" : "false") + "}}";
@@ -102,9 +106,11 @@ TEST_CASE("accuracy: k below 3 and a reference the scene does not fit are refuse
     std::string accuracy, expected;
   };
   for (const Bad& b : std::vector<Bad>{
-           {R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + R"(, "density": {"k": 2}})",
+           {R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) +
+                R"(, "density": {"k": 2}})",
             "accuracy.density.k"},
-           {R"("accuracy": {"reference": "area_light", )" + std::string(kFloorGrid) + "}", "needs exactly one area light"},
+           {R"("accuracy": {"reference": "area_light", )" + std::string(kFloorGrid) + "}",
+            "needs exactly one area light"},
            {R"("accuracy": {"reference": "sphere_furnace", "points": {"on_sphere": 10}})", "needs exactly one sphere"},
            {R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) +
                 R"(, "density": {"rule": "fixed_radius"}})",
@@ -128,7 +134,8 @@ TEST_CASE("accuracy: gisim query prints irradiance at points and gisim render wr
   const std::string acc = R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + R"(},
     "outputs": {"photon_maps": true, "irradiance_points": "points.csv"})";
   test::write_file(dir + "/points.csv", "x,y,z,nx,ny,nz\n0,0,0,0,1,0\n0.5,0,0.5,0,1,0\n");
-  test::write_file(dir + "/q.json", scenario_json("query", test::source_path("scenarios/scenes/analytic_point_plane.json"), 1, acc));
+  test::write_file(dir + "/q.json",
+                   scenario_json("query", test::source_path("scenarios/scenes/analytic_point_plane.json"), 1, acc));
   const Run r = run_scenario_file(dir + "/q.json", dir + "/run");
   INFO(r.result.output);
   REQUIRE(r.result.exit_code == 0);
@@ -142,30 +149,36 @@ TEST_CASE("accuracy: gisim query prints irradiance at points and gisim render wr
   // under the light: E = 100 / (4 pi) W/m² within the k = 50 noise (14 %, 4 sigma)
   const auto rows = csv_table(table);
   CHECK(std::stod(rows.at(0).at("irradiance_r")) == Approx(100 / (4 * M_PI)).epsilon(0.56));
-  const auto bad_k = test::run_command(test::gisim_binary() + " query " + map + " --points " + dir + "/points.csv --k 2");
+  const auto bad_k =
+      test::run_command(test::gisim_binary() + " query " + map + " --points " + dir + "/points.csv --k 2");
   CHECK(bad_k.exit_code == 2);
   CHECK(bad_k.output.find("k >= 3") != std::string::npos);
-  const auto bad_map = test::run_command(test::gisim_binary() + " query " + dir + "/points.csv --points " + dir + "/points.csv");
+  const auto bad_map =
+      test::run_command(test::gisim_binary() + " query " + dir + "/points.csv --points " + dir + "/points.csv");
   CHECK(bad_map.exit_code == 2);
   CHECK(bad_map.output.find("not a gisim photon map") != std::string::npos);
-  const auto png = test::run_command(test::gisim_binary() + " render " + map + " --scene " +
-                                     test::source_path("scenarios/scenes/analytic_point_plane.json") + " --out " + dir + "/m.png");
+  const auto png =
+      test::run_command(test::gisim_binary() + " render " + map + " --scene " +
+                        test::source_path("scenarios/scenes/analytic_point_plane.json") + " --out " + dir + "/m.png");
   INFO(png.output);
   CHECK(png.exit_code == 0);
   CHECK(std::filesystem::file_size(dir + "/m.png") > 100u);
-  const auto png2 = test::run_command(test::gisim_binary() + " render " + dir + "/q.json --photons 5000 --out " + dir + "/s.png");
+  const auto png2 =
+      test::run_command(test::gisim_binary() + " render " + dir + "/q.json --photons 5000 --out " + dir + "/s.png");
   INFO(png2.output);
   CHECK(png2.exit_code == 0);
   CHECK(std::filesystem::exists(dir + "/s.png"));
-  for (const char* sub : {"query", "render"}) CHECK(test::run_command(test::gisim_binary() + " " + sub + " --help").exit_code == 0);
+  for (const char* sub : {"query", "render"})
+    CHECK(test::run_command(test::gisim_binary() + " " + sub + " --help").exit_code == 0);
 }
 
 TEST_CASE("accuracy: in the sphere furnace the error falls like 1 over sqrt(N) when k grows like N") {
   const std::string dir = test::scratch_directory("acc_growing");
   const std::string acc = R"("accuracy": {"reference": "sphere_furnace", "points": {"on_sphere": 200},
     "density": {"rule": "growing_k", "k": 10, "reference_photons": 2500, "exponent": 1}})";
-  test::write_file(dir + "/g.json", scenario_json("growing", test::source_path("scenarios/scenes/analytic_sphere_furnace.json"), 3,
-                                                  acc, "[2500, 10000, 40000]"));
+  test::write_file(dir + "/g.json",
+                   scenario_json("growing", test::source_path("scenarios/scenes/analytic_sphere_furnace.json"), 3, acc,
+                                 "[2500, 10000, 40000]"));
   const Run r = run_scenario_file(dir + "/g.json", dir + "/run");
   INFO(r.result.output);
   REQUIRE(r.result.exit_code == 0);
@@ -180,15 +193,18 @@ TEST_CASE("accuracy: in the sphere furnace the error falls like 1 over sqrt(N) w
   const double expected = std::log(std::sqrt(8.0 / 158.0)) / std::log(16.0);
   CHECK(slope == Approx(expected).margin(0.1));
   // the disc keeps its size: k / N fixed
-  CHECK(std::stod(r.cells[2].at("mean_knn_radius")) == Approx(std::stod(r.cells[0].at("mean_knn_radius"))).epsilon(0.1));
+  CHECK(std::stod(r.cells[2].at("mean_knn_radius")) ==
+        Approx(std::stod(r.cells[0].at("mean_knn_radius"))).epsilon(0.1));
 }
 
 namespace {
 
 // The accuracy spec of a physical scenario over a shipped scene, written to a scratch folder.
-Scenario accuracy_scenario(const std::string& name, const std::string& scene, int bounce_limit, const std::string& acc) {
+Scenario accuracy_scenario(const std::string& name, const std::string& scene, int bounce_limit,
+                           const std::string& acc) {
   const std::string dir = test::scratch_directory(name);
-  test::write_file(dir + "/s.json", scenario_json(name, test::source_path("scenarios/scenes/" + scene), bounce_limit, acc));
+  test::write_file(dir + "/s.json",
+                   scenario_json(name, test::source_path("scenarios/scenes/" + scene), bounce_limit, acc));
   return load_scenario(dir + "/s.json");
 }
 
@@ -202,9 +218,11 @@ double rms_relative_difference(const std::vector<double>& a, const std::vector<d
 
 // Slow (3 s of wall clock: reference maps of up to 1,280,000 photons); the fast suite measures a run
 // against a reference map below ("gisim run measures cells against a reference map ...").
-TEST_CASE("accuracy: on the point-light plane a reference map's error approaches the closed form's as it grows", "[slow]") {
-  const Scenario s = accuracy_scenario("acc_refmap", "analytic_point_plane.json", 1,
-                                       R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + "}");
+TEST_CASE("accuracy: on the point-light plane a reference map's error approaches the closed form's as it grows",
+          "[slow]") {
+  const Scenario s =
+      accuracy_scenario("acc_refmap", "analytic_point_plane.json", 1,
+                        R"("accuracy": {"reference": "point_light_plane", )" + std::string(kFloorGrid) + "}");
   const Scene scene = load_scene(s.physical.scene_file);
   AccuracySpec spec = *s.accuracy;
   std::vector<double> exact;
@@ -261,8 +279,8 @@ TEST_CASE("accuracy: gisim run measures cells against a reference map it keeps i
   const std::string acc = R"("accuracy": {"reference": {"photons": 200000}, "points": {"corner": [60, 60, 559.2],
     "edge_u": [430, 0, 0], "edge_v": [0, 430, 0], "count": [8, 8], "normal": [0, 0, -1]},
     "density": {"rule": "growing_k", "k": 50, "reference_photons": 5000, "exponent": 0.5}})";
-  test::write_file(dir + "/c.json", scenario_json("refmap_run", test::source_path("scenarios/scenes/cornell_box.json"), 4,
-                                                  acc, "[5000, 40000]"));
+  test::write_file(dir + "/c.json", scenario_json("refmap_run", test::source_path("scenarios/scenes/cornell_box.json"),
+                                                  4, acc, "[5000, 40000]"));
   const Run r = run_scenario_file(dir + "/c.json", dir + "/run");
   INFO(r.result.output);
   REQUIRE(r.result.exit_code == 0);
@@ -273,7 +291,8 @@ TEST_CASE("accuracy: gisim run measures cells against a reference map it keeps i
   INFO("rms_rel_error " << e0 << " -> " << e1);
   CHECK(e1 < e0);
   CHECK(e1 > 0.02);
-  CHECK(std::filesystem::exists(r.dir + "/reference/map_200000_seed" + std::to_string(reference_map_seed(1)) + ".hits"));
+  CHECK(
+      std::filesystem::exists(r.dir + "/reference/map_200000_seed" + std::to_string(reference_map_seed(1)) + ".hits"));
   // a second run into the same folder reads the kept map: the same figures
   const Run again = run_scenario_file(dir + "/c.json", dir + "/run");
   REQUIRE(again.result.exit_code == 0);
@@ -288,8 +307,10 @@ TEST_CASE("accuracy: a reference object names photons or seeds, in range") {
                                                         {R"({"seeds": 4, "photons": 100000})", "not both or neither"},
                                                         {R"({})", "not both or neither"}}) {
     INFO(reference);
-    test::write_file(dir + "/r.json", scenario_json("ref_input", test::source_path("scenarios/scenes/cornell_box.json"), 4,
-                                                    R"("accuracy": {"reference": )" + reference + R"(, "points": {"corner": [100, 0.01, 100],
+    test::write_file(
+        dir + "/r.json",
+        scenario_json("ref_input", test::source_path("scenarios/scenes/cornell_box.json"), 4,
+                      R"("accuracy": {"reference": )" + reference + R"(, "points": {"corner": [100, 0.01, 100],
     "edge_u": [350, 0, 0], "edge_v": [0, 0, 350], "count": [2, 2], "normal": [0, 1, 0]}})"));
     const auto v = test::run_command(test::gisim_binary() + " validate " + dir + "/r.json");
     CHECK(v.exit_code == 2);
@@ -297,8 +318,9 @@ TEST_CASE("accuracy: a reference object names photons or seeds, in range") {
   }
 }
 
-TEST_CASE("query and render refuse a radius that is not a length, a points row of seven columns, a map with a "
-          "non-finite hit and a render too large for memory") {
+TEST_CASE(
+    "query and render refuse a radius that is not a length, a points row of seven columns, a map with a "
+    "non-finite hit and a render too large for memory") {
   const std::string dir = test::scratch_directory("acc_map_input");
   const std::string scene = test::source_path("scenarios/scenes/analytic_point_plane.json");
   const std::vector<Hit> hits = trace_whole_scene_map(load_scene(scene), 2000, 1, 0, 2);
@@ -336,7 +358,8 @@ TEST_CASE("query and render refuse a radius that is not a length, a points row o
 
   // 2^31 photons: tens of GiB of hits, refused from a sample before any tracing.
   test::write_file(dir + "/s.json", scenario_json("render_big", scene, 2, R"("outputs": {})"));
-  r = test::run_command("timeout 60 " + g + " render " + dir + "/s.json --photons 2147483648 --out " + dir + "/big.png");
+  r = test::run_command("timeout 60 " + g + " render " + dir + "/s.json --photons 2147483648 --out " + dir +
+                        "/big.png");
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--photons: 2147483648 photons make about") != std::string::npos);

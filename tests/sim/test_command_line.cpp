@@ -10,7 +10,9 @@ using namespace gisim;
 
 namespace {
 
-test::CommandResult run_gisim(const std::string& arguments) { return test::run_command(test::gisim_binary() + " " + arguments); }
+test::CommandResult run_gisim(const std::string& arguments) {
+  return test::run_command(test::gisim_binary() + " " + arguments);
+}
 
 }  // namespace
 
@@ -50,12 +52,13 @@ TEST_CASE("validate takes the default job as run does, reports a shard's own cel
   CHECK(shard.output.find("shard 2/4 runs 40 of those 160 cells (cell k when k mod 4 = 1)") != std::string::npos);
   // A relative scenario path that is not under the current folder is looked up in gisim's data.
   const std::string dir = test::scratch_directory("scenario_from_data");
-  const auto shipped = test::run_command("cd '" + dir + "' && " + test::gisim_binary() +
-                                         " validate scenarios/analytic_caustic.json");
+  const auto shipped =
+      test::run_command("cd '" + dir + "' && " + test::gisim_binary() + " validate scenarios/analytic_caustic.json");
   INFO(shipped.output);
   CHECK(shipped.exit_code == 0);
   CHECK(shipped.output.find("valid scenario \"analytic_caustic\"") != std::string::npos);
-  const auto missing = test::run_command("cd '" + dir + "' && " + test::gisim_binary() + " validate scenarios/nowhere.json");
+  const auto missing =
+      test::run_command("cd '" + dir + "' && " + test::gisim_binary() + " validate scenarios/nowhere.json");
   CHECK(missing.exit_code == 2);
   CHECK(missing.output.find("scenarios/nowhere.json") != std::string::npos);
 }
@@ -91,10 +94,8 @@ TEST_CASE("gisim kernels-info says which back end a device choice picks") {
   CHECK(automatic.output.find("device \"auto\" selects: ") != std::string::npos);
   // "cuda" either finds a usable device or fails as a run failure, saying why.
   const auto cuda = run_gisim("kernels-info cuda");
-  if (automatic.output.find("selects: cuda") != std::string::npos)
-    CHECK(cuda.exit_code == 0);
-  else
-    CHECK(cuda.exit_code == 1);
+  if (automatic.output.find("selects: cuda") != std::string::npos) CHECK(cuda.exit_code == 0);
+  else CHECK(cuda.exit_code == 1);
 }
 
 TEST_CASE("the comparison with the paper names the clock of the backend that ran") {
@@ -106,7 +107,8 @@ TEST_CASE("the comparison with the paper names the clock of the backend that ran
     "sweep": {"machines": [1], "photons": [1000]}, "compare": {"table6_ms": "table6.csv"}})");
   for (const auto& [backend, clock] : {std::pair{"smpi", "(simulated clock)"}, std::pair{"mpich", "(wall clock)"}}) {
     INFO(backend);
-    if (std::string(backend) == "mpich" && !std::filesystem::exists(std::string(GISIM_BINARY_DIR) + "/sim/gisim_cycle_mpich"))
+    if (std::string(backend) == "mpich" &&
+        !std::filesystem::exists(std::string(GISIM_BINARY_DIR) + "/sim/gisim_cycle_mpich"))
       continue;  // built without MPICH
     const std::string out = dir + "/" + backend;
     const auto r = run_gisim(std::string("run ") + dir + "/scenario.json --backend " + backend + " --output " + out);

@@ -3,9 +3,9 @@
 // frame, and gives the same map under MPICH as under SMPI.
 #include <catch2/catch.hpp>
 
+#include "common/photon_map_file.hpp"
 #include "design_run.hpp"
 #include "frontend/launch/launcher.hpp"
-#include "common/photon_map_file.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>
@@ -34,7 +34,8 @@ TEST_CASE("image_space and peer_to_peer give the photon map of one master slave 
     REQUIRE(expected.size() > 1000);
     for (const char* design : {"image_space", "peer_to_peer"}) {
       INFO(scene << ", design " << design);
-      const DesignRun run = run_design(std::string("designs_") + design, scene, design, {{1, 3000}, {3, 3000}, {8, 3000}});
+      const DesignRun run =
+          run_design(std::string("designs_") + design, scene, design, {{1, 3000}, {3, 3000}, {8, 3000}});
       for (int cell = 0; cell < 3; ++cell) {
         INFO("cell " << cell);
         CHECK(test::same_hits(expected, test::sorted_photon_map(run.maps + "/cell" + std::to_string(cell) + ".hits")));
@@ -62,7 +63,8 @@ TEST_CASE("image_space and peer_to_peer give the photon map of one master slave 
 }
 
 TEST_CASE("a lossy peer_to_peer slave is caught by the conservation check") {
-  const Scenario s = test::physical_scenario("p2p_lossy", "scenes/cornell_box.json", R"(, "distribution": "peer_to_peer")");
+  const Scenario s =
+      test::physical_scenario("p2p_lossy", "scenes/cornell_box.json", R"(, "distribution": "peer_to_peer")");
   RunPlan plan = s.run_plan();
   plan.cells = {{4, 2000}};
   plan.physical.test_drop_every = 7;

@@ -4,9 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include "frontend/analysis/generated_docs.hpp"
-#include "json_reader.hpp"
 #include "frontend/input/scenario.hpp"
 #include "frontend/input/scenario_keys.hpp"
+#include "json_reader.hpp"
 #include "shipped_scenario_check.hpp"
 #include "sim_test_support.hpp"
 
@@ -145,8 +145,9 @@ TEST_CASE("every key in the scenario key table is read from the place its path n
   const nlohmann::json empty = nlohmann::json::object();
   CHECK(read_integer_key(JsonObjectReader(empty, "s.json", "cycle"), "cycle.frames") == 10);
   const nlohmann::json big = {{"frames", 100001}};
-  CHECK_THROWS_WITH(read_integer_key(JsonObjectReader(big, "s.json", "cycle"), "cycle.frames"),
-                    Catch::Contains("s.json: cycle.frames: value 100001 is out of range; allowed an integer in [1, 100000]"));
+  CHECK_THROWS_WITH(
+      read_integer_key(JsonObjectReader(big, "s.json", "cycle"), "cycle.frames"),
+      Catch::Contains("s.json: cycle.frames: value 100001 is out of range; allowed an integer in [1, 100000]"));
 }
 
 TEST_CASE("every cited design principle is written in docs/principles.md") {
@@ -157,7 +158,8 @@ TEST_CASE("every cited design principle is written in docs/principles.md") {
     for (const auto& entry : std::filesystem::recursive_directory_iterator(test::source_path(folder))) {
       if (!entry.is_regular_file()) continue;
       const std::string ext = entry.path().extension().string();
-      if (ext != ".cpp" && ext != ".hpp" && ext != ".cu" && ext != ".md" && ext != ".txt" && ext != ".sh" && ext != ".py")
+      if (ext != ".cpp" && ext != ".hpp" && ext != ".cu" && ext != ".md" && ext != ".txt" && ext != ".sh" &&
+          ext != ".py")
         continue;
       const std::string text = test::read_file(entry.path().string());
       for (std::sregex_iterator it(text.begin(), text.end(), cited), e; it != e; ++it) {

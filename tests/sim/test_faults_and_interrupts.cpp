@@ -23,8 +23,10 @@ namespace {
 
 std::string worst_case_scenario(const std::string& photons, int frames) {
   return R"({"name": "fault_case", "platform": ")" + test::source_path("platforms/vm_alpha.json") + R"(",
-    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": )" + std::to_string(frames) + R"(},
-    "sweep": {"machines": {"from": 1, "to": 8}, "photons": )" + photons + R"(}, "output": "out"})";
+    "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": )" +
+         std::to_string(frames) + R"(},
+    "sweep": {"machines": {"from": 1, "to": 8}, "photons": )" +
+         photons + R"(}, "output": "out"})";
 }
 
 // Processes whose current folder is `dir` or below it, as "pid (name) state": none may outlive gisim.
@@ -65,9 +67,10 @@ TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out
   const std::string dir = test::scratch_directory("fault_sigint");
   test::write_file(dir + "/scenario.json", worst_case_scenario(R"({"from": 1000, "to": 20000, "step": 1000})", 50));
   // Interrupt once the first cells are recorded; gisim alone gets the signal, as with `kill -INT`.
-  const auto r = test::run_command("cd " + dir + " && { " + test::gisim_binary() +
-                                   " run scenario.json & p=$!; for i in $(seq 1 600); do [ -s out.work/frames.jsonl.cells ] "
-                                   "&& break; sleep 0.1; done; kill -INT $p; wait $p; echo \"exit=$?\"; }");
+  const auto r =
+      test::run_command("cd " + dir + " && { " + test::gisim_binary() +
+                        " run scenario.json & p=$!; for i in $(seq 1 600); do [ -s out.work/frames.jsonl.cells ] "
+                        "&& break; sleep 0.1; done; kill -INT $p; wait $p; echo \"exit=$?\"; }");
   INFO(r.output);
   CHECK(r.output.find("exit=130") != std::string::npos);
   CHECK(r.output.find("interrupted by Interrupt") != std::string::npos);
@@ -104,8 +107,8 @@ TEST_CASE("a run whose program says nothing for the stall timeout fails clearly 
 TEST_CASE("a stalled run ends a process the program starts as it is being stopped, in a session of its own") {
   // Told to end, this program starts a process out of its group and its tree's first snapshot
   // (setsid), as a launcher's cleanup might: gisim must end it too, not leave it to init.
-  const auto [dir, r] =
-      run_stalling_program("fault_late_process", "trap 'setsid sleep 300 &' TERM\nwhile :; do sleep 300 & wait $!; done\n");
+  const auto [dir, r] = run_stalling_program("fault_late_process",
+                                             "trap 'setsid sleep 300 &' TERM\nwhile :; do sleep 300 & wait $!; done\n");
   INFO(r.output);
   CHECK(r.exit_code == 1);
   CHECK(r.output.find("made no progress for 1.5 s of wall clock") != std::string::npos);
@@ -117,15 +120,18 @@ TEST_CASE("a stalled run ends a process the program starts as it is being stoppe
 TEST_CASE("a SIGSTOPped MPICH rank is caught by the stall watchdog and every rank is ended", "[slow]") {
   const std::string dir = test::scratch_directory("fault_sigstop");
   // Two slaves, many short frames: the run is well under way when one rank is stopped.
-  test::write_file(dir + "/scenario.json", R"({"name": "sigstop", "platform": ")" +
-                                               test::source_path("platforms/vm_alpha.json") + R"(",
+  test::write_file(dir + "/scenario.json",
+                   R"({"name": "sigstop", "platform": ")" + test::source_path("platforms/vm_alpha.json") + R"(",
     "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 100000},
     "sweep": {"machines": [2], "photons": [1000]}, "output": "out"})");
   // Stop one slave rank (a gisim_cycle_mpich process below this folder) once frames are running.
   const std::string stop_one_rank =
       "for i in $(seq 1 600); do grep -q 'frame .* done' log 2>/dev/null && break; sleep 0.1; done; "
-      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " + dir + "*) ;; *) continue;; esac; "
-      "case $(readlink $q/exe) in *gisim_cycle_mpich) kill -STOP ${q#/proc/}; echo \"stopped rank ${q#/proc/}\"; break;; esac; done";
+      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " +
+      dir +
+      "*) ;; *) continue;; esac; "
+      "case $(readlink $q/exe) in *gisim_cycle_mpich) kill -STOP ${q#/proc/}; echo \"stopped rank ${q#/proc/}\"; "
+      "break;; esac; done";
   const auto r = test::run_command("cd " + dir + " && { timeout 300 " + test::gisim_binary() +
                                    " run scenario.json --backend mpich --stall-timeout 3 > log 2>&1 & p=$!; " +
                                    stop_one_rank + "; wait $p; echo \"exit=$?\"; cat log; }");
@@ -143,7 +149,8 @@ TEST_CASE("a failed frame-cycle program is described by rank and cause, never by
   // mpiexec -print-all-exitcodes gives each rank's raw wait status: 9 is SIGKILL, 768 exit(3).
   CHECK(describe_program_end(exited_9, "[vm] 0,0,9\n", true) == "rank 2 (slave) killed by signal 9 (Killed)");
   CHECK(describe_program_end(exited_9, "[vm] 0,768,9\n", true) == "rank 1 (slave) exited with status 3");
-  CHECK(describe_program_end(exited_9, "[vm] 11,9,0\n", true) == "rank 0 (master) killed by signal 11 (Segmentation fault)");
+  CHECK(describe_program_end(exited_9, "[vm] 11,9,0\n", true) ==
+        "rank 0 (master) killed by signal 11 (Segmentation fault)");
   // Two SIGKILLs: one may be mpiexec's own cleanup, so both are named and the doubt said.
   CHECK(describe_program_end(exited_9, "[vm] 9,0,9\n", true) ==
         "rank 0 (master) killed by signal 9 (Killed) and rank 2 (slave) killed by signal 9 (Killed) (mpiexec kills "
@@ -160,14 +167,16 @@ TEST_CASE("a failed frame-cycle program is described by rank and cause, never by
 // Slow (a few seconds of wall clock: MPICH start-up and frames before the kill).
 TEST_CASE("a SIGKILLed MPICH slave rank fails the run with exit 1, named by rank and signal", "[slow]") {
   const std::string dir = test::scratch_directory("fault_sigkill");
-  test::write_file(dir + "/scenario.json", R"({"name": "sigkill", "platform": ")" +
-                                               test::source_path("platforms/vm_alpha.json") + R"(",
+  test::write_file(dir + "/scenario.json",
+                   R"({"name": "sigkill", "platform": ")" + test::source_path("platforms/vm_alpha.json") + R"(",
     "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 100000},
     "sweep": {"machines": [2], "photons": [1000]}, "output": "out"})");
   // Kill rank 2 (hydra's PMI_RANK in its environment) once frames are running.
   const std::string kill_rank_2 =
       "for i in $(seq 1 600); do grep -q 'frame .* done' log 2>/dev/null && break; sleep 0.1; done; "
-      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " + dir + "*) ;; *) continue;; esac; "
+      "for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " +
+      dir +
+      "*) ;; *) continue;; esac; "
       "case $(readlink $q/exe) in *gisim_cycle_mpich) ;; *) continue;; esac; "
       "tr '\\0' '\\n' < $q/environ | grep -qx PMI_RANK=2 || continue; "
       "kill -KILL ${q#/proc/}; echo \"killed rank 2\"; break; done";
@@ -186,9 +195,11 @@ TEST_CASE("a SIGKILLed MPICH slave rank fails the run with exit 1, named by rank
 }
 
 // Slow (over 10 s: the grace the ranks get to leave MPI_Finalize).
-TEST_CASE("MPICH ranks that hang in MPI_Finalize after writing every record are stopped and the run completes", "[slow]") {
+TEST_CASE("MPICH ranks that hang in MPI_Finalize after writing every record are stopped and the run completes",
+          "[slow]") {
   const std::string dir = test::scratch_directory("fault_finalize_hang");
-  const std::string scenario = R"({"name": "finalize_hang", "platform": ")" + test::source_path("platforms/vm_alpha.json") +
+  const std::string scenario = R"({"name": "finalize_hang", "platform": ")" +
+                               test::source_path("platforms/vm_alpha.json") +
                                R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 2},
     "sweep": {"machines": [1], "photons": [1000]}, "output": "out"})";
   test::write_file(dir + "/scenario.json", scenario);
@@ -196,8 +207,9 @@ TEST_CASE("MPICH ranks that hang in MPI_Finalize after writing every record are 
   auto r = test::run_command("cd " + dir + " && " + test::gisim_binary() + " run scenario.json --output simulated");
   REQUIRE(r.exit_code == 0);
   // A program that writes them as the frame-cycle program does, then never leaves (the UCX hang).
-  test::write_file(dir + "/hangs_in_finalize.sh", "#!/bin/sh\ncp " + dir + "/simulated/frames.jsonl \"$2.partial\" && "
-                   "mv \"$2.partial\" \"$2\" 2>/dev/null; sleep 300\n");
+  test::write_file(dir + "/hangs_in_finalize.sh", "#!/bin/sh\ncp " + dir +
+                                                      "/simulated/frames.jsonl \"$2.partial\" && "
+                                                      "mv \"$2.partial\" \"$2\" 2>/dev/null; sleep 300\n");
   fs::permissions(dir + "/hangs_in_finalize.sh", fs::perms::owner_all);
   r = test::run_command("cd " + dir + " && GISIM_CYCLE_MPICH=" + dir + "/hangs_in_finalize.sh timeout 120 " +
                         test::gisim_binary() + " run scenario.json --backend mpich");
@@ -246,7 +258,8 @@ class SmallDisk {
  public:
   SmallDisk(const std::string& dir, const std::string& size) : dir_(dir) {
     fs::create_directories(dir);
-    mounted_ = geteuid() == 0 && test::run_command("mount -t tmpfs -o size=" + size + " tmpfs '" + dir + "'").exit_code == 0;
+    mounted_ =
+        geteuid() == 0 && test::run_command("mount -t tmpfs -o size=" + size + " tmpfs '" + dir + "'").exit_code == 0;
   }
   ~SmallDisk() {
     if (mounted_) test::run_command("umount -l '" + dir_ + "'");
@@ -268,10 +281,11 @@ TEST_CASE("a run that fills its disk names the path and the reason, and keeps it
     return;
   }
   // 16 cells whose photon maps (~90-130 KB each) outgrow 1 MiB after about half of them.
-  test::write_file(dir + "/s.json", R"({"name": "disk_full", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
-                                        R"(", "scene": ")" + test::source_path("scenarios/scenes/analytic_point_plane.json") +
-                                        R"(", "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") +
-                                        R"(", "slave": ")" + test::source_path("platforms/devices/gtx680.json") + R"("},
+  test::write_file(dir + "/s.json",
+                   R"({"name": "disk_full", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
+                       R"(", "scene": ")" + test::source_path("scenarios/scenes/analytic_point_plane.json") +
+                       R"(", "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") +
+                       R"(", "slave": ")" + test::source_path("platforms/devices/gtx680.json") + R"("},
     "cycle": {"traffic": "physical", "bounce_limit": 2, "frames": 1},
     "sweep": {"machines": {"from": 1, "to": 8}, "photons": [4000, 6000]},
     "outputs": {"photon_maps": true}, "output": "disk/out"})");

@@ -45,8 +45,7 @@ std::string read_file(const fs::path& path) {
 const Layer* layer_of(const std::string& path) {
   const Layer* found = nullptr;
   for (const Layer& l : kLayers)
-    if (path.rfind(l.folder + "/", 0) == 0 && (found == nullptr || l.folder.size() > found->folder.size()))
-      found = &l;
+    if (path.rfind(l.folder + "/", 0) == 0 && (found == nullptr || l.folder.size() > found->folder.size())) found = &l;
   return found;
 }
 
@@ -152,19 +151,20 @@ TEST_CASE("the layering check names the file, the line and the rule of an includ
       "#include \"common/slave_memory.hpp\"\n\n#include \"frontend/analysis/paper_table.hpp\"\n";
   const auto upward = layering_breaks("frontend/input/scenario.cpp", scenario_text, files, names);
   REQUIRE(upward.size() == 1);
-  CHECK(upward[0] == "sim/frontend/input/scenario.cpp:3: includes \"frontend/analysis/paper_table.hpp\": "
-                     "frontend/input/ may not include frontend/analysis/ (frontend/input/ may include common/)");
+  CHECK(upward[0] ==
+        "sim/frontend/input/scenario.cpp:3: includes \"frontend/analysis/paper_table.hpp\": "
+        "frontend/input/ may not include frontend/analysis/ (frontend/input/ may include common/)");
   const auto into_rank =
       layering_breaks("common/slave_memory.hpp", "#include \"rank/leaf_bouncer.hpp\"\n", files, names);
   REQUIRE(into_rank.size() == 1);
   CHECK(into_rank[0].find("common/ may not include rank/ (common/ may include nothing else under sim/)") !=
         std::string::npos);
-  const auto bare = layering_breaks("cli/run_command.cpp", "#include \"leaf_bouncer.hpp\"\n#include \"bounce.hpp\"\n",
-                                    files, names);
+  const auto bare =
+      layering_breaks("cli/run_command.cpp", "#include \"leaf_bouncer.hpp\"\n#include \"bounce.hpp\"\n", files, names);
   REQUIRE(bare.size() == 1);
   CHECK(bare[0].find("by its folder relative to sim/") != std::string::npos);
-  CHECK(layering_breaks("cli/run_command.cpp", "#include \"frontend/analysis/paper_table.hpp\"\n", files, names)
-            .empty());
+  CHECK(
+      layering_breaks("cli/run_command.cpp", "#include \"frontend/analysis/paper_table.hpp\"\n", files, names).empty());
 }
 
 TEST_CASE("the layer table runs one way: each layer includes only layers above it") {

@@ -5,9 +5,9 @@
 // keys are refused.
 #include <catch2/catch.hpp>
 
+#include "common/photon_map_file.hpp"
 #include "design_run.hpp"
 #include "frontend/launch/launcher.hpp"
-#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
 
@@ -34,15 +34,17 @@ using MotionRun = test::DesignRun;  // maps: the last frame's
 MotionRun run_scene(const std::string& name, const std::string& scene, const std::string& design,
                     const std::vector<Cell>& cells, Backend backend = Backend::Smpi) {
   const bool master = design == "blocking" || design == "async";
-  const Scenario s = test::physical_scenario(
-      name, scene, master ? R"(, "distribution": "master", "variant": ")" + design + "\"" : R"(, "distribution": ")" + design + "\"");
+  const Scenario s = test::physical_scenario(name, scene,
+                                             master ? R"(, "distribution": "master", "variant": ")" + design + "\""
+                                                    : R"(, "distribution": ")" + design + "\"");
   return test::run_cells(name, s, cells, backend);
 }
 
 // The moving scene with the glass sphere's velocity replaced, written into a scratch folder; the
 // path returned is relative to scenarios/, as run_scene wants.
 std::string scene_with_velocity(const std::string& name, const std::string& velocity) {
-  nlohmann::json doc = nlohmann::json::parse(test::read_file(test::source_path(std::string("scenarios/") + kMovingScene)));
+  nlohmann::json doc =
+      nlohmann::json::parse(test::read_file(test::source_path(std::string("scenarios/") + kMovingScene)));
   for (auto& shape : doc["shapes"])
     if (shape.contains("motion")) shape["motion"]["velocity"] = nlohmann::json::parse(velocity);
   const std::string file = test::scratch_directory(name) + "/scene.json";
@@ -54,7 +56,8 @@ std::string scene_with_velocity(const std::string& name, const std::string& velo
 // that it validates with its one-slave sweep; the cells replace that sweep).
 MotionRun run_replicated(const std::string& name, const std::string& scene, const std::vector<Cell>& cells, int frames,
                          const ReplicationParameters& replication, Backend backend = Backend::Smpi) {
-  Scenario s = test::physical_scenario(name, scene, R"(, "distribution": "replicated", "replication": {"replicas": 1})");
+  Scenario s =
+      test::physical_scenario(name, scene, R"(, "distribution": "replicated", "replication": {"replicas": 1})");
   s.cycle.frames = frames;
   s.physical.replication = replication;
   return test::run_cells(name, s, cells, backend);
@@ -137,7 +140,9 @@ TEST_CASE("a moving sphere is reallocated with charged bytes exactly when it cro
   CHECK(within.frames[1].spheres_reallocated == 0);
 }
 
-TEST_CASE("an animated scene gives the photon map of one slave hit for hit, with master_blocking, master_async, peer_to_peer and image_space") {
+TEST_CASE(
+    "an animated scene gives the photon map of one slave hit for hit, with master_blocking, master_async, peer_to_peer "
+    "and image_space") {
   const MotionRun reference = run_scene("motion_ref", kMovingScene, "blocking", {{1, 3000}});
   const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
   REQUIRE(expected.size() > 1000);
@@ -198,7 +203,8 @@ TEST_CASE("bad motion keys fail naming the key path and the allowed range, in va
   const Scenario s = test::physical_scenario("motion_bad", "scenes/cornell_box.json");
   std::string scenario = test::read_file(s.file);
   scenario.replace(scenario.find(test::source_path("scenarios/scenes/cornell_box.json")),
-                   test::source_path("scenarios/scenes/cornell_box.json").size(), test::source_path("scenarios/" + bad_scene));
+                   test::source_path("scenarios/scenes/cornell_box.json").size(),
+                   test::source_path("scenarios/" + bad_scene));
   test::write_file(s.file, scenario);
   const auto r = test::run_command(test::gisim_binary() + " validate " + s.file);
   INFO(r.output);
@@ -206,7 +212,8 @@ TEST_CASE("bad motion keys fail naming the key path and the allowed range, in va
   CHECK(r.output.find("motion.velocity") != std::string::npos);
 }
 
-TEST_CASE("replicated sends a moving sphere to every replica of a partition exactly when it crosses a partition boundary") {
+TEST_CASE(
+    "replicated sends a moving sphere to every replica of a partition exactly when it crosses a partition boundary") {
   // One leaf per partition, boundaries fixed: a partition boundary is a leaf boundary. The same two
   // partitions held once (2 slaves) and twice (4 slaves), and four partitions twice (8 slaves).
   const std::string scene = scene_with_velocity("motion_replicated_cross_scene", "[0, 60, 0]");
@@ -237,7 +244,8 @@ TEST_CASE("replicated sends a moving sphere to every replica of a partition exac
   CHECK(staying > 0);
 }
 
-TEST_CASE("replicated on an animated scene gives one slave's photon map hit for hit at every frame while boundaries move") {
+TEST_CASE(
+    "replicated on an animated scene gives one slave's photon map hit for hit at every frame while boundaries move") {
   bool moved = false, reallocated = false;
   for (int frames = 1; frames <= 3; ++frames) {
     INFO("last frame " << frames - 1);
@@ -265,7 +273,8 @@ TEST_CASE("a stopped replicated slave loses no photon and no moving sphere") {
   const auto expected = one_slave_map("motion_stop_ref", kMovingScene, frames, 3000);
   // 4 slaves, 2 partitions of 4 leaves: slaves 1 and 2 are in different partitions, so one of the
   // two runs stops a holder of the moving sphere.
-  const std::vector<bool> changes = leaf_set_changes(test::source_path(std::string("scenarios/") + kMovingScene), 8, frames);
+  const std::vector<bool> changes =
+      leaf_set_changes(test::source_path(std::string("scenarios/") + kMovingScene), 8, frames);
   CHECK((changes[2] || changes[3]));  // the sphere still crosses leaves after the stop
   for (int stopped = 1; stopped <= 2; ++stopped) {
     INFO("slave " << stopped << " stops at frame 1");
@@ -286,7 +295,8 @@ TEST_CASE("a stopped replicated slave loses no photon and no moving sphere") {
 
 // Slow (MPICH ranks busy-poll on a small machine): the fast suite checks MPICH against SMPI with
 // image_space and peer_to_peer (test_designs.cpp); CI runs this one too.
-TEST_CASE("replicated on an animated scene under MPICH gives the same photon map and reallocations as under SMPI", "[slow]") {
+TEST_CASE("replicated on an animated scene under MPICH gives the same photon map and reallocations as under SMPI",
+          "[slow]") {
   const MotionRun smpi = run_replicated("motion_smpi_replicated", kMovingScene, {{4, 2000}}, 2, replication(2, 4, 1));
   const MotionRun mpich =
       run_replicated("motion_mpich_replicated", kMovingScene, {{4, 2000}}, 2, replication(2, 4, 1), Backend::Mpich);

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 
 using namespace gisim;
 
@@ -44,7 +44,7 @@ std::string synthetic_measurement(const std::string& name, double noise, double 
   doc["send_overhead_s"] = send_overhead_s;
   int i = 0;
   for (std::int64_t bytes : default_size_ladder(2 << 20)) {
-    const double e = noise * std::sin(1.7 * ++i) ;
+    const double e = noise * std::sin(1.7 * ++i);
     const double t = truth(bytes) * (1 + e);
     doc["sizes"].push_back({{"bytes", bytes},
                             {"round_trips", 20},
@@ -119,7 +119,8 @@ TEST_CASE("calibrate-network fit stays within the noise of noisy ping-pong data"
   CHECK(fit.eager_threshold_bytes == 65536);
   CHECK(fit.bandwidth_Bps == Approx(117e6).epsilon(0.03));
   std::vector<double> truth_errors;
-  for (const auto& s : m.sizes) truth_errors.push_back(relative_error(predicted_one_way_s(fit, s.bytes), true_one_way_s(s.bytes)));
+  for (const auto& s : m.sizes)
+    truth_errors.push_back(relative_error(predicted_one_way_s(fit, s.bytes), true_one_way_s(s.bytes)));
   std::sort(truth_errors.begin(), truth_errors.end());
   CHECK(truth_errors[truth_errors.size() / 2] < 0.02);  // median, against the truth, not the noisy points
   CHECK(truth_errors.back() < 0.06);
@@ -172,13 +173,14 @@ TEST_CASE("calibrate-network refuses ping-pong files with sizes out of order or 
 TEST_CASE("platform size factors must ascend and are refused with their key path") {
   const std::string dir = test::scratch_directory("netcal_factors");
   nlohmann::json doc = nlohmann::json::parse(test::read_file(test::source_path("platforms/gigabit_beowulf.json")));
-  doc["message_size_factors"] = {{"latency", {{{"from_bytes", 100}, {"factor", 1.0}}, {{"from_bytes", 50}, {"factor", 2.0}}}},
-                                 {"bandwidth", {{{"from_bytes", 0}, {"factor", 1.0}}}},
-                                 {"origin", "test"}};
+  doc["message_size_factors"] = {
+      {"latency", {{{"from_bytes", 100}, {"factor", 1.0}}, {{"from_bytes", 50}, {"factor", 2.0}}}},
+      {"bandwidth", {{{"from_bytes", 0}, {"factor", 1.0}}}},
+      {"origin", "test"}};
   test::write_file(dir + "/p.json", doc.dump());
-  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"),
-                    Catch::Contains("p.json") && Catch::Contains("message_size_factors.latency") &&
-                        Catch::Contains("increasing"));
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("p.json") &&
+                                                              Catch::Contains("message_size_factors.latency") &&
+                                                              Catch::Contains("increasing"));
   doc["message_size_factors"]["latency"] = {{{"from_bytes", 0}, {"factor", 0.0}}};
   test::write_file(dir + "/p.json", doc.dump());
   CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("factor"));

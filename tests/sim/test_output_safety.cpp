@@ -4,9 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include "common/photon_map_file.hpp"
+#include "common/whole_scene_map.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
-#include "common/whole_scene_map.hpp"
 
 #include <filesystem>
 
@@ -32,7 +32,8 @@ std::string inputs_folder(const std::string& name) {
   copy_source("results/fidelity/pingpong_localhost.json", dir + "/m.json");
   copy_source("results/kernels/cpu_twin_figures.json", dir + "/figures.json");
   write_photon_map(trace_whole_scene_map(load_scene(dir + "/scene.json"), 2000, 1, 0, 4), dir + "/map.hits", 2000);
-  test::write_file(dir + "/s.json", R"({"name": "guard", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
+  test::write_file(dir + "/s.json", R"({"name": "guard", "platform": ")" +
+                                        test::source_path("platforms/gigabit_beowulf.json") +
                                         R"(", "scene": "scene.json", "devices": {"master": ")" +
                                         test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
                                         test::source_path("platforms/devices/gtx680.json") +
@@ -92,8 +93,9 @@ TEST_CASE("two outputs of one command that touch each other are refused before a
 
 TEST_CASE("merge refuses an output that is, or lies inside, one of its shards, which stay whole") {
   const std::string dir = test::scratch_directory("guard_merge");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("guard_merge", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2, 3]", "[1000]", 1, 3, "out"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("guard_merge", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2, 3]", "[1000]", 1, 3, "out"));
   for (int i = 1; i <= 3; ++i) {
     const auto r = test::run_command(gisim_in(dir, "run s.json --shard " + std::to_string(i) + "/3"));
     INFO(r.output);
@@ -117,19 +119,23 @@ TEST_CASE("merge refuses an output that is, or lies inside, one of its shards, w
 
 TEST_CASE("an output named with .. is resolved before the first cell: the run completes, nothing stray is left") {
   const std::string dir = test::scratch_directory("guard_dotdot");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("guard_dotdot", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2]", "[1000]", 1, 3, "unused"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("guard_dotdot", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2]", "[1000]", 1, 3, "unused"));
   const auto r = test::run_command(gisim_in(dir, "run s.json --output res/../res"));
   INFO(r.output);
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir + "/res/.gisim-result"));
   CHECK(fs::exists(dir + "/res/cells.csv"));
-  for (const char* stray : {"res.work", "res.partial", "res.lock", "unused"}) CHECK_FALSE(fs::exists(dir + "/" + stray));
+  for (const char* stray : {"res.work", "res.partial", "res.lock", "unused"})
+    CHECK_FALSE(fs::exists(dir + "/" + stray));
 }
 
-TEST_CASE("a second run into a folder another run is writing is refused at once, naming its pid, and the first goes on") {
+TEST_CASE(
+    "a second run into a folder another run is writing is refused at once, naming its pid, and the first goes on") {
   const std::string dir = test::scratch_directory("guard_two_runs");
-  test::write_file(dir + "/s.json", R"({"name": "two_runs", "platform": ")" + test::source_path("platforms/vm_alpha.json") +
+  test::write_file(dir + "/s.json", R"({"name": "two_runs", "platform": ")" +
+                                        test::source_path("platforms/vm_alpha.json") +
                                         R"(", "cycle": {"traffic": "worst_case", "bounce_limit": 3, "frames": 50},
     "sweep": {"machines": {"from": 1, "to": 8}, "photons": {"from": 1000, "to": 20000, "step": 1000}}, "output": "out"})");
   // The first run is interrupted once it has recorded a cell, after the second has tried: an
@@ -137,13 +143,16 @@ TEST_CASE("a second run into a folder another run is writing is refused at once,
   const auto r = test::run_command(
       "cd '" + dir + "' && { " + test::gisim_binary() +
       " run s.json > first.log 2>&1 & p=$!; for i in $(seq 1 600); do [ -s out.work/frames.jsonl.cells ] && break; "
-      "sleep 0.1; done; " + test::gisim_binary() + " run s.json; echo \"second=$? first_pid=$p\"; "
+      "sleep 0.1; done; " +
+      test::gisim_binary() +
+      " run s.json; echo \"second=$? first_pid=$p\"; "
       "kill -0 $p && echo first_still_running; kill -INT $p; wait $p; echo \"first=$?\"; }");
   INFO(r.output);
   INFO(test::read_file(dir + "/first.log"));
   const auto pid_at = r.output.find("first_pid=");
   REQUIRE(pid_at != std::string::npos);
-  const std::string pid = r.output.substr(pid_at + 10, r.output.find_first_not_of("0123456789", pid_at + 10) - pid_at - 10);
+  const std::string pid =
+      r.output.substr(pid_at + 10, r.output.find_first_not_of("0123456789", pid_at + 10) - pid_at - 10);
   CHECK(r.output.find("second=2") != std::string::npos);
   CHECK(r.output.find("another gisim (pid " + pid + ") is writing these results") != std::string::npos);
   CHECK(r.output.find("first_still_running") != std::string::npos);
@@ -154,8 +163,9 @@ TEST_CASE("a second run into a folder another run is writing is refused at once,
 
 TEST_CASE("a lock a killed run left is taken over, and a file of the user's at the lock's path is never replaced") {
   const std::string dir = test::scratch_directory("guard_stale_lock");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("guard_stale_lock", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1]", "[1000]", 1, 3, "out"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("guard_stale_lock", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1]", "[1000]", 1, 3, "out"));
   test::write_file(dir + "/out.lock", "4194999\n");  // no process holds it: its run was killed
   auto r = test::run_command(gisim_in(dir, "run s.json"));
   INFO(r.output);

@@ -5,8 +5,8 @@
 
 #include "frontend/calibration/paper_fit.hpp"
 #include "json_reader.hpp"
-#include "sim_test_support.hpp"
 #include "rank/tick_schedule.hpp"
+#include "sim_test_support.hpp"
 
 #include <sstream>
 
@@ -28,7 +28,8 @@ std::string cluster_json(const std::string& oversubscription, int count = 4) {
          parameter("eager_threshold", 65536, "B") + ", " + parameter("master_message_overhead", 2e-5, "s") + ", " +
          parameter("slave_message_overhead", 2e-5, "s") + ", " + parameter("master_element_cost", 1e-7, "s") + ", " +
          parameter("slave_element_cost", 1e-7, "s") + "}, \"nodes\": {\"count\": " + std::to_string(count) +
-         ", \"speed\": 1}" + (oversubscription.empty() ? "" : ", \"oversubscription\": {" + oversubscription + "}") + "}";
+         ", \"speed\": 1}" + (oversubscription.empty() ? "" : ", \"oversubscription\": {" + oversubscription + "}") +
+         "}";
 }
 
 std::string block(double cores, double ranks, double slice) {
@@ -43,8 +44,9 @@ std::string tick_block(double cores, double ranks, double tick, double slice = 0
 // Mean simulated ms per frame of a 2-slave worst-case cell on `platform_text`.
 std::string mean_frame_ms(const std::string& dir, const std::string& name, const std::string& platform_text) {
   test::write_file(dir + "/" + name + ".json", platform_text);
-  test::write_file(dir + "/" + name + "_scenario.json",
-                   test::worst_case_scenario(name, dir + "/" + name + ".json", "[2]", "[2000]", 2, 3, dir + "/" + name + "_out"));
+  test::write_file(
+      dir + "/" + name + "_scenario.json",
+      test::worst_case_scenario(name, dir + "/" + name + ".json", "[2]", "[2000]", 2, 3, dir + "/" + name + "_out"));
   const auto r = test::run_command(test::gisim_binary() + " run " + dir + "/" + name + "_scenario.json");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -94,7 +96,8 @@ TEST_CASE("an oversubscription block puts ranks on shared cores, and the generat
   const auto plain = generate_simgrid_platform(load_platform_model(dir + "/plain.json"), 2, dir);
   CHECK(test::read_file(plain.hostfile_path) == "node-0\nnode-1\nnode-2\n");
   CHECK(test::read_file(plain.xml_path).find("core=") == std::string::npos);
-  CHECK(std::find(plain.smpirun_config.begin(), plain.smpirun_config.end(), "smpi/test:0") == plain.smpirun_config.end());
+  CHECK(std::find(plain.smpirun_config.begin(), plain.smpirun_config.end(), "smpi/test:0") ==
+        plain.smpirun_config.end());
 }
 
 TEST_CASE("busy-polling waits slow an oversubscribed host and cost nothing where every rank has a core") {
@@ -180,15 +183,17 @@ TEST_CASE("bad oversubscription blocks are refused with the key and what is allo
           "ranks_per_host");
   std::string listed = test::read_file(test::source_path("platforms/gigabit_beowulf.json"));
   listed.insert(listed.rfind('}'), ", \"oversubscription\": {" + block(1, 2, 1e-3) + "}");
-  refused(listed, "oversubscription.ranks_per_host.value: more than 1 rank per host needs a switched_cluster with a homogeneous");
+  refused(
+      listed,
+      "oversubscription.ranks_per_host.value: more than 1 rank per host needs a switched_cluster with a homogeneous");
 }
 
 TEST_CASE("the paper-table fit takes at most five parameters") {
   CalibrationOptions o;
   o.platform_file = test::source_path("platforms/vm_alpha_polling.json");
   o.table6_file = test::source_path("scenarios/paper/table6_ms.csv");
-  o.fitted = {"master_message_overhead", "bridge_latency", "bridge_bandwidth", "master_element_cost", "poll_slice",
-              "slave_element_cost"};
+  o.fitted = {"master_message_overhead", "bridge_latency", "bridge_bandwidth",
+              "master_element_cost",     "poll_slice",     "slave_element_cost"};
   CHECK_THROWS_WITH(calibrate_platform(o), Catch::Contains("fit between 1 and 5 parameters, got 6"));
   o.fitted = {"no_such_parameter"};
   CHECK_THROWS_WITH(calibrate_platform(o), Catch::Contains("\"no_such_parameter\" is not a parameter"));

@@ -1,12 +1,12 @@
 // The physical frame cycle: the real photon core inside SMPI ranks.
 #include <catch2/catch.hpp>
 
-#include "frontend/launch/launcher.hpp"
 #include "common/photon_map_file.hpp"
-#include "frontend/input/scenario.hpp"
-#include "sim_test_support.hpp"
 #include "emission.hpp"
+#include "frontend/input/scenario.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "scene_loader.hpp"
+#include "sim_test_support.hpp"
 #include "wire_format.hpp"
 
 #include <algorithm>
@@ -119,7 +119,8 @@ TEST_CASE("a slave holds the photons it was sent and the master the hits it got,
   CHECK(eight_slaves < double(one[1]) + 6 * frame_photons_bytes);
   const double hit_bound_bytes = double(photons) * 32.0 * double(hit_bytes(WireFormat::Float));
   for (const auto& f : frames) {
-    INFO(f.machines << " slaves: master " << f.rank_memory_bytes[0] << " B; bound of the hits " << hit_bound_bytes << " B");
+    INFO(f.machines << " slaves: master " << f.rank_memory_bytes[0] << " B; bound of the hits " << hit_bound_bytes
+                    << " B");
     CHECK(double(f.rank_memory_bytes[0]) < hit_bound_bytes / 2);
   }
 }
@@ -308,7 +309,8 @@ TEST_CASE("compact wire format: each photon goes to the slave whose leaf its dec
     REQUIRE(runs.back().size() == 2);
   }
   for (int frame = 0; frame < 2; ++frame) {
-    const std::uint64_t c = runs[0][std::size_t(frame)].budget.hits_stored, f = runs[1][std::size_t(frame)].budget.hits_stored;
+    const std::uint64_t c = runs[0][std::size_t(frame)].budget.hits_stored,
+                        f = runs[1][std::size_t(frame)].budget.hits_stored;
     const PlaneCount quantised = plane_hits(scene, compact.physical.seed, frame, photons, WireFormat::Compact);
     INFO("frame " << frame << ": compact " << c << " hits, float " << f << ", " << quantised.differ_from_float
                   << " photons whose quantised ray changes sides of the edge");

@@ -4,8 +4,8 @@
 // and accounts for every photon each frame (the frame cycle ends the run otherwise).
 #include <catch2/catch.hpp>
 
-#include "frontend/launch/launcher.hpp"
 #include "common/photon_map_file.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>
@@ -15,7 +15,6 @@
 using namespace gisim;
 
 namespace {
-
 
 const char* const kScene = "scenes/cornell_mirror_glass.json";
 
@@ -74,7 +73,7 @@ TEST_CASE("replicated gives one master slave's photon map hit for hit while its 
   }
   REQUIRE(r.frames.size() == 9);
   check_every_frame_accounts(r, reference, 3000);
-  const auto& first = r.frames[6];  // 8 slaves: 4 partitions of 4 leaves, 2 replicas each
+  const auto& first = r.frames[6];          // 8 slaves: 4 partitions of 4 leaves, 2 replicas each
   CHECK(first.partition_bytes_moved == 0);  // the first frame runs on the handed-out partition
   CHECK(first.photons_handed_between_slaves > 0);
   CHECK(first.rounds > 1);
@@ -127,7 +126,8 @@ TEST_CASE("replicated under MPICH gives the same photon map as under SMPI", "[sl
   const Run mpich = run("mpich_replicated", "replicated", {{4, 2000}}, 2, replicas(2, 1), Backend::Mpich);
   CHECK(mpich.frames.front().clock == "wall");
   CHECK(mpich.frames.back().budget.terminated() == 2000);
-  CHECK(test::same_hits(test::sorted_photon_map(smpi.maps + "/cell0.hits"), test::sorted_photon_map(mpich.maps + "/cell0.hits")));
+  CHECK(test::same_hits(test::sorted_photon_map(smpi.maps + "/cell0.hits"),
+                        test::sorted_photon_map(mpich.maps + "/cell0.hits")));
 }
 
 TEST_CASE("bad replication keys fail naming the key and what is allowed") {

@@ -36,14 +36,15 @@ TEST_CASE("the ETA counts only the wall time since setup ended") {
 TEST_CASE("an interrupted run ends its simulation and says where its partial result is") {
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("interrupted_run");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("interrupted", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[512]", "[20000]", 2000, 3, "interrupted_out"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("interrupted", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[512]", "[20000]", 2000, 3, "interrupted_out"));
   // Start it, wait for its first frame's status line, interrupt it, collect the exit status. A frame
   // of 512 slaves takes long enough that a simulation left running would still be found below.
   const std::string script = "cd " + dir + " && (" + test::gisim_binary() +
                              " run s.json > log 2>&1 & echo $! > pid; wait) & "
-                             "for i in $(seq 600); do grep -q 'frame 1/2000 done' " + dir +
-                             "/log 2>/dev/null && break; sleep 0.1; done; kill -INT $(cat " + dir +
+                             "for i in $(seq 600); do grep -q 'frame 1/2000 done' " +
+                             dir + "/log 2>/dev/null && break; sleep 0.1; done; kill -INT $(cat " + dir +
                              "/pid); for i in $(seq 300); do kill -0 $(cat " + dir +
                              "/pid) 2>/dev/null || break; sleep 0.1; done; cat " + dir + "/log";
   const auto r = test::run_command(script);

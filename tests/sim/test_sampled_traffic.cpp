@@ -2,8 +2,8 @@
 // moved through the blocking master cycle, against the physical cycle it stands in for.
 #include <catch2/catch.hpp>
 
-#include "frontend/launch/launcher.hpp"
 #include "frontend/input/scenario.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
 #include <algorithm>
@@ -98,7 +98,7 @@ void check_sample_bound(const std::string& scene) {
                               << physical[i].frame_s * 1e3 << " ms, sampled " << model[i].frame_s * 1e3
                               << " ms (simulated clock), error " << errors.back());
     CHECK(std::abs(errors.back()) < (physical[i].photons == 80000 ? 0.07 : 0.15));
-    CHECK(errors.back() < 0.01);                      // under-predicts, never over by more than 1 %
+    CHECK(errors.back() < 0.01);                     // under-predicts, never over by more than 1 %
     CHECK(model[i].frame_s != physical[i].frame_s);  // a sample, not a copy of the physical run
   }
   CHECK(std::abs(errors[3]) < std::abs(errors[2]));  // more photons, a better sample
@@ -106,7 +106,8 @@ void check_sample_bound(const std::string& scene) {
 
 }  // namespace
 
-TEST_CASE("sampled traffic at fraction 0.1 predicts the physical frame time within 15% at 20,000 photons, 7% at 80,000") {
+TEST_CASE(
+    "sampled traffic at fraction 0.1 predicts the physical frame time within 15% at 20,000 photons, 7% at 80,000") {
   check_sample_bound("scenes/cornell_box.json");
 }
 

@@ -82,8 +82,9 @@ TEST_CASE("the optimum is the fastest cell, and without a 1-slave cell the basel
 
 TEST_CASE("a small sweep writes scaling.csv, scaling_fits.csv and scaling.svg that agree with cells.csv") {
   const std::string dir = test::scratch_directory("scaling_outputs");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("scaling_small", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2, 4, 16]", "[1000, 20000]", 1, 3, "out"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("scaling_small", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2, 4, 16]", "[1000, 20000]", 1, 3, "out"));
   const auto r = test::run_command(test::gisim_binary() + " run " + dir + "/s.json --output " + dir + "/out");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);

@@ -76,7 +76,10 @@ TEST_CASE("bad platform models are rejected with the parameter and its range") {
   const std::string dir = test::scratch_directory("bad_platforms");
   const std::string platform = test::read_file(test::source_path("platforms/vm_alpha.json"));
   const std::vector<Case> cases = {
-      {"bandwidth out of range", "\"value\": 1.0e8", "\"value\": -5", {"parameters.bridge_bandwidth.value", "allowed [1000, 1e+12]"}},
+      {"bandwidth out of range",
+       "\"value\": 1.0e8",
+       "\"value\": -5",
+       {"parameters.bridge_bandwidth.value", "allowed [1000, 1e+12]"}},
       {"wrong unit", "\"unit\": \"B/s\"", "\"unit\": \"MB/s\"", {"parameters.bridge_bandwidth.unit", "\"B/s\""}},
       {"unknown kind", "\"vm_host\"", "\"mainframe\"", {"kind", "\"vm_host\", \"switched_cluster\""}},
   };
@@ -219,17 +222,18 @@ TEST_CASE("validate and run warn when the compact wire format cannot resolve a l
     "shapes": [{"type": "quad", "material": "grey", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0]}],
     "lights": [{"type": "point", "position": [0, 2, 0], "power": [1, 1, 1]},
                {"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "half_angle_deg": )") +
-                                         half_angle_deg + R"(, "power": [1, 1, 1]}],
+                                             half_angle_deg + R"(, "power": [1, 1, 1]}],
     "camera": {"position": [0, 1, -3], "look_at": [0, 0, 0], "vertical_fov_deg": 60}})");
   };
   const auto scenario = [&](const char* wire) {
-    test::write_file(dir + "/scenario.json", std::string(R"({"name": "narrow_light", "platform": ")") +
-                                                 test::source_path("platforms/vm_alpha_calibrated.json") +
-                                                 R"(", "scene": "spot.json", "devices": {"master": ")" +
-                                                 test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
-                                                 test::source_path("platforms/devices/gtx680.json") +
-                                                 R"("}, "cycle": {"traffic": "physical", "bounce_limit": 1, "frames": 1, "wire_format": ")" +
-                                                 wire + R"("}, "sweep": {"machines": [1], "photons": [1000]}, "output": "out"})");
+    test::write_file(dir + "/scenario.json",
+                     std::string(R"({"name": "narrow_light", "platform": ")") +
+                         test::source_path("platforms/vm_alpha_calibrated.json") +
+                         R"(", "scene": "spot.json", "devices": {"master": ")" +
+                         test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+                         test::source_path("platforms/devices/gtx680.json") +
+                         R"("}, "cycle": {"traffic": "physical", "bounce_limit": 1, "frames": 1, "wire_format": ")" +
+                         wire + R"("}, "sweep": {"machines": [1], "photons": [1000]}, "output": "out"})");
   };
   const std::string validate = test::gisim_binary() + " validate " + dir + "/scenario.json";
   scene("0.5");

@@ -33,8 +33,9 @@ std::string frames_to_12_digits(const std::string& text) {
 TEST_CASE("merged shards give the unsharded results, byte for byte where deterministic") {
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("shard_merge");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_merge", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2, 3, 8]", "[1000, 5000]", 2, 3, "whole"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("shard_merge", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2, 3, 8]", "[1000, 5000]", 2, 3, "whole"));
   const std::string g = test::gisim_binary();
   auto r = test::run_command(g + " run " + dir + "/s.json");
   INFO(r.output);
@@ -61,7 +62,8 @@ TEST_CASE("merged shards give the unsharded results, byte for byte where determi
       CHECK(frames_to_12_digits(merged) == frames_to_12_digits(whole));
     } else if (name == "summary.json") {
       auto w = nlohmann::json::parse(whole), m = nlohmann::json::parse(merged);
-      CHECK(m.at("frames_clock_total_s").get<double>() == Approx(w.at("frames_clock_total_s").get<double>()).epsilon(1e-12));
+      CHECK(m.at("frames_clock_total_s").get<double>() ==
+            Approx(w.at("frames_clock_total_s").get<double>()).epsilon(1e-12));
       w.erase("frames_clock_total_s");
       m.erase("frames_clock_total_s");
       CHECK(m == w);
@@ -73,11 +75,12 @@ TEST_CASE("merged shards give the unsharded results, byte for byte where determi
   CHECK(compared >= 8);
 
   SECTION("a missing or repeated shard is refused, naming it") {
-    r = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-3 " + dir + "/whole.shard-2-of-3");
+    r = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-3 " + dir +
+                          "/whole.shard-2-of-3");
     CHECK(r.exit_code == 2);
     CHECK(r.output.find("give all of them") != std::string::npos);
-    r = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-3 " + dir + "/whole.shard-1-of-3 " +
-                          dir + "/whole.shard-2-of-3");
+    r = test::run_command(g + " merge " + dir + "/s.json " + dir + "/whole.shard-1-of-3 " + dir +
+                          "/whole.shard-1-of-3 " + dir + "/whole.shard-2-of-3");
     CHECK(r.exit_code == 2);
     CHECK(r.output.find("was also run by") != std::string::npos);
   }
@@ -90,8 +93,9 @@ TEST_CASE("merged shards give the unsharded results, byte for byte where determi
 
 TEST_CASE("a malformed shard is refused by validate and run before anything runs") {
   const std::string dir = test::scratch_directory("shard_bad");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_bad", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2]", "[1000]", 1, 3, "out"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("shard_bad", test::source_path("platforms/gigabit_cluster.json"), "[1, 2]",
+                                             "[1000]", 1, 3, "out"));
   for (const char* shard : {"0/3", "4/3", "2", "1/0", "a/b", "1/3x"})
     for (const char* verb : {"validate", "run"}) {
       const auto r = test::run_command(test::gisim_binary() + " " + verb + " " + dir + "/s.json --shard " + shard);
@@ -129,8 +133,9 @@ TEST_CASE("merge refuses shards that miss a cell although every shard folder is 
   namespace fs = std::filesystem;
   const std::string dir = test::scratch_directory("shard_missing_cell");
   // 6 cells in 2 shards: shard 1 runs cells 0, 2, 4 and shard 2 cells 1, 3, 5.
-  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_missing", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2, 3]", "[1000, 2000]", 1, 3, "whole"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("shard_missing", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2, 3]", "[1000, 2000]", 1, 3, "whole"));
   const std::string g = test::gisim_binary();
   for (int i = 1; i <= 2; ++i) {
     const auto r = test::run_command(g + " run " + dir + "/s.json --shard " + std::to_string(i) + "/2");
@@ -149,8 +154,8 @@ TEST_CASE("merge refuses shards that miss a cell although every shard folder is 
     const std::string other = c.cell % 2 == 0 ? "whole.shard-2-of-2" : "whole.shard-1-of-2";
     const std::string cut = dir + "/cut_" + std::to_string(c.cell) + (c.keep_listed ? "_listed" : "");
     copy_shard_without_cell(dir + "/" + owner, cut, c.cell, c.keep_listed);
-    const auto r = test::run_command(g + " merge " + dir + "/s.json " + cut + " " + dir + "/" + other + " --output " + cut +
-                                     "_merged");
+    const auto r = test::run_command(g + " merge " + dir + "/s.json " + cut + " " + dir + "/" + other + " --output " +
+                                     cut + "_merged");
     INFO(r.output);
     CHECK(r.exit_code == 2);
     CHECK(r.output.find(c.says) != std::string::npos);
@@ -164,10 +169,12 @@ TEST_CASE("merge refuses shards that miss a cell although every shard folder is 
 
 TEST_CASE("merge names an interrupted shard's .partial folder as a partial result, not a missing file") {
   const std::string dir = test::scratch_directory("shard_partial");
-  test::write_file(dir + "/s.json", test::worst_case_scenario("shard_partial", test::source_path("platforms/gigabit_cluster.json"),
-                                                              "[1, 2]", "[1000]", 1, 3, "whole"));
+  test::write_file(dir + "/s.json",
+                   test::worst_case_scenario("shard_partial", test::source_path("platforms/gigabit_cluster.json"),
+                                             "[1, 2]", "[1000]", 1, 3, "whole"));
   const std::string g = test::gisim_binary();
-  for (int i = 1; i <= 2; ++i) REQUIRE(test::run_command(g + " run " + dir + "/s.json --shard " + std::to_string(i) + "/2").exit_code == 0);
+  for (int i = 1; i <= 2; ++i)
+    REQUIRE(test::run_command(g + " run " + dir + "/s.json --shard " + std::to_string(i) + "/2").exit_code == 0);
   // What an interrupt leaves: the folder's records as <folder>.partial with PARTIAL.md, no shard.json.
   std::filesystem::rename(dir + "/whole.shard-2-of-2", dir + "/whole.shard-2-of-2.partial");
   std::filesystem::remove(dir + "/whole.shard-2-of-2.partial/shard.json");

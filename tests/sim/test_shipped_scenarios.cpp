@@ -19,21 +19,21 @@ using namespace gisim::test;
 namespace {
 // The 1M-triangle scene's corner cells take 5-7 s of wall clock (reading, binning and building the
 // scene in two processes): they run with the slow entries, beside its full sweep.
-const char* corner_cells_tags(const std::string& name) {
-  return name == "physical_big_scene_gigabit" ? "[slow]" : "";
-}
+const char* corner_cells_tags(const std::string& name) { return name == "physical_big_scene_gigabit" ? "[slow]" : ""; }
 }  // namespace
 
 // An analytic scenario's entry also checks its accuracy on the same run (analytic_accuracy_check.hpp).
-#define GISIM_CORNER_CELLS_TEST(name)                                                             \
-  TEST_CASE("shipped scenario " #name " on its corner cells", corner_cells_tags(#name)) {         \
-    const ShippedRun run = check_shipped_scenario(#name, SweepExtent::CornerCells);               \
-    if (has_accuracy_bound(#name)) check_analytic_accuracy(#name, run);                           \
+#define GISIM_CORNER_CELLS_TEST(name)                                                     \
+  TEST_CASE("shipped scenario " #name " on its corner cells", corner_cells_tags(#name)) { \
+    const ShippedRun run = check_shipped_scenario(#name, SweepExtent::CornerCells);       \
+    if (has_accuracy_bound(#name)) check_analytic_accuracy(#name, run);                   \
   }
 GISIM_SHIPPED_SCENARIOS(GISIM_CORNER_CELLS_TEST)
 
-#define GISIM_FULL_SWEEP_TEST(name) \
-  TEST_CASE("shipped scenario " #name ", full sweep", "[slow]") { check_shipped_scenario(#name, SweepExtent::FullSweep); }
+#define GISIM_FULL_SWEEP_TEST(name)                               \
+  TEST_CASE("shipped scenario " #name ", full sweep", "[slow]") { \
+    check_shipped_scenario(#name, SweepExtent::FullSweep);        \
+  }
 GISIM_SHIPPED_SCENARIOS(GISIM_FULL_SWEEP_TEST)
 
 TEST_CASE("every shipped scenario has its entries and its expected outputs") {

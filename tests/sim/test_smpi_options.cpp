@@ -2,8 +2,8 @@
 // runs, and the collectives gisim chooses for scale on the what-if clusters.
 #include <catch2/catch.hpp>
 
-#include "sim_test_support.hpp"
 #include "frontend/input/smpi_options.hpp"
+#include "sim_test_support.hpp"
 
 #include <filesystem>
 
@@ -27,7 +27,9 @@ TEST_CASE("bad smpirun options fail in validate and run, naming where, the key a
     std::vector<std::string> expected;
   };
   const std::vector<Case> cases = {
-      {"unknown algorithm in the scenario", R"(, "smpi": {"smpi/barrier": "fastest"})", "",
+      {"unknown algorithm in the scenario",
+       R"(, "smpi": {"smpi/barrier": "fastest"})",
+       "",
        {"smpi.smpi/barrier", "\"fastest\" is not allowed", "ompi_tree"}},
       {"unknown key in the scenario", R"(, "smpi": {"smpi/turbo": "yes"})", "", {"smpi.smpi/turbo", "allowed keys"}},
       {"a key gisim sets itself", R"(, "smpi": {"smpi/simulate-computation": "yes"})", "", {"gisim sets"}},
@@ -53,10 +55,11 @@ TEST_CASE("bad smpirun options fail in validate and run, naming where, the key a
 
 TEST_CASE("the scenario's and the command line's smpirun options reach smpirun, the command line last") {
   const std::string dir = test::scratch_directory("smpi_cfg_good");
-  test::write_file(dir + "/s.json", scenario_text(test::source_path("platforms/gigabit_cluster.json"),
-                                                  R"(, "smpi": {"smpi/barrier": "ompi_bruck", "smpi/gather": "ompi_binomial"})"));
-  const auto r = test::run_command(test::gisim_binary() + " run " + dir + "/s.json --smpi-cfg smpi/barrier:mpich --output " +
-                                   dir + "/out");
+  test::write_file(dir + "/s.json",
+                   scenario_text(test::source_path("platforms/gigabit_cluster.json"),
+                                 R"(, "smpi": {"smpi/barrier": "ompi_bruck", "smpi/gather": "ompi_binomial"})"));
+  const auto r = test::run_command(test::gisim_binary() + " run " + dir +
+                                   "/s.json --smpi-cfg smpi/barrier:mpich --output " + dir + "/out");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string summary = test::read_file(dir + "/out/summary.json");

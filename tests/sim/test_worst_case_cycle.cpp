@@ -2,9 +2,9 @@
 // the platform's latency and bandwidth as the model predicts.
 #include <catch2/catch.hpp>
 
+#include "common/worst_case_traffic.hpp"
 #include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
-#include "common/worst_case_traffic.hpp"
 
 #include <cmath>
 
@@ -81,14 +81,15 @@ TEST_CASE("frame time is affine in the bridge latency, three latencies per extra
     const double t2 = frame_time_at_depth(test::vm_platform(1e8, 2 * lat), cell, depth, "lat2");
     const double t3 = frame_time_at_depth(test::vm_platform(1e8, 3 * lat), cell, depth, "lat3");
     const double slope = (t2 - t1) / lat;
-    CHECK((t3 - t2) / lat == Approx(slope).epsilon(1e-6));  // affine in latency
+    CHECK((t3 - t2) / lat == Approx(slope).epsilon(1e-6));   // affine in latency
     CHECK(slope == Approx(std::round(slope)).margin(1e-6));  // a whole number of crossings
     return slope;
   };
   const double s1 = slope_at_depth(1), s3 = slope_at_depth(3), s5 = slope_at_depth(5);
   CHECK(s3 - s1 == Approx(6.0).margin(1e-6));
   CHECK(s5 - s3 == Approx(6.0).margin(1e-6));
-  CHECK(s1 >= 3 * 2 - 1);  // the rounds' own crossings (the last round has no bounced photons); the rest are the barrier's
+  CHECK(s1 >=
+        3 * 2 - 1);  // the rounds' own crossings (the last round has no bounced photons); the rest are the barrier's
 }
 
 TEST_CASE("frame time is affine in 1/bandwidth, every master byte crossing the bridge in series") {

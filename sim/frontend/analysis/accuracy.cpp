@@ -43,7 +43,8 @@ double reference_irradiance(const AccuracySpec& spec, const Scene& scene, int bo
   const Light& L = scene.lights[0];
   const double power = L.power.x;
   switch (spec.reference) {
-    case ReferenceKind::PointLightPlane: return point_light_irradiance(L.position, power, p.position, p.normal);
+    case ReferenceKind::PointLightPlane:
+      return point_light_irradiance(L.position, power, p.position, p.normal);
     case ReferenceKind::AreaLight:
       return area_light_irradiance(L.position, L.edge_u, L.edge_v, L.triangle_emitter, power, p.position, p.normal);
     case ReferenceKind::SphereFurnace: {
@@ -59,7 +60,8 @@ double reference_irradiance(const AccuracySpec& spec, const Scene& scene, int bo
     }
     case ReferenceKind::None:
     case ReferenceKind::Map:
-    case ReferenceKind::Seeds: return 0;  // not closed forms: accuracy_reference.hpp
+    case ReferenceKind::Seeds:
+      return 0;  // not closed forms: accuracy_reference.hpp
   }
   return 0;
 }
@@ -88,7 +90,7 @@ CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int 
     const IrradianceEstimate e = estimate_at(map, scene, spec.rule, emitted, p, scratch, counters);
     radius += e.radius;
     a.coincident_estimates += e.coincident;
-    const double exact = reference                              ? (*reference)[i]
+    const double exact = reference                               ? (*reference)[i]
                          : spec.reference == ReferenceKind::None ? 0
                                                                  : reference_irradiance(spec, scene, bounce_limit, p);
     const bool open_edge = e.radius > 0.f && disc_area_on_surface(scene, p.position, p.normal, e.radius) <

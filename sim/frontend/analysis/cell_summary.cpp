@@ -55,10 +55,9 @@ std::string cells_csv(const std::vector<CellSummary>& cells) {
   const bool accuracy = !cells.empty() && cells.front().accuracy;
   s << (accuracy ? ",reference,density_rule,k,accuracy_points,rms_rel_error,bias,mean_knn_radius\n" : "\n");
   for (const auto& c : cells) {
-    s << c.machines << "," << c.photons << "," << c.frames << "," << c.clock << "," << c.mean_ms << "," << c.fps
-      << "," << c.min_ms << "," << c.median_ms << "," << c.max_ms << "," << c.rounds << ","
-      << c.master_messages_per_frame << "," << c.master_bytes_per_frame << "," << c.elements_per_frame << ","
-      << c.clock_total_s;
+    s << c.machines << "," << c.photons << "," << c.frames << "," << c.clock << "," << c.mean_ms << "," << c.fps << ","
+      << c.min_ms << "," << c.median_ms << "," << c.max_ms << "," << c.rounds << "," << c.master_messages_per_frame
+      << "," << c.master_bytes_per_frame << "," << c.elements_per_frame << "," << c.clock_total_s;
     if (accuracy && c.accuracy) {
       const auto& a = *c.accuracy;
       s << "," << a.reference << "," << a.density_rule << "," << a.k << "," << a.points << ",";
@@ -101,7 +100,8 @@ std::string physical_cells_csv(const std::vector<FrameRecord>& frames) {
       rounds += f->rounds;
       for (auto v : f->photons_left_partition) left += double(v);
       if (!f->rank_memory_bytes.empty()) master_mem = std::max(master_mem, double(f->rank_memory_bytes[0]));
-      for (std::size_t r = 1; r < f->rank_memory_bytes.size(); ++r) slave_mem = std::max(slave_mem, double(f->rank_memory_bytes[r]));
+      for (std::size_t r = 1; r < f->rank_memory_bytes.size(); ++r)
+        slave_mem = std::max(slave_mem, double(f->rank_memory_bytes[r]));
       if (f->rank_times.empty()) continue;
       const auto& m = f->rank_times[0];
       master.compute_s += m.compute_s / n;
@@ -131,8 +131,8 @@ std::string cells_wall_csv(const std::vector<CellSummary>& cells) {
   s.precision(6);
   s << "machines,photons,frames,wall_total_s,wall_s_per_frame\n";
   for (const auto& c : cells)
-    s << c.machines << "," << c.photons << "," << c.frames << "," << c.wall_total_s << ","
-      << c.wall_total_s / c.frames << "\n";
+    s << c.machines << "," << c.photons << "," << c.frames << "," << c.wall_total_s << "," << c.wall_total_s / c.frames
+      << "\n";
   return s.str();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Per-cell statistics over a cell's frames (the paper's Table 4 metrics and more).
-#include "frontend/analysis/accuracy.hpp"
 #include "common/frame_record.hpp"
+#include "frontend/analysis/accuracy.hpp"
 
 #include <optional>
 
@@ -21,8 +21,8 @@ struct CellSummary {
   std::uint64_t master_messages_per_frame = 0;  // sent + received by the master
   std::uint64_t master_bytes_per_frame = 0;     // sent + received by the master
   std::uint64_t elements_per_frame = 0;
-  double clock_total_s = 0;  // sum of frame times on `clock`
-  double wall_total_s = 0;   // wall-clock seconds spent simulating (or running) the frames
+  double clock_total_s = 0;              // sum of frame times on `clock`
+  double wall_total_s = 0;               // wall-clock seconds spent simulating (or running) the frames
   std::optional<CellAccuracy> accuracy;  // the last frame's photon map against the scene's reference
 };
 

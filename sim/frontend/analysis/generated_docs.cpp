@@ -1,8 +1,8 @@
 #include "frontend/analysis/generated_docs.hpp"
 
-#include "json_reader.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/scenario_keys.hpp"
+#include "json_reader.hpp"
 
 #include <sstream>
 #include <string>
@@ -37,14 +37,22 @@ std::string parameter_table(const std::vector<ParameterSpec>& specs) {
 
 const char* type_text(KeyType t) {
   switch (t) {
-    case KeyType::Integer: return "integer";
-    case KeyType::Number: return "number";
-    case KeyType::Boolean: return "boolean";
-    case KeyType::String: return "string";
-    case KeyType::Choice: return "string";
-    case KeyType::Path: return "path";
-    case KeyType::Series: return "list or `{from,to,step}`";
-    case KeyType::Object: return "object";
+    case KeyType::Integer:
+      return "integer";
+    case KeyType::Number:
+      return "number";
+    case KeyType::Boolean:
+      return "boolean";
+    case KeyType::String:
+      return "string";
+    case KeyType::Choice:
+      return "string";
+    case KeyType::Path:
+      return "path";
+    case KeyType::Series:
+      return "list or `{from,to,step}`";
+    case KeyType::Object:
+      return "object";
   }
   return "?";
 }
@@ -88,7 +96,8 @@ std::string generated_block(const std::string& name) {
     if (!specs.empty()) return parameter_table(specs);
   }
   throw InputError("no generated table is called \"" + name +
-                   "\"; allowed: \"scenario keys\", \"platform costs\", \"platform oversubscription\", \"platform vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
+                   "\"; allowed: \"scenario keys\", \"platform costs\", \"platform oversubscription\", \"platform "
+                   "vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
 }
 
 std::string with_generated_blocks(const std::string& text, const std::string& file) {
@@ -101,7 +110,8 @@ std::string with_generated_blocks(const std::string& text, const std::string& fi
     const std::size_t line_end = text.find('\n', begin);
     const std::size_t end = text.find(kEnd, begin);
     if (line_end == std::string::npos || end == std::string::npos)
-      throw InputError(file + ": a generated block opened at byte " + std::to_string(begin) + " has no \"" + kEnd + "\"");
+      throw InputError(file + ": a generated block opened at byte " + std::to_string(begin) + " has no \"" + kEnd +
+                       "\"");
     // The name runs to " (" (the hint on how to regenerate) or to " -->".
     std::size_t name_end = text.find(" (", name_start);
     if (name_end == std::string::npos || name_end > line_end) name_end = text.find(" -->", name_start);

@@ -1,9 +1,9 @@
 #include "frontend/analysis/map_products.hpp"
 
+#include "common/photon_map_file.hpp"
 #include "frontend/analysis/accuracy_reference.hpp"
 #include "image.hpp"
 #include "json_reader.hpp"
-#include "common/photon_map_file.hpp"
 #include "scene_loader.hpp"
 
 #include <filesystem>
@@ -28,7 +28,8 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
   namespace fs = std::filesystem;
   const Scene scene = load_scene(scenario.physical.scene_file);
   const auto& o = scenario.outputs;
-  for (const char* sub : {"photon_maps", "irradiance", "render"}) fs::create_directories(products_directory + "/" + sub);
+  for (const char* sub : {"photon_maps", "irradiance", "render"})
+    fs::create_directories(products_directory + "/" + sub);
   const DensityRule rule = scenario.accuracy ? scenario.accuracy->rule : DensityRule{};
   const std::uint32_t seed = scenario.physical.seed;
   std::vector<double> reference_values;  // a reference map's estimates, once for every cell
@@ -45,8 +46,8 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
     if (o.photon_maps) write_photon_map(hits, products_directory + "/photon_maps/" + name + ".hits", cells[i].photons);
     const PhotonMap map(std::move(hits));
     if (scenario.accuracy && scenario.accuracy->reference == ReferenceKind::Seeds)
-      cells[i].accuracy = measure_seed_spread(*scenario.accuracy, scene, scenario.cycle.bounce_limit, seed,
-                                              cells[i].photons, map);
+      cells[i].accuracy =
+          measure_seed_spread(*scenario.accuracy, scene, scenario.cycle.bounce_limit, seed, cells[i].photons, map);
     else if (scenario.accuracy)
       cells[i].accuracy = measure_accuracy(*scenario.accuracy, scene, scenario.cycle.bounce_limit, map, emitted,
                                            reference_values.empty() ? nullptr : &reference_values);

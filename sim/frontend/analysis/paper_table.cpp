@@ -78,15 +78,15 @@ std::string side_by_side_markdown(const PaperTable& paper, const PaperTable& sim
   for (std::size_t r = 0; r < paper.photons.size(); ++r) {
     s << "| " << paper.photons[r] << " |";
     for (std::size_t c = 0; c < paper.machines.size(); ++c)
-      s << " " << std::fixed << std::setprecision(precision) << paper.values[r][c] << " / " << sim.values[r][c]
-        << " (" << std::showpos << std::setprecision(0) << e.values[r][c] * 100 << "%" << std::noshowpos << ") |";
+      s << " " << std::fixed << std::setprecision(precision) << paper.values[r][c] << " / " << sim.values[r][c] << " ("
+        << std::showpos << std::setprecision(0) << e.values[r][c] * 100 << "%" << std::noshowpos << ") |";
     s << "\n";
   }
   const auto all = error_stats(e, RowSet::All), odd = error_stats(e, RowSet::Odd);
-  s << std::fixed << std::setprecision(1) << "\n|relative error| over all " << all.cells
-    << " cells: median " << all.median * 100 << "%, 90th percentile " << all.p90 * 100 << "%, max "
-    << all.max * 100 << "%; held-out odd rows (" << odd.cells << " cells): median " << odd.median * 100
-    << "%, 90th percentile " << odd.p90 * 100 << "%.\n";
+  s << std::fixed << std::setprecision(1) << "\n|relative error| over all " << all.cells << " cells: median "
+    << all.median * 100 << "%, 90th percentile " << all.p90 * 100 << "%, max " << all.max * 100
+    << "%; held-out odd rows (" << odd.cells << " cells): median " << odd.median * 100 << "%, 90th percentile "
+    << odd.p90 * 100 << "%.\n";
   return s.str();
 }
 

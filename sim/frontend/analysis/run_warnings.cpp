@@ -27,9 +27,10 @@ std::vector<std::string> run_warnings(const std::vector<CellSummary>& cells, con
     if (ce.second > 0) worst_share = std::max(worst_share, ce.first / ce.second);
   }
   if (worst_share > kCutWarnShare)
-    w.push_back(format("bounce limit %.0f cut up to %.1f %% of the emitted photons in a frame: the light "
-                       "they would have carried on is missing from the map; raise cycle.bounce_limit",
-                       bounce_limit, 100 * worst_share));
+    w.push_back(
+        format("bounce limit %.0f cut up to %.1f %% of the emitted photons in a frame: the light "
+               "they would have carried on is missing from the map; raise cycle.bounce_limit",
+               bounce_limit, 100 * worst_share));
   // slaves: for each photon count, the fastest machine count against the most machines
   std::map<std::int64_t, std::vector<const CellSummary*>> by_photons;
   for (const auto& c : cells) by_photons[c.photons].push_back(&c);
@@ -56,7 +57,8 @@ std::vector<std::string> run_warnings(const std::vector<CellSummary>& cells, con
       w.push_back(cell + std::to_string(a.coincident_estimates) +
                   " estimates had r_k = 0 (coincident photons); they grew to the next distinct distance");
     if (a.edge_points > 0 && a.density_rule.find("+edge") == std::string::npos)
-      w.push_back(cell + std::to_string(a.edge_points) + " query points gather past an open edge, where the estimate is " +
+      w.push_back(cell + std::to_string(a.edge_points) +
+                  " query points gather past an open edge, where the estimate is " +
                   format("%.1f %% off on average", 100 * a.edge_bias) +
                   "; set accuracy.density.boundary_correction to clip the disc to the surface");
   }

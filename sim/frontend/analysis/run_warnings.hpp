@@ -1,8 +1,8 @@
 #pragma once
 // Warnings a user can hit in a physical run, each with the figure behind it: photons cut at the
 // bounce limit, more slaves than the scene needs, k-NN estimates at open edges, coincident photons.
-#include "frontend/analysis/cell_summary.hpp"
 #include "common/frame_record.hpp"
+#include "frontend/analysis/cell_summary.hpp"
 
 #include <string>
 #include <vector>

@@ -49,7 +49,8 @@ ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells) {
   for (const auto& c : cells) by_photons[c.photons].push_back(&c);
   ScalingAnalysis a;
   for (auto& [photons, row] : by_photons) {
-    std::sort(row.begin(), row.end(), [](const CellSummary* l, const CellSummary* r) { return l->machines < r->machines; });
+    std::sort(row.begin(), row.end(),
+              [](const CellSummary* l, const CellSummary* r) { return l->machines < r->machines; });
     const CellSummary& base = *row.front();
     PhotonCountScaling count;
     count.photons = photons;
@@ -73,9 +74,9 @@ ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells) {
       if (r > 1) {
         ratio.push_back(r);
         measured.push_back(p.speedup);
-        amdahl_x.push_back(1.0 - 1.0 / r);                // T/T1 - 1/r = s (1 - 1/r)
+        amdahl_x.push_back(1.0 - 1.0 / r);  // T/T1 - 1/r = s (1 - 1/r)
         amdahl_y.push_back(1.0 / p.speedup - 1.0 / r);
-        gustafson_x.push_back(r - 1.0);                   // r - S = s (r - 1)
+        gustafson_x.push_back(r - 1.0);  // r - S = s (r - 1)
         gustafson_y.push_back(r - p.speedup);
       }
     }

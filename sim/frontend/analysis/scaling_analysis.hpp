@@ -14,18 +14,18 @@ namespace gisim {
 struct ScalingPoint {
   std::int64_t photons = 0;
   int slaves = 0;
-  int baseline_slaves = 0;   // the speedup's reference: 1 where the sweep has a 1-slave cell
-  std::string clock;         // of mean_frame_ms
+  int baseline_slaves = 0;  // the speedup's reference: 1 where the sweep has a 1-slave cell
+  std::string clock;        // of mean_frame_ms
   double mean_frame_ms = 0;
-  double speedup = 0;        // T(baseline) / T(slaves)
-  double efficiency = 0;     // speedup / (slaves / baseline_slaves)
-  double karp_flatt = 0;     // experimentally determined serial fraction; NaN at the baseline itself
+  double speedup = 0;     // T(baseline) / T(slaves)
+  double efficiency = 0;  // speedup / (slaves / baseline_slaves)
+  double karp_flatt = 0;  // experimentally determined serial fraction; NaN at the baseline itself
 };
 
 // A serial fraction fitted over the points of one photon count beyond the baseline.
 struct SerialFractionFit {
-  double serial_fraction = 0;   // NaN when no point beyond the baseline exists
-  double standard_error = 0;    // of serial_fraction, from the fit's residuals (NaN with one point)
+  double serial_fraction = 0;     // NaN when no point beyond the baseline exists
+  double standard_error = 0;      // of serial_fraction, from the fit's residuals (NaN with one point)
   double rms_relative_error = 0;  // of the model's speedups against the measured ones
 };
 
@@ -33,10 +33,10 @@ struct PhotonCountScaling {
   std::int64_t photons = 0;
   int baseline_slaves = 0;
   std::string clock;
-  int optimum_slaves = 0;       // the fastest cell (fewest slaves on a tie)
+  int optimum_slaves = 0;  // the fastest cell (fewest slaves on a tie)
   double optimum_mean_frame_ms = 0;
   double optimum_speedup = 0;
-  int points = 0;               // slave counts beyond the baseline that the fits used
+  int points = 0;  // slave counts beyond the baseline that the fits used
   // Amdahl (fixed problem): T(r)/T(1) = s + (1 - s)/r, r = slaves / baseline_slaves.
   SerialFractionFit amdahl;
   // Gustafson (scaled speedup): S(r) = r - s (r - 1), read on the same measured speedups.

@@ -49,8 +49,10 @@ std::string scaling_svg(const ScalingAnalysis& a, const std::string& title) {
     s << "<text x=\"" << X(r) << "\" y=\"" << y0 + 16 << "\" text-anchor=\"middle\">"
       << r * a.points.front().baseline_slaves << "</text>\n";
   for (double v = std::pow(10.0, std::floor(std::log10(s_lo))); v <= s_hi; v *= 10)
-    if (v >= s_lo) s << "<text x=\"" << x0 - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">" << v << "</text>\n";
-  s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << kHeight - 20 << "\" text-anchor=\"middle\">slaves (log scale)</text>\n"
+    if (v >= s_lo)
+      s << "<text x=\"" << x0 - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">" << v << "</text>\n";
+  s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << kHeight - 20
+    << "\" text-anchor=\"middle\">slaves (log scale)</text>\n"
     << "<text x=\"18\" y=\"" << (y0 + y1) / 2 << "\" transform=\"rotate(-90 18 " << (y0 + y1) / 2
     << ")\" text-anchor=\"middle\">speedup vs " << a.points.front().baseline_slaves << " slave(s), "
     << a.points.front().clock << " clock (log scale)</text>\n";
@@ -60,7 +62,8 @@ std::string scaling_svg(const ScalingAnalysis& a, const std::string& title) {
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::map<std::int64_t, std::string> lines;
   for (const auto& p : a.points)
-    lines[p.photons] += std::to_string(X(double(p.slaves) / p.baseline_slaves)) + "," + std::to_string(Y(p.speedup)) + " ";
+    lines[p.photons] +=
+        std::to_string(X(double(p.slaves) / p.baseline_slaves)) + "," + std::to_string(Y(p.speedup)) + " ";
   int i = 0;
   for (const auto& [photons, points] : lines) {
     const char* colour = colours[i % 8];

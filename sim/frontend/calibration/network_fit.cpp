@@ -79,7 +79,8 @@ std::vector<std::pair<std::size_t, std::size_t>> best_segments(const std::vector
   for (std::size_t k = 0; k < max_k; ++k) {
     if (!std::isfinite(best[k][n - 1])) continue;
     // parameters: two per segment and one per breakpoint; the floor keeps exact data finite
-    const double bic = double(n) * std::log(best[k][n - 1] / double(n) + 1e-10) + double(3 * k + 2) * std::log(double(n));
+    const double bic =
+        double(n) * std::log(best[k][n - 1] / double(n) + 1e-10) + double(3 * k + 2) * std::log(double(n));
     if (bic < chosen_bic - 1e-9) chosen_bic = bic, chosen = k;
   }
   std::vector<std::pair<std::size_t, std::size_t>> out;
@@ -180,10 +181,13 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   for (std::size_t k = fit.segments.size(); k-- > 0;)
     if (fit.segments[k].seconds_per_byte <= 0) {
       double borrowed = 0;
-      for (std::size_t j = k + 1; j < fit.segments.size() && borrowed <= 0; ++j) borrowed = fit.segments[j].seconds_per_byte;
+      for (std::size_t j = k + 1; j < fit.segments.size() && borrowed <= 0; ++j)
+        borrowed = fit.segments[j].seconds_per_byte;
       for (std::size_t j = k; j-- > 0 && borrowed <= 0;) borrowed = fit.segments[j].seconds_per_byte;
-      if (borrowed <= 0) throw InputError(m.file + ": sizes: the one-way time does not grow with message size anywhere; "
-                                                   "measure a larger size (the ladder must reach the bandwidth-bound range)");
+      if (borrowed <= 0)
+        throw InputError(m.file +
+                         ": sizes: the one-way time does not grow with message size anywhere; "
+                         "measure a larger size (the ladder must reach the bandwidth-bound range)");
       fit.segments[k].seconds_per_byte = borrowed;
     }
 
@@ -192,7 +196,8 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   // (on one machine the "wire" is the two CPUs), so the overhead is capped at 45% of the quickest
   // segment's fitted time at its first size: no segment then needs a negative latency.
   double quickest = std::numeric_limits<double>::infinity();
-  for (const auto& s : fit.segments) quickest = std::min(quickest, s.intercept_s + s.seconds_per_byte * double(s.first_bytes));
+  for (const auto& s : fit.segments)
+    quickest = std::min(quickest, s.intercept_s + s.seconds_per_byte * double(s.first_bytes));
   fit.message_overhead_s = std::min(m.send_overhead_s, 0.45 * quickest);
   fit.overhead_capped = fit.message_overhead_s < m.send_overhead_s;
   // L is the smallest positive segment latency, so every latency factor is >= 1 where it can be:
@@ -201,8 +206,10 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   // cap the bandwidth of every size far below what was measured.
   fit.latency_s = std::numeric_limits<double>::infinity();
   for (const auto& s : fit.segments)
-    if (s.intercept_s - 2 * fit.message_overhead_s > 0) fit.latency_s = std::min(fit.latency_s, s.intercept_s - 2 * fit.message_overhead_s);
-  if (!std::isfinite(fit.latency_s)) fit.latency_s = std::max(base_intercept - 2 * fit.message_overhead_s, 0.1 * quickest);
+    if (s.intercept_s - 2 * fit.message_overhead_s > 0)
+      fit.latency_s = std::min(fit.latency_s, s.intercept_s - 2 * fit.message_overhead_s);
+  if (!std::isfinite(fit.latency_s))
+    fit.latency_s = std::max(base_intercept - 2 * fit.message_overhead_s, 0.1 * quickest);
   fit.bandwidth_Bps = 1.0 / fit.segments.back().seconds_per_byte;
   for (std::size_t k = 0; k < fit.segments.size(); ++k) {
     const SizeSegment& s = fit.segments[k];
@@ -242,9 +249,10 @@ PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasureme
   set("eager_threshold", double(fit.eager_threshold_bytes) + 1,
       fit.eager_at_every_size ? " (every measured size returned before the receiver was ready: at least this)"
                               : " (one above the largest size whose send returned before the receiver was ready)");
-  const std::string overhead_how = fit.overhead_capped
-                                       ? " (median time of a 1-byte eager MPI_Send, capped at 45% of the smallest messages' one-way time)"
-                                       : " (median time of a 1-byte eager MPI_Send)";
+  const std::string overhead_how =
+      fit.overhead_capped
+          ? " (median time of a 1-byte eager MPI_Send, capped at 45% of the smallest messages' one-way time)"
+          : " (median time of a 1-byte eager MPI_Send)";
   set("master_message_overhead", fit.message_overhead_s, overhead_how);
   set("slave_message_overhead", fit.message_overhead_s, overhead_how);
   set("master_element_cost", fit.element_cost_s, " (mean of packing and unpacking one float-format photon)");
@@ -252,7 +260,9 @@ PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasureme
   for (const auto& spec : parameter_specs(p.kind)) p.parameters.at(spec.name).unit = spec.unit;
   p.homogeneous_slaves = nodes - 1;  // `nodes` counts the master too; a platform's nodes.count counts slaves
   p.homogeneous_speed = 1.0;
-  p.nodes_origin = "measured: " + command + " (nodes.count = the hosts given, less the master; speed 1 = the reference core of the device models)";
+  p.nodes_origin =
+      "measured: " + command +
+      " (nodes.count = the hosts given, less the master; speed 1 = the reference core of the device models)";
   p.size_factors = fit.factors;
   p.size_factors.origin = measured + " (one factor per fitted segment, relative to L and B)";
   return p;
@@ -262,18 +272,20 @@ std::string network_fit_report_markdown(const NetworkFit& fit, const PingPongMea
                                         const std::vector<double>& simulated, const std::string& command) {
   std::ostringstream r;
   r << "# Network calibration (gisim calibrate-network)\n\n"
-    << "Command: `" << command << "`  \nMeasurement: `" << m.file << "` (wall clock, ranks on " << m.hosts[0]
-    << " and " << m.hosts[1] << ")\n\n"
+    << "Command: `" << command << "`  \nMeasurement: `" << m.file << "` (wall clock, ranks on " << m.hosts[0] << " and "
+    << m.hosts[1] << ")\n\n"
     << "Model: one-way t(s) = 2 o + L lat_factor(s) + s / (B bw_factor(s))\n\n"
     << "| parameter | value |\n|---|---:|\n"
     << "| per-message overhead o (each side) | " << fixed(fit.message_overhead_s * 1e6, 2) << " us"
-    << (fit.overhead_capped ? " (1-byte MPI_Send took " + fixed(m.send_overhead_s * 1e6, 2) + " us: capped)" : "") << " |\n"
+    << (fit.overhead_capped ? " (1-byte MPI_Send took " + fixed(m.send_overhead_s * 1e6, 2) + " us: capped)" : "")
+    << " |\n"
     << "| wire latency L | " << fixed(fit.latency_s * 1e6, 2) << " us |\n"
     << "| bandwidth B (largest sizes) | " << fixed(fit.bandwidth_Bps / 1e6, 2) << " MB/s |\n"
     << "| eager/rendezvous switch | " << (fit.eager_at_every_size ? "eager at every size, up to " : "eager up to ")
     << fit.eager_threshold_bytes << " B |\n"
     << "| per-element cost (pack/unpack one photon) | " << fixed(fit.element_cost_s * 1e9, 1) << " ns |\n\n"
-    << "## Segments\n\n| sizes (B) | intercept (us) | bandwidth (MB/s) | lat_factor | bw_factor |\n|---|---:|---:|---:|---:|\n";
+    << "## Segments\n\n| sizes (B) | intercept (us) | bandwidth (MB/s) | lat_factor | bw_factor "
+       "|\n|---|---:|---:|---:|---:|\n";
   for (std::size_t k = 0; k < fit.segments.size(); ++k) {
     const auto& s = fit.segments[k];
     r << "| " << s.first_bytes << "-" << s.last_bytes << " | " << fixed(s.intercept_s * 1e6, 2) << " | "

@@ -30,7 +30,8 @@ using Matrix = std::unique_ptr<gsl_matrix, GslFree<gsl_matrix, gsl_matrix_free>>
 using Vector = std::unique_ptr<gsl_vector, GslFree<gsl_vector, gsl_vector_free>>;
 using LinearWorkspace =
     std::unique_ptr<gsl_multifit_linear_workspace, GslFree<gsl_multifit_linear_workspace, gsl_multifit_linear_free>>;
-using Minimizer = std::unique_ptr<gsl_multimin_fminimizer, GslFree<gsl_multimin_fminimizer, gsl_multimin_fminimizer_free>>;
+using Minimizer =
+    std::unique_ptr<gsl_multimin_fminimizer, GslFree<gsl_multimin_fminimizer, gsl_multimin_fminimizer_free>>;
 
 // One IRLS step: delta minimising sum_i w_i (J delta + r)_i^2 + lambda^2 |delta|^2 (GSL's SVD-based
 // Tikhonov solve). The Levenberg damping lambda^2 = 1e-6 x the largest diagonal of J'WJ keeps the
@@ -123,7 +124,8 @@ class Evaluator {
   Evaluator(const CalibrationOptions& o, PlatformModel prior)
       : options_(o), model_(std::move(prior)), paper_(load_paper_table(o.table6_file)) {
     for (const auto& name : o.fitted)
-      if (!fittable_spec(model_, name)) throw InputError("calibrate: \"" + name + "\" is not a parameter of " + model_.file);
+      if (!fittable_spec(model_, name))
+        throw InputError("calibrate: \"" + name + "\" is not a parameter of " + model_.file);
   }
 
   // Simulated mean frame ms for the cells of `rows`, laid out like the paper's table.
@@ -273,7 +275,8 @@ CalibrationResult calibrate_platform(const CalibrationOptions& options, const Pr
   for (const auto& name : options.fitted)
     result.model.parameters[name].origin =
         "fitted by `gisim calibrate` to the even-photon rows of the paper's Table 6 (IRLS on |relative error|); "
-        "prior " + shown_value(prior.value(name)) + " from " + std::filesystem::path(prior.file).filename().string() +
+        "prior " +
+        shown_value(prior.value(name)) + " from " + std::filesystem::path(prior.file).filename().string() +
         (options.report_file.empty() ? std::string() : "; fit report " + options.report_file);
   result.simulated_ms = eval.simulate(x, RowSet::All, 1);
   result.paper_ms = eval.paper();
@@ -296,31 +299,35 @@ std::string calibration_report_markdown(const CalibrationOptions& o, const Calib
   s << "# Calibration of " << shown(prior.file) << "\n\n"
     << "Command: `gisim calibrate --fit ";
   for (std::size_t i = 0; i < o.fitted.size(); ++i) s << (i ? "," : "") << o.fitted[i];
-  s << " --iterations " << o.max_iterations << " --polish-median " << o.polish_median_evaluations << "` (build/sim/gisim, from the repository root).\n\n"
+  s << " --iterations " << o.max_iterations << " --polish-median " << o.polish_median_evaluations
+    << "` (build/sim/gisim, from the repository root).\n\n"
     << "Fitted to the even-photon rows of " << shown(o.table6_file) << " (mean ms per frame); odd rows and "
     << shown(o.table5_file) << " are held out. Objective: mean |relative error| of the simulated mean frame time "
     << "(simulated clock) over the fitted cells; IRLS in log-parameter space, then "
-    << (o.polish_median_evaluations > 0 ? "Nelder-Mead on the median |relative error| of the fitted cells (the goal's own "
-                                          "statistic; last iteration row). "
-                                        : "no polish. ")
-    << "" << res.simulator_runs
-    << " simulator runs, " << std::fixed << std::setprecision(1) << res.wall_s << " s wall.\n\n"
+    << (o.polish_median_evaluations > 0
+            ? "Nelder-Mead on the median |relative error| of the fitted cells (the goal's own "
+              "statistic; last iteration row). "
+            : "no polish. ")
+    << "" << res.simulator_runs << " simulator runs, " << std::fixed << std::setprecision(1) << res.wall_s
+    << " s wall.\n\n"
     << "## Parameters\n\n| parameter | unit | prior | fitted |\n|---|---|---:|---:|\n";
   for (const auto& name : o.fitted)
     s << "| " << name << " | " << prior.parameters.at(name).unit << " | " << std::scientific << std::setprecision(4)
       << prior.value(name) << " | " << res.model.value(name) << " |\n";
   s << "\n## Iterations\n\n| iteration | objective (mean abs rel error, fitted rows) |\n|---:|---:|\n";
-  for (const auto& h : res.history) s << "| " << h.iteration << " | " << std::fixed << std::setprecision(4) << h.objective << " |\n";
+  for (const auto& h : res.history)
+    s << "| " << h.iteration << " | " << std::fixed << std::setprecision(4) << h.objective << " |\n";
   const PaperTable e6 = relative_error(res.simulated_ms, res.paper_ms);
   const PaperTable e5 = relative_error(res.simulated_fps, res.paper_fps);
-  s << "\n## Errors of the calibrated model\n\n| table | rows | cells | median abs rel error | 90th percentile | max |\n"
+  s << "\n## Errors of the calibrated model\n\n| table | rows | cells | median abs rel error | 90th percentile | max "
+       "|\n"
        "|---|---|---:|---:|---:|---:|\n";
   for (auto [label, e] : {std::pair<const char*, const PaperTable*>{"Table 6 (ms)", &e6}, {"Table 5 (FPS)", &e5}})
     for (auto [rows_label, rows] : {std::pair{"all", RowSet::All}, std::pair{"even (fitted)", RowSet::Even},
                                     std::pair{"odd (held out)", RowSet::Odd}}) {
       const auto st = error_stats(*e, rows);
-      s << "| " << label << " | " << rows_label << " | " << st.cells << " | " << std::setprecision(1)
-        << st.median * 100 << "% | " << st.p90 * 100 << "% | " << st.max * 100 << "% |\n";
+      s << "| " << label << " | " << rows_label << " | " << st.cells << " | " << std::setprecision(1) << st.median * 100
+        << "% | " << st.p90 * 100 << "% | " << st.max * 100 << "% |\n";
     }
   return s.str();
 }

@@ -11,9 +11,9 @@
 // rows (the statistic the goal is stated in). The numerics are GSL's: each step's damped weighted least
 // squares by SVD (gsl_multifit_linear_solve), Nelder-Mead by gsl_multimin's nmsimplex2. Worst-case traffic repeats exactly from frame to frame, so each
 // evaluation simulates one frame per cell.
-#include "frontend/launch/launcher.hpp"
 #include "frontend/analysis/paper_table.hpp"
 #include "frontend/input/platform_model.hpp"
+#include "frontend/launch/launcher.hpp"
 
 #include <string>
 #include <vector>
@@ -29,8 +29,8 @@ struct CalibrationOptions {
   int max_iterations = 15;
   int polish_median_evaluations = 0;  // > 0: Nelder-Mead on the median error after IRLS, this many runs
   std::string scratch_directory;
-  std::string report_file;          // named in the fitted parameters' origin
-  std::string display_root;         // paths under it are shown relative to it in the report
+  std::string report_file;   // named in the fitted parameters' origin
+  std::string display_root;  // paths under it are shown relative to it in the report
 };
 
 struct CalibrationStep {
@@ -40,7 +40,7 @@ struct CalibrationStep {
 };
 
 struct CalibrationResult {
-  PlatformModel model;              // the prior with fitted values and their origin
+  PlatformModel model;  // the prior with fitted values and their origin
   std::vector<CalibrationStep> history;
   int simulator_runs = 0;
   double wall_s = 0;

@@ -37,7 +37,8 @@ std::string pingpong_program_path(Backend backend) {
 PingPongMeasurement measure_pingpong(const MpichLaunch& mpich, const PingPongSettings& settings,
                                      const std::string& out_json) {
   std::filesystem::remove(out_json);
-  run_command_line(mpiexec_command(mpich, 2) + " " + program_arguments(existing_program(Backend::Mpich), out_json, settings));
+  run_command_line(mpiexec_command(mpich, 2) + " " +
+                   program_arguments(existing_program(Backend::Mpich), out_json, settings));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the ping-pong wrote no measurement to " + out_json + " (its messages are above)");
   return load_pingpong_measurement(out_json);
@@ -49,7 +50,8 @@ std::vector<double> simulate_pingpong(const PlatformModel& platform, const PingP
   const GeneratedPlatform g = generate_simgrid_platform(platform, 1, directory);
   const std::string out_json = directory + "/pingpong_simulated.json";
   std::filesystem::remove(out_json);
-  run_command_line(smpirun_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g)) + " " + program_arguments(existing_program(Backend::Smpi), out_json, settings));
+  run_command_line(smpirun_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g)) + " " +
+                   program_arguments(existing_program(Backend::Smpi), out_json, settings));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the simulated ping-pong wrote nothing to " + out_json + " (its messages are above)");
   const PingPongMeasurement m = load_pingpong_measurement(out_json);

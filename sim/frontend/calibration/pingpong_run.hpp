@@ -1,8 +1,8 @@
 #pragma once
 // Runs the ping-pong program (sim/rank/pingpong_main.cpp): for real under MPICH, placed as the user
 // says, or on a platform under SMPI (the simulated clock), and reads what it measured.
-#include "frontend/launch/launcher.hpp"
 #include "frontend/calibration/network_fit.hpp"
+#include "frontend/launch/launcher.hpp"
 
 #include <cstdint>
 #include <string>

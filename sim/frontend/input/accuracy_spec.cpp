@@ -88,8 +88,9 @@ std::optional<AccuracySpec> read_accuracy_spec(const JsonObjectReader& root, con
   if (acc->has("reference") && acc->raw("reference").is_object()) {
     const auto ref = acc->object("reference");
     if (ref.has("photons") == ref.has("seeds"))
-      acc->fail("reference", "an object names either \"photons\" (a reference map of that many photons) or "
-                             "\"seeds\" (the spread across that many maps), not both or neither");
+      acc->fail("reference",
+                "an object names either \"photons\" (a reference map of that many photons) or "
+                "\"seeds\" (the spread across that many maps), not both or neither");
     if (ref.has("photons")) {
       s.reference = ReferenceKind::Map;
       s.reference_photons = read_integer_key(ref, "accuracy.reference.photons");
@@ -117,11 +118,16 @@ std::optional<AccuracySpec> read_accuracy_spec(const JsonObjectReader& root, con
     case ReferenceKind::PointLightPlane:
     case ReferenceKind::MirrorCeiling:
     case ReferenceKind::GlassSlab:
-    case ReferenceKind::SphereFurnace: first_light(*acc, scene, LightKind::Point, "point"); break;
-    case ReferenceKind::AreaLight: first_light(*acc, scene, LightKind::Area, "area"); break;
+    case ReferenceKind::SphereFurnace:
+      first_light(*acc, scene, LightKind::Point, "point");
+      break;
+    case ReferenceKind::AreaLight:
+      first_light(*acc, scene, LightKind::Area, "area");
+      break;
     case ReferenceKind::None:
     case ReferenceKind::Map:
-    case ReferenceKind::Seeds: break;
+    case ReferenceKind::Seeds:
+      break;
   }
   if (s.reference == ReferenceKind::SphereFurnace && scene.spheres.size() != 1)
     acc->fail("reference", "sphere_furnace needs exactly one sphere; " + scene.source + " has " +
@@ -172,8 +178,10 @@ std::vector<QueryPoint> read_query_points(const std::string& path) {
     for (double x : v) ok = ok && std::isfinite(x) && std::fabs(x) <= kCoord;
     const Vec3 n{float(v[3]), float(v[4]), float(v[5])};
     if (!ok || !(length(n) > 0.f))
-      throw InputError(path + ": line " + std::to_string(no) + ": expected six finite numbers x,y,z,nx,ny,nz with a "
-                       "non-zero normal, got \"" + line + "\"");
+      throw InputError(path + ": line " + std::to_string(no) +
+                       ": expected six finite numbers x,y,z,nx,ny,nz with a "
+                       "non-zero normal, got \"" +
+                       line + "\"");
     pts.push_back(QueryPoint{Vec3{float(v[0]), float(v[1]), float(v[2])}, normalize(n)});
   }
   if (pts.empty()) throw InputError(path + ": no points (one line x,y,z,nx,ny,nz per point after the header)");

@@ -20,7 +20,8 @@ std::string data_directory() {
   }
   const fs::path beside = (fs::path(executable_directory()) / ".." / "share" / "gisim").lexically_normal();
   if (!fs::is_directory(beside / "platforms"))
-    throw InputError(beside.string() + ": gisim's data (platforms/, scenarios/) is not there; "
+    throw InputError(beside.string() +
+                     ": gisim's data (platforms/, scenarios/) is not there; "
                      "install gisim (cmake --install) or set GISIM_DATA_DIR");
   return beside.string();
 }

@@ -3,10 +3,10 @@
 #include "common/slave_memory.hpp"
 #include "common/whole_scene_map.hpp"
 
+#include "common/worst_case_traffic.hpp"
 #include "photon.hpp"
 #include "scene.hpp"
 #include "wire_format.hpp"
-#include "common/worst_case_traffic.hpp"
 
 #include <unistd.h>
 
@@ -35,7 +35,8 @@ MemoryEstimate estimate_run_memory(const RunPlan& plan, std::size_t triangles, s
       const double element = double(std::max(plan.cycle.photon_bytes, plan.cycle.hit_bytes));
       e.slave_bytes = e.master_bytes = double(photons_for_slave(c.photons, c.machines, 1)) * element;
     }
-    if (e.total_bytes() > worst.total_bytes() || (e.total_bytes() == worst.total_bytes() && e.slave_bytes > worst.slave_bytes))
+    if (e.total_bytes() > worst.total_bytes() ||
+        (e.total_bytes() == worst.total_bytes() && e.slave_bytes > worst.slave_bytes))
       worst = e;
   }
   return worst;
@@ -45,7 +46,6 @@ double physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
 }
-
 
 namespace {
 constexpr std::uint64_t kMapSamplePhotons = 4096;
@@ -73,8 +73,8 @@ std::string whole_scene_map_memory_problem(const Scene& scene, std::uint64_t pho
                 "%llu photons make about %.4g hits on %s (from its first %llu photons), a map of at least %s, more "
                 "than this machine's memory of %s",
                 static_cast<unsigned long long>(photons), hits, scene.source.c_str(),
-                static_cast<unsigned long long>(std::min<std::uint64_t>(photons, kMapSamplePhotons)), mib_text(bytes).c_str(),
-                mib_text(ram).c_str());
+                static_cast<unsigned long long>(std::min<std::uint64_t>(photons, kMapSamplePhotons)),
+                mib_text(bytes).c_str(), mib_text(ram).c_str());
   return text;
 }
 

@@ -3,8 +3,8 @@
 // sweep that could only end in std::bad_alloc minutes later (issue 14). Lower bound: only the
 // buffers whose size follows from the scenario alone (photon and hit buffers, the scene's
 // primitives); anything that depends on the partition comes on top.
-#include "photon.hpp"
 #include "common/run_plan.hpp"
+#include "photon.hpp"
 #include "scene.hpp"
 #include "wire_format.hpp"
 
@@ -14,10 +14,10 @@
 namespace gisim {
 
 struct MemoryEstimate {
-  int machines = 0;           // the cell that needs the most
+  int machines = 0;  // the cell that needs the most
   std::int64_t photons = 0;
-  double master_bytes = 0;    // rank 0 holds
-  double slave_bytes = 0;     // each slave rank holds
+  double master_bytes = 0;  // rank 0 holds
+  double slave_bytes = 0;   // each slave rank holds
   // Physical traffic: the receive bounds each slave must be able to take (every photon of a frame,
   // one hit per bounce), which a per-rank memory limit is checked against; the bounds are reserved
   // as address space and held only as far as messages fill them (receive_buffer.hpp).

@@ -41,7 +41,9 @@ std::string quoted(const NamedPath& p) { return p.name + " \"" + p.path + "\""; 
 
 }  // namespace
 
-bool holds_path(const std::string& folder, const std::string& path) { return is_within(resolved(path), resolved(folder)); }
+bool holds_path(const std::string& folder, const std::string& path) {
+  return is_within(resolved(path), resolved(folder));
+}
 
 std::vector<NamedPath> file_output(const std::string& path, const std::string& name) {
   if (path.empty()) return {};
@@ -50,7 +52,10 @@ std::vector<NamedPath> file_output(const std::string& path, const std::string& n
 
 std::vector<NamedPath> folder_output(const std::string& path, const std::string& name) {
   if (path.empty()) return {};
-  return {{path, name}, {path + ".partial", name}, {path + ".work", name}, {path + ".previous", name},
+  return {{path, name},
+          {path + ".partial", name},
+          {path + ".work", name},
+          {path + ".previous", name},
           {path + ".lock", name}};
 }
 
@@ -69,7 +74,8 @@ void check_outputs_apart_from_inputs(const std::vector<NamedPath>& outputs, cons
       for (const auto& in : inputs) {
         if (in.path.empty()) continue;
         if (const std::string how = collision(o, resolved(in.path)); !how.empty())
-          throw InputError(quoted(out) + " " + how + " " + quoted(in) + ", an input of this command; gisim never "
+          throw InputError(quoted(out) + " " + how + " " + quoted(in) +
+                           ", an input of this command; gisim never "
                            "writes over what it reads: choose an output path outside every input");
       }
       for (const auto& other : outputs) {

@@ -8,8 +8,8 @@
 namespace gisim {
 
 struct PaperTable {
-  std::vector<std::int64_t> photons;    // rows
-  std::vector<int> machines;            // columns
+  std::vector<std::int64_t> photons;        // rows
+  std::vector<int> machines;                // columns
   std::vector<std::vector<double>> values;  // values[row][column]
 };
 

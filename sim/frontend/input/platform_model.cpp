@@ -169,7 +169,8 @@ const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::str
   return kind == "switched_cluster" || kind == "fat_tree_cluster" ? cluster : none;
 }
 
-std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind, const std::function<bool(const char*)>& given) {
+std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind,
+                                                     const std::function<bool(const char*)>& given) {
   std::vector<ParameterSpec> specs = oversubscription_parameter_specs(kind);
   for (const auto& o : oversubscription_optional_specs(kind))
     if (given(o.name)) specs.push_back(o);
@@ -244,7 +245,8 @@ PlatformModel load_platform_model(const std::string& path) {
   if (m.kind == "fat_tree_cluster") {
     const double ports = m.value("switch_ports");
     if (ports != double(2 * int(ports / 2)))
-      root.fail("parameters.switch_ports.value", "must be an even whole number of ports (half down, half up); allowed [4, 1024]");
+      root.fail("parameters.switch_ports.value",
+                "must be an even whole number of ports (half down, half up); allowed [4, 1024]");
   }
   if (m.kind == "fat_tree_cluster" && !root.has("nodes"))
     root.fail("nodes", "a fat_tree_cluster needs \"nodes\": {\"count\": SLAVES, \"speed\": s}");
@@ -258,9 +260,11 @@ PlatformModel load_platform_model(const std::string& path) {
         // The name goes into the generated XML and the hostfile ("name:slots"): plain characters only.
         if (host.name.empty() || host.name.size() > 64 ||
             host.name.find_first_not_of(kHostNameCharacters) != std::string::npos || host.name[0] == '-')
-          h.fail("name", "\"" + host.name.substr(0, 64) + "\" is not allowed; use 1 to 64 letters, digits, '.', '_' and '-' (not first)");
+          h.fail("name", "\"" + host.name.substr(0, 64) +
+                             "\" is not allowed; use 1 to 64 letters, digits, '.', '_' and '-' (not first)");
         for (const auto& other : m.hosts)
-          if (other.name == host.name) h.fail("name", "duplicate host name \"" + host.name + "\"; allowed: each name once");
+          if (other.name == host.name)
+            h.fail("name", "duplicate host name \"" + host.name + "\"; allowed: each name once");
         host.speed = h.number("speed", 1e-3, 1e3);
         h.string_or("origin", "");
         h.finish();
@@ -283,14 +287,16 @@ PlatformModel load_platform_model(const std::string& path) {
     for (auto& [name, p] : read_documented_parameters(*block, specs)) m.parameters[name] = p;
     m.has_oversubscription = true;
     if (m.host_costs().scheduler_tick_s > 0 && m.value("poll_slice") > 0)
-      root.fail("oversubscription.poll_slice.value",
-                "must be 0 where scheduler_tick is above 0 (a waiting rank's cost is then its host's ticks); allowed: 0");
+      root.fail(
+          "oversubscription.poll_slice.value",
+          "must be 0 where scheduler_tick is above 0 (a waiting rank's cost is then its host's ticks); allowed: 0");
     for (const char* whole : {"cores_per_host", "ranks_per_host"})
       if (m.parameters.count(whole) && m.value(whole) != double(int(m.value(whole))))
         root.fail(std::string("oversubscription.") + whole + ".value", "must be a whole number");
     if (m.ranks_per_host() > 1 && (m.kind != "switched_cluster" || m.homogeneous_slaves == 0))
-      root.fail("oversubscription.ranks_per_host.value",
-                "more than 1 rank per host needs a switched_cluster with a homogeneous \"nodes\" block; allowed here: 1");
+      root.fail(
+          "oversubscription.ranks_per_host.value",
+          "more than 1 rank per host needs a switched_cluster with a homogeneous \"nodes\" block; allowed here: 1");
   }
   root.finish();
   return m;
@@ -311,7 +317,8 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
   }
   if (m.has_oversubscription)
     j["oversubscription"] = documented_parameters_json(
-        m.parameters, oversubscription_specs_of(m.kind, [&](const char* name) { return m.parameters.count(name) > 0; }));
+        m.parameters,
+        oversubscription_specs_of(m.kind, [&](const char* name) { return m.parameters.count(name) > 0; }));
   if (!m.size_factors.empty())
     j["message_size_factors"] = {{"latency", size_factors_json(m.size_factors.latency)},
                                  {"bandwidth", size_factors_json(m.size_factors.bandwidth)},
@@ -359,11 +366,11 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
   } else if (m.kind == "fat_tree_cluster") {
     // node-0 runs the master, node-1..node-N the slaves; any spare nodes the tree's shape needs stay idle.
     const FatTreeShape tree = fat_tree_shape(slaves + 1, int(m.value("switch_ports")));
-    xml << "  <cluster id=\"fat_tree\" prefix=\"node-\" suffix=\"\" radical=\"0-" << (tree.nodes - 1)
-        << "\" speed=\"" << number(ref * m.homogeneous_speed) << "f\"" << core_attribute(m) << " bw=\""
-        << number(m.value("link_bandwidth"))
-        << "Bps\" lat=\"" << number(m.value("link_latency")) << "s\" topology=\"FAT_TREE\" topo_parameters=\""
-        << tree.topo_parameters() << "\" sharing_policy=\"SPLITDUPLEX\"/>\n";
+    xml << "  <cluster id=\"fat_tree\" prefix=\"node-\" suffix=\"\" radical=\"0-" << (tree.nodes - 1) << "\" speed=\""
+        << number(ref * m.homogeneous_speed) << "f\"" << core_attribute(m) << " bw=\""
+        << number(m.value("link_bandwidth")) << "Bps\" lat=\"" << number(m.value("link_latency"))
+        << "s\" topology=\"FAT_TREE\" topo_parameters=\"" << tree.topo_parameters()
+        << "\" sharing_policy=\"SPLITDUPLEX\"/>\n";
     for (int i = 0; i <= slaves; ++i) hostfile << "node-" << i << "\n";
   } else if (m.homogeneous_slaves > 0) {
     // ranks_per_host consecutive ranks per machine; ranks on one machine talk through its loopback,
@@ -384,7 +391,8 @@ GeneratedPlatform generate_simgrid_platform(const PlatformModel& m, int slaves, 
     xml << "  <zone id=\"switch\" routing=\"Cluster\">\n";
     for (int i = 0; i <= slaves; ++i) {
       const auto& h = m.hosts[std::size_t(i)];
-      xml << "    <host id=\"" << h.name << "\" speed=\"" << number(ref * h.speed) << "f\"" << core_attribute(m) << "/>\n"
+      xml << "    <host id=\"" << h.name << "\" speed=\"" << number(ref * h.speed) << "f\"" << core_attribute(m)
+          << "/>\n"
           << "    <link id=\"" << h.name << "-nic\" bandwidth=\"" << number(m.value("nic_bandwidth"))
           << "Bps\" latency=\"" << number(m.value("nic_latency")) << "s\" sharing_policy=\"SPLITDUPLEX\"/>\n"
           << "    <host_link id=\"" << h.name << "\" up=\"" << h.name << "-nic_UP\" down=\"" << h.name

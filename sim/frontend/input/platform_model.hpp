@@ -66,7 +66,7 @@ struct PlatformModel {
   int homogeneous_slaves = 0;       // `nodes.count`: slave machines, the master's comes on top
   double homogeneous_speed = 1.0;
   std::string nodes_origin;
-  MessageSizeFactors size_factors;  // optional "message_size_factors" block
+  MessageSizeFactors size_factors;    // optional "message_size_factors" block
   bool has_oversubscription = false;  // optional "oversubscription" block (its values in `parameters`)
 
   double value(const std::string& name) const { return parameters.at(name).value; }
@@ -90,7 +90,7 @@ const std::vector<ParameterSpec>& oversubscription_parameter_specs(const std::st
 const std::vector<ParameterSpec>& oversubscription_optional_specs(const std::string& kind);
 // The required ones and those optional ones for which `given` says yes.
 std::vector<ParameterSpec> oversubscription_specs_of(const std::string& kind,
-                                                    const std::function<bool(const char*)>& given);
+                                                     const std::function<bool(const char*)>& given);
 
 PlatformModel load_platform_model(const std::string& path);
 void save_platform_model(const PlatformModel& model, const std::string& path);

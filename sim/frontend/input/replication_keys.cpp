@@ -18,9 +18,11 @@ ReplicationParameters read_replication_keys(const JsonObjectReader& cycle,
     r.leaves_per_partition = int(read_integer_key(k, "cycle.replication.leaves_per_partition"));
     r.rebalance_every = int(read_integer_key(k, "cycle.replication.rebalance_every"));
     // The table's ranges, then the sweep's: a slave that every cell has, a frame every cell runs.
-    auto within = [&](const JsonObjectReader& o, const char* key, std::int64_t value, std::int64_t hi, const char* what) {
+    auto within = [&](const JsonObjectReader& o, const char* key, std::int64_t value, std::int64_t hi,
+                      const char* what) {
       if (value > hi)
-        o.fail(key, std::to_string(value) + " is out of range; allowed: at most " + std::to_string(hi) + " (" + what + ")");
+        o.fail(key,
+               std::to_string(value) + " is out of range; allowed: at most " + std::to_string(hi) + " (" + what + ")");
       return int(value);
     };
     if (const auto slow = k.optional_object("straggler")) {
@@ -34,8 +36,8 @@ ReplicationParameters read_replication_keys(const JsonObjectReader& cycle,
     if (const auto stop = k.optional_object("stop")) {
       r.stop_slave = within(*stop, "slave", read_integer_key(*stop, "cycle.replication.stop.slave"), fewest,
                             "the fewest slaves in sweep.machines");
-      r.stop_at_frame = within(*stop, "at_frame", read_integer_key(*stop, "cycle.replication.stop.at_frame"), frames - 1,
-                               "cycle.frames - 1");
+      r.stop_at_frame = within(*stop, "at_frame", read_integer_key(*stop, "cycle.replication.stop.at_frame"),
+                               frames - 1, "cycle.frames - 1");
       stop->finish();
       if (r.replicas < 2)
         k.fail("stop", "needs replicas >= 2: with one replica the stopped slave's partition would be lost");

@@ -2,8 +2,8 @@
 // The replicated design's scenario keys (cycle.replication, scenarios/README.md), read and checked
 // against the sweep: every slave count must be a multiple of the replica count, and a straggler or a
 // stopped slave must exist in every cell and, for a stop, leave its partition a live replica.
-#include "json_reader.hpp"
 #include "common/run_plan.hpp"
+#include "json_reader.hpp"
 
 #include <optional>
 #include <vector>

@@ -1,7 +1,7 @@
 #include "frontend/input/result_folder.hpp"
 
-#include "json_reader.hpp"
 #include "frontend/input/output_guard.hpp"
+#include "json_reader.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -39,9 +39,10 @@ void check_result_folder_paths(const std::string& folder, const std::vector<std:
   for (const std::string& path : {folder, folder + ".partial", folder + ".work"}) {
     std::error_code ec;
     if (fs::exists(fs::symlink_status(path, ec)) && !is_gisim_folder(path))
-      refuse(where, folder,
-             "would replace " + path + ", which exists and holds no " + kResultFolderMarker +
-                 " marker (gisim did not write it, or an older gisim did: remove it yourself or choose another folder)");
+      refuse(
+          where, folder,
+          "would replace " + path + ", which exists and holds no " + kResultFolderMarker +
+              " marker (gisim did not write it, or an older gisim did: remove it yourself or choose another folder)");
   }
 }
 

@@ -1,18 +1,18 @@
 #include "frontend/input/scenario.hpp"
 
-#include "json_reader.hpp"
 #include "bounce.hpp"
-#include "kdtree.hpp"
+#include "common/slave_memory.hpp"
+#include "common/worst_case_traffic.hpp"
 #include "frontend/input/memory_estimate.hpp"
 #include "frontend/input/paper_table_file.hpp"
 #include "frontend/input/replication_keys.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario_keys.hpp"
+#include "frontend/input/smpi_options.hpp"
+#include "json_reader.hpp"
+#include "kdtree.hpp"
 #include "scene_loader.hpp"
 #include "wire_format.hpp"
-#include "frontend/input/smpi_options.hpp"
-#include "common/slave_memory.hpp"
-#include "common/worst_case_traffic.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -42,8 +42,9 @@ void read_sampled_traffic(const JsonObjectReader& cycle, CycleParameters& c) {
   c.sample_fraction = read_number_key(cycle, "cycle.sample_fraction");
   for (const char* key : {"distribution", "variant"})
     if (cycle.has(key) && cycle.string(key) != (std::string(key) == "variant" ? "blocking" : "master"))
-      cycle.fail(key, "the sampled traffic model replays the paper's blocking master only "
-                      "(distribution \"master\", variant \"blocking\")");
+      cycle.fail(key,
+                 "the sampled traffic model replays the paper's blocking master only "
+                 "(distribution \"master\", variant \"blocking\")");
 }
 
 // Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
@@ -153,13 +154,14 @@ void check_share_memory(const Scene& scene, const Scenario& s, const JsonObjectR
     for (int slave = 0; slave < machines; ++slave) {
       // The primitives extract_slave_scene gives the slave: triangles' ids come before spheres'.
       const std::vector<std::uint32_t> ids = partition.primitives_of_slave(std::uint32_t(slave));
-      const auto triangles = std::size_t(std::count_if(ids.begin(), ids.end(),
-                                                       [&](std::uint32_t id) { return id < scene.triangles.size(); }));
+      const auto triangles = std::size_t(
+          std::count_if(ids.begin(), ids.end(), [&](std::uint32_t id) { return id < scene.triangles.size(); }));
       const std::string over =
           share_over_memory_limit(plan, slave + 1, triangles, ids.size() - triangles, materials, photons);
       if (!over.empty())
-        root.fail("memory_limit_per_rank_MiB", "on " + std::to_string(machines) + " slaves (sweep.machines), " + over +
-                                                   "; allowed: a limit the largest share fits, more slaves or fewer photons");
+        root.fail("memory_limit_per_rank_MiB",
+                  "on " + std::to_string(machines) + " slaves (sweep.machines), " + over +
+                      "; allowed: a limit the largest share fits, more slaves or fewer photons");
     }
   }
 }
@@ -201,14 +203,16 @@ void check_message_sizes(const Scenario& s, const JsonObjectReader& sweep) {
   for (const Cell& c : plan.cells) {
     double bytes = 0;
     if (s.cycle.traffic == "worst_case")
-      bytes = double(photons_for_slave(c.photons, c.machines, 1)) * double(std::max(s.cycle.photon_bytes, s.cycle.hit_bytes));
+      bytes = double(photons_for_slave(c.photons, c.machines, 1)) *
+              double(std::max(s.cycle.photon_bytes, s.cycle.hit_bytes));
     else if (s.cycle.distribution == "master" && c.machines == 1)
       bytes = std::max(double(c.photons) * double(photon_bytes(wire_format_of(plan))),
                        double(hits_capacity_bytes(plan, std::size_t(c.photons))));
     if (bytes > double(INT_MAX))
       sweep.fail("photons", std::to_string(c.photons) + " photons on " + std::to_string(c.machines) +
                                 " slaves need a message of " + mib_text(bytes) + ", more than MPI's limit of " +
-                                mib_text(double(INT_MAX)) + " (INT_MAX bytes) per message; allowed: fewer photons or more slaves");
+                                mib_text(double(INT_MAX)) +
+                                " (INT_MAX bytes) per message; allowed: fewer photons or more slaves");
   }
 }
 
@@ -232,7 +236,8 @@ Scenario load_scenario(const std::string& path) {
   s.name = read_string_key(root, "name");
   if (s.name.empty() || s.name.size() > 64 ||
       s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
-    root.fail("name", "\"" + s.name.substr(0, 64) + "\" is not allowed; use 1 to 64 lower-case letters, digits, '_' and '-'");
+    root.fail("name",
+              "\"" + s.name.substr(0, 64) + "\" is not allowed; use 1 to 64 lower-case letters, digits, '_' and '-'");
   s.description = read_string_key(root, "description");
 
   const std::string platform_file = read_path_key(root, "platform");
@@ -259,7 +264,9 @@ Scenario load_scenario(const std::string& path) {
     s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
     if (cycle.has("gather_map")) {
       if (s.cycle.distribution != "peer_to_peer" && s.cycle.distribution != "replicated")
-        cycle.fail("gather_map", "only for distribution \"peer_to_peer\" or \"replicated\" (the other designs bring every hit to the master)");
+        cycle.fail("gather_map",
+                   "only for distribution \"peer_to_peer\" or \"replicated\" (the other designs bring every hit to the "
+                   "master)");
       s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
     }
     if (cycle.has("replication") && s.cycle.distribution != "replicated")
@@ -308,9 +315,11 @@ Scenario load_scenario(const std::string& path) {
       const double whole = held_geometry_bytes(scene.triangles.size(), scene.spheres.size(), scene.materials.size());
       if (s.cycle.distribution == "image_space" && whole > s.physical.memory_limit_bytes)
         root.fail("memory_limit_per_rank_MiB",
-                  "is " + mib_text(s.physical.memory_limit_bytes) + ", but cycle.distribution \"image_space\" gives every slave the whole scene (" +
-                      std::to_string(scene.triangles.size()) + " triangles and " + std::to_string(scene.spheres.size()) +
-                      " spheres with their BVH: " + mib_text(whole) + "); raise the limit or use a partitioned design");
+                  "is " + mib_text(s.physical.memory_limit_bytes) +
+                      ", but cycle.distribution \"image_space\" gives every slave the whole scene (" +
+                      std::to_string(scene.triangles.size()) + " triangles and " +
+                      std::to_string(scene.spheres.size()) + " spheres with their BVH: " + mib_text(whole) +
+                      "); raise the limit or use a partitioned design");
     }
   } else {
     for (const char* key : {"scene", "devices", "memory_limit_per_rank_MiB", "accuracy", "outputs"})

@@ -6,9 +6,9 @@
 //   {"name", "description", "platform", "cycle": {traffic, variant, distribution, bounce_limit,
 //    frames, ...}, physical (and sampled) only: "scene", "devices", "memory_limit_per_rank_MiB", "accuracy",
 //    "outputs"; "sweep": {machines, photons}, "compare", "output", "smpi"}
+#include "common/run_plan.hpp"
 #include "frontend/input/accuracy_spec.hpp"
 #include "frontend/input/platform_model.hpp"
-#include "common/run_plan.hpp"
 #include "frontend/input/smpi_options.hpp"
 
 #include <optional>
@@ -31,7 +31,7 @@ struct Scenario {
   std::string output_directory;
   std::optional<AccuracySpec> accuracy;  // physical only
   OutputSpec outputs;                    // physical only
-  SmpiOptions smpi;  // the scenario's smpirun options, validated
+  SmpiOptions smpi;                      // the scenario's smpirun options, validated
 
   std::vector<std::string> input_files;  // every file it reads: no output folder may hold one
   // What loading found worth a warning but not a refusal (validate prints them, run adds them to

@@ -1,7 +1,7 @@
 #include "frontend/input/scenario_keys.hpp"
 
-#include "frontend/input/accuracy_spec.hpp"
 #include "common/run_plan.hpp"
+#include "frontend/input/accuracy_spec.hpp"
 
 #include <stdexcept>
 
@@ -52,7 +52,9 @@ constexpr double kCoordinate = 1e30;          // scene units, as the scene loade
 std::vector<ScenarioKey> make_table() {
   using T = KeyType;
   return {
-      K("name", T::String).only("`[a-z0-9_-]+`, 1 to 64 characters").doc("identifier; results go to `results/runs/<name>/`"),
+      K("name", T::String)
+          .only("`[a-z0-9_-]+`, 1 to 64 characters")
+          .doc("identifier; results go to `results/runs/<name>/`"),
       K("description", T::String).by_default("\"\"").doc("free text"),
       K("platform", T::Path).only("a platform model (`platforms/README.md`)").doc("where the cycle runs"),
       K("cycle.traffic", T::Choice)
@@ -62,7 +64,8 @@ std::vector<ScenarioKey> make_table() {
                "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`; sampled: "
                "`cycle.sample_fraction` of them bounced for real on the master to measure each slave's per-round "
                "hand-offs and hits, then the full counts' messages and modelled compute run through the blocking "
-               "master cycle (`sim/rank/traffic/sampled_blocking_master.hpp`; the physical keys apply, except `accuracy` and `outputs` (no "
+               "master cycle (`sim/rank/traffic/sampled_blocking_master.hpp`; the physical keys apply, except "
+               "`accuracy` and `outputs` (no "
                "photon map) and `memory_limit_per_rank_MiB` (the master holds the whole scene, the slaves none)). "
                "Which scenes need which: README, \"Traffic models: which scenes need which\""),
       K("cycle.sample_fraction", T::Number)
@@ -75,17 +78,20 @@ std::vector<ScenarioKey> make_table() {
           .one_of({"blocking", "async"})
           .by_default("\"blocking\"")
           .only("`\"async\"` physical only; `master` distribution only")
-          .doc("blocking point-to-point as the paper implemented (section 4.2), or non-blocking as it designed (3.2.2)"),
+          .doc(
+              "blocking point-to-point as the paper implemented (section 4.2), or non-blocking as it designed (3.2.2)"),
       K("cycle.distribution", T::Choice)
           .one_of(std::vector<const char*>(kDistributions))
           .by_default("\"master\"")
           .only("physical only for all but `\"master\"`")
-          .doc("the frame-cycle design (`sim/rank/designs/`, README \"Designs beyond the paper's master\"): `master` the "
+          .doc("the frame-cycle design (`sim/rank/designs/`, README \"Designs beyond the paper's master\"): `master` "
+               "the "
                "paper's (with `cycle.variant`); `peer_to_peer` slaves hand leaving photons straight to the next leaf's "
                "slave, hits stay where they fall (gathered only for a photon map), termination by one allreduce per "
                "round; `image_space` every slave holds the whole scene and traces N/S photons of its own, maps merged "
                "at the master (refused when `memory_limit_per_rank_MiB` is smaller than the scene); `replicated` as "
-               "`peer_to_peer`, but each partition (a run of k-d leaves) is held by `cycle.replication.replicas` slaves, "
+               "`peer_to_peer`, but each partition (a run of k-d leaves) is held by `cycle.replication.replicas` "
+               "slaves, "
                "photons spread over a partition's replicas by their measured speed, boundaries re-chosen from measured "
                "per-leaf cost, a straggler or a stopped slave survived (`sim/rank/designs/replicated.cpp`)"),
       K("cycle.device.master", T::Choice)
@@ -214,7 +220,8 @@ std::vector<ScenarioKey> make_table() {
           .only("physical only; with `accuracy`; or an object, `accuracy.reference.photons` or `.seeds`")
           .doc("what each cell's last photon map is measured against: a closed form (`core/analytic_irradiance.hpp`; "
                "the scene must match it, e.g. one point light); for scenes without one, a reference map or the "
-               "spread across seeds (the next two keys, `sim/frontend/analysis/accuracy_reference.hpp`); without `accuracy`, no "
+               "spread across seeds (the next two keys, `sim/frontend/analysis/accuracy_reference.hpp`); without "
+               "`accuracy`, no "
                "accuracy is measured"),
       K("accuracy.reference.photons", T::Integer)
           .range(kMinReferencePhotons, kMaxPhotons)
@@ -291,7 +298,8 @@ std::vector<ScenarioKey> make_table() {
           .only("`\"KEY\": \"VALUE\"` pairs: the keys and values `gisim run --help` lists (SimGrid 3.32's collective "
                 "algorithms, `contexts/*`, `network/model`, ...); `smpi/simulate-computation`, `smpi/wtime`, "
                 "`smpi/privatization`, `smpi/np` and `smpi/hostfile` are gisim's own and refused")
-          .doc("smpirun `--cfg` options over the platform's and gisim's defaults; `--smpi-cfg KEY:VALUE` overrides them"),
+          .doc("smpirun `--cfg` options over the platform's and gisim's defaults; `--smpi-cfg KEY:VALUE` overrides "
+               "them"),
   };
 }
 
@@ -299,7 +307,8 @@ std::vector<ScenarioKey> make_table() {
 // as another type than the table gives is a bug, caught here.
 const ScenarioKey& row_for(const JsonObjectReader& object, const std::string& path, KeyType type) {
   const ScenarioKey& k = scenario_key(path);
-  if (k.type != type) throw std::logic_error("scenario key " + path + " is read with another type than its table gives");
+  if (k.type != type)
+    throw std::logic_error("scenario key " + path + " is read with another type than its table gives");
   if (object.path_of(k.name()) != path)
     throw std::logic_error("scenario key " + path + " is read from " + object.path_of(k.name()));
   return k;

@@ -1,9 +1,14 @@
 #include "frontend/launch/launcher.hpp"
 
 #include "frontend/input/install_paths.hpp"
-#include "json_reader.hpp"
 #include "frontend/launch/process_tree.hpp"
+#include "json_reader.hpp"
 
+#include <poll.h>
+#include <spawn.h>
+#include <sys/signalfd.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -15,14 +20,9 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <poll.h>
 #include <regex>
-#include <spawn.h>
 #include <sstream>
 #include <stdexcept>
-#include <sys/signalfd.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace gisim {
 
@@ -103,7 +103,8 @@ struct ProcessEnd {
 std::string describe_program_end(int wait_status, const std::string& exit_codes, bool mpich) {
   const std::regex group(R"(\[([^\]]+)\]\s+(-?[0-9]+(,-?[0-9]+)*))");
   std::vector<std::pair<std::string, std::vector<int>>> hosts;
-  for (auto it = std::sregex_iterator(exit_codes.begin(), exit_codes.end(), group); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(exit_codes.begin(), exit_codes.end(), group); it != std::sregex_iterator();
+       ++it) {
     std::vector<int> statuses;
     std::stringstream list((*it)[2].str());
     for (std::string item; std::getline(list, item, ',');) statuses.push_back(std::stoi(item));
@@ -146,8 +147,8 @@ std::string smpirun_command(const std::string& platform_xml, const std::string& 
                             const SmpiOptions& cfg) {
   std::ostringstream cmd;
   // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-  cmd << "smpirun -platform " << shell_quote(platform_xml) << " -hostfile " << shell_quote(hostfile) << " -np "
-      << ranks << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+  cmd << "smpirun -platform " << shell_quote(platform_xml) << " -hostfile " << shell_quote(hostfile) << " -np " << ranks
+      << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
   for (const auto& c : cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
   cmd << " --log=root.thres:warning";
   return cmd.str();
@@ -357,7 +358,8 @@ SmpiOptions platform_smpi_options(const GeneratedPlatform& generated) {
   return own;
 }
 
-SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform, const SmpiOptions& user) {
+SmpiOptions smpirun_options(const GeneratedPlatform& generated, const PlatformModel& platform,
+                            const SmpiOptions& user) {
   return merge_smpi_options(merge_smpi_options(platform_smpi_options(generated), scale_smpi_defaults(platform)), user);
 }
 
@@ -387,8 +389,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
         << " " << shell_quote(fs::absolute(program));
   } else {
     // Each rank's own wait status, printed by mpiexec as it ends: which rank failed, and how.
-    cmd << "mpiexec.mpich -print-all-exitcodes" << mpiexec_command(options.mpich, ranks).substr(std::strlen("mpiexec.mpich"))
-        << " " << shell_quote(fs::absolute(program));
+    cmd << "mpiexec.mpich -print-all-exitcodes"
+        << mpiexec_command(options.mpich, ranks).substr(std::strlen("mpiexec.mpich")) << " "
+        << shell_quote(fs::absolute(program));
   }
   cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 
@@ -440,7 +443,8 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
     end_process_group(child.pid);
     std::vector<FrameRecord> completed = read_completed_cells(frames_path);
     const std::size_t cells_done = completed.size() / std::size_t(std::max(1, plan.cycle.frames));
-    const std::string where = " after " + std::to_string(cells_done) + " of " + std::to_string(plan.cells.size()) + " cells";
+    const std::string where =
+        " after " + std::to_string(cells_done) + " of " + std::to_string(plan.cells.size()) + " cells";
     if (stalled) {
       std::ostringstream timeout;  // as the user wrote it: --stall-timeout 0.5 says 0.5, not 0
       timeout << options.stall_timeout_s;

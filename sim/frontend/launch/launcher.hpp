@@ -2,8 +2,8 @@
 // Launches the frame-cycle program: under smpirun on a generated platform (simulated clock), or
 // under MPICH's mpiexec for real (wall clock). The user never types either command line.
 #include "common/frame_record.hpp"
-#include "frontend/input/platform_model.hpp"
 #include "common/run_plan.hpp"
+#include "frontend/input/platform_model.hpp"
 #include "frontend/input/smpi_options.hpp"
 
 #include <cstdint>
@@ -31,9 +31,9 @@ using ProgressCallback = std::function<void(std::size_t, std::size_t)>;
 struct LaunchStatus {
   std::size_t cells_done = 0, cells_total = 0;
   std::size_t frames_done = 0, frames_total = 0;  // over all cells
-  int cell = -1;                   // index of the cell now running; -1 before the first
-  int cell_machines = 0;           // its slaves
-  std::int64_t cell_photons = 0;   // its photons per frame
+  int cell = -1;                                  // index of the cell now running; -1 before the first
+  int cell_machines = 0;                          // its slaves
+  std::int64_t cell_photons = 0;                  // its photons per frame
   int cell_frames_done = 0;
   bool simulated = true;           // SMPI; false for MPICH, whose MPI clock is the wall clock
   double simulated_s = 0;          // simulated clock reached at the last finished frame, s (SMPI only)
@@ -61,7 +61,7 @@ struct LaunchOptions {
   // run is stopped and failed: a SIGSTOPped or hung rank would otherwise make MPICH wait forever.
   // 0: wait as long as it takes.
   double stall_timeout_s = 0.0;
-  std::string label;               // names this launch among several in status lines
+  std::string label;  // names this launch among several in status lines
 };
 
 // "mpiexec.mpich [-f HOSTFILE] [ARGUMENTS...] -n RANKS", each word shell-quoted.

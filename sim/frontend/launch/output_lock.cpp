@@ -2,9 +2,9 @@
 
 #include "json_reader.hpp"
 
+#include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -37,7 +37,8 @@ bool looks_like_a_lock(int fd) {
 
 // True when `fd` is still the file at `path` (no other run removed and re-created it meanwhile).
 bool still_at(int fd, const std::string& path) {
-  struct stat opened {}, named {};
+  struct stat opened {
+  }, named{};
   return fstat(fd, &opened) == 0 && stat(path.c_str(), &named) == 0 && opened.st_dev == named.st_dev &&
          opened.st_ino == named.st_ino;
 }
@@ -52,14 +53,12 @@ OutputLock::OutputLock(const std::string& folder) : path_(output_lock_path(folde
   for (int attempt = 0; attempt < 100; ++attempt) {
     // O_CLOEXEC: the ranks gisim starts must not inherit (and outlive gisim holding) the lock.
     const int fd = open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw InputError(path_ + ": cannot create the lock of " + folder + " (" + std::strerror(errno) + ")");
+    if (fd < 0) throw InputError(path_ + ": cannot create the lock of " + folder + " (" + std::strerror(errno) + ")");
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       const long holder = holder_named_in(fd);
       close(fd);
-      if (error != EWOULDBLOCK)
-        throw InputError(path_ + ": cannot lock (" + std::string(std::strerror(error)) + ")");
+      if (error != EWOULDBLOCK) throw InputError(path_ + ": cannot lock (" + std::string(std::strerror(error)) + ")");
       throw InputError(folder + ": another gisim (pid " + std::to_string(holder) +
                        ") is writing these results now (lock " + path_ +
                        "); wait for it to end, or give this run another --output");
@@ -70,7 +69,8 @@ OutputLock::OutputLock(const std::string& folder) : path_(output_lock_path(folde
     }
     if (!looks_like_a_lock(fd)) {  // the user's own file: never overwritten or removed
       close(fd);
-      throw InputError(path_ + ": exists and is not a lock gisim wrote (one pid line); gisim will not replace it: "
+      throw InputError(path_ +
+                       ": exists and is not a lock gisim wrote (one pid line); gisim will not replace it: "
                        "remove it yourself or give this run another --output");
     }
     stale_holder_ = holder_named_in(fd);

@@ -1,18 +1,18 @@
 #include "frontend/launch/process_tree.hpp"
 
-#include <filesystem>
-#include <cstdio>
-#include <fstream>
-#include <algorithm>
-#include <map>
-#include <optional>
-#include <utility>
 #include <signal.h>
-#include <sstream>
-#include <string>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace gisim {

@@ -1,8 +1,8 @@
 #pragma once
 // A process and everything it started (Linux /proc): who they are, so that gisim can end every
 // rank a launch started, and the memory they hold, so that it can report it while they run.
-#include <cstdint>
 #include <sys/types.h>
+#include <cstdint>
 #include <vector>
 
 namespace gisim {

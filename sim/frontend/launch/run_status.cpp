@@ -26,9 +26,9 @@ std::string status_line(const LaunchStatus& s) {
   std::snprintf(line, sizeof line,
                 "cell %d/%zu (%d slaves x %lld photons): frame %d/%zu done, %zu/%zu frames in all; %s%.1f s wall "
                 "(setup %.1f s); %.2f GiB resident; %s",
-                s.cell + 1, s.cells_total, s.cell_machines, static_cast<long long>(s.cell_photons),
-                s.cell_frames_done, s.cells_total ? s.frames_total / s.cells_total : 0, s.frames_done, s.frames_total,
-                clock, s.wall_s, s.setup_wall_s, gib, left);
+                s.cell + 1, s.cells_total, s.cell_machines, static_cast<long long>(s.cell_photons), s.cell_frames_done,
+                s.cells_total ? s.frames_total / s.cells_total : 0, s.frames_done, s.frames_total, clock, s.wall_s,
+                s.setup_wall_s, gib, left);
   return label + line;
 }
 

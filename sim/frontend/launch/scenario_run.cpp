@@ -1,13 +1,13 @@
 #include "frontend/launch/scenario_run.hpp"
 
-#include "frontend/launch/grouped_launch.hpp"
-#include "json_reader.hpp"
+#include "common/write_failure.hpp"
 #include "frontend/analysis/map_products.hpp"
-#include "frontend/input/result_folder.hpp"
 #include "frontend/analysis/run_warnings.hpp"
 #include "frontend/analysis/scaling_analysis.hpp"
 #include "frontend/analysis/scaling_plot.hpp"
-#include "common/write_failure.hpp"
+#include "frontend/input/result_folder.hpp"
+#include "frontend/launch/grouped_launch.hpp"
+#include "json_reader.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -29,7 +29,9 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
   for (auto [name, rows] : {std::pair{"all", RowSet::All}, std::pair{"odd_rows_held_out", RowSet::Odd},
                             std::pair{"even_rows_fitted", RowSet::Even}}) {
     const auto s = error_stats(errors, rows);
-    j[name] = {{"cells", s.cells}, {"median_abs_rel_error", s.median}, {"p90_abs_rel_error", s.p90},
+    j[name] = {{"cells", s.cells},
+               {"median_abs_rel_error", s.median},
+               {"p90_abs_rel_error", s.p90},
                {"max_abs_rel_error", s.max}};
   }
   return j;
@@ -50,7 +52,8 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
   }
   std::vector<std::size_t> ids(plan.cells.size());
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = k;
-  LaunchResult launch = launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
+  LaunchResult launch =
+      launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
   return summarise_scenario(scenario, std::move(launch.frames), launch.wall_s, std::move(launch.smpirun_cfg),
                             maps ? scratch_directory : std::string());
 }
@@ -83,8 +86,8 @@ ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRec
                      std::optional<PaperTable>& paper, PaperTable& simulated) {
     paper = load_paper_table(paper_file);
     simulated = table_from_cells(r.cells, *paper, metric);
-    md << side_by_side_markdown(*paper, simulated, title + ", bounce depth " + std::to_string(scenario.cycle.bounce_limit),
-                                decimals);
+    md << side_by_side_markdown(*paper, simulated,
+                                title + ", bounce depth " + std::to_string(scenario.cycle.bounce_limit), decimals);
   };
   // The clock the frame records were taken on: simulated (SMPI) or wall (MPICH).
   const std::string clock = " (" + (r.cells.empty() ? std::string("simulated") : r.cells.front().clock) + " clock)";
@@ -167,11 +170,18 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
     if (!c.accuracy) continue;
     any_accuracy = true;
     const auto& a = *c.accuracy;
-    accuracy.push_back({{"machines", c.machines}, {"photons", c.photons}, {"mean_frame_ms", c.mean_ms},
-                        {"clock", c.clock}, {"reference", a.reference}, {"density_rule", a.density_rule}, {"k", a.k},
-                        {"points", a.points}, {"rms_rel_error", a.rms_rel_error},
+    accuracy.push_back({{"machines", c.machines},
+                        {"photons", c.photons},
+                        {"mean_frame_ms", c.mean_ms},
+                        {"clock", c.clock},
+                        {"reference", a.reference},
+                        {"density_rule", a.density_rule},
+                        {"k", a.k},
+                        {"points", a.points},
+                        {"rms_rel_error", a.rms_rel_error},
                         {"bias", a.bias_known ? nlohmann::ordered_json(a.bias) : nlohmann::ordered_json()},
-                        {"mean_knn_radius", a.mean_radius}, {"coincident_estimates", a.coincident_estimates},
+                        {"mean_knn_radius", a.mean_radius},
+                        {"coincident_estimates", a.coincident_estimates},
                         {"edge_points", a.edge_points}});
   }
   if (any_accuracy) summary["accuracy"] = accuracy;
@@ -211,7 +221,8 @@ std::string write_partial_results(const Scenario& scenario, const LaunchStopped&
                  "` completed before the run " + ended + " (" + stop.what() +
                  "). Only those cells are here: frames.jsonl, cells.csv and the per-cell tables. Nothing is "
                  "compared with the paper and no sweep-wide table (Table 5/6 layout, scaling) is written. `" +
-                 directory + "` was not touched; run the scenario again for a complete result, which replaces "
+                 directory +
+                 "` was not touched; run the scenario again for a complete result, which replaces "
                  "this folder.\n");
   return partial;
 }

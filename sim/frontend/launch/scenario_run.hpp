@@ -1,9 +1,9 @@
 #pragma once
 // Runs a scenario end to end: plan, launch, summarise, compare with the paper, write results.
 #include "frontend/analysis/cell_summary.hpp"
-#include "frontend/launch/launcher.hpp"
 #include "frontend/analysis/paper_table.hpp"
 #include "frontend/input/scenario.hpp"
+#include "frontend/launch/launcher.hpp"
 
 #include <optional>
 #include <ostream>
@@ -15,12 +15,12 @@ struct ScenarioResult {
   std::vector<FrameRecord> frames;
   std::vector<CellSummary> cells;
   double launch_wall_s = 0.0;
-  SmpiOptions smpirun_cfg;  // smpirun's --cfg options as run (empty for MPICH)
-  PaperTable simulated_fps, simulated_ms;      // the sweep in the paper's table layout
+  SmpiOptions smpirun_cfg;                        // smpirun's --cfg options as run (empty for MPICH)
+  PaperTable simulated_fps, simulated_ms;         // the sweep in the paper's table layout
   std::optional<PaperTable> paper_fps, paper_ms;  // the paper's tables, when compared
-  std::string comparison_markdown;  // empty when the scenario compares with nothing
-  std::string map_products_directory;  // photon_maps/, irradiance/, render/ to publish; empty: none
-  std::vector<std::string> warnings;   // run_warnings.hpp, each with its figure
+  std::string comparison_markdown;                // empty when the scenario compares with nothing
+  std::string map_products_directory;             // photon_maps/, irradiance/, render/ to publish; empty: none
+  std::vector<std::string> warnings;              // run_warnings.hpp, each with its figure
 };
 
 // Runs the scenario; the MPI work directory is `scratch_directory`. `options.smpi` is the

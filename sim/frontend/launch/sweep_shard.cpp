@@ -1,8 +1,8 @@
 #include "frontend/launch/sweep_shard.hpp"
 
+#include "frontend/input/result_folder.hpp"
 #include "frontend/launch/grouped_launch.hpp"
 #include "json_reader.hpp"
-#include "frontend/input/result_folder.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -89,7 +89,8 @@ MergedShards merge_shard_folders(const Scenario& scenario, const std::vector<std
     if (shards == 0) shards = count;
     if (count != shards) r.fail("shards", "the shard folders come from different shard counts");
     if (std::size_t(r.integer("cells_in_sweep", 0, 1LL << 40)) != cells)
-      r.fail("cells_in_sweep", "the scenario now has " + std::to_string(cells) + " cells: it changed since the shard ran");
+      r.fail("cells_in_sweep",
+             "the scenario now has " + std::to_string(cells) + " cells: it changed since the shard ran");
     const std::string backend = r.choice("backend", {"smpi", "mpich"});
     if (dir == directories.front()) m.backend = backend == "smpi" ? Backend::Smpi : Backend::Mpich;
     if (backend != backend_name(m.backend)) r.fail("backend", "the shard folders ran on different backends");
@@ -122,8 +123,9 @@ MergedShards merge_shard_folders(const Scenario& scenario, const std::vector<std
   for (std::size_t k = 0; k < cells; ++k) {
     if (!owner.count(k)) throw InputError("gisim merge: no shard folder ran cell " + std::to_string(k));
     if (frames_of[int(k)] != scenario.cycle.frames)
-      throw InputError(owner[k] + "/frames.jsonl: cell " + std::to_string(k) + " has " + std::to_string(frames_of[int(k)]) +
-                       " frame records, the scenario runs " + std::to_string(scenario.cycle.frames));
+      throw InputError(owner[k] + "/frames.jsonl: cell " + std::to_string(k) + " has " +
+                       std::to_string(frames_of[int(k)]) + " frame records, the scenario runs " +
+                       std::to_string(scenario.cycle.frames));
   }
   std::stable_sort(frames.begin(), frames.end(), [](const FrameRecord& a, const FrameRecord& b) {
     return a.cell != b.cell ? a.cell < b.cell : a.frame < b.frame;

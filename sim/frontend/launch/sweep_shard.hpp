@@ -3,8 +3,8 @@
 // scenario's cells (cell k belongs to shard (k mod n) + 1, so every shard gets small and large cells
 // alike) into a shard folder; `gisim merge` joins the n shard folders into the results one
 // unsharded run writes. A job array of the cluster's scheduler runs the shards (tools/slurm_shards.sh).
-#include "frontend/launch/launcher.hpp"
 #include "frontend/input/scenario.hpp"
+#include "frontend/launch/launcher.hpp"
 
 #include <string>
 #include <vector>

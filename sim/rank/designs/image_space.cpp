@@ -11,10 +11,10 @@
 // merged map. A per-slave memory limit smaller than the scene is refused before anything is sent.
 #include "rank/designs/designs.hpp"
 
-#include "rank/leaf_bouncer.hpp"
 #include "common/partition_message.hpp"
 #include "common/slave_memory.hpp"
 #include "common/worst_case_traffic.hpp"
+#include "rank/leaf_bouncer.hpp"
 
 #include "emission.hpp"
 #include "kdtree.hpp"
@@ -43,8 +43,7 @@ struct ImageSpaceReport {
 class ImageSpace final : public Design {
  public:
   ImageSpace(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), channel_(channel), machines_(machines), photons_(photons),
-        format_(wire_format_of(plan)) {
+      : plan_(plan), channel_(channel), machines_(machines), photons_(photons), format_(wire_format_of(plan)) {
     MPI_Comm_rank(channel.comm(), &rank_);
     if (rank_ == 0) {
       send_scene();
@@ -63,8 +62,8 @@ class ImageSpace final : public Design {
 
   std::size_t memory_bytes() const override {
     std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + held_bytes(lights_.lights) + held_bytes(lights_.first) +
-                    held_bytes(photons_buffer_) + held_bytes(streams_.floats) + held_bytes(batch_.left) + held_bytes(batch_.hits) +
-                    held_bytes(out_hits_) + held_bytes(photon_map_);
+                    held_bytes(photons_buffer_) + held_bytes(streams_.floats) + held_bytes(batch_.left) +
+                    held_bytes(batch_.hits) + held_bytes(out_hits_) + held_bytes(photon_map_);
     for (const auto& v : hit_buffers_) b += held_bytes(v);
     return b;
   }
@@ -90,11 +89,11 @@ class ImageSpace final : public Design {
     share.materials = flatten_materials(scene.materials);
     const double needed = held_geometry_bytes(share.triangles.size(), share.spheres.size(), share.materials.size());
     if (plan_.physical.memory_limit_bytes > 0 && needed > plan_.physical.memory_limit_bytes)
-      throw std::runtime_error(plan_.physical.memory_limit_source + ": design image_space gives every slave the whole scene (" +
-                               std::to_string(share.triangles.size()) + " triangles and " +
-                               std::to_string(share.spheres.size()) + " spheres with their BVH: " + mib_text(needed) +
-                               "), more than the limit of " + mib_text(plan_.physical.memory_limit_bytes) +
-                               " per rank; use a partitioned design");
+      throw std::runtime_error(
+          plan_.physical.memory_limit_source + ": design image_space gives every slave the whole scene (" +
+          std::to_string(share.triangles.size()) + " triangles and " + std::to_string(share.spheres.size()) +
+          " spheres with their BVH: " + mib_text(needed) + "), more than the limit of " +
+          mib_text(plan_.physical.memory_limit_bytes) + " per rank; use a partitioned design");
     const std::vector<std::uint8_t> message = encode_partition(share);
     lights_ = build_light_table(scene.lights, std::uint32_t(photons_));
     const std::uint64_t sizes[3] = {message.size(), lights_.lights.size(), lights_.first.size()};
@@ -112,7 +111,8 @@ class ImageSpace final : public Design {
     channel_.receive(sizes, sizeof sizes, 0, kTagScene);
     std::vector<std::uint8_t> message(sizes[0]);
     channel_.receive(message.data(), message.size(), 0, kTagScene);
-    bouncer_ = std::make_unique<LeafBouncer>(plan_, decode_partition(message), role_backend(plan_.physical.slave_kernels));
+    bouncer_ =
+        std::make_unique<LeafBouncer>(plan_, decode_partition(message), role_backend(plan_.physical.slave_kernels));
     // Moving spheres: the slave holds the whole scene (spheres in scene order) and moves them
     // itself every frame; nothing is ever reallocated.
     motions_ = load_sphere_motions(plan_.physical.scene_file);
@@ -131,13 +131,14 @@ class ImageSpace final : public Design {
     meter_.start();
     if (!motions_.empty()) {
       std::vector<Sphere> spheres = spheres_at_frame0_;
-      for (const SphereMotion& m : motions_) spheres[m.sphere] = sphere_at_frame(spheres_at_frame0_[m.sphere], m.velocity, frame);
+      for (const SphereMotion& m : motions_)
+        spheres[m.sphere] = sphere_at_frame(spheres_at_frame0_[m.sphere], m.velocity, frame);
       bouncer_->set_spheres(std::move(spheres));
     }
     meter_.account(bouncer_->begin_frame(frame, counters_));
     meter_.start();
-    kernels::emit_photons(bouncer_->backend(), lights_, plan_.physical.seed, std::uint32_t(frame),
-                          std::uint32_t(first), std::uint32_t(n), streams_, counters_);
+    kernels::emit_photons(bouncer_->backend(), lights_, plan_.physical.seed, std::uint32_t(frame), std::uint32_t(first),
+                          std::uint32_t(n), streams_, counters_);
     photons_buffer_ = streams_.to_photons();
     bouncer_->bounce(photons_buffer_, batch_, counters_);
     ImageSpaceReport report;
@@ -149,8 +150,9 @@ class ImageSpace final : public Design {
     report.hits = batch_.stored;
     out_hits_.clear();
     pack_hits(batch_.hits.data(), batch_.stored, format_, out_hits_, counters_);
-    meter_.account(dev.launch(photons_buffer_.size(), dev.emit_photons_per_s) + dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) +
-                   dev.to_host(out_hits_.size()) + plan_.costs.slave_element_s * double(batch_.stored));
+    meter_.account(dev.launch(photons_buffer_.size(), dev.emit_photons_per_s) +
+                   dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) + dev.to_host(out_hits_.size()) +
+                   plan_.costs.slave_element_s * double(batch_.stored));
     channel_.send(&report, sizeof report, 0, kTagReport);
     channel_.send(out_hits_.data(), out_hits_.size(), 0, kTagHits);
   }
@@ -206,8 +208,8 @@ class ImageSpace final : public Design {
   WorkCounters counters_;
   LightTable lights_;
   std::unique_ptr<LeafBouncer> bouncer_;
-  std::vector<SphereMotion> motions_;       // the scene's moving spheres
-  std::vector<Sphere> spheres_at_frame0_;   // the whole scene's spheres as loaded
+  std::vector<SphereMotion> motions_;      // the scene's moving spheres
+  std::vector<Sphere> spheres_at_frame0_;  // the whole scene's spheres as loaded
   kernels::PhotonStreams streams_;
   std::vector<Photon> photons_buffer_;
   BounceBatch batch_;

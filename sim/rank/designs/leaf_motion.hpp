@@ -16,11 +16,11 @@
 // - A stopped slave is sent nothing: its replicas hold the same leaves, so no sphere is lost.
 // A sphere crossing between two leaves of one partition is sent too (to the slave, for the leaf that
 // gains it), though the slave holds it already: the unit is the leaf.
+#include "common/frame_record.hpp"
+#include "common/run_plan.hpp"
 #include "rank/channel.hpp"
 #include "rank/compute_meter.hpp"
-#include "common/frame_record.hpp"
 #include "rank/moving_spheres.hpp"
-#include "common/run_plan.hpp"
 
 #include "kdtree.hpp"
 #include "scene.hpp"
@@ -64,7 +64,7 @@ class LeafMotion {
   const RunPlan& plan_;
   bool animated_ = false;
   std::unique_ptr<SphereReallocation> reallocation_;  // master
-  std::map<std::uint32_t, MovingShare> shares_;        // slave: per leaf held
+  std::map<std::uint32_t, MovingShare> shares_;       // slave: per leaf held
   std::vector<std::uint8_t> buffer_;
 };
 

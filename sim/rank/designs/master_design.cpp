@@ -10,8 +10,7 @@
 namespace gisim {
 
 MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-    : channel_(channel), slaves_(std::size_t(machines)), plan_(plan), photons_(photons),
-      format_(wire_format_of(plan)) {
+    : channel_(channel), slaves_(std::size_t(machines)), plan_(plan), photons_(photons), format_(wire_format_of(plan)) {
   MPI_Comm_rank(channel.comm(), &rank_);
   if (rank_ == 0) {
     master_backend_ = role_backend(plan.physical.master_kernels);
@@ -25,7 +24,8 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
     bounced_buffers_.resize(slaves_ + 1);
     hit_buffers_.resize(slaves_ + 1);
   } else {
-    bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+    bouncer_ =
+        std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
     // The master may send one slave every photon of a frame in one round; only what it sends is held.
     receive_buffer_.reserve(std::size_t(photons_) * photon_bytes(format_));
   }
@@ -34,12 +34,11 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
 }
 
 std::size_t MasterDesign::memory_bytes() const {
-  std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + receive_buffer_.held_bytes() +
-                  held_bytes(out_photons_) + held_bytes(out_hits_) + held_bytes(in_photons_) +
-                  held_bytes(batch_.left) + held_bytes(batch_.hits);
+  std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + receive_buffer_.held_bytes() + held_bytes(out_photons_) +
+                  held_bytes(out_hits_) + held_bytes(in_photons_) + held_bytes(batch_.left) + held_bytes(batch_.hits);
   b += held_bytes(scene_.triangles) + held_bytes(scene_.spheres) + held_bytes(partition_.nodes) +
-       held_bytes(partition_.leaves) + held_bytes(partition_.leaf_primitives) + held_bytes(emitted_) + held_bytes(emitted_streams_.floats) +
-       held_bytes(photon_map_);
+       held_bytes(partition_.leaves) + held_bytes(partition_.leaf_primitives) + held_bytes(emitted_) +
+       held_bytes(emitted_streams_.floats) + held_bytes(photon_map_);
   b += motion_->memory_bytes();
   for (const auto& v : send_buffers_) b += held_bytes(v);
   // The bins are kept across rounds and frames (master_frame), so they are held memory too.
@@ -137,8 +136,8 @@ void MasterDesign::master_frame(int frame, FrameRecord& record) {
   photon_map_.clear();
 
   meter_.start();
-  kernels::emit_photons(master_backend_, lights_, plan_.physical.seed, std::uint32_t(frame), 0,
-                        std::uint32_t(photons_), emitted_streams_, counters_);
+  kernels::emit_photons(master_backend_, lights_, plan_.physical.seed, std::uint32_t(frame), 0, std::uint32_t(photons_),
+                        emitted_streams_, counters_);
   emitted_streams_.to_photons(emitted_);
   record.budget.emitted = emitted_.size();
   // The bins are kept across rounds and frames: fresh ones paid their growth and the first touch of

@@ -18,10 +18,10 @@
 // Compute is charged from the work counters through device models plus the platform's per-element
 // host costs; the copies of photon buffers to and from a slave's device are charged at the device's
 // bandwidth. Device time does not overlap host time here.
+#include "common/partition_message.hpp"
 #include "rank/design.hpp"
 #include "rank/leaf_bouncer.hpp"
 #include "rank/moving_spheres.hpp"
-#include "common/partition_message.hpp"
 #include "rank/receive_buffer.hpp"
 
 #include "emission.hpp"

@@ -3,11 +3,11 @@
 // synchronous exchange of a round's messages between any ranks, sized beforehand by one alltoall of
 // byte counts (no probing, see channel.hpp); the terminal counts every slave gathers at the master
 // at a frame's end; and the distributed photon map brought to the master when it is asked for.
+#include "common/frame_record.hpp"
+#include "common/run_plan.hpp"
 #include "rank/channel.hpp"
 #include "rank/compute_meter.hpp"
-#include "common/frame_record.hpp"
 #include "rank/leaf_bouncer.hpp"
-#include "common/run_plan.hpp"
 
 #include "emission.hpp"
 

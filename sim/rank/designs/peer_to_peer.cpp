@@ -19,9 +19,9 @@
 // are N+1 entries per rank, the one piece of per-peer state (for the frame's length only).
 #include "rank/designs/designs.hpp"
 
+#include "rank/designs/peer_exchange.hpp"
 #include "rank/leaf_bouncer.hpp"
 #include "rank/moving_spheres.hpp"
-#include "rank/designs/peer_exchange.hpp"
 #include "rank/partition_handout.hpp"
 
 #include "kd_walk.hpp"
@@ -44,15 +44,15 @@ enum PeerTag : int {
 class PeerToPeer final : public Design {
  public:
   PeerToPeer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), channel_(channel), machines_(machines), photons_(photons),
-        format_(wire_format_of(plan)) {
+      : plan_(plan), channel_(channel), machines_(machines), photons_(photons), format_(wire_format_of(plan)) {
     MPI_Comm_rank(channel.comm(), &rank_);
     if (rank_ == 0) {
       master_backend_ = role_backend(plan.physical.master_kernels);
       scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
       send_tree(channel_, scene_.partition, machines_, kTagTree);
     } else {
-      bouncer_ = std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+      bouncer_ =
+          std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
       receive_tree(channel_, scene_.partition, kTagTree);
     }
     motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
@@ -103,7 +103,8 @@ class PeerToPeer final : public Design {
   void emit_and_bin(int frame, FrameRecord& record, SlaveCounts& mine) {
     const auto& dev = plan_.physical.master_device;
     meter_.start();
-    const double emit_s = emit_frame(plan_, master_backend_, scene_.lights, frame, photons_, streams_, emitted_, counters_);
+    const double emit_s =
+        emit_frame(plan_, master_backend_, scene_.lights, frame, photons_, streams_, emitted_, counters_);
     record.budget.emitted = emitted_.size();
     const std::uint64_t nodes_before = counters_.kd_nodes_visited;
     for (const Photon& p : emitted_) route(p, true, mine);
@@ -134,7 +135,8 @@ class PeerToPeer final : public Design {
       packed += photons.size();
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
-    const std::vector<ReceivedPart> parts = exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+    const std::vector<ReceivedPart> parts =
+        exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
     outbox_.clear();
     // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
     inbox_.clear();

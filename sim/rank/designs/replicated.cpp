@@ -33,11 +33,11 @@
 // its spheres as they are then.
 #include "rank/designs/designs.hpp"
 
-#include "rank/leaf_bouncer.hpp"
-#include "rank/designs/leaf_motion.hpp"
-#include "rank/partition_handout.hpp"
-#include "rank/designs/peer_exchange.hpp"
 #include "common/slave_memory.hpp"
+#include "rank/designs/leaf_motion.hpp"
+#include "rank/designs/peer_exchange.hpp"
+#include "rank/leaf_bouncer.hpp"
+#include "rank/partition_handout.hpp"
 
 #include "kd_walk.hpp"
 #include "scene_loader.hpp"
@@ -91,8 +91,8 @@ std::vector<std::uint32_t> balance_leaves(const std::vector<double>& cost, const
     }
     return true;
   };
-  double lo = 0, hi = std::accumulate(cost.begin(), cost.end(), 0.0) /
-                      *std::min_element(capacity.begin(), capacity.end());
+  double lo = 0,
+         hi = std::accumulate(cost.begin(), cost.end(), 0.0) / *std::min_element(capacity.begin(), capacity.end());
   for (int i = 0; i < 64; ++i) {
     const double mid = 0.5 * (lo + hi);
     (assign(mid, nullptr) ? hi : lo) = mid;
@@ -105,8 +105,13 @@ std::vector<std::uint32_t> balance_leaves(const std::vector<double>& cost, const
 class Replicated final : public Design {
  public:
   Replicated(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), rep_(plan.physical.replication), channel_(channel), machines_(machines), photons_(photons),
-        partitions_(machines / rep_.replicas), format_(wire_format_of(plan)) {
+      : plan_(plan),
+        rep_(plan.physical.replication),
+        channel_(channel),
+        machines_(machines),
+        photons_(photons),
+        partitions_(machines / rep_.replicas),
+        format_(wire_format_of(plan)) {
     if (machines % rep_.replicas != 0)
       throw std::invalid_argument("replicated: " + std::to_string(machines) + " slaves are not a multiple of " +
                                   std::to_string(rep_.replicas) + " replicas (cycle.replication.replicas)");
@@ -143,8 +148,8 @@ class Replicated final : public Design {
         [&](int r, std::uint32_t leaf) { return int(leaf_group_[leaf]) == partition_of_rank(r); }, record, meter_);
     if (frame > 0 && rep_.rebalance_every > 0 && frame % rep_.rebalance_every == 0) rebalance(record);
     slowdown_ = rank_ > 0 && rank_ == rep_.slow_slave && frame >= rep_.slow_from_frame ? rep_.slowdown : 1.0;
-    stopping_ = stopping_ || (rank_ > 0 && rank_ == rep_.stop_slave && frame >= rep_.stop_at_frame &&
-                              alive_[std::size_t(rank_)]);
+    stopping_ = stopping_ ||
+                (rank_ > 0 && rank_ == rep_.stop_slave && frame >= rep_.stop_at_frame && alive_[std::size_t(rank_)]);
     SlaveCounts mine;
     outbox_.clear();
     last_sent_.clear();
@@ -243,7 +248,8 @@ class Replicated final : public Design {
       total += w;
       if (best == 0 || turn_[std::size_t(r)] > turn_[std::size_t(best)]) best = r;
     }
-    if (best == 0) throw std::logic_error("replicated: partition " + std::to_string(partition) + " has no live replica");
+    if (best == 0)
+      throw std::logic_error("replicated: partition " + std::to_string(partition) + " has no live replica");
     turn_[std::size_t(best)] -= total;
     return best;
   }
@@ -303,7 +309,8 @@ class Replicated final : public Design {
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed) *
                    slowdown_);
-    const std::vector<ReceivedPart> parts = exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+    const std::vector<ReceivedPart> parts =
+        exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
     last_sent_.swap(outbox_);  // kept until the next round shows no replica stopped
     outbox_.clear();
     inbox_.photons.clear();
@@ -312,7 +319,8 @@ class Replicated final : public Design {
     const std::size_t per_photon = photon_bytes(format_) + sizeof(std::uint32_t);
     for (const ReceivedPart& part : parts) {
       const std::size_t n = part.bytes / per_photon;
-      unpack_photons(receive_bytes_.data() + part.offset, n * photon_bytes(format_), format_, inbox_.photons, counters_);
+      unpack_photons(receive_bytes_.data() + part.offset, n * photon_bytes(format_), format_, inbox_.photons,
+                     counters_);
       const std::size_t at = inbox_.leaves.size();
       inbox_.leaves.resize(at + n);
       std::memcpy(inbox_.leaves.data() + at, receive_bytes_.data() + part.offset + n * photon_bytes(format_),
@@ -419,8 +427,7 @@ class Replicated final : public Design {
     std::vector<std::size_t> prims(std::size_t(partitions_), 0);
     for (std::size_t l = 0; l < target.size(); ++l) prims[target[l]] += tree_.leaves[l].primitive_count;
     for (std::size_t g = 0; g < prims.size(); ++g)
-      if (partitioned_slave_bytes(plan_, prims[g], 0, 0, photons_) > plan_.physical.memory_limit_bytes)
-        return false;
+      if (partitioned_slave_bytes(plan_, prims[g], 0, 0, photons_) > plan_.physical.memory_limit_bytes) return false;
     return true;
   }
 
@@ -506,11 +513,11 @@ class Replicated final : public Design {
   WireFormat format_;
   WorkCounters counters_;
   kernels::Backend master_backend_ = kernels::Backend::CpuTwin, slave_backend_ = kernels::Backend::CpuTwin;
-  Partition tree_;                          // every rank: the k-d tree (the master's also its leaf lists)
-  std::vector<std::uint32_t> leaf_group_;   // every rank: leaf -> partition, the same everywhere
-  std::vector<char> alive_;                 // every rank, per rank: not stopped
-  std::vector<double> speed_;               // every rank, per rank: measured relative speed (1 = its device model)
-  std::vector<double> turn_;                // this sender's weighted round-robin state, per rank
+  Partition tree_;                         // every rank: the k-d tree (the master's also its leaf lists)
+  std::vector<std::uint32_t> leaf_group_;  // every rank: leaf -> partition, the same everywhere
+  std::vector<char> alive_;                // every rank, per rank: not stopped
+  std::vector<double> speed_;              // every rank, per rank: measured relative speed (1 = its device model)
+  std::vector<double> turn_;               // this sender's weighted round-robin state, per rank
   std::vector<std::uint64_t> leaf_work_, measured_leaf_work_;
   double nominal_s_ = 0;  // this frame's bounce kernels on the slave's device model ...
   double taken_s_ = 0;    // ... and the time they took on it (its slowdown included)

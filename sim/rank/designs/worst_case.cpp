@@ -11,8 +11,8 @@
 // D+1 hit messages back (3D+2 messages), and 3D+2 elements per photon (11 at D = 3).
 #include "rank/designs/designs.hpp"
 
-#include "rank/receive_buffer.hpp"
 #include "common/worst_case_traffic.hpp"
+#include "rank/receive_buffer.hpp"
 
 #include <algorithm>
 #include <string>

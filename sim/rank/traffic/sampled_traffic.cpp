@@ -41,7 +41,9 @@ std::uint64_t sampled_photon_count(std::int64_t photons, double fraction) {
 
 SampledTrafficModel::SampledTrafficModel(const RunPlan& plan, PartitionedScene whole, std::size_t slaves,
                                          std::int64_t photons)
-    : plan_(plan), whole_(std::move(whole)), photons_(photons),
+    : plan_(plan),
+      whole_(std::move(whole)),
+      photons_(photons),
       sample_(sampled_photon_count(photons, plan.cycle.sample_fraction)) {
   const auto materials = flatten_materials(whole_.scene.materials);
   const kernels::Backend backend = role_backend(plan.physical.slave_kernels);
@@ -114,11 +116,12 @@ SampledFrame SampledTrafficModel::measure(int frame) {
         out.budget.absorbed += ended - cut - numerical;
       }
       const std::uint64_t bvh_nodes =
-          step.photons_in == count ? batch.bvh_nodes
-                                   : std::uint64_t(std::llround(double(batch.bvh_nodes) * double(step.photons_in) / double(count)));
+          step.photons_in == count
+              ? batch.bvh_nodes
+              : std::uint64_t(std::llround(double(batch.bvh_nodes) * double(step.photons_in) / double(count)));
       const std::uint64_t in_bytes = step.photons_in * photon_bytes(format);
-      const std::uint64_t reply_bytes = step.photons_out * photon_bytes(format) + sizeof(SlaveRoundReport) +
-                                        step.hits * hit_bytes(format);
+      const std::uint64_t reply_bytes =
+          step.photons_out * photon_bytes(format) + sizeof(SlaveRoundReport) + step.hits * hit_bytes(format);
       // The physical slave's charge (master_design.cpp), term for term.
       step.slave_compute_s = dev.to_device(in_bytes) + dev.launch(bvh_nodes, dev.bounce_bvh_nodes_per_s) +
                              dev.to_host(reply_bytes) +

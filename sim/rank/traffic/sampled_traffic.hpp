@@ -11,9 +11,9 @@
 // the frame still accounts for every photon (design principle 6). At fraction 1 every weight is 1
 // and the counts and modelled seconds are the physical cycle's, exactly.
 #include "common/frame_record.hpp"
+#include "common/run_plan.hpp"
 #include "rank/leaf_bouncer.hpp"
 #include "rank/partition_handout.hpp"
-#include "common/run_plan.hpp"
 
 #include "work_counters.hpp"
 
@@ -35,11 +35,11 @@ struct SampledStep {
 };
 
 struct SampledFrame {
-  std::uint64_t sampled_photons = 0;  // bounced for real
-  std::uint64_t emit_kd_nodes = 0;    // k-d nodes the master visits binning the emitted photons
-  PhotonBudget budget;                // of the full frame
+  std::uint64_t sampled_photons = 0;             // bounced for real
+  std::uint64_t emit_kd_nodes = 0;               // k-d nodes the master visits binning the emitted photons
+  PhotonBudget budget;                           // of the full frame
   std::vector<std::vector<SampledStep>> rounds;  // rounds[r][slave - 1]
-  std::string failure;                // why the sample lost photons ("" when it did not)
+  std::string failure;                           // why the sample lost photons ("" when it did not)
 };
 
 // The number of photons a frame of `photons` samples at `fraction` (at least 1).
