@@ -7,7 +7,8 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config git
           libsimgrid-dev mpich libmpich-dev libglm-dev catch2 nlohmann-json3-dev libcli11-dev
-          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy python3-scipy)
+          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy python3-scipy
+          clang-format)
 case "${1:-}" in
   "") ;;
   --bench) packages+=(libembree-dev libnanoflann-dev) ;;
