@@ -37,9 +37,9 @@ struct RenderRequest {
   bool irradiance_view = false;
 };
 
-// A map file that cannot be read is the user's input, not a failed run.
-PhotonMapFile read_map_input(const std::string& path) {
-  require_regular_file(path, "MAP");
+// A map file that cannot be read is the user's input, not a failed run; `key` names the argument.
+PhotonMapFile read_map_input(const std::string& path, const std::string& key) {
+  require_regular_file(path, key);
   // The file's bytes and its hits are held at once: refuse, with the figure, what cannot fit.
   const double need = double(std::filesystem::file_size(path)) * (1.0 + double(sizeof(Hit)) / double(kFloatHitBytes));
   if (const double ram = physical_memory_bytes(); ram > 0 && need > ram)
@@ -65,10 +65,9 @@ int query_command(const QueryRequest& q) {
   }
   if (const std::string problem = density_rule_problem(rule); !problem.empty())
     throw InputError((q.radius_given ? "--radius: " : "--k: ") + problem);
-  require_regular_file(q.map_path, "MAP");
   require_regular_file(q.points_path, "--points");
   const auto points = read_query_points(q.points_path);
-  const PhotonMapFile file = read_map_input(q.map_path);
+  const PhotonMapFile file = read_map_input(q.map_path, "MAP");
   std::optional<Scene> scene;
   if (!q.scene_path.empty()) {
     scene = load_scene(q.scene_path);
@@ -99,9 +98,8 @@ int render_command(const RenderRequest& q) {
   check_outputs_apart_from_inputs(png, {{q.input, "INPUT"}, {q.scene_path, "--scene"}});
   if (is_map) {
     if (q.scene_path.empty()) throw InputError(q.input + ": a photon map needs --scene SCENE.json to render from");
-    require_regular_file(q.input, "INPUT");
     scene = load_scene(q.scene_path);
-    hits = read_map_input(q.input).hits;
+    hits = read_map_input(q.input, "INPUT").hits;
   } else {
     const Scenario s = load_scenario(scenario_argument(q.input));
     check_outputs_apart_from_inputs(png, named_inputs(s.input_files, "input of " + q.input));

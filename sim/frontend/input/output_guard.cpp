@@ -68,12 +68,15 @@ std::vector<NamedPath> named_inputs(const std::vector<std::string>& paths, const
 
 void check_outputs_apart_from_inputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
   try {
+    std::vector<fs::path> resolved_inputs;  // once each, not once per output
+    for (const auto& in : inputs) resolved_inputs.push_back(in.path.empty() ? fs::path() : resolved(in.path));
     for (const auto& out : outputs) {
       if (out.path.empty()) continue;
       const fs::path o = resolved(out.path);
-      for (const auto& in : inputs) {
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const NamedPath& in = inputs[i];
         if (in.path.empty()) continue;
-        if (const std::string how = collision(o, resolved(in.path)); !how.empty())
+        if (const std::string how = collision(o, resolved_inputs[i]); !how.empty())
           throw InputError(quoted(out) + " " + how + " " + quoted(in) +
                            ", an input of this command; gisim never "
                            "writes over what it reads: choose an output path outside every input");
