@@ -2,6 +2,7 @@
 # gisim command-line front end.
 set(GISIM_CYCLE_SOURCES
   rank/channel.cpp
+  rank/straggler_group.cpp
   common/documented_parameters.cpp
   common/partition_message.cpp
   common/photon_map_file.cpp

@@ -48,7 +48,8 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                                     {"slow_from_frame", r.slow_from_frame},
                                     {"slowdown", r.slowdown},
                                     {"stop_slave", r.stop_slave},
-                                    {"stop_at_frame", r.stop_at_frame}};
+                                    {"stop_at_frame", r.stop_at_frame},
+                                    {"reply_deadline_s", r.reply_deadline_s}};
   }
   j["cells"] = nlohmann::json::array();
   for (const auto& c : plan.cells) j["cells"].push_back({{"machines", c.machines}, {"photons", c.photons}});
@@ -103,6 +104,7 @@ RunPlan read_run_plan(const std::string& path) {
     rep.slowdown = r.number("slowdown", 1, 1e6);
     rep.stop_slave = int(r.integer("stop_slave", 0, 1 << 20));
     rep.stop_at_frame = int(r.integer("stop_at_frame", 0, 1 << 20));
+    rep.reply_deadline_s = r.number("reply_deadline_s", 0, 86400);
     r.finish();
     p.finish();
   }

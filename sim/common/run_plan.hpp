@@ -59,6 +59,9 @@ struct ReplicationParameters {
   double slowdown = 1.0;
   int stop_slave = 0;  // fault: this slave stops at frame `stop_at_frame` (0: none)
   int stop_at_frame = 0;
+  // > 0, on the MPICH back end: wall seconds the master waits for any reply before a slave that
+  // does not answer is dropped and its replicas run the frame again (rank/straggler_group.hpp).
+  double reply_deadline_s = 0.0;
 };
 
 // What the physical traffic mode needs beyond the cycle: the scene, the wire format, the devices.

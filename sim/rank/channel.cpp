@@ -41,9 +41,19 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
     MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
   }
   counters_.send_s += now() - start;
+  note_sent(bytes, destination);
+}
+
+void Channel::note_sent(std::size_t bytes, int destination) {
   counters_.messages_sent += 1;
   counters_.bytes_sent += bytes;
   counters_.bytes_with_peer[destination] += bytes;
+}
+
+ReceivedMessage Channel::note_received(const MPI_Status& status) {
+  ReceivedMessage m;
+  count_received(status, &m);
+  return m;
 }
 
 void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
@@ -80,9 +90,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   MPI_Request request;
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   counters_.send_s += now() - start;
-  counters_.messages_sent += 1;
-  counters_.bytes_sent += bytes;
-  counters_.bytes_with_peer[destination] += bytes;
+  note_sent(bytes, destination);
   return request;
 }
 

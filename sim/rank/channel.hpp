@@ -82,6 +82,19 @@ class Channel {
     gather_bytes(mine, bytes, rank == 0 ? all.data() : nullptr);
   }
 
+  // Raw gather: rank 0 gets every rank's `bytes` bytes in rank order into `all`.
+  void gather_bytes(const void* mine, std::size_t bytes, void* all);
+
+  // For messages sent or received past the channel's own calls (rank/straggler_group.hpp): counted
+  // as the channel counts its own.
+  void note_sent(std::size_t bytes, int destination);
+  ReceivedMessage note_received(const MPI_Status& status);
+  void note_wait(double send_s, double receive_s) {
+    counters_.send_s += send_s;
+    counters_.receive_s += receive_s;
+  }
+  bool measures_time() const { return measure_time_; }
+
   PendingCompute& pending_compute() { return pending_; }
   const TrafficCounters& counters() const { return counters_; }
   std::uint64_t bytes_with(int peer) const;  // sent + received with `peer` since the reset
@@ -90,7 +103,6 @@ class Channel {
 
  private:
   void count_received(const MPI_Status& status, ReceivedMessage* out);
-  void gather_bytes(const void* mine, std::size_t bytes, void* all);
   // The MPI clock when the breakdown is measured, with the compute before it charged.
   double now() {
     if (!measure_time_) return 0.0;

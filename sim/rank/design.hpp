@@ -9,6 +9,7 @@
 #include "common/run_plan.hpp"
 #include "rank/channel.hpp"
 #include "rank/compute_meter.hpp"
+#include "rank/rank_group.hpp"
 
 #include "dispatch.hpp"
 
@@ -44,6 +45,10 @@ class Design {
 
   // Master: the last frame's photon map, or nullptr for a design that keeps none (worst case).
   virtual const std::vector<Hit>* photon_map() const { return nullptr; }
+
+  // The ranks the frame cycle synchronises and gathers over when the design keeps its own (a
+  // StragglerGroup: the ranks still answering); nullptr: every rank, by MPI collectives.
+  virtual RankGroup* rank_group() { return nullptr; }
 
   // Compute time this rank spent in the frame, on the run's clock.
   ComputeMeter& meter() { return meter_; }

@@ -16,14 +16,16 @@ namespace gisim {
 
 namespace {
 
-// Per-rank time and memory of one frame, gathered at the master after the frame's end.
+// Per-rank time and memory of one frame, gathered at the master after the frame's end (over the
+// design's own group where it keeps one; zeros for a rank no longer taking part).
 void gather_rank_reports(const Channel& channel, Design& design, int ranks, FrameRecord& record) {
   const auto& c = channel.counters();
   constexpr int kFields = 5;
   const double mine[kFields] = {design.meter().total_s(), c.send_s, c.receive_s, double(design.memory_bytes()),
                                 double(c.bytes_sent)};
   std::vector<double> all(std::size_t(ranks) * kFields);
-  MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, channel.comm());
+  if (RankGroup* group = design.rank_group()) group->gather_bytes(mine, sizeof mine, all.data());
+  else MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, channel.comm());
   for (int r = 0; r < ranks; ++r) {
     const double* v = &all[std::size_t(r) * kFields];
     RankTime t{v[0], v[1], v[2], 0.0};
@@ -60,6 +62,8 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   channel.set_tick_schedule(cell_tick_schedule(cell_comm, plan.costs.scheduler_tick_s));
   const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
   design->meter().charge_through(&channel.pending_compute());  // back-to-back charges as one (compute_charge.hpp)
+  CollectiveGroup every_rank(channel);
+  RankGroup& group = design->rank_group() ? *design->rank_group() : every_rank;
   std::vector<FrameRecord> records;
   if (rank == 0) {  // for the front end's status line (sim/frontend/launch/run_status.hpp)
     std::printf("gisim-cell-start %d\n", cell_index);
@@ -68,12 +72,12 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   for (int frame = 0; frame < plan.cycle.frames; ++frame) {
     channel.reset_counters();
     design->meter().reset();
-    channel.barrier();
+    group.barrier();
     const double start = MPI_Wtime();
     const auto wall_start = std::chrono::steady_clock::now();
     FrameRecord record;
     design->run_frame(frame, record);
-    channel.barrier();  // the frame ends when every rank has finished (Algorithm 1's synchronisation)
+    group.barrier();  // the frame ends when every rank has finished (Algorithm 1's synchronisation)
     record.frame_s = MPI_Wtime() - start;
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (breakdown) gather_rank_reports(channel, *design, ranks, record);
@@ -90,6 +94,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
     std::printf("gisim-frame %d %d %.9g\n", cell_index, frame, MPI_Wtime());  // clock reached, for the status line
     std::fflush(stdout);
   }
+  group.finish();
   const std::vector<Hit>* map = design->photon_map();
   if (rank == 0 && map && !plan.physical.photon_map_directory.empty())
     write_photon_map(*map, plan.physical.photon_map_directory + "/cell" + std::to_string(cell_index) + ".hits");

@@ -3,6 +3,7 @@
 // <out>.work unless --keep-work, and a space in a path does not break the SMPI backend.
 #include <catch2/catch.hpp>
 
+#include "common/frame_record.hpp"
 #include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
@@ -303,4 +304,137 @@ TEST_CASE("a run that fills its disk names the path and the reason, and keeps it
   CHECK(summary.at("cells_completed").get<int>() < 16);
   CHECK_FALSE(fs::exists(dir + "/disk/out"));
   CHECK_FALSE(fs::exists(dir + "/disk/out.work"));
+}
+
+namespace {
+
+// replicated on 4 slaves (2 partitions x 2 replicas), 300 short frames with a reply deadline on
+// the wall clock, its photon map written: long enough on MPICH for a slave to be stopped mid-run.
+std::string straggler_scenario(double deadline_s, const std::string& output) {
+  return R"({"name": "straggler", "platform": ")" + test::source_path("platforms/gigabit_beowulf.json") +
+         R"(", "scene": ")" + test::source_path("scenarios/scenes/cornell_mirror_glass.json") +
+         R"(", "devices": {"master": ")" + test::source_path("platforms/devices/cpu_core.json") + R"(", "slave": ")" +
+         test::source_path("platforms/devices/gtx680.json") + R"("},
+    "cycle": {"traffic": "physical", "distribution": "replicated", "bounce_limit": 5, "frames": 300,
+              "replication": {"replicas": 2, "leaves_per_partition": 2, "rebalance_every": 2,
+                              "reply_deadline_s": )" +
+         std::to_string(deadline_s) + R"(}},
+    "sweep": {"machines": [4], "photons": [4000]}, "outputs": {"photon_maps": true}, "output": ")" +
+         output + "\"}";
+}
+
+std::vector<FrameRecord> read_frame_records(const std::string& path) {
+  std::vector<FrameRecord> records;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    records.push_back(frame_record_from_json(nlohmann::json::parse(line)));
+  return records;
+}
+
+struct StragglerRun {
+  test::CommandResult result;
+  std::vector<FrameRecord> frames;
+  std::uint64_t abandoned = 0, dropped = 0;
+};
+
+// Runs the scenario on MPICH in `dir`; once frames are running, stops slave rank 2 with SIGSTOP and,
+// when `stopped_s` >= 0, lets it go on (SIGCONT) after that many seconds.
+StragglerRun run_with_stopped_slave(const std::string& dir, double stopped_s) {
+  const std::string stop_rank_2 =
+      "for i in $(seq 1 600); do grep -q 'frame [0-9]*/300 done' log 2>/dev/null && break; sleep 0.1; done; "
+      "sleep 0.5; for q in /proc/[0-9]*; do case $(readlink $q/cwd) in " +
+      dir +
+      "*) ;; *) continue;; esac; "
+      "case $(readlink $q/exe) in *gisim_cycle_mpich) ;; *) continue;; esac; "
+      "tr '\\0' '\\n' < $q/environ | grep -qx PMI_RANK=2 || continue; "
+      "kill -STOP ${q#/proc/}; echo \"stopped rank 2\"; " +
+      (stopped_s >= 0 ? "sleep " + std::to_string(stopped_s) + "; kill -CONT ${q#/proc/}; echo \"continued rank 2\"; "
+                      : std::string()) +
+      "break; done";
+  StragglerRun run;
+  run.result = test::run_command("cd " + dir + " && { timeout 300 " + test::gisim_binary() +
+                                 " run scenario.json --backend mpich --stall-timeout 60 > log 2>&1 & p=$!; " +
+                                 stop_rank_2 + "; wait $p; echo \"exit=$?\"; cat log; }");
+  if (fs::exists(dir + "/out/frames.jsonl")) {
+    run.frames = read_frame_records(dir + "/out/frames.jsonl");
+    for (const auto& f : run.frames) {
+      run.abandoned += f.attempts_abandoned;
+      run.dropped += f.slaves_dropped;
+    }
+  }
+  return run;
+}
+
+// The same scenario on SMPI (where the deadline is not used): the map and budgets a run without
+// the fault gives.
+std::vector<FrameRecord> reference_run(const std::string& dir) {
+  const auto r = test::run_command("cd " + dir + " && " + test::gisim_binary() + " run scenario.json --output smpi");
+  REQUIRE(r.exit_code == 0);
+  return read_frame_records(dir + "/smpi/frames.jsonl");
+}
+
+void check_whole_and_conserved(const StragglerRun& run, const std::vector<FrameRecord>& reference,
+                               const std::string& dir) {
+  REQUIRE(run.frames.size() == 300);
+  for (std::size_t f = 0; f < run.frames.size(); ++f) {
+    INFO("frame " << f);
+    CHECK(run.frames[f].budget.terminated() == 4000);
+    CHECK(run.frames[f].budget.hits_stored == reference[f].budget.hits_stored);
+    CHECK(run.frames[f].budget.escaped == reference[f].budget.escaped);
+  }
+  CHECK(test::same_hits(test::sorted_photon_map(dir + "/smpi/photon_maps/cell0.hits"),
+                        test::sorted_photon_map(dir + "/out/photon_maps/cell0.hits")));
+}
+
+}  // namespace
+
+// Slow (about 25 s: 300 frames on MPICH, then the grace the ranks get to leave MPI_Finalize).
+TEST_CASE(
+    "replicated on MPICH goes on past a slave stopped for good: it is dropped and its frame runs again with the map "
+    "whole",
+    "[slow]") {
+  const std::string dir = test::scratch_directory("fault_replicated_stopped");
+  test::write_file(dir + "/scenario.json", straggler_scenario(1.0, "out"));
+  const auto reference = reference_run(dir);
+  const StragglerRun run = run_with_stopped_slave(dir, -1);
+  INFO(run.result.output);
+  CHECK(run.result.output.find("stopped rank 2") != std::string::npos);
+  CHECK(run.result.output.find("exit=0") != std::string::npos);
+  CHECK(run.result.output.find("slave rank 2 gave no answer within 1 s of wall clock") != std::string::npos);
+  CHECK(run.dropped == 1);
+  CHECK(run.abandoned >= 1);
+  check_whole_and_conserved(run, reference, dir);
+  CHECK(processes_in(dir) == "");  // the stopped rank too
+}
+
+// Slow (about 10 s of MPICH frames).
+TEST_CASE("a replicated slave that runs again after being dropped sits out the cell and its late answers are discarded",
+          "[slow]") {
+  const std::string dir = test::scratch_directory("fault_replicated_straggler");
+  test::write_file(dir + "/scenario.json", straggler_scenario(1.0, "out"));
+  const auto reference = reference_run(dir);
+  const StragglerRun run = run_with_stopped_slave(dir, 4.0);
+  INFO(run.result.output);
+  CHECK(run.result.output.find("continued rank 2") != std::string::npos);
+  CHECK(run.result.output.find("exit=0") != std::string::npos);
+  CHECK(run.dropped == 1);
+  // It settled what it had in flight: no rank was left hanging in MPI_Finalize.
+  CHECK(run.result.output.find("a hang in MPI_Finalize") == std::string::npos);
+  check_whole_and_conserved(run, reference, dir);
+}
+
+// Slow (about 10 s of MPICH frames). Stopped for longer than the deadline but less than twice it:
+// it answers when asked, so it is kept and the deadline doubles.
+TEST_CASE("a replicated slave slower than the deadline that answers when asked is kept and the deadline doubles",
+          "[slow]") {
+  const std::string dir = test::scratch_directory("fault_replicated_slow");
+  test::write_file(dir + "/scenario.json", straggler_scenario(2.0, "out"));
+  const auto reference = reference_run(dir);
+  const StragglerRun run = run_with_stopped_slave(dir, 3.0);
+  INFO(run.result.output);
+  CHECK(run.result.output.find("exit=0") != std::string::npos);
+  CHECK(run.result.output.find("the deadline is now 4 s of wall clock") != std::string::npos);
+  CHECK(run.abandoned >= 1);
+  CHECK(run.dropped == 0);
+  check_whole_and_conserved(run, reference, dir);
 }

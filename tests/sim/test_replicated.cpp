@@ -142,9 +142,18 @@ TEST_CASE("bad replication keys fail naming the key and what is allowed") {
       {R"(, "distribution": "replicated", "replication": {"replicas": 1, "stop": {"slave": 1, "at_frame": 5}})",
        "cycle.replication.stop.at_frame"},
       {R"(, "distribution": "replicated", "replication": {"replicas": 1, "copies": 2})", "cycle.replication.copies"},
+      {R"(, "distribution": "replicated", "replication": {"replicas": 1, "reply_deadline_s": 1})",
+       "cycle.replication.reply_deadline_s: needs replicas >= 2"},
+      {R"(, "distribution": "replicated", "replication": {"replicas": 1, "reply_deadline_s": 0})",
+       "cycle.replication.reply_deadline_s"},
   };
   for (const auto& [extra, expected] : bad) {
     INFO(extra);
     CHECK_THROWS_WITH(test::physical_scenario("bad_replication_keys", kScene, extra), Catch::Contains(expected));
   }
+  // Moving spheres' states go by collectives, which a stopped slave would hold up.
+  CHECK_THROWS_WITH(
+      test::physical_scenario("bad_replication_keys", "scenes/cornell_moving_sphere.json",
+                              R"(, "distribution": "replicated", "replication": {"reply_deadline_s": 1})"),
+      Catch::Contains("cycle.replication.reply_deadline_s: not with a scene whose spheres move"));
 }

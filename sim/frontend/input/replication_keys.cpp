@@ -2,6 +2,8 @@
 
 #include "frontend/input/scenario_keys.hpp"
 
+#include "scene_motion.hpp"
+
 #include <algorithm>
 #include <string>
 
@@ -9,7 +11,7 @@ namespace gisim {
 
 ReplicationParameters read_replication_keys(const JsonObjectReader& cycle,
                                             const std::optional<JsonObjectReader>& replication, int frames,
-                                            const std::vector<int>& machines) {
+                                            const std::vector<int>& machines, const std::string& scene_file) {
   ReplicationParameters r;
   const int fewest = machines.empty() ? 1 : *std::min_element(machines.begin(), machines.end());
   if (replication) {
@@ -41,6 +43,14 @@ ReplicationParameters read_replication_keys(const JsonObjectReader& cycle,
       stop->finish();
       if (r.replicas < 2)
         k.fail("stop", "needs replicas >= 2: with one replica the stopped slave's partition would be lost");
+    }
+    if (k.has("reply_deadline_s")) {
+      r.reply_deadline_s = read_number_key(k, "cycle.replication.reply_deadline_s");
+      if (r.replicas < 2)
+        k.fail("reply_deadline_s", "needs replicas >= 2: with one replica a dropped slave's partition would be lost");
+      if (!load_sphere_motions(scene_file).empty())
+        k.fail("reply_deadline_s", "not with a scene whose spheres move (" + scene_file +
+                                       "): their states go by collectives a stopped slave would hold up");
     }
     k.finish();
   }

@@ -6,6 +6,7 @@
 #include "json_reader.hpp"
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace gisim {
@@ -13,6 +14,6 @@ namespace gisim {
 // `replication` is cycle.replication when given; `cycle` names the key when it is not.
 ReplicationParameters read_replication_keys(const JsonObjectReader& cycle,
                                             const std::optional<JsonObjectReader>& replication, int frames,
-                                            const std::vector<int>& machines);
+                                            const std::vector<int>& machines, const std::string& scene_file);
 
 }  // namespace gisim

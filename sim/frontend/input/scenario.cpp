@@ -342,7 +342,8 @@ Scenario load_scenario(const std::string& path) {
                               " cells; allowed: at most " + std::to_string(kMaxCells));
   sweep.finish();
   if (s.cycle.distribution == "replicated")
-    s.physical.replication = read_replication_keys(cycle, replication, s.cycle.frames, s.machines);
+    s.physical.replication =
+        read_replication_keys(cycle, replication, s.cycle.frames, s.machines, s.physical.scene_file);
   if (scene_read) check_partition(scene, s, root);
   if (scene_read) check_reference_map_memory(s, scene, root);
   check_memory(s, scene, sweep);  // the lower bound first: it needs no partition

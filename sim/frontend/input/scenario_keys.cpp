@@ -156,6 +156,15 @@ std::vector<ScenarioKey> make_table() {
           .range(0, 99999)
           .only("with `stop.slave`; below `cycle.frames`")
           .doc("the frame the slave stops in"),
+      K("cycle.replication.reply_deadline_s", T::Number)
+          .range(0.01, 86400)
+          .optional("no deadline: rounds by MPI collectives")
+          .only("`replicated` only, with `replicas` >= 2, on `--backend mpich`; not with moving spheres")
+          .doc("wall seconds the master waits for any reply of a slave (longer than a slave's longest round and "
+               "than handing out the scene); one that does not answer in time, nor within as long again when asked, "
+               "is dropped for the rest of the cell and its "
+               "replicas run the frame again (`attempts_abandoned`, `slaves_dropped` in frames.jsonl): a real stopped "
+               "or slow slave, where `stop` models one. On the SMPI back end the key is read and not used"),
       K("cycle.bounce_limit", T::Integer).range(1, 64).doc("bounce depth D; D+1 rounds per frame"),
       K("cycle.frames", T::Integer).range(1, 100000).by_default("10").doc("frames per cell (the paper ran 10)"),
       K("cycle.photon_bytes", T::Integer)

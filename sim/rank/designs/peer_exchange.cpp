@@ -32,14 +32,14 @@ void receive_tree(Channel& channel, Partition& tree, int tag) {
   channel.receive(&tree.bounds, sizeof(AABB), 0, tag);
 }
 
-std::vector<ReceivedPart> exchange_round(Channel& channel, const std::vector<std::uint8_t>& send,
+std::vector<ReceivedPart> exchange_round(RankGroup& group, const std::vector<std::uint8_t>& send,
                                          const std::vector<PeerMessage>& messages, std::vector<std::uint8_t>& receive,
                                          int tag) {
   int ranks = 0;
-  MPI_Comm_size(channel.comm(), &ranks);
+  MPI_Comm_size(group.comm(), &ranks);
   std::vector<std::uint64_t> send_bytes(std::size_t(ranks), 0), receive_bytes;
   for (const PeerMessage& m : messages) send_bytes[std::size_t(m.peer)] += m.bytes;
-  channel.all_to_all(send_bytes, receive_bytes);
+  group.all_to_all(send_bytes, receive_bytes);
   std::size_t incoming = 0;
   for (std::uint64_t b : receive_bytes) incoming += std::size_t(b);
   // Grown, never shrunk: growing writes zeros over the new part, and round sizes go up and down.
@@ -50,23 +50,19 @@ std::vector<ReceivedPart> exchange_round(Channel& channel, const std::vector<std
   for (int r = 0; r < ranks; ++r) {
     const std::size_t bytes = std::size_t(receive_bytes[std::size_t(r)]);
     if (bytes == 0) continue;
-    receives.push_back(channel.post_receive(receive.data() + at, bytes, r, tag));
+    receives.push_back(group.post_receive(receive.data() + at, bytes, r, tag));
     parts.push_back(ReceivedPart{r, at, bytes});
     at += bytes;
   }
   for (const PeerMessage& m : messages)
-    if (m.bytes > 0) sends.push_back(channel.post_send(send.data() + m.offset, m.bytes, m.peer, tag));
-  for (std::size_t done = 0; done < receives.size(); ++done) {
-    int index = 0;
-    channel.wait_any_receive(receives, &index);
-  }
-  channel.wait_sends(sends);
+    if (m.bytes > 0) sends.push_back(group.post_send(send.data() + m.offset, m.bytes, m.peer, tag));
+  group.wait(receives, sends);
   return parts;
 }
 
-void gather_slave_counts(Channel& channel, int machines, const SlaveCounts& mine, FrameRecord& record) {
+void gather_slave_counts(RankGroup& group, int machines, const SlaveCounts& mine, FrameRecord& record) {
   std::vector<SlaveCounts> all;
-  channel.gather(&mine, sizeof mine, all);
+  group.gather(&mine, sizeof mine, all);
   if (all.empty()) return;  // not the master
   record.photons_left_partition.assign(std::size_t(machines), 0);
   for (std::size_t r = 0; r < all.size(); ++r) {
@@ -81,25 +77,26 @@ void gather_slave_counts(Channel& channel, int machines, const SlaveCounts& mine
   }
 }
 
-void gather_hits(Channel& channel, int machines, const std::vector<Hit>& hits, WireFormat format, double element_s,
+void gather_hits(RankGroup& group, int machines, const std::vector<Hit>& hits, WireFormat format, double element_s,
                  ComputeMeter& meter, WorkCounters& counters, std::vector<std::uint8_t>& send,
                  std::vector<std::uint8_t>& receive, std::vector<Hit>& map, int tag) {
   int rank = 0;
-  MPI_Comm_rank(channel.comm(), &rank);
+  MPI_Comm_rank(group.comm(), &rank);
   const std::uint64_t mine = rank == 0 ? 0 : hits.size();
   std::vector<std::uint64_t> counts;
-  channel.gather(&mine, sizeof mine, counts);
+  group.gather(&mine, sizeof mine, counts);
   if (rank != 0) {
     send.clear();
     pack_hits(hits.data(), hits.size(), format, send, counters);
-    channel.send(send.data(), send.size(), 0, tag);
+    group.send(send.data(), send.size(), 0, tag);
     return;
   }
   map.clear();
   for (int s = 1; s <= machines; ++s) {
+    if (!group.takes_part(s)) continue;
     const std::size_t bytes = std::size_t(counts[std::size_t(s)]) * hit_bytes(format);
     if (receive.size() < bytes) receive.resize(bytes);
-    const ReceivedMessage m = channel.receive(receive.data(), bytes, s, tag);
+    const ReceivedMessage m = group.receive(receive.data(), bytes, s, tag);
     meter.start();
     const std::size_t before = map.size();
     unpack_hits(receive.data(), m.bytes, format, map, counters);

@@ -8,6 +8,7 @@
 #include "rank/channel.hpp"
 #include "rank/compute_meter.hpp"
 #include "rank/leaf_bouncer.hpp"
+#include "rank/rank_group.hpp"
 
 #include "emission.hpp"
 
@@ -39,8 +40,8 @@ struct ReceivedPart {
 };
 
 // Sends `messages` out of `send` and receives what every rank sends this one into `receive` (grown
-// as needed), in rank order whatever order they arrive in. Collective over the channel.
-std::vector<ReceivedPart> exchange_round(Channel& channel, const std::vector<std::uint8_t>& send,
+// as needed), in rank order whatever order they arrive in. Collective over the group.
+std::vector<ReceivedPart> exchange_round(RankGroup& group, const std::vector<std::uint8_t>& send,
                                          const std::vector<PeerMessage>& messages, std::vector<std::uint8_t>& receive,
                                          int tag);
 
@@ -73,12 +74,13 @@ inline LeafEntry entered_leaf(const Partition& tree, const Photon& p, bool fresh
 }
 
 // Gathers every rank's counts at the master and adds them to its record's budget, per-slave
-// photons that left a leaf and photons handed between slaves. Collective.
-void gather_slave_counts(Channel& channel, int machines, const SlaveCounts& mine, FrameRecord& record);
+// photons that left a leaf and photons handed between slaves. Collective over the group.
+void gather_slave_counts(RankGroup& group, int machines, const SlaveCounts& mine, FrameRecord& record);
 
 // Every slave's `hits` to the master, slave by slave, sized by what each stored; the master's
-// `map` gets them in slave order (its unpacking charged at `element_s` per hit). Collective.
-void gather_hits(Channel& channel, int machines, const std::vector<Hit>& hits, WireFormat format, double element_s,
+// `map` gets them in slave order (its unpacking charged at `element_s` per hit), from the slaves
+// taking part. Collective over the group; `tag` as the group codes it.
+void gather_hits(RankGroup& group, int machines, const std::vector<Hit>& hits, WireFormat format, double element_s,
                  ComputeMeter& meter, WorkCounters& counters, std::vector<std::uint8_t>& send,
                  std::vector<std::uint8_t>& receive, std::vector<Hit>& map, int tag);
 

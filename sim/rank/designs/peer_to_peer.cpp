@@ -135,8 +135,7 @@ class PeerToPeer final : public Design {
       packed += photons.size();
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
-    const std::vector<ReceivedPart> parts =
-        exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+    const std::vector<ReceivedPart> parts = exchange_round(group_, send_bytes_, messages, receive_bytes_, kTagPhotons);
     outbox_.clear();
     // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
     inbox_.clear();
@@ -160,19 +159,20 @@ class PeerToPeer final : public Design {
   }
 
   void gather_counts(int rounds, const SlaveCounts& mine, FrameRecord& record) {
-    gather_slave_counts(channel_, machines_, mine, record);
+    gather_slave_counts(group_, machines_, mine, record);
     if (rank_ == 0) record.rounds = rounds;
   }
 
   // The distributed map to the master (gather_hits).
   void gather_map(FrameRecord& record) {
-    gather_hits(channel_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
+    gather_hits(group_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
                 receive_bytes_, photon_map_, kTagHits);
     if (rank_ == 0) record.hits_returned = photon_map_.size();
   }
 
   const RunPlan& plan_;
   Channel& channel_;
+  CollectiveGroup group_{channel_};
   int machines_;
   std::int64_t photons_;
   int rank_ = 0;

@@ -22,6 +22,10 @@
 // round's allreduce carries its flag (failure detection is modelled as free), every sender re-sends
 // what it sent it last round, and re-routes what it was about to send, to its replicas
 // (photons_resent). After that it takes part in collectives only (an MPI rank cannot leave).
+// A real stop or straggler (cycle.replication.reply_deadline_s, MPICH only): every call goes through
+// a StragglerGroup (rank/straggler_group.hpp), the master's deadline on each reply; a slave that
+// does not answer is dropped, the frame is abandoned on every rank and runs again over the ranks
+// left, the photons emitted again as they were, so the map is whole and conserved.
 // When a frame ends: as peer_to_peer, one allreduce per round (here of the photons about to be sent
 // and of the stop flags); the frame ends in the round where nothing is in flight and nobody stopped.
 // One more allreduce at the frame's end shares the measured costs (leaves + 2 per rank, 8 bytes each).
@@ -38,6 +42,7 @@
 #include "rank/designs/peer_exchange.hpp"
 #include "rank/leaf_bouncer.hpp"
 #include "rank/partition_handout.hpp"
+#include "rank/straggler_group.hpp"
 
 #include "kd_walk.hpp"
 #include "scene_loader.hpp"
@@ -133,14 +138,57 @@ class Replicated final : public Design {
       receive_tree(channel_, tree_, kTagTree);
     }
     motion_ = std::make_unique<LeafMotion>(plan, rank_ == 0 ? &scene_ : nullptr, tree_);
+    make_group();
     leaf_work_.assign(tree_.leaves.size(), 0);
     std::vector<double> references(tree_.leaves.size());
     for (std::size_t l = 0; l < references.size(); ++l) references[l] = 1.0 + tree_.leaves[l].primitive_count;
     // Every rank computes the same assignment from the same tree.
-    move_shares(balance_leaves(references, std::vector<double>(std::size_t(partitions_), 1.0)), nullptr);
+    const std::vector<std::uint32_t> first =
+        balance_leaves(references, std::vector<double>(std::size_t(partitions_), 1.0));
+    if (!straggler_) {
+      move_shares(first, nullptr);
+      return;
+    }
+    try {
+      StragglerGroup::InFrame hand_out(*straggler_);
+      move_shares(first, nullptr);
+    } catch (const FrameAbandoned&) {
+      throw std::runtime_error(
+          "replicated: a slave stopped answering while the scene was handed out, before the "
+          "first frame (cycle.replication.reply_deadline_s)");
+    }
   }
 
+  // With a reply deadline on the wall clock, a frame abandoned for a slave that stopped answering
+  // runs again over the ranks left; the photons are emitted again as they were, so the map is the
+  // one a run without the fault gives.
   void run_frame(int frame, FrameRecord& record) override {
+    if (!straggler_) {
+      run_attempt(frame, record);
+      return;
+    }
+    if (!straggler_->takes_part(rank_)) return;  // dropped: this slave sits out the cell
+    const FrameRecord blank = record;
+    for (std::uint64_t abandoned = 0;; ++abandoned) {
+      try {
+        StragglerGroup::InFrame in_frame(*straggler_);
+        run_attempt(frame, record);
+      } catch (const FrameAbandoned&) {
+        if (!straggler_->takes_part(rank_)) return;
+        record = blank;
+        continue;
+      }
+      if (rank_ == 0) {
+        record.attempts_abandoned = abandoned;
+        record.slaves_dropped = straggler_->take_dropped_count();
+      }
+      return;
+    }
+  }
+
+  RankGroup* rank_group() override { return straggler_; }
+
+  void run_attempt(int frame, FrameRecord& record) {
     // Spheres first (to the leaves' holders as they are), then boundaries (a leaf changing hands
     // carries its spheres as they are now).
     motion_->begin_frame(
@@ -175,7 +223,7 @@ class Replicated final : public Design {
       for (const auto& [peer, parcel] : outbox_) flags[0] += parcel.photons.size();
       if (just_stopped_) flags[std::size_t(rank_) + 1] = 1;
       just_stopped_ = false;
-      channel_.all_reduce_sum(flags);
+      group_->all_reduce_sum(flags);
       bool stop_seen = false;
       for (int r = 1; r <= machines_; ++r)
         if (flags[std::size_t(r) + 1] != 0) {
@@ -200,11 +248,11 @@ class Replicated final : public Design {
         bounce_and_route(mine);
       }
     }
-    gather_slave_counts(channel_, machines_, mine, record);
+    gather_slave_counts(*group_, machines_, mine, record);
     if (rank_ == 0) record.rounds = rounds;
     if (plan_.physical.gather_map || !plan_.physical.photon_map_directory.empty()) {
-      gather_hits(channel_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
-                  receive_bytes_, photon_map_, kTagHits);
+      gather_hits(*group_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
+                  receive_bytes_, photon_map_, group_->tag(kTagHits));
       if (rank_ == 0) record.hits_returned = photon_map_.size();
     }
     share_measurements();
@@ -231,6 +279,23 @@ class Replicated final : public Design {
 
  private:
   int partition_of_rank(int rank) const { return (rank - 1) % partitions_; }
+  // Neither stopped (the modelled stop) nor dropped (a real one, StragglerGroup).
+  bool taking_part(int rank) const { return alive_[std::size_t(rank)] && group_->takes_part(rank); }
+
+  void make_group() {
+    if (rep_.reply_deadline_s <= 0 || clock_is_simulated()) {
+      group_ = std::make_unique<CollectiveGroup>(channel_);
+      return;
+    }
+    if (motion_->animated())
+      throw std::invalid_argument(
+          "replicated: cycle.replication.reply_deadline_s is not supported with moving spheres");
+    // The largest answer: share_measurements' vector, or an all-to-all's column.
+    const std::size_t words = tree_.leaves.size() + 2 * (std::size_t(machines_) + 1);
+    auto group = std::make_unique<StragglerGroup>(channel_, rep_.reply_deadline_s, words * sizeof(std::uint64_t));
+    straggler_ = group.get();
+    group_ = std::move(group);
+  }
   int replica_rank(int partition, int replica) const { return 1 + partition + replica * partitions_; }
 
   // A replica's measured relative speed; 1 (its device model) until it has bounced a photon.
@@ -242,7 +307,7 @@ class Replicated final : public Design {
     double total = 0;
     for (int j = 0; j < rep_.replicas; ++j) {
       const int r = replica_rank(partition, j);
-      if (!alive_[std::size_t(r)]) continue;
+      if (!taking_part(r)) continue;
       const double w = throughput(r);
       turn_[std::size_t(r)] += w;
       total += w;
@@ -310,7 +375,7 @@ class Replicated final : public Design {
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed) *
                    slowdown_);
     const std::vector<ReceivedPart> parts =
-        exchange_round(channel_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+        exchange_round(*group_, send_bytes_, messages, receive_bytes_, group_->tag(kTagPhotons));
     last_sent_.swap(outbox_);  // kept until the next round shows no replica stopped
     outbox_.clear();
     inbox_.photons.clear();
@@ -387,7 +452,7 @@ class Replicated final : public Design {
       for (std::size_t i = 0; i < parcel.photons.size(); ++i)
         outbox_[pick_replica(int(leaf_group_[parcel.leaves[i]]))].add(parcel.photons[i], parcel.leaves[i]);
     std::vector<std::uint64_t> total{resent};
-    channel_.all_reduce_sum(total);
+    group_->all_reduce_sum(total);
     if (rank_ == 0) record.photons_resent += total[0];
   }
 
@@ -400,7 +465,7 @@ class Replicated final : public Design {
       v[leaves + std::size_t(rank_)] = std::uint64_t(nominal_s_ * 1e9);
       v[leaves + ranks + std::size_t(rank_)] = std::uint64_t(taken_s_ * 1e9);
     }
-    channel_.all_reduce_sum(v);
+    group_->all_reduce_sum(v);
     measured_leaf_work_.assign(v.begin(), v.begin() + std::ptrdiff_t(leaves));
     for (std::size_t r = 1; r < ranks; ++r) {
       const std::uint64_t nominal_ns = v[leaves + r], taken_ns = v[leaves + ranks + r];
@@ -415,7 +480,7 @@ class Replicated final : public Design {
     for (std::size_t l = 0; l < cost.size(); ++l) cost[l] = 1.0 + double(measured_leaf_work_[l]);
     for (int g = 0; g < partitions_; ++g)
       for (int j = 0; j < rep_.replicas; ++j)
-        if (alive_[std::size_t(replica_rank(g, j))]) capacity[std::size_t(g)] += throughput(replica_rank(g, j));
+        if (taking_part(replica_rank(g, j))) capacity[std::size_t(g)] += throughput(replica_rank(g, j));
     const std::vector<std::uint32_t> target = balance_leaves(cost, capacity);
     if (target != leaf_group_ && fits(target)) move_shares(target, &record);
   }
@@ -433,12 +498,14 @@ class Replicated final : public Design {
 
   // Makes every live slave hold exactly the leaves of its partition under `target`: the master sends
   // each slave the shares it lacks (size first, then the share), the slave drops the leaves it no
-  // longer holds. Collective; every rank knows `target`, so each knows what it will get.
+  // longer holds. Collective; every rank knows `target`, so each knows what it will get. Nothing is
+  // applied until every share has arrived (and, with a reply deadline, every rank has said so), so a
+  // frame abandoned part-way leaves every rank as it was.
   void move_shares(const std::vector<std::uint32_t>& target, FrameRecord* record) {
-    std::vector<std::uint32_t> before = leaf_group_;
-    leaf_group_ = target;
+    const std::vector<std::uint32_t>& before = leaf_group_;
+    std::map<std::uint32_t, SlavePartition> gained_shares;
     for (int s = 1; s <= machines_; ++s) {
-      if (!alive_[std::size_t(s)] || (rank_ != 0 && rank_ != s)) continue;
+      if (!taking_part(s) || (rank_ != 0 && rank_ != s)) continue;
       const std::uint32_t partition = std::uint32_t(partition_of_rank(s));
       std::vector<std::uint32_t> gained;
       std::size_t triangles = 0, spheres = 0;
@@ -462,8 +529,8 @@ class Replicated final : public Design {
           if (!before.empty() && before[l] == partition) continue;
           const std::vector<std::uint8_t> message = encode_partition(share);
           const std::uint64_t size = message.size();
-          channel_.send(&size, sizeof size, s, kTagShare);
-          channel_.send(message.data(), message.size(), s, kTagShare);
+          group_->send(&size, sizeof size, s, group_->tag(kTagShare));
+          group_->send(message.data(), message.size(), s, group_->tag(kTagShare));
           const std::size_t motion_bytes = motion_->send_leaf(channel_, l, s);
           if (record) {
             record->partition_bytes_moved += sizeof size + message.size();
@@ -471,25 +538,31 @@ class Replicated final : public Design {
           }
         }
       } else {
-        for (auto it = held_.begin(); it != held_.end();) {
-          if (target[it->first] == partition) {
-            ++it;
-            continue;
-          }
-          motion_->drop(it->first);
-          it = held_.erase(it);
-        }
         for (std::uint32_t l : gained) {
           std::uint64_t size = 0;
-          channel_.receive(&size, sizeof size, 0, kTagShare);
+          group_->receive(&size, sizeof size, 0, group_->tag(kTagShare));
           std::vector<std::uint8_t> message(size);
-          channel_.receive(message.data(), message.size(), 0, kTagShare);
+          group_->receive(message.data(), message.size(), 0, group_->tag(kTagShare));
           SlavePartition share = decode_partition(message);
-          motion_->receive_leaf(channel_, l, share.spheres);
-          held_[l] = std::make_unique<LeafBouncer>(plan_, std::move(share), slave_backend_);
+          motion_->receive_leaf(channel_, l, share.spheres);  // in step with the master's sends
+          gained_shares.emplace(l, std::move(share));
         }
       }
     }
+    if (straggler_) straggler_->barrier();
+    leaf_group_ = target;
+    if (rank_ == 0 || !taking_part(rank_)) return;
+    const std::uint32_t partition = std::uint32_t(partition_of_rank(rank_));
+    for (auto it = held_.begin(); it != held_.end();) {
+      if (target[it->first] == partition) {
+        ++it;
+        continue;
+      }
+      motion_->drop(it->first);
+      it = held_.erase(it);
+    }
+    for (auto& [l, share] : gained_shares)
+      held_[l] = std::make_unique<LeafBouncer>(plan_, std::move(share), slave_backend_);
   }
 
   // Leaf `leaf`'s primitives, box and the materials (the master's side).
@@ -535,7 +608,9 @@ class Replicated final : public Design {
   std::size_t inbox_bytes_ = 0;
   BounceBatch batch_;
   // Both.
-  std::unique_ptr<LeafMotion> motion_;  // the scene's moving spheres, per leaf
+  std::unique_ptr<LeafMotion> motion_;   // the scene's moving spheres, per leaf
+  std::unique_ptr<RankGroup> group_;     // the ranks the frame runs over ...
+  StragglerGroup* straggler_ = nullptr;  // ... when it is a StragglerGroup (reply_deadline_s on MPICH)
   std::map<int, Parcel> outbox_, last_sent_;
   std::vector<Hit> hits_, photon_map_;
   std::vector<std::uint8_t> send_bytes_, receive_bytes_;
