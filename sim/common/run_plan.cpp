@@ -1,5 +1,7 @@
 #include "common/run_plan.hpp"
 
+#include "common/design_catalogue.hpp"
+
 #include "json_reader.hpp"
 
 #include <algorithm>
@@ -64,8 +66,8 @@ RunPlan read_run_plan(const std::string& path) {
   RunPlan plan;
   const auto cycle = root.object("cycle");
   plan.cycle.traffic = cycle.choice("traffic", {"worst_case", "physical", "sampled"});
-  plan.cycle.variant = cycle.choice("variant", {"blocking", "async"});
-  plan.cycle.distribution = cycle.choice("distribution", kDistributions);
+  plan.cycle.variant = cycle.choice("variant", variant_choices());
+  plan.cycle.distribution = cycle.choice("distribution", distribution_choices());
   plan.cycle.bounce_limit = int(cycle.integer("bounce_limit", 1, 64));
   plan.cycle.frames = int(cycle.integer("frames", 1, 1000000));
   plan.cycle.photon_bytes = int(cycle.integer("photon_bytes", 1, 4096));

@@ -11,15 +11,12 @@
 
 namespace gisim {
 
-// The designs a plan may name as cycle.distribution (sim/rank/designs/, one file each).
-constexpr std::initializer_list<const char*> kDistributions = {"master", "peer_to_peer", "image_space", "replicated"};
-
 // cycle.sample_fraction's range is [kMinSampleFraction, 1].
 constexpr double kMinSampleFraction = 1e-4;
 
 struct CycleParameters {
   // "worst_case" (the paper's section 5.1), "physical" (real photons) or "sampled" (a fraction of
-  // them bounced for real, the full counts' traffic moved: sim/rank/traffic/sampled_blocking_master.hpp)
+  // them bounced for real, the full counts' traffic moved: sim/rank/traffic/sampled_blocking_master.cpp)
   std::string traffic = "worst_case";
   // The design (sim/rank/designs/): "master" (the paper's), "image_space", "peer_to_peer", "replicated".
   std::string distribution = "master";

@@ -63,6 +63,15 @@ inline kernels::Backend role_backend(const std::string& choice) {
   return kernels::select_backend(kernels::parse_device(choice), nullptr);
 }
 
+// Each design file (GISIM_DESIGNS in sim/CMakeLists.txt) defines its factory, named after the file;
+// each is collective over `channel`'s communicator.
+namespace designs {
+#define GISIM_DESIGN(stem) \
+  std::unique_ptr<Design> stem(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
+#include "design_list.inc"
+#undef GISIM_DESIGN
+}  // namespace designs
+
 // The design the plan names (cycle.traffic, cycle.distribution, cycle.variant), built on every
 // rank of `channel`'s communicator (collective: designs hand out the scene here).
 std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);

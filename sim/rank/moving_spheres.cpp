@@ -144,8 +144,8 @@ std::size_t SphereReallocation::memory_bytes() const {
 
 namespace {
 enum MovingTag : int {
-  kTagMovingSetup = 61,         // master -> slave, before frame 0: which spheres of its share move
-  kTagMovingReallocation = 62,  // master -> slave, at a frame's start: spheres added and removed
+  kTagMovingSetup = 4,         // master -> slave, before frame 0: which spheres of its share move
+  kTagMovingReallocation = 5,  // master -> slave, at a frame's start: spheres added and removed
 };
 }  // namespace
 

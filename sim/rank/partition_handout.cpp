@@ -13,7 +13,7 @@
 namespace gisim {
 
 namespace {
-constexpr int kTagPartition = 15;
+constexpr int kTagPartition = 1;  // a shared tag (common/design_catalogue.hpp: kSharedTags)
 
 }  // namespace
 

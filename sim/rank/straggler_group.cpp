@@ -1,8 +1,8 @@
 #include "rank/straggler_group.hpp"
 
 #include <algorithm>
-#include <climits>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -14,10 +14,10 @@ namespace gisim {
 namespace {
 
 // The group's own tags, above every design's (tag() refuses a design tag at or above them); each
-// is coded with the epoch as tag + kEpochStride * (epoch + 1).
+// is coded with the epoch as tag + kEpochStride * (epoch + 1), so none is below kEpochStride.
 constexpr int kTagPart = 90, kTagControl = 91, kTagAck = 92;
 constexpr int kEpochStride = 100;
-// The cell's end, not coded: it follows every epoch.
+// The cell's end, not coded (below every coded tag): it follows every epoch.
 constexpr int kTagSettled = 1, kTagAllSettled = 2;
 
 enum ControlKind : std::uint64_t { kAnswer = 1, kAbandon = 2, kResume = 3 };
@@ -73,7 +73,8 @@ std::vector<std::vector<std::uint8_t>> transpose(const std::vector<std::vector<s
   std::vector<std::vector<std::uint8_t>> answers(static_cast<std::size_t>(ranks));
   for (int to = 0; to < ranks; ++to) {
     std::vector<std::uint64_t> column(std::size_t(ranks), 0);
-    for (int from = 0; from < ranks; ++from) column[std::size_t(from)] = word(parts[std::size_t(from)], std::size_t(to));
+    for (int from = 0; from < ranks; ++from)
+      column[std::size_t(from)] = word(parts[std::size_t(from)], std::size_t(to));
     answers[std::size_t(to)] = as_bytes(column);
   }
   return answers;
@@ -86,7 +87,8 @@ std::vector<std::vector<std::uint8_t>> concatenate_at_master(const std::vector<s
   answers[0].assign(bytes * std::size_t(ranks), 0);
   for (int r = 0; r < ranks; ++r)
     if (parts[std::size_t(r)].size() == bytes)
-      std::copy(parts[std::size_t(r)].begin(), parts[std::size_t(r)].end(), answers[0].begin() + std::ptrdiff_t(bytes) * r);
+      std::copy(parts[std::size_t(r)].begin(), parts[std::size_t(r)].end(),
+                answers[0].begin() + std::ptrdiff_t(bytes) * r);
   return answers;
 }
 
@@ -119,8 +121,9 @@ double StragglerGroup::now() const {
 int StragglerGroup::coded(int tag, int epoch) const { return tag + kEpochStride * (epoch + 1); }
 
 int StragglerGroup::tag(int design_tag) const {
-  if (design_tag <= kTagAllSettled || design_tag >= kTagPart)
-    throw std::logic_error("StragglerGroup: design tag " + std::to_string(design_tag) + " is outside 3..89");
+  if (design_tag < 1 || design_tag >= kTagPart)
+    throw std::logic_error("StragglerGroup: design tag " + std::to_string(design_tag) + " is outside 1.." +
+                           std::to_string(kTagPart - 1));
   return coded(design_tag, epoch_);
 }
 
@@ -186,8 +189,7 @@ bool StragglerGroup::await(std::vector<MPI_Request>& requests, std::vector<MPI_S
 }
 
 std::vector<std::uint8_t> StragglerGroup::exchange_with_master(const std::vector<std::uint8_t>& mine,
-                                                               std::size_t part_bytes, Combine combine,
-                                                               void* context) {
+                                                               std::size_t part_bytes, Combine combine, void* context) {
   for (;;) {
     if (!takes_part(rank_)) return {};
     if (rank_ != 0) {
@@ -221,7 +223,8 @@ std::vector<std::uint8_t> StragglerGroup::exchange_with_master(const std::vector
     }
     const std::vector<std::vector<std::uint8_t>> answers = combine(parts, ranks_, context);
     for (int s = 1; s < ranks_; ++s)
-      if (takes_part(s)) send_owned(with_kind(kAnswer, answers[std::size_t(s)]), s, coded(kTagControl, epoch_), pending_);
+      if (takes_part(s))
+        send_owned(with_kind(kAnswer, answers[std::size_t(s)]), s, coded(kTagControl, epoch_), pending_);
     settle_completed(pending_);
     settle_completed(abandoned_);
     return answers[0];
@@ -315,8 +318,7 @@ MPI_Request StragglerGroup::post_send(const void* data, std::size_t bytes, int d
 
 MPI_Request StragglerGroup::post_receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Request request;
-  MPI_Irecv(data, capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity), MPI_BYTE, source, tag, comm_,
-            &request);
+  MPI_Irecv(data, capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity), MPI_BYTE, source, tag, comm_, &request);
   return request;
 }
 
@@ -354,8 +356,8 @@ std::vector<ReceivedMessage> StragglerGroup::wait(std::vector<MPI_Request>& rece
 
 void StragglerGroup::all_reduce_sum(std::vector<std::uint64_t>& values) {
   std::size_t words = values.size();
-  const std::vector<std::uint8_t> sum = exchange_with_master(as_bytes(values), words * sizeof(std::uint64_t),
-                                                             sum_everywhere, &words);
+  const std::vector<std::uint8_t> sum =
+      exchange_with_master(as_bytes(values), words * sizeof(std::uint64_t), sum_everywhere, &words);
   for (std::size_t i = 0; i < words; ++i) values[i] = word(sum, i);
 }
 

@@ -121,7 +121,7 @@ TEST_CASE("every design scenario validates, and bad design keys fail naming the 
   CHECK(checked >= 5);
   const std::string base = R"(, "distribution": "peer_to_peer")";
   const std::pair<std::string, std::string> bad[] = {
-      {R"(, "distribution": "token_ring")", "\"master\", \"peer_to_peer\", \"image_space\""},
+      {R"(, "distribution": "token_ring")", "\"master\", \"peer_to_peer\", \"replicated\", \"image_space\""},
       {base + R"(, "variant": "async")", "cycle.variant"},
       {R"(, "device": {"slave": "gpu"})", "cycle.device.slave"},
       {R"(, "distribution": "image_space", "gather_map": true)", "cycle.gather_map"},

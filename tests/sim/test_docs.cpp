@@ -3,6 +3,7 @@
 // knows, and every "design principle N" a comment cites is written in docs/principles.md.
 #include <catch2/catch.hpp>
 
+#include "common/design_catalogue.hpp"
 #include "frontend/analysis/generated_docs.hpp"
 #include "frontend/input/scenario.hpp"
 #include "frontend/input/scenario_keys.hpp"
@@ -94,6 +95,15 @@ TEST_CASE("platforms/README.md's parameter tables are the ones the loader's spec
   CHECK_THROWS_AS(generated_block("platform mainframe"), InputError);
 }
 
+TEST_CASE("README.md's design table is the one the design catalogue generates") {
+  const std::string file = test::source_path("README.md");
+  const std::string text = test::read_file(file);
+  REQUIRE(text.find("<!-- generated: designs") != std::string::npos);
+  CHECK(with_generated_blocks(text, file) == text);
+  // Every design file in the catalogue is named in the table.
+  for (const DesignFacts& f : design_catalogue()) CHECK(text.find("`" + f.source + "`") != std::string::npos);
+}
+
 TEST_CASE("scenarios/README.md's key table is the one the scenario key table generates") {
   const std::string file = test::source_path("scenarios/README.md");
   const std::string text = test::read_file(file);
@@ -102,7 +112,7 @@ TEST_CASE("scenarios/README.md's key table is the one the scenario key table gen
   // The table shows what the loader checks: cycle.frames' range and default, the designs' names.
   const std::string table = generated_block("scenario keys");
   CHECK(table.find("| `cycle.frames` | integer | [1, 100000] | `10` |") != std::string::npos);
-  CHECK(table.find("`\"master\"`, `\"peer_to_peer\"`, `\"image_space\"`") != std::string::npos);
+  CHECK(table.find("`\"master\"`, `\"peer_to_peer\"`, `\"replicated\"`, `\"image_space\"`") != std::string::npos);
   CHECK(table.find("| `sweep.photons` | list or `{from,to,step}` | each in [1, 2147483648];") != std::string::npos);
 }
 

@@ -146,7 +146,9 @@ TEST_CASE("sampled traffic: the scenario keys it does not take are refused, nami
   CHECK_THAT(refusal(sampled_json(R"(, "traffic": "physical", "sample_fraction": 0.5)")),
              Catch::Contains("cycle.sample_fraction") && Catch::Contains("only for traffic \"sampled\""));
   CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "variant": "async")")),
-             Catch::Contains("cycle.variant") && Catch::Contains("blocking master only"));
+             Catch::Contains("cycle.variant") &&
+                 Catch::Contains("design master (async) does not run traffic \"sampled\"") &&
+                 Catch::Contains("runs with: master (blocking)"));
   CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled", "distribution": "peer_to_peer")")),
              Catch::Contains("cycle.distribution"));
   CHECK_THAT(refusal(sampled_json(R"(, "traffic": "sampled")", R"(, "outputs": {"photon_maps": true})")),

@@ -1,5 +1,6 @@
 #include "frontend/analysis/generated_docs.hpp"
 
+#include "common/design_catalogue.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/scenario_keys.hpp"
 #include "json_reader.hpp"
@@ -88,6 +89,7 @@ std::string scenario_keys_table() {
 std::string generated_block(const std::string& name) {
   if (name == "platform costs") return parameter_table(cost_parameter_specs());
   if (name == "scenario keys") return scenario_keys_table();
+  if (name == "designs") return design_table();
   if (name == "platform oversubscription")
     return parameter_table(oversubscription_specs_of("switched_cluster", [](const char*) { return true; }));
   const std::string prefix = "platform ";
@@ -95,9 +97,10 @@ std::string generated_block(const std::string& name) {
     const auto& specs = kind_parameter_specs(name.substr(prefix.size()));
     if (!specs.empty()) return parameter_table(specs);
   }
-  throw InputError("no generated table is called \"" + name +
-                   "\"; allowed: \"scenario keys\", \"platform costs\", \"platform oversubscription\", \"platform "
-                   "vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
+  throw InputError(
+      "no generated table is called \"" + name +
+      "\"; allowed: \"scenario keys\", \"designs\", \"platform costs\", \"platform oversubscription\", \"platform "
+      "vm_host\", \"platform switched_cluster\", \"platform fat_tree_cluster\"");
 }
 
 std::string with_generated_blocks(const std::string& text, const std::string& file) {

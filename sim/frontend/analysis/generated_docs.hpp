@@ -4,8 +4,8 @@
 //   <!-- generated: NAME (gisim docs --write FILE) -->
 //   ...table...
 //   <!-- end generated -->
-// NAME is "scenario keys" (sim/frontend/input/scenario_keys.hpp), "platform costs" or "platform KIND" (vm_host,
-// switched_cluster, fat_tree_cluster).
+// NAME is "scenario keys" (sim/frontend/input/scenario_keys.hpp), "designs" (sim/common/design_catalogue.hpp),
+// "platform costs" or "platform KIND" (vm_host, switched_cluster, fat_tree_cluster).
 #include <string>
 
 namespace gisim {

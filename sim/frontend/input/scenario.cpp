@@ -1,6 +1,7 @@
 #include "frontend/input/scenario.hpp"
 
 #include "bounce.hpp"
+#include "common/design_catalogue.hpp"
 #include "common/slave_memory.hpp"
 #include "common/worst_case_traffic.hpp"
 #include "frontend/input/memory_estimate.hpp"
@@ -33,18 +34,42 @@ std::string resolve_relative_to(const std::string& file, const std::string& rela
 
 namespace {
 
-// cycle.sample_fraction, for traffic "sampled" only, and the one design that model replays.
+// cycle.sample_fraction, for traffic "sampled" only.
 void read_sampled_traffic(const JsonObjectReader& cycle, CycleParameters& c) {
   if (c.traffic != "sampled") {
     if (cycle.has("sample_fraction")) cycle.fail("sample_fraction", "only for traffic \"sampled\"");
     return;
   }
   c.sample_fraction = read_number_key(cycle, "cycle.sample_fraction");
-  for (const char* key : {"distribution", "variant"})
-    if (cycle.has(key) && cycle.string(key) != (std::string(key) == "variant" ? "blocking" : "master"))
-      cycle.fail(key,
-                 "the sampled traffic model replays the paper's blocking master only "
-                 "(distribution \"master\", variant \"blocking\")");
+}
+
+// The design the cycle keys select must run the traffic model they name (common/design_catalogue.hpp).
+void check_design_runs_traffic(const JsonObjectReader& cycle, const CycleParameters& c) {
+  const std::string variant = c.distribution == "master" ? c.variant : "";
+  if (find_design(c.distribution, variant, c.traffic)) return;
+  const std::string design = variant.empty() ? c.distribution : c.distribution + " (" + variant + ")";
+  const char* key = cycle.has("variant") && !variant.empty() ? "variant"
+                    : cycle.has("distribution")              ? "distribution"
+                                                             : "traffic";
+  cycle.fail(key, "design " + design + " does not run traffic \"" + c.traffic + "\" (it runs " +
+                      traffic_models_of(c.distribution, variant) + "); traffic \"" + c.traffic +
+                      "\" runs with: " + designs_running(c.traffic));
+}
+
+// A cycle key only some designs take (their facts' own_keys) is refused for the others, naming those.
+void check_design_keys(const JsonObjectReader& cycle, const CycleParameters& c) {
+  const std::string variant = c.distribution == "master" ? c.variant : "";
+  const DesignFacts* selected = find_design(c.distribution, variant, c.traffic);
+  for (const DesignFacts& owner : design_catalogue())
+    for (const std::string& key : owner.own_keys) {
+      if (!cycle.has(key) || (selected && design_takes_key(*selected, key))) continue;
+      std::string takers;
+      for (const DesignFacts& f : design_catalogue())
+        if (design_takes_key(f, key))
+          takers += (takers.empty() ? "" : " or ") +
+                    ("distribution \"" + f.distribution + "\" with traffic \"" + f.traffic + "\"");
+      cycle.fail(key, "only for " + takers);
+    }
 }
 
 // Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
@@ -250,6 +275,8 @@ Scenario load_scenario(const std::string& path) {
   if (s.cycle.distribution != "master" && cycle.has("variant"))
     cycle.fail("variant", "only for distribution \"master\" (blocking or async master); \"" + s.cycle.distribution +
                               "\" has no master between the slaves");
+  check_design_runs_traffic(cycle, s.cycle);
+  check_design_keys(cycle, s.cycle);
   s.cycle.bounce_limit = int(read_integer_key(cycle, "cycle.bounce_limit"));
   s.cycle.frames = int(read_integer_key(cycle, "cycle.frames"));
   const bool physical = traffic_uses_scene(s.cycle.traffic);  // physical or sampled
@@ -262,15 +289,7 @@ Scenario load_scenario(const std::string& path) {
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"worst_case\"; physical traffic sizes follow wire_format");
     s.physical.wire_format = read_choice_key(cycle, "cycle.wire_format");
     s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
-    if (cycle.has("gather_map")) {
-      if (s.cycle.distribution != "peer_to_peer" && s.cycle.distribution != "replicated")
-        cycle.fail("gather_map",
-                   "only for distribution \"peer_to_peer\" or \"replicated\" (the other designs bring every hit to the "
-                   "master)");
-      s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
-    }
-    if (cycle.has("replication") && s.cycle.distribution != "replicated")
-      cycle.fail("replication", "only for distribution \"replicated\"");
+    if (cycle.has("gather_map")) s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
     replication = cycle.optional_object("replication");
     if (const auto device = cycle.optional_object("device")) {
       s.physical.master_kernels = read_choice_key(*device, "cycle.device.master");
@@ -280,9 +299,6 @@ Scenario load_scenario(const std::string& path) {
   } else {
     for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
-    if (s.cycle.variant != "blocking") cycle.fail("variant", "the worst-case traffic runs \"blocking\" only");
-    if (s.cycle.distribution != "master")
-      cycle.fail("distribution", "the worst-case traffic runs the paper's \"master\" design only");
     s.cycle.photon_bytes = int(read_integer_key(cycle, "cycle.photon_bytes"));
     s.cycle.hit_bytes = int(read_integer_key(cycle, "cycle.hit_bytes"));
   }

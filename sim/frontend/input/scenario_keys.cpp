@@ -1,5 +1,6 @@
 #include "frontend/input/scenario_keys.hpp"
 
+#include "common/design_catalogue.hpp"
 #include "common/run_plan.hpp"
 #include "frontend/input/accuracy_spec.hpp"
 
@@ -64,7 +65,7 @@ std::vector<ScenarioKey> make_table() {
                "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`; sampled: "
                "`cycle.sample_fraction` of them bounced for real on the master to measure each slave's per-round "
                "hand-offs and hits, then the full counts' messages and modelled compute run through the blocking "
-               "master cycle (`sim/rank/traffic/sampled_blocking_master.hpp`; the physical keys apply, except "
+               "master cycle (`sim/rank/traffic/sampled_blocking_master.cpp`; the physical keys apply, except "
                "`accuracy` and `outputs` (no "
                "photon map) and `memory_limit_per_rank_MiB` (the master holds the whole scene, the slaves none)). "
                "Which scenes need which: README, \"Traffic models: which scenes need which\""),
@@ -75,13 +76,13 @@ std::vector<ScenarioKey> make_table() {
           .doc("the share of each frame's photons bounced for real (at least one photon); at 1 the frame times are "
                "the physical cycle's exactly"),
       K("cycle.variant", T::Choice)
-          .one_of({"blocking", "async"})
+          .one_of(variant_choices())
           .by_default("\"blocking\"")
           .only("`\"async\"` physical only; `master` distribution only")
           .doc(
               "blocking point-to-point as the paper implemented (section 4.2), or non-blocking as it designed (3.2.2)"),
       K("cycle.distribution", T::Choice)
-          .one_of(std::vector<const char*>(kDistributions))
+          .one_of(distribution_choices())
           .by_default("\"master\"")
           .only("physical only for all but `\"master\"`")
           .doc("the frame-cycle design (`sim/rank/designs/`, README \"Designs beyond the paper's master\"): `master` "

@@ -9,7 +9,36 @@
 // slave; the report first, so the master sizes the hit buffer by what was stored).
 // What each rank holds: every slave the whole scene, its BVH, its photons and hits; the master the
 // merged map. A per-slave memory limit smaller than the scene is refused before anything is sent.
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace {
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
+enum ImageSpaceTag : int {
+  kTagScene,   // master -> slave, once: the scene's size, the scene, the light table
+  kTagReport,  // slave -> master: what its photons became
+  kTagHits,    // slave -> master: its packed hits
+  kImageSpaceTags,
+};
+}  // namespace
+
+namespace gisim::design_facts {
+DesignFacts image_space() {
+  DesignFacts f;
+  f.design = "image_space";
+  f.traffic = "physical";
+  f.distribution = "image_space";
+  f.source = "rank/designs/image_space.cpp";
+  f.sends = "nowhere: slave s traces its own photons through the whole scene; the maps are merged at the master";
+  f.frame_ends = "one report and one hit message per slave";
+  f.holds = "the whole scene (refused by `validate` and `run` where `memory_limit_per_rank_MiB` is smaller)";
+  f.tags = kImageSpaceTags;
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
+
+#include "rank/design.hpp"
 
 #include "common/partition_message.hpp"
 #include "common/slave_memory.hpp"
@@ -30,11 +59,11 @@ namespace gisim::designs {
 
 namespace {
 
-enum ImageSpaceTag : int {
-  kTagScene = 31,   // master -> slave, once: the scene's size, the scene, the light table
-  kTagReport = 32,  // slave -> master: what its photons became
-  kTagHits = 33,    // slave -> master: its packed hits
-};
+// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
+int mpi_tag(int offset) {
+  static const int first = first_tag(design_facts::image_space());
+  return first + offset;
+}
 
 struct ImageSpaceReport {
   std::uint64_t emitted = 0, escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0;
@@ -98,19 +127,19 @@ class ImageSpace final : public Design {
     lights_ = build_light_table(scene.lights, std::uint32_t(photons_));
     const std::uint64_t sizes[3] = {message.size(), lights_.lights.size(), lights_.first.size()};
     for (int s = 1; s <= machines_; ++s) {
-      channel_.send(sizes, sizeof sizes, s, kTagScene);
-      channel_.send(message.data(), message.size(), s, kTagScene);
-      channel_.send(lights_.lights.data(), lights_.lights.size() * sizeof(Light), s, kTagScene);
-      channel_.send(lights_.first.data(), lights_.first.size() * sizeof(std::uint32_t), s, kTagScene);
+      channel_.send(sizes, sizeof sizes, s, mpi_tag(kTagScene));
+      channel_.send(message.data(), message.size(), s, mpi_tag(kTagScene));
+      channel_.send(lights_.lights.data(), lights_.lights.size() * sizeof(Light), s, mpi_tag(kTagScene));
+      channel_.send(lights_.first.data(), lights_.first.size() * sizeof(std::uint32_t), s, mpi_tag(kTagScene));
     }
     hit_buffers_.resize(std::size_t(machines_) + 1);
   }
 
   void receive_scene() {
     std::uint64_t sizes[3] = {0, 0, 0};
-    channel_.receive(sizes, sizeof sizes, 0, kTagScene);
+    channel_.receive(sizes, sizeof sizes, 0, mpi_tag(kTagScene));
     std::vector<std::uint8_t> message(sizes[0]);
-    channel_.receive(message.data(), message.size(), 0, kTagScene);
+    channel_.receive(message.data(), message.size(), 0, mpi_tag(kTagScene));
     bouncer_ =
         std::make_unique<LeafBouncer>(plan_, decode_partition(message), role_backend(plan_.physical.slave_kernels));
     // Moving spheres: the slave holds the whole scene (spheres in scene order) and moves them
@@ -119,8 +148,8 @@ class ImageSpace final : public Design {
     spheres_at_frame0_ = bouncer_->share().spheres;
     lights_.lights.resize(sizes[1]);
     lights_.first.resize(sizes[2]);
-    channel_.receive(lights_.lights.data(), lights_.lights.size() * sizeof(Light), 0, kTagScene);
-    channel_.receive(lights_.first.data(), lights_.first.size() * sizeof(std::uint32_t), 0, kTagScene);
+    channel_.receive(lights_.lights.data(), lights_.lights.size() * sizeof(Light), 0, mpi_tag(kTagScene));
+    channel_.receive(lights_.first.data(), lights_.first.size() * sizeof(std::uint32_t), 0, mpi_tag(kTagScene));
   }
 
   void slave_frame(int frame) {
@@ -153,8 +182,8 @@ class ImageSpace final : public Design {
     meter_.account(dev.launch(photons_buffer_.size(), dev.emit_photons_per_s) +
                    dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) + dev.to_host(out_hits_.size()) +
                    plan_.costs.slave_element_s * double(batch_.stored));
-    channel_.send(&report, sizeof report, 0, kTagReport);
-    channel_.send(out_hits_.data(), out_hits_.size(), 0, kTagHits);
+    channel_.send(&report, sizeof report, 0, mpi_tag(kTagReport));
+    channel_.send(out_hits_.data(), out_hits_.size(), 0, mpi_tag(kTagHits));
   }
 
   void master_frame(FrameRecord& record) {
@@ -164,7 +193,8 @@ class ImageSpace final : public Design {
     std::vector<ImageSpaceReport> reports(std::size_t(machines_) + 1);
     std::vector<MPI_Request> requests;
     for (int s = 1; s <= machines_; ++s)
-      requests.push_back(channel_.post_receive(&reports[std::size_t(s)], sizeof(ImageSpaceReport), s, kTagReport));
+      requests.push_back(
+          channel_.post_receive(&reports[std::size_t(s)], sizeof(ImageSpaceReport), s, mpi_tag(kTagReport)));
     for (std::size_t done = 0; done < std::size_t(machines_); ++done) {
       int index = 0;
       channel_.wait_any_receive(requests, &index);
@@ -181,7 +211,7 @@ class ImageSpace final : public Design {
       auto& buffer = hit_buffers_[std::size_t(s)];
       const std::size_t bytes = std::size_t(r.hits) * hit_bytes(format_);
       if (buffer.size() < bytes) buffer.resize(bytes);
-      requests.push_back(channel_.post_receive(buffer.data(), bytes, s, kTagHits));
+      requests.push_back(channel_.post_receive(buffer.data(), bytes, s, mpi_tag(kTagHits)));
       slave_of.push_back(s);
     }
     std::vector<std::size_t> received(std::size_t(machines_) + 1, 0);
@@ -225,3 +255,5 @@ std::unique_ptr<Design> image_space(const RunPlan& plan, Channel& channel, int m
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

@@ -11,8 +11,8 @@ namespace gisim::designs {
 namespace {
 
 enum LeafMotionTag : int {
-  kTagLeafMotion = 55,     // master -> slave, after a leaf's share: its motion state
-  kTagReallocations = 56,  // master -> slave, at a frame's start: the changes of its leaves
+  kTagLeafMotion = 2,     // master -> slave, after a leaf's share: its motion state
+  kTagReallocations = 3,  // master -> slave, at a frame's start: the changes of its leaves
 };
 
 // What precedes each leaf's reallocation message in a frame's message to a slave.

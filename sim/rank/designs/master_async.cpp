@@ -2,9 +2,30 @@
 // receive before any send, sends without waiting, and re-bins each slave's photons in the order
 // the replies arrive, so a slow slave no longer holds up the others' re-binning. Everything else
 // (emission, binning, termination, what each rank holds) is MasterDesign's (master_design.hpp).
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace gisim::design_facts {
+DesignFacts master_async() {
+  DesignFacts f;
+  f.design = "master_async";
+  f.traffic = "physical";
+  f.distribution = "master";
+  f.variant = "async";
+  f.source = "rank/designs/master_async.cpp";
+  f.sends =
+      "as `master_blocking`, every receive posted before any send and replies re-binned as they arrive (paper 3.2.2)";
+  f.frame_ends = "as `master_blocking`";
+  f.holds = "its leaf's share";
+  f.tags = 4;  // master_design.hpp's PhysicalTag
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
 
 #include "rank/designs/master_design.hpp"
+
+static_assert(gisim::kPhysicalTags == 4, "the facts above give the design 4 MPI tags");
 
 namespace gisim::designs {
 
@@ -21,21 +42,22 @@ class MasterAsync final : public MasterDesign {
     for (std::size_t s = 1; s <= slaves_; ++s) {
       if (pending[s].empty()) continue;
       const auto [bounced_bytes, hits_bytes] = ready_replies(s, pending[s].size());
-      receives.push_back(channel_.post_receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced));
+      receives.push_back(
+          channel_.post_receive(bounced_buffers_[s].data(), bounced_bytes, int(s), mpi_tag(kTagPhysicalBounced)));
       receive_slave.push_back(int(s));
-      receives.push_back(channel_.post_receive(hit_buffers_[s].data(), hits_bytes, int(s), kTagPhysicalHits));
+      receives.push_back(channel_.post_receive(hit_buffers_[s].data(), hits_bytes, int(s), mpi_tag(kTagPhysicalHits)));
       receive_slave.push_back(int(s));
     }
     for (std::size_t s = 1; s <= slaves_; ++s) {
       if (pending[s].empty()) continue;
       const auto& buffer = pack_for(s, pending, record);
-      sends.push_back(channel_.post_send(buffer.data(), buffer.size(), int(s), kTagPhysicalPhotons));
+      sends.push_back(channel_.post_send(buffer.data(), buffer.size(), int(s), mpi_tag(kTagPhysicalPhotons)));
     }
     for (std::size_t done = 0; done < receives.size(); ++done) {
       int index = 0;
       const ReceivedMessage m = channel_.wait_any_receive(receives, &index);
       const int s = receive_slave[std::size_t(index)];
-      if (m.tag == kTagPhysicalBounced) {
+      if (m.tag == mpi_tag(kTagPhysicalBounced)) {
         take_bounced(s, m.bytes, next, record);
       } else {
         take_hits(s, m.bytes, record);
@@ -48,7 +70,9 @@ class MasterAsync final : public MasterDesign {
 }  // namespace
 
 std::unique_ptr<Design> master_async(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<MasterAsync>(plan, channel, machines, photons);
+  return std::make_unique<MasterAsync>(plan, channel, machines, photons, first_tag(design_facts::master_async()));
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

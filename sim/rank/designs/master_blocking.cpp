@@ -3,9 +3,29 @@
 // hits, then slave 2's, and so on, re-binning each slave's photons before taking the next one's.
 // Everything else (emission, binning, termination, what each rank holds) is MasterDesign's
 // (master_design.hpp).
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace gisim::design_facts {
+DesignFacts master_blocking() {
+  DesignFacts f;
+  f.design = "master_blocking";
+  f.traffic = "physical";
+  f.distribution = "master";
+  f.variant = "blocking";
+  f.source = "rank/designs/master_blocking.cpp";
+  f.sends = "master -> the slave of the leaf a photon enters -> master, slaves served in turn (the paper, section 4.2)";
+  f.frame_ends = "when the master's bins are empty after a round; then an end-of-frame message to every slave";
+  f.holds = "its leaf's share";
+  f.tags = 4;  // master_design.hpp's PhysicalTag
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
 
 #include "rank/designs/master_design.hpp"
+
+static_assert(gisim::kPhysicalTags == 4, "the facts above give the design 4 MPI tags");
 
 namespace gisim::designs {
 
@@ -20,14 +40,14 @@ class MasterBlocking final : public MasterDesign {
     for (std::size_t s = 1; s <= slaves_; ++s) {
       if (pending[s].empty()) continue;
       const auto& buffer = pack_for(s, pending, record);
-      channel_.send(buffer.data(), buffer.size(), int(s), kTagPhysicalPhotons);
+      channel_.send(buffer.data(), buffer.size(), int(s), mpi_tag(kTagPhysicalPhotons));
     }
     for (std::size_t s = 1; s <= slaves_; ++s) {
       if (pending[s].empty()) continue;
       const auto [bounced_bytes, hits_bytes] = ready_replies(s, pending[s].size());
-      const auto b = channel_.receive(bounced_buffers_[s].data(), bounced_bytes, int(s), kTagPhysicalBounced);
+      const auto b = channel_.receive(bounced_buffers_[s].data(), bounced_bytes, int(s), mpi_tag(kTagPhysicalBounced));
       take_bounced(int(s), b.bytes, next, record);
-      const auto h = channel_.receive(hit_buffers_[s].data(), hits_bytes, int(s), kTagPhysicalHits);
+      const auto h = channel_.receive(hit_buffers_[s].data(), hits_bytes, int(s), mpi_tag(kTagPhysicalHits));
       take_hits(int(s), h.bytes, record);
     }
   }
@@ -36,7 +56,9 @@ class MasterBlocking final : public MasterDesign {
 }  // namespace
 
 std::unique_ptr<Design> master_blocking(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<MasterBlocking>(plan, channel, machines, photons);
+  return std::make_unique<MasterBlocking>(plan, channel, machines, photons, first_tag(design_facts::master_blocking()));
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

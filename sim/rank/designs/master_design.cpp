@@ -9,8 +9,13 @@
 
 namespace gisim {
 
-MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-    : channel_(channel), slaves_(std::size_t(machines)), plan_(plan), photons_(photons), format_(wire_format_of(plan)) {
+MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons, int first_tag)
+    : channel_(channel),
+      slaves_(std::size_t(machines)),
+      plan_(plan),
+      photons_(photons),
+      first_tag_(first_tag),
+      format_(wire_format_of(plan)) {
   MPI_Comm_rank(channel.comm(), &rank_);
   if (rank_ == 0) {
     master_backend_ = role_backend(plan.physical.master_kernels);
@@ -157,7 +162,7 @@ void MasterDesign::master_frame(int frame, FrameRecord& record) {
     exchange_round(pending_, next_, record);
     pending_.swap(next_);
   }
-  for (std::size_t s = 1; s <= slaves_; ++s) channel_.send(nullptr, 0, int(s), kTagPhysicalEndFrame);
+  for (std::size_t s = 1; s <= slaves_; ++s) channel_.send(nullptr, 0, int(s), mpi_tag(kTagPhysicalEndFrame));
 }
 
 void MasterDesign::slave_frame(int frame) {
@@ -167,7 +172,7 @@ void MasterDesign::slave_frame(int frame) {
   for (;;) {
     const auto msg = channel_.receive(receive_buffer_.data(), receive_buffer_.capacity(), 0, MPI_ANY_TAG);
     receive_buffer_.note_received(msg.bytes);
-    if (msg.tag == kTagPhysicalEndFrame) return;
+    if (msg.tag == mpi_tag(kTagPhysicalEndFrame)) return;
     meter_.start();
     in_photons_.clear();
     unpack_photons(receive_buffer_.data(), msg.bytes, format_, in_photons_, counters_);
@@ -181,8 +186,8 @@ void MasterDesign::slave_frame(int frame) {
     meter_.account(dev.to_device(msg.bytes) + dev.launch(batch_.bvh_nodes, dev.bounce_bvh_nodes_per_s) +
                    dev.to_host(out_photons_.size() + out_hits_.size()) +
                    plan_.costs.slave_element_s * double(in_photons_.size() + batch_.left.size() + batch_.stored));
-    channel_.send(out_photons_.data(), out_photons_.size(), 0, kTagPhysicalBounced);
-    channel_.send(out_hits_.data(), out_hits_.size(), 0, kTagPhysicalHits);
+    channel_.send(out_photons_.data(), out_photons_.size(), 0, mpi_tag(kTagPhysicalBounced));
+    channel_.send(out_hits_.data(), out_hits_.size(), 0, mpi_tag(kTagPhysicalHits));
   }
 }
 

@@ -33,18 +33,21 @@
 
 namespace gisim {
 
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
 enum PhysicalTag : int {
-  kTagPhysicalPhotons = 11,
-  kTagPhysicalEndFrame = 12,
-  kTagPhysicalBounced = 13,
-  kTagPhysicalHits = 14,
+  kTagPhysicalPhotons,
+  kTagPhysicalEndFrame,
+  kTagPhysicalBounced,
+  kTagPhysicalHits,
+  kPhysicalTags,
 };
 
 class MasterDesign : public Design {
  public:
   // Collective over the channel's communicator: the master loads the scene, partitions it into one
   // leaf per slave and sends each slave its share; every rank then holds only what it needs.
-  MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
+  // `first_tag`: the first of the design's block of MPI tags.
+  MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons, int first_tag);
 
   void run_frame(int frame, FrameRecord& record) override;
   std::size_t memory_bytes() const override;
@@ -65,6 +68,7 @@ class MasterDesign : public Design {
   std::pair<std::size_t, std::size_t> ready_replies(std::size_t s, std::size_t sent);
   void take_bounced(int slave, std::size_t bytes, Bins& next, FrameRecord& record);
   void take_hits(int slave, std::size_t bytes, FrameRecord& record);
+  int mpi_tag(PhysicalTag t) const { return first_tag_ + t; }
 
   Channel& channel_;
   std::size_t slaves_;
@@ -78,6 +82,7 @@ class MasterDesign : public Design {
 
   const RunPlan& plan_;
   std::int64_t photons_;
+  int first_tag_;
   int rank_ = 0;
   WireFormat format_;
   WorkCounters counters_;

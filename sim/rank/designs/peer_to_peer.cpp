@@ -17,7 +17,41 @@
 // What each rank holds: the master the scene, the tree and the frame's emitted photons; a slave its
 // share, its BVH, the tree, its round buffers and its part of the map. The alltoall's count arrays
 // are N+1 entries per rank, the one piece of per-peer state (for the frame's length only).
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace {
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
+enum PeerTag : int {
+  kTagTree,     // master -> slave, once: the k-d tree's node and leaf arrays
+  kTagPhotons,  // any rank -> slave: photons entering its leaf
+  kTagHits,     // slave -> master, only when the map is gathered
+  kPeerTags,
+};
+}  // namespace
+
+namespace gisim::design_facts {
+DesignFacts peer_to_peer() {
+  DesignFacts f;
+  f.design = "peer_to_peer";
+  f.traffic = "physical";
+  f.distribution = "peer_to_peer";
+  f.source = "rank/designs/peer_to_peer.cpp";
+  f.sends =
+      "master -> the first leaf's slave once, then slave -> the slave of the next leaf; hits stay where they "
+      "fall (gathered only for a photon map or `gather_map`)";
+  f.frame_ends =
+      "one 8-byte `MPI_Allreduce` per round (photons about to be sent; 0 ends the frame) and one "
+      "`MPI_Alltoall` of counts per round to size the receives";
+  f.holds = "its share and the k-d tree";
+  f.own_keys = {"gather_map"};
+  f.tags = kPeerTags;
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
+
+#include "rank/design.hpp"
 
 #include "rank/designs/peer_exchange.hpp"
 #include "rank/leaf_bouncer.hpp"
@@ -35,11 +69,11 @@ namespace gisim::designs {
 
 namespace {
 
-enum PeerTag : int {
-  kTagTree = 41,     // master -> slave, once: the k-d tree's node and leaf arrays
-  kTagPhotons = 42,  // any rank -> slave: photons entering its leaf
-  kTagHits = 43,     // slave -> master, only when the map is gathered
-};
+// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
+int mpi_tag(int offset) {
+  static const int first = first_tag(design_facts::peer_to_peer());
+  return first + offset;
+}
 
 class PeerToPeer final : public Design {
  public:
@@ -49,11 +83,11 @@ class PeerToPeer final : public Design {
     if (rank_ == 0) {
       master_backend_ = role_backend(plan.physical.master_kernels);
       scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
-      send_tree(channel_, scene_.partition, machines_, kTagTree);
+      send_tree(channel_, scene_.partition, machines_, mpi_tag(kTagTree));
     } else {
       bouncer_ =
           std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
-      receive_tree(channel_, scene_.partition, kTagTree);
+      receive_tree(channel_, scene_.partition, mpi_tag(kTagTree));
     }
     motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
                                               bouncer_ ? &bouncer_->share() : nullptr);
@@ -135,7 +169,8 @@ class PeerToPeer final : public Design {
       packed += photons.size();
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
-    const std::vector<ReceivedPart> parts = exchange_round(group_, send_bytes_, messages, receive_bytes_, kTagPhotons);
+    const std::vector<ReceivedPart> parts =
+        exchange_round(group_, send_bytes_, messages, receive_bytes_, mpi_tag(kTagPhotons));
     outbox_.clear();
     // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
     inbox_.clear();
@@ -166,7 +201,7 @@ class PeerToPeer final : public Design {
   // The distributed map to the master (gather_hits).
   void gather_map(FrameRecord& record) {
     gather_hits(group_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
-                receive_bytes_, photon_map_, kTagHits);
+                receive_bytes_, photon_map_, mpi_tag(kTagHits));
     if (rank_ == 0) record.hits_returned = photon_map_.size();
   }
 
@@ -198,3 +233,5 @@ std::unique_ptr<Design> peer_to_peer(const RunPlan& plan, Channel& channel, int 
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

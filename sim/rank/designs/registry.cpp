@@ -1,28 +1,44 @@
-#include "rank/designs/designs.hpp"
-
-#include "rank/traffic/sampled_blocking_master.hpp"
+#include "common/design_catalogue.hpp"
+#include "rank/design.hpp"
 
 #include <stdexcept>
 
 namespace gisim {
 
+namespace {
+
+using Factory = std::unique_ptr<Design> (*)(const RunPlan&, Channel&, int, std::int64_t);
+
+// Every design's factory, in the catalogue's order (both come from the same list).
+const std::vector<Factory>& factories() {
+  static const std::vector<Factory> all{
+#define GISIM_DESIGN(stem) &designs::stem,
+#include "design_list.inc"
+#undef GISIM_DESIGN
+  };
+  return all;
+}
+
+const DesignFacts& selected(const CycleParameters& cycle) {
+  const std::string variant = cycle.distribution == "master" ? cycle.variant : "";
+  const DesignFacts* facts = find_design(cycle.distribution, variant, cycle.traffic);
+  if (!facts)
+    throw std::invalid_argument("no frame-cycle design runs distribution \"" + cycle.distribution +
+                                "\" with traffic \"" + cycle.traffic + "\"");
+  return *facts;
+}
+
+}  // namespace
+
 std::string design_name(const CycleParameters& cycle) {
-  if (cycle.traffic == "worst_case") return "worst_case";
-  if (cycle.traffic == "sampled") return "sampled";
-  if (cycle.distribution == "master") return "master_" + cycle.variant;
-  return cycle.distribution;
+  const DesignFacts& f = selected(cycle);
+  return f.results_name.empty() ? f.design : f.results_name;
 }
 
 std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  const std::string name = design_name(plan.cycle);
-  if (name == "worst_case") return designs::worst_case(plan, channel, machines, photons);
-  if (name == "sampled") return sampled_cycle(plan, channel, machines, photons);
-  if (name == "master_blocking") return designs::master_blocking(plan, channel, machines, photons);
-  if (name == "master_async") return designs::master_async(plan, channel, machines, photons);
-  if (name == "peer_to_peer") return designs::peer_to_peer(plan, channel, machines, photons);
-  if (name == "replicated") return designs::replicated(plan, channel, machines, photons);
-  if (name == "image_space") return designs::image_space(plan, channel, machines, photons);
-  throw std::invalid_argument("no frame-cycle design named \"" + name + "\"");
+  const DesignFacts& facts = selected(plan.cycle);
+  const auto index = std::size_t(&facts - design_catalogue().data());
+  return factories()[index](plan, channel, machines, photons);
 }
 
 }  // namespace gisim

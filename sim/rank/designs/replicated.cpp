@@ -35,7 +35,44 @@
 // Moving spheres (leaf_motion.hpp): at a frame's start, before boundaries are re-chosen, the master
 // sends every live replica the spheres entering or leaving its leaves; a leaf changing hands carries
 // its spheres as they are then.
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace {
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
+enum ReplicaTag : int {
+  kTagTree,     // master -> slave, once
+  kTagShare,    // master -> slave: a leaf's primitives, at the start and when boundaries move
+  kTagPhotons,  // any rank -> slave: photons with the leaf each enters
+  kTagHits,     // slave -> master, only when the map is gathered
+  kReplicaTags,
+};
+}  // namespace
+
+namespace gisim::design_facts {
+DesignFacts replicated() {
+  DesignFacts f;
+  f.design = "replicated";
+  f.traffic = "physical";
+  f.distribution = "replicated";
+  f.source = "rank/designs/replicated.cpp";
+  f.sends =
+      "as `peer_to_peer`, to one of the `cycle.replication.replicas` slaves holding the next leaf's partition, "
+      "spread by their measured speed; boundaries re-chosen from measured per-leaf cost every "
+      "`rebalance_every` frames; a modelled stop is survived on both back ends, a real stopped or slow slave "
+      "with `reply_deadline_s` on MPICH";
+  f.frame_ends =
+      "as `peer_to_peer`, the allreduce also carrying stop flags; one more allreduce per frame of measured "
+      "costs (with `reply_deadline_s` on MPICH: every call through the master, with a deadline)";
+  f.holds = "its partition's leaves (r copies of the scene in all) and the k-d tree";
+  f.own_keys = {"gather_map", "replication"};
+  f.tags = kReplicaTags;
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
+
+#include "rank/design.hpp"
 
 #include "common/slave_memory.hpp"
 #include "rank/designs/leaf_motion.hpp"
@@ -59,12 +96,11 @@ namespace gisim::designs {
 
 namespace {
 
-enum ReplicaTag : int {
-  kTagTree = 51,     // master -> slave, once
-  kTagShare = 52,    // master -> slave: a leaf's primitives, at the start and when boundaries move
-  kTagPhotons = 53,  // any rank -> slave: photons with the leaf each enters
-  kTagHits = 54,     // slave -> master, only when the map is gathered
-};
+// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
+int mpi_tag(int offset) {
+  static const int first = first_tag(design_facts::replicated());
+  return first + offset;
+}
 
 // Photons bound for one rank, with the leaf each enters (a replica holds several leaves).
 struct Parcel {
@@ -132,10 +168,10 @@ class Replicated final : public Design {
       tree_ = build_partition(scene_, options);  // one "slave" per leaf: a leaf's share is extracted alone
       lights_ = build_light_table(scene_.lights, std::uint32_t(photons));
       materials_ = flatten_materials(scene_.materials);
-      send_tree(channel_, tree_, machines_, kTagTree);
+      send_tree(channel_, tree_, machines_, mpi_tag(kTagTree));
     } else {
       slave_backend_ = role_backend(plan.physical.slave_kernels);
-      receive_tree(channel_, tree_, kTagTree);
+      receive_tree(channel_, tree_, mpi_tag(kTagTree));
     }
     motion_ = std::make_unique<LeafMotion>(plan, rank_ == 0 ? &scene_ : nullptr, tree_);
     make_group();
@@ -252,7 +288,7 @@ class Replicated final : public Design {
     if (rank_ == 0) record.rounds = rounds;
     if (plan_.physical.gather_map || !plan_.physical.photon_map_directory.empty()) {
       gather_hits(*group_, machines_, hits_, format_, plan_.costs.master_element_s, meter_, counters_, send_bytes_,
-                  receive_bytes_, photon_map_, group_->tag(kTagHits));
+                  receive_bytes_, photon_map_, group_->tag(mpi_tag(kTagHits)));
       if (rank_ == 0) record.hits_returned = photon_map_.size();
     }
     share_measurements();
@@ -375,7 +411,7 @@ class Replicated final : public Design {
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed) *
                    slowdown_);
     const std::vector<ReceivedPart> parts =
-        exchange_round(*group_, send_bytes_, messages, receive_bytes_, group_->tag(kTagPhotons));
+        exchange_round(*group_, send_bytes_, messages, receive_bytes_, group_->tag(mpi_tag(kTagPhotons)));
     last_sent_.swap(outbox_);  // kept until the next round shows no replica stopped
     outbox_.clear();
     inbox_.photons.clear();
@@ -529,8 +565,8 @@ class Replicated final : public Design {
           if (!before.empty() && before[l] == partition) continue;
           const std::vector<std::uint8_t> message = encode_partition(share);
           const std::uint64_t size = message.size();
-          group_->send(&size, sizeof size, s, group_->tag(kTagShare));
-          group_->send(message.data(), message.size(), s, group_->tag(kTagShare));
+          group_->send(&size, sizeof size, s, group_->tag(mpi_tag(kTagShare)));
+          group_->send(message.data(), message.size(), s, group_->tag(mpi_tag(kTagShare)));
           const std::size_t motion_bytes = motion_->send_leaf(channel_, l, s);
           if (record) {
             record->partition_bytes_moved += sizeof size + message.size();
@@ -540,9 +576,9 @@ class Replicated final : public Design {
       } else {
         for (std::uint32_t l : gained) {
           std::uint64_t size = 0;
-          group_->receive(&size, sizeof size, 0, group_->tag(kTagShare));
+          group_->receive(&size, sizeof size, 0, group_->tag(mpi_tag(kTagShare)));
           std::vector<std::uint8_t> message(size);
-          group_->receive(message.data(), message.size(), 0, group_->tag(kTagShare));
+          group_->receive(message.data(), message.size(), 0, group_->tag(mpi_tag(kTagShare)));
           SlavePartition share = decode_partition(message);
           motion_->receive_leaf(channel_, l, share.spheres);  // in step with the master's sends
           gained_shares.emplace(l, std::move(share));
@@ -623,3 +659,5 @@ std::unique_ptr<Design> replicated(const RunPlan& plan, Channel& channel, int ma
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

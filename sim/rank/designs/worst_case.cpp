@@ -4,12 +4,46 @@
 //
 // Who sends where: master -> slave s its share, then every bounced photon back to the slave that
 // returned it. When the frame ends: after round D (the bounce limit), whose photon message carries
-// kTagPhotonsFinal; the slave returns hits only and stops. What each rank holds: one buffer of the
+// mpi_tag(kTagPhotonsFinal); the slave returns hits only and stops. What each rank holds: one buffer of the
 // largest message of its cell (payload contents are irrelevant here), reserved without being written
 // (receive_buffer.hpp), so only what messages fill is held and setting up a cell writes nothing.
 // Per slave and frame at bounce limit D: D+1 photon messages out, D bounced-photon messages and
 // D+1 hit messages back (3D+2 messages), and 3D+2 elements per photon (11 at D = 3).
-#include "rank/designs/designs.hpp"
+#include "common/design_catalogue.hpp"
+
+namespace {
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
+enum WorstCaseTag : int {
+  kTagPhotons,       // master -> slave: photons to bounce; more rounds follow
+  kTagPhotonsFinal,  // master -> slave: photons to bounce; the slave returns hits only and ends the frame
+  kTagBounced,       // slave -> master: photons that bounced or left the partition
+  kTagHits,          // slave -> master: photon-map hits
+  kWorstCaseTags,
+};
+}  // namespace
+
+namespace gisim::design_facts {
+DesignFacts worst_case() {
+  DesignFacts f;
+  f.design = "master_blocking";
+  f.traffic = "worst_case";
+  f.distribution = "master";
+  f.variant = "blocking";
+  f.results_name = "worst_case";
+  f.source = "rank/designs/worst_case.cpp";
+  f.sends =
+      "the paper's Fig. 5 traffic: master -> slave its share; every photon comes back as one hit and, below "
+      "the bounce limit, one bounced photon, sent back to the same slave";
+  f.frame_ends = "after D+1 rounds (D the bounce limit)";
+  f.holds = "one buffer of its largest message";
+  f.tags = kWorstCaseTags;
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
+
+#include "rank/design.hpp"
 
 #include "common/worst_case_traffic.hpp"
 #include "rank/receive_buffer.hpp"
@@ -21,12 +55,11 @@ namespace gisim::designs {
 
 namespace {
 
-enum WorstCaseTag : int {
-  kTagPhotons = 1,       // master -> slave: photons to bounce; more rounds follow
-  kTagPhotonsFinal = 2,  // master -> slave: photons to bounce; the slave returns hits only and ends the frame
-  kTagBounced = 3,       // slave -> master: photons that bounced or left the partition
-  kTagHits = 4,          // slave -> master: photon-map hits
-};
+// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
+int mpi_tag(int offset) {
+  static const int first = first_tag(design_facts::worst_case());
+  return first + offset;
+}
 
 class WorstCase final : public Design {
  public:
@@ -66,7 +99,7 @@ class WorstCase final : public Design {
         any = true;
         charge(costs_.master_element_s * double(n));  // pack
         channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.photon_bytes), s,
-                      final_round ? kTagPhotonsFinal : kTagPhotons);
+                      final_round ? mpi_tag(kTagPhotonsFinal) : mpi_tag(kTagPhotons));
         record.photons_sent += std::uint64_t(n);
       }
       if (!any) break;
@@ -76,12 +109,12 @@ class WorstCase final : public Design {
         if (sent == 0) continue;
         std::int64_t bounced = 0;
         if (!final_round) {
-          const auto msg = receive(s, kTagBounced);
+          const auto msg = receive(s, mpi_tag(kTagBounced));
           bounced = std::int64_t(msg.bytes) / cycle_.photon_bytes;
           charge(costs_.master_element_s * double(bounced));  // unpack and re-bin
           record.photons_returned += std::uint64_t(bounced);
         }
-        const auto hits_msg = receive(s, kTagHits);
+        const auto hits_msg = receive(s, mpi_tag(kTagHits));
         const std::int64_t hits = std::int64_t(hits_msg.bytes) / cycle_.hit_bytes;
         charge(costs_.master_element_s * double(hits));  // add to the photon map
         record.hits_returned += std::uint64_t(hits);
@@ -98,14 +131,14 @@ class WorstCase final : public Design {
     for (;;) {
       const auto msg = receive(0, MPI_ANY_TAG);
       const std::int64_t n = std::int64_t(msg.bytes) / cycle_.photon_bytes;
-      const bool final_round = msg.tag == kTagPhotonsFinal;
+      const bool final_round = msg.tag == mpi_tag(kTagPhotonsFinal);
       charge(costs_.slave_element_s * double(n));  // unpack
       if (!final_round) {
         charge(costs_.slave_element_s * double(n));  // pack the bounced photons
-        channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.photon_bytes), 0, kTagBounced);
+        channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.photon_bytes), 0, mpi_tag(kTagBounced));
       }
       charge(costs_.slave_element_s * double(n));  // pack the hits
-      channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.hit_bytes), 0, kTagHits);
+      channel_.send(buffer_.data(), std::size_t(n) * std::size_t(cycle_.hit_bytes), 0, mpi_tag(kTagHits));
       if (final_round) return;
     }
   }
@@ -139,3 +172,5 @@ std::unique_ptr<Design> worst_case(const RunPlan& plan, Channel& channel, int ma
 }
 
 }  // namespace gisim::designs
+
+#endif  // GISIM_DESIGN_FACTS_ONLY

@@ -1,4 +1,49 @@
-#include "rank/traffic/sampled_blocking_master.hpp"
+// cycle.traffic "sampled": the blocking master cycle's traffic at the full photon count, from a
+// sample bounced for real (sampled_traffic.hpp), for scenes whose physical cycle costs too much wall
+// time. The master measures the frame's sample, then runs the physical cycle's rounds with messages
+// of the full counts' sizes and the modelled compute of the full counts; the slaves hold no geometry.
+//
+// Who sends where: as master_blocking (sim/rank/designs/master_blocking.cpp): in each round the master
+// sends every slave with photons its photon message, then takes slave 1's bounced photons and hits,
+// then slave 2's, and so on. The payloads carry no photons; the first 24 bytes of a photon message
+// (the smallest holds one 24-byte compact photon) tell the slave its modelled compute and the sizes
+// of its two replies. When the frame ends: after the last round the master sends every slave an
+// end-of-frame message. What each rank holds: the master the scene, the k-d tree, every slave's share
+// and BVH (for the sample); a slave one buffer of a frame's photons and one of its replies.
+#include "common/design_catalogue.hpp"
+
+namespace {
+// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
+enum SampledTag : int {
+  kTagSampledSetup,     // master -> slave, before the first frame: the slave's BVH build seconds
+  kTagSampledPhotons,   // master -> slave: a photon message of the full count's size
+  kTagSampledEndFrame,  // master -> slave, no payload
+  kTagSampledBounced,   // slave -> master
+  kTagSampledHits,      // slave -> master
+  kSampledTags,
+};
+}  // namespace
+
+namespace gisim::design_facts {
+DesignFacts sampled_blocking_master() {
+  DesignFacts f;
+  f.design = "master_blocking";
+  f.traffic = "sampled";
+  f.distribution = "master";
+  f.variant = "blocking";
+  f.results_name = "sampled";
+  f.source = "rank/traffic/sampled_blocking_master.cpp";
+  f.sends = "as `master_blocking`, messages of the full counts' sizes from a sample bounced for real on the master";
+  f.frame_ends = "as `master_blocking`";
+  f.holds = "one buffer of a frame's photons and one of its replies (no geometry)";
+  f.tags = kSampledTags;
+  return f;
+}
+}  // namespace gisim::design_facts
+
+#ifndef GISIM_DESIGN_FACTS_ONLY
+
+#include "rank/design.hpp"
 
 #include "rank/partition_handout.hpp"
 #include "rank/traffic/sampled_traffic.hpp"
@@ -12,13 +57,11 @@ namespace gisim {
 
 namespace {
 
-enum SampledTag : int {
-  kTagSampledSetup = 21,     // master -> slave, before the first frame: the slave's BVH build seconds
-  kTagSampledPhotons = 22,   // master -> slave: a photon message of the full count's size
-  kTagSampledEndFrame = 23,  // master -> slave, no payload
-  kTagSampledBounced = 24,   // slave -> master
-  kTagSampledHits = 25,      // slave -> master
-};
+// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
+int mpi_tag(int offset) {
+  static const int first = first_tag(design_facts::sampled_blocking_master());
+  return first + offset;
+}
 
 // What a photon message tells its slave (its first bytes; the rest is padding of the right size).
 struct StepOrder {
@@ -42,10 +85,10 @@ class SampledCycle final : public Design {
       model_ = std::make_unique<SampledTrafficModel>(plan, partition_scene(plan, slaves_, photons), slaves_, photons);
       for (std::size_t s = 1; s <= slaves_; ++s) {
         const double build_s = model_->slave_build_s(s);
-        channel.send(&build_s, sizeof build_s, int(s), kTagSampledSetup);
+        channel.send(&build_s, sizeof build_s, int(s), mpi_tag(kTagSampledSetup));
       }
     } else {
-      channel.receive(&build_s_, sizeof build_s_, 0, kTagSampledSetup);
+      channel.receive(&build_s_, sizeof build_s_, 0, mpi_tag(kTagSampledSetup));
       buffer_.resize(std::max(sizeof(StepOrder), std::size_t(photons) * photon_bytes(format_)));
     }
   }
@@ -92,7 +135,7 @@ class SampledCycle final : public Design {
                               sizeof(SlaveRoundReport) + step.hits * hit_bytes(format_)};
         reserve(buffer_, bytes);
         std::memcpy(buffer_.data(), &order, sizeof order);
-        channel_.send(buffer_.data(), bytes, int(s), kTagSampledPhotons);
+        channel_.send(buffer_.data(), bytes, int(s), mpi_tag(kTagSampledPhotons));
       }
       for (std::size_t s = 1; s <= slaves_; ++s) {
         const SampledStep& step = round[s - 1];
@@ -100,12 +143,12 @@ class SampledCycle final : public Design {
         const std::size_t bounced = step.photons_out * photon_bytes(format_);
         const std::size_t hits = sizeof(SlaveRoundReport) + step.hits * hit_bytes(format_);
         reserve(replies_, std::max(bounced, hits));
-        const auto b = channel_.receive(replies_.data(), bounced, int(s), kTagSampledBounced);
+        const auto b = channel_.receive(replies_.data(), bounced, int(s), mpi_tag(kTagSampledBounced));
         meter_.start();
         meter_.account(dev.launch(step.rebin_kd_nodes, dev.bin_kd_nodes_per_s) + element_s * double(step.photons_out));
         record.photons_returned += step.photons_out;
         record.photons_left_partition[s - 1] += step.photons_out;
-        const auto h = channel_.receive(replies_.data(), hits, int(s), kTagSampledHits);
+        const auto h = channel_.receive(replies_.data(), hits, int(s), mpi_tag(kTagSampledHits));
         meter_.start();
         meter_.account(element_s * double(step.hits));
         record.hits_returned += step.hits;
@@ -115,7 +158,7 @@ class SampledCycle final : public Design {
                      std::to_string(hits) + " were ordered";
       }
     }
-    for (std::size_t s = 1; s <= slaves_; ++s) channel_.send(nullptr, 0, int(s), kTagSampledEndFrame);
+    for (std::size_t s = 1; s <= slaves_; ++s) channel_.send(nullptr, 0, int(s), mpi_tag(kTagSampledEndFrame));
   }
 
   void slave_frame() {
@@ -123,14 +166,14 @@ class SampledCycle final : public Design {
     meter_.account(build_s_);
     for (;;) {
       const auto msg = channel_.receive(buffer_.data(), buffer_.size(), 0, MPI_ANY_TAG);
-      if (msg.tag == kTagSampledEndFrame) return;
+      if (msg.tag == mpi_tag(kTagSampledEndFrame)) return;
       StepOrder order;
       std::memcpy(&order, buffer_.data(), sizeof order);
       meter_.start();
       meter_.account(order.compute_s);
       reserve(replies_, std::max(order.bounced_bytes, order.hits_bytes));
-      channel_.send(replies_.data(), order.bounced_bytes, 0, kTagSampledBounced);
-      channel_.send(replies_.data(), order.hits_bytes, 0, kTagSampledHits);
+      channel_.send(replies_.data(), order.bounced_bytes, 0, mpi_tag(kTagSampledBounced));
+      channel_.send(replies_.data(), order.hits_bytes, 0, mpi_tag(kTagSampledHits));
     }
   }
 
@@ -147,8 +190,13 @@ class SampledCycle final : public Design {
 
 }  // namespace
 
-std::unique_ptr<Design> sampled_cycle(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
+namespace designs {
+std::unique_ptr<Design> sampled_blocking_master(const RunPlan& plan, Channel& channel, int machines,
+                                                std::int64_t photons) {
   return std::make_unique<SampledCycle>(plan, channel, machines, photons);
 }
+}  // namespace designs
 
 }  // namespace gisim
+
+#endif  // GISIM_DESIGN_FACTS_ONLY
