@@ -118,7 +118,8 @@ foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test
           test_sim_output_safety)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
-gisim_test(test_sim_designs HAS_SLOW SOURCES sim/test_designs.cpp sim/test_replicated.cpp sim/test_moving_objects.cpp sim/design_run.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_designs HAS_SLOW SOURCES sim/test_designs.cpp sim/test_design_conformance.cpp sim/test_replicated.cpp
+           sim/test_moving_objects.cpp sim/design_run.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_designs gisim gisim_cycle_smpi)
 if(TARGET gisim_cycle_mpich)
   add_dependencies(test_sim_designs gisim_cycle_mpich)
