@@ -58,15 +58,46 @@ bool updating_golden() {
   return v && std::string(v) == "1";
 }
 
-}  // namespace
-
-std::vector<std::string> shipped_scenario_names() {
+// prefix + the stem of each folder/*.json, sorted.
+std::vector<std::string> scenario_stems(const std::string& folder, const std::string& prefix) {
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(source_path("scenarios")))
-    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  for (const auto& entry : std::filesystem::directory_iterator(source_path(folder)))
+    if (entry.path().extension() == ".json") names.push_back(prefix + entry.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
+
+// What gisim printed with the checkout's own paths taken out, so that the expected refusal holds
+// in any checkout and for the scratch copy of a scenario as for the shipped file.
+std::string without_paths(std::string text, const std::string& scenario_file) {
+  auto replace_all = [&](const std::string& from, const std::string& to) {
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+  };
+  replace_all(scenario_file, "<scenario>");
+  replace_all(source_path(""), "<source>/");
+  return text;
+}
+
+// GISIM_UPDATE_GOLDEN=1: the expected file's folder (tests/golden/.../designs/ for a design) is made
+// when missing.
+void start_expected(const std::string& expected_file) {
+  std::filesystem::create_directories(std::filesystem::path(expected_file).parent_path());
+  WARN("updated " << expected_file);
+}
+
+}  // namespace
+
+std::vector<std::string> shipped_scenario_names() { return scenario_stems("scenarios", ""); }
+
+std::vector<std::string> design_scenario_names() { return scenario_stems("scenarios/designs", "designs/"); }
+
+bool runs_physical_traffic(const std::string& name) {
+  const auto j = nlohmann::json::parse(read_file(source_path("scenarios/" + name + ".json")));
+  return j.contains("cycle") && j["cycle"].value("traffic", "") == "physical";
+}
+
+bool refused_on_purpose(const std::string& name) { return name.find("_limited_") != std::string::npos; }
 
 std::string golden_directory(SweepExtent extent) {
   return source_path(extent == SweepExtent::CornerCells ? "tests/golden/corner_cells" : "tests/golden/full_sweep");
@@ -95,28 +126,45 @@ void write_corner_cell_scenario(const std::string& scenario_file, const std::str
 
 ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent) {
   const std::string shipped = source_path("scenarios/" + name + ".json");
+  std::string flat_name = name;  // "designs/x" -> "designs_x": one scratch folder, no shared parent
+  std::replace(flat_name.begin(), flat_name.end(), '/', '_');
   const std::string scratch =
-      scratch_directory(std::string(extent == SweepExtent::CornerCells ? "corner_cells_" : "full_sweep_") + name);
+      scratch_directory(std::string(extent == SweepExtent::CornerCells ? "corner_cells_" : "full_sweep_") + flat_name);
   std::string scenario = shipped;
-  if (extent == SweepExtent::CornerCells) {
-    scenario = scratch + "/" + name + ".json";
+  // A scenario refused on purpose is refused before any cell: there are no corner cells to cut, and
+  // its corner-cell entry runs it as shipped.
+  if (extent == SweepExtent::CornerCells && !refused_on_purpose(name)) {
+    scenario = scratch + "/" + flat_name + ".json";
     write_corner_cell_scenario(shipped, scenario);
   }
   const auto r = run_command(gisim_binary() + " run " + scenario + " --output " + scratch + "/run");
   INFO(r.output);
+  const std::string expected_stem = golden_directory(extent) + "/" + name;
+  if (refused_on_purpose(name)) {
+    REQUIRE(r.exit_code == 2);  // an InputError, not a failed run
+    const std::string expected = expected_stem + ".refusal.txt";
+    const std::string actual = without_paths(r.output, scenario);
+    if (updating_golden()) {
+      start_expected(expected);
+      write_file(expected, actual);
+    } else {
+      INFO("expected " << expected);
+      REQUIRE(std::filesystem::exists(expected));
+      CHECK(actual == read_file(expected));
+    }
+    return ShippedRun{scratch + "/run", r.output};
+  }
   REQUIRE(r.exit_code == 0);
-  const std::string golden = golden_directory(extent);
   std::vector<std::pair<std::string, double>> files{{"cells.csv", 1e-8}};
   // Physical traffic writes physical_cells.csv: compared whenever either side has one.
   if (std::filesystem::exists(scratch + "/run/physical_cells.csv") ||
-      std::filesystem::exists(golden + "/" + name + ".physical_cells.csv"))
+      std::filesystem::exists(expected_stem + ".physical_cells.csv"))
     files.push_back({"physical_cells.csv", 1e-5});
   for (const auto& [file, tolerance] : files) {
-    const std::string expected = golden + "/" + name + "." + file;
+    const std::string expected = expected_stem + "." + file;
     if (updating_golden()) {
-      std::filesystem::create_directories(golden);
+      start_expected(expected);
       std::filesystem::copy_file(scratch + "/run/" + file, expected, std::filesystem::copy_options::overwrite_existing);
-      WARN("updated " << expected);
       continue;
     }
     check_csv_matches(expected, scratch + "/run/" + file, tolerance);

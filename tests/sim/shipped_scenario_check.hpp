@@ -3,6 +3,9 @@
 // run it through the gisim binary and compare its result files with tests/golden/.
 //   corner cells: the fewest and most slaves x the fewest and most photons (fast suite);
 //   full sweep:   every cell, as shipped (ctest label "slow").
+// A scenario's name is its path under scenarios/ without ".json" ("paper_vm_sweep",
+// "designs/peer_to_peer_cornell_spheres_gigabit"); its expected files are at the same path under
+// tests/golden/corner_cells/ and tests/golden/full_sweep/.
 // GISIM_UPDATE_GOLDEN=1 writes the expected files instead (tools/update_golden.sh).
 #include <string>
 #include <vector>
@@ -26,6 +29,18 @@ enum class SweepExtent { CornerCells, FullSweep };
 // The stems of scenarios/*.json, sorted.
 std::vector<std::string> shipped_scenario_names();
 
+// "designs/" + the stem of each scenarios/designs/*.json, sorted: read from the folder when called,
+// so that a test can compare it with the list the build generated.
+std::vector<std::string> design_scenario_names();
+
+// Whether scenario `name` runs physical traffic (cycle.traffic), and so writes physical_cells.csv:
+// read from its JSON, without loading its scene.
+bool runs_physical_traffic(const std::string& name);
+
+// A scenario that gisim refuses on purpose says so in its name ("_limited_", as test_designs.cpp
+// reads it): its expected output is the refusal, NAME.refusal.txt (exit 2 and the message), not cells.
+bool refused_on_purpose(const std::string& name);
+
 // tests/golden/corner_cells/ or tests/golden/full_sweep/.
 std::string golden_directory(SweepExtent extent);
 
@@ -40,8 +55,9 @@ struct ShippedRun {
 };
 
 // Runs scenario `name` at `extent` in a scratch folder and checks (Catch2 assertions) that
-// cells.csv and, for physical traffic, physical_cells.csv match the expected files. The run is
-// returned so that a test can check more of it without running it again.
+// cells.csv and, for physical traffic, physical_cells.csv match the expected files; for a scenario
+// refused on purpose, that gisim exits 2 with the expected message. The run is returned so that a
+// test can check more of it without running it again.
 ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent);
 
 }  // namespace gisim::test
