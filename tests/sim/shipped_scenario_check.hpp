@@ -10,8 +10,9 @@
 #include <string>
 #include <vector>
 
-// The shipped scenarios, one ctest entry each (so ctest -j runs them side by side); a test checks
-// that this list is exactly scenarios/*.json.
+// The top-level shipped scenarios, one ctest entry each (so ctest -j runs them side by side); a test
+// checks that this list is exactly scenarios/*.json. The design scenarios' list, GISIM_DESIGN_SCENARIOS,
+// is generated from scenarios/designs/*.json by tests/CMakeLists.txt (design_scenarios.hpp).
 // One line per group of names (clang-format would stair-step the continuation lines).
 // clang-format off
 #define GISIM_SHIPPED_SCENARIOS(X)                                                                    \

@@ -1,25 +1,40 @@
 // Each shipped scenario on its corner cells (fewest and most slaves x fewest and most photons)
 // reproduces its expected cells.csv and physical_cells.csv in tests/golden/corner_cells/.
 // The full sweeps, as shipped, reproduce tests/golden/full_sweep/ (tag [slow], ctest label "slow":
-// `./test.sh --all` and CI run them with the rest, `./test.sh --slow` alone), and so do the 1M-triangle
-// scene's corner cells.
+// `./test.sh --all` and CI run them with the rest, `./test.sh --slow` alone), and so do the corner
+// cells that take over about 5 s of wall clock.
+// The design scenarios, scenarios/designs/*.json, are the same tests, their expected files under
+// designs/ in both folders; their list is generated from that folder (design_scenarios.hpp, written
+// by tests/CMakeLists.txt), so a scenario added there gets its entries at the next build.
 // Regenerate after an intended model change with tools/update_golden.sh, and say why in the commit.
 #include <catch2/catch.hpp>
 
 #include "analytic_accuracy_check.hpp"
+#include "design_scenarios.hpp"
 #include "shipped_scenario_check.hpp"
 
 #include "sim_test_support.hpp"
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 using namespace gisim::test;
 
 namespace {
-// The 1M-triangle scene's corner cells take 5-7 s of wall clock (reading, binning and building the
-// scene in two processes): they run with the slow entries, beside its full sweep.
-const char* corner_cells_tags(const std::string& name) { return name == "physical_big_scene_gigabit" ? "[slow]" : ""; }
+// Corner cells that take over about 5 s of wall clock run with the slow entries, beside their full
+// sweep. The 1M-triangle scene's take 5-7 s (reading, binning and building the scene in two processes).
+const char* corner_cells_tags(const std::string& name) {
+  static const std::set<std::string> slow{"physical_big_scene_gigabit"};
+  return slow.count(name) ? "[slow]" : "";
+}
+
+// Every scenario, top level and design, by the name its entries and expected files go by.
+std::vector<std::string> every_scenario_name() {
+  std::vector<std::string> names = shipped_scenario_names();
+  for (const auto& name : design_scenario_names()) names.push_back(name);
+  return names;
+}
 }  // namespace
 
 // An analytic scenario's entry also checks its accuracy on the same run (analytic_accuracy_check.hpp).
@@ -36,20 +51,46 @@ GISIM_SHIPPED_SCENARIOS(GISIM_CORNER_CELLS_TEST)
   }
 GISIM_SHIPPED_SCENARIOS(GISIM_FULL_SWEEP_TEST)
 
+// A design scenario's entries name it by its path under scenarios/. Their names hold no ',' (which
+// splits a name given on the command line): "on its full sweep", not the top level's ", full sweep".
+#define GISIM_DESIGN_CORNER_CELLS_TEST(stem)                                                                 \
+  TEST_CASE("shipped scenario designs/" #stem " on its corner cells", corner_cells_tags("designs/" #stem)) { \
+    check_shipped_scenario("designs/" #stem, SweepExtent::CornerCells);                                      \
+  }
+GISIM_DESIGN_SCENARIOS(GISIM_DESIGN_CORNER_CELLS_TEST)
+
+#define GISIM_DESIGN_FULL_SWEEP_TEST(stem)                                      \
+  TEST_CASE("shipped scenario designs/" #stem " on its full sweep", "[slow]") { \
+    check_shipped_scenario("designs/" #stem, SweepExtent::FullSweep);           \
+  }
+GISIM_DESIGN_SCENARIOS(GISIM_DESIGN_FULL_SWEEP_TEST)
+
 TEST_CASE("every shipped scenario has its entries and its expected outputs") {
 #define GISIM_NAME_STRING(name) #name,
   const std::vector<std::string> tested{GISIM_SHIPPED_SCENARIOS(GISIM_NAME_STRING)};
   CHECK(shipped_scenario_names() == tested);
-  for (const auto& name : shipped_scenario_names())
+  // The design list was generated from scenarios/designs/ when the build was configured: a scenario
+  // added or removed since shows here until the next build (which re-runs CMake and makes its entries).
+#define GISIM_DESIGN_NAME_STRING(stem) "designs/" #stem,
+  const std::vector<std::string> built{GISIM_DESIGN_SCENARIOS(GISIM_DESIGN_NAME_STRING)};
+  CHECK(design_scenario_names() == built);
+  CHECK(design_scenario_names().size() >= 9);
+  for (const auto& name : every_scenario_name())
     for (auto extent : {SweepExtent::CornerCells, SweepExtent::FullSweep}) {
       INFO(name);
-      CHECK(std::filesystem::exists(golden_directory(extent) + "/" + name + ".cells.csv"));
+      const std::string stem = golden_directory(extent) + "/" + name;
+      if (refused_on_purpose(name)) {
+        CHECK(std::filesystem::exists(stem + ".refusal.txt"));
+        continue;
+      }
+      CHECK(std::filesystem::exists(stem + ".cells.csv"));
+      if (runs_physical_traffic(name)) CHECK(std::filesystem::exists(stem + ".physical_cells.csv"));
     }
 }
 
 TEST_CASE("each corner cell's expected row is the full sweep's row for that cell") {
   // Cells are independent, so the fast suite's expectations are the slow suite's, cell for cell.
-  for (const auto& name : shipped_scenario_names())
+  for (const auto& name : every_scenario_name())
     for (const std::string file : {".cells.csv", ".physical_cells.csv"}) {
       const std::string corner = golden_directory(SweepExtent::CornerCells) + "/" + name + file;
       if (!std::filesystem::exists(corner)) continue;
@@ -65,4 +106,11 @@ TEST_CASE("each corner cell's expected row is the full sweep's row for that cell
       }
       CHECK(rows >= 2);
     }
+  // A refusal comes before any cell: the same whatever the cells.
+  for (const auto& name : every_scenario_name()) {
+    if (!refused_on_purpose(name)) continue;
+    INFO(name);
+    CHECK(read_file(golden_directory(SweepExtent::CornerCells) + "/" + name + ".refusal.txt") ==
+          read_file(golden_directory(SweepExtent::FullSweep) + "/" + name + ".refusal.txt"));
+  }
 }
