@@ -19,6 +19,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fidelity_check as fc  # noqa: E402
+from gisim_tools import cli  # noqa: E402
 
 WARMUP_FRAMES = 4
 JUDGED_FRAMES = 10
@@ -43,23 +44,27 @@ def cycle_list(text):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = cli.parser(__doc__)
     ap.add_argument("--a", required=True, help="gisim binary A (the baseline)")
     ap.add_argument("--b", required=True, help="gisim binary B (the candidate)")
     ap.add_argument("--repeats", type=int, default=5, help="runs of each build per cycle, 1-50 (default 5)")
-    ap.add_argument("--photons", type=positive_int_list, default=[1000, 5000, 10000, 20000])
-    ap.add_argument("--cycles", type=cycle_list, default=["physical", "worst_case"])
-    ap.add_argument("--device", default=os.path.join(fc.ROOT, "results", "fidelity", "cpu_core_cornell_box.json"))
-    ap.add_argument("--platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"))
+    ap.add_argument("--photons", type=positive_int_list, default=[1000, 5000, 10000, 20000],
+                    help="comma-separated photon counts (default 1000,5000,10000,20000)")
+    ap.add_argument("--cycles", type=cycle_list, default=["physical", "worst_case"],
+                    help="comma-separated cycles: physical, worst_case (default both)")
+    ap.add_argument("--device", default=os.path.join(fc.ROOT, "results", "fidelity", "cpu_core_cornell_box.json"),
+                    help="device model of the physical cycle (default results/fidelity/cpu_core_cornell_box.json)")
+    ap.add_argument("--platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"),
+                    help="the platform of the scenarios (default results/fidelity/platform_localhost.json)")
     args = ap.parse_args()
     if not 1 <= args.repeats <= 50:
         ap.error(f"--repeats {args.repeats}: allowed 1-50")
     for flag, path in (("--a", args.a), ("--b", args.b)):
         if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-            ap.error(f"{flag} {path}: not an executable file")
+            cli.fail(f"{flag} {path}: not an executable file")
     for flag, path in (("--device", args.device), ("--platform", args.platform)):
         if not os.path.isfile(path):
-            ap.error(f"{flag} {path}: no such file")
+            cli.fail(f"{flag} {path}: no such file")
 
     frames = WARMUP_FRAMES + JUDGED_FRAMES
     load = fc.load_1min()

@@ -24,7 +24,6 @@ nothing: cores and the kernel's tick are measured on this machine (os.sched_geta
 time.clock_getres(CLOCK_MONOTONIC_COARSE), which is one jiffy), poll_slice is 0, and every row of
 both cycles is held out. Default OUT: results/fidelity/oversubscription_ticks_localhost.json.
 """
-import argparse
 import csv
 import datetime
 import json
@@ -35,7 +34,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import fidelity_check as fc  # noqa: E402  (the same prediction path as the fidelity table)
+import fidelity_check as fc  # noqa: E402
+from gisim_tools import cli, locate  # noqa: E402  (the same prediction path as the fidelity table)
 
 CYCLES = ("worst_case", "physical")
 
@@ -46,7 +46,7 @@ def measured_rows(path, slaves):
                 and int(r["slaves"]) in slaves]
     missing = [n for n in slaves if not any(int(r["slaves"]) == n for r in rows)]
     if missing:
-        sys.exit(f"calibrate_oversubscription: {path}: no localhost rows (model network) for slaves {missing}; "
+        cli.fail(f"{path}: no localhost rows (model network) for slaves {missing}; "
                  "run tools/fidelity_check.py --settings localhost --slaves N --network-platform ... --append first")
     return rows
 
@@ -165,29 +165,39 @@ def write_model(args, model, cores, rows, poll_slice):
 
 
 def main():
-    from scipy.optimize import minimize_scalar  # Debian's python3-scipy
+    cli.require("scipy")
+    from scipy.optimize import minimize_scalar
 
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--csv", default=os.path.join(fc.ROOT, "results", "fidelity", "prediction_vs_real.csv"))
-    ap.add_argument("--network-platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"))
-    ap.add_argument("--slaves", default="2,3,4")
-    ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case")
+    ap = cli.parser(__doc__)
+    ap.add_argument("--gisim", metavar="PATH", help="the gisim binary the predictions run (default: $GISIM, else "
+                    "the source tree's build/sim/gisim)")
+    ap.add_argument("--csv", default=os.path.join(fc.ROOT, "results", "fidelity", "prediction_vs_real.csv"),
+                    help="the real runs, tools/fidelity_check.py's table (default results/fidelity/prediction_vs_real.csv)")
+    ap.add_argument("--network-platform", default=os.path.join(fc.ROOT, "results", "fidelity", "platform_localhost.json"),
+                    help="the calibrate-network platform the model adds to (default results/fidelity/platform_localhost.json)")
+    ap.add_argument("--slaves", default="2,3,4", help="comma-separated slave counts whose rows are fitted (default 2,3,4)")
+    ap.add_argument("--fit-cycle", choices=CYCLES, default="worst_case",
+                    help="the cycle fitted; the other is held out (default worst_case)")
     ap.add_argument("--frames", type=int, default=10, help="simulated frames each prediction is the median of")
     ap.add_argument("--warmup-frames", type=int, default=4, help="simulated frames run first and not judged")
-    ap.add_argument("--out")
+    ap.add_argument("--out", help="the model JSON (default results/fidelity/oversubscription_localhost.json, "
+                    "or oversubscription_ticks_localhost.json with --scheduler-tick)")
     ap.add_argument("--scheduler-tick", action="store_true",
                     help="the tick model: measure the kernel's tick and cores, fit nothing (see above)")
     ap.add_argument("--device", default=fc.DEFAULT_DEVICE, help="device model of the physical rows (as fidelity_check.py)")
     args = ap.parse_args()
-    args.slaves = [int(n) for n in args.slaves.split(",")]
+    try:
+        args.slaves = [int(n) for n in args.slaves.split(",")]
+    except ValueError:
+        ap.error(f"--slaves {args.slaves}: expected comma-separated whole numbers")
     if args.out is None:
         name = "oversubscription_ticks_localhost.json" if args.scheduler_tick else "oversubscription_localhost.json"
         args.out = os.path.join(fc.ROOT, "results", "fidelity", name)
     if any(n < 1 for n in args.slaves) or args.frames < 1 or args.warmup_frames < 0:
-        sys.exit("calibrate_oversubscription: --slaves must be >= 1, --frames >= 1 and --warmup-frames >= 0")
-    for f in (args.csv, args.network_platform, args.device):
-        if not os.path.isfile(f):
-            sys.exit(f"calibrate_oversubscription: {f}: no such file")
+        ap.error("--slaves must be >= 1, --frames >= 1 and --warmup-frames >= 0")
+    for option, f in (("--csv", args.csv), ("--network-platform", args.network_platform), ("--device", args.device)):
+        cli.existing_file(f, option)
+    fc.GISIM = locate.find_gisim(args.gisim)
     rows = measured_rows(args.csv, args.slaves)
     cores = len(os.sched_getaffinity(0))
     work = os.path.join(fc.ROOT, "results", "runs", "oversubscription_fit")

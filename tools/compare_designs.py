@@ -3,7 +3,13 @@
 as master_blocking / master_async) on the same scenes, platforms, slave counts and photon counts,
 run with `gisim run` (SMPI, simulated clock), one row per cell.
 
-usage: tools/compare_designs.py [--gisim build-nocuda/sim/gisim] [--grid small|full|motion] [--out results/designs]
+usage: tools/compare_designs.py [--gisim PATH] [--grid tiny|small|full|motion] [--designs LIST] [--out DIR]
+
+gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
+build/sim/gisim (tools/gisim_tools/locate.py). --out: results/designs under the current folder
+unless given (from the source tree's top folder, the committed results).
+--grid tiny: one cell per design (Cornell box with spheres, VM platform, 2 slaves, 1,000 photons),
+a check that every design runs, in seconds.
 
 --grid motion --out results/designs/moving_objects: the Cornell box with spheres static and with its
 glass sphere moving (scenes/cornell_moving_sphere.json), Gigabit, 2 and 8 slaves, 20,000 photons.
@@ -27,7 +33,9 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from gisim_tools import cli, locate
+
+ROOT = locate.DATA_ROOT  # platforms/ and scenarios/: the source tree's, or an install's share/gisim
 # results name -> cycle keys. "peer_to_peer+gather" is peer_to_peer with cycle.gather_map: the same
 # design, its distributed map brought to the master every frame as the other designs do.
 DESIGNS = {
@@ -44,6 +52,9 @@ DESIGNS = {
 REPLICAS = 2  # the replicated rows' cycle.replication.replicas: slave counts it does not divide are not run
 # (scene, slave device, wire format, memory limit MiB or None, platforms, slaves, photons)
 GRIDS = {
+    "tiny": [
+        ("cornell_mirror_glass", "gtx680", "float", None, ["vm_alpha_calibrated"], [2], [1000]),
+    ],
     "small": [
         ("cornell_mirror_glass", "gtx680", "float", None, ["vm_alpha_calibrated", "gigabit_beowulf"], [1, 2, 4, 8],
          [1000, 20000]),
@@ -161,7 +172,7 @@ def svg_bars(title, groups, series, values, unit):
     return "\n".join(out) + "\n"
 
 
-def write_plots(rows, out):
+def write_plots(rows, designs, out):
     """fps_<scene>.svg: frames per simulated second per design, one group per (platform, slaves, photons) cell."""
     ok = [r for r in rows if r["status"] == "ok"]
     for scene in sorted({r["scene"] for r in ok}):
@@ -170,23 +181,48 @@ def write_plots(rows, out):
         groups = ["%s %ds %dk" % (p.replace("_calibrated", ""), m, n // 1000) for p, m, n in cells]
         label = dict(zip(cells, groups))
         values = {(label[(r["platform"], int(r["slaves"]), int(r["photons"]))], r["design"]): float(r["fps"]) for r in mine}
-        svg = svg_bars("%s: frames per simulated second (log scale)" % scene, groups, list(DESIGNS), values, "FPS (simulated)")
+        svg = svg_bars("%s: frames per simulated second (log scale)" % scene, groups, designs, values, "FPS (simulated)")
         with open(os.path.join(out, "fps_%s.svg" % scene), "w") as f:
             f.write(svg)
 
 
+def design_list(text):
+    """--designs: comma-separated names from DESIGNS."""
+    names = [n for n in text.split(",") if n]
+    unknown = [n for n in names if n not in DESIGNS]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"'{text}': allowed designs are {', '.join(DESIGNS)} (comma-separated)")
+    return names
+
+
+def arguments():
+    ap = cli.parser(__doc__)
+    ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
+                    "installed beside this tool, else the source tree's build/sim/gisim)")
+    ap.add_argument("--grid", default="small", choices=sorted(GRIDS),
+                    help="which cells to run (default small; tiny is one cell per design, for a quick check)")
+    ap.add_argument("--designs", type=design_list, metavar="LIST",
+                    help="only these designs, comma-separated (default: every design the grid runs): " + ", ".join(DESIGNS))
+    ap.add_argument("--out", default=os.path.join("results", "designs"), metavar="DIR",
+                    help="folder for designs.csv and fps_<scene>.svg (default results/designs under the current folder)")
+    return ap.parse_args()
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--gisim", default=os.path.join(ROOT, "build-nocuda/sim/gisim"))
-    ap.add_argument("--grid", default="small", choices=sorted(GRIDS))
-    ap.add_argument("--out", default=os.path.join(ROOT, "results/designs"))
-    args = ap.parse_args()
+    args = arguments()
+    gisim = locate.find_gisim(args.gisim)
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        cli.fail(f"--out {args.out}: exists and is not a folder")
+    designs = [d for d in GRID_DESIGNS.get(args.grid, DESIGNS) if not args.designs or d in args.designs]
+    if not designs:
+        cli.fail(f"--designs {','.join(args.designs)}: none of them is in grid {args.grid} "
+                 f"({', '.join(GRID_DESIGNS.get(args.grid, DESIGNS))})")
     work = tempfile.mkdtemp(prefix="gisim_designs_")
     rows = []
     try:
         for scene, device, wire, limit, platforms, all_slaves, photons in GRIDS[args.grid]:
             for platform in platforms:
-                for design in GRID_DESIGNS.get(args.grid, DESIGNS):
+                for design in designs:
                     slaves = all_slaves
                     if DESIGNS[design]["distribution"] == "replicated":
                         slaves = [m for m in all_slaves if m % REPLICAS == 0]
@@ -200,15 +236,16 @@ def main():
                     output = os.path.join(work, name)
                     with open(path, "w") as f:
                         json.dump(scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output), f)
-                    check = subprocess.run([args.gisim, "validate", path], capture_output=True, text=True)
+                    check = subprocess.run([gisim, "validate", path], capture_output=True, text=True)
                     if check.returncode != 0:
-                        reason = (check.stderr or check.stdout).strip().splitlines()[-1]
+                        said = (check.stderr or check.stdout).strip().splitlines()
+                        reason = said[-1] if said else "exit status %d" % check.returncode
                         print("refused:", design, scene, platform, "-", reason, file=sys.stderr)
                         rows.extend(status_rows(design, scene, platform, slaves, photons,
                                                 "refused: " + reason.replace(path, name + ".json").replace(ROOT + "/", "")))
                         continue
                     print("running", design, scene, platform, file=sys.stderr, flush=True)
-                    ran = subprocess.run([args.gisim, "run", path], capture_output=True, text=True)
+                    ran = subprocess.run([gisim, "run", path], capture_output=True, text=True)
                     if ran.returncode != 0:  # refused by the run itself (e.g. a partition over the memory limit)
                         lines = [l for l in (ran.stderr + ran.stdout).splitlines() if "gisim_cycle (rank" in l]
                         reason = (lines[0].split("): ", 1)[-1] if lines else "exit status %d" % ran.returncode)
@@ -225,7 +262,7 @@ def main():
         w.writeheader()
         w.writerows(rows)
     print("wrote", os.path.join(args.out, "designs.csv"), len(rows), "rows", file=sys.stderr)
-    write_plots(rows, args.out)
+    write_plots(rows, designs, args.out)
 
 
 if __name__ == "__main__":

@@ -25,7 +25,6 @@ Clocks: predicted_ms is simulated milliseconds per frame, measured_ms wall milli
 of those repeat medians; warmup_ms the median over the repeats of the median warm-up frame (wall);
 load_1min is the mean 1-minute load average (uptime) taken before each real repeat.
 """
-import argparse
 import contextlib
 import csv
 import datetime
@@ -37,8 +36,11 @@ import statistics
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gisim_tools import cli, locate  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-GISIM = os.environ.get("GISIM", os.path.join(ROOT, "build-nocuda", "sim", "gisim"))
+GISIM = None  # the gisim every run uses: main() finds it (--gisim, GISIM, ...; tools/gisim_tools/locate.py)
 TESTBED = os.path.join(ROOT, "tools", "testbed.sh")
 # Prices both roles' compute in the physical cycle unless --device names another model.
 DEFAULT_DEVICE = os.path.join(ROOT, "platforms", "devices", "cpu_core.json")
@@ -390,15 +392,20 @@ def check_setting(name, args, out_dir, work):
 def main():
     # A SIGTERM (e.g. from timeout) unwinds like an exception, so the testbed is still torn down.
     signal.signal(signal.SIGTERM, stop_current_and_exit)
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--settings", default="localhost,testbed_1gbit,testbed_100mbit")
-    ap.add_argument("--slaves", type=int, default=1)
-    ap.add_argument("--photons", default="1000,5000,10000,20000")
-    ap.add_argument("--repeats", type=int, default=3)
+    global GISIM
+    ap = cli.parser(__doc__)
+    ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the source "
+                    "tree's build/sim/gisim)")
+    ap.add_argument("--settings", default="localhost,testbed_1gbit,testbed_100mbit",
+                    help="comma-separated: localhost and testbed_RATE (a tools/testbed.sh rate, e.g. testbed_1gbit)")
+    ap.add_argument("--slaves", type=int, default=1, help="slaves of every cell (default 1)")
+    ap.add_argument("--photons", default="1000,5000,10000,20000", help="comma-separated photon counts of the cells")
+    ap.add_argument("--repeats", type=int, default=3, help="real runs of each cell, at least 3 (default 3)")
     ap.add_argument("--frames", type=int, default=10, help="frames per cell the comparison is made on")
     ap.add_argument("--warmup-frames", type=int, default=4,
                     help="frames per cell run first and reported apart (warmup_ms), not compared")
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"),
+                    help="folder of prediction_vs_real.csv, its plot and each setting's platform (default results/fidelity)")
     ap.add_argument("--append", action="store_true", help="add rows to an existing CSV (other settings or slaves)")
     ap.add_argument("--network-platform", help="a calibrate-network platform to predict from (no new ping-pong)")
     ap.add_argument("--oversubscription", help="oversubscription model from tools/calibrate_oversubscription.py")
@@ -410,19 +417,28 @@ def main():
     ap.add_argument("--reuse", action="store_true",
                     help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
     args = ap.parse_args()
-    args.photons = [int(p) for p in args.photons.split(",")]
+    try:
+        args.photons = [int(p) for p in args.photons.split(",")]
+    except ValueError:
+        ap.error(f"--photons {args.photons}: expected comma-separated whole numbers")
     if args.repeats < 3:
-        sys.exit("fidelity_check: --repeats must be at least 3 (noise)")
+        ap.error("--repeats must be at least 3 (noise)")
     if args.frames < 1 or args.warmup_frames < 0:
-        sys.exit("fidelity_check: --frames must be >= 1 and --warmup-frames >= 0")
+        ap.error("--frames must be >= 1 and --warmup-frames >= 0")
     if not os.path.isfile(args.device):
-        sys.exit(f"fidelity_check: --device {args.device}: no such file")
+        cli.fail(f"--device {args.device}: no such file")
     if args.testbed_bucket is not None:
         # testbed.sh's own check of the value (a dry run creates nothing), before anything runs.
         dry = subprocess.run([TESTBED, "up", "1", "1gbit", "--bucket", str(args.testbed_bucket), "--dry-run"],
                              capture_output=True, text=True)
         if dry.returncode != 0:
-            sys.exit(f"fidelity_check: --testbed-bucket: {dry.stderr.strip()}")
+            cli.fail(f"--testbed-bucket: {dry.stderr.strip()}")
+    unknown = [n for n in args.settings.split(",") if n != "localhost" and not n.startswith("testbed_")]
+    if unknown:
+        ap.error(f"--settings: unknown setting(s) {', '.join(unknown)} (localhost or testbed_RATE)")
+    if args.oversubscription and not args.network_platform:
+        ap.error("--oversubscription needs --network-platform (the network the model adds to)")
+    GISIM = locate.find_gisim(args.gisim)
     os.makedirs(args.out, exist_ok=True)
     work = os.path.join(ROOT, "results", "runs", "fidelity")
     os.makedirs(work, exist_ok=True)
@@ -432,8 +448,6 @@ def main():
     if args.reuse and os.path.exists(csv_path):
         with open(csv_path) as f:
             args.kept_loads = {(r["setting"], r["cycle"], r["slaves"]): float(r["load_1min"]) for r in csv.DictReader(f)}
-    if args.oversubscription and not args.network_platform:
-        sys.exit("fidelity_check: --oversubscription needs --network-platform (the network the model adds to)")
     rows = []
     for name in args.settings.split(","):
         if name == "localhost":
@@ -448,8 +462,6 @@ def main():
                 rows += check_setting(name, args, args.out, work)
             finally:
                 run([TESTBED, "down", "--name", TESTBED_NAME])
-        else:
-            sys.exit(f"fidelity_check: unknown setting '{name}' (localhost or testbed_RATE)")
     old = []
     if args.append and os.path.exists(csv_path):
         with open(csv_path) as f:
@@ -462,7 +474,8 @@ def main():
         w.writeheader()
         w.writerows(old + rows)
     os.replace(csv_path + ".partial", csv_path)
-    # Debian's matplotlib (python3-matplotlib) lives with the system interpreter.
+    # Debian's matplotlib (python3-matplotlib) lives with the system interpreter; plot_fidelity.py says
+    # what to install where it is missing.
     python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     subprocess.run([python, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
     print(f"fidelity_check: {csv_path}")

@@ -1,28 +1,33 @@
 #!/usr/bin/env python3
 """Checks the paper's Table 5 against its Table 6 and lists where they disagree.
 
-usage: paper_consistency.py PAPER_DIR RUN_DIR OUT.md
+usage: tools/paper_consistency.py PAPER_DIR RUN_DIR OUT.md
 
 Both tables come from the same runs if FPS = 1000 / (mean ms per frame). Cells where they differ by
 more than 15% cannot both describe the same ten frames; the report lists them with gisim's value.
 """
-import csv
+import os
 import statistics
-import sys
 
-
-def load(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    return [int(r[0]) for r in rows[1:]], [int(h.split("_")[1]) for h in rows[0][1:]], \
-        [[float(x) for x in r[1:]] for r in rows[1:]]
+from gisim_tools import cli
+from gisim_tools.tables import read as load
 
 
 def main():
-    paper_dir, run_dir, out = sys.argv[1:4]
-    photons, machines, fps = load(f"{paper_dir}/table5_fps.csv")
-    _, _, ms = load(f"{paper_dir}/table6_ms.csv")
-    _, _, sim_ms = load(f"{run_dir}/table6_ms.csv")
+    ap = cli.parser(__doc__)
+    ap.add_argument("paper_dir", metavar="PAPER_DIR", help="the paper's tables (scenarios/paper)")
+    ap.add_argument("run_dir", metavar="RUN_DIR", help="a `gisim run` of the Tables 5/6 sweep (its table6_ms.csv)")
+    ap.add_argument("out", metavar="OUT.md", help="the report to write (not one of the tables read)")
+    args = ap.parse_args()
+    paper_dir, run_dir, out = args.paper_dir, args.run_dir, args.out
+    inputs = [f"{paper_dir}/table5_fps.csv", f"{paper_dir}/table6_ms.csv", f"{run_dir}/table6_ms.csv"]
+    if any(os.path.exists(out) and os.path.exists(i) and os.path.samefile(out, i) for i in inputs):
+        cli.fail(f"OUT.md {out} is one of the tables it reads: name another file")
+    photons, machines, fps = load(inputs[0])
+    if (load(inputs[1])[:2], load(inputs[2])[:2]) != ((photons, machines), (photons, machines)):
+        cli.fail(f"{inputs[1]} and {inputs[2]}: rows or columns differ from {inputs[0]}")
+    _, _, ms = load(inputs[1])
+    _, _, sim_ms = load(inputs[2])
     ratios, rows = [], []
     for i, n in enumerate(photons):
         for j, m in enumerate(machines):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How well the paper's held-out rows can be predicted from its fitted rows at all.
 
-usage: paper_held_out_floor.py PAPER_DIR OUT.md [LABEL=RUN_DIR ...]
+usage: tools/paper_held_out_floor.py PAPER_DIR OUT.md [LABEL=RUN_DIR ...]
 
 The calibration goal (issue 12) asks for a held-out median |error| <= 5% and a 90th percentile
 <= 20% in Tables 5 and 6, fitting on the even-thousand photon rows and judging on the odd ones.
@@ -22,41 +22,25 @@ programme, solved exactly by scipy's HiGHS). A last section asks what the data a
 fewest held-out cells that must lie outside the goal's +-20% for any line per machine count, even
 one chosen with the held-out cells themselves.
 """
-import csv
 import itertools
 import shlex
 import sys
 
-import numpy as np
-from scipy.optimize import linprog
+from gisim_tools import cli, tables
+from gisim_tools.tables import TableError
+
+cli.require("numpy", "scipy")
+import numpy as np  # noqa: E402
+from scipy.optimize import linprog  # noqa: E402
 
 GOAL_MEDIAN = 0.05
 GOAL_P90 = 0.20
 
 
-class TableError(Exception):
-    pass
-
-
 def load_table(path, positive=True):
-    """photons (rows), machines (columns) and values of a paper-style table CSV; relative errors
-    (positive=False) may be negative."""
-    try:
-        with open(path) as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        raise TableError(f"{path}: cannot read ({e.strerror})")
-    if len(rows) < 2 or rows[0][0] != "photons":
-        raise TableError(f"{path}: expected a header 'photons,machines_1,...' and at least one row")
-    try:
-        machines = [int(h.split("_")[1]) for h in rows[0][1:]]
-        photons = [int(r[0]) for r in rows[1:]]
-        values = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
-    except (IndexError, ValueError) as e:
-        raise TableError(f"{path}: not a table of numbers ({e})")
-    if values.ndim != 2 or values.shape[1] != len(machines) or (positive and not np.all(values > 0)):
-        raise TableError(f"{path}: every row needs one {'positive ' if positive else ''}value per machines column")
-    return photons, machines, values
+    """photons (rows), machines (columns) and values (a NumPy array) of a paper-style table CSV."""
+    photons, machines, values = tables.load(path, positive)
+    return photons, machines, np.array(values)
 
 
 def load_errors(path, photons, machines):
@@ -156,18 +140,24 @@ def pct(v):
     return f"{100 * v:.1f}%"
 
 
+def run_argument(text):
+    """LABEL=RUN_DIR: a run's label in the report and its result folder."""
+    label, sep, run_dir = text.partition("=")
+    if not sep or not label or not run_dir:
+        cli.fail(f"'{text}': expected LABEL=RUN_DIR")
+    return label, run_dir
+
+
 def main(argv):
-    if len(argv) < 2:
-        print(__doc__.split("\n\n")[1], file=sys.stderr)
-        return 2
-    paper_dir, out = argv[0], argv[1]
-    runs = []
-    for arg in argv[2:]:
-        label, sep, run_dir = arg.partition("=")
-        if not sep or not label or not run_dir:
-            print(f"paper_held_out_floor: '{arg}': expected LABEL=RUN_DIR", file=sys.stderr)
-            return 2
-        runs.append((label, run_dir))
+    ap = cli.parser(__doc__)
+    ap.add_argument("paper_dir", metavar="PAPER_DIR", help="the paper's tables (scenarios/paper)")
+    ap.add_argument("out", metavar="OUT.md", help="the report to write")
+    ap.add_argument("runs", metavar="LABEL=RUN_DIR", nargs="*",
+                    help="a calibrated sweep to set beside the references: its label and result folder "
+                         "(table6_ms_error.csv, table5_fps_error.csv)")
+    args = ap.parse_args(argv)
+    paper_dir, out = args.paper_dir, args.out
+    runs = [run_argument(a) for a in args.runs]
     try:
         photons, machines, ms = load_table(f"{paper_dir}/table6_ms.csv")
         photons5, machines5, fps = load_table(f"{paper_dir}/table5_fps.csv")
@@ -179,8 +169,7 @@ def main(argv):
             e5 = load_errors(f"{run_dir}/table5_fps_error.csv", photons, machines)
             run_errors.append((label, e6, e5))
     except TableError as e:
-        print(f"paper_held_out_floor: {e}", file=sys.stderr)
-        return 2
+        cli.fail(str(e))
     x = np.array(photons, dtype=float)
     held = held_out_rows(photons)
     tables = [("Table 6 (ms)", ms, ms, False), ("Table 5 (FPS)", fps, 1000.0 / fps, True)]

@@ -1,29 +1,24 @@
 #!/usr/bin/env python3
 """Plots the paper-vs-simulation comparison of one `gisim run` of a Table 5/6 sweep.
 
-usage: plot_paper_tables.py RUN_DIR PAPER_DIR OUT_DIR [TITLE]
+usage: tools/plot_paper_tables.py RUN_DIR PAPER_DIR OUT_DIR [TITLE]
 
 RUN_DIR holds gisim's table5_fps.csv, table6_ms.csv and their *_error.csv; PAPER_DIR the paper's
 table5_fps.csv and table6_ms.csv. Writes graph1_fps.png (like the paper's Graph 1), graph2_ms.png
 (Graph 2) and error_heatmap.png. Every axis names its clock: the paper measured wall time on its
-virtual machines; gisim's figures are on the simulated clock.
+virtual machines; gisim's figures are on the simulated clock. Needs matplotlib (Debian:
+python3-matplotlib). A table missing or not of the layout photons,machines_1,... exits 2, naming it.
 """
-import csv
-import sys
+import os
 
-import matplotlib
+from gisim_tools import cli
+from gisim_tools.tables import read as load
+
+cli.require("matplotlib")
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def load(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    machines = [int(h.split("_")[1]) for h in rows[0][1:]]
-    photons = [int(r[0]) for r in rows[1:]]
-    values = [[float(x) for x in r[1:]] for r in rows[1:]]
-    return photons, machines, values
 
 
 def line_plot(paper, sim, ylabel, title, out):
@@ -74,14 +69,21 @@ def heat_map(err5, err6, out, title):
 
 
 def main():
-    run_dir, paper_dir, out_dir = sys.argv[1:4]
-    title = sys.argv[4] if len(sys.argv) > 4 else "gisim vs paper"
+    ap = cli.parser(__doc__)
+    ap.add_argument("run_dir", metavar="RUN_DIR", help="a `gisim run` of a Table 5/6 sweep (its table*.csv)")
+    ap.add_argument("paper_dir", metavar="PAPER_DIR", help="the paper's tables (scenarios/paper)")
+    ap.add_argument("out_dir", metavar="OUT_DIR", help="where the three PNGs go (made if missing)")
+    ap.add_argument("title", metavar="TITLE", nargs="?", default="gisim vs paper",
+                    help="the platform's name in the titles (default: gisim vs paper)")
+    args = ap.parse_args()
+    run_dir, paper_dir, out_dir, title = args.run_dir, args.paper_dir, args.out_dir, args.title
+    os.makedirs(out_dir, exist_ok=True)
     line_plot(load(f"{paper_dir}/table5_fps.csv"), load(f"{run_dir}/table5_fps.csv"),
               "frames per second", f"Graph 1: frame rate, bounce depth 3 — {title}", f"{out_dir}/graph1_fps.png")
     line_plot(load(f"{paper_dir}/table6_ms.csv"), load(f"{run_dir}/table6_ms.csv"),
               "mean time per frame, ms", f"Graph 2: time per frame, bounce depth 3 — {title}",
               f"{out_dir}/graph2_ms.png")
-    heat_map(load(f"{run_dir}/table5_fps_error.csv"), load(f"{run_dir}/table6_ms_error.csv"),
+    heat_map(load(f"{run_dir}/table5_fps_error.csv", positive=False), load(f"{run_dir}/table6_ms_error.csv", positive=False),
              f"{out_dir}/error_heatmap.png", title)
 
 

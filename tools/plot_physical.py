@@ -1,24 +1,26 @@
 #!/usr/bin/env python3
 """Plots of the physical frame cycle next to the paper's worst-case assumption.
 
-usage: plot_physical.py RESULTS_DIR
-RESULTS_DIR holds the copied runs (results/physical/<run>/{table5_fps.csv,physical_cells.csv}) and
-results/paper_reproduction/paper_vm_sweep/table5_fps.csv. Writes, in RESULTS_DIR:
+usage: tools/plot_physical.py RESULTS_DIR [--worst-case CSV] [--out DIR]
+RESULTS_DIR holds the copied runs (results/physical/<run>/{table5_fps.csv,physical_cells.csv});
+--worst-case the worst case's table5_fps.csv (default: RESULTS_DIR/../paper_reproduction/
+paper_vm_sweep/table5_fps.csv, where the source tree keeps it). Writes, in --out (default RESULTS_DIR):
   fps_physical_vs_worst_case.png  FPS against photons, each scene and device, beside the worst case
   time_breakdown.png              where the master's and the slaves' frame time goes (20,000 photons)
-Every figure is on the simulated clock.
+Every figure is on the simulated clock. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
 import os
-import sys
 
-import matplotlib
+from gisim_tools import cli
+
+cli.require("matplotlib")
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(__file__))
-from plot_paper_tables import load  # noqa: E402
+from gisim_tools.tables import read as load  # noqa: E402
 
 SCENES = [("physical_cornell_vm", "Cornell box"), ("physical_cornell_spheres_vm", "Cornell box, mirror + glass spheres"),
           ("physical_specular_room_vm", "room of mirror and glass spheres")]
@@ -29,8 +31,8 @@ def slaves(m):
     return f"{m} slave" if m == 1 else f"{m} slaves"
 
 
-def fps_plot(root):
-    worst = load(f"{root}/../paper_reproduction/paper_vm_sweep/table5_fps.csv")
+def fps_plot(root, worst_case, out):
+    worst = load(worst_case)
     fig, axes = plt.subplots(1, len(SCENES), figsize=(16, 5), sharey=True)
     for ax, (run, title) in zip(axes, SCENES):
         for column, style in ((0, "o"), (3, "s"), (7, "^")):
@@ -54,13 +56,21 @@ def fps_plot(root):
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9)
     fig.suptitle("Physical traffic from real scenes against the paper's worst-case traffic")
     fig.tight_layout(rect=(0, 0.14, 1, 1))
-    fig.savefig(f"{root}/fps_physical_vs_worst_case.png", dpi=110)
+    fig.savefig(f"{out}/fps_physical_vs_worst_case.png", dpi=110)
     plt.close(fig)
 
 
-def breakdown_plot(root, run="physical_cornell_spheres_vm", photons=20000):
-    with open(f"{root}/{run}/physical_cells.csv") as f:
-        rows = [r for r in csv.DictReader(f) if int(r["photons"]) == photons]
+def breakdown_plot(root, out, run="physical_cornell_spheres_vm", photons=20000):
+    path = f"{root}/{run}/physical_cells.csv"
+    try:
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f) if int(r["photons"]) == photons]
+    except OSError as e:
+        cli.fail(f"{path}: cannot read ({e.strerror})")
+    except (KeyError, ValueError, TypeError):
+        cli.fail(f"{path}: not a physical_cells.csv of gisim (no whole-number photons column)")
+    if not rows:
+        cli.fail(f"{path}: no cell of {photons} photons")
     machines = [int(r["machines"]) for r in rows]
     parts = ("compute", "send", "receive", "idle")
     colours = ("tab:blue", "tab:orange", "tab:green", "lightgrey")
@@ -78,14 +88,23 @@ def breakdown_plot(root, run="physical_cornell_spheres_vm", photons=20000):
     axes[1].legend()
     fig.suptitle(f"Where a frame's time goes: {run}, {photons} photons")
     fig.tight_layout()
-    fig.savefig(f"{root}/time_breakdown.png", dpi=110)
+    fig.savefig(f"{out}/time_breakdown.png", dpi=110)
     plt.close(fig)
 
 
 def main():
-    root = sys.argv[1]
-    fps_plot(root)
-    breakdown_plot(root)
+    ap = cli.parser(__doc__)
+    ap.add_argument("results_dir", metavar="RESULTS_DIR", help="the copied physical runs (results/physical)")
+    ap.add_argument("--worst-case", metavar="CSV", help="the worst case's table5_fps.csv "
+                    "(default RESULTS_DIR/../paper_reproduction/paper_vm_sweep/table5_fps.csv)")
+    ap.add_argument("--out", metavar="DIR", help="where the two PNGs go (default RESULTS_DIR; made if missing)")
+    args = ap.parse_args()
+    root = cli.existing_dir(args.results_dir, "RESULTS_DIR")
+    worst_case = args.worst_case or f"{root}/../paper_reproduction/paper_vm_sweep/table5_fps.csv"
+    out = args.out or root
+    os.makedirs(out, exist_ok=True)
+    fps_plot(root, worst_case, out)
+    breakdown_plot(root, out)
 
 
 if __name__ == "__main__":

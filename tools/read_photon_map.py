@@ -1,11 +1,17 @@
 #!/usr/bin/env python3
 """Read a gisim photon map (.hits, docs/photon_map_format.md) into NumPy arrays.
 
-    python3 tools/read_photon_map.py MAP.hits      # prints a summary
+usage: tools/read_photon_map.py MAP.hits      # prints a summary: hits, emitted photons, power, bounces
+
+As a module: read_photon_map(path) -> (records, emitted). Needs numpy (Debian: python3-numpy).
+A file that is not a version-1 photon map exits 2, naming it and what is wrong.
 """
 import sys
 
-import numpy as np
+from gisim_tools import cli
+
+cli.require("numpy")
+import numpy as np  # noqa: E402
 
 RECORD = np.dtype([("position", "<f4", 3), ("incoming", "<f4", 3), ("power", "<f4", 3),
                    ("photon_id", "<u4"), ("bounce", "<u2"), ("flags", "<u2")])
@@ -14,7 +20,8 @@ HEADER = np.dtype([("magic", "S8"), ("version", "<u4"), ("record", "<u4"), ("hit
 
 def read_photon_map(path):
     """Returns (records, emitted): a structured array of RECORD and the photons emitted (0: unknown)."""
-    raw = open(path, "rb").read()
+    with open(path, "rb") as f:
+        raw = f.read()
     if len(raw) < HEADER.itemsize:
         raise ValueError(f"{path}: shorter than the 32-byte header")
     h = np.frombuffer(raw[:HEADER.itemsize], HEADER)[0]
@@ -27,13 +34,18 @@ def read_photon_map(path):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    hits, emitted = read_photon_map(sys.argv[1])
+    ap = cli.parser(__doc__)
+    ap.add_argument("map", metavar="MAP.hits", help="a photon map written by gisim (a scenario's `outputs`)")
+    args = ap.parse_args()
+    cli.existing_file(args.map, "MAP.hits")
+    try:
+        hits, emitted = read_photon_map(args.map)
+    except (OSError, ValueError) as e:
+        cli.fail(str(e))
     power = hits["power"].sum(axis=0)
-    print(f"{sys.argv[1]}: {len(hits)} hits from {emitted} emitted photons; stored power {power} W (RGB); "
+    print(f"{args.map}: {len(hits)} hits from {emitted} emitted photons; stored power {power} W (RGB); "
           f"bounces {np.bincount(hits['bounce']).tolist()}")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -43,6 +43,6 @@ done
   "vm_alpha_polling_calibrated.json, 5 parameters (with the poll slice)=results/calibration/paper_vm_sweep_polling"
 # Speed against accuracy on the analytic scenes (about 20 minutes of wall time on 2 busy cores) and the
 # renders of the shipped scenes.
-/usr/bin/python3 tools/speed_vs_accuracy.py "$gisim"
+/usr/bin/python3 tools/speed_vs_accuracy.py --gisim "$gisim"
 GISIM=$gisim tools/render_scenes.sh
 echo "regenerated $dest"

@@ -2,12 +2,12 @@
 """Speed against accuracy: runs the shipped analytic scenes over photon counts, slave counts, wire
 formats and density rules, and writes results/accuracy/speed_vs_accuracy.csv and its charts.
 
-usage: /usr/bin/python3 tools/speed_vs_accuracy.py [GISIM] [--quick]
-  GISIM    the gisim binary (default build-nocuda/sim/gisim, else build/sim/gisim)
-  --quick  photons up to 1e5 only (1e6 points take seconds of wall time each)
-  --caustic-only  only the caustic focus study (caustic_focus.csv and .png)
-  --models-only   only the traffic-model study (traffic_models.csv and .png)
-  --skip-models   all but the traffic-model study
+usage: tools/speed_vs_accuracy.py [--gisim PATH] [--out DIR] [--quick]
+                                  [--caustic-only | --models-only | --skip-models]
+
+gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
+build/sim/gisim. The scenes: scenarios/ beside the tools (the source tree's, or an install's
+share/gisim). Needs matplotlib (Debian: python3-matplotlib; /usr/bin/python3 has it there).
 
 Every sim_ms_per_frame is on the simulated clock (the scenario's platform and devices); wall_s is
 the wall-clock time of the run, which depends on this machine and its load. rms_rel_error is the
@@ -23,16 +23,18 @@ import csv
 import json
 import os
 import subprocess
-import sys
 import tempfile
 import time
 
-import matplotlib
+from gisim_tools import cli, locate
+
+cli.require("matplotlib")
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), ".."))
+ROOT = locate.DATA_ROOT  # scenarios/: the source tree's, or an install's share/gisim
 SCENES = ["analytic_point_plane", "analytic_area_light", "analytic_sphere_furnace", "analytic_mirror_ceiling",
           "analytic_glass_slab", "analytic_caustic"]
 # Scenes without a closed form, measured against a reference map: scenario, points on the back wall.
@@ -50,9 +52,19 @@ COLUMNS = ["scene", "photons", "slaves", "wire_format", "density_rule", "sim_ms_
            "mean_knn_radius", "rounds", "wall_s"]
 
 
+def gisim_output(command):
+    """stdout of a gisim command, or the tool ends (exit 1: the run failed) with gisim's last words."""
+    done = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        said = done.stderr.strip().splitlines()
+        cli.fail(f"{' '.join(command)}: exit status {done.returncode}" + (f": {said[-1]}" if said else ""),
+                 cli.EXIT_FAILED)
+    return done.stdout
+
+
 def run(gisim, scenario, out):
     t0 = time.time()
-    subprocess.run([gisim, "run", scenario, "--output", out], check=True, stdout=subprocess.DEVNULL)
+    gisim_output([gisim, "run", scenario, "--output", out])
     return time.time() - t0
 
 
@@ -105,21 +117,38 @@ def pareto(points):
     return front
 
 
+def arguments():
+    ap = cli.parser(__doc__)
+    ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
+                    "installed beside this tool, else the source tree's build/sim/gisim)")
+    ap.add_argument("--out", default=os.path.join("results", "accuracy"), metavar="DIR",
+                    help="folder for the CSVs and charts (default results/accuracy under the current folder)")
+    ap.add_argument("--quick", action="store_true",
+                    help="photons up to 1e5 only (1e6 points take seconds of wall time each)")
+    only = ap.add_mutually_exclusive_group()
+    only.add_argument("--caustic-only", action="store_true",
+                      help="only the caustic focus study (caustic_focus.csv and .png; about a minute)")
+    only.add_argument("--models-only", action="store_true",
+                      help="only the traffic-model study (traffic_models.csv and .png)")
+    only.add_argument("--skip-models", action="store_true", help="all but the traffic-model study")
+    return ap.parse_args()
+
+
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    quick = "--quick" in sys.argv
-    gisim = args[0] if args else next(p for p in (os.path.join(ROOT, "build-nocuda/sim/gisim"),
-                                                   os.path.join(ROOT, "build/sim/gisim")) if os.path.exists(p))
-    dest = os.path.join(ROOT, "results", "accuracy")
+    args = arguments()
+    gisim = locate.find_gisim(args.gisim)
+    dest = args.out
+    if os.path.exists(dest) and not os.path.isdir(dest):
+        cli.fail(f"--out {dest}: exists and is not a folder")
     os.makedirs(dest, exist_ok=True)
-    photons = [1000, 10000, 100000] + ([] if quick else [1000000])
-    if "--caustic-only" in sys.argv:  # the focus study alone (a minute)
+    photons = [1000, 10000, 100000] + ([] if args.quick else [1000000])
+    if args.caustic_only:
         caustic_focus(gisim, photons, dest)
         return
     slaves = [1, 4]
     rows = []
     with tempfile.TemporaryDirectory() as work:
-        if "--models-only" not in sys.argv:
+        if not args.models_only:
             for scene in SCENES + list(CORNELL):
                 # the Cornell scenes' runs share one output folder, so the reference map is traced once
                 keep = os.path.join(work, "keep_" + scene)
@@ -138,7 +167,7 @@ def main():
                                          "sim_ms_per_frame": c["mean_frame_ms"], "rms_rel_error": c["rms_rel_error"],
                                          "bias": c["bias"], "mean_knn_radius": c["mean_knn_radius"],
                                          "rounds": c["rounds"], "wall_s": f"{wall:.2f}"})
-        models = [] if "--skip-models" in sys.argv else traffic_models(gisim, work)
+        models = [] if args.skip_models else traffic_models(gisim, work)
     if models:
         with open(os.path.join(dest, "traffic_models.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, list(models[0].keys()))
@@ -210,8 +239,7 @@ def caustic_focus(gisim, photons, dest):
                                ("fixed_radius(0.01)", ["--radius", "0.01"]),
                                ("shrinking_radius(0.02@1000^0.667)",
                                 ["--radius", f"{0.02 * (n / 1000) ** (-(1 - 2 / 3) / 2):.6g}"])):
-                q = subprocess.run([gisim, "query", m, "--points", points] + opt, check=True, capture_output=True,
-                                   text=True).stdout.splitlines()
+                q = gisim_output([gisim, "query", m, "--points", points] + opt).splitlines()
                 e = dict(zip(q[0].split(","), q[1].split(",")))
                 rows.append({"photons": n, "density_rule": label, "irradiance_at_focus_W_m2": e["irradiance_r"],
                              "radius_m": e["radius"], "found": e["found"]})
