@@ -2,9 +2,19 @@
 # Benchmark (not a test): wall seconds per simulated frame of the physical cycle on the Cornell box
 # with mirror and glass spheres at 8 slaves x 20,000 photons, and the peak memory of the whole run
 # (goal: >= 20 simulated frames per wall second). Median of N runs (default 5) of 10 frames.
+#   tools/bench_physical.sh [RUNS]   (gisim: $GISIM, else the source tree's build/sim/gisim)
+#   tools/bench_physical.sh --help   this text
+# Exit status: 0 done, 64 a bad argument, 2 no gisim; else the failing step's.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; esac
+[ $# -le 1 ] || usage_error "one argument at most (RUNS), got $#"
 runs=${1:-5}
+[[ $runs =~ ^[1-9][0-9]*$ ]] || usage_error "RUNS must be a whole number >= 1, got '$runs'"
+gisim=$(locate_gisim bench_physical.sh) || exit $EXIT_BAD_INPUT
+cd "$here/.."
 tmp=$(mktemp -d)
 # The shipped scenario with 10 frames and one cell, its paths made absolute so it runs from $tmp.
 /usr/bin/python3 - scenarios/physical_cornell_spheres_vm.json "$tmp/bench.json" <<'PY'
@@ -21,7 +31,7 @@ s["devices"] = {role: absolute(path) for role, path in s["devices"].items()}
 json.dump(s, open(dst, "w"), indent=2)
 PY
 for i in $(seq "$runs"); do
-  /usr/bin/time -f "%M" -o "$tmp/rss$i" ./build/sim/gisim run "$tmp/bench.json" --output "$tmp/run$i" > /dev/null 2>&1
+  /usr/bin/time -f "%M" -o "$tmp/rss$i" "$gisim" run "$tmp/bench.json" --output "$tmp/run$i" > /dev/null 2>&1
   /usr/bin/python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); print(w["wall_s_per_frame"], w["launch_wall_s"], open(sys.argv[2]).read().strip())' \
     "$tmp/run$i/wall_clock.json" "$tmp/rss$i"
 done | sort -n | /usr/bin/python3 -c '

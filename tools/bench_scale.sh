@@ -18,11 +18,19 @@
 # seconds of wall (default 1500) and then reported as not completed.
 #
 #   tools/bench_scale.sh [--long]
+#   tools/bench_scale.sh --help    this text
+# gisim: $GISIM, else BUILD's sim/gisim when BUILD is set, else the source tree's build/sim/gisim;
+# the skeleton: BUILD (default build)'s tests/bench/fanout_skeleton.so.
+# Exit status: 0 done, 64 an unknown argument, 2 no gisim or skeleton.
 # --long: the goals' own sizes (long: tens of minutes on 2 cores): WC_SLAVES="1024 16384",
 # PHYS_BIG_SLAVES=4096, PHYS_SLAVES=1024, PHYS_PHOTONS=1000000, SWEEP_BIG_PHOTONS=1000000 (each
 # still overridable by its variable).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; esac
+cd "$here/.."
 if [ "${1:-}" = "--long" ]; then
   WC_SLAVES=${WC_SLAVES:-1024 16384}
   PHYS_BIG_SLAVES=${PHYS_BIG_SLAVES:-4096}
@@ -31,12 +39,12 @@ if [ "${1:-}" = "--long" ]; then
   SWEEP_BIG_PHOTONS=${SWEEP_BIG_PHOTONS:-1000000}
   shift
 fi
-[ $# -eq 0 ] || { echo "usage: tools/bench_scale.sh [--long]" >&2; exit 2; }
+[ $# -eq 0 ] || usage_error "unknown argument '$1' (--long)"
 case_timeout=${CASE_TIMEOUT:-1500}
 build=${BUILD:-build}
-gisim=$build/sim/gisim
+gisim=$(GISIM=${GISIM:-${BUILD:+$BUILD/sim/gisim}} locate_gisim bench_scale.sh) || exit $EXIT_BAD_INPUT
 skeleton=$build/tests/bench/fanout_skeleton.so
-[ -x "$gisim" ] && [ -f "$skeleton" ] || { echo "bench_scale: build gisim and fanout_skeleton in $build first" >&2; exit 2; }
+[ -f "$skeleton" ] || bad_input "$skeleton: no skeleton; build fanout_skeleton in $build first"
 stages=${STAGES:-1 2 3 4}
 repeat=${REPEAT:-1}
 work=$(mktemp -d)

@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): wall time of the full 160-cell, 10-frame VM sweep (goal: <= 20 s wall on
 # 2 cores) and wall seconds per simulated frame, median of N runs (default 5).
+#   tools/bench_sweep.sh [RUNS]   (gisim: $GISIM, else the source tree's build/sim/gisim)
+#   tools/bench_sweep.sh --help   this text
+# Exit status: 0 done, 64 a bad argument, 2 no gisim; else the failing step's.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; esac
+[ $# -le 1 ] || usage_error "one argument at most (RUNS), got $#"
 runs=${1:-5}
+[[ $runs =~ ^[1-9][0-9]*$ ]] || usage_error "RUNS must be a whole number >= 1, got '$runs'"
+gisim=$(locate_gisim bench_sweep.sh) || exit $EXIT_BAD_INPUT
+cd "$here/.."
 out=$(mktemp -d)
 for i in $(seq "$runs"); do
-  ./build/sim/gisim run scenarios/paper_vm_sweep.json --output "$out/run$i" > /dev/null 2>&1
+  "$gisim" run scenarios/paper_vm_sweep.json --output "$out/run$i" > /dev/null 2>&1
   /usr/bin/python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); print(w["launch_wall_s"], w["wall_s_per_frame"])' \
     "$out/run$i/wall_clock.json"
 done | sort -n | /usr/bin/python3 -c '

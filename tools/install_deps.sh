@@ -4,7 +4,11 @@
 #   tools/install_deps.sh --bench   also the benchmarks' comparison libraries (Embree 3, nanoflann),
 #                                   so bench_bounce, bench_knn and bench_kdtree print their ratios;
 #                                   reconfigure afterwards (tools/build.sh) so CMake finds them
+#   tools/install_deps.sh --help    this text
+# Exit status: 0 all present or installed, 64 an unknown argument; else apt-get's.
 set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
 packages=(build-essential cmake pkg-config git
           libsimgrid-dev mpich libmpich-dev libglm-dev catch2 nlohmann-json3-dev libcli11-dev
           librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy python3-scipy
@@ -12,7 +16,8 @@ packages=(build-essential cmake pkg-config git
 case "${1:-}" in
   "") ;;
   --bench) packages+=(libembree-dev libnanoflann-dev) ;;
-  *) echo "usage: tools/install_deps.sh [--bench]" >&2; exit 64 ;;
+  -h|--help) tool_help "$0"; exit 0 ;;
+  *) usage_error "unknown argument '$1' (--bench)" ;;
 esac
 missing=()
 for p in "${packages[@]}"; do

@@ -2,13 +2,20 @@
 # Regenerates the committed reproduction in results/paper_reproduction/ from the shipped
 # scenarios (run tools/build.sh first). Everything written here is on the simulated clock and
 # byte-for-byte reproducible; wall-clock figures come from tools/bench_sweep.sh instead.
+#   tools/regenerate_results.sh           regenerate (gisim: $GISIM, else the source tree's build/sim/gisim)
+#   tools/regenerate_results.sh --help    this text
+# Exit status: 0 done, 64 an argument given, 2 no gisim; else the failing step's.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-gisim=./build/sim/gisim
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; "") ;; *) usage_error "takes no arguments, got '$1'" ;; esac
+gisim=$(locate_gisim regenerate_results.sh) || exit $EXIT_BAD_INPUT
+cd "$here/.."
 dest=results/paper_reproduction
 for scenario in paper_vm_sweep paper_gigabit_sweep; do
   run=results/runs/$scenario
-  $gisim run scenarios/$scenario.json --output "$run" > /dev/null 2>&1
+  "$gisim" run scenarios/$scenario.json --output "$run" > /dev/null 2>&1
   mkdir -p "$dest/$scenario"
   for f in cells.csv table5_fps.csv table6_ms.csv table5_fps_error.csv table6_ms_error.csv comparison.md summary.json; do
     [ -f "$run/$f" ] && cp "$run/$f" "$dest/$scenario/$f"
@@ -27,11 +34,11 @@ copy_physical() {  # run-folder destination-name
 }
 for f in scenarios/physical_*.json; do
   name=$(basename "$f" .json)
-  $gisim run "$f" --output "results/runs/$name" > /dev/null 2>&1
+  "$gisim" run "$f" --output "results/runs/$name" > /dev/null 2>&1
   copy_physical "results/runs/$name" "$name"
 done
 for name in physical_cornell_vm physical_cornell_spheres_vm physical_specular_room_vm; do
-  $gisim run "scenarios/$name.json" --slave-device platforms/devices/h100.json --output "results/runs/${name}_h100" \
+  "$gisim" run "scenarios/$name.json" --slave-device platforms/devices/h100.json --output "results/runs/${name}_h100" \
     > /dev/null 2>&1
   copy_physical "results/runs/${name}_h100" "${name}_h100"
 done

@@ -6,11 +6,20 @@
 #   tools/regenerate_whatif.sh            run the three sweeps, then copy
 #   tools/regenerate_whatif.sh --copy     only copy from results/whatif/ (after runs made elsewhere,
 #                                         e.g. merged from shards: tools/slurm_shards.sh)
+#   tools/regenerate_whatif.sh --help     this text
+# gisim: $GISIM, else the source tree's build/sim/gisim. Exit status: 0 done, 64 an unknown
+# argument, 2 a missing input (no gisim, a result to copy); else gisim's.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-gisim=${GISIM:-build/sim/gisim}
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
+copy_only=0
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; --copy) copy_only=1 ;; "") ;; *) usage_error "unknown argument '$1' (--copy)" ;; esac
+[ $# -le 1 ] || usage_error "one argument at most, got $#"
+cd "$here/.."
 names=(paper_sweep_gigabit_4096 paper_sweep_ten_gbe_4096 paper_sweep_infiniband_4096)
-if [ "${1:-}" != "--copy" ]; then
+if [ $copy_only = 0 ]; then
+  gisim=$(locate_gisim regenerate_whatif.sh) || exit $EXIT_BAD_INPUT
   for n in "${names[@]}"; do "$gisim" run "scenarios/whatif/$n.json"; done
 fi
 mkdir -p results/scaling

@@ -6,8 +6,14 @@
 #                                  start (LD_PRELOAD of libasan and libubsan) and leak detection is off:
 #                                  SMPI ranks end without freeing what SimGrid owns.
 # A finding stops the test that hit it (halt_on_error) and prints its stack.
+#   tools/sanitize_tests.sh --help  this text
+# Exit status: 0 every test passed, 64 an unknown argument; else cmake's or ctest's.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib/cli.sh"
+case "${1:-}" in -h|--help) tool_help "$0"; exit 0 ;; --sim|"") ;; *) usage_error "unknown argument '$1' (--sim)" ;; esac
+[ $# -le 1 ] || usage_error "one argument at most, got $#"
+cd "$here/.."
 jobs="${GISIM_JOBS:-$(nproc)}"
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"

@@ -7,30 +7,56 @@
 #   tools/slurm_shards.sh task SCENARIO                           one shard (what each array task runs;
 #                                                                 reads SLURM_ARRAY_TASK_ID/_COUNT)
 #   tools/slurm_shards.sh merge SCENARIO N                        join the N shard folders
+#   tools/slurm_shards.sh --help                                  this text
 #
-# The folders are the scenario's "output" plus ".shard-I-of-N"; they must be on a file system every
-# node sees. GISIM (default: build/sim/gisim beside this script) names the gisim binary.
+# The folders are the scenario's "output" (relative to the scenario file; without one,
+# results/runs/NAME under the folder the job was submitted from, as gisim has it) plus
+# ".shard-I-of-N"; they must be on a file system every node sees.
+# gisim: $GISIM, else the gisim installed beside this tool, else the source tree's build/sim/gisim
+# (tools/gisim_tools/locate.py); the tasks and the merge run the one submit found.
+# Exit status: 64 a usage error (unknown mode, missing or malformed argument), 2 bad input (no such
+# scenario, no gisim); otherwise sbatch's or gisim's.
 # Example: tools/slurm_shards.sh submit scenarios/whatif/paper_sweep_gigabit_4096.json 6 --time=02:00:00 --mem=8G
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-gisim=${GISIM:-$here/../build/sim/gisim}
-mode=${1:?usage: slurm_shards.sh submit|task|merge SCENARIO [N] [sbatch options]}
-scenario=${2:?scenario JSON file}
+. "$here/lib/cli.sh"
+. "$here/lib/locate_gisim.sh"
 
-# The scenario's output folder, as gisim resolves it (relative to the scenario file).
+case "${1:-}" in
+  -h|--help) tool_help "$0"; exit 0 ;;
+  submit|task|merge) mode=$1 ;;
+  "") usage_error "no mode given (submit, task or merge)" ;;
+  *) usage_error "unknown mode '$1' (submit, task or merge)" ;;
+esac
+[ $# -ge 2 ] || usage_error "$mode needs a SCENARIO"
+scenario=$2
+[ -f "$scenario" ] || bad_input "SCENARIO $scenario: no such file"
+shard_count() {  # the N argument
+  [ -n "${1:-}" ] || usage_error "$mode needs the number of shards N after SCENARIO"
+  [[ $1 =~ ^[1-9][0-9]*$ ]] || usage_error "N must be a whole number of shards >= 1, got '$1'"
+  echo "$1"
+}
+case "$mode" in
+  submit) shards=$(shard_count "${3:-}") ;;
+  merge) shards=$(shard_count "${3:-}"); [ $# -eq 3 ] || usage_error "merge takes SCENARIO N only, got: ${*:4}" ;;
+  task) [ $# -eq 2 ] || usage_error "task takes SCENARIO only, got: ${*:3}" ;;
+esac
+gisim=$(locate_gisim slurm_shards.sh) || exit $EXIT_BAD_INPUT
+
+# The scenario's output folder, as gisim resolves it (scenario.cpp: "output" relative to the scenario
+# file, else results/runs/<name> under the current folder).
 output_of() {
   python3 - "$1" <<'PY'
 import json, os, sys
 path = sys.argv[1]
 doc = json.load(open(path))
-out = doc.get("output", "../results/runs/" + doc["name"])
-print(os.path.normpath(os.path.join(os.path.dirname(path), out)) if not out.startswith("/") else out)
+out = doc.get("output")
+print(os.path.normpath(os.path.join(os.path.dirname(path), out)) if out else os.path.join("results", "runs", doc["name"]))
 PY
 }
 
 case "$mode" in
   submit)
-    shards=${3:?number of shards}
     shift 3
     "$gisim" validate "$scenario" --shard "1/$shards" >&2
     array=$(sbatch --parsable --array="1-$shards" --job-name=gisim-shard --cpus-per-task=1 "$@" \
@@ -40,19 +66,15 @@ case "$mode" in
     echo "submitted shard array $array (tasks 1-$shards) and merge job $merge"
     ;;
   task)
-    i=${SLURM_ARRAY_TASK_ID:?not inside a Slurm array task (SLURM_ARRAY_TASK_ID unset)}
-    n=${SLURM_ARRAY_TASK_COUNT:?SLURM_ARRAY_TASK_COUNT unset}
+    i=${SLURM_ARRAY_TASK_ID:-}
+    n=${SLURM_ARRAY_TASK_COUNT:-}
+    [ -n "$i" ] && [ -n "$n" ] || usage_error "task runs inside a Slurm array task (SLURM_ARRAY_TASK_ID and _COUNT unset)"
     exec "$gisim" run "$scenario" --shard "$i/$n"
     ;;
   merge)
-    shards=${3:?number of shards}
-    out=$(output_of "$scenario")
+    out=$(output_of "$scenario") || bad_input "SCENARIO $scenario: not a scenario JSON with a name"
     folders=()
     for i in $(seq 1 "$shards"); do folders+=("$out.shard-$i-of-$shards"); done
     exec "$gisim" merge "$scenario" "${folders[@]}"
-    ;;
-  *)
-    echo "slurm_shards.sh: unknown mode '$mode' (submit, task or merge)" >&2
-    exit 2
     ;;
 esac

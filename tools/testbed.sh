@@ -11,28 +11,34 @@
 #        tools/testbed.sh run [--name NAME] -- COMMAND [ARGS...]   COMMAND runs in the master's namespace
 #        tools/testbed.sh with SLAVES RATE [--name NAME] [--bucket BYTES] -- COMMAND [ARGS...]   up, run, down (always)
 #        tools/testbed.sh mpich-args [--name NAME]   gisim options that place ranks on the testbed
+#        tools/testbed.sh --help                     this text
 # SLAVES: 1..32. RATE: tc rate, a number and a unit among kbit mbit gbit (e.g. 1gbit, 100mbit).
 # NAME:   a prefix for what it creates (letters, digits; at most 8), default gisimtb.
 # BYTES:  tbf's bucket, 1600 to 16777216 bytes; default 0.4 ms of RATE, at least 4542 (see rate_bytes).
 # Needs root (network namespaces, tc). Creates nothing outside its namespaces except the state
 # folder /run/NAME (hostfile, launcher script's map); `down` removes exactly what `up` recorded.
-# Exit status: 0 done, 2 bad arguments, 3 not root, 1 a command failed (what was created is removed).
+# Exit status: 0 done, 64 a usage error (a bad or missing argument, as gisim's), 3 not root,
+# 1 a command failed (what was created is removed).
 set -u
 
-usage() {
+usage() {  # to stdout for --help (exit 0), else to stderr as the usage error it is
+  if [ "${1:-}" = help ]; then
+    sed -n '/^# usage:/,/^# Exit status/p' "$0" | sed 's/^# \{0,1\}//'
+    exit 0
+  fi
   sed -n '/^# usage:/,/^# Exit status/p' "$0" | sed 's/^# \{0,1\}//' >&2
-  exit 2
+  exit 64
 }
 fail_args() {
-  echo "testbed.sh: error: $*" >&2
-  exit 2
+  echo "testbed.sh: error: $* (testbed.sh --help)" >&2
+  exit 64
 }
 
 here=$(cd "$(dirname "$0")" && pwd)
 cmd=${1:-}
 [ -n "$cmd" ] || usage
 shift
-case "$cmd" in up | down | run | with | mpich-args) ;; -h | --help) usage ;; *) fail_args "unknown command '$cmd' (up, down, run, with, mpich-args)" ;; esac
+case "$cmd" in up | down | run | with | mpich-args) ;; -h | --help) usage help ;; *) fail_args "unknown command '$cmd' (up, down, run, with, mpich-args)" ;; esac
 
 slaves="" rate="" name=gisimtb dry=0 bucket_arg=
 if [ "$cmd" = up ] || [ "$cmd" = with ]; then
