@@ -77,15 +77,16 @@ def main():
                     help="the platform's name in the titles (default: gisim vs paper)")
     args = ap.parse_args()
     run_dir, paper_dir, out_dir, title = args.run_dir, args.paper_dir, args.out_dir, args.title
+    # Every table read before anything is made, so a refused call writes nothing.
+    paper5, sim5 = load(f"{paper_dir}/table5_fps.csv"), load(f"{run_dir}/table5_fps.csv")
+    paper6, sim6 = load(f"{paper_dir}/table6_ms.csv"), load(f"{run_dir}/table6_ms.csv")
+    err5 = load(f"{run_dir}/table5_fps_error.csv", positive=False)
+    err6 = load(f"{run_dir}/table6_ms_error.csv", positive=False)
     os.makedirs(out_dir, exist_ok=True)
-    line_plot(load(f"{paper_dir}/table5_fps.csv"), load(f"{run_dir}/table5_fps.csv"),
-              "frames per second", f"Graph 1: frame rate, bounce depth 3 — {title}", f"{out_dir}/graph1_fps.png")
-    line_plot(load(f"{paper_dir}/table6_ms.csv"), load(f"{run_dir}/table6_ms.csv"),
-              "mean time per frame, ms", f"Graph 2: time per frame, bounce depth 3 — {title}",
+    line_plot(paper5, sim5, "frames per second", f"Graph 1: frame rate, bounce depth 3 — {title}", f"{out_dir}/graph1_fps.png")
+    line_plot(paper6, sim6, "mean time per frame, ms", f"Graph 2: time per frame, bounce depth 3 — {title}",
               f"{out_dir}/graph2_ms.png")
-    heat_map(load(f"{run_dir}/table5_fps_error.csv", positive=False), load(f"{run_dir}/table6_ms_error.csv", positive=False),
-             f"{out_dir}/error_heatmap.png", title)
-
+    heat_map(err5, err6, f"{out_dir}/error_heatmap.png", title)
 
 if __name__ == "__main__":
     main()

@@ -102,6 +102,7 @@ def main():
     root = cli.existing_dir(args.results_dir, "RESULTS_DIR")
     worst_case = args.worst_case or f"{root}/../paper_reproduction/paper_vm_sweep/table5_fps.csv"
     out = args.out or root
+    load(worst_case)  # read before anything is made, so a refused call writes nothing
     os.makedirs(out, exist_ok=True)
     fps_plot(root, worst_case, out)
     breakdown_plot(root, out)
