@@ -162,6 +162,58 @@ add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/t
 add_test(NAME tools_paper_held_out_floor COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_paper_held_out_floor.sh)
 add_test(NAME tools_fidelity_platforms COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_platforms.sh
                                         $<TARGET_FILE:gisim>)
+# Every tool's command line (tests/tools/test_tool_command_line.sh): --help names each option and
+# argument listed here (the tool's interface), an unknown option exits 64, and each Python module
+# listed, hidden, gives the install message (exit 2), not a traceback. ARGS go before the unknown
+# option for tools that would first say a required argument is missing.
+function(gisim_tool_command_line tool options)
+  cmake_parse_arguments(T "" "" "MODULES;ARGS" ${ARGN})
+  string(REPLACE ";" " " modules "${T_MODULES}")
+  string(REPLACE ";" " " args "${T_ARGS}")
+  add_test(NAME tools:${tool}:command_line
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_tool_command_line.sh ${tool} "${options}" "${modules}" "${args}")
+endfunction()
+gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out")
+gisim_tool_command_line(speed_vs_accuracy.py "--gisim --out --quick --caustic-only --models-only --skip-models"
+                        MODULES matplotlib)
+gisim_tool_command_line(read_photon_map.py "MAP.hits" MODULES numpy ARGS x.hits)
+gisim_tool_command_line(plot_paper_tables.py "RUN_DIR PAPER_DIR OUT_DIR TITLE" MODULES matplotlib ARGS a b c)
+gisim_tool_command_line(plot_gigabit_vs_vm.py "VM_DIR GIGABIT_DIR PAPER_DIR OUT_DIR" MODULES matplotlib ARGS a b c d)
+gisim_tool_command_line(plot_physical.py "RESULTS_DIR --worst-case --out" MODULES matplotlib ARGS a)
+gisim_tool_command_line(plot_fidelity.py "CSV --out" MODULES matplotlib ARGS a)
+gisim_tool_command_line(paper_consistency.py "PAPER_DIR RUN_DIR OUT.md" ARGS a b c)
+gisim_tool_command_line(paper_held_out_floor.py "PAPER_DIR OUT.md LABEL=RUN_DIR" MODULES numpy scipy ARGS a b)
+gisim_tool_command_line(fidelity_check.py "--gisim --settings --slaves --photons --repeats --frames --warmup-frames \
+--out --append --network-platform --oversubscription --device --testbed-bucket --reuse")
+gisim_tool_command_line(calibrate_oversubscription.py "--gisim --csv --network-platform --slaves --fit-cycle --frames \
+--warmup-frames --out --scheduler-tick --device" MODULES scipy)
+gisim_tool_command_line(ab_real_runs.py "--a --b --repeats --photons --cycles --device --platform" ARGS --a x --b y)
+gisim_tool_command_line(slurm_shards.sh "submit task merge SCENARIO GISIM")
+gisim_tool_command_line(testbed.sh "up down run with mpich-args --name --bucket --dry-run")
+gisim_tool_command_line(render_scenes.sh "GISIM")
+gisim_tool_command_line(regenerate_results.sh "GISIM")
+gisim_tool_command_line(regenerate_whatif.sh "--copy GISIM")
+gisim_tool_command_line(bench_physical.sh "RUNS GISIM")
+gisim_tool_command_line(bench_sweep.sh "RUNS GISIM")
+gisim_tool_command_line(bench_scale.sh "--long GISIM BUILD STAGES")
+gisim_tool_command_line(build.sh "release")
+gisim_tool_command_line(check_format.sh "--fix")
+gisim_tool_command_line(update_golden.sh "BUILD_DIR")
+gisim_tool_command_line(sanitize_tests.sh "--sim")
+gisim_tool_command_line(install_deps.sh "--bench")
+# Real runs where they are cheap.
+add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
+add_test(NAME tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_shards.sh $<TARGET_FILE:gisim>)
+add_test(NAME tools:read_photon_map.py:reads_a_map_gisim_wrote
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_read_photon_map.sh $<TARGET_FILE:gisim>)
+add_test(NAME tools:speed_vs_accuracy.py:caustic_focus_quick_study
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_speed_vs_accuracy.sh $<TARGET_FILE:gisim>)
+foreach(tool plot_paper_tables.py plot_gigabit_vs_vm.py plot_physical.py plot_fidelity.py paper_consistency.py)
+  add_test(NAME tools:${tool}:runs_on_the_committed_results
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_tools.sh ${tool})
+endforeach()
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
