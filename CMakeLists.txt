@@ -74,3 +74,15 @@ if(TARGET gisim_cycle_mpich)
   install(TARGETS gisim_cycle_mpich gisim_pingpong_mpich RUNTIME DESTINATION libexec/gisim)
 endif()
 install(DIRECTORY platforms scenarios DESTINATION share/gisim)
+# The user tools and what they share, in PREFIX/share/gisim/tools: there they run PREFIX/bin/gisim
+# and read the installed platforms/ and scenarios/ beside them (tools/gisim_tools/locate.py). The
+# developer scripts (build, format, golden outputs, sanitizers, regeneration, benchmarks) stay in
+# the source tree.
+install(PROGRAMS tools/compare_designs.py tools/speed_vs_accuracy.py tools/read_photon_map.py
+                 tools/plot_paper_tables.py tools/plot_gigabit_vs_vm.py tools/plot_physical.py tools/plot_fidelity.py
+                 tools/paper_consistency.py tools/paper_held_out_floor.py tools/slurm_shards.sh tools/testbed.sh
+                 tools/testbed_rsh.sh
+        DESTINATION share/gisim/tools)
+install(FILES tools/requirements.txt DESTINATION share/gisim/tools)
+install(DIRECTORY tools/gisim_tools tools/lib DESTINATION share/gisim/tools
+        PATTERN "__pycache__" EXCLUDE)

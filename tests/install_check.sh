@@ -6,6 +6,9 @@
 # quick (the fast suite): validates the installed default job (its scenario, platform and the paper's
 # tables, found under share/gisim) and runs a 2 x 2-cell version of it, compared with a 2 x 2 cut of
 # the installed paper tables, through the installed frame-cycle program.
+#   Then the installed tools: there, beside their shared module and not the developer scripts; run
+#   from an empty folder with GISIM unset, compare_designs.py (its tiny grid, one design) and the
+#   shell tools' locate_gisim find the installed gisim, whose --help says where the tools are.
 # default-job (labelled slow): runs the installed default job itself, `gisim run` with no scenario.
 set -euo pipefail
 cmake=$1 build=$2 source=$3 scratch=$4 mode=${5:-quick}
@@ -18,7 +21,15 @@ for f in "$prefix/bin/gisim" "$prefix/libexec/gisim/gisim_cycle_smpi.so" "$data/
          "$data/platforms/vm_alpha_calibrated.json" "$data/scenarios/paper/table6_ms.csv"; do
   [ -e "$f" ] || { echo "install_check: $f was not installed"; exit 1; }
 done
-for f in "$prefix/bin/gisim" "$prefix"/libexec/gisim/*; do
+tools=$data/tools
+for f in "$tools/compare_designs.py" "$tools/slurm_shards.sh" "$tools/read_photon_map.py" "$tools/plot_paper_tables.py" \
+         "$tools/gisim_tools/locate.py" "$tools/gisim_tools/cli.py" "$tools/lib/locate_gisim.sh" "$tools/requirements.txt"; do
+  [ -e "$f" ] || { echo "install_check: $f was not installed"; exit 1; }
+done
+for f in build.sh check_format.sh update_golden.sh sanitize_tests.sh; do
+  [ ! -e "$tools/$f" ] || { echo "install_check: the developer script $f was installed"; exit 1; }
+done
+for f in "$prefix/bin/gisim" "$prefix"/libexec/gisim/* $(find "$tools" -type f); do
   for tree in "$(realpath "$source")" "$(realpath "$build")"; do
     if grep -q -a -F "$tree" "$f"; then echo "install_check: $f names $tree"; exit 1; fi
   done
@@ -52,4 +63,14 @@ EOF
 installed_gisim run tiny_default_job.json
 expect_results results/runs/tiny_default_job
 [ "$(wc -l < results/runs/tiny_default_job/cells.csv)" -eq 5 ] || { echo "install_check: cells.csv has not 4 cells"; exit 1; }
-echo "install_check: the installed gisim validated the default job and ran a 2 x 2-cell version from $scratch/elsewhere"
+mkdir "$scratch/empty" && cd "$scratch/empty"
+found=$(env -u GISIM bash -c ". '$tools/lib/locate_gisim.sh' && locate_gisim install_check")
+[ "$found" = "$prefix/bin/gisim" ] || { echo "install_check: the installed tools find '$found', not $prefix/bin/gisim"; exit 1; }
+env -u GISIM -u GISIM_DATA_DIR -u GISIM_CYCLE_SMPI -u GISIM_CYCLE_MPICH \
+  "$tools/compare_designs.py" --grid tiny --designs master_blocking --out designs
+tr -d '\r' < designs/designs.csv | grep -q '^master_blocking,cornell_mirror_glass,vm_alpha_calibrated,2,1000,.*,ok$' ||
+  { echo "install_check: the installed compare_designs.py gave no ok row:"; cat designs/designs.csv; exit 1; }
+installed_gisim --help | grep -qF "../share/gisim/tools beside bin/gisim" ||
+  { echo "install_check: gisim --help does not say where the tools are"; exit 1; }
+echo "install_check: the installed gisim validated the default job and ran a 2 x 2-cell version from $scratch/elsewhere;" \
+  "the installed compare_designs.py ran it from $scratch/empty"

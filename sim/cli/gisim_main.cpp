@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gisim " GISIM_VERSION);
   app.footer(
       "Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
-      "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
+      "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim."
+      "\nTools (compare_designs.py, slurm_shards.sh, plots; each has --help): ../share/gisim/tools beside "
+      "bin/gisim, which they run (GISIM names another); tools/ in the source tree.");
 
   cli::Subcommands subcommands;
   for (auto add : {cli::add_run_commands, cli::add_calibrate_network_command, cli::add_merge_command,
