@@ -6,7 +6,6 @@ usage: tools/paper_consistency.py PAPER_DIR RUN_DIR OUT.md
 Both tables come from the same runs if FPS = 1000 / (mean ms per frame). Cells where they differ by
 more than 15% cannot both describe the same ten frames; the report lists them with gisim's value.
 """
-import os
 import statistics
 
 from gisim_tools import cli
@@ -21,8 +20,7 @@ def main():
     args = ap.parse_args()
     paper_dir, run_dir, out = args.paper_dir, args.run_dir, args.out
     inputs = [f"{paper_dir}/table5_fps.csv", f"{paper_dir}/table6_ms.csv", f"{run_dir}/table6_ms.csv"]
-    if any(os.path.exists(out) and os.path.exists(i) and os.path.samefile(out, i) for i in inputs):
-        cli.fail(f"OUT.md {out} is one of the tables it reads: name another file")
+    cli.output_apart_from_inputs(out, inputs, "OUT.md")
     photons, machines, fps = load(inputs[0])
     if (load(inputs[1])[:2], load(inputs[2])[:2]) != ((photons, machines), (photons, machines)):
         cli.fail(f"{inputs[1]} and {inputs[2]}: rows or columns differ from {inputs[0]}")

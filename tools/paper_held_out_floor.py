@@ -158,6 +158,8 @@ def main(argv):
     args = ap.parse_args(argv)
     paper_dir, out = args.paper_dir, args.out
     runs = [run_argument(a) for a in args.runs]
+    cli.output_apart_from_inputs(out, [f"{paper_dir}/table6_ms.csv", f"{paper_dir}/table5_fps.csv"] +
+                                 [f"{d}/{t}_error.csv" for _, d in runs for t in ("table6_ms", "table5_fps")], "OUT.md")
     try:
         photons, machines, ms = load_table(f"{paper_dir}/table6_ms.csv")
         photons5, machines5, fps = load_table(f"{paper_dir}/table5_fps.csv")

@@ -51,8 +51,7 @@ def main():
     args = ap.parse_args()
     path = args.csv
     out = args.out or os.path.splitext(path)[0] + ".png"
-    if os.path.exists(out) and os.path.samefile(out, path):
-        cli.fail(f"--out {out} is the input CSV {path}: name another file")
+    cli.output_apart_from_inputs(out, [path], "--out")
     rows = read_rows(path)
     fig, ax = plt.subplots(figsize=(11, 6.5))
     markers = {"worst_case": "o", "physical": "s"}

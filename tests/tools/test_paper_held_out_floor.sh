@@ -69,6 +69,10 @@ out=$($tool "$dir/words" "$dir/x.md" 2>&1); rc=$?
 [ $rc = 2 ] && grep -qF "$dir/words/table6_ms.csv: not a table of numbers" <<<"$out" || fail "a word in a table: rc $rc: $out"
 out=$($tool "$dir/affine" "$dir/x.md" "no-equals-sign" 2>&1); rc=$?
 [ $rc = 2 ] && grep -qF "expected LABEL=RUN_DIR" <<<"$out" || fail "a run without a label: rc $rc: $out"
+cp "$dir/spike/table6_ms.csv" "$dir/kept.csv"
+out=$($tool "$dir/spike" "$dir/spike/table6_ms.csv" 2>&1); rc=$?
+[ $rc = 2 ] && grep -qF "OUT.md $dir/spike/table6_ms.csv is $dir/spike/table6_ms.csv, one of the files it reads" <<<"$out" &&
+  cmp -s "$dir/kept.csv" "$dir/spike/table6_ms.csv" || fail "a report over its input table: rc $rc: $out"
 [ ! -e "$dir/x.md" ] || fail "a refused call wrote its report"
 set -e
 echo "paper_held_out_floor: all checks passed"

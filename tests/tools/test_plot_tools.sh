@@ -57,7 +57,7 @@ case "$tool" in
     expect 2 "$dir/bad/fidelity.csv: no rows, or no column\(s\) slaves, predicted_ms" -- \
       "$python" "$tools/$tool" "$dir/bad/fidelity.csv" --out "$dir/never"
     cp "$fidelity" "$dir/same.csv"
-    expect 2 "--out $dir/same.csv is the input CSV" -- "$python" "$tools/$tool" "$dir/same.csv" --out "$dir/same.csv"
+    expect 2 "--out $dir/same.csv is $dir/same.csv, one of the files it reads" -- "$python" "$tools/$tool" "$dir/same.csv" --out "$dir/same.csv"
     cmp -s "$fidelity" "$dir/same.csv" || fail "plot_fidelity.py wrote over its input"
     ;;
   paper_consistency.py)
@@ -67,7 +67,7 @@ case "$tool" in
     expect 2 "$dir/bad/table6_ms.csv: not a table of numbers" -- "$python" "$tools/$tool" "$paper" "$dir/bad" "$dir/never"
     expect 2 "$dir/narrow/table6_ms.csv: rows or columns differ" -- "$python" "$tools/$tool" "$paper" "$dir/narrow" "$dir/never"
     cp -r "$repro/paper_vm_sweep" "$dir/run"
-    expect 2 "OUT.md $dir/run/table6_ms.csv is one of the tables it reads" -- "$python" "$tools/$tool" "$paper" "$dir/run" "$dir/run/table6_ms.csv"
+    expect 2 "OUT.md $dir/run/table6_ms.csv is $dir/run/table6_ms.csv, one of the files it reads" -- "$python" "$tools/$tool" "$paper" "$dir/run" "$dir/run/table6_ms.csv"
     cmp -s "$dir/run/table6_ms.csv" "$repro/paper_vm_sweep/table6_ms.csv" || fail "$tool wrote over its input"
     ;;
   *) echo "test_plot_tools.sh: unknown tool '$tool'"; exit 1 ;;

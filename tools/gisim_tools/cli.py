@@ -59,6 +59,15 @@ def existing_dir(path, what):
     return path
 
 
+def output_apart_from_inputs(output, inputs, what):
+    """Ends the tool (exit 2) when `output` is one of the files it reads, through links and `..`,
+    so no tool writes over its inputs."""
+    if os.path.exists(output):
+        for path in inputs:
+            if os.path.exists(path) and os.path.samefile(output, path):
+                fail(f"{what} {output} is {path}, one of the files it reads: name another file")
+
+
 class ToolParser(argparse.ArgumentParser):
     """argparse as gisim parses: a usage error (unknown option, missing argument, a value outside its
     choices or of the wrong type) exits 64, not argparse's 2, which gisim's tools keep for bad input.
