@@ -5,6 +5,7 @@
 // rank holds (memory). The rest is shared and written once in frame_cycle.cpp: the frame loop and
 // its barriers, the clocks, the traffic counters copied into the record, the per-rank breakdown and
 // the conservation check.
+#include "common/design_catalogue.hpp"
 #include "common/frame_record.hpp"
 #include "common/run_plan.hpp"
 #include "rank/channel.hpp"
@@ -28,6 +29,17 @@ template <class T, class Allocator>
 std::size_t held_bytes(const std::vector<T, Allocator>& v) {
   return v.capacity() * sizeof(T);
 }
+
+// A design's MPI tags: the first of its block (common/design_catalogue.hpp) plus an offset, as
+// `const TagBlock mpi_tag{design_facts::NAME()};` then `mpi_tag(kTagPhotons)`.
+class TagBlock {
+ public:
+  explicit TagBlock(const DesignFacts& facts) : first_(first_tag(facts)) {}
+  int operator()(int offset) const { return first_ + offset; }
+
+ private:
+  int first_;
+};
 
 class Design {
  public:

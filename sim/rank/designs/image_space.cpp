@@ -59,11 +59,7 @@ namespace gisim::designs {
 
 namespace {
 
-// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
-int mpi_tag(int offset) {
-  static const int first = first_tag(design_facts::image_space());
-  return first + offset;
-}
+const TagBlock mpi_tag{design_facts::image_space()};
 
 struct ImageSpaceReport {
   std::uint64_t emitted = 0, escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0, hits = 0;

@@ -69,11 +69,7 @@ namespace gisim::designs {
 
 namespace {
 
-// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
-int mpi_tag(int offset) {
-  static const int first = first_tag(design_facts::peer_to_peer());
-  return first + offset;
-}
+const TagBlock mpi_tag{design_facts::peer_to_peer()};
 
 class PeerToPeer final : public Design {
  public:

@@ -96,11 +96,7 @@ namespace gisim::designs {
 
 namespace {
 
-// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
-int mpi_tag(int offset) {
-  static const int first = first_tag(design_facts::replicated());
-  return first + offset;
-}
+const TagBlock mpi_tag{design_facts::replicated()};
 
 // Photons bound for one rank, with the leaf each enters (a replica holds several leaves).
 struct Parcel {

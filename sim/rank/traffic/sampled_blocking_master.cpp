@@ -57,11 +57,7 @@ namespace gisim {
 
 namespace {
 
-// This design's MPI tag at `offset` in its block (common/design_catalogue.hpp).
-int mpi_tag(int offset) {
-  static const int first = first_tag(design_facts::sampled_blocking_master());
-  return first + offset;
-}
+const TagBlock mpi_tag{design_facts::sampled_blocking_master()};
 
 // What a photon message tells its slave (its first bytes; the rest is padding of the right size).
 struct StepOrder {
