@@ -75,11 +75,25 @@ inline kernels::Backend role_backend(const std::string& choice) {
   return kernels::select_backend(kernels::parse_device(choice), nullptr);
 }
 
+// What every design is built from, made once per cell by make_design: the plan and the cell, this
+// rank, the wire format, and where this rank's kernels run.
+struct DesignContext {
+  const RunPlan& plan;
+  Channel& channel;
+  int machines;          // slaves in the cell
+  std::int64_t photons;  // per frame
+  int rank;              // in the cell's communicator; 0 is the master
+  WireFormat format;     // physical traffic's wire format
+  // cycle.device.master on rank 0, cycle.device.slave elsewhere (role_backend).
+  kernels::Backend backend() const {
+    return role_backend(rank == 0 ? plan.physical.master_kernels : plan.physical.slave_kernels);
+  }
+};
+
 // Each design file (GISIM_DESIGNS in sim/CMakeLists.txt) defines its factory, named after the file;
-// each is collective over `channel`'s communicator.
+// each is collective over the cell's communicator.
 namespace designs {
-#define GISIM_DESIGN(stem) \
-  std::unique_ptr<Design> stem(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
+#define GISIM_DESIGN(stem) std::unique_ptr<Design> stem(const DesignContext& cell);
 #include "design_list.inc"
 #undef GISIM_DESIGN
 }  // namespace designs

@@ -67,9 +67,14 @@ struct ImageSpaceReport {
 
 class ImageSpace final : public Design {
  public:
-  ImageSpace(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), channel_(channel), machines_(machines), photons_(photons), format_(wire_format_of(plan)) {
-    MPI_Comm_rank(channel.comm(), &rank_);
+  explicit ImageSpace(const DesignContext& cell)
+      : plan_(cell.plan),
+        channel_(cell.channel),
+        machines_(cell.machines),
+        photons_(cell.photons),
+        rank_(cell.rank),
+        format_(cell.format),
+        backend_(cell.backend()) {
     if (rank_ == 0) {
       send_scene();
     } else {
@@ -136,8 +141,7 @@ class ImageSpace final : public Design {
     channel_.receive(sizes, sizeof sizes, 0, mpi_tag(kTagScene));
     std::vector<std::uint8_t> message(sizes[0]);
     channel_.receive(message.data(), message.size(), 0, mpi_tag(kTagScene));
-    bouncer_ =
-        std::make_unique<LeafBouncer>(plan_, decode_partition(message), role_backend(plan_.physical.slave_kernels));
+    bouncer_ = std::make_unique<LeafBouncer>(plan_, decode_partition(message), backend_);
     // Moving spheres: the slave holds the whole scene (spheres in scene order) and moves them
     // itself every frame; nothing is ever reallocated.
     motions_ = load_sphere_motions(plan_.physical.scene_file);
@@ -231,6 +235,7 @@ class ImageSpace final : public Design {
   std::int64_t photons_;
   int rank_ = 0;
   WireFormat format_;
+  kernels::Backend backend_;  // this rank's kernels (a slave's bounce)
   WorkCounters counters_;
   LightTable lights_;
   std::unique_ptr<LeafBouncer> bouncer_;
@@ -246,9 +251,7 @@ class ImageSpace final : public Design {
 
 }  // namespace
 
-std::unique_ptr<Design> image_space(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<ImageSpace>(plan, channel, machines, photons);
-}
+std::unique_ptr<Design> image_space(const DesignContext& cell) { return std::make_unique<ImageSpace>(cell); }
 
 }  // namespace gisim::designs
 

@@ -69,8 +69,8 @@ class MasterAsync final : public MasterDesign {
 
 }  // namespace
 
-std::unique_ptr<Design> master_async(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<MasterAsync>(plan, channel, machines, photons, first_tag(design_facts::master_async()));
+std::unique_ptr<Design> master_async(const DesignContext& cell) {
+  return std::make_unique<MasterAsync>(cell, first_tag(design_facts::master_async()));
 }
 
 }  // namespace gisim::designs

@@ -55,8 +55,8 @@ class MasterBlocking final : public MasterDesign {
 
 }  // namespace
 
-std::unique_ptr<Design> master_blocking(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<MasterBlocking>(plan, channel, machines, photons, first_tag(design_facts::master_blocking()));
+std::unique_ptr<Design> master_blocking(const DesignContext& cell) {
+  return std::make_unique<MasterBlocking>(cell, first_tag(design_facts::master_blocking()));
 }
 
 }  // namespace gisim::designs

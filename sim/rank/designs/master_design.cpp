@@ -9,17 +9,17 @@
 
 namespace gisim {
 
-MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons, int first_tag)
-    : channel_(channel),
-      slaves_(std::size_t(machines)),
-      plan_(plan),
-      photons_(photons),
+MasterDesign::MasterDesign(const DesignContext& cell, int first_tag)
+    : channel_(cell.channel),
+      slaves_(std::size_t(cell.machines)),
+      plan_(cell.plan),
+      photons_(cell.photons),
       first_tag_(first_tag),
-      format_(wire_format_of(plan)) {
-  MPI_Comm_rank(channel.comm(), &rank_);
+      format_(cell.format) {
+  rank_ = cell.rank;
   if (rank_ == 0) {
-    master_backend_ = role_backend(plan.physical.master_kernels);
-    PartitionedScene handed = hand_out_partition(plan, channel, slaves_, photons);
+    master_backend_ = cell.backend();
+    PartitionedScene handed = hand_out_partition(plan_, channel_, slaves_, photons_);
     scene_ = std::move(handed.scene);
     partition_ = std::move(handed.partition);
     lights_ = std::move(handed.lights);
@@ -29,12 +29,11 @@ MasterDesign::MasterDesign(const RunPlan& plan, Channel& channel, int machines, 
     bounced_buffers_.resize(slaves_ + 1);
     hit_buffers_.resize(slaves_ + 1);
   } else {
-    bouncer_ =
-        std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+    bouncer_ = std::make_unique<LeafBouncer>(plan_, receive_partition(channel_), cell.backend());
     // The master may send one slave every photon of a frame in one round; only what it sends is held.
     receive_buffer_.reserve(std::size_t(photons_) * photon_bytes(format_));
   }
-  motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_ : nullptr, &partition_,
+  motion_ = std::make_unique<MovingObjects>(plan_, channel_, rank_ == 0 ? &scene_ : nullptr, &partition_,
                                             bouncer_ ? &bouncer_->share() : nullptr);
 }
 

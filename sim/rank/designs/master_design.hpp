@@ -47,7 +47,7 @@ class MasterDesign : public Design {
   // Collective over the channel's communicator: the master loads the scene, partitions it into one
   // leaf per slave and sends each slave its share; every rank then holds only what it needs.
   // `first_tag`: the first of the design's block of MPI tags.
-  MasterDesign(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons, int first_tag);
+  MasterDesign(const DesignContext& cell, int first_tag);
 
   void run_frame(int frame, FrameRecord& record) override;
   std::size_t memory_bytes() const override;

@@ -73,19 +73,22 @@ const TagBlock mpi_tag{design_facts::peer_to_peer()};
 
 class PeerToPeer final : public Design {
  public:
-  PeerToPeer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), channel_(channel), machines_(machines), photons_(photons), format_(wire_format_of(plan)) {
-    MPI_Comm_rank(channel.comm(), &rank_);
+  explicit PeerToPeer(const DesignContext& cell)
+      : plan_(cell.plan),
+        channel_(cell.channel),
+        machines_(cell.machines),
+        photons_(cell.photons),
+        rank_(cell.rank),
+        format_(cell.format) {
     if (rank_ == 0) {
-      master_backend_ = role_backend(plan.physical.master_kernels);
-      scene_ = hand_out_partition(plan, channel, std::size_t(machines), photons);
+      master_backend_ = cell.backend();
+      scene_ = hand_out_partition(plan_, channel_, std::size_t(machines_), photons_);
       send_tree(channel_, scene_.partition, machines_, mpi_tag(kTagTree));
     } else {
-      bouncer_ =
-          std::make_unique<LeafBouncer>(plan, receive_partition(channel), role_backend(plan.physical.slave_kernels));
+      bouncer_ = std::make_unique<LeafBouncer>(plan_, receive_partition(channel_), cell.backend());
       receive_tree(channel_, scene_.partition, mpi_tag(kTagTree));
     }
-    motion_ = std::make_unique<MovingObjects>(plan, channel, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
+    motion_ = std::make_unique<MovingObjects>(plan_, channel_, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
                                               bouncer_ ? &bouncer_->share() : nullptr);
   }
 
@@ -224,9 +227,7 @@ class PeerToPeer final : public Design {
 
 }  // namespace
 
-std::unique_ptr<Design> peer_to_peer(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<PeerToPeer>(plan, channel, machines, photons);
-}
+std::unique_ptr<Design> peer_to_peer(const DesignContext& cell) { return std::make_unique<PeerToPeer>(cell); }
 
 }  // namespace gisim::designs
 

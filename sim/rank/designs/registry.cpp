@@ -7,7 +7,7 @@ namespace gisim {
 
 namespace {
 
-using Factory = std::unique_ptr<Design> (*)(const RunPlan&, Channel&, int, std::int64_t);
+using Factory = std::unique_ptr<Design> (*)(const DesignContext&);
 
 // Every design's factory, in the catalogue's order (both come from the same list).
 const std::vector<Factory>& factories() {
@@ -38,7 +38,10 @@ std::string design_name(const CycleParameters& cycle) {
 std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
   const DesignFacts& facts = selected(plan.cycle);
   const auto index = std::size_t(&facts - design_catalogue().data());
-  return factories()[index](plan, channel, machines, photons);
+  int rank = 0;
+  MPI_Comm_rank(channel.comm(), &rank);
+  const DesignContext cell{plan, channel, machines, photons, rank, wire_format_of(plan)};
+  return factories()[index](cell);
 }
 
 }  // namespace gisim

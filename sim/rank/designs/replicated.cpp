@@ -141,35 +141,35 @@ std::vector<std::uint32_t> balance_leaves(const std::vector<double>& cost, const
 
 class Replicated final : public Design {
  public:
-  Replicated(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan),
-        rep_(plan.physical.replication),
-        channel_(channel),
-        machines_(machines),
-        photons_(photons),
-        partitions_(machines / rep_.replicas),
-        format_(wire_format_of(plan)) {
-    if (machines % rep_.replicas != 0)
-      throw std::invalid_argument("replicated: " + std::to_string(machines) + " slaves are not a multiple of " +
+  explicit Replicated(const DesignContext& cell)
+      : plan_(cell.plan),
+        rep_(cell.plan.physical.replication),
+        channel_(cell.channel),
+        machines_(cell.machines),
+        photons_(cell.photons),
+        partitions_(cell.machines / rep_.replicas),
+        rank_(cell.rank),
+        format_(cell.format) {
+    if (machines_ % rep_.replicas != 0)
+      throw std::invalid_argument("replicated: " + std::to_string(machines_) + " slaves are not a multiple of " +
                                   std::to_string(rep_.replicas) + " replicas (cycle.replication.replicas)");
-    MPI_Comm_rank(channel.comm(), &rank_);
     alive_.assign(std::size_t(machines_) + 1, 1);
     speed_.assign(std::size_t(machines_) + 1, 0.0);
     turn_.assign(std::size_t(machines_) + 1, 0.0);
     if (rank_ == 0) {
-      master_backend_ = role_backend(plan.physical.master_kernels);
-      scene_ = load_scene(plan.physical.scene_file);
+      master_backend_ = cell.backend();
+      scene_ = load_scene(plan_.physical.scene_file);
       PartitionOptions options;
       options.leaf_count = std::uint32_t(partitions_ * rep_.leaves_per_partition);
       tree_ = build_partition(scene_, options);  // one "slave" per leaf: a leaf's share is extracted alone
-      lights_ = build_light_table(scene_.lights, std::uint32_t(photons));
+      lights_ = build_light_table(scene_.lights, std::uint32_t(photons_));
       materials_ = flatten_materials(scene_.materials);
       send_tree(channel_, tree_, machines_, mpi_tag(kTagTree));
     } else {
-      slave_backend_ = role_backend(plan.physical.slave_kernels);
+      slave_backend_ = cell.backend();
       receive_tree(channel_, tree_, mpi_tag(kTagTree));
     }
-    motion_ = std::make_unique<LeafMotion>(plan, rank_ == 0 ? &scene_ : nullptr, tree_);
+    motion_ = std::make_unique<LeafMotion>(plan_, rank_ == 0 ? &scene_ : nullptr, tree_);
     make_group();
     leaf_work_.assign(tree_.leaves.size(), 0);
     std::vector<double> references(tree_.leaves.size());
@@ -650,9 +650,7 @@ class Replicated final : public Design {
 
 }  // namespace
 
-std::unique_ptr<Design> replicated(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<Replicated>(plan, channel, machines, photons);
-}
+std::unique_ptr<Design> replicated(const DesignContext& cell) { return std::make_unique<Replicated>(cell); }
 
 }  // namespace gisim::designs
 

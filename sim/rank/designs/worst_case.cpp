@@ -59,11 +59,15 @@ const TagBlock mpi_tag{design_facts::worst_case()};
 
 class WorstCase final : public Design {
  public:
-  WorstCase(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : cycle_(plan.cycle), costs_(plan.costs), channel_(channel), machines_(machines), photons_(photons) {
-    MPI_Comm_rank(channel.comm(), &rank_);
+  explicit WorstCase(const DesignContext& cell)
+      : cycle_(cell.plan.cycle),
+        costs_(cell.plan.costs),
+        channel_(cell.channel),
+        machines_(cell.machines),
+        photons_(cell.photons),
+        rank_(cell.rank) {
     // The master's largest message is slave 1's share (the remainder goes to the first slaves).
-    const std::int64_t share = photons_for_slave(photons, machines, std::max(rank_, 1));
+    const std::int64_t share = photons_for_slave(photons_, machines_, std::max(rank_, 1));
     const std::int64_t element = std::max(cycle_.photon_bytes, cycle_.hit_bytes);
     buffer_.reserve(std::size_t(std::max<std::int64_t>(1, share * element)));
   }
@@ -163,9 +167,7 @@ class WorstCase final : public Design {
 
 }  // namespace
 
-std::unique_ptr<Design> worst_case(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  return std::make_unique<WorstCase>(plan, channel, machines, photons);
-}
+std::unique_ptr<Design> worst_case(const DesignContext& cell) { return std::make_unique<WorstCase>(cell); }
 
 }  // namespace gisim::designs
 

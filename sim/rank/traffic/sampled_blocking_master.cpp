@@ -74,18 +74,22 @@ void reserve(std::vector<std::uint8_t>& buffer, std::size_t bytes) {
 
 class SampledCycle final : public Design {
  public:
-  SampledCycle(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons)
-      : plan_(plan), channel_(channel), slaves_(std::size_t(machines)), format_(wire_format_of(plan)) {
-    MPI_Comm_rank(channel.comm(), &rank_);
+  explicit SampledCycle(const DesignContext& cell)
+      : plan_(cell.plan),
+        channel_(cell.channel),
+        slaves_(std::size_t(cell.machines)),
+        format_(cell.format),
+        rank_(cell.rank) {
     if (rank_ == 0) {
-      model_ = std::make_unique<SampledTrafficModel>(plan, partition_scene(plan, slaves_, photons), slaves_, photons);
+      model_ = std::make_unique<SampledTrafficModel>(plan_, partition_scene(plan_, slaves_, cell.photons), slaves_,
+                                                     cell.photons);
       for (std::size_t s = 1; s <= slaves_; ++s) {
         const double build_s = model_->slave_build_s(s);
-        channel.send(&build_s, sizeof build_s, int(s), mpi_tag(kTagSampledSetup));
+        channel_.send(&build_s, sizeof build_s, int(s), mpi_tag(kTagSampledSetup));
       }
     } else {
-      channel.receive(&build_s_, sizeof build_s_, 0, mpi_tag(kTagSampledSetup));
-      buffer_.resize(std::max(sizeof(StepOrder), std::size_t(photons) * photon_bytes(format_)));
+      channel_.receive(&build_s_, sizeof build_s_, 0, mpi_tag(kTagSampledSetup));
+      buffer_.resize(std::max(sizeof(StepOrder), std::size_t(cell.photons) * photon_bytes(format_)));
     }
   }
 
@@ -187,9 +191,8 @@ class SampledCycle final : public Design {
 }  // namespace
 
 namespace designs {
-std::unique_ptr<Design> sampled_blocking_master(const RunPlan& plan, Channel& channel, int machines,
-                                                std::int64_t photons) {
-  return std::make_unique<SampledCycle>(plan, channel, machines, photons);
+std::unique_ptr<Design> sampled_blocking_master(const DesignContext& cell) {
+  return std::make_unique<SampledCycle>(cell);
 }
 }  // namespace designs
 
