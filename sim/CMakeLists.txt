@@ -76,6 +76,7 @@ add_library(gisim_frontend STATIC
   common/whole_scene_map.cpp
   frontend/calibration/paper_fit.cpp
   frontend/analysis/cell_summary.cpp
+  frontend/analysis/csv_table.cpp
   common/documented_parameters.cpp
   common/frame_record.cpp
   frontend/analysis/generated_docs.cpp

@@ -5,6 +5,8 @@
 #include "sim_test_support.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -26,6 +28,27 @@ std::string frames_to_12_digits(const std::string& text) {
     out << j.dump() << "\n";
   }
   return out.str();
+}
+
+// A CSV with every number cut to 12 significant digits, for the same reason: the tables print each
+// double at its round-trip precision, so they show the frame times' last bits.
+std::string csv_to_12_digits(const std::string& text) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream fields(line);
+    std::string sep;
+    for (std::string f; std::getline(fields, f, ',');) {
+      char* end = nullptr;
+      const double x = std::strtod(f.c_str(), &end);
+      char v[32];
+      if (!f.empty() && *end == '\0') std::snprintf(v, sizeof v, "%.12g", x), f = v;
+      out += sep + f;
+      sep = ",";
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace
@@ -67,8 +90,10 @@ TEST_CASE("merged shards give the unsharded results, byte for byte where determi
       w.erase("frames_clock_total_s");
       m.erase("frames_clock_total_s");
       CHECK(m == w);
+    } else if (entry.path().extension() == ".csv") {
+      CHECK(csv_to_12_digits(merged) == csv_to_12_digits(whole));  // cells.csv, scaling*.csv, table*.csv
     } else {
-      CHECK(merged == whole);  // cells.csv, scaling*.csv, scaling.svg, table*.csv: byte for byte
+      CHECK(merged == whole);  // scaling.svg: byte for byte
     }
     ++compared;
   }

@@ -1,11 +1,11 @@
 #include "frontend/analysis/accuracy.hpp"
 
 #include "analytic_irradiance.hpp"
+#include "frontend/analysis/csv_table.hpp"
 #include "surface_disc.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace gisim {
 
@@ -116,20 +116,17 @@ CellAccuracy measure_accuracy(const AccuracySpec& spec, const Scene& scene, int 
 
 std::string irradiance_table_csv(const PhotonMap& map, const Scene* scene, const DensityRule& rule, double emitted,
                                  const std::vector<QueryPoint>& points, std::size_t* unbounded_points) {
-  std::ostringstream s;
-  s.precision(9);
-  s << "x,y,z,nx,ny,nz,irradiance_r,irradiance_g,irradiance_b,radius,found\n";
+  CsvTable t({"x", "y", "z", "nx", "ny", "nz", "irradiance_r", "irradiance_g", "irradiance_b", "radius", "found"});
   std::vector<Neighbour> scratch;
   WorkCounters counters;
   const Scene empty;
   for (const QueryPoint& p : points) {
     const IrradianceEstimate e = estimate_at(map, scene ? *scene : empty, rule, emitted, p, scratch, counters);
     if (unbounded_points && std::isinf(e.irradiance.x + e.irradiance.y + e.irradiance.z)) ++*unbounded_points;
-    s << p.position.x << "," << p.position.y << "," << p.position.z << "," << p.normal.x << "," << p.normal.y << ","
-      << p.normal.z << "," << e.irradiance.x << "," << e.irradiance.y << "," << e.irradiance.z << "," << e.radius << ","
-      << e.found << "\n";
+    t.add(p.position.x).add(p.position.y).add(p.position.z).add(p.normal.x).add(p.normal.y).add(p.normal.z);
+    t.add(e.irradiance.x).add(e.irradiance.y).add(e.irradiance.z).add(e.radius).add(e.found).end_row();
   }
-  return s.str();
+  return t.str();
 }
 
 }  // namespace gisim

@@ -1,8 +1,9 @@
 #include "frontend/analysis/cell_summary.hpp"
 
+#include "frontend/analysis/csv_table.hpp"
+
 #include <algorithm>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 namespace gisim {
@@ -48,27 +49,47 @@ std::vector<CellSummary> summarise_cells(const std::vector<FrameRecord>& frames)
 }
 
 std::string cells_csv(const std::vector<CellSummary>& cells) {
-  std::ostringstream s;
-  s.precision(9);
-  s << "machines,photons,frames,clock,mean_frame_ms,fps,min_frame_ms,median_frame_ms,max_frame_ms,rounds,"
-       "master_messages_per_frame,master_bytes_per_frame,elements_per_frame,clock_total_s";
+  std::vector<std::string> columns{"machines",
+                                   "photons",
+                                   "frames",
+                                   "clock",
+                                   "mean_frame_ms",
+                                   "fps",
+                                   "min_frame_ms",
+                                   "median_frame_ms",
+                                   "max_frame_ms",
+                                   "rounds",
+                                   "master_messages_per_frame",
+                                   "master_bytes_per_frame",
+                                   "elements_per_frame",
+                                   "clock_total_s"};
+  const std::vector<std::string> accuracy_columns{
+      "reference", "density_rule", "k", "accuracy_points", "rms_rel_error", "bias", "mean_knn_radius"};
   const bool accuracy = !cells.empty() && cells.front().accuracy;
-  s << (accuracy ? ",reference,density_rule,k,accuracy_points,rms_rel_error,bias,mean_knn_radius\n" : "\n");
+  if (accuracy) columns.insert(columns.end(), accuracy_columns.begin(), accuracy_columns.end());
+  CsvTable t(columns);
   for (const auto& c : cells) {
-    s << c.machines << "," << c.photons << "," << c.frames << "," << c.clock << "," << c.mean_ms << "," << c.fps << ","
-      << c.min_ms << "," << c.median_ms << "," << c.max_ms << "," << c.rounds << "," << c.master_messages_per_frame
-      << "," << c.master_bytes_per_frame << "," << c.elements_per_frame << "," << c.clock_total_s;
-    if (accuracy && c.accuracy) {
+    t.add(c.machines).add(c.photons).add(c.frames).add(c.clock).add(c.mean_ms).add(c.fps);
+    t.add(c.min_ms).add(c.median_ms).add(c.max_ms).add(c.rounds).add(c.master_messages_per_frame);
+    t.add(c.master_bytes_per_frame).add(c.elements_per_frame).add(c.clock_total_s);
+    if (accuracy) {
+      if (!c.accuracy) {  // not measured for this cell: no figures
+        for (std::size_t i = 0; i < accuracy_columns.size(); ++i) t.add_empty();
+        t.end_row();
+        continue;
+      }
       const auto& a = *c.accuracy;
-      s << "," << a.reference << "," << a.density_rule << "," << a.k << "," << a.points << ",";
-      if (a.points > 0) s << a.rms_rel_error << ",";  // no reference: no error, left empty
-      else s << ",";
-      if (a.points > 0 && a.bias_known) s << a.bias;
-      s << "," << a.mean_radius;
+      t.add(a.reference).add(a.density_rule).add(a.k).add(a.points);
+      // No reference points: no error, left empty.
+      if (a.points > 0) t.add(a.rms_rel_error);
+      else t.add_empty();
+      if (a.points > 0 && a.bias_known) t.add(a.bias);
+      else t.add_empty();
+      t.add(a.mean_radius);
     }
-    s << "\n";
+    t.end_row();
   }
-  return s.str();
+  return t.str();
 }
 
 std::string physical_cells_csv(const std::vector<FrameRecord>& frames) {
@@ -78,17 +99,33 @@ std::string physical_cells_csv(const std::vector<FrameRecord>& frames) {
     if (!by_cell.count(f.cell)) order.push_back(f.cell);
     by_cell[f.cell].push_back(&f);
   }
-  std::ostringstream s;
-  s.precision(6);
-  s << "machines,photons,frames,clock,emitted,escaped,absorbed,cut_at_limit,numerical,hits_stored,rounds,"
-       "photons_left_partitions,master_memory_bytes,max_slave_memory_bytes,"
-       "master_compute_s,master_send_s,master_receive_s,master_idle_s,"
-       "slave_compute_s,slave_send_s,slave_receive_s,slave_idle_s\n";
+  CsvTable t({"machines",
+              "photons",
+              "frames",
+              "clock",
+              "emitted",
+              "escaped",
+              "absorbed",
+              "cut_at_limit",
+              "numerical",
+              "hits_stored",
+              "rounds",
+              "photons_left_partitions",
+              "master_memory_bytes",
+              "max_slave_memory_bytes",
+              "master_compute_s",
+              "master_send_s",
+              "master_receive_s",
+              "master_idle_s",
+              "slave_compute_s",
+              "slave_send_s",
+              "slave_receive_s",
+              "slave_idle_s"});
   for (int cell : order) {
     const auto& fs = by_cell[cell];
     const double n = double(fs.size());
     double e = 0, esc = 0, ab = 0, cut = 0, num = 0, hits = 0, rounds = 0, left = 0;
-    double master_mem = 0, slave_mem = 0;
+    std::uint64_t master_mem = 0, slave_mem = 0;  // the largest over the frames: a byte count, exact
     RankTime master, slave;
     for (const auto* f : fs) {
       e += double(f->budget.emitted);
@@ -99,9 +136,9 @@ std::string physical_cells_csv(const std::vector<FrameRecord>& frames) {
       hits += double(f->budget.hits_stored);
       rounds += f->rounds;
       for (auto v : f->photons_left_partition) left += double(v);
-      if (!f->rank_memory_bytes.empty()) master_mem = std::max(master_mem, double(f->rank_memory_bytes[0]));
+      if (!f->rank_memory_bytes.empty()) master_mem = std::max<std::uint64_t>(master_mem, f->rank_memory_bytes[0]);
       for (std::size_t r = 1; r < f->rank_memory_bytes.size(); ++r)
-        slave_mem = std::max(slave_mem, double(f->rank_memory_bytes[r]));
+        slave_mem = std::max<std::uint64_t>(slave_mem, f->rank_memory_bytes[r]);
       if (f->rank_times.empty()) continue;
       const auto& m = f->rank_times[0];
       master.compute_s += m.compute_s / n;
@@ -117,23 +154,21 @@ std::string physical_cells_csv(const std::vector<FrameRecord>& frames) {
       }
     }
     const auto* f0 = fs.front();
-    s << f0->machines << "," << f0->photons << "," << fs.size() << "," << f0->clock << "," << e / n << "," << esc / n
-      << "," << ab / n << "," << cut / n << "," << num / n << "," << hits / n << "," << rounds / n << "," << left / n
-      << "," << master_mem << "," << slave_mem << "," << master.compute_s << "," << master.send_s << ","
-      << master.receive_s << "," << master.idle_s << "," << slave.compute_s << "," << slave.send_s << ","
-      << slave.receive_s << "," << slave.idle_s << "\n";
+    t.add(f0->machines).add(f0->photons).add(fs.size()).add(f0->clock);
+    t.add(e / n).add(esc / n).add(ab / n).add(cut / n).add(num / n).add(hits / n).add(rounds / n).add(left / n);
+    t.add(master_mem).add(slave_mem);
+    t.add(master.compute_s).add(master.send_s).add(master.receive_s).add(master.idle_s);
+    t.add(slave.compute_s).add(slave.send_s).add(slave.receive_s).add(slave.idle_s);
+    t.end_row();
   }
-  return s.str();
+  return t.str();
 }
 
 std::string cells_wall_csv(const std::vector<CellSummary>& cells) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "machines,photons,frames,wall_total_s,wall_s_per_frame\n";
+  CsvTable t({"machines", "photons", "frames", "wall_total_s", "wall_s_per_frame"});
   for (const auto& c : cells)
-    s << c.machines << "," << c.photons << "," << c.frames << "," << c.wall_total_s << "," << c.wall_total_s / c.frames
-      << "\n";
-  return s.str();
+    t.add(c.machines).add(c.photons).add(c.frames).add(c.wall_total_s).add(c.wall_total_s / c.frames).end_row();
+  return t.str();
 }
 
 }  // namespace gisim

@@ -1,5 +1,6 @@
 #include "frontend/analysis/paper_table.hpp"
 
+#include "frontend/analysis/csv_table.hpp"
 #include "json_reader.hpp"
 
 #include <algorithm>
@@ -27,6 +28,18 @@ PaperTable table_from_cells(const std::vector<CellSummary>& cells, const PaperTa
     t.values.push_back(row);
   }
   return t;
+}
+
+std::string paper_table_csv(const PaperTable& table) {
+  std::vector<std::string> columns{"photons"};
+  for (int m : table.machines) columns.push_back("machines_" + std::to_string(m));
+  CsvTable t(columns);
+  for (std::size_t r = 0; r < table.photons.size(); ++r) {
+    t.add(table.photons[r]);
+    for (double v : table.values[r]) t.add(v);
+    t.end_row();
+  }
+  return t.str();
 }
 
 PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper) {

@@ -1,6 +1,6 @@
 #pragma once
-// Tables in the paper's layout (frontend/input/paper_table_file.hpp reads and writes them): the
-// sweep's cells laid out as one, their comparison cell by cell, and the error statistics the
+// Tables in the paper's layout (frontend/input/paper_table_file.hpp reads them): the sweep's cells
+// laid out as one, written as CSV, their comparison cell by cell, and the error statistics the
 // reproduction is judged by.
 #include "frontend/analysis/cell_summary.hpp"
 #include "frontend/input/paper_table_file.hpp"
@@ -13,6 +13,9 @@ namespace gisim {
 enum class TableMetric { Fps, MeanMs };
 // The sweep's cells laid out like `layout`; throws if a cell of the layout was not run.
 PaperTable table_from_cells(const std::vector<CellSummary>& cells, const PaperTable& layout, TableMetric metric);
+
+// CSV in the paper's layout: a photons column, then machines_N.
+std::string paper_table_csv(const PaperTable& table);
 
 // Relative error (simulated - paper) / paper, per cell.
 PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper);

@@ -1,12 +1,13 @@
 #include "frontend/analysis/scaling_analysis.hpp"
 
+#include "frontend/analysis/csv_table.hpp"
+
 #include <gsl/gsl_fit.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 
 namespace gisim {
 
@@ -31,15 +32,6 @@ SerialFractionFit fit_through_origin(const std::vector<double>& x, const std::ve
   }
   fit.rms_relative_error = std::sqrt(sum / double(x.size()));
   return fit;
-}
-
-// "" for a value that does not exist (NaN), so a spreadsheet shows an empty cell, not "nan".
-std::string field(double v) {
-  if (std::isnan(v)) return "";
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -94,26 +86,27 @@ ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells) {
 }
 
 std::string scaling_csv(const ScalingAnalysis& a) {
-  std::ostringstream s;
-  s << "photons,slaves,baseline_slaves,clock,mean_frame_ms,speedup,efficiency,karp_flatt_serial_fraction\n";
-  for (const auto& p : a.points)
-    s << p.photons << "," << p.slaves << "," << p.baseline_slaves << "," << p.clock << "," << field(p.mean_frame_ms)
-      << "," << field(p.speedup) << "," << field(p.efficiency) << "," << field(p.karp_flatt) << "\n";
-  return s.str();
+  CsvTable t({"photons", "slaves", "baseline_slaves", "clock", "mean_frame_ms", "speedup", "efficiency",
+              "karp_flatt_serial_fraction"});
+  for (const auto& p : a.points) {
+    t.add(p.photons).add(p.slaves).add(p.baseline_slaves).add(p.clock).add_or_empty(p.mean_frame_ms);
+    t.add_or_empty(p.speedup).add_or_empty(p.efficiency).add_or_empty(p.karp_flatt).end_row();
+  }
+  return t.str();
 }
 
 std::string scaling_fits_csv(const ScalingAnalysis& a) {
-  std::ostringstream s;
-  s << "photons,baseline_slaves,clock,optimum_slaves,optimum_mean_frame_ms,optimum_speedup,points,"
-       "amdahl_serial_fraction,amdahl_serial_fraction_stderr,amdahl_rms_speedup_rel_error,"
-       "gustafson_serial_fraction,gustafson_serial_fraction_stderr,gustafson_rms_speedup_rel_error\n";
-  for (const auto& c : a.counts)
-    s << c.photons << "," << c.baseline_slaves << "," << c.clock << "," << c.optimum_slaves << ","
-      << field(c.optimum_mean_frame_ms) << "," << field(c.optimum_speedup) << "," << c.points << ","
-      << field(c.amdahl.serial_fraction) << "," << field(c.amdahl.standard_error) << ","
-      << field(c.amdahl.rms_relative_error) << "," << field(c.gustafson.serial_fraction) << ","
-      << field(c.gustafson.standard_error) << "," << field(c.gustafson.rms_relative_error) << "\n";
-  return s.str();
+  CsvTable t({"photons", "baseline_slaves", "clock", "optimum_slaves", "optimum_mean_frame_ms", "optimum_speedup",
+              "points", "amdahl_serial_fraction", "amdahl_serial_fraction_stderr", "amdahl_rms_speedup_rel_error",
+              "gustafson_serial_fraction", "gustafson_serial_fraction_stderr", "gustafson_rms_speedup_rel_error"});
+  for (const auto& c : a.counts) {
+    t.add(c.photons).add(c.baseline_slaves).add(c.clock).add(c.optimum_slaves);
+    t.add_or_empty(c.optimum_mean_frame_ms).add_or_empty(c.optimum_speedup).add(c.points);
+    t.add_or_empty(c.amdahl.serial_fraction).add_or_empty(c.amdahl.standard_error);
+    t.add_or_empty(c.amdahl.rms_relative_error).add_or_empty(c.gustafson.serial_fraction);
+    t.add_or_empty(c.gustafson.standard_error).add_or_empty(c.gustafson.rms_relative_error).end_row();
+  }
+  return t.str();
 }
 
 }  // namespace gisim

@@ -52,6 +52,7 @@ ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells);
 
 // results: scaling.csv (a row per photon count and slave count, with `speedup` and `efficiency`)
 // and scaling_fits.csv (a row per photon count: optimum, Amdahl and Gustafson serial fractions).
+// A figure that does not exist (NaN) is an empty field, so a spreadsheet shows an empty cell.
 std::string scaling_csv(const ScalingAnalysis& analysis);
 std::string scaling_fits_csv(const ScalingAnalysis& analysis);
 

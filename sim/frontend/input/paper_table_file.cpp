@@ -5,7 +5,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <iomanip>
 #include <sstream>
 
 namespace gisim {
@@ -70,19 +69,6 @@ PaperTable load_paper_table(const std::string& path) {
   }
   if (t.photons.empty()) throw InputError(path + ": no rows after the header; allowed: at least one row");
   return t;
-}
-
-std::string paper_table_csv(const PaperTable& t, int precision) {
-  std::ostringstream s;
-  s << "photons";
-  for (int m : t.machines) s << ",machines_" << m;
-  s << "\n" << std::fixed << std::setprecision(precision);
-  for (std::size_t r = 0; r < t.photons.size(); ++r) {
-    s << t.photons[r];
-    for (double v : t.values[r]) s << "," << v;
-    s << "\n";
-  }
-  return s.str();
 }
 
 }  // namespace gisim

@@ -1,6 +1,6 @@
 #pragma once
-// A table in the paper's CSV layout (photons down, machines_1..machines_N across): reading it and
-// writing it. Input, not analysis: validate reads a compared table before anything runs.
+// A table in the paper's CSV layout (photons down, machines_1..machines_N across), read. Input, not
+// analysis: validate reads a compared table before anything runs (paper_table_csv writes one).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +14,5 @@ struct PaperTable {
 };
 
 PaperTable load_paper_table(const std::string& path);
-std::string paper_table_csv(const PaperTable& table, int precision);
 
 }  // namespace gisim

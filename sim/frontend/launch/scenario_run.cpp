@@ -151,16 +151,16 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   make_gisim_folder(partial);
   nlohmann::ordered_json summary = write_cell_files(scenario, r, backend, partial);
   // The sweep in the paper's layout (photons down, machines across), compared or not.
-  write_text(partial + "/table5_fps.csv", paper_table_csv(r.simulated_fps, 2));
-  write_text(partial + "/table6_ms.csv", paper_table_csv(r.simulated_ms, 1));
+  write_text(partial + "/table5_fps.csv", paper_table_csv(r.simulated_fps));
+  write_text(partial + "/table6_ms.csv", paper_table_csv(r.simulated_ms));
   if (r.paper_fps) {
     const PaperTable e = relative_error(r.simulated_fps, *r.paper_fps);
-    write_text(partial + "/table5_fps_error.csv", paper_table_csv(e, 4));
+    write_text(partial + "/table5_fps_error.csv", paper_table_csv(e));
     summary["table5_fps"] = stats_json(e);
   }
   if (r.paper_ms) {
     const PaperTable e = relative_error(r.simulated_ms, *r.paper_ms);
-    write_text(partial + "/table6_ms_error.csv", paper_table_csv(e, 4));
+    write_text(partial + "/table6_ms_error.csv", paper_table_csv(e));
     summary["table6_ms"] = stats_json(e);
   }
   if (!r.comparison_markdown.empty()) write_text(partial + "/comparison.md", r.comparison_markdown);
