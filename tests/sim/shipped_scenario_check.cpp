@@ -14,8 +14,6 @@
 
 namespace gisim::test {
 
-namespace {
-
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(text);
@@ -30,8 +28,23 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   return rows;
 }
 
-// Simulated figures are deterministic: the tolerance absorbs only the digits the CSV prints
-// (cells.csv 9 significant digits, physical_cells.csv 6).
+double golden_tolerance(const std::string& file) { return file == "physical_cells.csv" ? 1e-5 : 1e-8; }
+
+void check_row_matches(const std::vector<std::string>& header, const std::vector<std::string>& expected,
+                       const std::vector<std::string>& actual, double relative_tolerance) {
+  REQUIRE(actual.size() == expected.size());
+  for (std::size_t j = 0; j < expected.size(); ++j) {
+    INFO("column " << (j < header.size() ? header[j] : "?"));
+    char* end = nullptr;
+    const double e = std::strtod(expected[j].c_str(), &end);
+    const bool numeric = !expected[j].empty() && end && *end == '\0';  // an empty field (no error figure) is text
+    if (numeric) CHECK(std::stod(actual[j]) == Approx(e).epsilon(relative_tolerance));
+    else CHECK(actual[j] == expected[j]);
+  }
+}
+
+namespace {
+
 void check_csv_matches(const std::string& expected_file, const std::string& actual_file, double relative_tolerance) {
   INFO("expected " << expected_file << ", actual " << actual_file);
   REQUIRE(std::filesystem::exists(expected_file));
@@ -40,17 +53,9 @@ void check_csv_matches(const std::string& expected_file, const std::string& actu
   const auto actual = csv_rows(read_file(actual_file));
   REQUIRE(expected.size() >= 2);
   REQUIRE(actual.size() == expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    REQUIRE(actual[i].size() == expected[i].size());
-    for (std::size_t j = 0; j < expected[i].size(); ++j) {
-      INFO("row " << i << " column " << expected[0][j]);
-      char* end = nullptr;
-      const double e = std::strtod(expected[i][j].c_str(), &end);
-      const bool numeric = !expected[i][j].empty() && end && *end == '\0';  // an empty field (no error figure) is text
-      if (i > 0 && numeric) CHECK(std::stod(actual[i][j]) == Approx(e).epsilon(relative_tolerance));
-      else CHECK(actual[i][j] == expected[i][j]);
-    }
-  }
+  REQUIRE(actual[0] == expected[0]);
+  for (std::size_t i = 1; i < expected.size(); ++i)
+    check_row_matches(expected[0], expected[i], actual[i], relative_tolerance);
 }
 
 bool updating_golden() {
@@ -106,12 +111,12 @@ ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent) {
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string golden = golden_directory(extent);
-  std::vector<std::pair<std::string, double>> files{{"cells.csv", 1e-8}};
+  std::vector<std::string> files{"cells.csv"};
   // Physical traffic writes physical_cells.csv: compared whenever either side has one.
   if (std::filesystem::exists(scratch + "/run/physical_cells.csv") ||
       std::filesystem::exists(golden + "/" + name + ".physical_cells.csv"))
-    files.push_back({"physical_cells.csv", 1e-5});
-  for (const auto& [file, tolerance] : files) {
+    files.push_back("physical_cells.csv");
+  for (const auto& file : files) {
     const std::string expected = golden + "/" + name + "." + file;
     if (updating_golden()) {
       std::filesystem::create_directories(golden);
@@ -119,7 +124,7 @@ ShippedRun check_shipped_scenario(const std::string& name, SweepExtent extent) {
       WARN("updated " << expected);
       continue;
     }
-    check_csv_matches(expected, scratch + "/run/" + file, tolerance);
+    check_csv_matches(expected, scratch + "/run/" + file, golden_tolerance(file));
   }
   return ShippedRun{scratch + "/run", r.output};
 }

@@ -33,6 +33,17 @@ std::string golden_directory(SweepExtent extent);
 // no output key; paths made absolute so it runs from anywhere).
 void write_corner_cell_scenario(const std::string& scenario_file, const std::string& out_file);
 
+// A CSV's rows split at commas (the golden tables quote nothing).
+std::vector<std::vector<std::string>> csv_rows(const std::string& text);
+
+// Simulated figures are deterministic, but a cell's last bits depend on the SimGrid clock it
+// started at, i.e. on the cells run before it: expected and actual numbers match within the
+// tolerance of the 9 (cells.csv) and 6 (physical_cells.csv) significant digits these tables were
+// first written with, text exactly.
+double golden_tolerance(const std::string& file);  // "cells.csv" or "physical_cells.csv"
+void check_row_matches(const std::vector<std::string>& header, const std::vector<std::string>& expected,
+                       const std::vector<std::string>& actual, double relative_tolerance);
+
 // What a checked run left: its results folder and what gisim printed.
 struct ShippedRun {
   std::string results_dir;

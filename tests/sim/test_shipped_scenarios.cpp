@@ -11,6 +11,7 @@
 
 #include "sim_test_support.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -48,21 +49,26 @@ TEST_CASE("every shipped scenario has its entries and its expected outputs") {
 }
 
 TEST_CASE("each corner cell's expected row is the full sweep's row for that cell") {
-  // Cells are independent, so the fast suite's expectations are the slow suite's, cell for cell.
+  // Cells are independent, so the fast suite's expectations are the slow suite's, cell for cell
+  // (up to the last bits a cell takes from the clock it started at: golden_tolerance).
   for (const auto& name : shipped_scenario_names())
-    for (const std::string file : {".cells.csv", ".physical_cells.csv"}) {
-      const std::string corner = golden_directory(SweepExtent::CornerCells) + "/" + name + file;
+    for (const std::string file : {"cells.csv", "physical_cells.csv"}) {
+      const std::string corner = golden_directory(SweepExtent::CornerCells) + "/" + name + "." + file;
       if (!std::filesystem::exists(corner)) continue;
       INFO(corner);
-      std::istringstream corner_rows(read_file(corner));
-      const std::string full = read_file(golden_directory(SweepExtent::FullSweep) + "/" + name + file);
-      std::string row;
-      std::size_t rows = 0;
-      while (std::getline(corner_rows, row)) {
-        INFO(row);
-        CHECK(full.find(row + "\n") != std::string::npos);
-        ++rows;
+      const auto corner_rows = csv_rows(read_file(corner));
+      const auto full_rows = csv_rows(read_file(golden_directory(SweepExtent::FullSweep) + "/" + name + "." + file));
+      REQUIRE(corner_rows.size() >= 3);
+      REQUIRE(full_rows.size() >= corner_rows.size());
+      CHECK(corner_rows[0] == full_rows[0]);
+      for (std::size_t i = 1; i < corner_rows.size(); ++i) {
+        const auto& row = corner_rows[i];
+        INFO(row[0] << " machines x " << row[1] << " photons");
+        const auto same_cell = std::find_if(full_rows.begin() + 1, full_rows.end(), [&](const auto& r) {
+          return r.size() >= 2 && r[0] == row[0] && r[1] == row[1];
+        });
+        REQUIRE(same_cell != full_rows.end());
+        check_row_matches(full_rows[0], *same_cell, row, golden_tolerance(file));
       }
-      CHECK(rows >= 2);
     }
 }
