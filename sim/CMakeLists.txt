@@ -127,7 +127,9 @@ add_executable(gisim
   cli/run_command.cpp
   cli/smpi_cfg_option.cpp
   cli/text_output.cpp
+  cli/version_flag.cpp
 )
-target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR})
+set(GISIM_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+include(cli/build_info.cmake)
+target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR} ${GISIM_BUILD_INFO_DIR})
 target_link_libraries(gisim PRIVATE gisim_frontend gisim_kernels gisim_warnings)
-target_compile_definitions(gisim PRIVATE GISIM_VERSION="${PROJECT_VERSION}")

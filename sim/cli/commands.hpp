@@ -29,6 +29,11 @@ struct Subcommand {
 
 using Subcommands = std::vector<Subcommand>;
 
+// --version: the version, the commit (at configure time; "unknown" outside a git clone), the build
+// type and the SimGrid, MPICH and CUDA versions built with (CUDA "not built" without nvcc).
+void add_version_flag(CLI::App& app);
+std::string version_text();
+
 void add_run_commands(CLI::App& app, Subcommands& out);  // run, validate
 void add_merge_command(CLI::App& app, Subcommands& out);
 void add_calibrate_command(CLI::App& app, Subcommands& out);

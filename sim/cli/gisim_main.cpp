@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   namespace cli = gisim::cli;
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gisim " GISIM_VERSION);
+  cli::add_version_flag(app);
   app.footer(
       "Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
       "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");

@@ -1,10 +1,11 @@
-// The gisim command line: --version from project(VERSION), the subcommands, and one exit status per
+// The gisim command line: --version (the version, the commit, the build), the subcommands, and one exit status per
 // class (README.md): 0 done, 1 the run failed, 2 bad input, 64 usage error.
 #include <catch2/catch.hpp>
 
 #include "sim_test_support.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 using namespace gisim;
 
@@ -14,12 +15,44 @@ test::CommandResult run_gisim(const std::string& arguments) {
   return test::run_command(test::gisim_binary() + " " + arguments);
 }
 
+// The first line of a command's output, trailing newline removed; "" when it printed nothing.
+std::string first_line(const std::string& command) {
+  const auto r = test::run_command(command);
+  return r.exit_code == 0 ? r.output.substr(0, r.output.find('\n')) : "";
+}
+
+// A variable of the build's CMakeCache.txt ("" when absent).
+std::string cmake_cache_value(const std::string& name) {
+  std::istringstream in(test::read_file(GISIM_BINARY_DIR "/CMakeCache.txt"));
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(name + ":", 0) == 0) return line.substr(line.find('=') + 1);
+  return "";
+}
+
 }  // namespace
 
-TEST_CASE("gisim --version prints the project version") {
+TEST_CASE("gisim --version names the version and commit and build type and the libraries built with") {
   const auto r = run_gisim("--version");
   CHECK(r.exit_code == 0);
-  CHECK(r.output == "gisim " GISIM_PROJECT_VERSION "\n");
+  // Each figure from its own source (git, mpichversion, the CMake cache, nvcc, pkg-config), not from
+  // the header gisim's build generates.
+  const std::string commit = first_line("git -C " GISIM_SOURCE_DIR " rev-parse --short=12 HEAD 2>/dev/null");
+  const std::string mpich = first_line("mpichversion 2>/dev/null");  // "MPICH Version:    \t4.0.2"
+  const bool mpich_built = std::filesystem::exists(GISIM_BINARY_DIR "/sim/gisim_cycle_mpich");
+  const std::string nvcc = cmake_cache_value("CMAKE_CUDA_COMPILER");
+  const bool cuda_built = cmake_cache_value("GISIM_WITH_CUDA") != "OFF" && !nvcc.empty();
+  std::string cuda = "not built";
+  if (cuda_built) {
+    const auto v = test::run_command(nvcc + " --version").output;  // "... release 13.0, V13.0.88"
+    const auto at = v.rfind(", V") + 3;
+    cuda = v.substr(at, v.find('\n', at) - at);
+  }
+  const std::string expected = "gisim " GISIM_PROJECT_VERSION "\ncommit: " + (commit.empty() ? "unknown" : commit) +
+                               "\nbuild type: " + cmake_cache_value("CMAKE_BUILD_TYPE") +
+                               "\nSimGrid: " + first_line("pkg-config --modversion simgrid") +
+                               "\nMPICH: " + (mpich_built ? mpich.substr(mpich.find_last_of(" \t") + 1) : "not built") +
+                               "\nCUDA: " + cuda + "\n";
+  CHECK(r.output == expected);
 }
 
 TEST_CASE("usage errors exit 64 and say what is wrong") {
