@@ -115,15 +115,21 @@ if(TARGET gisim_pingpong_mpich)
   add_dependencies(gisim_frontend gisim_pingpong_mpich)
 endif()
 
-add_executable(gisim
-  cli/gisim_main.cpp
+# The subcommands as a library: gisim's main links them, and so does the test that walks their
+# CLI11 tree against the man page and the completion script.
+add_library(gisim_cli STATIC
+  cli/bash_completion.cpp
   cli/calibrate_command.cpp
   cli/calibrate_network_command.cpp
+  cli/cli_tree.cpp
+  cli/command_list.cpp
   cli/device_commands.cpp
   cli/docs_command.cpp
+  cli/man_page.cpp
   cli/map_commands.cpp
   cli/merge_command.cpp
   cli/platform_command.cpp
+  cli/reference_commands.cpp
   cli/run_command.cpp
   cli/smpi_cfg_option.cpp
   cli/text_output.cpp
@@ -131,5 +137,22 @@ add_executable(gisim
 )
 set(GISIM_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 include(cli/build_info.cmake)
-target_include_directories(gisim PRIVATE ${CLI11_INCLUDE_DIR} ${GISIM_BUILD_INFO_DIR})
-target_link_libraries(gisim PRIVATE gisim_frontend gisim_kernels gisim_warnings)
+target_include_directories(gisim_cli PUBLIC ${CLI11_INCLUDE_DIR} PRIVATE ${GISIM_BUILD_INFO_DIR})
+target_link_libraries(gisim_cli PUBLIC gisim_frontend gisim_kernels PRIVATE gisim_warnings)
+
+add_executable(gisim cli/gisim_main.cpp)
+target_link_libraries(gisim PRIVATE gisim_cli gisim_warnings)
+
+# The man page and the bash completion, made by the gisim just built from its own command-line
+# definition, into the build tree's share/ (where an install takes them from).
+set(GISIM_MAN_PAGE ${PROJECT_BINARY_DIR}/share/man/man1/gisim.1)
+set(GISIM_BASH_COMPLETION ${PROJECT_BINARY_DIR}/share/bash-completion/completions/gisim)
+add_custom_command(OUTPUT ${GISIM_MAN_PAGE} ${GISIM_BASH_COMPLETION}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/man/man1
+                           ${PROJECT_BINARY_DIR}/share/bash-completion/completions
+                   COMMAND sh -c "\"$1\" man-page > \"$2\" && \"$1\" completion bash > \"$3\"" sh
+                           $<TARGET_FILE:gisim> ${GISIM_MAN_PAGE} ${GISIM_BASH_COMPLETION}
+                   DEPENDS gisim VERBATIM COMMENT "gisim man page and bash completion")
+add_custom_target(gisim_reference_docs ALL DEPENDS ${GISIM_MAN_PAGE} ${GISIM_BASH_COMPLETION})
+install(FILES ${GISIM_MAN_PAGE} DESTINATION share/man/man1)
+install(FILES ${GISIM_BASH_COMPLETION} DESTINATION share/bash-completion/completions)

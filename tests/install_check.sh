@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs gisim under a scratch prefix and checks that the installed gisim works from an unrelated
-# folder with no gisim environment variable set, and that no installed program names the source or
-# build tree.
+# folder with no gisim environment variable set, that no installed program names the source or
+# build tree, and that the man page and bash completion are installed as the installed gisim makes them.
 #   tests/install_check.sh CMAKE BUILD_DIR SOURCE_DIR SCRATCH [quick|default-job]
 # quick (the fast suite): validates the installed default job (its scenario, platform and the paper's
 # tables, found under share/gisim) and runs a 2 x 2-cell version of it, compared with a 2 x 2 cut of
@@ -25,6 +25,12 @@ for f in "$prefix/bin/gisim" "$prefix"/libexec/gisim/*; do
 done
 cd "$scratch/elsewhere"
 installed_gisim() { env -u GISIM_DATA_DIR -u GISIM_CYCLE_SMPI -u GISIM_CYCLE_MPICH "$prefix/bin/gisim" "$@"; }
+# The man page and the bash completion, installed as the installed gisim makes them.
+man_page=$prefix/share/man/man1/gisim.1 completion=$prefix/share/bash-completion/completions/gisim
+[ -s "$man_page" ] && cmp -s <(installed_gisim man-page) "$man_page" ||
+  { echo "install_check: $man_page is missing or differs from gisim man-page"; exit 1; }
+[ -s "$completion" ] && cmp -s <(installed_gisim completion bash) "$completion" ||
+  { echo "install_check: $completion is missing or differs from gisim completion bash"; exit 1; }
 expect_results() {  # FOLDER
   [ -s "$1/cells.csv" ] || { echo "install_check: no $1/cells.csv"; exit 1; }
   [ -s "$1/comparison.md" ] || { echo "install_check: no comparison with the paper in $1"; exit 1; }

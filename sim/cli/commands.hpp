@@ -33,6 +33,10 @@ using Subcommands = std::vector<Subcommand>;
 // type and the SimGrid, MPICH and CUDA versions built with (CUDA "not built" without nvcc).
 void add_version_flag(CLI::App& app);
 std::string version_text();
+std::string version_number();  // "0.1"
+
+// Every subcommand, in the order --help lists them.
+void add_commands(CLI::App& app, Subcommands& out);
 
 void add_run_commands(CLI::App& app, Subcommands& out);  // run, validate
 void add_merge_command(CLI::App& app, Subcommands& out);
@@ -43,6 +47,7 @@ void add_map_commands(CLI::App& app, Subcommands& out);  // query, render
 void add_docs_command(CLI::App& app, Subcommands& out);
 void add_kernels_info_command(CLI::App& app, Subcommands& out);
 void add_platform_command(CLI::App& app, Subcommands& out);
+void add_reference_commands(CLI::App& app, Subcommands& out);  // man-page, completion (hidden)
 
 // The command line's --smpi-cfg options, checked; only the SMPI backend has smpirun options.
 SmpiOptions smpi_cfg_options(const std::vector<std::string>& texts, const std::string& backend);

@@ -37,10 +37,7 @@ int main(int argc, char** argv) {
       "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim.");
 
   cli::Subcommands subcommands;
-  for (auto add : {cli::add_run_commands, cli::add_calibrate_network_command, cli::add_merge_command,
-                   cli::add_calibrate_command, cli::add_calibrate_device_command, cli::add_map_commands,
-                   cli::add_docs_command, cli::add_kernels_info_command, cli::add_platform_command})
-    add(app, subcommands);
+  cli::add_commands(app, subcommands);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required": name it, and the choices.
   if (argc > 1 && argv[1][0] != '-') {

@@ -5,6 +5,8 @@
 
 namespace gisim::cli {
 
+std::string version_number() { return build_info::kVersion; }
+
 std::string version_text() {
   using namespace build_info;
   return std::string("gisim ") + kVersion + "\ncommit: " + kCommit + "\nbuild type: " + kBuildType +
