@@ -42,6 +42,21 @@ std::string paper_table_csv(const PaperTable& table) {
   return t.str();
 }
 
+bool on_paper_grid(const std::vector<int>& machines, const std::vector<std::int64_t>& photons) {
+  for (int m : machines)
+    if (m < 1 || m > kPaperMaxMachines) return false;
+  for (std::int64_t n : photons)
+    if (n < kPaperPhotonStep || n > kPaperMaxPhotons || n % kPaperPhotonStep != 0) return false;
+  return true;
+}
+
+SweepTableNames sweep_table_names(const std::string& traffic, bool compared, const std::vector<int>& machines,
+                                  const std::vector<std::int64_t>& photons) {
+  if (traffic == "worst_case" || compared || on_paper_grid(machines, photons))
+    return {"table5_fps.csv", "table6_ms.csv"};
+  return {"fps_by_photons_and_machines.csv", "mean_frame_ms_by_photons_and_machines.csv"};
+}
+
 PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper) {
   PaperTable e = paper;
   for (std::size_t r = 0; r < paper.values.size(); ++r)

@@ -17,6 +17,22 @@ PaperTable table_from_cells(const std::vector<CellSummary>& cells, const PaperTa
 // CSV in the paper's layout: a photons column, then machines_N.
 std::string paper_table_csv(const PaperTable& table);
 
+// The grid of the paper's Tables 5 and 6 (section 5.2): 1-8 machines x 1,000-20,000 photons in
+// steps of 1,000 (scenarios/paper/ holds the tables; a test checks these against them).
+constexpr int kPaperMaxMachines = 8;
+constexpr std::int64_t kPaperPhotonStep = 1000, kPaperMaxPhotons = 20000;
+bool on_paper_grid(const std::vector<int>& machines, const std::vector<std::int64_t>& photons);
+
+// The file names of a sweep's FPS and mean-frame-time tables in the paper's layout: the paper's
+// (table5_fps.csv, table6_ms.csv) where they are its Tables 5 and 6 -- the paper's worst-case cycle,
+// a sweep compared with a table (`compared`), or any cycle on the paper's grid, cell by cell beside
+// it -- and names that say what they hold elsewhere (an analytic scene's 40,000 photons).
+struct SweepTableNames {
+  std::string fps, mean_frame_ms;
+};
+SweepTableNames sweep_table_names(const std::string& traffic, bool compared, const std::vector<int>& machines,
+                                  const std::vector<std::int64_t>& photons);
+
 // Relative error (simulated - paper) / paper, per cell.
 PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper);
 

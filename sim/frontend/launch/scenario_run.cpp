@@ -151,8 +151,11 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   make_gisim_folder(partial);
   nlohmann::ordered_json summary = write_cell_files(scenario, r, backend, partial);
   // The sweep in the paper's layout (photons down, machines across), compared or not.
-  write_text(partial + "/table5_fps.csv", paper_table_csv(r.simulated_fps));
-  write_text(partial + "/table6_ms.csv", paper_table_csv(r.simulated_ms));
+  const bool compared = !scenario.compare_table5.empty() || !scenario.compare_table6.empty();
+  const SweepTableNames tables =
+      sweep_table_names(scenario.cycle.traffic, compared, scenario.machines, scenario.photons);
+  write_text(partial + "/" + tables.fps, paper_table_csv(r.simulated_fps));
+  write_text(partial + "/" + tables.mean_frame_ms, paper_table_csv(r.simulated_ms));
   if (r.paper_fps) {
     const PaperTable e = relative_error(r.simulated_fps, *r.paper_fps);
     write_text(partial + "/table5_fps_error.csv", paper_table_csv(e));
