@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   namespace cli = gisim::cli;
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gisim " GISIM_VERSION);
+  cli::add_version_flag(app);
   app.footer(
       "Exit status: 0 done, 1 the run failed, 2 bad input (file, key path and allowed range named), "
       "64 usage error.\nData (platforms/, scenarios/): GISIM_DATA_DIR, else ../share/gisim beside bin/gisim."
@@ -39,10 +39,7 @@ int main(int argc, char** argv) {
       "bin/gisim, which they run (GISIM names another); tools/ in the source tree.");
 
   cli::Subcommands subcommands;
-  for (auto add : {cli::add_run_commands, cli::add_calibrate_network_command, cli::add_merge_command,
-                   cli::add_calibrate_command, cli::add_calibrate_device_command, cli::add_map_commands,
-                   cli::add_docs_command, cli::add_kernels_info_command, cli::add_platform_command})
-    add(app, subcommands);
+  cli::add_commands(app, subcommands);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required": name it, and the choices.
   if (argc > 1 && argv[1][0] != '-') {

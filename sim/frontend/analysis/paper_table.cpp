@@ -1,5 +1,6 @@
 #include "frontend/analysis/paper_table.hpp"
 
+#include "frontend/analysis/csv_table.hpp"
 #include "json_reader.hpp"
 
 #include <algorithm>
@@ -27,6 +28,33 @@ PaperTable table_from_cells(const std::vector<CellSummary>& cells, const PaperTa
     t.values.push_back(row);
   }
   return t;
+}
+
+std::string paper_table_csv(const PaperTable& table) {
+  std::vector<std::string> columns{"photons"};
+  for (int m : table.machines) columns.push_back("machines_" + std::to_string(m));
+  CsvTable t(columns);
+  for (std::size_t r = 0; r < table.photons.size(); ++r) {
+    t.add(table.photons[r]);
+    for (double v : table.values[r]) t.add(v);
+    t.end_row();
+  }
+  return t.str();
+}
+
+bool on_paper_grid(const std::vector<int>& machines, const std::vector<std::int64_t>& photons) {
+  for (int m : machines)
+    if (m < 1 || m > kPaperMaxMachines) return false;
+  for (std::int64_t n : photons)
+    if (n < kPaperPhotonStep || n > kPaperMaxPhotons || n % kPaperPhotonStep != 0) return false;
+  return true;
+}
+
+SweepTableNames sweep_table_names(const std::string& traffic, bool compared, const std::vector<int>& machines,
+                                  const std::vector<std::int64_t>& photons) {
+  if (traffic == "worst_case" || compared || on_paper_grid(machines, photons))
+    return {"table5_fps.csv", "table6_ms.csv"};
+  return {"fps_by_photons_and_machines.csv", "mean_frame_ms_by_photons_and_machines.csv"};
 }
 
 PaperTable relative_error(const PaperTable& simulated, const PaperTable& paper) {
