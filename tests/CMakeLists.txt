@@ -237,7 +237,12 @@ add_test(NAME tools:speed_vs_accuracy.py:caustic_focus_quick_study
 foreach(tool plot_paper_tables.py plot_gigabit_vs_vm.py plot_physical.py plot_fidelity.py paper_consistency.py)
   add_test(NAME tools:${tool}:runs_on_the_committed_results
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_tools.sh ${tool})
+  set_tests_properties(tools:${tool}:runs_on_the_committed_results PROPERTIES LABELS slow)
 endforeach()
+# Whole runs of the tools (2.5-3.7 s each on the 2-core machine): with the slow entries, so that the
+# fast suite stays the edit loop; their command lines stay in it.
+set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
+                     tools:speed_vs_accuracy.py:caustic_focus_quick_study PROPERTIES LABELS slow)
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
