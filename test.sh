@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the gisim test suite: installs what is missing, builds, then ctest.
 #   ./test.sh           the fast suite (every entry but those labelled "slow"): the edit loop, meant to
-#                       take under 30 s after the build on a 2-core machine (--fast says the same)
+#                       take under a minute after the build on a 2-core machine (--fast says the same)
 #   ./test.sh --all     every entry: the fast suite and the slow ones (minutes); CI (.ci/run) runs this
 #   ./test.sh --slow    the slow entries only: every shipped scenario's full sweep, the installed
 #                       gisim running the whole default job and the live network testbed
