@@ -20,7 +20,7 @@ cd "$here/.."
 names=(paper_sweep_gigabit_4096 paper_sweep_ten_gbe_4096 paper_sweep_infiniband_4096)
 if [ $copy_only = 0 ]; then
   gisim=$(locate_gisim regenerate_whatif.sh) || exit $EXIT_BAD_INPUT
-  for n in "${names[@]}"; do "$gisim" run "scenarios/whatif/$n.json"; done
+  for n in "${names[@]}"; do "$gisim" run "scenarios/whatif/$n.json" --output "results/whatif/$n"; done
 fi
 mkdir -p results/scaling
 for n in "${names[@]}"; do

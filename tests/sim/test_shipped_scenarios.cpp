@@ -15,6 +15,8 @@
 
 #include "sim_test_support.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <filesystem>
 #include <set>
@@ -87,6 +89,21 @@ TEST_CASE("every shipped scenario has its entries and its expected outputs") {
       CHECK(std::filesystem::exists(stem + ".cells.csv"));
       if (runs_physical_traffic(name)) CHECK(std::filesystem::exists(stem + ".physical_cells.csv"));
     }
+}
+
+TEST_CASE("no shipped scenario names an output folder: a run writes under the folder it is run from") {
+  // Without an output key a run writes ./results/runs/NAME under the folder it is run from; a key
+  // pointing up out of scenarios/ would write into a clone's committed results, or under PREFIX.
+  int scenarios = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(source_path("scenarios"))) {
+    if (e.path().extension() != ".json" || e.path().parent_path().filename() == "scenes") continue;
+    const auto j = nlohmann::json::parse(read_file(e.path().string()));
+    if (!j.is_object() || !j.contains("cycle")) continue;  // not a scenario (a table, a device)
+    ++scenarios;
+    INFO(e.path().string());
+    CHECK_FALSE(j.contains("output"));
+  }
+  CHECK(scenarios > 20);
 }
 
 TEST_CASE("each corner cell's expected row is the full sweep's row for that cell") {
