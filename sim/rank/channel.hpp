@@ -72,16 +72,6 @@ class Channel {
   std::uint64_t all_reduce_sum(std::uint64_t mine);
   void all_reduce_sum(std::vector<std::uint64_t>& values);  // element by element, in place
   void all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive);
-  // Rank 0 gets every rank's `mine` in rank order; the others get `all` empty.
-  template <class T>
-  void gather(const T* mine, std::size_t bytes, std::vector<T>& all) {
-    int rank = 0, size = 0;
-    MPI_Comm_rank(comm_, &rank);
-    MPI_Comm_size(comm_, &size);
-    all.assign(rank == 0 ? std::size_t(size) : 0, T{});
-    gather_bytes(mine, bytes, rank == 0 ? all.data() : nullptr);
-  }
-
   // Raw gather: rank 0 gets every rank's `bytes` bytes in rank order into `all`.
   void gather_bytes(const void* mine, std::size_t bytes, void* all);
 
@@ -89,10 +79,7 @@ class Channel {
   // as the channel counts its own.
   void note_sent(std::size_t bytes, int destination);
   ReceivedMessage note_received(const MPI_Status& status);
-  void note_wait(double send_s, double receive_s) {
-    counters_.send_s += send_s;
-    counters_.receive_s += receive_s;
-  }
+  void note_receive_wait(double seconds) { counters_.receive_s += seconds; }
   bool measures_time() const { return measure_time_; }
 
   PendingCompute& pending_compute() { return pending_; }

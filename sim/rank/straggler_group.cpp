@@ -60,8 +60,8 @@ std::uint64_t word(const std::vector<std::uint8_t>& b, std::size_t i) {
 }
 
 std::vector<std::vector<std::uint8_t>> sum_everywhere(const std::vector<std::vector<std::uint8_t>>& parts, int ranks,
-                                                      void* context) {
-  const std::size_t words = *static_cast<std::size_t*>(context);
+                                                      std::size_t part_bytes) {
+  const std::size_t words = part_bytes / sizeof(std::uint64_t);
   std::vector<std::uint64_t> sum(words, 0);
   for (const auto& p : parts)
     for (std::size_t i = 0; i < words; ++i) sum[i] += word(p, i);
@@ -69,7 +69,7 @@ std::vector<std::vector<std::uint8_t>> sum_everywhere(const std::vector<std::vec
 }
 
 std::vector<std::vector<std::uint8_t>> transpose(const std::vector<std::vector<std::uint8_t>>& parts, int ranks,
-                                                 void*) {
+                                                 std::size_t) {
   std::vector<std::vector<std::uint8_t>> answers(static_cast<std::size_t>(ranks));
   for (int to = 0; to < ranks; ++to) {
     std::vector<std::uint64_t> column(std::size_t(ranks), 0);
@@ -81,8 +81,7 @@ std::vector<std::vector<std::uint8_t>> transpose(const std::vector<std::vector<s
 }
 
 std::vector<std::vector<std::uint8_t>> concatenate_at_master(const std::vector<std::vector<std::uint8_t>>& parts,
-                                                             int ranks, void* context) {
-  const std::size_t bytes = *static_cast<std::size_t*>(context);
+                                                             int ranks, std::size_t bytes) {
   std::vector<std::vector<std::uint8_t>> answers(static_cast<std::size_t>(ranks));
   answers[0].assign(bytes * std::size_t(ranks), 0);
   for (int r = 0; r < ranks; ++r)
@@ -92,7 +91,7 @@ std::vector<std::vector<std::uint8_t>> concatenate_at_master(const std::vector<s
   return answers;
 }
 
-std::vector<std::vector<std::uint8_t>> nothing(const std::vector<std::vector<std::uint8_t>>&, int ranks, void*) {
+std::vector<std::vector<std::uint8_t>> nothing(const std::vector<std::vector<std::uint8_t>>&, int ranks, std::size_t) {
   return std::vector<std::vector<std::uint8_t>>(std::size_t(ranks));
 }
 
@@ -189,7 +188,7 @@ bool StragglerGroup::await(std::vector<MPI_Request>& requests, std::vector<MPI_S
 }
 
 std::vector<std::uint8_t> StragglerGroup::exchange_with_master(const std::vector<std::uint8_t>& mine,
-                                                               std::size_t part_bytes, Combine combine, void* context) {
+                                                               std::size_t part_bytes, Combine combine) {
   for (;;) {
     if (!takes_part(rank_)) return {};
     if (rank_ != 0) {
@@ -221,7 +220,7 @@ std::vector<std::uint8_t> StragglerGroup::exchange_with_master(const std::vector
       after_abandon();
       continue;
     }
-    const std::vector<std::vector<std::uint8_t>> answers = combine(parts, ranks_, context);
+    const std::vector<std::vector<std::uint8_t>> answers = combine(parts, ranks_, part_bytes);
     for (int s = 1; s < ranks_; ++s)
       if (takes_part(s))
         send_owned(with_kind(kAnswer, answers[std::size_t(s)]), s, coded(kTagControl, epoch_), pending_);
@@ -350,20 +349,20 @@ std::vector<ReceivedMessage> StragglerGroup::wait(std::vector<MPI_Request>& rece
   std::vector<ReceivedMessage> got;
   for (std::size_t i = 0; i < receives.size(); ++i) got.push_back(channel_.note_received(statuses[i]));
   receives.clear();
-  if (channel_.measures_time()) channel_.note_wait(0.0, MPI_Wtime() - start);
+  if (channel_.measures_time()) channel_.note_receive_wait(MPI_Wtime() - start);
   return got;
 }
 
 void StragglerGroup::all_reduce_sum(std::vector<std::uint64_t>& values) {
-  std::size_t words = values.size();
+  const std::size_t words = values.size();
   const std::vector<std::uint8_t> sum =
-      exchange_with_master(as_bytes(values), words * sizeof(std::uint64_t), sum_everywhere, &words);
+      exchange_with_master(as_bytes(values), words * sizeof(std::uint64_t), sum_everywhere);
   for (std::size_t i = 0; i < words; ++i) values[i] = word(sum, i);
 }
 
 void StragglerGroup::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
   const std::vector<std::uint8_t> column =
-      exchange_with_master(as_bytes(send), send.size() * sizeof(std::uint64_t), transpose, nullptr);
+      exchange_with_master(as_bytes(send), send.size() * sizeof(std::uint64_t), transpose);
   receive.assign(send.size(), 0);
   for (std::size_t i = 0; i < receive.size(); ++i) receive[i] = word(column, i);
 }
@@ -371,11 +370,11 @@ void StragglerGroup::all_to_all(const std::vector<std::uint64_t>& send, std::vec
 void StragglerGroup::gather_bytes(const void* mine, std::size_t bytes, void* all) {
   const auto* p = static_cast<const std::uint8_t*>(mine);
   const std::vector<std::uint8_t> gathered =
-      exchange_with_master(std::vector<std::uint8_t>(p, p + bytes), bytes, concatenate_at_master, &bytes);
+      exchange_with_master(std::vector<std::uint8_t>(p, p + bytes), bytes, concatenate_at_master);
   if (rank_ == 0 && all && !gathered.empty()) std::memcpy(all, gathered.data(), gathered.size());
 }
 
-void StragglerGroup::barrier() { exchange_with_master({}, 0, nothing, nullptr); }
+void StragglerGroup::barrier() { exchange_with_master({}, 0, nothing); }
 
 void StragglerGroup::finish() {
   if (control_request_ != MPI_REQUEST_NULL && !control_ready_) {

@@ -78,15 +78,15 @@ class StragglerGroup final : public RankGroup {
     MPI_Request request = MPI_REQUEST_NULL;
     int peer = 0;
   };
-  // How the master turns every rank's part (rank order; empty for a rank not taking part) into
-  // each rank's answer.
+  // How the master turns every rank's part of `part_bytes` (rank order; empty for a rank not
+  // taking part) into each rank's answer.
   using Combine = std::vector<std::vector<std::uint8_t>> (*)(const std::vector<std::vector<std::uint8_t>>& parts,
-                                                             int ranks, void* context);
+                                                             int ranks, std::size_t part_bytes);
 
   // One call: this rank's part to the master, every rank's answer back; the master's own answer
   // (or this slave's) is returned. Empty for a rank not taking part.
   std::vector<std::uint8_t> exchange_with_master(const std::vector<std::uint8_t>& mine, std::size_t part_bytes,
-                                                 Combine combine, void* context);
+                                                 Combine combine);
   // Tests `requests` until all complete: true. Master: false once the deadline passes. Slave: false
   // once the master's abandon arrives (it is then read).
   bool await(std::vector<MPI_Request>& requests, std::vector<MPI_Status>& statuses);
