@@ -30,7 +30,8 @@ std::string worst_case_scenario(const std::string& photons, int frames) {
          photons + R"(}, "output": "out"})";
 }
 
-// Processes whose current folder is `dir` or below it, as "pid (name) state": none may outlive gisim.
+// Processes whose current folder is `dir` or below it, as "pid (name) state parent-pid": none may
+// outlive gisim.
 std::string processes_in(const std::string& dir) {
   std::string found;
   for (const auto& e : fs::directory_iterator("/proc")) {
@@ -38,9 +39,9 @@ std::string processes_in(const std::string& dir) {
     const std::string cwd = fs::read_symlink(e.path() / "cwd", ec).string();
     if (ec || cwd.rfind(dir, 0) != 0) continue;
     std::ifstream stat(e.path() / "stat");
-    std::string pid, name, state;
-    stat >> pid >> name >> state;
-    found += pid + " " + name + " " + state + "; ";
+    std::string pid, name, state, parent;
+    stat >> pid >> name >> state >> parent;
+    found += pid + " " + name + " " + state + " " + parent + "; ";
   }
   return found;
 }

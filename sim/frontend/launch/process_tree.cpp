@@ -119,6 +119,10 @@ AdoptOrphans::~AdoptOrphans() {
 
 void kill_every_descendant(double limit_s) {
   const int tries = std::max(1, int(limit_s / 0.01));
+  // A process that is forking or being handed to this one as an orphan as a pass reads /proc can be
+  // missed by that pass; a tree seen empty in several passes in a row is empty.
+  constexpr int kEmptyPassesToTrust = 5;
+  int empty_passes = 0;
   for (int i = 0; i < tries; ++i) {
     bool any_running = false;
     for (const auto& [pid, stat] : descendant_stats(getpid())) {
@@ -130,7 +134,8 @@ void kill_every_descendant(double limit_s) {
       }
     }
     // SIGKILL only asks: on a loaded machine a process may wait a while to be scheduled and die.
-    if (!any_running) return;
+    empty_passes = any_running ? 0 : empty_passes + 1;
+    if (empty_passes == kEmptyPassesToTrust) return;
     usleep(10000);
   }
 }
