@@ -1,13 +1,12 @@
 # The MPI frame-cycle program, built twice from the same sources (design principle 9), and the
 # gisim command-line front end.
 
-# The frame-cycle designs, one implementation (a design with a traffic model) per file, in the
+# The frame-cycle designs, one per file, in the
 # order of the README's design table; their MPI tag blocks follow this order
 # (common/design_catalogue.hpp). Each file is built into the rank program whole and into the front
 # end for its facts alone (GISIM_DESIGN_FACTS_ONLY). A new design is a file and a line here.
 set(GISIM_DESIGNS
   rank/designs/master_blocking.cpp
-  rank/traffic/sampled_blocking_master.cpp
   rank/designs/worst_case.cpp
   rank/designs/master_async.cpp
   rank/designs/peer_to_peer.cpp
@@ -51,7 +50,7 @@ set(GISIM_CYCLE_SOURCES
   rank/moving_spheres.cpp
   rank/partition_handout.cpp
   common/run_plan.cpp
-  rank/traffic/sampled_traffic.cpp
+  rank/traffic/photon_sample.cpp
   common/slave_memory.cpp
   common/worst_case_traffic.cpp
 )

@@ -22,10 +22,14 @@ const std::vector<DesignFacts>& design_catalogue() {
   return catalogue;
 }
 
+bool runs_traffic(const DesignFacts& facts, const std::string& traffic) {
+  return std::find(facts.traffic.begin(), facts.traffic.end(), traffic) != facts.traffic.end();
+}
+
 const DesignFacts* find_design(const std::string& distribution, const std::string& variant,
                                const std::string& traffic) {
   for (const DesignFacts& f : design_catalogue())
-    if (f.distribution == distribution && f.variant == variant && f.traffic == traffic) return &f;
+    if (f.distribution == distribution && f.variant == variant && runs_traffic(f, traffic)) return &f;
   return nullptr;
 }
 
@@ -63,14 +67,15 @@ std::string joined(const std::vector<std::string>& words) {
 std::string designs_running(const std::string& traffic) {
   std::vector<std::string> names;
   for (const DesignFacts& f : design_catalogue())
-    if (f.traffic == traffic) names.push_back(design_words(f));
+    if (runs_traffic(f, traffic)) names.push_back(design_words(f));
   return joined(names);
 }
 
 std::string traffic_models_of(const std::string& distribution, const std::string& variant) {
   std::vector<std::string> models;
   for (const DesignFacts& f : design_catalogue())
-    if (f.distribution == distribution && f.variant == variant) models.push_back(f.traffic);
+    if (f.distribution == distribution && f.variant == variant)
+      models.insert(models.end(), f.traffic.begin(), f.traffic.end());
   return joined(models);
 }
 
@@ -87,14 +92,28 @@ bool design_takes_key(const DesignFacts& facts, const std::string& key) {
 int first_tag(const DesignFacts& facts) {
   const auto& all = design_catalogue();
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (all[i].design == facts.design && all[i].traffic == facts.traffic) {
+    if (all[i].source == facts.source) {
       if (facts.tags > kTagBlock)
         throw std::logic_error(facts.source + ": " + std::to_string(facts.tags) + " MPI tags; a design has at most " +
                                std::to_string(kTagBlock));
+      for (int tag : facts.payload_tags)
+        if (tag < 0 || tag >= facts.tags)
+          throw std::logic_error(facts.source + ": payload tag " + std::to_string(tag) + " is not one of its " +
+                                 std::to_string(facts.tags) + " tags");
+      if (runs_traffic(facts, "sampled") && facts.payload_tags.empty())
+        throw std::logic_error(facts.source + ": runs traffic \"sampled\" but names no payload tag to scale");
       return kSharedTags + kTagBlock * int(i);
     }
-  throw std::logic_error("design " + facts.design + " with traffic " + facts.traffic + " is not in the catalogue");
+  throw std::logic_error(facts.source + ": design " + facts.design + " is not in the catalogue");
 }
+
+namespace {
+std::string joined_code(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : "`, `") + w;
+  return out;
+}
+}  // namespace
 
 std::string design_table() {
   std::ostringstream s;
@@ -102,8 +121,8 @@ std::string design_table() {
        "when a frame ends | what a slave holds |\n|---|---|---|---|---|---|---|\n";
   for (const DesignFacts& f : design_catalogue())
     s << "| `" << (f.results_name.empty() ? f.design : f.results_name) << "` | `" << f.distribution << "`"
-      << (f.variant.empty() ? "" : " + `variant: " + f.variant + "`") << " | `" << f.traffic << "` | `" << f.source
-      << "` | " << f.sends << " | " << f.frame_ends << " | " << f.holds << " |\n";
+      << (f.variant.empty() ? "" : " + `variant: " + f.variant + "`") << " | `" << joined_code(f.traffic) << "` | `"
+      << f.source << "` | " << f.sends << " | " << f.frame_ends << " | " << f.holds << " |\n";
   return s.str();
 }
 

@@ -10,11 +10,11 @@
 
 namespace gisim {
 
-// One implementation: a design (who sends what where, when a frame ends, what each rank holds)
-// with one traffic model (what the payloads are).
+// One design (who sends what where, when a frame ends, what each rank holds) and the traffic models
+// (what the payloads are) it runs.
 struct DesignFacts {
   std::string design;                 // as results call it: master_blocking, peer_to_peer, ...
-  std::string traffic;                // the cycle.traffic it runs: "physical", "sampled" or "worst_case"
+  std::vector<std::string> traffic;   // the cycle.traffic values it runs: "physical", "sampled", "worst_case"
   std::string distribution;           // the cycle.distribution that selects it ...
   std::string variant;                // ... and the cycle.variant ("" where the distribution takes none)
   std::string results_name;           // its name in frames and tables ("" = design)
@@ -24,13 +24,19 @@ struct DesignFacts {
   std::string holds;                  // what a slave holds
   std::vector<std::string> own_keys;  // cycle keys only the designs naming them take (gather_map, replication)
   int tags = 0;                       // MPI tags it uses, numbered 0..tags-1 within its block
+  // Of those, the tags whose messages carry photons or hits, so that their size follows the photon
+  // count: what the sampled traffic model scales to the full frame (rank/traffic/photon_sample.hpp).
+  // A design that runs "sampled" names at least one.
+  std::vector<int> payload_tags;
 };
+
+// Whether `facts` runs `traffic`.
+bool runs_traffic(const DesignFacts& facts, const std::string& traffic);
 
 // Every implementation, in the CMake list's order.
 const std::vector<DesignFacts>& design_catalogue();
 
-// The implementation the cycle keys select; nullptr when there is none (the design does not run
-// that traffic model).
+// The design the cycle keys select; nullptr when there is none or it does not run that traffic model.
 const DesignFacts* find_design(const std::string& distribution, const std::string& variant, const std::string& traffic);
 
 // The choices of cycle.distribution and cycle.variant, each once, in the catalogue's order.
@@ -47,7 +53,8 @@ bool is_design_key(const std::string& key);
 bool design_takes_key(const DesignFacts& facts, const std::string& key);
 
 // The first MPI tag of `facts`' block. Blocks are handed out in the catalogue's order, above the
-// tags of the modules the designs share (kSharedTags).
+// tags of the modules the designs share (kSharedTags). Throws std::logic_error for facts that break
+// the catalogue's rules (too many tags, a payload tag outside the block, "sampled" without one).
 int first_tag(const DesignFacts& facts);
 constexpr int kSharedTags = 10;  // 1..9: partition hand-out, leaf motion, moving spheres
 constexpr int kTagBlock = 10;    // tags a design may use at most

@@ -37,6 +37,7 @@ nlohmann::json to_json(const FrameRecord& r, bool with_wall) {
     if (r.photons_resent > 0) j["photons_resent"] = r.photons_resent;
     if (r.attempts_abandoned > 0) j["attempts_abandoned"] = r.attempts_abandoned;
     if (r.slaves_dropped > 0) j["slaves_dropped"] = r.slaves_dropped;
+    if (r.sampled_photons > 0) j["sampled_photons"] = r.sampled_photons;  // traffic "sampled" only
     // Only animated scenes whose spheres cross a leaf boundary have these.
     if (r.spheres_reallocated > 0) j["spheres_reallocated"] = r.spheres_reallocated;
     if (r.reallocation_bytes > 0) j["reallocation_bytes"] = r.reallocation_bytes;
@@ -83,6 +84,7 @@ FrameRecord frame_record_from_json(const nlohmann::json& j) {
     r.photons_resent = j.value("photons_resent", std::uint64_t(0));
     r.attempts_abandoned = j.value("attempts_abandoned", std::uint64_t(0));
     r.slaves_dropped = j.value("slaves_dropped", std::uint64_t(0));
+    r.sampled_photons = j.value("sampled_photons", std::uint64_t(0));
     r.spheres_reallocated = j.value("spheres_reallocated", std::uint64_t(0));
     r.reallocation_bytes = j.value("reallocation_bytes", std::uint64_t(0));
     r.link_bytes = j.at("link_bytes").get<std::vector<std::uint64_t>>();

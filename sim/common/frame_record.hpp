@@ -51,11 +51,14 @@ struct FrameRecord {
   std::uint64_t photons_handed_between_slaves = 0;    // peer_to_peer: slave -> slave photon elements
   std::uint64_t partition_bytes_moved = 0;            // replicated: scene shares re-sent when leaves change hands
   std::uint64_t photons_resent = 0;                   // replicated: photons re-sent to a stopped slave's replicas
-  std::uint64_t attempts_abandoned = 0;   // replicated on MPICH: runs of this frame abandoned for a rank not answering
-  std::uint64_t slaves_dropped = 0;       // ... and the slaves dropped for it (reply_deadline_s)
-  std::uint64_t spheres_reallocated = 0;  // moving objects: spheres added to or removed from a slave
-  std::uint64_t reallocation_bytes = 0;   // moving objects: bytes of those reallocation messages
-  std::vector<std::uint64_t> link_bytes;  // per slave: bytes between the master and it
+  std::uint64_t attempts_abandoned = 0;  // replicated on MPICH: runs of this frame abandoned for a rank not answering
+  std::uint64_t slaves_dropped = 0;      // ... and the slaves dropped for it (reply_deadline_s)
+  // Traffic "sampled": the photons bounced for real; the counts above are theirs scaled to the frame's
+  // `photons` (rank/traffic/photon_sample.hpp), so they add up only to within rounding.
+  std::uint64_t sampled_photons = 0;
+  std::uint64_t spheres_reallocated = 0;         // moving objects: spheres added to or removed from a slave
+  std::uint64_t reallocation_bytes = 0;          // moving objects: bytes of those reallocation messages
+  std::vector<std::uint64_t> link_bytes;         // per slave: bytes between the master and it
   std::vector<std::uint64_t> rank_memory_bytes;  // per rank: geometry, BVH and buffers held
   std::vector<std::uint64_t> rank_bytes_sent;    // per rank: point-to-point bytes it sent in the frame
   std::vector<RankTime> rank_times;              // per rank, master first

@@ -16,7 +16,7 @@ constexpr double kMinSampleFraction = 1e-4;
 
 struct CycleParameters {
   // "worst_case" (the paper's section 5.1), "physical" (real photons) or "sampled" (a fraction of
-  // them bounced for real, the full counts' traffic moved: sim/rank/traffic/sampled_blocking_master.cpp)
+  // them bounced for real, the full counts' traffic moved: sim/rank/traffic/photon_sample.hpp)
   std::string traffic = "worst_case";
   // The design (sim/rank/designs/): "master" (the paper's), "image_space", "peer_to_peer", "replicated".
   std::string distribution = "master";

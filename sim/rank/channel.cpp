@@ -1,6 +1,9 @@
 #include "rank/channel.hpp"
 
+#include <algorithm>
 #include <climits>
+#include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +18,9 @@ int checked_count(std::size_t bytes) {
 // A receive's capacity is only a bound: no message is larger than INT_MAX bytes (sends are checked),
 // so a larger bound is offered as INT_MAX.
 int receive_count(std::size_t capacity) { return capacity > std::size_t(INT_MAX) ? INT_MAX : int(capacity); }
+
+// A sampled payload's wire form starts with its real size.
+using PayloadLength = std::uint64_t;
 }  // namespace
 
 Channel::Channel(MPI_Comm comm, double message_overhead_s, bool measure_time)
@@ -29,10 +35,63 @@ std::uint64_t Channel::bytes_with(int peer) const {
   return it == counters_.bytes_with_peer.end() ? 0 : it->second;
 }
 
+void Channel::scale_payloads(double weight, std::vector<int> tags) {
+  if (!(weight >= 1.0)) throw std::invalid_argument("payload weight " + std::to_string(weight) + " is below 1");
+  payload_weight_ = weight;
+  payload_tags_ = std::move(tags);
+}
+
+std::size_t Channel::wire_bytes(std::size_t payload_bytes) const {
+  if (payload_weight_ == 1.0 || payload_bytes == 0) return payload_bytes;
+  const auto scaled = std::size_t(std::llround(double(payload_bytes) * payload_weight_));
+  return std::max(payload_bytes + sizeof(PayloadLength), scaled);
+}
+
+bool Channel::carries_payload(int tag) const {
+  return payload_weight_ != 1.0 && std::find(payload_tags_.begin(), payload_tags_.end(), tag) != payload_tags_.end();
+}
+
+bool Channel::may_carry_payload(int tag) const {
+  return payload_weight_ != 1.0 && (tag == MPI_ANY_TAG || carries_payload(tag));
+}
+
+const void* Channel::to_wire(const void* data, std::size_t& bytes, int tag, std::vector<std::uint8_t>& wire) const {
+  if (!carries_payload(tag) || bytes == 0) return data;
+  wire.assign(wire_bytes(bytes), 0);
+  const PayloadLength length = bytes;
+  std::memcpy(wire.data(), &length, sizeof length);
+  std::memcpy(wire.data() + sizeof length, data, bytes);
+  bytes = wire.size();
+  return wire.data();
+}
+
+std::size_t Channel::from_wire(const std::uint8_t* wire, std::size_t wire_count, int tag, void* data,
+                               std::size_t capacity) const {
+  std::size_t bytes = wire_count;
+  const std::uint8_t* payload = wire;
+  if (carries_payload(tag) && wire_count > 0) {
+    PayloadLength length = 0;
+    if (wire_count < sizeof length)
+      throw std::runtime_error("a sampled payload of " + std::to_string(wire_count) + " bytes has no length");
+    std::memcpy(&length, wire, sizeof length);
+    if (length + sizeof length > wire_count)
+      throw std::runtime_error("a sampled payload says " + std::to_string(length) + " bytes in a message of " +
+                               std::to_string(wire_count));
+    bytes = std::size_t(length);
+    payload = wire + sizeof length;
+  }
+  if (bytes > capacity)
+    throw std::runtime_error("a message of " + std::to_string(bytes) + " bytes overflows a receive of " +
+                             std::to_string(capacity));
+  if (bytes > 0) std::memcpy(data, payload, bytes);
+  return bytes;
+}
+
 void Channel::send(const void* data, std::size_t bytes, int destination, int tag) {
   const double start = now();
   charge_overhead();
   pending_.flush();
+  data = to_wire(data, bytes, tag, send_wire_);
   if (busy_polls()) {
     MPI_Request request;
     MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
@@ -70,15 +129,24 @@ ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, i
   MPI_Status status;
   const double start = now();
   pending_.flush();
+  const bool wired = may_carry_payload(tag);
+  std::size_t into_capacity = capacity;
+  void* into = data;
+  if (wired) {
+    into_capacity = wire_bytes(capacity);
+    receive_wire_.reserve(into_capacity);
+    into = receive_wire_.data();
+  }
   if (busy_polls()) {
     MPI_Request request;
-    MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+    MPI_Irecv(into, receive_count(into_capacity), MPI_BYTE, source, tag, comm_, &request);
     wait(&request, &status);
   } else {
-    MPI_Recv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &status);
+    MPI_Recv(into, receive_count(into_capacity), MPI_BYTE, source, tag, comm_, &status);
   }
   ReceivedMessage m;
   count_received(status, &m);
+  if (wired) m.bytes = from_wire(receive_wire_.data(), m.bytes, m.tag, data, capacity);
   counters_.receive_s += now() - start;
   return m;
 }
@@ -88,7 +156,10 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   charge_overhead();
   pending_.flush();
   MPI_Request request;
+  std::vector<std::uint8_t> wire;
+  data = to_wire(data, bytes, tag, wire);
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
+  if (!wire.empty()) posted_sends_.emplace(request, std::move(wire));
   counters_.send_s += now() - start;
   note_sent(bytes, destination);
   return request;
@@ -97,7 +168,14 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
 MPI_Request Channel::post_receive(void* data, std::size_t capacity, int source, int tag) {
   MPI_Request request;
   pending_.flush();
-  MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+  if (!may_carry_payload(tag)) {
+    MPI_Irecv(data, receive_count(capacity), MPI_BYTE, source, tag, comm_, &request);
+    return request;
+  }
+  PostedReceive posted{data, capacity, ReceiveBuffer()};
+  posted.wire.reserve(wire_bytes(capacity));
+  MPI_Irecv(posted.wire.data(), receive_count(wire_bytes(capacity)), MPI_BYTE, source, tag, comm_, &request);
+  posted_receives_.emplace(request, std::move(posted));
   return request;
 }
 
@@ -105,9 +183,12 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
   if (requests.empty()) return;
   const double start = now();
   pending_.flush();
+  // Only where sends were posted from wire buffers (sampled payloads): the handles, to free those.
+  const std::vector<MPI_Request> posted = posted_sends_.empty() ? std::vector<MPI_Request>() : requests;
   if (busy_polls())
     for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
   else MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (const MPI_Request& request : posted) posted_sends_.erase(request);
   counters_.send_s += now() - start;
   requests.clear();
 }
@@ -116,10 +197,18 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
   MPI_Status status;
   const double start = now();
   pending_.flush();
+  // Only where receives were posted into wire buffers (sampled payloads): the handles, to find its own.
+  const std::vector<MPI_Request> posted = posted_receives_.empty() ? std::vector<MPI_Request>() : requests;
   wait_any(requests, index, &status);
   if (*index == MPI_UNDEFINED) throw std::logic_error("wait_any_receive: no active request");
   ReceivedMessage m;
   count_received(status, &m);
+  const auto wired = posted.empty() ? posted_receives_.end() : posted_receives_.find(posted[std::size_t(*index)]);
+  if (wired != posted_receives_.end()) {
+    PostedReceive& r = wired->second;
+    m.bytes = from_wire(r.wire.data(), m.bytes, m.tag, r.data, r.capacity);
+    posted_receives_.erase(wired);
+  }
   counters_.receive_s += now() - start;
   return m;
 }

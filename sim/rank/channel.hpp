@@ -7,11 +7,13 @@
 // polling, which SMPI charges with growing simulated time: receives go into upper-bound buffers
 // and their sizes are read back with MPI_Get_count.
 #include "rank/compute_charge.hpp"
+#include "rank/receive_buffer.hpp"
 
 #include <mpi.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <unordered_map>
 #include <vector>
 
@@ -53,6 +55,14 @@ class Channel {
     pending_.follow(&ticks_);
   }
 
+  // The sampled traffic model (rank/traffic/photon_sample.hpp): a message with one of `tags` carries
+  // photons or hits of a sample, each standing for `weight` of the frame's. It goes out at the size
+  // the full count would give (wire_bytes), its real bytes first behind an 8-byte length and the rest
+  // padding; its receiver gets the real bytes back, and the counters count what went over the wire.
+  // Other messages (geometry, control) are sent as they are. Weight 1: every message as it is.
+  void scale_payloads(double weight, std::vector<int> tags);
+  std::size_t wire_bytes(std::size_t payload_bytes) const;
+
   void send(const void* data, std::size_t bytes, int destination, int tag);
   // Receives into a buffer of `capacity` bytes.
   ReceivedMessage receive(void* data, std::size_t capacity, int source, int tag);
@@ -90,6 +100,14 @@ class Channel {
 
  private:
   void count_received(const MPI_Status& status, ReceivedMessage* out);
+  // Sampled payloads (scale_payloads): whether a receive for `tag` may get one, the message to send
+  // for `bytes` of `data` (its wire form, in `wire`, or `data` itself), and the real bytes of a
+  // received message copied from its wire form into the caller's buffer.
+  bool may_carry_payload(int tag) const;
+  bool carries_payload(int tag) const;
+  const void* to_wire(const void* data, std::size_t& bytes, int tag, std::vector<std::uint8_t>& wire) const;
+  std::size_t from_wire(const std::uint8_t* wire, std::size_t wire_count, int tag, void* data,
+                        std::size_t capacity) const;
   // The MPI clock when the breakdown is measured, with the compute before it charged.
   double now() {
     if (!measure_time_) return 0.0;
@@ -113,6 +131,17 @@ class Channel {
   bool measure_time_;
   TrafficCounters counters_;
   PendingCompute pending_;
+  double payload_weight_ = 1.0;
+  std::vector<int> payload_tags_;
+  std::vector<std::uint8_t> send_wire_;  // a blocking send's wire form
+  ReceiveBuffer receive_wire_;           // a blocking receive's
+  struct PostedReceive {
+    void* data;
+    std::size_t capacity;
+    ReceiveBuffer wire;
+  };
+  std::map<MPI_Request, PostedReceive> posted_receives_;           // receives posted into a wire buffer
+  std::map<MPI_Request, std::vector<std::uint8_t>> posted_sends_;  // sends posted from one
 };
 
 }  // namespace gisim

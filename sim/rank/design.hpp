@@ -102,6 +102,9 @@ namespace designs {
 // rank of `channel`'s communicator (collective: designs hand out the scene here).
 std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons);
 
+// The design the cycle keys select (throws std::invalid_argument where none runs their traffic).
+const DesignFacts& selected_design(const CycleParameters& cycle);
+
 // The design's name as results call it: worst_case, master_blocking, master_async, ...
 std::string design_name(const CycleParameters& cycle);
 

@@ -5,6 +5,7 @@
 #include "rank/compute_charge.hpp"
 #include "rank/design.hpp"
 #include "rank/host_sharing.hpp"
+#include "rank/traffic/photon_sample.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -60,7 +61,9 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
   channel.set_poll_slice(cell_poll_slice(cell_comm, plan.costs.poll_slice_s));
   channel.set_tick_schedule(cell_tick_schedule(cell_comm, plan.costs.scheduler_tick_s));
-  const std::unique_ptr<Design> design = make_design(plan, channel, cell.machines, cell.photons);
+  const PhotonSample sample(plan, cell.photons);  // the whole frame unless the traffic is sampled
+  sample.scale_payloads(channel, selected_design(plan.cycle));
+  const std::unique_ptr<Design> design = make_design(sample.plan(), channel, cell.machines, sample.photons());
   design->meter().charge_through(&channel.pending_compute());  // back-to-back charges as one (compute_charge.hpp)
   CollectiveGroup every_rank(channel);
   RankGroup& group = design->rank_group() ? *design->rank_group() : every_rank;
@@ -84,6 +87,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
     if (rank != 0) continue;
     const std::string failure = design->conservation_failure(record);
     if (!failure.empty()) throw std::runtime_error("frame " + std::to_string(frame) + " " + failure);
+    sample.to_full_frame(record);
     record_master_traffic(channel, cell.machines, record);
     record.cell = cell_index;
     record.frame = frame;

@@ -134,8 +134,7 @@ TEST_CASE("bad replication keys fail naming the key and what is allowed") {
   const std::pair<std::string, std::string> bad[] = {
       {R"(, "distribution": "replicated", "replication": {"replicas": 3})", "cycle.replication.replicas"},
       {R"(, "distribution": "replicated")", "cycle.replication"},  // default 2 replicas, one slave
-      {R"(, "distribution": "peer_to_peer", "replication": {"replicas": 1})",
-       "only for distribution \"replicated\" with traffic \"physical\""},
+      {R"(, "distribution": "peer_to_peer", "replication": {"replicas": 1})", "only for distribution \"replicated\""},
       {R"(, "distribution": "replicated", "replication": {"replicas": 1, "stop": {"slave": 1, "at_frame": 1}})",
        "cycle.replication.stop"},
       {R"(, "distribution": "replicated", "replication": {"replicas": 1, "straggler": {"slave": 2, "slowdown": 2}})",

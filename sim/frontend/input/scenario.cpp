@@ -13,6 +13,7 @@
 #include "json_reader.hpp"
 #include "kdtree.hpp"
 #include "scene_loader.hpp"
+#include "scene_motion.hpp"
 #include "wire_format.hpp"
 
 #include <algorithm>
@@ -43,6 +44,29 @@ void read_sampled_traffic(const JsonObjectReader& cycle, CycleParameters& c) {
   c.sample_fraction = read_number_key(cycle, "cycle.sample_fraction");
 }
 
+// What the sampled model (sim/rank/traffic/photon_sample.hpp) cannot stand in for: the photon map
+// and its error (its map holds the sample's photons only), a memory limit (its ranks hold buffers of
+// the sample), moving spheres (their reallocation is charged per sphere, at the costs it scales per
+// photon) and the reply deadline (the straggler group's own messages are not scaled).
+void check_sampled_scenario(const JsonObjectReader& root, const JsonObjectReader& cycle,
+                            const std::string& scene_file) {
+  for (const char* key : {"accuracy", "outputs"})
+    if (root.has(key))
+      root.fail(key, "only for cycle.traffic \"physical\": a sampled run's photon map holds only the sampled photons");
+  if (root.has("memory_limit_per_rank_MiB"))
+    root.fail(
+        "memory_limit_per_rank_MiB",
+        "only for cycle.traffic \"physical\": a sampled run's ranks hold buffers of the sample, not of the frame");
+  if (!load_sphere_motions(scene_file).empty())
+    root.fail("scene", scene_file +
+                           " has moving spheres; cycle.traffic \"sampled\" does not model their "
+                           "reallocation: use \"physical\"");
+  if (cycle.has("replication") && cycle.object("replication").has("reply_deadline_s"))
+    cycle.fail("replication",
+               "reply_deadline_s is only for cycle.traffic \"physical\" (the sampled model does not "
+               "scale the deadline's own messages)");
+}
+
 // The design the cycle keys select must run the traffic model they name (common/design_catalogue.hpp).
 void check_design_runs_traffic(const JsonObjectReader& cycle, const CycleParameters& c) {
   const std::string variant = c.distribution == "master" ? c.variant : "";
@@ -66,8 +90,8 @@ void check_design_keys(const JsonObjectReader& cycle, const CycleParameters& c) 
       std::string takers;
       for (const DesignFacts& f : design_catalogue())
         if (design_takes_key(f, key))
-          takers += (takers.empty() ? "" : " or ") +
-                    ("distribution \"" + f.distribution + "\" with traffic \"" + f.traffic + "\"");
+          takers += (takers.empty() ? "" : " or ") + ("distribution \"" + f.distribution + "\"" +
+                                                      (f.variant.empty() ? "" : " + variant \"" + f.variant + "\""));
       cycle.fail(key, "only for " + takers);
     }
 }
@@ -309,12 +333,7 @@ Scenario load_scenario(const std::string& path) {
     if (scene.lights.empty()) root.fail("scene", s.physical.scene_file + " has no light: nothing would be emitted");
     warn_narrow_lights(scene, s);
     scene_read = true;
-    if (s.cycle.traffic == "sampled")
-      for (const char* key : {"accuracy", "outputs", "memory_limit_per_rank_MiB"})
-        if (root.has(key))
-          root.fail(key, std::string("only for cycle.traffic \"physical\": the sampled model ") +
-                             (key[0] == 'm' ? "holds the whole scene on the master and none on the slaves"
-                                            : "bounces a fraction of the photons and keeps no photon map"));
+    if (s.cycle.traffic == "sampled") check_sampled_scenario(root, cycle, s.physical.scene_file);
     s.accuracy = read_accuracy_spec(root, scene);
     s.outputs = read_output_spec(root, path);
     if (!s.outputs.irradiance_points_file.empty()) s.input_files.push_back(s.outputs.irradiance_points_file);

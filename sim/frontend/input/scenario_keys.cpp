@@ -62,13 +62,13 @@ std::vector<ScenarioKey> make_table() {
           .one_of({"worst_case", "physical", "sampled"})
           .by_default("\"worst_case\"")
           .doc("worst case: the paper's section 5.1 traffic, every photon returns as one hit plus, below the bounce "
-               "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`; sampled: "
-               "`cycle.sample_fraction` of them bounced for real on the master to measure each slave's per-round "
-               "hand-offs and hits, then the full counts' messages and modelled compute run through the blocking "
-               "master cycle (`sim/rank/traffic/sampled_blocking_master.cpp`; the physical keys apply, except "
-               "`accuracy` and `outputs` (no "
-               "photon map) and `memory_limit_per_rank_MiB` (the master holds the whole scene, the slaves none)). "
-               "Which scenes need which: README, \"Traffic models: which scenes need which\""),
+               "limit, one bounced photon; physical: real photons emitted, binned and bounced on `scene`; sampled: the "
+               "design's own frame on `cycle.sample_fraction` of them, bounced for real, with its photon and hit "
+               "messages sent at the full count's size and the modelled compute of the full count "
+               "(`sim/rank/traffic/photon_sample.hpp`; the physical keys apply, except `accuracy` and `outputs` "
+               "(its map holds the sample only), `memory_limit_per_rank_MiB`, `replication.reply_deadline_s` and "
+               "scenes with moving spheres). Which scenes need which: README, \"Traffic models: which scenes need "
+               "which\""),
       K("cycle.sample_fraction", T::Number)
           .range(kMinSampleFraction, 1)
           .by_default("0.1")

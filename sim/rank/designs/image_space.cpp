@@ -25,13 +25,14 @@ namespace gisim::design_facts {
 DesignFacts image_space() {
   DesignFacts f;
   f.design = "image_space";
-  f.traffic = "physical";
+  f.traffic = {"physical", "sampled"};
   f.distribution = "image_space";
   f.source = "rank/designs/image_space.cpp";
   f.sends = "nowhere: slave s traces its own photons through the whole scene; the maps are merged at the master";
   f.frame_ends = "one report and one hit message per slave";
   f.holds = "the whole scene (refused by `validate` and `run` where `memory_limit_per_rank_MiB` is smaller)";
   f.tags = kImageSpaceTags;
+  f.payload_tags = {kTagHits};
   return f;
 }
 }  // namespace gisim::design_facts

@@ -3,12 +3,13 @@
 // the replies arrive, so a slow slave no longer holds up the others' re-binning. Everything else
 // (emission, binning, termination, what each rank holds) is MasterDesign's (master_design.hpp).
 #include "common/design_catalogue.hpp"
+#include "rank/designs/master_tags.hpp"
 
 namespace gisim::design_facts {
 DesignFacts master_async() {
   DesignFacts f;
   f.design = "master_async";
-  f.traffic = "physical";
+  f.traffic = {"physical", "sampled"};
   f.distribution = "master";
   f.variant = "async";
   f.source = "rank/designs/master_async.cpp";
@@ -16,7 +17,8 @@ DesignFacts master_async() {
       "as `master_blocking`, every receive posted before any send and replies re-binned as they arrive (paper 3.2.2)";
   f.frame_ends = "as `master_blocking`";
   f.holds = "its leaf's share";
-  f.tags = 4;  // master_design.hpp's PhysicalTag
+  f.tags = kPhysicalTags;
+  f.payload_tags = {kTagPhysicalPhotons, kTagPhysicalBounced, kTagPhysicalHits};
   return f;
 }
 }  // namespace gisim::design_facts
@@ -24,8 +26,6 @@ DesignFacts master_async() {
 #ifndef GISIM_DESIGN_FACTS_ONLY
 
 #include "rank/designs/master_design.hpp"
-
-static_assert(gisim::kPhysicalTags == 4, "the facts above give the design 4 MPI tags");
 
 namespace gisim::designs {
 

@@ -4,19 +4,21 @@
 // Everything else (emission, binning, termination, what each rank holds) is MasterDesign's
 // (master_design.hpp).
 #include "common/design_catalogue.hpp"
+#include "rank/designs/master_tags.hpp"
 
 namespace gisim::design_facts {
 DesignFacts master_blocking() {
   DesignFacts f;
   f.design = "master_blocking";
-  f.traffic = "physical";
+  f.traffic = {"physical", "sampled"};
   f.distribution = "master";
   f.variant = "blocking";
   f.source = "rank/designs/master_blocking.cpp";
   f.sends = "master -> the slave of the leaf a photon enters -> master, slaves served in turn (the paper, section 4.2)";
   f.frame_ends = "when the master's bins are empty after a round; then an end-of-frame message to every slave";
   f.holds = "its leaf's share";
-  f.tags = 4;  // master_design.hpp's PhysicalTag
+  f.tags = kPhysicalTags;
+  f.payload_tags = {kTagPhysicalPhotons, kTagPhysicalBounced, kTagPhysicalHits};
   return f;
 }
 }  // namespace gisim::design_facts
@@ -24,8 +26,6 @@ DesignFacts master_blocking() {
 #ifndef GISIM_DESIGN_FACTS_ONLY
 
 #include "rank/designs/master_design.hpp"
-
-static_assert(gisim::kPhysicalTags == 4, "the facts above give the design 4 MPI tags");
 
 namespace gisim::designs {
 

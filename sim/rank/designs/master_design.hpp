@@ -28,19 +28,12 @@
 #include "kdtree.hpp"
 #include "wire_format.hpp"
 
+#include "rank/designs/master_tags.hpp"
+
 #include <memory>
 #include <vector>
 
 namespace gisim {
-
-// Offsets in the design's block of MPI tags (common/design_catalogue.hpp).
-enum PhysicalTag : int {
-  kTagPhysicalPhotons,
-  kTagPhysicalEndFrame,
-  kTagPhysicalBounced,
-  kTagPhysicalHits,
-  kPhysicalTags,
-};
 
 class MasterDesign : public Design {
  public:

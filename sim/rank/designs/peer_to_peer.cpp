@@ -33,7 +33,7 @@ namespace gisim::design_facts {
 DesignFacts peer_to_peer() {
   DesignFacts f;
   f.design = "peer_to_peer";
-  f.traffic = "physical";
+  f.traffic = {"physical", "sampled"};
   f.distribution = "peer_to_peer";
   f.source = "rank/designs/peer_to_peer.cpp";
   f.sends =
@@ -45,6 +45,7 @@ DesignFacts peer_to_peer() {
   f.holds = "its share and the k-d tree";
   f.own_keys = {"gather_map"};
   f.tags = kPeerTags;
+  f.payload_tags = {kTagPhotons, kTagHits};
   return f;
 }
 }  // namespace gisim::design_facts

@@ -19,7 +19,9 @@ const std::vector<Factory>& factories() {
   return all;
 }
 
-const DesignFacts& selected(const CycleParameters& cycle) {
+}  // namespace
+
+const DesignFacts& selected_design(const CycleParameters& cycle) {
   const std::string variant = cycle.distribution == "master" ? cycle.variant : "";
   const DesignFacts* facts = find_design(cycle.distribution, variant, cycle.traffic);
   if (!facts)
@@ -28,15 +30,13 @@ const DesignFacts& selected(const CycleParameters& cycle) {
   return *facts;
 }
 
-}  // namespace
-
 std::string design_name(const CycleParameters& cycle) {
-  const DesignFacts& f = selected(cycle);
+  const DesignFacts& f = selected_design(cycle);
   return f.results_name.empty() ? f.design : f.results_name;
 }
 
 std::unique_ptr<Design> make_design(const RunPlan& plan, Channel& channel, int machines, std::int64_t photons) {
-  const DesignFacts& facts = selected(plan.cycle);
+  const DesignFacts& facts = selected_design(plan.cycle);
   const auto index = std::size_t(&facts - design_catalogue().data());
   int rank = 0;
   MPI_Comm_rank(channel.comm(), &rank);

@@ -52,7 +52,7 @@ namespace gisim::design_facts {
 DesignFacts replicated() {
   DesignFacts f;
   f.design = "replicated";
-  f.traffic = "physical";
+  f.traffic = {"physical", "sampled"};
   f.distribution = "replicated";
   f.source = "rank/designs/replicated.cpp";
   f.sends =
@@ -66,6 +66,7 @@ DesignFacts replicated() {
   f.holds = "its partition's leaves (r copies of the scene in all) and the k-d tree";
   f.own_keys = {"gather_map", "replication"};
   f.tags = kReplicaTags;
+  f.payload_tags = {kTagPhotons, kTagHits};
   return f;
 }
 }  // namespace gisim::design_facts

@@ -26,7 +26,7 @@ namespace gisim::design_facts {
 DesignFacts worst_case() {
   DesignFacts f;
   f.design = "master_blocking";
-  f.traffic = "worst_case";
+  f.traffic = {"worst_case"};
   f.distribution = "master";
   f.variant = "blocking";
   f.results_name = "worst_case";
