@@ -16,8 +16,10 @@ scenes (no closed form), against a reference map of REFERENCE_PHOTONS photons (a
 {"photons": N}) at points on the back wall.
 Also: the simulator's own trade-off, its wall time against its frame-time prediction error for each
 traffic model (the worst case and the sampled model at two fractions, against the physical cycle taken
-as the truth), in traffic_models.csv, on the analytic and the Cornell scenes over MODEL_PHOTONS x
-MODEL_SLAVES (a smaller grid than the accuracy study's, to keep the regeneration short).
+as the truth), in traffic_models.csv: with the blocking master on the analytic and the Cornell scenes
+over MODEL_PHOTONS x MODEL_SLAVES (a smaller grid than the accuracy study's, to keep the regeneration
+short), and with every design that runs the sampled model (DESIGNS) on every shipped physical scene
+(DESIGN_SCENES) at DESIGN_PHOTONS x DESIGN_SLAVES, the sampled model at fraction 0.1.
 """
 import csv
 import json
@@ -46,6 +48,17 @@ CORNELL_PHOTONS = [1000, 10000, 100000]  # 20x below the reference map (1e6-phot
 MODEL_PHOTONS = [10000, 100000, 1000000]
 MODEL_SLAVES = [1, 8]
 SAMPLE_FRACTIONS = [0.1, 0.01]
+# The designs that run the sampled model, as cycle keys, and the shipped physical scenes (one scenario each).
+DESIGNS = {"master_blocking": {"distribution": "master", "variant": "blocking"},
+           "master_async": {"distribution": "master", "variant": "async"},
+           "peer_to_peer": {"distribution": "peer_to_peer"},
+           "replicated": {"distribution": "replicated"},
+           "image_space": {"distribution": "image_space"}}
+DESIGN_SCENES = {"physical_cornell_gigabit": "cornell_box", "physical_cornell_spheres_gigabit": "cornell_mirror_glass",
+                 "physical_specular_room_gigabit": "specular_spheres_room",
+                 "physical_big_scene_gigabit": "big_sphere_room"}
+DESIGN_PHOTONS = [1000000]
+DESIGN_SLAVES = [8]
 RULES = {"fixed_k(50)": {"rule": "fixed_k", "k": 50},
          "growing_k(20@1000^0.5)": {"rule": "growing_k", "k": 20, "reference_photons": 1000, "exponent": 0.5}}
 COLUMNS = ["scene", "photons", "slaves", "wire_format", "density_rule", "sim_ms_per_frame", "rms_rel_error", "bias",
@@ -84,6 +97,11 @@ def variant(name, work, photons, slaves, **changes):
     s["cycle"]["frames"] = 1
     s.pop("outputs", None)
     for key, value in changes.items():
+        if key == "design":  # its cycle keys in place of the scenario's design; no memory limit (sampled has none)
+            for k in ("distribution", "variant"):
+                s["cycle"].pop(k, None)
+            s["cycle"].update(value)
+            s.pop("memory_limit_per_rank_MiB", None)
         if key == "traffic" and value == "worst_case":
             s["cycle"] = {"traffic": value, "bounce_limit": s["cycle"]["bounce_limit"], "frames": 1}
             for k in ("scene", "devices", "accuracy"):
@@ -191,29 +209,44 @@ def scene_name(scenario):
 
 
 def traffic_models(gisim, work):
-    """The simulator's own trade-off: each traffic model's frame time against the physical cycle's."""
+    """The simulator's own trade-off: each traffic model's frame time against the physical cycle's, with
+    the blocking master on the analytic and Cornell scenes, then with every design on the physical scenes."""
     models = []
     kinds = ["physical", "worst_case"] + [f"sampled({f})" for f in SAMPLE_FRACTIONS]
     for scene in SCENES + list(CORNELL):
-        cells = {}
+        models += compare_traffic(gisim, work, scene, scene_name(scene), "master_blocking", kinds, MODEL_PHOTONS,
+                                  MODEL_SLAVES)
+    for scene, name in DESIGN_SCENES.items():
+        for design, keys in DESIGNS.items():
+            models += compare_traffic(gisim, work, scene, name, design, ["physical", "sampled(0.1)"], DESIGN_PHOTONS,
+                                      DESIGN_SLAVES, design_keys=keys)
+    return models
+
+
+def compare_traffic(gisim, work, scene, name, design, kinds, photons, slaves, design_keys=None):
+    """Rows of one scene and design: each of `kinds` against the physical cycle, cell by cell."""
+    models = []
+    cells = {}
+    for kind in kinds:
+        if kind.startswith("sampled"):
+            changes = {"traffic": "sampled", "sample_fraction": float(kind[len("sampled("):-1])}
+        else:
+            changes = {"traffic": kind}
+        if design_keys:
+            changes["design"] = design_keys
+        sc = variant(scene, work, photons, slaves, **changes)
+        out = os.path.join(work, "out_" + os.path.basename(sc))
+        run(gisim, sc, out)
+        walls = {(w["machines"], w["photons"]): float(w["wall_total_s"])
+                 for w in read_csv(os.path.join(out, "cells_wall.csv"))}
+        cells[kind] = {(c["machines"], c["photons"]): (float(c["mean_frame_ms"]), walls[(c["machines"], c["photons"])])
+                       for c in read_csv(os.path.join(out, "cells.csv"))}
+    for key, (ms, _) in cells["physical"].items():
         for kind in kinds:
-            if kind.startswith("sampled"):
-                changes = {"traffic": "sampled", "sample_fraction": float(kind[len("sampled("):-1])}
-            else:
-                changes = {"traffic": kind}
-            sc = variant(scene, work, MODEL_PHOTONS, MODEL_SLAVES, **changes)
-            out = os.path.join(work, "out_" + os.path.basename(sc))
-            run(gisim, sc, out)
-            walls = {(w["machines"], w["photons"]): float(w["wall_total_s"])
-                     for w in read_csv(os.path.join(out, "cells_wall.csv"))}
-            cells[kind] = {(c["machines"], c["photons"]): (float(c["mean_frame_ms"]), walls[(c["machines"], c["photons"])])
-                           for c in read_csv(os.path.join(out, "cells.csv"))}
-        for key, (ms, _) in cells["physical"].items():
-            for kind in kinds:
-                tms, twall = cells[kind][key]
-                models.append({"scene": scene_name(scene), "slaves": key[0], "photons": key[1], "traffic": kind,
-                               "sim_ms_per_frame": tms, "frame_time_rel_error": f"{tms / ms - 1:.4f}",
-                               "wall_s": f"{twall:.3f}"})
+            tms, twall = cells[kind][key]
+            models.append({"scene": name, "design": design, "slaves": key[0], "photons": key[1], "traffic": kind,
+                           "sim_ms_per_frame": tms, "frame_time_rel_error": f"{tms / ms - 1:.4f}",
+                           "wall_s": f"{twall:.3f}"})
     return models
 
 
