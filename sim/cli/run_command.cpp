@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <utility>
@@ -27,6 +28,7 @@ struct RunRequest {
   std::string scenario_path, backend = "smpi", output, slave_device, shard;
   std::vector<std::string> smpi_cfg;
   bool keep_work = false;
+  bool print_output = false;    // validate: print the results folder only
   double stall_timeout_s = -1;  // -1: the backend's default
   MpichLaunch mpich;            // --hostfile, --launcher-arg
 };
@@ -133,6 +135,18 @@ Backend check_backend(const Scenario& scenario, const RunRequest& q) {
   return backend;
 }
 
+// The folder a run (or its shard) writes: --output, else the shard folder of the scenario's
+// output, else the scenario's output; checked as a place for results. validate --print-output
+// prints it, so scripts (tools/slurm_shards.sh) ask instead of guessing.
+std::string result_folder(const Scenario& scenario, const RunRequest& q) {
+  std::vector<std::string> inputs = scenario.input_files;
+  inputs.insert(inputs.end(), {q.slave_device, q.mpich.hostfile});
+  const std::string where = q.output.empty() ? q.scenario_path + ": output" : "--output";
+  if (!q.output.empty()) return check_result_folder(q.output, inputs, where);
+  if (q.shard.empty()) return check_result_folder(scenario.output_directory, inputs, where);
+  return check_result_folder(default_shard_directory(scenario, parse_shard(q.shard, "--shard")), inputs, where);
+}
+
 int run_command(const RunRequest& q) {
   Scenario scenario = load_scenario(scenario_argument(q.scenario_path));
   if (!q.slave_device.empty()) {
@@ -150,12 +164,7 @@ int run_command(const RunRequest& q) {
                                                         : 0.0;
   const bool sharded = !q.shard.empty();
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
-  std::vector<std::string> inputs = scenario.input_files;
-  inputs.insert(inputs.end(), {q.slave_device, q.mpich.hostfile});
-  const std::string out_dir = check_result_folder(!q.output.empty() ? q.output
-                                                  : sharded         ? default_shard_directory(scenario, shard)
-                                                                    : scenario.output_directory,
-                                                  inputs, q.output.empty() ? q.scenario_path + ": output" : "--output");
+  const std::string out_dir = result_folder(scenario, q);
   const OutputLock lock(out_dir);  // before the scratch reset: a second run must not touch the first's
   if (lock.stale_holder() != 0)
     std::fprintf(stderr, "gisim: %s: taking over the lock a stopped run (pid %ld) left\n", lock.path().c_str(),
@@ -190,6 +199,12 @@ int validate_command(const RunRequest& q) {
   const Scenario s = load_scenario(path);
   check_backend(s, q);
   smpi_cfg_options(q.smpi_cfg, q.backend);
+  if (q.print_output) {
+    const std::string folder = result_folder(s, q);
+    for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    std::printf("%s\n", std::filesystem::absolute(folder).lexically_normal().string().c_str());
+    return kExitDone;
+  }
   const std::size_t cells = s.machines.size() * s.photons.size();
   std::printf(
       "%s: valid scenario \"%s\": %zu machine counts x %zu photon counts = %zu cells, %d frames each, "
@@ -225,7 +240,11 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
                             settable_smpi_keys());
     command->add_option("--shard", req->shard, "run only shard I of N of the sweep's cells (I/N), into a shard folder");
   }
-  run->add_option("--output", req->output, "results folder (default: the scenario's \"output\")");
+  for (auto* command : {run, validate})
+    command->add_option("--output", req->output, "results folder (default: the scenario's \"output\")");
+  validate->add_flag("--print-output", req->print_output,
+                     "print only the absolute results folder run would write with these options (--output, "
+                     "--shard, the scenario's \"output\"), after the same checks");
   run->add_flag("--keep-work", req->keep_work, "keep the scratch folder <output>.work of a failed run (and say where)");
   run->add_option("--stall-timeout", req->stall_timeout_s,
                   "fail the run when the program says nothing (no cell or frame begun or done) for this many wall "

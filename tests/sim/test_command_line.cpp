@@ -96,6 +96,42 @@ TEST_CASE("validate takes the default job as run does, reports a shard's own cel
   CHECK(missing.output.find("scenarios/nowhere.json") != std::string::npos);
 }
 
+TEST_CASE("validate --print-output names the folder run writes: --output or the shard folder or the output key") {
+  const std::string dir = std::filesystem::canonical(test::scratch_directory("print_output")).string();
+  std::filesystem::create_directories(dir + "/scen/sub");
+  std::filesystem::create_directories(dir + "/cwd");
+  const std::string body = "\"platform\": \"" + test::source_path("platforms/vm_alpha_calibrated.json") +
+                           "\", \"cycle\": {\"traffic\": \"worst_case\", \"variant\": \"blocking\", \"bounce_limit\": "
+                           "3, \"frames\": 1}, \"sweep\": {\"machines\": [1, 2], \"photons\": [1000]}";
+  test::write_file(dir + "/scen/plain.json", "{\"name\": \"plain\", " + body + "}");
+  test::write_file(dir + "/scen/sub/keyed.json", "{\"name\": \"keyed\", \"output\": \"../out/keyed\", " + body + "}");
+  const auto printed = [&](const std::string& arguments) {
+    const auto r = test::run_command("cd '" + dir + "/cwd' && " + test::gisim_binary() + " validate " + arguments +
+                                     " --print-output 2>/dev/null");
+    INFO("validate " << arguments << " --print-output: exit " << r.exit_code << ": " << r.output);
+    CHECK(r.exit_code == 0);
+    return r.output;
+  };
+  // Without an output key: results/runs/NAME under the current folder, not beside the scenario.
+  CHECK(printed("../scen/plain.json") == dir + "/cwd/results/runs/plain\n");
+  CHECK(printed("../scen/plain.json --shard 2/4") == dir + "/cwd/results/runs/plain.shard-2-of-4\n");
+  CHECK(printed("../scen/plain.json --shard 2/4 --output mine/../here") == dir + "/cwd/here\n");
+  // The output key is relative to the scenario file.
+  CHECK(printed("../scen/sub/keyed.json") == dir + "/scen/out/keyed\n");
+  CHECK(printed(dir + "/scen/sub/keyed.json --shard 1/2") == dir + "/scen/out/keyed.shard-1-of-2\n");
+  // And run writes exactly there.
+  const auto run =
+      test::run_command("cd '" + dir + "/cwd' && " + test::gisim_binary() + " run ../scen/plain.json --shard 2/2");
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK(std::filesystem::is_directory(dir + "/cwd/results/runs/plain.shard-2-of-2"));
+  // A folder run would refuse is refused here too, naming it.
+  const auto refused = test::run_command("cd '" + dir + "/cwd' && " + test::gisim_binary() +
+                                         " validate ../scen/plain.json --output / --print-output");
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.output.find("--output") != std::string::npos);
+}
+
 TEST_CASE("bad input exits 2 naming the file") {
   const std::string dir = test::scratch_directory("exit_bad_input");
   test::write_file(dir + "/malformed.json", "{\"name\": ");
