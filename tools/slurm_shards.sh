@@ -9,9 +9,16 @@
 #   tools/slurm_shards.sh merge SCENARIO N                        join the N shard folders
 #   tools/slurm_shards.sh --help                                  this text
 #
-# The folders are the scenario's "output" (relative to the scenario file; without one,
-# results/runs/NAME under the folder the job was submitted from, as gisim has it) plus
-# ".shard-I-of-N"; they must be on a file system every node sees.
+# Where results go is gisim's answer, not this tool's guess: `gisim validate --print-output` (with
+# --shard I/N for each shard folder) names the folders `gisim run` writes: the scenario's "output"
+# (relative to the scenario file), else results/runs/NAME under the folder the job was submitted
+# from, plus ".shard-I-of-N" for a shard; they must be on a file system every node sees.
+# Slurm's logs (slurm-JOB_TASK.out, slurm-JOB.out for the merge) go to OUTPUT.slurm/ while the jobs
+# run, and into OUTPUT/slurm/ once the merge has written OUTPUT (a failed job's stay in OUTPUT.slurm/).
+# sbatch options go, as they are, to both sbatch calls (after this tool's own, so --output= and
+# --error= of yours win). --nice=N among them is Slurm's scheduling priority of the jobs (sbatch
+# --nice), not the OS niceness gisim runs at on the nodes; that is the cluster's (with slurm.conf
+# PropagatePrioProcess, the niceness this tool was started with: nice -n 10 tools/slurm_shards.sh ...).
 # gisim: $GISIM, else the gisim installed beside this tool, else the source tree's build/sim/gisim
 # (tools/gisim_tools/locate.py); the tasks and the merge run the one submit found.
 # Exit status: 64 a usage error (unknown mode, missing or malformed argument), 2 bad input (no such
@@ -43,27 +50,26 @@ case "$mode" in
 esac
 gisim=$(locate_gisim slurm_shards.sh) || exit $EXIT_BAD_INPUT
 
-# The scenario's output folder, as gisim resolves it (scenario.cpp: "output" relative to the scenario
-# file, else results/runs/<name> under the current folder).
-output_of() {
-  python3 - "$1" <<'PY'
-import json, os, sys
-path = sys.argv[1]
-doc = json.load(open(path))
-out = doc.get("output")
-print(os.path.normpath(os.path.join(os.path.dirname(path), out)) if out else os.path.join("results", "runs", doc["name"]))
-PY
+# The folder gisim run writes for the scenario (and shard I/N when given), as gisim says.
+output_of() {  # [I/N]
+  "$gisim" validate "$scenario" --print-output ${1:+--shard "$1"}
 }
 
 case "$mode" in
   submit)
     shift 3
     "$gisim" validate "$scenario" --shard "1/$shards" >&2
-    array=$(sbatch --parsable --array="1-$shards" --job-name=gisim-shard --cpus-per-task=1 "$@" \
+    out=$(output_of) || exit
+    logs=$out.slurm
+    mkdir -p "$logs"  # Slurm opens its log files there and makes no folder
+    array=$(sbatch --parsable --array="1-$shards" --job-name=gisim-shard --cpus-per-task=1 \
+      --output="$logs/slurm-%A_%a.out" "$@" \
       --export=ALL,GISIM="$gisim" --wrap="'$here/slurm_shards.sh' task '$scenario'")
-    merge=$(sbatch --parsable --dependency="afterok:$array" --job-name=gisim-merge "$@" \
+    merge=$(sbatch --parsable --dependency="afterok:$array" --job-name=gisim-merge \
+      --output="$logs/slurm-%j.out" "$@" \
       --export=ALL,GISIM="$gisim" --wrap="'$here/slurm_shards.sh' merge '$scenario' $shards")
     echo "submitted shard array $array (tasks 1-$shards) and merge job $merge"
+    echo "results: $out (shards: $out.shard-I-of-$shards); Slurm logs: $logs, moved into $out/slurm after the merge"
     ;;
   task)
     i=${SLURM_ARRAY_TASK_ID:-}
@@ -72,9 +78,16 @@ case "$mode" in
     exec "$gisim" run "$scenario" --shard "$i/$n"
     ;;
   merge)
-    out=$(output_of "$scenario") || bad_input "SCENARIO $scenario: not a scenario JSON with a name"
+    out=$(output_of) || exit
     folders=()
-    for i in $(seq 1 "$shards"); do folders+=("$out.shard-$i-of-$shards"); done
-    exec "$gisim" merge "$scenario" "${folders[@]}"
+    for i in $(seq 1 "$shards"); do
+      folder=$(output_of "$i/$shards") || exit
+      folders+=("$folder")
+    done
+    "$gisim" merge "$scenario" "${folders[@]}"
+    # The jobs' logs join the results (the merge's own keeps being written through the move).
+    if [ -d "$out.slurm" ] && [ ! -e "$out/slurm" ]; then
+      mv "$out.slurm" "$out/slurm" && echo "slurm_shards.sh: the Slurm logs are in $out/slurm"
+    fi
     ;;
 esac

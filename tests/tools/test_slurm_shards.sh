@@ -3,16 +3,17 @@
 # that records what it is given (the array of N tasks, the merge after them, the sbatch options on
 # both, the gisim found passed on in GISIM); then the recorded jobs run as Slurm would run them (each
 # array task with its SLURM_ARRAY_TASK_ID, then the merge), and the merged results equal an
-# unsharded run's. The scenario has no "output", so the folders are results/runs/NAME under the
-# folder the jobs run from, as gisim puts them. Then the command line: usage errors exit 64, bad
-# input 2.
+# unsharded run's. The scenario lies in another folder and has no "output", so the folders are
+# results/runs/NAME under the folder the jobs run from, as `gisim validate --print-output` says; the
+# Slurm logs go to results/runs/NAME.slurm and, after the merge, into results/runs/NAME/slurm.
+# Then the command line: usage errors exit 64, bad input 2.
 #   test_slurm_shards.sh GISIM
 set -u
 . "$(dirname "$0")/tool_test_lib.sh"
 gisim=${1:?usage: test_slurm_shards.sh GISIM}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-mkdir -p "$dir/bin" "$dir/jobs"
+mkdir -p "$dir/bin" "$dir/jobs" "$dir/scen"
 # Stand-in sbatch: records its arguments (one per line) and prints a job id.
 printf '%s\n' '#!/usr/bin/env bash' 'n=$(ls "$SBATCH_LOG" | wc -l)' 'printf "%s\n" "$@" > "$SBATCH_LOG/job$n"' \
   'echo $((4200 + n))' > "$dir/bin/sbatch"
@@ -20,9 +21,10 @@ chmod +x "$dir/bin/sbatch"
 cd "$dir" || exit 1
 printf '{"name": "tiny_shards", "platform": "%s",
  "cycle": {"traffic": "worst_case", "variant": "blocking", "bounce_limit": 3, "frames": 2},
- "sweep": {"machines": [1, 2], "photons": [1000, 2000]}}\n' "$root/platforms/vm_alpha_calibrated.json" > tiny.json
+ "sweep": {"machines": [1, 2], "photons": [1000, 2000]}}\n' "$root/platforms/vm_alpha_calibrated.json" > scen/tiny.json
+cp scen/tiny.json tiny.json  # for the command-line checks below
 
-out=$(PATH="$dir/bin:$PATH" SBATCH_LOG="$dir/jobs" GISIM="$gisim" bash "$tools/slurm_shards.sh" submit tiny.json 2 --time=00:10:00 2>&1)
+out=$(PATH="$dir/bin:$PATH" SBATCH_LOG="$dir/jobs" GISIM="$gisim" bash "$tools/slurm_shards.sh" submit scen/tiny.json 2 --time=00:10:00 2>&1)
 rc=$?
 if [ $rc -eq 0 ] && grep -qF "submitted shard array 4200 (tasks 1-2) and merge job 4201" <<<"$out"; then
   echo "ok: submit made an array and a merge job"
@@ -30,12 +32,15 @@ else
   fail "submit: exit $rc: $out"
 fi
 given() { [ "$(grep -c -x -F -- "$2" "$dir/jobs/$1" 2>/dev/null)" = 1 ]; }  # JOB LINE: the job was given LINE once
-for line in "--array=1-2" "--time=00:10:00" "--export=ALL,GISIM=$gisim"; do
+logs=$dir/results/runs/tiny_shards.slurm
+for line in "--array=1-2" "--time=00:10:00" "--export=ALL,GISIM=$gisim" "--output=$logs/slurm-%A_%a.out"; do
   given job0 "$line" || fail "the shard array was not given $line: $(cat "$dir/jobs/job0" 2>&1)"
 done
-for line in "--dependency=afterok:4200" "--time=00:10:00" "--export=ALL,GISIM=$gisim"; do
+for line in "--dependency=afterok:4200" "--time=00:10:00" "--export=ALL,GISIM=$gisim" "--output=$logs/slurm-%j.out"; do
   given job1 "$line" || fail "the merge job was not given $line: $(cat "$dir/jobs/job1" 2>&1)"
 done
+[ -d "$logs" ] || fail "submit made no folder for the Slurm logs ($logs): Slurm would write none"
+echo "a task's log" > "$logs/slurm-4200_1.out"  # what Slurm would write there
 wrap() { sed -n 's/^--wrap=//p' "$dir/jobs/$1" 2>/dev/null; }
 # What Slurm does with them: every array task, then the merge, each from the submit folder.
 for i in 1 2; do
@@ -43,7 +48,12 @@ for i in 1 2; do
     fail "array task $i: $(cat "task$i.log")"
 done
 GISIM="$gisim" bash -c "$(wrap job1)" > merge.log 2>&1 || fail "merge: $(cat merge.log)"
-"$gisim" run tiny.json --output unsharded > run.log 2>&1 || fail "unsharded run: $(cat run.log)"
+if [ -s results/runs/tiny_shards/slurm/slurm-4200_1.out ] && [ ! -e "$logs" ]; then
+  echo "ok: the Slurm logs moved into the merged results folder"
+else
+  fail "the Slurm logs are not in results/runs/tiny_shards/slurm: $(ls -R results/runs 2>&1)"
+fi
+"$gisim" run scen/tiny.json --output unsharded > run.log 2>&1 || fail "unsharded run: $(cat run.log)"
 # Equal to 12 significant digits: each cell's figures take their last bits from the SimGrid clock the
 # cell starts at, which differs between a shard and the whole sweep (the CSV holds every bit).
 same_table() {
