@@ -86,3 +86,6 @@ install(PROGRAMS tools/compare_designs.py tools/speed_vs_accuracy.py tools/read_
 install(FILES tools/requirements.txt DESTINATION share/gisim/tools)
 install(DIRECTORY tools/gisim_tools tools/lib DESTINATION share/gisim/tools
         PATTERN "__pycache__" EXCLUDE)
+# The Python package (python/gisim, pure Python): PYTHONPATH=PREFIX/share/gisim/python; there it runs
+# PREFIX/bin/gisim (python/gisim/_locate.py).
+install(DIRECTORY python/gisim DESTINATION share/gisim/python PATTERN "__pycache__" EXCLUDE)

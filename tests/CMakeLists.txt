@@ -243,6 +243,25 @@ endforeach()
 # fast suite stays the edit loop; their command lines stay in it.
 set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
                      tools:speed_vs_accuracy.py:caustic_focus_quick_study PROPERTIES LABELS slow)
+# The Python package (python/gisim) under pytest, run by Debian's interpreter (python3-pytest,
+# python3-pandas; tools/install_deps.sh) against this build's gisim, from a scratch folder. Each
+# takes 1.5-2 s; a file whose runs take longer is registered SLOW (label slow).
+set(GISIM_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "the Python with pytest, numpy and pandas for the package's tests")
+function(gisim_python_test name file)
+  cmake_parse_arguments(T "SLOW" "" "" ${ARGN})
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test_scratch/python)
+  add_test(NAME python:gisim:${name}
+           COMMAND ${CMAKE_COMMAND} -E env GISIM=$<TARGET_FILE:gisim> PYTHONDONTWRITEBYTECODE=1
+                   ${GISIM_TEST_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/test_scratch/python/${name}
+                   ${PROJECT_SOURCE_DIR}/python/tests/${file}
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/test_scratch/python)
+  if(T_SLOW)
+    set_tests_properties(python:gisim:${name} PROPERTIES LABELS slow)
+  endif()
+endfunction()
+gisim_python_test(reads_photon_maps_and_frame_records_and_finds_gisim test_formats.py)
+gisim_python_test(runs_a_tiny_sweep_into_dataframes test_run.py)
+gisim_python_test(reads_a_physical_map_and_queries_it test_physical.py)
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
