@@ -224,7 +224,7 @@ gisim_tool_command_line(build.sh "release")
 gisim_tool_command_line(check_format.sh "--fix")
 gisim_tool_command_line(update_golden.sh "BUILD_DIR")
 gisim_tool_command_line(sanitize_tests.sh "--sim")
-gisim_tool_command_line(install_deps.sh "--bench")
+gisim_tool_command_line(install_deps.sh "--bench --slurm")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
@@ -239,6 +239,12 @@ foreach(tool plot_paper_tables.py plot_gigabit_vs_vm.py plot_physical.py plot_fi
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_tools.sh ${tool})
   set_tests_properties(tools:${tool}:runs_on_the_committed_results PROPERTIES LABELS slow)
 endforeach()
+# A real one-node Slurm cluster (munged, slurmctld, slurmd) running a 4-shard array and its merge;
+# skipped (77, with the reason) where it cannot start: not root, or slurm-wlm and munge not installed.
+add_test(NAME tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards_and_merges_them
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_cluster.sh $<TARGET_FILE:gisim>)
+set_tests_properties(tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards_and_merges_them
+                     PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Whole runs of the tools (2.5-3.7 s each on the 2-core machine): with the slow entries, so that the
 # fast suite stays the edit loop; their command lines stay in it.
 set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run

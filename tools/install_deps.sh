@@ -4,6 +4,9 @@
 #   tools/install_deps.sh --bench   also the benchmarks' comparison libraries (Embree 3, nanoflann),
 #                                   so bench_bounce, bench_knn and bench_kdtree print their ratios;
 #                                   reconfigure afterwards (tools/build.sh) so CMake finds them
+#   tools/install_deps.sh --slurm   also Slurm and munge (slurm-wlm, munge), for the test that runs
+#                                   tools/slurm_shards.sh on a one-node cluster it starts itself
+#                                   (ctest -R real_one_node_cluster; it is skipped without them)
 #   tools/install_deps.sh --help    this text
 # Exit status: 0 all present or installed, 64 an unknown argument; else apt-get's.
 set -euo pipefail
@@ -17,8 +20,9 @@ packages=(build-essential cmake pkg-config git
 case "${1:-}" in
   "") ;;
   --bench) packages+=(libembree-dev libnanoflann-dev) ;;
+  --slurm) packages+=(slurm-wlm munge) ;;
   -h|--help) tool_help "$0"; exit 0 ;;
-  *) usage_error "unknown argument '$1' (--bench)" ;;
+  *) usage_error "unknown argument '$1' (--bench or --slurm)" ;;
 esac
 missing=()
 for p in "${packages[@]}"; do
