@@ -180,6 +180,13 @@ add_test(NAME install:the_installed_gisim_runs_the_default_job_from_another_fold
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check_default_job default-job)
 set_tests_properties(install:the_installed_gisim_runs_the_default_job_from_another_folder PROPERTIES LABELS slow)
+# As a user who is not root, in an empty folder: a shipped scenario, validate, a tool and the Python
+# package, and nothing written under the prefix; skipped (77) unless run as root, who can become one.
+add_test(NAME install:a_user_not_root_runs_gisim_and_a_tool_and_the_python_package_writing_nothing_under_the_prefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check_user user)
+set_tests_properties(install:a_user_not_root_runs_gisim_and_a_tool_and_the_python_package_writing_nothing_under_the_prefix
+                     PROPERTIES SKIP_RETURN_CODE 77)
 gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
