@@ -180,6 +180,13 @@ add_test(NAME install:the_installed_gisim_runs_the_default_job_from_another_fold
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check_default_job default-job)
 set_tests_properties(install:the_installed_gisim_runs_the_default_job_from_another_folder PROPERTIES LABELS slow)
+# As a user who is not root, in an empty folder: a shipped scenario, validate, a tool and the Python
+# package, and nothing written under the prefix; skipped (77) unless run as root, who can become one.
+add_test(NAME install:a_user_not_root_runs_gisim_and_a_tool_and_the_python_package_writing_nothing_under_the_prefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_scratch/install_check_user user)
+set_tests_properties(install:a_user_not_root_runs_gisim_and_a_tool_and_the_python_package_writing_nothing_under_the_prefix
+                     PROPERTIES SKIP_RETURN_CODE 77)
 gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
@@ -224,7 +231,7 @@ gisim_tool_command_line(build.sh "release")
 gisim_tool_command_line(check_format.sh "--fix")
 gisim_tool_command_line(update_golden.sh "BUILD_DIR")
 gisim_tool_command_line(sanitize_tests.sh "--sim")
-gisim_tool_command_line(install_deps.sh "--bench")
+gisim_tool_command_line(install_deps.sh "--bench --slurm")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
@@ -239,10 +246,35 @@ foreach(tool plot_paper_tables.py plot_gigabit_vs_vm.py plot_physical.py plot_fi
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_tools.sh ${tool})
   set_tests_properties(tools:${tool}:runs_on_the_committed_results PROPERTIES LABELS slow)
 endforeach()
+# A real one-node Slurm cluster (munged, slurmctld, slurmd) running a 4-shard array and its merge;
+# skipped (77, with the reason) where it cannot start: not root, or slurm-wlm and munge not installed.
+add_test(NAME tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards_and_merges_them
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_cluster.sh $<TARGET_FILE:gisim>)
+set_tests_properties(tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards_and_merges_them
+                     PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Whole runs of the tools (2.5-3.7 s each on the 2-core machine): with the slow entries, so that the
 # fast suite stays the edit loop; their command lines stay in it.
 set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
                      tools:speed_vs_accuracy.py:caustic_focus_quick_study PROPERTIES LABELS slow)
+# The Python package (python/gisim) under pytest, run by Debian's interpreter (python3-pytest,
+# python3-pandas; tools/install_deps.sh) against this build's gisim, from a scratch folder. Each
+# takes 1.5-2 s; a file whose runs take longer is registered SLOW (label slow).
+set(GISIM_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "the Python with pytest, numpy and pandas for the package's tests")
+function(gisim_python_test name file)
+  cmake_parse_arguments(T "SLOW" "" "" ${ARGN})
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test_scratch/python)
+  add_test(NAME python:gisim:${name}
+           COMMAND ${CMAKE_COMMAND} -E env GISIM=$<TARGET_FILE:gisim> PYTHONDONTWRITEBYTECODE=1
+                   ${GISIM_TEST_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/test_scratch/python/${name}
+                   ${PROJECT_SOURCE_DIR}/python/tests/${file}
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/test_scratch/python)
+  if(T_SLOW)
+    set_tests_properties(python:gisim:${name} PROPERTIES LABELS slow)
+  endif()
+endfunction()
+gisim_python_test(reads_photon_maps_and_frame_records_and_finds_gisim test_formats.py)
+gisim_python_test(runs_a_tiny_sweep_into_dataframes test_run.py)
+gisim_python_test(reads_a_physical_map_and_queries_it test_physical.py)
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)
