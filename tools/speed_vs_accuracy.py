@@ -204,6 +204,12 @@ def main():
     print(f"wrote {dest}/speed_vs_accuracy.csv ({len(rows)} points), traffic_models.csv and their charts")
 
 
+def platform_of(scenario):
+    """The platform file's name (without .json) the shipped scenario runs on."""
+    with open(os.path.join(ROOT, "scenarios", scenario + ".json")) as f:
+        return os.path.splitext(os.path.basename(json.load(f)["platform"]))[0]
+
+
 def scene_name(scenario):
     return CORNELL.get(scenario, scenario.replace("analytic_", ""))
 
@@ -244,7 +250,8 @@ def compare_traffic(gisim, work, scene, name, design, kinds, photons, slaves, de
     for key, (ms, _) in cells["physical"].items():
         for kind in kinds:
             tms, twall = cells[kind][key]
-            models.append({"scene": name, "design": design, "slaves": key[0], "photons": key[1], "traffic": kind,
+            models.append({"scene": name, "platform": platform_of(scene), "design": design, "slaves": key[0],
+                           "photons": key[1], "traffic": kind,
                            "sim_ms_per_frame": tms, "frame_time_rel_error": f"{tms / ms - 1:.4f}",
                            "wall_s": f"{twall:.3f}"})
     return models
