@@ -6,6 +6,7 @@
 #include "sim_test_support.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -67,6 +68,25 @@ TEST_CASE("serial fractions are recovered from speedups that follow Amdahl and G
   CHECK(g.counts[0].amdahl.rms_relative_error > 0.05);  // the other law does not fit these
 }
 
+TEST_CASE("a fit needs three points beyond the baseline and a serial fraction between 0 and 1") {
+  // Two slave counts beyond the baseline: a one-parameter fit would meet them, so none is reported.
+  const auto few = analyse_scaling({cell(1, 1000, 100), cell(2, 1000, 60), cell(4, 1000, 40)});
+  REQUIRE(few.counts.size() == 1);
+  CHECK(std::isnan(few.counts[0].amdahl.serial_fraction));
+  CHECK(std::isnan(few.counts[0].gustafson.serial_fraction));
+  CHECK(few.counts[0].amdahl.verdict.rfind("too few points (2 ", 0) == 0);
+  CHECK_FALSE(few.counts[0].amdahl.applies());
+  // More slaves slow the frame down: the fitted Amdahl fraction is far above 1, which is no share.
+  const auto slower = analyse_scaling({cell(1, 1000, 10), cell(2, 1000, 40), cell(4, 1000, 90), cell(8, 1000, 200)});
+  CHECK(std::isnan(slower.counts[0].amdahl.serial_fraction));
+  CHECK(std::isnan(slower.counts[0].amdahl.standard_error));
+  CHECK(slower.counts[0].amdahl.verdict.rfind("the law does not apply", 0) == 0);
+  const std::string csv = scaling_fits_csv(slower);
+  CHECK(csv.find(",amdahl_fit,amdahl_serial_fraction,") != std::string::npos);
+  CHECK(csv.find(",\"the law does not apply (no serial fraction in [0, 1] fits these speedups)\",,,") !=
+        std::string::npos);
+}
+
 TEST_CASE("the optimum is the fastest cell, and without a 1-slave cell the baseline is named") {
   // A non-monotonic curve, as the worst case on Gigabit gives: fastest at 4 slaves.
   const auto a = analyse_scaling({cell(2, 500, 80), cell(4, 500, 50), cell(8, 500, 60), cell(16, 500, 90)});
@@ -108,11 +128,19 @@ TEST_CASE("a small sweep writes scaling.csv, scaling_fits.csv and scaling.svg th
     for (const char* m : {"1", "2", "4", "16"})
       if (ms.at({f.at("photons"), m}) < best) best = ms.at({f.at("photons"), m}), fastest = m;
     CHECK(f.at("optimum_slaves") == fastest);
-    CHECK_FALSE(f.at("amdahl_serial_fraction").empty());
-    CHECK_FALSE(f.at("gustafson_serial_fraction").empty());
     CHECK(f.at("points") == "3");
+    for (const char* law : {"amdahl", "gustafson"}) {
+      INFO(law);
+      const std::string verdict = f.at(std::string(law) + "_fit"), s = f.at(std::string(law) + "_serial_fraction");
+      if (verdict == "fitted") {
+        REQUIRE_FALSE(s.empty());
+        CHECK(std::stod(s) >= 0.0);
+        CHECK(std::stod(s) <= 1.0);
+      } else {
+        CHECK(verdict.rfind("the law does not apply", 0) == 0);
+        CHECK(s.empty());
+      }
+    }
   }
-  const std::string svg = test::read_file(dir + "/out/scaling.svg");
-  CHECK(svg.find("<svg") == 0);
-  CHECK(svg.find("20000 photons") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/out/scaling.svg"));  // the plots are the plotting module's
 }

@@ -19,12 +19,21 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 template <typename SpeedupOf>
 SerialFractionFit fit_through_origin(const std::vector<double>& x, const std::vector<double>& y,
                                      const std::vector<double>& measured, SpeedupOf speedup_of) {
-  SerialFractionFit fit{kNaN, kNaN, kNaN};
-  if (x.empty()) return fit;
+  SerialFractionFit fit{kNaN, kNaN, kNaN, ""};
+  if (x.size() < std::size_t(kMinFitPoints)) {
+    fit.verdict = "too few points (" + std::to_string(x.size()) + " slave counts beyond the baseline; a fit needs " +
+                  std::to_string(kMinFitPoints) + ")";
+    return fit;
+  }
   double s = 0, variance = 0, sum_squares = 0;
   gsl_fit_mul(x.data(), 1, y.data(), 1, x.size(), &s, &variance, &sum_squares);
+  if (!(s >= 0.0 && s <= 1.0)) {  // the law's serial fraction is a share of the time: no such share fits
+    fit.verdict = "the law does not apply (no serial fraction in [0, 1] fits these speedups)";
+    return fit;
+  }
+  fit.verdict = "fitted";
   fit.serial_fraction = s;
-  fit.standard_error = x.size() > 1 ? std::sqrt(variance) : kNaN;
+  fit.standard_error = std::sqrt(variance);
   double sum = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double e = speedup_of(i, s) / measured[i] - 1.0;
@@ -97,14 +106,16 @@ std::string scaling_csv(const ScalingAnalysis& a) {
 
 std::string scaling_fits_csv(const ScalingAnalysis& a) {
   CsvTable t({"photons", "baseline_slaves", "clock", "optimum_slaves", "optimum_mean_frame_ms", "optimum_speedup",
-              "points", "amdahl_serial_fraction", "amdahl_serial_fraction_stderr", "amdahl_rms_speedup_rel_error",
-              "gustafson_serial_fraction", "gustafson_serial_fraction_stderr", "gustafson_rms_speedup_rel_error"});
+              "points", "amdahl_fit", "amdahl_serial_fraction", "amdahl_serial_fraction_stderr",
+              "amdahl_rms_speedup_rel_error", "gustafson_fit", "gustafson_serial_fraction",
+              "gustafson_serial_fraction_stderr", "gustafson_rms_speedup_rel_error"});
   for (const auto& c : a.counts) {
     t.add(c.photons).add(c.baseline_slaves).add(c.clock).add(c.optimum_slaves);
     t.add_or_empty(c.optimum_mean_frame_ms).add_or_empty(c.optimum_speedup).add(c.points);
-    t.add_or_empty(c.amdahl.serial_fraction).add_or_empty(c.amdahl.standard_error);
-    t.add_or_empty(c.amdahl.rms_relative_error).add_or_empty(c.gustafson.serial_fraction);
-    t.add_or_empty(c.gustafson.standard_error).add_or_empty(c.gustafson.rms_relative_error).end_row();
+    t.add(c.amdahl.verdict).add_or_empty(c.amdahl.serial_fraction).add_or_empty(c.amdahl.standard_error);
+    t.add_or_empty(c.amdahl.rms_relative_error).add(c.gustafson.verdict);
+    t.add_or_empty(c.gustafson.serial_fraction).add_or_empty(c.gustafson.standard_error);
+    t.add_or_empty(c.gustafson.rms_relative_error).end_row();
   }
   return t.str();
 }

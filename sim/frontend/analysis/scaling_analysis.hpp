@@ -22,11 +22,19 @@ struct ScalingPoint {
   double karp_flatt = 0;  // experimentally determined serial fraction; NaN at the baseline itself
 };
 
-// A serial fraction fitted over the points of one photon count beyond the baseline.
+// A fit needs at least this many slave counts beyond the baseline: with fewer, one free parameter
+// meets every point (a single point gives rms error 0) and the fraction says nothing.
+constexpr int kMinFitPoints = 3;
+
+// A serial fraction fitted over the points of one photon count beyond the baseline. Reported only
+// where it means something: with at least kMinFitPoints points and inside [0, 1]; otherwise the
+// figures are NaN and `verdict` says why.
 struct SerialFractionFit {
-  double serial_fraction = 0;     // NaN when no point beyond the baseline exists
-  double standard_error = 0;      // of serial_fraction, from the fit's residuals (NaN with one point)
+  double serial_fraction = 0;     // NaN unless the law applies
+  double standard_error = 0;      // of serial_fraction, from the fit's residuals
   double rms_relative_error = 0;  // of the model's speedups against the measured ones
+  std::string verdict;            // "fitted", "too few points (...)" or "the law does not apply (...)"
+  bool applies() const { return verdict == "fitted"; }
 };
 
 struct PhotonCountScaling {
@@ -52,7 +60,8 @@ ScalingAnalysis analyse_scaling(const std::vector<CellSummary>& cells);
 
 // results: scaling.csv (a row per photon count and slave count, with `speedup` and `efficiency`)
 // and scaling_fits.csv (a row per photon count: optimum, Amdahl and Gustafson serial fractions).
-// A figure that does not exist (NaN) is an empty field, so a spreadsheet shows an empty cell.
+// A figure that does not exist (NaN) is an empty field, so a spreadsheet shows an empty cell; each
+// law's `_fit` column says why its figures are empty (too few points, or the law does not apply).
 std::string scaling_csv(const ScalingAnalysis& analysis);
 std::string scaling_fits_csv(const ScalingAnalysis& analysis);
 
