@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -52,4 +53,31 @@ TEST_CASE("off a terminal status notes print the first at once and then one ever
   std::fclose(f);
   CHECK(count_lines(text) == 1);
   CHECK(text == "gisim run x: frame 1/100 done\n");
+}
+
+namespace {
+
+std::string notes_written(const std::vector<std::string>& notes, double line_interval_s) {
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  gisim::ProgressDisplay display("gisim run x", f, line_interval_s);
+  for (const auto& n : notes) display.note(n);
+  display.finish();
+  display.finish();
+  std::rewind(f);
+  std::string text;
+  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
+  std::fclose(f);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("off a terminal the last status note ends the log once") {
+  // Held back by the interval, the final state is written when the display finishes ...
+  CHECK(notes_written({"frame 1/3 done", "frame 2/3 done", "frame 3/3 done"}, 5.0) ==
+        "gisim run x: frame 1/3 done\ngisim run x: frame 3/3 done\n");
+  // ... and a note equal to the last one written is never written again.
+  CHECK(notes_written({"frame 3/3 done", "frame 3/3 done"}, 0.0) == "gisim run x: frame 3/3 done\n");
+  CHECK(notes_written({"frame 3/3 done"}, 5.0) == "gisim run x: frame 3/3 done\n");
 }

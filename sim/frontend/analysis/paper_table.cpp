@@ -94,6 +94,26 @@ ErrorStats error_stats(const PaperTable& e, RowSet rows) {
   return s;
 }
 
+std::string sweep_result_markdown(const PaperTable& fps, const PaperTable& ms, const std::string& clock) {
+  std::ostringstream s;
+  s << "### Frames per second / mean time per frame in ms (" << clock
+    << " clock)\n\nEach cell: FPS / ms; one column per slave count.\n\n| photons |";
+  for (int m : fps.machines) s << " " << m << " |";
+  s << "\n|---:|";
+  for (std::size_t i = 0; i < fps.machines.size(); ++i) s << "---:|";
+  s << "\n";
+  for (std::size_t r = 0; r < fps.photons.size(); ++r) {
+    s << "| " << fps.photons[r] << " |";
+    for (std::size_t c = 0; c < fps.machines.size(); ++c) {
+      const double f = fps.values[r][c], t = ms.values[r][c];
+      s << " " << std::fixed << std::setprecision(f < 10 ? 2 : 1) << f << " / " << std::setprecision(t < 10 ? 2 : 1)
+        << t << " |";
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
 std::string side_by_side_markdown(const PaperTable& paper, const PaperTable& sim, const std::string& title,
                                   int precision) {
   const PaperTable e = relative_error(sim, paper);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <regex>
 
 namespace gisim {
 
@@ -63,6 +64,19 @@ std::vector<std::string> run_warnings(const std::vector<CellSummary>& cells, con
                   "; set accuracy.density.boundary_correction to clip the disc to the surface");
   }
   return w;
+}
+
+std::vector<WarningGroup> group_warnings(const std::vector<std::string>& warnings) {
+  const std::regex figure("[0-9]+([.][0-9]+)?");
+  std::vector<WarningGroup> groups;
+  std::map<std::string, std::size_t> index;  // the text with its figures blanked -> its group
+  for (const auto& w : warnings) {
+    const std::string shape = std::regex_replace(w, figure, "#");
+    const auto [at, fresh] = index.emplace(shape, groups.size());
+    if (fresh) groups.push_back({w, 0});
+    ++groups[at->second].count;
+  }
+  return groups;
 }
 
 }  // namespace gisim

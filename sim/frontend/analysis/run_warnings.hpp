@@ -17,4 +17,13 @@ constexpr double kSlaveWarnSlowdown = 0.10;
 std::vector<std::string> run_warnings(const std::vector<CellSummary>& cells, const std::vector<FrameRecord>& frames,
                                       int bounce_limit);
 
+// Warnings that say the same but for their figures (one per photon count, say), as one: the first
+// of them and how many there are, in the order each first appears. Shown once with the count on the
+// terminal and in report.html; summary.json keeps every one under "warnings".
+struct WarningGroup {
+  std::string first;
+  std::size_t count = 0;
+};
+std::vector<WarningGroup> group_warnings(const std::vector<std::string>& warnings);
+
 }  // namespace gisim

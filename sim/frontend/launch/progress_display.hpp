@@ -12,10 +12,13 @@ class ProgressDisplay {
   // `line_interval_s`: off a terminal, the least wall time between two lines (the last always prints).
   explicit ProgressDisplay(std::string what, std::FILE* out = stderr, double line_interval_s = 5.0);
   void update(std::size_t done, std::size_t total);
-  void finish();
   // A free-form status line (a launch's progress inside a cell), shown like update()'s; off a
-  // terminal the first at once (a sign of life), then at most one every `line_interval_s`.
+  // terminal the first at once (a sign of life), then at most one every `line_interval_s`. A line
+  // equal to the last one shown is not shown again.
   void note(const std::string& line);
+  // Ends the display: on a terminal, the updating line; off one, the last note if it was held back
+  // by the interval (so a log ends on the final state), never a second copy of a line shown.
+  void finish();
 
  private:
   std::string what_;
@@ -23,8 +26,10 @@ class ProgressDisplay {
   bool terminal_;
   double line_interval_s_;
   std::chrono::steady_clock::time_point start_;
-  double last_line_s_ = -1.0;  // elapsed wall seconds at the last line off a terminal; none yet
-  double last_note_s_ = -1.0;  // the same for note()
+  double last_line_s_ = -1.0;                     // elapsed wall seconds at the last line off a terminal; none yet
+  double last_note_s_ = -1.0;                     // the same for note()
+  std::string last_note_shown_, last_note_held_;  // the last note written, and one held back since
+  bool finished_ = false;
 };
 
 }  // namespace gisim
