@@ -13,6 +13,7 @@ add_library(gisim_core STATIC
   surface_disc.cpp
   analytic_irradiance.cpp
   image.cpp
+  colour_bar.cpp
   wire_format.cpp
 )
 target_include_directories(gisim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR} ${GLM_INCLUDE_DIR})

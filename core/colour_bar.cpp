@@ -13,46 +13,86 @@ constexpr int kGlyphW = 5, kGlyphH = 7, kAdvance = 6;
 // 5 x 7 glyphs, one string of 7 rows of 5 cells each ('#' lit); characters outside the set draw blank.
 const char* glyph(char c) {
   switch (c) {
-    case '0': return " ### #   ##  ### # ###  ##   # ### ";
-    case '1': return "  #   ##    #    #    #    #   ### ";
-    case '2': return " ### #   #    #   #   #   #   #####";
-    case '3': return "#####   #   #     #     ##   # ### ";
-    case '4': return "   #   ##  # # #  # #####   #    # ";
-    case '5': return "######    ####     #    ##   # ### ";
-    case '6': return "  ##  #   #    #### #   ##   # ### ";
-    case '7': return "#####    #   #   #   #    #    #   ";
-    case '8': return " ### #   ##   # ### #   ##   # ### ";
-    case '9': return " ### #   ##   # ####    #   #  ##  ";
-    case '.': return "                          ##   ##  ";
-    case ',': return "                     ##    #   #   ";
-    case '+': return "       #    #  #####  #    #       ";
-    case '-': return "               #####               ";
-    case '/': return "        #   #   #   #   #          ";
-    case '^': return "  #   # # #   #                    ";
-    case '(': return "   #   #   #    #    #     #     # ";
-    case ')': return " #     #     #    #    #   #   #   ";
-    case ':': return "      ##   ##        ##   ##       ";
-    case '=': return "          #####     #####          ";
-    case 'e': return "           ### #   #######    ###  ";
-    case 'E': return "######    #    #### #    #    #####";
-    case 'W': return "#   ##   ##   ##   ## # ## # # # # ";
-    case 'm': return "          ## # # # ## # ##   ##   #";
-    case 'n': return "          # ## ##  ##   ##   ##   #";
-    case 'i': return "  #         ##    #    #    #   ###";
-    case 'p': return "          #### #   ##### #    #    ";
-    case 'r': return "          # ## ##   #    #    #    ";
-    case 's': return "           #####     ###     ##### ";
-    case 't': return " #    #   ###  #    #    #  #  ##  ";
-    case 'u': return "          #   ##   ##   ##  ## ## #";
-    case 'a': return "           ###     # #####   # ####";
-    case 'd': return "    #    # ## ##   ##   ##   # ####";
-    case 'c': return "           ### #    #    #   # ### ";
-    case 'o': return "           ### #   ##   ##   # ### ";
-    case 'l': return " ##    #    #    #    #    #   ### ";
-    case 'x': return "          #   # # #   #   # # #   #";
-    case 'I': return " ###   #    #    #    #    #   ### ";
-    case 'g': return "           ####   ## #### #   # ###";
-    default: return nullptr;
+    case '0':
+      return " ### #   ##  ### # ###  ##   # ### ";
+    case '1':
+      return "  #   ##    #    #    #    #   ### ";
+    case '2':
+      return " ### #   #    #   #   #   #   #####";
+    case '3':
+      return "#####   #   #     #     ##   # ### ";
+    case '4':
+      return "   #   ##  # # #  # #####   #    # ";
+    case '5':
+      return "######    ####     #    ##   # ### ";
+    case '6':
+      return "  ##  #   #    #### #   ##   # ### ";
+    case '7':
+      return "#####    #   #   #   #    #    #   ";
+    case '8':
+      return " ### #   ##   # ### #   ##   # ### ";
+    case '9':
+      return " ### #   ##   # ####    #   #  ##  ";
+    case '.':
+      return "                          ##   ##  ";
+    case ',':
+      return "                     ##    #   #   ";
+    case '+':
+      return "       #    #  #####  #    #       ";
+    case '-':
+      return "               #####               ";
+    case '/':
+      return "        #   #   #   #   #          ";
+    case '^':
+      return "  #   # # #   #                    ";
+    case '(':
+      return "   #   #   #    #    #     #     # ";
+    case ')':
+      return " #     #     #    #    #   #   #   ";
+    case ':':
+      return "      ##   ##        ##   ##       ";
+    case '=':
+      return "          #####     #####          ";
+    case 'e':
+      return "           ### #   #######    ###  ";
+    case 'E':
+      return "######    #    #### #    #    #####";
+    case 'W':
+      return "#   ##   ##   ##   ## # ## # # # # ";
+    case 'm':
+      return "          ## # # # ## # ##   ##   #";
+    case 'n':
+      return "          # ## ##  ##   ##   ##   #";
+    case 'i':
+      return "  #         ##    #    #    #   ###";
+    case 'p':
+      return "          #### #   ##### #    #    ";
+    case 'r':
+      return "          # ## ##   #    #    #    ";
+    case 's':
+      return "           #####     ###     ##### ";
+    case 't':
+      return " #    #   ###  #    #    #  #  ##  ";
+    case 'u':
+      return "          #   ##   ##   ##  ## ## #";
+    case 'a':
+      return "           ###     # #####   # ####";
+    case 'd':
+      return "    #    # ## ##   ##   ##   # ####";
+    case 'c':
+      return "           ### #    #    #   # ### ";
+    case 'o':
+      return "           ### #   ##   ##   # ### ";
+    case 'l':
+      return " ##    #    #    #    #    #   ### ";
+    case 'x':
+      return "          #   # # #   #   # # #   #";
+    case 'I':
+      return " ###   #    #    #    #    #   ### ";
+    case 'g':
+      return "           ####   ## #### #   # ###";
+    default:
+      return nullptr;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
@@ -81,7 +82,7 @@ RadianceImage render_radiance(const Scene& scene, const WholeScene& whole, const
   return img;
 }
 
-std::vector<std::uint8_t> tone_map(const RadianceImage& image) {
+double tone_scale(const RadianceImage& image) {
   double sum = 0;
   std::size_t n = 0;
   for (const Vec3& p : image.pixels) {
@@ -91,7 +92,11 @@ std::vector<std::uint8_t> tone_map(const RadianceImage& image) {
       ++n;
     }
   }
-  const double scale = n > 0 ? 0.18 / (sum / n) : 1.0;
+  return n > 0 ? 0.18 / (sum / double(n)) : 1.0;
+}
+
+std::vector<std::uint8_t> tone_map(const RadianceImage& image) {
+  const double scale = tone_scale(image);
   std::vector<std::uint8_t> out(image.pixels.size() * 3);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
@@ -106,9 +111,26 @@ std::vector<std::uint8_t> tone_map(const RadianceImage& image) {
 
 void write_png(const RadianceImage& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0) throw std::runtime_error("write_png: empty image for '" + path + "'");
-  const std::vector<std::uint8_t> rgb = tone_map(image);
-  if (stbi_write_png(path.c_str(), image.width, image.height, 3, rgb.data(), image.width * 3) == 0)
+  write_png_rgb(image.width, image.height, tone_map(image), path);
+}
+
+void write_png_rgb(int width, int height, const std::vector<std::uint8_t>& rgb, const std::string& path) {
+  if (stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3) == 0)
     throw std::runtime_error("cannot write PNG '" + path + "'");
+}
+
+void write_pfm(const RadianceImage& image, const std::string& path) {
+  if (image.width <= 0 || image.height <= 0) throw std::runtime_error("write_pfm: empty image for '" + path + "'");
+  std::ofstream out(path, std::ios::binary);
+  out << "PF\n" << image.width << " " << image.height << "\n-1.0\n";  // negative scale: little-endian
+  std::vector<float> row(std::size_t(image.width) * 3);
+  for (int y = image.height - 1; y >= 0; --y) {
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < 3; ++c) row[std::size_t(x) * 3 + std::size_t(c)] = float(image.at(x, y)[c]);
+    out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
+  }
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write PFM '" + path + "'");
 }
 
 }  // namespace gisim

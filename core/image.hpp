@@ -42,10 +42,20 @@ Ray camera_ray(const Camera& cam, int px, int py);
 RadianceImage render_radiance(const Scene& scene, const WholeScene& whole, const PhotonMap& map,
                               const ImageParams& params, WorkCounters& counters);
 
+// The tone map's exposure: 0.18 over the mean luminance of the non-zero pixels (1 when none).
+double tone_scale(const RadianceImage& image);
+
 // 8-bit RGB, tone mapped as described above.
 std::vector<std::uint8_t> tone_map(const RadianceImage& image);
 
 // Writes the tone-mapped image as PNG. Throws std::runtime_error naming the path if it cannot be written.
 void write_png(const RadianceImage& image, const std::string& path);
+// 8-bit RGB pixels (row-major, top row first) as PNG; throws std::runtime_error naming the path.
+void write_png_rgb(int width, int height, const std::vector<std::uint8_t>& rgb, const std::string& path);
+
+// The linear radiance, W/(m^2 sr) per channel, untouched by the tone map: a PFM file (Portable
+// Float Map, "PF", 32-bit little-endian floats, bottom row first), which HDR viewers and
+// imageio read. Throws std::runtime_error naming the path if it cannot be written.
+void write_pfm(const RadianceImage& image, const std::string& path);
 
 }  // namespace gisim

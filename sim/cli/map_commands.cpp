@@ -35,6 +35,7 @@ struct RenderRequest {
   std::int64_t photons = 0;
   std::uint32_t k = 50;
   bool irradiance_view = false;
+  int width = 0, height = 0;  // 0: the scene camera's
 };
 
 // A map file that cannot be read is the user's input, not a failed run; `key` names the argument.
@@ -94,7 +95,11 @@ int render_command(const RenderRequest& q) {
   const bool is_map = q.input.size() > 5 && q.input.substr(q.input.size() - 5) == ".hits";
   std::vector<Hit> hits;
   Scene scene;
-  const std::vector<NamedPath> png = file_output(q.png, "--out");
+  const std::string hdr = hdr_path_beside(q.png);
+  if (hdr == q.png) throw InputError("--out " + q.png + ": name a .png file (the HDR image goes beside it as .pfm)");
+  std::vector<NamedPath> png = file_output(q.png, "--out");
+  const std::vector<NamedPath> pfm = file_output(hdr, "the HDR image beside --out");
+  png.insert(png.end(), pfm.begin(), pfm.end());
   check_outputs_apart_from_inputs(png, {{q.input, "INPUT"}, {q.scene_path, "--scene"}});
   if (is_map) {
     if (q.scene_path.empty()) throw InputError(q.input + ": a photon map needs --scene SCENE.json to render from");
@@ -115,14 +120,23 @@ int render_command(const RenderRequest& q) {
                        "; allowed: fewer photons (--photons N)");
     hits = trace_whole_scene_map(scene, std::uint32_t(n), s.physical.seed, 0, s.cycle.bounce_limit);
   }
+  if (q.width > 0) scene.camera.width = q.width;
+  if (q.height > 0) scene.camera.height = q.height;
   const PhotonMap map(std::move(hits));
-  const std::string partial = q.png + ".partial";  // a failed render leaves no PNG that looks finished
-  render_map_png(scene, map, q.k, q.irradiance_view, partial);
-  std::error_code renamed;
-  std::filesystem::rename(partial, q.png, renamed);
-  if (renamed) throw std::runtime_error(q.png + ": cannot rename " + partial + " into place: " + renamed.message());
-  std::printf("%s: %dx%d from the camera of %s, %zu hits, k = %u\n", q.png.c_str(), scene.camera.width,
-              scene.camera.height, scene.source.c_str(), map.size(), q.k);
+  // A failed render leaves no image that looks finished: both are written aside, then renamed.
+  const std::string partial = q.png + ".partial", hdr_partial = hdr + ".partial";
+  render_map_png(scene, map, q.k, q.irradiance_view, partial, hdr_partial);
+  for (const auto& [from, to] : {std::pair{partial, q.png}, std::pair{hdr_partial, hdr}}) {
+    std::error_code renamed;
+    std::filesystem::rename(from, to, renamed);
+    if (renamed) throw std::runtime_error(to + ": cannot rename " + from + " into place: " + renamed.message());
+  }
+  std::printf(
+      "%s: %dx%d pixels from the camera of %s, %zu hits, k = %u%s\n%s: the same image as linear HDR (PFM, "
+      "W/(m^2 sr) per channel%s)\n",
+      q.png.c_str(), scene.camera.width, scene.camera.height, scene.source.c_str(), map.size(), q.k,
+      q.irradiance_view ? "; colour bar: irradiance E in W per scene unit squared" : "", hdr.c_str(),
+      q.irradiance_view ? ", E/pi" : "");
   return kExitDone;
 }
 
@@ -151,7 +165,11 @@ void add_map_commands(CLI::App& app, Subcommands& out) {
   render->add_option("--photons", r->photons, "scenario: photons to trace (default: the sweep's largest)")
       ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 31));
   render->add_option("--k", r->k, "k nearest photons per pixel (>= 3)")->capture_default_str();
-  render->add_option("--out", r->png, "PNG file to write")->required();
+  render->add_option("--out", r->png, "PNG file to write; the linear HDR image goes beside it (.pfm)")->required();
+  render->add_option("--width", r->width, "image width in pixels (default: the scene camera's)")
+      ->check(CLI::Range(1, 8192));
+  render->add_option("--height", r->height, "image height in pixels (default: the scene camera's)")
+      ->check(CLI::Range(1, 8192));
   render->add_flag("--irradiance", r->irradiance_view,
                    "show E/pi as if every diffuse albedo were 1 (black surfaces too)");
   out.push_back({render, [r](const std::string&) { return render_command(*r); }});

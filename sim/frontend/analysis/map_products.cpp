@@ -1,5 +1,6 @@
 #include "frontend/analysis/map_products.hpp"
 
+#include "colour_bar.hpp"
 #include "common/photon_map_file.hpp"
 #include "frontend/analysis/accuracy_reference.hpp"
 #include "image.hpp"
@@ -14,13 +15,24 @@ namespace gisim {
 std::string raw_map_directory(const std::string& scratch_directory) { return scratch_directory + "/maps"; }
 
 void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, bool irradiance_view,
-                    const std::string& png_path) {
+                    const std::string& png_path, const std::string& hdr_path) {
   WorkCounters counters;
   const WholeScene whole = build_whole_scene(scene, counters);
   ImageParams params;
   params.k = k;
   params.irradiance_view = irradiance_view;
-  write_png(render_radiance(scene, whole, map, params, counters), png_path);
+  const RadianceImage image = render_radiance(scene, whole, map, params, counters);
+  if (irradiance_view) {  // the view shows E/pi: the bar's ticks are E
+    const ColourBarImage barred = with_colour_bar(image, 3.14159265358979323846, kIrradianceCaption);
+    write_png_rgb(barred.width, barred.height, barred.rgb, png_path);
+  } else {
+    write_png(image, png_path);
+  }
+  if (!hdr_path.empty()) write_pfm(image, hdr_path);
+}
+
+std::string hdr_path_beside(const std::string& png_path) {
+  return std::filesystem::path(png_path).replace_extension(".pfm").string();
 }
 
 void make_map_products(const Scenario& scenario, const std::string& scratch_directory,
@@ -58,7 +70,7 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
     }
     if (o.render)
       render_map_png(scene, map, std::max(kMinDensityNeighbours, neighbours_for(rule, emitted)), o.render_irradiance,
-                     products_directory + "/render/" + name + ".png");
+                     products_directory + "/render/" + name + ".png", products_directory + "/render/" + name + ".pfm");
   }
 }
 

@@ -19,8 +19,13 @@ std::string raw_map_directory(const std::string& scratch_directory);
 void make_map_products(const Scenario& scenario, const std::string& scratch_directory,
                        const std::string& products_directory, std::vector<CellSummary>& cells);
 
-// Renders a photon map from the scene's camera to a PNG (k nearest per pixel).
+// Renders a photon map from the scene's camera to a PNG (k nearest per pixel) and, beside it, the
+// same image as linear HDR (`hdr_path`, PFM; none when empty). An irradiance view gets a colour bar
+// in irradiance E, W per scene unit squared (kIrradianceCaption).
 void render_map_png(const Scene& scene, const PhotonMap& map, std::uint32_t k, bool irradiance_view,
-                    const std::string& png_path);
+                    const std::string& png_path, const std::string& hdr_path = "");
+// The PFM beside a PNG: the same path with .pfm for its extension.
+std::string hdr_path_beside(const std::string& png_path);
+constexpr const char* kIrradianceCaption = "irradiance E, W/unit^2";
 
 }  // namespace gisim
