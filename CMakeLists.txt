@@ -65,7 +65,8 @@ add_subdirectory(tests)
 #   PREFIX/bin/gisim, PREFIX/libexec/gisim/gisim_cycle_{smpi.so,mpich}, PREFIX/share/gisim/{platforms,scenarios}
 # (fixed relative folders, because the lookup is relative to bin/).
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gisim)
-foreach(data platforms scenarios)
+# tools/: the plotting module gisim run calls (sim/frontend/launch/plot_module.hpp).
+foreach(data platforms scenarios tools)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${data} ${PROJECT_BINARY_DIR}/share/gisim/${data} SYMBOLIC)
 endforeach()
 install(TARGETS gisim RUNTIME DESTINATION bin)
@@ -79,7 +80,7 @@ install(DIRECTORY platforms scenarios DESTINATION share/gisim)
 # developer scripts (build, format, golden outputs, sanitizers, regeneration, benchmarks) stay in
 # the source tree.
 install(PROGRAMS tools/compare_designs.py tools/speed_vs_accuracy.py tools/read_photon_map.py
-                 tools/plot_paper_tables.py tools/plot_gigabit_vs_vm.py tools/plot_physical.py tools/plot_fidelity.py
+                 tools/plot_results.py tools/plot_paper_tables.py tools/plot_gigabit_vs_vm.py tools/plot_physical.py tools/plot_fidelity.py
                  tools/paper_consistency.py tools/paper_held_out_floor.py tools/slurm_shards.sh tools/testbed.sh
                  tools/testbed_rsh.sh
         DESTINATION share/gisim/tools)

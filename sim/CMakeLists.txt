@@ -114,6 +114,8 @@ add_library(gisim_frontend STATIC
   frontend/input/output_guard.cpp
   frontend/launch/output_lock.cpp
   frontend/analysis/paper_table.cpp
+  frontend/analysis/report_page.cpp
+  frontend/launch/plot_module.cpp
   frontend/input/paper_table_file.cpp
   frontend/calibration/pingpong_run.cpp
   common/photon_map_file.cpp
@@ -124,7 +126,6 @@ add_library(gisim_frontend STATIC
   common/run_plan.cpp
   frontend/launch/run_status.cpp
   frontend/analysis/scaling_analysis.cpp
-  frontend/analysis/scaling_plot.cpp
   frontend/input/scenario.cpp
   frontend/input/scenario_keys.cpp
   frontend/input/replication_keys.cpp

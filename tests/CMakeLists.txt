@@ -197,7 +197,8 @@ function(gisim_tool_command_line tool options)
   add_test(NAME tools:${tool}:command_line
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_tool_command_line.sh ${tool} "${options}" "${modules}" "${args}")
 endfunction()
-gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out")
+gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out" MODULES matplotlib)
+gisim_tool_command_line(plot_results.py "RESULT_DIR --out --no-report" MODULES matplotlib ARGS a)
 gisim_tool_command_line(speed_vs_accuracy.py "--gisim --out --quick --caustic-only --models-only --skip-models"
                         MODULES matplotlib)
 gisim_tool_command_line(read_photon_map.py "MAP.hits" MODULES numpy ARGS x.hits)
@@ -228,6 +229,13 @@ gisim_tool_command_line(install_deps.sh "--bench")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
+# report.html in headless Chromium (console errors, the table's rows against cells.csv, every image
+# loaded), with and without matplotlib; skipped (77) where Chromium cannot start. Slow: two runs, the
+# plots and two browser starts, about 10 s on the 2-core machine; CI (./test.sh --all) runs it.
+add_test(NAME tools:plot_results.py:report_page_in_headless_chromium
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.sh $<TARGET_FILE:gisim>)
+set_tests_properties(tools:plot_results.py:report_page_in_headless_chromium
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slow)
 add_test(NAME tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_shards.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:read_photon_map.py:reads_a_map_gisim_wrote

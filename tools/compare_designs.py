@@ -14,7 +14,8 @@ a check that every design runs, in seconds.
 --grid motion --out results/designs/moving_objects: the Cornell box with spheres static and with its
 glass sphere moving (scenes/cornell_moving_sphere.json), Gigabit, 2 and 8 slaves, 20,000 photons.
 
-Beside the CSV it writes fps_<scene>.svg (frames per simulated second per design and cell).
+Beside the CSV it writes fps_<scene>.png (frames per simulated second per design and cell, refused and
+not-run cells marked and named; needs matplotlib, Debian: python3-matplotlib).
 
 Columns: design, scene, platform, slaves, photons (the issue's names; scene and platform by file
 stem), sim_ms_per_frame and fps (simulated clock), bytes_per_frame (point-to-point bytes every rank
@@ -34,6 +35,9 @@ import sys
 import tempfile
 
 from gisim_tools import cli, locate
+
+cli.require("matplotlib")
+from gisim_tools import plots  # noqa: E402
 
 ROOT = locate.DATA_ROOT  # platforms/ and scenarios/: the source tree's, or an install's share/gisim
 # results name -> cycle keys. "peer_to_peer+gather" is peer_to_peer with cycle.gather_map: the same
@@ -136,54 +140,12 @@ def rows_of(result, design, scene, platform):
     return out
 
 
-def svg_bars(title, groups, series, values, unit):
-    """A grouped bar chart as SVG text: one group per entry of `groups`, one bar per series (log scale)."""
-    import math
-    height, left, bottom, top = 470, 70, 130, 40
-    width = max(900, left + 10 + 24 * len(series) * len(groups) // 2)
-    colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#98df8a", "#9467bd", "#c5b0d5", "#d62728"]
-    present = [v for v in values.values() if v and v > 0]
-    lo = 10 ** math.floor(math.log10(min(present))) if present else 1
-    hi = 10 ** math.ceil(math.log10(max(present))) if present else 10
-    y = lambda v: top + (height - top - bottom) * (1 - (math.log10(v) - math.log10(lo)) / (math.log10(hi) - math.log10(lo)))
-    out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (width, height),
-           '<text x="%d" y="20" font-size="14">%s</text>' % (left, title)]
-    d = lo
-    while d <= hi * 1.0001:
-        out.append('<line x1="%d" x2="%d" y1="%.1f" y2="%.1f" stroke="#ddd"/><text x="%d" y="%.1f" text-anchor="end">%g</text>'
-                   % (left, width - 10, y(d), y(d), left - 4, y(d) + 4, d))
-        d *= 10
-    out.append('<text x="14" y="%d" transform="rotate(-90 14 %d)">%s</text>' % (height // 2, height // 2, unit))
-    gw = (width - left - 10) / max(1, len(groups))
-    bw = gw * 0.8 / max(1, len(series))
-    for gi, g in enumerate(groups):
-        x0 = left + gi * gw + gw * 0.1
-        for si, sname in enumerate(series):
-            v = values.get((g, sname))
-            if v and v > 0:
-                out.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"><title>%s %s: %.4g</title></rect>'
-                           % (x0 + si * bw, y(v), bw, height - bottom - y(v), colours[si % len(colours)], g, sname, v))
-        out.append('<text x="%.1f" y="%d" text-anchor="end" transform="rotate(-35 %.1f %d)">%s</text>'
-                   % (x0 + gw * 0.4, height - bottom + 14, x0 + gw * 0.4, height - bottom + 14, g))
-    for si, sname in enumerate(series):
-        out.append('<rect x="%d" y="%d" width="10" height="10" fill="%s"/><text x="%d" y="%d">%s</text>'
-                   % (left + si * 120, height - 22, colours[si % len(colours)], left + si * 120 + 14, height - 13, sname))
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
-
-
 def write_plots(rows, designs, out):
-    """fps_<scene>.svg: frames per simulated second per design, one group per (platform, slaves, photons) cell."""
-    ok = [r for r in rows if r["status"] == "ok"]
-    for scene in sorted({r["scene"] for r in ok}):
-        mine = [r for r in ok if r["scene"] == scene]
-        cells = sorted({(r["platform"], int(r["slaves"]), int(r["photons"])) for r in mine})
-        groups = ["%s %ds %dk" % (p.replace("_calibrated", ""), m, n // 1000) for p, m, n in cells]
-        label = dict(zip(cells, groups))
-        values = {(label[(r["platform"], int(r["slaves"]), int(r["photons"]))], r["design"]): float(r["fps"]) for r in mine}
-        svg = svg_bars("%s: frames per simulated second (log scale)" % scene, groups, designs, values, "FPS (simulated)")
-        with open(os.path.join(out, "fps_%s.svg" % scene), "w") as f:
-            f.write(svg)
+    """fps_<scene>.png: frames per simulated second per design, one group per (platform, slaves, photons)
+    cell; refused and not-run cells are marked and named (gisim_tools/plots.py)."""
+    for scene in sorted({r["scene"] for r in rows}):
+        mine = [r for r in rows if r["scene"] == scene and r["design"] in designs]
+        plots.design_bars(mine, os.path.join(out, "fps_%s.png" % scene), scene)
 
 
 def design_list(text):
@@ -204,7 +166,7 @@ def arguments():
     ap.add_argument("--designs", type=design_list, metavar="LIST",
                     help="only these designs, comma-separated (default: every design the grid runs): " + ", ".join(DESIGNS))
     ap.add_argument("--out", default=os.path.join("results", "designs"), metavar="DIR",
-                    help="folder for designs.csv and fps_<scene>.svg (default results/designs under the current folder)")
+                    help="folder for designs.csv and fps_<scene>.png (default results/designs under the current folder)")
     return ap.parse_args()
 
 

@@ -9,7 +9,6 @@ paper_vm_sweep/table5_fps.csv, where the source tree keeps it). Writes, in --out
   time_breakdown.png              where the master's and the slaves' frame time goes (20,000 photons)
 Every figure is on the simulated clock. Needs matplotlib (Debian: python3-matplotlib).
 """
-import csv
 import os
 
 from gisim_tools import cli
@@ -20,6 +19,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from gisim_tools import plots  # noqa: E402
 from gisim_tools.tables import read as load  # noqa: E402
 
 SCENES = [("physical_cornell_vm", "Cornell box"), ("physical_cornell_spheres_vm", "Cornell box, mirror + glass spheres"),
@@ -63,33 +63,15 @@ def fps_plot(root, worst_case, out):
 def breakdown_plot(root, out, run="physical_cornell_spheres_vm", photons=20000):
     path = f"{root}/{run}/physical_cells.csv"
     try:
-        with open(path) as f:
-            rows = [r for r in csv.DictReader(f) if int(r["photons"]) == photons]
+        rows = plots.read_csv(path)
+        rows = [r for r in rows if int(r["photons"]) == photons]
     except OSError as e:
         cli.fail(f"{path}: cannot read ({e.strerror})")
     except (KeyError, ValueError, TypeError):
         cli.fail(f"{path}: not a physical_cells.csv of gisim (no whole-number photons column)")
     if not rows:
         cli.fail(f"{path}: no cell of {photons} photons")
-    machines = [int(r["machines"]) for r in rows]
-    parts = ("compute", "send", "receive", "idle")
-    colours = ("tab:blue", "tab:orange", "tab:green", "lightgrey")
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
-    for ax, who in zip(axes, ("master", "slave")):
-        bottom = [0.0] * len(rows)
-        for part, colour in zip(parts, colours):
-            vals = [1e3 * float(r[f"{who}_{part}_s"]) for r in rows]
-            ax.bar(machines, vals, bottom=bottom, color=colour, label=part)
-            bottom = [b + v for b, v in zip(bottom, vals)]
-        ax.set_title(f"{'master' if who == 'master' else 'mean slave'}")
-        ax.set_xlabel("slave machines")
-        ax.grid(alpha=0.3, axis="y")
-    axes[0].set_ylabel("ms per frame (simulated clock)")
-    axes[1].legend()
-    fig.suptitle(f"Where a frame's time goes: {run}, {photons} photons")
-    fig.tight_layout()
-    fig.savefig(f"{out}/time_breakdown.png", dpi=110)
-    plt.close(fig)
+    plots.breakdown(rows, f"{out}/time_breakdown.png", run, photons)
 
 
 def main():

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the committed what-if results: the Tables 5/6 sweep extrapolated to 1-4,096 slaves on
 # the three what-if clusters (scenarios/whatif/), into results/whatif/<name>/, and copies each one's
-# scaling analysis to results/scaling/<name>.csv (+ .svg). About 16 min wall per platform on the
+# scaling analysis to results/scaling/<name>.csv (+ .png, drawn by tools/plot_results.py). About 16 min wall per platform on the
 # shared 2-core machine (load ~10), most of it in the 4,096-slave cells.
 #   tools/regenerate_whatif.sh            run the three sweeps, then copy
 #   tools/regenerate_whatif.sh --copy     only copy from results/whatif/ (after runs made elsewhere,
@@ -27,6 +27,6 @@ for n in "${names[@]}"; do
   src=results/whatif/$n
   [ -f "$src/scaling.csv" ] || { echo "regenerate_whatif: $src/scaling.csv missing (run without --copy)" >&2; exit 2; }
   cp "$src/scaling.csv" "results/scaling/$n.csv"
-  cp "$src/scaling.svg" "results/scaling/$n.svg"
+  cp "$src/scaling.png" "results/scaling/$n.png"
   echo "results/scaling/$n.csv"
 done

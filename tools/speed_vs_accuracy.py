@@ -34,6 +34,8 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from gisim_tools import plots  # noqa: E402
+
 ROOT = locate.DATA_ROOT  # scenarios/: the source tree's, or an install's share/gisim
 SCENES = ["analytic_point_plane", "analytic_area_light", "analytic_sphere_furnace", "analytic_mirror_ceiling",
           "analytic_glass_slab", "analytic_caustic"]
@@ -263,66 +265,14 @@ def caustic_focus(gisim, photons, dest):
 
 
 def chart(rows, path):
-    scenes = sorted({r["scene"] for r in rows if r["rms_rel_error"] not in ("", "0")})
-    fig, axes = plt.subplots(2, 4, figsize=(19, 9))
-    markers = {"float": "o", "compact": "s"}
-    colours = {label: c for label, c in zip(RULES, ("tab:blue", "tab:orange"))}
-    for ax, scene in zip(axes.flat, scenes):
-        pts = [r for r in rows if r["scene"] == scene]
-        xy = [(float(r["sim_ms_per_frame"]), float(r["rms_rel_error"])) for r in pts]
-        for r, (x, y) in zip(pts, xy):
-            ax.scatter(x, y, marker=markers[r["wire_format"]], color=colours[r["density_rule"]],
-                       s=12 + 10 * int(r["slaves"]), alpha=0.7)
-        front = sorted((xy[i] for i in pareto(xy)))
-        ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=1, label="Pareto front")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_title(scene + (f" (against a {REFERENCE_PHOTONS:.0e}-photon reference map)"
-                              if scene in CORNELL.values() else ""), fontsize=9)
-        ax.set_xlabel("frame time, ms (simulated clock)")
-        ax.set_ylabel("photon-map RMS relative error")
-        ax.grid(True, which="both", alpha=0.3)
-    for ax in list(axes.flat)[len(scenes):]:
-        ax.axis("off")
-    handles = [plt.Line2D([], [], marker=m, ls="", color="grey", label=w) for w, m in markers.items()]
-    handles += [plt.Line2D([], [], marker="o", ls="", color=c, label=l) for l, c in colours.items()]
-    handles += [plt.Line2D([], [], ls="--", color="k", label="Pareto front"),
-                plt.Line2D([], [], marker="o", ls="", color="grey", markersize=9, label="larger: 4 slaves")]
-    fig.legend(handles=handles, loc="lower right")
-    fig.suptitle("Speed against accuracy: photons 1e3-1e6 (Cornell scenes 1e3-1e5), 1 and 4 slaves, float and compact "
-                 "wire formats (analytic scenes against their closed forms, Cornell scenes against a reference map)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    titles = {scene: f"{scene} (against a {REFERENCE_PHOTONS:.0e}-photon reference map)" for scene in CORNELL.values()}
+    plots.speed_vs_accuracy(rows, path, "Speed against accuracy: photons 1e3-1e6 (Cornell scenes 1e3-1e5), 1 and 4 "
+                            "slaves, float and compact wire formats (analytic scenes against their closed forms, "
+                            "Cornell scenes against a reference map)", titles)
 
 
 def chart_models(models, path):
-    """Left: wall time against |frame-time error| per cell; right: the worst error of each model against
-    the photon count (the worst case over scenes and slave counts)."""
-    fig, (ax, worst) = plt.subplots(1, 2, figsize=(13, 5))
-    kinds = sorted({m["traffic"] for m in models}, key=lambda k: (k != "physical", k != "worst_case", k))
-    colours = dict(zip(kinds, ("tab:green", "tab:red", "tab:blue", "tab:purple", "tab:orange")))
-    for kind in kinds:
-        pts = [m for m in models if m["traffic"] == kind]
-        ax.scatter([float(m["wall_s"]) for m in pts], [abs(float(m["frame_time_rel_error"])) + 1e-4 for m in pts],
-                   color=colours[kind], label=kind, alpha=0.7)
-        by_n = {}
-        for m in pts:
-            by_n[int(m["photons"])] = max(by_n.get(int(m["photons"]), 0), abs(float(m["frame_time_rel_error"])))
-        ns = sorted(by_n)
-        worst.plot(ns, [by_n[n] + 1e-4 for n in ns], "o-", color=colours[kind], label=kind)
-    for a in (ax, worst):
-        a.set_xscale("log")
-        a.set_yscale("log")
-        a.grid(True, which="both", alpha=0.3)
-        a.legend(fontsize=8)
-    ax.set_xlabel("simulator wall time per cell, s (wall clock, frames only)")
-    ax.set_ylabel("|frame-time error| against the physical cycle (+1e-4)")
-    ax.set_title("Traffic model cost against its frame-time error, per cell", fontsize=10)
-    worst.set_xlabel("photons per frame")
-    worst.set_ylabel("largest |frame-time error| over scenes and slave counts (+1e-4)")
-    worst.set_title("Worst frame-time error (simulated clock) per photon count", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    plots.traffic_models(models, path)
 
 
 if __name__ == "__main__":

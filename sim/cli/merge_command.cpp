@@ -40,7 +40,8 @@ int merge_command(const MergeRequest& q) {
   auto merged = merge_shard_folders(scenario, q.shards);
   const auto result =
       summarise_scenario(scenario, std::move(merged.frames), merged.launch_wall_s, std::move(merged.smpirun_cfg));
-  write_scenario_results(scenario, result, merged.backend, out_dir);
+  const std::string plot_note = write_scenario_results(scenario, result, merged.backend, out_dir);
+  if (!plot_note.empty()) std::fprintf(stderr, "%s\n", plot_note.c_str());
   if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
   std::printf("%zu cells from %zu shard folders.\nResults: %s\n", result.cells.size(), q.shards.size(),
               out_dir.c_str());

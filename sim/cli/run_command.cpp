@@ -3,6 +3,7 @@
 
 #include "device_model.hpp"
 #include "dispatch.hpp"
+#include "frontend/analysis/run_warnings.hpp"
 #include "frontend/input/install_paths.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario.hpp"
@@ -67,12 +68,20 @@ int run_shard_command(const Scenario& scenario, const ShardSpec& shard, Backend 
 }
 
 void print_run_result(const Scenario& scenario, const ScenarioResult& result, const std::string& out_dir) {
+  const std::string clock = result.cells.empty() ? "simulated" : result.cells.front().clock;
+  // The paper's tables beside the simulated ones where the scenario compares; else the sweep's own.
   if (!result.comparison_markdown.empty()) std::cout << result.comparison_markdown << "\n";
+  else if (!result.cells.empty())
+    std::cout << sweep_result_markdown(result.simulated_fps, result.simulated_ms, clock) << "\n";
   print_cell_accuracy(result.cells);
-  for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
+  for (const auto& g : group_warnings(result.warnings)) {
+    if (g.count == 1) std::printf("warning: %s\n", g.first.c_str());
+    else
+      std::printf("warning (%zu alike, the first shown; all in summary.json and report.html): %s\n", g.count,
+                  g.first.c_str());
+  }
   double clock_total = 0;
   for (const auto& c : result.cells) clock_total += c.clock_total_s;
-  const std::string clock = result.cells.empty() ? "simulated" : result.cells.front().clock;
   std::printf("%zu cells x %d frames: %.3f s on the %s clock in all, %.2f s wall for the launch.\nResults: %s\n",
               result.cells.size(), scenario.cycle.frames, clock_total, clock.c_str(), result.launch_wall_s,
               out_dir.c_str());
@@ -179,9 +188,10 @@ int run_command(const RunRequest& q) {
     throw;
   }
   display.finish();
-  write_scenario_results(scenario, result, backend, out_dir);
+  const std::string plot_note = write_scenario_results(scenario, result, backend, out_dir);
   remove_gisim_folder(scratch);
   print_run_result(scenario, result, out_dir);
+  if (!plot_note.empty()) std::fprintf(stderr, "%s\n", plot_note.c_str());
   return kExitDone;
 }
 

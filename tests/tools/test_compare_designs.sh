@@ -28,7 +28,7 @@ for r in rows:
     assert int(r["bytes_per_frame"]) > 0, r
 print("ok: designs.csv: one ok row per design, fps = 1000 / ms per frame, bytes sent")
 PY
-grep -q '<svg' out/fps_cornell_mirror_glass.svg 2>/dev/null && echo "ok: the chart is written" || fail "no fps_cornell_mirror_glass.svg"
+[ "$(head -c 8 out/fps_cornell_mirror_glass.png 2>/dev/null | od -An -c | tr -d ' ')" = '211PNG\r\n032\n' ] && echo "ok: the chart is written" || fail "no fps_cornell_mirror_glass.png"
 
 # The same master_blocking cell straight from gisim: the tool reports the run's frame time.
 printf '{"name": "same_cell", "platform": "%s/platforms/vm_alpha_calibrated.json",

@@ -4,9 +4,9 @@
 #include "frontend/analysis/map_products.hpp"
 #include "frontend/analysis/run_warnings.hpp"
 #include "frontend/analysis/scaling_analysis.hpp"
-#include "frontend/analysis/scaling_plot.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/launch/grouped_launch.hpp"
+#include "frontend/launch/plot_module.hpp"
 #include "json_reader.hpp"
 
 #include <filesystem>
@@ -35,6 +35,11 @@ nlohmann::ordered_json stats_json(const PaperTable& errors) {
                {"max_abs_rel_error", s.max}};
   }
   return j;
+}
+
+ReportFacts report_facts(const Scenario& scenario, const ScenarioResult& r, Backend backend) {
+  return {scenario.name, scenario.file, scenario.platform.file, backend == Backend::Smpi ? "smpi" : "mpich", r.cells,
+          r.warnings,    false};
 }
 
 }  // namespace
@@ -144,8 +149,8 @@ nlohmann::ordered_json write_cell_files(const Scenario& scenario, const Scenario
 
 }  // namespace
 
-void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
-                            const std::string& directory) {
+std::string write_scenario_results(const Scenario& scenario, const ScenarioResult& r, Backend backend,
+                                   const std::string& directory) {
   namespace fs = std::filesystem;
   const std::string partial = directory + ".partial";
   make_gisim_folder(partial);
@@ -188,7 +193,11 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
                         {"edge_points", a.edge_points}});
   }
   if (any_accuracy) summary["accuracy"] = accuracy;
-  if (!r.warnings.empty()) summary["warnings"] = r.warnings;
+  if (!r.warnings.empty()) {
+    summary["warnings"] = r.warnings;
+    for (const auto& g : group_warnings(r.warnings))
+      summary["warning_groups"].push_back({{"count", g.count}, {"first", g.first}});
+  }
   if (!r.map_products_directory.empty())
     for (const auto& entry : fs::directory_iterator(r.map_products_directory))
       if (!fs::is_empty(entry.path())) fs::rename(entry.path(), partial + "/" + entry.path().filename().string());
@@ -196,10 +205,12 @@ void write_scenario_results(const Scenario& scenario, const ScenarioResult& r, B
   const ScalingAnalysis scaling = analyse_scaling(r.cells);
   write_text(partial + "/scaling.csv", scaling_csv(scaling));
   write_text(partial + "/scaling_fits.csv", scaling_fits_csv(scaling));
-  write_text(partial + "/scaling.svg", scaling_svg(scaling, scenario.name + ": speedup per photon count"));
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
+  // Last, once every CSV is in place: the plots are drawn from them.
+  const std::string plot_note = write_plots_and_report(partial, report_facts(scenario, r, backend));
 
   publish_gisim_folder(partial, directory);
+  return plot_note;
 }
 
 std::string write_partial_results(const Scenario& scenario, const LaunchStopped& stop, Backend backend,
@@ -218,6 +229,12 @@ std::string write_partial_results(const Scenario& scenario, const LaunchStopped&
   if (interrupt) summary["interrupted_by"] = interrupt->signal_number;
   else summary["failed"] = stop.what();
   write_text(partial + "/summary.json", summary.dump(2) + "\n");
+  ReportFacts facts = report_facts(scenario, r, backend);
+  facts.partial = true;
+  write_text(
+      partial + "/report.html",
+      plain_report_html(facts, "the run " + ended + " after " + std::to_string(r.cells.size()) + " of " +
+                                   std::to_string(stop.cells_planned) + " cells; plots are drawn for complete runs"));
   write_text(partial + "/PARTIAL.md",
              "# Partial result: the run " + ended + "\n\n" + std::to_string(r.cells.size()) + " of " +
                  std::to_string(stop.cells_planned) + " cells of scenario `" + scenario.name +

@@ -36,9 +36,11 @@ ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRec
                                   SmpiOptions smpirun_cfg, const std::string& map_scratch_directory = "");
 
 // Writes every result file into `directory` atomically: all files go to a sibling
-// "<directory>.partial" first, which replaces `directory` only once complete.
-void write_scenario_results(const Scenario& scenario, const ScenarioResult& result, Backend backend,
-                            const std::string& directory);
+// "<directory>.partial" first, which replaces `directory` only once complete. The CSVs first, then
+// the plots and report.html (frontend/launch/plot_module.hpp). Returns the one line to show when
+// the plots could not be drawn, else "".
+std::string write_scenario_results(const Scenario& scenario, const ScenarioResult& result, Backend backend,
+                                   const std::string& directory);
 
 // After an interrupt: the completed cells' records and per-cell tables in "<directory>.partial",
 // which says in summary.json ("partial": true, cells_completed, cells_planned) and in PARTIAL.md

@@ -1,0 +1,24 @@
+#pragma once
+// The plots and report.html of a result folder. The plotting module (tools/plot_results.py in
+// gisim's data folder, matplotlib) draws them where Python and matplotlib are present; elsewhere
+// gisim writes report.html itself, the cells' table only (frontend/analysis/report_page.hpp). The
+// CSVs are written before either, so a missing plot never costs a result.
+//
+// The interpreter: GISIM_PYTHON, else /usr/bin/python3 (Debian's, which python3-matplotlib
+// serves), else python3 on PATH. GISIM_PLOTS=off skips the module (the tests' default, to keep
+// the suite fast); the plain page is still written.
+#include "frontend/analysis/report_page.hpp"
+
+#include <string>
+
+namespace gisim {
+
+// Writes the plots and `folder`/report.html. Returns one line for the terminal when the plots could
+// not be drawn (no interpreter, no matplotlib, the module failed), saying why and what to install;
+// empty when they were drawn or turned off.
+std::string write_plots_and_report(const std::string& folder, const ReportFacts& facts);
+
+// The interpreter the plotting module would run under ("" when none is found).
+std::string plotting_interpreter();
+
+}  // namespace gisim
