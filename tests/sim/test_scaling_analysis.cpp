@@ -83,7 +83,8 @@ TEST_CASE("a fit needs three points beyond the baseline and a serial fraction be
   CHECK(slower.counts[0].amdahl.verdict.rfind("the law does not apply", 0) == 0);
   const std::string csv = scaling_fits_csv(slower);
   CHECK(csv.find(",amdahl_fit,amdahl_serial_fraction,") != std::string::npos);
-  CHECK(csv.find(",\"the law does not apply (no serial fraction in [0, 1] fits these speedups)\",,,") !=
+  // No comma in a verdict: the field needs no quoting, so a plain split on ',' (cut, awk) reads it.
+  CHECK(csv.find(",the law does not apply (no serial fraction from 0 to 1 fits these speedups),,,,") !=
         std::string::npos);
 }
 
@@ -100,7 +101,7 @@ TEST_CASE("the optimum is the fastest cell, and without a 1-slave cell the basel
   CHECK(csv.find("\n500,2,2,simulated,80,1,1,\n") != std::string::npos);  // no Karp-Flatt at the baseline
 }
 
-TEST_CASE("a small sweep writes scaling.csv, scaling_fits.csv and scaling.svg that agree with cells.csv") {
+TEST_CASE("a small sweep writes scaling.csv and scaling_fits.csv that agree with cells.csv and no SVG") {
   const std::string dir = test::scratch_directory("scaling_outputs");
   test::write_file(dir + "/s.json",
                    test::worst_case_scenario("scaling_small", test::source_path("platforms/gigabit_cluster.json"),

@@ -3,7 +3,7 @@ axes, a marker on every point, no two series alike (each has its own colour, lin
 marker), the legend outside the axes, and every cell that was refused or not run drawn as a marked
 gap and named. Every axis says its clock (simulated or wall) and unit.
 
-  scaling(folder, png)                speedup and frame time against slaves, one line per photon count
+  scaling(rows, fits, png, title)     speedup and frame time against slaves, one line per photon count
   design_bars(rows, png, scene)       frames per simulated second per design and cell (designs.csv)
   breakdown(rows, png, title)         where the master's and the slaves' frame time goes (physical_cells.csv)
   speed_vs_accuracy(rows, png, ...)   frame time against photon-map error (speed_vs_accuracy.csv)
@@ -87,7 +87,7 @@ def fit_text(row, law):
         if points < MIN_FIT_POINTS:
             verdict = f"too few points ({points} slave counts beyond the baseline; a fit needs {MIN_FIT_POINTS})"
         elif s is None or not 0.0 <= s <= 1.0:
-            verdict = "the law does not apply (no serial fraction in [0, 1] fits these speedups)"
+            verdict = "the law does not apply (no serial fraction from 0 to 1 fits these speedups)"
         else:
             verdict = "fitted"
     if verdict == "fitted" and s is not None:

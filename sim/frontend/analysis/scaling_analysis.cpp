@@ -28,7 +28,7 @@ SerialFractionFit fit_through_origin(const std::vector<double>& x, const std::ve
   double s = 0, variance = 0, sum_squares = 0;
   gsl_fit_mul(x.data(), 1, y.data(), 1, x.size(), &s, &variance, &sum_squares);
   if (!(s >= 0.0 && s <= 1.0)) {  // the law's serial fraction is a share of the time: no such share fits
-    fit.verdict = "the law does not apply (no serial fraction in [0, 1] fits these speedups)";
+    fit.verdict = "the law does not apply (no serial fraction from 0 to 1 fits these speedups)";
     return fit;
   }
   fit.verdict = "fitted";
