@@ -13,6 +13,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <string>
+#include <utility>
 
 using namespace gisim;
 using gisim::test::csv_table;
@@ -365,6 +367,97 @@ TEST_CASE(
   CHECK(r.output.find("--photons: 2147483648 photons make about") != std::string::npos);
   CHECK(r.output.find("more than this machine's memory of") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/big.png"));
+}
+
+namespace {
+
+// A PNG's width and height from its IHDR chunk (bytes 16-23, big-endian).
+std::pair<int, int> png_size(const std::string& path) {
+  const std::string png = test::read_file(path);
+  REQUIRE(png.size() > 24u);
+  REQUIRE(png.compare(1, 3, "PNG") == 0);
+  auto be32 = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t i = at; i < at + 4; ++i) v = v * 256 + int(static_cast<unsigned char>(png[i]));
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+struct PfmFile {
+  std::string kind;  // "PF" (RGB) or "Pf" (grey)
+  int width = 0, height = 0;
+  double scale = 0;  // negative: little-endian floats
+  std::size_t header_bytes = 0, file_bytes = 0;
+};
+
+PfmFile read_pfm_header(const std::string& path) {
+  const std::string data = test::read_file(path);
+  std::istringstream in(data);
+  PfmFile f;
+  in >> f.kind >> f.width >> f.height >> f.scale;
+  in.get();  // the one white-space byte that ends the header
+  REQUIRE(in);
+  f.header_bytes = std::size_t(in.tellg());
+  f.file_bytes = data.size();
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("render honours --width and --height and writes a PFM of the same size beside the PNG") {
+  const std::string dir = test::scratch_directory("acc_render_size");
+  const std::string scene = test::source_path("scenarios/scenes/analytic_point_plane.json");
+  write_photon_map(trace_whole_scene_map(load_scene(scene), 2000, 1, 0, 2), dir + "/map.hits", 2000);
+  const std::string render = test::gisim_binary() + " render " + dir + "/map.hits --scene " + scene;
+  for (const bool irradiance : {false, true}) {
+    INFO((irradiance ? "--irradiance" : "radiance"));
+    const std::string png = dir + (irradiance ? "/irr.png" : "/rad.png");
+    const auto r = test::run_command(render + " --width 40 --height 24 --k 10 --out " + png +
+                                     (irradiance ? " --irradiance" : ""));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("40x24 pixels") != std::string::npos);
+    const std::string pfm = dir + (irradiance ? "/irr.pfm" : "/rad.pfm");
+    REQUIRE(std::filesystem::exists(pfm));
+    CHECK_FALSE(std::filesystem::exists(png + ".partial"));
+    CHECK_FALSE(std::filesystem::exists(pfm + ".partial"));
+    // The PFM is the image itself, bar or not: 40 x 24 RGB floats, little-endian.
+    const PfmFile h = read_pfm_header(pfm);
+    CHECK((h.kind == "PF" || h.kind == "Pf"));
+    CHECK(h.width == 40);
+    CHECK(h.height == 24);
+    CHECK(h.scale < 0);
+    const std::size_t channels = h.kind == "PF" ? 3 : 1;
+    CHECK(h.file_bytes == h.header_bytes + 40u * 24u * channels * sizeof(float));
+    // The PNG: the image alone, or with the colour bar to its right (and its caption below).
+    const auto [w, ht] = png_size(png);
+    if (irradiance) {
+      CHECK(w > 40);
+      CHECK(ht >= 24);
+      CHECK(r.output.find("colour bar") != std::string::npos);
+    } else {
+      CHECK(w == 40);
+      CHECK(ht == 24);
+      CHECK(r.output.find("colour bar") == std::string::npos);
+    }
+  }
+  // Without --width/--height the image has the scene camera's size.
+  const auto d = test::run_command(render + " --k 10 --out " + dir + "/default.png");
+  INFO(d.output);
+  REQUIRE(d.exit_code == 0);
+  const Scene s = load_scene(scene);
+  CHECK(png_size(dir + "/default.png") == std::pair<int, int>(s.camera.width, s.camera.height));
+  // Sizes outside 1 to 8192 are usage errors (exit 64) naming the option, and nothing is written.
+  for (const char* bad : {"--width 0", "--width 9000", "--height 0", "--height 9000", "--width -3"}) {
+    INFO(bad);
+    const auto b = test::run_command(render + " " + bad + " --out " + dir + "/bad.png");
+    INFO(b.output);
+    CHECK(b.exit_code == 64);
+    CHECK(b.output.find(std::string(bad).substr(0, std::string(bad).find(' '))) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir + "/bad.png"));
+    CHECK_FALSE(std::filesystem::exists(dir + "/bad.pfm"));
+  }
 }
 
 TEST_CASE("query where every photon lies on one point says the irradiance there is unbounded, never 0") {
