@@ -142,7 +142,8 @@ ColourBarImage with_colour_bar(const RadianceImage& image, double value_factor, 
   double brightest = 0;
   for (const Vec3& p : image.pixels)
     if (std::isfinite(luminance(p))) brightest = std::max(brightest, luminance(p));
-  const double top_display = brightest > 0 ? display_of(brightest * scale) : 1.0;
+  // An all-black image gets a black bar labelled 0 (a top grey of 1 would stand for infinity).
+  const double top_display = brightest > 0 ? display_of(brightest * scale) : 0.0;
   const int ticks = 5;
   int label_width = 0;
   std::vector<std::string> labels;
