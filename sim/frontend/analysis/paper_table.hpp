@@ -46,10 +46,10 @@ enum class RowSet { All, Odd, Even };
 ErrorStats error_stats(const PaperTable& relative_errors, RowSet rows);
 bool row_in_set(std::int64_t photons, RowSet rows);
 
-// Markdown: paper and simulated values side by side with the error per cell.
 // The sweep's frames per second and mean frame time, cell by cell in one table ("FPS / ms"), for a
 // sweep compared with nothing: what the terminal shows after a physical, design or what-if run.
 std::string sweep_result_markdown(const PaperTable& fps, const PaperTable& ms, const std::string& clock);
+// Markdown: paper and simulated values side by side with the error per cell.
 std::string side_by_side_markdown(const PaperTable& paper, const PaperTable& simulated, const std::string& title,
                                   int precision);
 
