@@ -109,16 +109,6 @@ def variant(name, work, photons, slaves, **changes):
     return path
 
 
-def pareto(points):
-    """Indices of the points no other point beats on both time and error."""
-    best, front = float("inf"), []
-    for i in sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1])):
-        if points[i][1] < best:
-            best = points[i][1]
-            front.append(i)
-    return front
-
-
 def arguments():
     ap = cli.parser(__doc__)
     ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
