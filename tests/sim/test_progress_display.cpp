@@ -10,17 +10,22 @@
 
 namespace {
 
+// What the display wrote to `f`, which this closes.
+std::string read_back(std::FILE* f) {
+  std::rewind(f);
+  std::string text;
+  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
+  std::fclose(f);
+  return text;
+}
+
 std::string lines_written(double line_interval_s, std::size_t steps) {
   std::FILE* f = std::tmpfile();
   REQUIRE(f != nullptr);
   gisim::ProgressDisplay display("cells", f, line_interval_s);
   for (std::size_t i = 1; i <= steps; ++i) display.update(i, steps);
   display.finish();
-  std::rewind(f);
-  std::string text;
-  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
-  std::fclose(f);
-  return text;
+  return read_back(f);
 }
 
 std::size_t count_lines(const std::string& text) {
@@ -47,10 +52,7 @@ TEST_CASE("off a terminal status notes print the first at once and then one ever
   REQUIRE(f != nullptr);
   gisim::ProgressDisplay display("gisim run x", f, 5.0);
   for (int frame = 1; frame <= 100; ++frame) display.note("frame " + std::to_string(frame) + "/100 done");
-  std::rewind(f);
-  std::string text;
-  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
-  std::fclose(f);
+  const std::string text = read_back(f);
   CHECK(count_lines(text) == 1);
   CHECK(text == "gisim run x: frame 1/100 done\n");
 }
@@ -64,11 +66,7 @@ std::string notes_written(const std::vector<std::string>& notes, double line_int
   for (const auto& n : notes) display.note(n);
   display.finish();
   display.finish();
-  std::rewind(f);
-  std::string text;
-  for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
-  std::fclose(f);
-  return text;
+  return read_back(f);
 }
 
 }  // namespace
