@@ -69,11 +69,20 @@ EOF
 installed_gisim run tiny_default_job.json
 expect_results results/runs/tiny_default_job
 [ "$(wc -l < results/runs/tiny_default_job/cells.csv)" -eq 5 ] || { echo "install_check: cells.csv has not 4 cells"; exit 1; }
+# The installed plotting module (share/gisim/tools/plot_results.py): report.html always; the plots
+# where the interpreter gisim picks has matplotlib.
+[ -s results/runs/tiny_default_job/report.html ] || { echo "install_check: no report.html"; exit 1; }
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null && [ -z "${GISIM_PYTHON:-}" ]; then
+  [ -s results/runs/tiny_default_job/scaling.png ] ||
+    { echo "install_check: the installed gisim drew no scaling.png though /usr/bin/python3 has matplotlib"; exit 1; }
+fi
 mkdir "$scratch/empty" && cd "$scratch/empty"
 found=$(env -u GISIM bash -c ". '$tools/lib/locate_gisim.sh' && locate_gisim install_check")
 [ "$found" = "$prefix/bin/gisim" ] || { echo "install_check: the installed tools find '$found', not $prefix/bin/gisim"; exit 1; }
+# Under the interpreter the tool tests use (tests/tools/tool_test_lib.sh): the tool needs matplotlib,
+# which `python3` on PATH may lack.
 env -u GISIM -u GISIM_DATA_DIR -u GISIM_CYCLE_SMPI -u GISIM_CYCLE_MPICH \
-  "$tools/compare_designs.py" --grid tiny --designs master_blocking --out designs
+  "${GISIM_TEST_PYTHON:-/usr/bin/python3}" "$tools/compare_designs.py" --grid tiny --designs master_blocking --out designs
 tr -d '\r' < designs/designs.csv | grep -q '^master_blocking,cornell_mirror_glass,vm_alpha_calibrated,2,1000,.*,ok$' ||
   { echo "install_check: the installed compare_designs.py gave no ok row:"; cat designs/designs.csv; exit 1; }
 installed_gisim --help | grep -qF "../share/gisim/tools beside bin/gisim" ||
