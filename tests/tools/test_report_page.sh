@@ -22,7 +22,8 @@ if ! timeout 60 "$browser" --headless --disable-gpu --no-sandbox --dump-dom "dat
   echo "SKIP: $browser cannot start headless here: $(tail -1 probe.out)"; exit 77
 fi
 
-# Opens RESULT/report.html with the probe; prints the probe's JSON.
+# Opens RESULT/report.html with the probe; prints the probe's JSON (from the <pre> the probe adds, not
+# from the probe's own source, which the dumped DOM holds too).
 open_page() {
   "$python" - "$1/report.html" "$dir/probe.html" <<'PY' || fail "cannot inject the probe into $1/report.html"
 import sys
@@ -46,7 +47,7 @@ head = page.index("<head>") + len("<head>")
 open(sys.argv[2], "w").write(page[:head] + probe + page[head:])
 PY
   timeout 120 "$browser" --headless --disable-gpu --no-sandbox --virtual-time-budget=10000 --dump-dom \
-    "file://$dir/probe.html" 2>/dev/null | sed -n 's/.*PROBE\(.*\)PROBE.*/\1/p'
+    "file://$dir/probe.html" 2>/dev/null | sed -n 's/.*<pre id="probe-result">PROBE\(.*\)PROBE<\/pre>.*/\1/p'
 }
 
 # Checks the probe's JSON ($1) against RESULT's cells.csv ($2); $3: the fewest images the page must hold.
