@@ -137,8 +137,9 @@ add_dependencies(test_sim_reference_docs gisim_reference_docs)
 gisim_test(test_sim_shard_merge SOURCES sim/test_shard_merge.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_run_progress SOURCES sim/test_run_progress.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_output_safety SOURCES sim/test_output_safety.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_run_report SOURCES sim/test_run_report.cpp LIBS gisim_sim_test_support)
 foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test_sim_shard_merge test_sim_run_progress
-          test_sim_output_safety test_sim_csv_table test_sim_sweep_table_names)
+          test_sim_output_safety test_sim_csv_table test_sim_sweep_table_names test_sim_run_report)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
 gisim_test(test_sim_designs HAS_SLOW SOURCES sim/test_designs.cpp sim/test_design_conformance.cpp sim/test_replicated.cpp
