@@ -413,8 +413,8 @@ TEST_CASE("render honours --width and --height and writes a PFM of the same size
   for (const bool irradiance : {false, true}) {
     INFO((irradiance ? "--irradiance" : "radiance"));
     const std::string png = dir + (irradiance ? "/irr.png" : "/rad.png");
-    const auto r = test::run_command(render + " --width 40 --height 24 --k 10 --out " + png +
-                                     (irradiance ? " --irradiance" : ""));
+    const auto r =
+        test::run_command(render + " --width 40 --height 24 --k 10 --out " + png + (irradiance ? " --irradiance" : ""));
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(r.output.find("40x24 pixels") != std::string::npos);

@@ -16,10 +16,8 @@ using namespace gisim;
 
 TEST_CASE("warnings alike but for their figures are one group counted in the order each first appears") {
   const auto groups = group_warnings({
-      "1000 photons: 8 slaves take 21.956 ms per frame",
-      "bounce limit 4 cut up to 9.6 % of the emitted photons",
-      "2000 photons: 8 slaves take 28.4 ms per frame",
-      "2000 photons: 16 slaves take 3 ms per frame",
+      "1000 photons: 8 slaves take 21.956 ms per frame", "bounce limit 4 cut up to 9.6 % of the emitted photons",
+      "2000 photons: 8 slaves take 28.4 ms per frame", "2000 photons: 16 slaves take 3 ms per frame",
       "bounce limit 4 cut up to 9.6 % of the photons",  // other words: a group of its own
   });
   REQUIRE(groups.size() == 3);
@@ -60,8 +58,9 @@ TEST_CASE("a physical run prints its FPS / ms table and each group of alike warn
   CHECK(r.output.find("\n| 1000 | ") != std::string::npos);
   CHECK(r.output.find("\n| 2000 | ") != std::string::npos);
   // The two slave warnings: one line with the count; the second's text is not printed.
-  CHECK(occurrences(r.output, "warning (2 alike, the first shown; all in summary.json and report.html): 1000 "
-                              "photons: 8 slaves take ") == 1);
+  CHECK(occurrences(r.output,
+                    "warning (2 alike, the first shown; all in summary.json and report.html): 1000 "
+                    "photons: 8 slaves take ") == 1);
   CHECK(occurrences(r.output, "more slaves than this scene needs") == 1);
   CHECK(r.output.find("2000 photons: 8 slaves take") == std::string::npos);
   // Off a terminal the log ends on the final state, once, and no line is written twice.
