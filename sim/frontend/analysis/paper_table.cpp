@@ -94,14 +94,24 @@ ErrorStats error_stats(const PaperTable& e, RowSet rows) {
   return s;
 }
 
+namespace {
+
+// A sweep table's Markdown head: a photons column, then one right-aligned column per machine count.
+void markdown_head(std::ostream& s, const std::vector<int>& machines) {
+  s << "| photons |";
+  for (int m : machines) s << " " << m << " |";
+  s << "\n|---:|";
+  for (std::size_t i = 0; i < machines.size(); ++i) s << "---:|";
+  s << "\n";
+}
+
+}  // namespace
+
 std::string sweep_result_markdown(const PaperTable& fps, const PaperTable& ms, const std::string& clock) {
   std::ostringstream s;
   s << "### Frames per second / mean time per frame in ms (" << clock
-    << " clock)\n\nEach cell: FPS / ms; one column per slave count.\n\n| photons |";
-  for (int m : fps.machines) s << " " << m << " |";
-  s << "\n|---:|";
-  for (std::size_t i = 0; i < fps.machines.size(); ++i) s << "---:|";
-  s << "\n";
+    << " clock)\n\nEach cell: FPS / ms; one column per slave count.\n\n";
+  markdown_head(s, fps.machines);
   for (std::size_t r = 0; r < fps.photons.size(); ++r) {
     s << "| " << fps.photons[r] << " |";
     for (std::size_t c = 0; c < fps.machines.size(); ++c) {
@@ -118,11 +128,8 @@ std::string side_by_side_markdown(const PaperTable& paper, const PaperTable& sim
                                   int precision) {
   const PaperTable e = relative_error(sim, paper);
   std::ostringstream s;
-  s << "### " << title << "\n\nEach cell: paper / simulated (relative error of the simulation).\n\n| photons |";
-  for (int m : paper.machines) s << " " << m << " |";
-  s << "\n|---:|";
-  for (std::size_t i = 0; i < paper.machines.size(); ++i) s << "---:|";
-  s << "\n";
+  s << "### " << title << "\n\nEach cell: paper / simulated (relative error of the simulation).\n\n";
+  markdown_head(s, paper.machines);
   for (std::size_t r = 0; r < paper.photons.size(); ++r) {
     s << "| " << paper.photons[r] << " |";
     for (std::size_t c = 0; c < paper.machines.size(); ++c)
