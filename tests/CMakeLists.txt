@@ -137,8 +137,9 @@ add_dependencies(test_sim_reference_docs gisim_reference_docs)
 gisim_test(test_sim_shard_merge SOURCES sim/test_shard_merge.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_run_progress SOURCES sim/test_run_progress.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_output_safety SOURCES sim/test_output_safety.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_run_report SOURCES sim/test_run_report.cpp LIBS gisim_sim_test_support)
 foreach(t test_sim_cluster_platforms test_sim_smpi_options test_sim_scaling test_sim_shard_merge test_sim_run_progress
-          test_sim_output_safety test_sim_csv_table test_sim_sweep_table_names)
+          test_sim_output_safety test_sim_csv_table test_sim_sweep_table_names test_sim_run_report)
   add_dependencies(${t} gisim gisim_cycle_smpi)
 endforeach()
 gisim_test(test_sim_designs HAS_SLOW SOURCES sim/test_designs.cpp sim/test_design_conformance.cpp sim/test_replicated.cpp
@@ -204,7 +205,8 @@ function(gisim_tool_command_line tool options)
   add_test(NAME tools:${tool}:command_line
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_tool_command_line.sh ${tool} "${options}" "${modules}" "${args}")
 endfunction()
-gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out")
+gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out" MODULES matplotlib)
+gisim_tool_command_line(plot_results.py "RESULT_DIR --out --no-report" MODULES matplotlib ARGS a)
 gisim_tool_command_line(speed_vs_accuracy.py "--gisim --out --quick --caustic-only --models-only --skip-models"
                         MODULES matplotlib)
 gisim_tool_command_line(read_photon_map.py "MAP.hits" MODULES numpy ARGS x.hits)
@@ -235,6 +237,13 @@ gisim_tool_command_line(install_deps.sh "--bench --slurm")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
+# report.html in headless Chromium (console errors, the table's rows against cells.csv, every image
+# loaded), with and without matplotlib; skipped (77) where Chromium cannot start. Slow: two runs, the
+# plots and two browser starts, about 10 s on the 2-core machine; CI (./test.sh --all) runs it.
+add_test(NAME tools:plot_results.py:report_page_in_headless_chromium
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.sh $<TARGET_FILE:gisim>)
+set_tests_properties(tools:plot_results.py:report_page_in_headless_chromium
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slow)
 add_test(NAME tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_shards.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:read_photon_map.py:reads_a_map_gisim_wrote
