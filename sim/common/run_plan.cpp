@@ -41,6 +41,7 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                      {"memory_limit_source", p.memory_limit_source},
                      {"photon_map_directory", p.photon_map_directory},
                      {"gather_map", p.gather_map},
+                     {"hierarchy_groups", p.hierarchy_groups},
                      {"test_drop_every", p.test_drop_every}};
     const auto& r = p.replication;
     j["physical"]["replication"] = {{"replicas", r.replicas},
@@ -95,6 +96,7 @@ RunPlan read_run_plan(const std::string& path) {
     plan.physical.memory_limit_source = p.string("memory_limit_source");
     plan.physical.photon_map_directory = p.string("photon_map_directory");
     plan.physical.gather_map = p.boolean_or("gather_map", false);
+    plan.physical.hierarchy_groups = int(p.integer_or("hierarchy_groups", 0, 0, 1 << 20));
     plan.physical.test_drop_every = int(p.integer("test_drop_every", 0, 1 << 30));
     const auto r = p.object("replication");
     auto& rep = plan.physical.replication;

@@ -77,6 +77,7 @@ struct PhysicalParameters {
   std::string photon_map_directory;   // non-empty: the master writes each cell's last photon map here
   bool gather_map = false;            // peer_to_peer: gather the distributed map at the master every frame
   ReplicationParameters replication;  // distribution "replicated" only
+  int hierarchy_groups = 0;           // distribution "hierarchical": groups of slaves; 0: round(sqrt(slaves))
   int test_drop_every = 0;            // test hook: slaves silently lose every k-th returned photon
 };
 

@@ -133,3 +133,59 @@ TEST_CASE("every design scenario validates, and bad design keys fail naming the 
                       Catch::Contains(expected));
   }
 }
+
+TEST_CASE("hierarchical gives the one-slave map with one group and a group per slave and groups of two sizes") {
+  const char* scene = "scenes/cornell_mirror_glass.json";
+  const DesignRun reference = run_design("hierarchical_ref", scene, "master", {{1, 3000}});
+  const auto expected = test::sorted_photon_map(reference.maps + "/cell0.hits");
+  REQUIRE(expected.size() > 1000);
+  // (slaves, groups): every slave in one group under one group master; every slave a group of its
+  // own (every photon that leaves a leaf goes up through the master); groups of 2, 2 and 1 slaves.
+  for (const auto& [slaves, groups] : {std::pair{8, 1}, std::pair{8, 8}, std::pair{5, 3}}) {
+    INFO(slaves << " slaves in " << groups << " groups");
+    const std::string name = "hierarchical_" + std::to_string(slaves) + "_" + std::to_string(groups);
+    Scenario s = test::physical_scenario(name, scene, R"(, "distribution": "hierarchical")");
+    s.physical.hierarchy_groups = groups;  // the scenario's sweep has one slave, so the key allows one group
+    const DesignRun run = test::run_cells(name, s, {{slaves, 3000}});
+    CHECK(test::same_hits(expected, test::sorted_photon_map(run.maps + "/cell0.hits")));
+    REQUIRE(run.frames.size() == 2);
+    for (const auto& f : run.frames) {
+      INFO("frame " << f.frame);
+      CHECK(f.budget.terminated() == f.budget.emitted);
+      CHECK(f.budget.escaped == reference.frames[std::size_t(f.frame)].budget.escaped);
+      CHECK(f.budget.hits_stored == f.hits_returned);
+      std::uint64_t left = 0;
+      for (std::uint64_t l : f.photons_left_partition) left += l;
+      // Every photon that left a leaf was re-binned inside its group, sent up or escaped.
+      REQUIRE(left >= f.photons_handed_between_slaves + f.photons_returned);
+      CHECK(left - f.photons_handed_between_slaves - f.photons_returned <= f.budget.escaped);
+      if (groups == 1) {
+        CHECK(f.photons_returned == 0);  // nothing crosses groups: the master only emits and collects
+        CHECK(f.rounds == 1);
+      } else {
+        CHECK(f.photons_returned > 0);
+        CHECK(f.rounds > 1);
+      }
+      if (groups == slaves) CHECK(f.photons_handed_between_slaves == 0);
+      else CHECK(f.photons_handed_between_slaves > 0);
+    }
+  }
+}
+
+TEST_CASE("cycle.hierarchy.groups is refused out of its range and above the fewest slaves and for other designs") {
+  const std::pair<std::string, std::string> bad[] = {
+      {R"(, "distribution": "hierarchical", "hierarchy": {"groups": 0})", "cycle.hierarchy.groups"},
+      {R"(, "distribution": "hierarchical", "hierarchy": {"groups": 2})", "at most the fewest slaves"},
+      {R"(, "distribution": "hierarchical", "hierarchy": {"groups": 1, "levels": 2})", "levels"},
+      {R"(, "distribution": "peer_to_peer", "hierarchy": {"groups": 1})", "only for distribution \"hierarchical\""},
+  };
+  for (const auto& [extra, expected] : bad) {
+    INFO(extra);
+    CHECK_THROWS_WITH(test::physical_scenario("bad_hierarchy_keys", "scenes/cornell_box.json", extra),
+                      Catch::Contains(expected));
+  }
+  const Scenario s = test::physical_scenario("hierarchy_one_group", "scenes/cornell_box.json",
+                                             R"(, "distribution": "hierarchical", "hierarchy": {"groups": 1})");
+  CHECK(s.physical.hierarchy_groups == 1);
+  CHECK(s.run_plan().physical.hierarchy_groups == 1);
+}

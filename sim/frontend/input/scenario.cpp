@@ -96,6 +96,19 @@ void check_design_keys(const JsonObjectReader& cycle, const CycleParameters& c) 
     }
 }
 
+// cycle.hierarchy.groups: in the key's range, and no more groups than the fewest slaves of the sweep
+// (every group has a slave, its group master).
+int read_hierarchy_groups(const JsonObjectReader& hierarchy, const std::vector<int>& machines) {
+  const auto groups = int(read_integer_key(hierarchy, "cycle.hierarchy.groups"));
+  hierarchy.finish();
+  const int fewest = machines.empty() ? 1 : *std::min_element(machines.begin(), machines.end());
+  if (groups > fewest)
+    hierarchy.fail("groups", std::to_string(groups) + " groups, but the sweep has " + std::to_string(fewest) +
+                                 " slaves; allowed: at most the fewest slaves in sweep.machines (" +
+                                 std::to_string(fewest) + ")");
+  return groups;
+}
+
 // Bounds on a sweep, so that validate stays fast and a run stays one a person can wait for.
 constexpr std::int64_t kMaxSeriesEntries = 1024;
 constexpr std::int64_t kMaxCells = 4096;
@@ -306,6 +319,7 @@ Scenario load_scenario(const std::string& path) {
   const bool physical = traffic_uses_scene(s.cycle.traffic);  // physical or sampled
   read_sampled_traffic(cycle, s.cycle);
   std::optional<JsonObjectReader> replication;  // checked against the sweep below
+  std::optional<JsonObjectReader> hierarchy;    // likewise
   Scene scene;
   bool scene_read = false;
   if (physical) {
@@ -315,13 +329,14 @@ Scenario load_scenario(const std::string& path) {
     s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
     if (cycle.has("gather_map")) s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
     replication = cycle.optional_object("replication");
+    hierarchy = cycle.optional_object("hierarchy");
     if (const auto device = cycle.optional_object("device")) {
       s.physical.master_kernels = read_choice_key(*device, "cycle.device.master");
       s.physical.slave_kernels = read_choice_key(*device, "cycle.device.slave");
       device->finish();
     }
   } else {
-    for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication"})
+    for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication", "hierarchy"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     s.cycle.photon_bytes = int(read_integer_key(cycle, "cycle.photon_bytes"));
     s.cycle.hit_bytes = int(read_integer_key(cycle, "cycle.hit_bytes"));
@@ -379,6 +394,7 @@ Scenario load_scenario(const std::string& path) {
   if (s.cycle.distribution == "replicated")
     s.physical.replication =
         read_replication_keys(cycle, replication, s.cycle.frames, s.machines, s.physical.scene_file);
+  if (hierarchy) s.physical.hierarchy_groups = read_hierarchy_groups(*hierarchy, s.machines);
   if (scene_read) check_partition(scene, s, root);
   if (scene_read) check_reference_map_memory(s, scene, root);
   check_memory(s, scene, sweep);  // the lower bound first: it needs no partition

@@ -94,7 +94,10 @@ std::vector<ScenarioKey> make_table() {
                "`peer_to_peer`, but each partition (a run of k-d leaves) is held by `cycle.replication.replicas` "
                "slaves, "
                "photons spread over a partition's replicas by their measured speed, boundaries re-chosen from measured "
-               "per-leaf cost, a straggler or a stopped slave survived (`sim/rank/designs/replicated.cpp`)"),
+               "per-leaf cost, a straggler or a stopped slave survived (`sim/rank/designs/replicated.cpp`); "
+               "`hierarchical` a tree of sub-masters: the master serves `cycle.hierarchy.groups` group masters, each "
+               "the first slave of a run of neighbouring k-d leaves, which serve their own slaves; photons crossing "
+               "groups go up to the master (`sim/rank/designs/hierarchical.cpp`)"),
       K("cycle.device.master", T::Choice)
           .one_of({"cpu", "cuda", "auto"})
           .by_default("\"auto\"")
@@ -112,6 +115,13 @@ std::vector<ScenarioKey> make_table() {
           .only("physical `peer_to_peer`, `replicated` only")
           .doc("gather the distributed photon map at the master every frame (its bytes and time count in the frame); "
                "the other designs always bring every hit to the master"),
+      K("cycle.hierarchy.groups", T::Integer)
+          .range(1, kMaxSlaves)
+          .optional("round(sqrt(slaves)) in each cell")
+          .only("`hierarchical` only; at most the fewest `sweep.machines`")
+          .doc("groups of slaves, each a run of neighbouring slaves in the k-d tree's depth-first leaf order (as even "
+               "as they go, the longer first) whose first slave is also its group master: it bins for and serves the "
+               "others, the master serves the group masters. 1: one group master between the master and every slave"),
       K("cycle.replication.replicas", T::Integer)
           .range(1, 64)
           .by_default("2")
