@@ -159,13 +159,11 @@ TEST_CASE("hierarchical gives the one-slave map with one group and a group per s
       // Every photon that left a leaf was re-binned inside its group, sent up or escaped.
       REQUIRE(left >= f.photons_handed_between_slaves + f.photons_returned);
       CHECK(left - f.photons_handed_between_slaves - f.photons_returned <= f.budget.escaped);
-      if (groups == 1) {
-        CHECK(f.photons_returned == 0);  // nothing crosses groups: the master only emits and collects
-        CHECK(f.rounds == 1);
-      } else {
-        CHECK(f.photons_returned > 0);
-        CHECK(f.rounds > 1);
-      }
+      // What the master sends down is what it emitted into the scene and what came up to it.
+      CHECK(f.photons_sent - f.photons_returned <= f.budget.emitted);
+      CHECK(f.rounds > 1);
+      if (groups == 1) CHECK(f.photons_returned == 0);  // nothing crosses groups: the master emits and collects
+      else CHECK(f.photons_returned > 0);
       if (groups == slaves) CHECK(f.photons_handed_between_slaves == 0);
       else CHECK(f.photons_handed_between_slaves > 0);
     }

@@ -8,16 +8,25 @@
 // Who sends a photon where: rank 0 (the top master) emits, bins each photon to the slave of the
 // first leaf along its ray and sends each group master, in one message, its group's photons sorted
 // by slave. A group master forwards each slave its photons and bounces its own; it re-bins what
-// comes back: a photon whose next leaf is in the group goes to that leaf's slave in the next inner
-// round; one whose next leaf is in another group goes up to the top master; one that leaves the
-// scene has escaped. When nothing is left in the group it replies to the top master with one
-// message: the group's terminal counts, the photons for other groups (already binned to their
+// comes back: a photon whose next leaf is in the group stays there for the group's next round; one
+// whose next leaf is in another group goes up to the top master; one that leaves the scene has
+// escaped. Then it replies to the top master with one message: the group's terminal counts, how
+// many photons it keeps for its next round, the photons for other groups (already binned to their
 // slaves, so the top master routes bytes and walks no tree) and the hits its slaves stored. The top
-// master routes the photons that came up to their groups and repeats.
+// master routes the photons that came up into its bins and starts the next round.
 //
-// When a frame ends: a group replies only when none of its photons is left in it, so the top master
-// holds every photon in flight between its rounds; the frame ends when its bins are empty after a
-// round. Then an end-of-frame message goes to every group master and from each to its slaves.
+// Rounds are in step: each round of the top master is one round in every group that has photons,
+// brought to it or kept in it (a group that has only its own gets a message with no photons, its
+// cue). So a photon moves one leaf a round, whether it stays in its group or crosses: as many
+// rounds as the master designs, while the top master exchanges two messages a round with each group
+// master instead of three with each slave, and its link carries only the photons that cross groups
+// and the hits. A group that ran on by itself until it held nothing would make a photon that
+// leaves it wait for all the group's other photons; one that replied after each of its own rounds
+// would make the top master answer a trickle of small messages.
+//
+// When a frame ends: between rounds every photon in flight is in the top master's bins or kept by
+// a group, whose reply counted it; the frame ends when there is none. Then an end-of-frame message
+// goes to every group master and from each to its slaves.
 //
 // What each rank holds: the top master the scene, the k-d tree, the frame's photons and map and one
 // bin per slave and one send / reply buffer per group; a slave its share, its BVH and its batch
@@ -52,8 +61,9 @@ DesignFacts hierarchical() {
       "slave of the leaf a photon enters -> group master; photons crossing groups go up to the master, which routes "
       "them to their group";
   f.frame_ends =
-      "a group replies to the master when none of its photons is left in it; the frame ends when the master's bins "
-      "are empty after a round; then an end-of-frame message to every group master and from it to its slaves";
+      "rounds in step: each master round is one round in every group with photons, each group master replying once "
+      "with its counts and the photons it keeps; the frame ends when neither the master's bins nor a group hold one; "
+      "then an end-of-frame message to every group master and from it to its slaves";
   f.holds = "its leaf's share; a group master also the k-d tree and its group's bins";
   f.own_keys = {"hierarchy"};
   f.tags = kHierarchicalTags;
@@ -116,7 +126,8 @@ int groups_for(const RunPlan& plan, int slaves) {
 // (slave, photons) runs of the photons for other groups, those photons, and the group's hits.
 struct UpHeader {
   std::uint64_t escaped = 0, absorbed = 0, cut_at_limit = 0, numerical = 0;
-  std::uint64_t handed = 0;  // photons re-binned inside the group, never sent up
+  std::uint64_t handed = 0;   // photons re-binned inside the group, never sent up
+  std::uint64_t waiting = 0;  // of those, the photons binned for the group's next round
   std::uint64_t runs = 0, photons = 0, hits = 0;
 };
 struct SlaveRun {
@@ -139,6 +150,7 @@ class Hierarchical final : public Design {
       slave_bins_.resize(std::size_t(cell_.machines) + 1);
       down_buffers_.resize(std::size_t(groups_.count()));
       up_buffers_.resize(std::size_t(groups_.count()));
+      waiting_.resize(std::size_t(groups_.count()));
     } else {
       bouncer_ = std::make_unique<LeafBouncer>(cell_.plan, receive_partition(cell_.channel), cell.backend());
       receive_tree(cell_.channel, scene_.partition, mpi_tag(kTagTree));
@@ -220,17 +232,21 @@ class Hierarchical final : public Design {
       pack_photons(&p, 1, cell_.format, slave_bins_[scene_.partition.leaves[e.leaf].slave + 1], counters_);
     }
     meter_.account(emit_s + dev.launch(counters_.kd_nodes_visited - nodes_before, dev.bin_kd_nodes_per_s));
-    // Termination: a group replies only once none of its photons is left in it, so between rounds
-    // the master's bins hold every photon in flight.
-    while (std::any_of(slave_bins_.begin(), slave_bins_.end(), [](const auto& b) { return !b.empty(); })) {
+    // Termination: between rounds every photon in flight is in the master's bins or binned for a
+    // group's next round, which the group's last reply counted.
+    std::fill(waiting_.begin(), waiting_.end(), 0);
+    while (std::any_of(slave_bins_.begin(), slave_bins_.end(), [](const auto& b) { return !b.empty(); }) ||
+           std::any_of(waiting_.begin(), waiting_.end(), [](std::uint64_t w) { return w > 0; })) {
       record.rounds += 1;
       master_round(record);
     }
     for (int g = 0; g < groups_.count(); ++g) cell_.channel.send(nullptr, 0, groups_.first(g), mpi_tag(kTagEndFrame));
   }
 
-  // One round: every group with photons gets them in one message (counts per slave, then the
-  // photons in slave order) and answers with one; the photons that came up are routed into the bins.
+  // One round, the same for every group: each group with photons, binned here or in it, gets those
+  // binned here in one message (counts per slave, then the photons in slave order; none at all for
+  // a group that has only its own) and answers with one after one round inside it; the photons that
+  // came up are routed into the bins.
   void master_round(FrameRecord& record) {
     const std::size_t pb = photon_bytes(cell_.format);
     std::vector<MPI_Request> receives, sends;
@@ -239,9 +255,11 @@ class Hierarchical final : public Design {
       std::size_t photons = 0;
       for (int s = groups_.first(g); s < groups_.first(g) + groups_.size(g); ++s)
         photons += slave_bins_[std::size_t(s)].size() / pb;
+      photons += waiting_[std::size_t(g)];
       if (photons == 0) continue;
       const auto size = std::size_t(groups_.size(g));
-      // Each photon leaves the group at most once a round, and stores at most one hit a bounce.
+      // A group's round bounces each of its photons once: each leaves at most once and stores at most
+      // one hit a bounce.
       const std::size_t bound = sizeof(UpHeader) + size * sizeof(std::uint64_t) +
                                 std::min(photons, std::size_t(cell_.machines)) * sizeof(SlaveRun) + photons * pb +
                                 hits_capacity_bytes(cell_.plan, photons);
@@ -295,6 +313,7 @@ class Hierarchical final : public Design {
     record.budget.cut_at_limit += h.cut_at_limit;
     record.budget.numerical += h.numerical;
     record.photons_handed_between_slaves += h.handed;
+    waiting_[std::size_t(g)] = h.waiting;
     for (std::size_t i = 0; i < size; ++i) {
       std::uint64_t left = 0;
       std::memcpy(&left, at + i * sizeof left, sizeof left);
@@ -324,14 +343,14 @@ class Hierarchical final : public Design {
 
   // ---- group master ----
 
-  // Serves the top master's rounds until the end of the frame.
+  // Serves the top master's rounds until the end of the frame: one round inside the group each.
   void group_master_frame() {
     for (;;) {
       const auto msg = cell_.channel.receive(down_buffer_.data(), down_buffer_.capacity(), 0, MPI_ANY_TAG);
       down_buffer_.note_received(msg.bytes);
       if (msg.tag == mpi_tag(kTagEndFrame)) break;
       take_down(msg.bytes);
-      while (std::any_of(bins_.begin(), bins_.end(), [](const auto& b) { return !b.empty(); })) group_round();
+      group_round();
       reply_up();
     }
     for (int i = 1; i < groups_.size(group_); ++i)
@@ -467,6 +486,8 @@ class Hierarchical final : public Design {
     up_.photons = 0;
     for (const auto& [slave, bytes] : up_bins_) up_.photons += bytes.size() / pb;
     up_.hits = group_hits_.size() / hit_bytes(cell_.format);
+    up_.waiting = 0;
+    for (const auto& b : bins_) up_.waiting += b.size() / pb;
     up_message_.clear();
     append_bytes(up_message_, &up_, sizeof up_);
     append_bytes(up_message_, left_.data(), left_.size() * sizeof(std::uint64_t));
@@ -532,6 +553,7 @@ class Hierarchical final : public Design {
   std::vector<std::vector<std::uint8_t>> slave_bins_;    // per slave (index 0 unused): packed photons
   std::vector<std::vector<std::uint8_t>> down_buffers_;  // per group
   std::vector<ReceiveBuffer> up_buffers_;                // per group
+  std::vector<std::uint64_t> waiting_;                   // per group: photons binned for its next round
 
   // Group master (index i: the group's slave group_master_ + i, 0 the group master itself).
   int group_ = 0, group_master_ = 0;
