@@ -3,13 +3,15 @@
 as master_blocking / master_async) on the same scenes, platforms, slave counts and photon counts,
 run with `gisim run` (SMPI, simulated clock), one row per cell.
 
-usage: tools/compare_designs.py [--gisim PATH] [--grid tiny|small|full|motion] [--designs LIST] [--out DIR]
+usage: tools/compare_designs.py [--gisim PATH] [--grid tiny|small|full|clusters64|motion] [--designs LIST] [--out DIR]
 
 gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
 build/sim/gisim (tools/gisim_tools/locate.py). --out: results/designs under the current folder
 unless given (from the source tree's top folder, the committed results).
 --grid tiny: one cell per design (Cornell box with spheres, VM platform, 2 slaves, 1,000 photons),
 a check that every design runs, in seconds.
+
+--grid clusters64: the full grid's cells at 64 slaves on the Gigabit and 10 GbE clusters.
 
 --grid motion --out results/designs/moving_objects: the Cornell box with spheres static and with its
 glass sphere moving (scenes/cornell_moving_sphere.json), Gigabit, 2 and 8 slaves, 20,000 photons.
@@ -48,6 +50,7 @@ DESIGNS = {
     "replicated+gather": {"distribution": "replicated", "gather_map": True,
                           "replication": {"replicas": 2, "leaves_per_partition": 4, "rebalance_every": 1}},
     "image_space": {"distribution": "image_space"},
+    "hierarchical": {"distribution": "hierarchical"},
 }
 REPLICAS = 2  # the replicated rows' cycle.replication.replicas: slave counts it does not divide are not run
 # (scene, slave device, wire format, memory limit MiB or None, platforms, slaves, photons)
@@ -81,6 +84,12 @@ GRIDS = {
         ("cornell_moving_sphere", "gtx680", "float", None, ["gigabit_beowulf"], [2, 8], [20000]),
     ],
 }
+# The full grid's cells at 64 slaves on the two switched clusters: where one master's link bounds the
+# master designs and a tree of sub-masters is meant to help.
+GRIDS["clusters64"] = [(scene, device, wire, limit, [p for p in platforms if p in ("gigabit_cluster", "ten_gbe_cluster")],
+                        [64], photons)
+                       for scene, device, wire, limit, platforms, slaves, photons in GRIDS["full"]
+                       if 64 in slaves and any(p in ("gigabit_cluster", "ten_gbe_cluster") for p in platforms)]
 # Grids that run only some designs (the others run every design).
 GRID_DESIGNS = {"motion": ["master_blocking", "master_async", "peer_to_peer", "replicated", "image_space"]}
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
