@@ -139,7 +139,7 @@ found=$(env -u GISIM bash -c ". '$tools/lib/locate_gisim.sh' && locate_gisim ins
 # which `python3` on PATH may lack.
 env -u GISIM -u GISIM_DATA_DIR -u GISIM_CYCLE_SMPI -u GISIM_CYCLE_MPICH \
   "${GISIM_TEST_PYTHON:-/usr/bin/python3}" "$tools/compare_designs.py" --grid tiny --designs master_blocking --out designs
-tr -d '\r' < designs/designs.csv | grep -q '^master_blocking,cornell_mirror_glass,vm_alpha_calibrated,2,1000,.*,ok$' ||
+tr -d '\r' < designs/designs.csv | grep -q '^master_blocking,cornell_mirror_glass,vm_alpha_calibrated,2,1000,.*,ok,physical$' ||
   { echo "install_check: the installed compare_designs.py gave no ok row:"; cat designs/designs.csv; exit 1; }
 installed_gisim --help | grep -qF "../share/gisim/tools beside bin/gisim" ||
   { echo "install_check: gisim --help does not say where the tools are"; exit 1; }

@@ -3,7 +3,7 @@
 as master_blocking / master_async) on the same scenes, platforms, slave counts and photon counts,
 run with `gisim run` (SMPI, simulated clock), one row per cell.
 
-usage: tools/compare_designs.py [--gisim PATH] [--grid tiny|small|full|clusters64|motion] [--designs LIST] [--out DIR]
+usage: tools/compare_designs.py [--gisim PATH] [--grid tiny|small|full|clusters64|clusters_large|motion] [--designs LIST] [--out DIR]
 
 gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
 build/sim/gisim (tools/gisim_tools/locate.py). --out: results/designs under the current folder
@@ -12,6 +12,8 @@ unless given (from the source tree's top folder, the committed results).
 a check that every design runs, in seconds.
 
 --grid clusters64: the full grid's cells at 64 slaves on the Gigabit and 10 GbE clusters.
+--grid clusters_large: the partitioned designs at 1,024 and 4,096 slaves on those clusters, 100,000
+photons, under the sampled traffic model (the traffic column says so; every other grid is physical).
 
 --grid motion --out results/designs/moving_objects: the Cornell box with spheres static and with its
 glass sphere moving (scenes/cornell_moving_sphere.json), Gigabit, 2 and 8 slaves, 20,000 photons.
@@ -24,7 +26,8 @@ stem), sim_ms_per_frame and fps (simulated clock), bytes_per_frame (point-to-poi
 sent, mean per frame), max_slave_memory_bytes, the mean per-rank breakdown in simulated ms (master,
 and mean over slaves: compute, send, receive, idle), rounds, reallocation_bytes_per_frame (moving spheres sent between slaves, mean per frame), status ("ok", or "refused: ..." when
 gisim validate or the run refuses the cell, e.g. image_space under a memory limit smaller than the scene;
-"not run: ..." for replicated at a slave count its replicas do not divide).
+"not run: ..." for replicated at a slave count its replicas do not divide), traffic (the cycle.traffic
+the cell ran: physical, or sampled at fraction 0.1).
 The scenarios are generated into a temporary folder this tool creates and removes.
 """
 import argparse
@@ -35,6 +38,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 from gisim_tools import cli, locate
 
@@ -94,23 +98,35 @@ GRIDS["clusters64"] = [(scene, device, wire, limit, [p for p in platforms if p i
                         [64], photons)
                        for scene, device, wire, limit, platforms, slaves, photons in GRIDS["full"]
                        if 64 in slaves and any(p in ("gigabit_cluster", "ten_gbe_cluster") for p in platforms)]
+# Thousands of slaves on the two switched clusters, under the sampled traffic model (fraction 0.1):
+# the physical cycle of 1,024 ranks takes too long to simulate here. The partitioned designs only
+# (image_space holds the whole scene on every slave); at 4,096 slaves the designs whose per-round
+# all-to-all makes a cell take tens of minutes of wall clock are not run (GRID_SKIP).
+GRIDS["clusters_large"] = [("cornell_mirror_glass", "gtx680", "float", None, ["gigabit_cluster", "ten_gbe_cluster"],
+                            [1024, 4096], [100000])]
+GRID_TRAFFIC = {"clusters_large": "sampled"}
+GRID_SKIP = {"clusters_large": {("peer_to_peer", 4096): "its per-round all-to-all over 4,096 ranks takes longer to "
+                                                        "simulate than this grid allows (see results/designs/README.md)",
+                                ("replicated", 4096): "its per-round all-to-all over 4,096 ranks takes longer to "
+                                                      "simulate than this grid allows (see results/designs/README.md)"}}
 # Grids that run only some designs (the others run every design).
-GRID_DESIGNS = {"motion": ["master_blocking", "master_async", "peer_to_peer", "replicated", "image_space"]}
+GRID_DESIGNS = {"motion": ["master_blocking", "master_async", "peer_to_peer", "replicated", "image_space"],
+                "clusters_large": ["master_blocking", "master_async", "peer_to_peer", "replicated", "hierarchical"]}
 COLUMNS = ["design", "scene", "platform", "slaves", "photons", "sim_ms_per_frame", "fps", "bytes_per_frame",
            "max_slave_memory_bytes", "master_compute_ms", "master_send_ms", "master_receive_ms", "master_idle_ms",
            "slave_compute_ms", "slave_send_ms", "slave_receive_ms", "slave_idle_ms", "rounds",
-           "reallocation_bytes_per_frame", "status"]
+           "reallocation_bytes_per_frame", "status", "traffic"]
 
 
-def scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output):
+def scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output, traffic="physical"):
     s = {
         "name": name,
         "platform": os.path.join(ROOT, "platforms", platform + ".json"),
         "scene": os.path.join(ROOT, "scenarios", "scenes", scene + ".json"),
         "devices": {"master": os.path.join(ROOT, "platforms/devices/cpu_core.json"),
                     "slave": os.path.join(ROOT, "platforms/devices", device + ".json")},
-        "cycle": dict({"traffic": "physical", "bounce_limit": 5, "frames": 2, "wire_format": wire, "seed": 1},
-                      **DESIGNS[design]),
+        "cycle": dict({"traffic": traffic, "bounce_limit": 5, "frames": 2, "wire_format": wire, "seed": 1},
+                      **DESIGNS[design], **({"sample_fraction": 0.1} if traffic == "sampled" else {})),
         "sweep": {"machines": slaves, "photons": photons},
         "output": output,
     }
@@ -119,13 +135,13 @@ def scenario(name, design, scene, device, wire, limit, platform, slaves, photons
     return s
 
 
-def status_rows(design, scene, platform, slaves, photons, status):
+def status_rows(design, scene, platform, slaves, photons, status, traffic):
     """Rows for cells that did not run, with why."""
     return [dict({k: "" for k in COLUMNS}, design=design, scene=scene, platform=platform, slaves=m, photons=n,
-                 status=status) for m in slaves for n in photons]
+                 status=status, traffic=traffic) for m in slaves for n in photons]
 
 
-def rows_of(result, design, scene, platform):
+def rows_of(result, design, scene, platform, traffic):
     frames = [json.loads(l) for l in open(os.path.join(result, "frames.jsonl"))]
     cells = list(csv.DictReader(open(os.path.join(result, "cells.csv"))))
     phys = {(r["machines"], r["photons"]): r for r in csv.DictReader(open(os.path.join(result, "physical_cells.csv")))}
@@ -145,7 +161,7 @@ def rows_of(result, design, scene, platform):
                     "slave_receive_ms": ms("slave_receive_s"), "slave_idle_ms": ms("slave_idle_s"),
                     "rounds": c["rounds"],
                     "reallocation_bytes_per_frame": "%.0f" % (sum(f.get("reallocation_bytes", 0) for f in mine) / len(mine)),
-                    "status": "ok"})
+                    "status": "ok", "traffic": traffic})
     return out
 
 
@@ -191,40 +207,52 @@ def main():
     work = tempfile.mkdtemp(prefix="gisim_designs_")
     rows = []
     try:
+        traffic = GRID_TRAFFIC.get(args.grid, "physical")
+        skip = GRID_SKIP.get(args.grid, {})
         for scene, device, wire, limit, platforms, all_slaves, photons in GRIDS[args.grid]:
             for platform in platforms:
                 for design in designs:
-                    slaves = all_slaves
+                    slaves = [m for m in all_slaves if (design, m) not in skip]
+                    for m in all_slaves:
+                        if (design, m) in skip:
+                            rows.extend(status_rows(design, scene, platform, [m], photons, "not run: " + skip[(design, m)],
+                                                    traffic))
                     if DESIGNS[design]["distribution"] == "replicated":
-                        slaves = [m for m in all_slaves if m % REPLICAS == 0]
-                        for m in sorted(set(all_slaves) - set(slaves)):
+                        held = [m for m in slaves if m % REPLICAS == 0]
+                        for m in sorted(set(slaves) - set(held)):
                             rows.extend(status_rows(design, scene, platform, [m], photons,
-                                                    "not run: %d slave(s) cannot hold %d replicas" % (m, REPLICAS)))
+                                                    "not run: %d slave(s) cannot hold %d replicas" % (m, REPLICAS),
+                                                    traffic))
+                        slaves = held
                     if not slaves:
                         continue
                     name = ("d_%s_%s_%s" % (design.replace("+", "_"), scene, platform))[:64]  # scenario names: at most 64
                     path = os.path.join(work, name + ".json")
                     output = os.path.join(work, name)
                     with open(path, "w") as f:
-                        json.dump(scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output), f)
+                        json.dump(scenario(name, design, scene, device, wire, limit, platform, slaves, photons, output,
+                                           traffic), f)
                     check = subprocess.run([gisim, "validate", path], capture_output=True, text=True)
                     if check.returncode != 0:
                         said = (check.stderr or check.stdout).strip().splitlines()
                         reason = said[-1] if said else "exit status %d" % check.returncode
                         print("refused:", design, scene, platform, "-", reason, file=sys.stderr)
                         rows.extend(status_rows(design, scene, platform, slaves, photons,
-                                                "refused: " + reason.replace(path, name + ".json").replace(ROOT + "/", "")))
+                                                "refused: " + reason.replace(path, name + ".json").replace(ROOT + "/", ""),
+                                                traffic))
                         continue
                     print("running", design, scene, platform, file=sys.stderr, flush=True)
+                    started = time.monotonic()
                     ran = subprocess.run([gisim, "run", path], capture_output=True, text=True)
+                    print("  %.1f s of wall clock" % (time.monotonic() - started), file=sys.stderr, flush=True)
                     if ran.returncode != 0:  # refused by the run itself (e.g. a partition over the memory limit)
                         lines = [l for l in (ran.stderr + ran.stdout).splitlines() if "gisim_cycle (rank" in l]
                         reason = (lines[0].split("): ", 1)[-1] if lines else "exit status %d" % ran.returncode)
                         print("refused by run:", design, scene, platform, "-", reason, file=sys.stderr)
                         rows.extend(status_rows(design, scene, platform, slaves, photons,
-                                                "refused: " + reason.replace(path, name + ".json")))
+                                                "refused: " + reason.replace(path, name + ".json"), traffic))
                         continue
-                    rows.extend(rows_of(output, design, scene, platform))
+                    rows.extend(rows_of(output, design, scene, platform, traffic))
     finally:
         shutil.rmtree(work)
     os.makedirs(args.out, exist_ok=True)

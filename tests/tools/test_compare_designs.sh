@@ -21,7 +21,7 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert [r["design"] for r in rows] == ["master_blocking", "peer_to_peer"], [r["design"] for r in rows]
 for r in rows:
-    assert r["status"] == "ok", r
+    assert r["status"] == "ok" and r["traffic"] == "physical", r
     assert (r["scene"], r["platform"], r["slaves"], r["photons"]) == ("cornell_mirror_glass", "vm_alpha_calibrated", "2", "1000"), r
     ms, fps = float(r["sim_ms_per_frame"]), float(r["fps"])
     assert ms > 0 and abs(fps * ms / 1000 - 1) < 1e-3, (ms, fps)
