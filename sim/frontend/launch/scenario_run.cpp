@@ -119,7 +119,8 @@ nlohmann::ordered_json write_cell_files(const Scenario& scenario, const Scenario
     for (const auto& f : r.frames) frames << to_json(f, false).dump() << "\n";
   }
   write_text(partial + "/cells.csv", cells_csv(r.cells));
-  if (traffic_uses_scene(scenario.cycle.traffic)) write_text(partial + "/physical_cells.csv", physical_cells_csv(r.frames));
+  if (traffic_uses_scene(scenario.cycle.traffic))
+    write_text(partial + "/physical_cells.csv", physical_cells_csv(r.frames));
 
   nlohmann::ordered_json summary;
   summary["scenario"] = scenario.name;
