@@ -110,18 +110,6 @@ else
   fail "the merge job $merge ended $state: $(squeue 2>&1; cat "$results".slurm/* "$results"/slurm/* 2>&1 | tail -n 20)"
 fi
 "$gisim" run ../scen/tiny.json --output unsharded > run.log 2>&1 || fail "unsharded run: $(cat run.log)"
-same_table() {
-  "$python" - "$1" "$2" <<'PY'
-import csv, sys
-a, b = (list(csv.reader(open(f))) for f in sys.argv[1:3])
-def same(x, y):
-    try:
-        return float("%.12g" % float(x)) == float("%.12g" % float(y))
-    except ValueError:
-        return x == y
-sys.exit(0 if len(a) == len(b) and all(len(r) == len(s) and all(map(same, r, s)) for r, s in zip(a, b)) else 1)
-PY
-}
 if [ -s "$results/cells.csv" ] && same_table "$results/cells.csv" unsharded/cells.csv; then
   echo "ok: the merged cells.csv equals the unsharded run's to 12 digits ($(($(wc -l < unsharded/cells.csv) - 1)) cells)"
 else

@@ -54,20 +54,6 @@ else
   fail "the Slurm logs are not in results/runs/tiny_shards/slurm: $(ls -R results/runs 2>&1)"
 fi
 "$gisim" run scen/tiny.json --output unsharded > run.log 2>&1 || fail "unsharded run: $(cat run.log)"
-# Equal to 12 significant digits: each cell's figures take their last bits from the SimGrid clock the
-# cell starts at, which differs between a shard and the whole sweep (the CSV holds every bit).
-same_table() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import csv, sys
-a, b = (list(csv.reader(open(f))) for f in sys.argv[1:3])
-def same(x, y):
-    try:
-        return float("%.12g" % float(x)) == float("%.12g" % float(y))
-    except ValueError:
-        return x == y
-sys.exit(0 if len(a) == len(b) and all(len(r) == len(s) and all(map(same, r, s)) for r, s in zip(a, b)) else 1)
-PY
-}
 if [ -s results/runs/tiny_shards/cells.csv ] && same_table results/runs/tiny_shards/cells.csv unsharded/cells.csv; then
   echo "ok: the merged shards' cells.csv equals the unsharded run's to 12 digits ($(($(wc -l < unsharded/cells.csv) - 1)) cells)"
 else

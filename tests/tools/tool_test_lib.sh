@@ -21,6 +21,20 @@ expect() {
     echo "ok: exit $rc: $*"
   fi
 }
+# same_table A.csv B.csv: the same rows and columns, numbers equal to 12 significant digits (a cell's
+# last bits come from the SimGrid clock it starts at, which differs between a shard and a whole sweep).
+same_table() {
+  "$python" - "$1" "$2" <<'PY'
+import csv, sys
+a, b = (list(csv.reader(open(f))) for f in sys.argv[1:3])
+def same(x, y):
+    try:
+        return float("%.12g" % float(x)) == float("%.12g" % float(y))
+    except ValueError:
+        return x == y
+sys.exit(0 if len(a) == len(b) and all(len(r) == len(s) and all(map(same, r, s)) for r, s in zip(a, b)) else 1)
+PY
+}
 finish() {
   echo "$failures failure(s)"
   [ "$failures" -eq 0 ]
