@@ -51,7 +51,9 @@ struct FrameRecord {
   std::uint64_t photons_handed_between_slaves = 0;    // peer_to_peer: slave -> slave photon elements
   std::uint64_t partition_bytes_moved = 0;            // replicated: scene shares re-sent when leaves change hands
   std::uint64_t photons_resent = 0;                   // replicated: photons re-sent to a stopped slave's replicas
-  std::uint64_t attempts_abandoned = 0;  // replicated on MPICH: runs of this frame abandoned for a rank not answering
+  // replicated on MPICH: runs of this frame, and of the frame cycle's calls since the last frame,
+  // abandoned for a rank not answering
+  std::uint64_t attempts_abandoned = 0;
   std::uint64_t slaves_dropped = 0;      // ... and the slaves dropped for it (reply_deadline_s)
   // Traffic "sampled": the photons bounced for real; the counts above are theirs scaled to the frame's
   // `photons` (rank/traffic/photon_sample.hpp), so they add up only to within rounding.

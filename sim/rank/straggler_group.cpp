@@ -254,9 +254,9 @@ void StragglerGroup::abandon_as_master() {
   if (lost.empty()) {
     deadline_s_ *= 2;
     std::fprintf(stderr,
-                 "gisim_cycle: a reply took longer than the deadline, but every slave answered when asked: the frame "
-                 "runs again and the deadline is now %g s of wall clock (cycle.replication.reply_deadline_s)\n",
-                 deadline_s_);
+                 "gisim_cycle: a reply took longer than the deadline, but every slave answered when asked: %s runs "
+                 "again and the deadline is now %g s of wall clock (cycle.replication.reply_deadline_s)\n",
+                 in_frame_ ? "the frame" : "the frame cycle's call between frames", deadline_s_);
   }
   for (int s : lost) {
     live_[std::size_t(s)] = 0;
@@ -295,6 +295,7 @@ void StragglerGroup::abandon_as_slave() {
 
 void StragglerGroup::after_abandon() {
   if (in_frame_) throw FrameAbandoned();
+  ++abandoned_between_frames_;  // the call itself runs again
 }
 
 void StragglerGroup::send(const void* data, std::size_t bytes, int destination, int tag) {

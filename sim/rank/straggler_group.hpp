@@ -57,6 +57,13 @@ class StragglerGroup final : public RankGroup {
     dropped_since_ = 0;
     return n;
   }
+  // Master: calls of the frame cycle between frames (its barrier, its gather of the per-rank
+  // reports) abandoned and run again since the last call (then reset), for the next frame's record.
+  std::uint64_t take_abandoned_between_frames() {
+    const std::uint64_t n = abandoned_between_frames_;
+    abandoned_between_frames_ = 0;
+    return n;
+  }
 
   using RankGroup::all_reduce_sum;
   void send(const void* data, std::size_t bytes, int destination, int tag) override;
@@ -111,6 +118,7 @@ class StragglerGroup final : public RankGroup {
   bool in_frame_ = false;
   std::vector<char> live_;
   std::uint64_t dropped_since_ = 0;
+  std::uint64_t abandoned_between_frames_ = 0;
   // A slave's standing receive for the master's answers and abandons.
   std::vector<std::uint8_t> control_;
   MPI_Request control_request_ = MPI_REQUEST_NULL;

@@ -212,7 +212,7 @@ class Replicated final : public Design {
         continue;
       }
       if (rank_ == 0) {
-        record.attempts_abandoned = abandoned;
+        record.attempts_abandoned = abandoned + straggler_->take_abandoned_between_frames();
         record.slaves_dropped = straggler_->take_dropped_count();
       }
       return;
