@@ -54,7 +54,7 @@ struct FrameRecord {
   // replicated on MPICH: runs of this frame, and of the frame cycle's calls since the last frame,
   // abandoned for a rank not answering
   std::uint64_t attempts_abandoned = 0;
-  std::uint64_t slaves_dropped = 0;      // ... and the slaves dropped for it (reply_deadline_s)
+  std::uint64_t slaves_dropped = 0;  // ... and the slaves dropped for it (reply_deadline_s)
   // Traffic "sampled": the photons bounced for real; the counts above are theirs scaled to the frame's
   // `photons` (rank/traffic/photon_sample.hpp), so they add up only to within rounding.
   std::uint64_t sampled_photons = 0;
