@@ -53,6 +53,7 @@ set(GISIM_CYCLE_SOURCES
   common/run_plan.cpp
   rank/traffic/photon_sample.cpp
   common/slave_memory.cpp
+  common/hierarchy_groups.cpp
   common/worst_case_traffic.cpp
 )
 
@@ -133,6 +134,7 @@ add_library(gisim_frontend STATIC
   frontend/input/smpi_options.cpp
   frontend/launch/sweep_shard.cpp
   common/slave_memory.cpp
+  common/hierarchy_groups.cpp
   common/worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GISIM_GENERATED_DIR})

@@ -2,6 +2,7 @@
 // What a slave needs to hold geometry and its photon buffers, estimated before anything is sent: the
 // run refuses a memory limit with it (the designs), and so does `validate` (scenario.cpp) with the
 // same figures, from the same partition.
+#include "common/hierarchy_groups.hpp"
 #include "common/run_plan.hpp"
 
 #include <cstddef>
@@ -25,11 +26,19 @@ std::size_t hits_capacity_bytes(const RunPlan& plan, std::size_t photons);
 double partitioned_slave_bytes(const RunPlan& plan, std::size_t triangles, std::size_t spheres, std::size_t materials,
                                std::int64_t photons);
 
-// Why slave `slave` (1-based) with that share does not fit the plan's memory limit per rank ("slave 2
-// needs 40.0 MiB (its ...), more than the limit of 16.0 MiB per rank"); "" when it fits or there is
-// no limit. The run refuses with it before sending anything, validate before running anything.
+// What a group master of the hierarchical design holds beyond its share, in cells of `photons`
+// photons: the k-d tree, and since the top master may send one group every photon of a frame, the
+// group's message from the top master, its bins for its slaves, its slaves' replies (photons and
+// hits) and its own reply up (photons and hits).
+double group_master_extra_bytes(const RunPlan& plan, const GroupMasterRole& role, std::int64_t photons);
+
+// Why slave `slave` (1-based) with that share, and a group master's role if it has one, does not fit
+// the plan's memory limit per rank ("slave 2 needs 40.0 MiB (its ...), more than the limit of 16.0 MiB
+// per rank"); "" when it fits or there is no limit. The run refuses with it before sending anything,
+// validate before running anything.
 std::string share_over_memory_limit(const RunPlan& plan, int slave, std::size_t triangles, std::size_t spheres,
-                                    std::size_t materials, std::int64_t photons);
+                                    std::size_t materials, std::int64_t photons,
+                                    const std::optional<GroupMasterRole>& role = std::nullopt);
 
 // "12.5 MiB": bytes as the memory-limit messages print them.
 std::string mib_text(double bytes);

@@ -18,8 +18,8 @@ constexpr int kTagPartition = 1;  // a shared tag (common/design_catalogue.hpp: 
 }  // namespace
 
 void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t triangles, std::size_t spheres,
-                      std::size_t materials, std::int64_t photons) {
-  const std::string over = share_over_memory_limit(plan, int(slave), triangles, spheres, materials, photons);
+                      std::size_t materials, std::int64_t photons, const std::optional<GroupMasterRole>& role) {
+  const std::string over = share_over_memory_limit(plan, int(slave), triangles, spheres, materials, photons, role);
   if (!over.empty()) throw std::runtime_error(plan.physical.memory_limit_source + ": " + over);
 }
 
@@ -53,7 +53,8 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
     const std::vector<std::uint8_t> message = encode_partition(share);
     // Checked against what the slave will hold (validate checks the same, so a validated scenario
     // never gets here).
-    check_share_fits(plan, s + 1, share.triangles.size(), share.spheres.size(), share.materials.size(), photons);
+    check_share_fits(plan, s + 1, share.triangles.size(), share.spheres.size(), share.materials.size(), photons,
+                     group_master_role(plan, int(slaves), int(s) + 1, out.partition));
     const std::uint64_t size = message.size();
     channel.send(&size, sizeof size, int(s) + 1, kTagPartition);
     channel.send(message.data(), message.size(), int(s) + 1, kTagPartition);

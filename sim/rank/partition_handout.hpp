@@ -35,9 +35,11 @@ PartitionedScene hand_out_partition(const RunPlan& plan, Channel& channel, std::
 SlavePartition receive_partition(Channel& channel);
 
 // Refuses (std::runtime_error naming the scenario key and the figures) a share of `triangles` and
-// `spheres` that, with its BVH and the photon buffers of `photons` photons, exceeds the plan's memory
-// limit per rank (slave_memory.hpp's rule, which validate applies first).
+// `spheres` that, with its BVH, the photon buffers of `photons` photons and a group master's role if
+// the slave has one, exceeds the plan's memory limit per rank (slave_memory.hpp's rule, which
+// validate applies first).
 void check_share_fits(const RunPlan& plan, std::uint32_t slave, std::size_t triangles, std::size_t spheres,
-                      std::size_t materials, std::int64_t photons);
+                      std::size_t materials, std::int64_t photons,
+                      const std::optional<GroupMasterRole>& role = std::nullopt);
 
 }  // namespace gisim

@@ -135,6 +135,31 @@ TEST_CASE("a slave share over memory_limit_per_rank_MiB is refused by validate a
   CHECK(r.exit_code == 0);
 }
 
+TEST_CASE(
+    "a hierarchical group master over memory_limit_per_rank_MiB is refused by validate and run though its share fits") {
+  // At 3,000 photons a slave's share and buffers fit 1 MiB; a group master also holds the k-d tree and
+  // a frame's photons in its group's bins and replies, which do not.
+  const std::string dir = test::scratch_directory("validate_group_master_memory");
+  const std::string limited =
+      replace(replace(replace(physical_scenario(), "\"output\"", "\"memory_limit_per_rank_MiB\": 1, \"output\""),
+                      "[1000, 2000]", "[3000]"),
+              "[1, 2]", "[4]");
+  const auto with_design = [&](const std::string& design) {
+    return replace(limited, "\"traffic\": \"physical\"",
+                   "\"traffic\": \"physical\", \"distribution\": \"" + design + "\"");
+  };
+  check_refused(dir,
+                {"group master over the limit",
+                 replace(with_design("hierarchical"), "\"frames\": 1", "\"frames\": 1, \"hierarchy\": {\"groups\": 2}"),
+                 {dir + "/scenario.json: memory_limit_per_rank_MiB: on 4 slaves (sweep.machines), slave 1 needs",
+                  "and as the group master of 2 slaves", "more than the limit of 1.0 MiB per rank"}});
+  // The same shares without the role fit.
+  test::write_file(dir + "/scenario.json", with_design("master"));
+  const auto r = test::run_command(test::gisim_binary() + " validate " + dir + "/scenario.json");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+}
+
 TEST_CASE("a cuda device choice is refused by validate and run where CUDA is not usable and accepted where it is") {
   const std::string dir = test::scratch_directory("validate_cuda_device");
   const std::string text =

@@ -219,7 +219,8 @@ void check_share_memory(const Scene& scene, const Scenario& s, const JsonObjectR
       const auto triangles = std::size_t(
           std::count_if(ids.begin(), ids.end(), [&](std::uint32_t id) { return id < scene.triangles.size(); }));
       const std::string over =
-          share_over_memory_limit(plan, slave + 1, triangles, ids.size() - triangles, materials, photons);
+          share_over_memory_limit(plan, slave + 1, triangles, ids.size() - triangles, materials, photons,
+                                  group_master_role(plan, machines, slave + 1, partition));
       if (!over.empty())
         root.fail("memory_limit_per_rank_MiB",
                   "on " + std::to_string(machines) + " slaves (sweep.machines), " + over +

@@ -217,7 +217,8 @@ std::vector<ScenarioKey> make_table() {
           .only("physical only")
           .doc("validate refuses, with the figure, a sweep whose slave would hold more: its share of the scene on "
                "each `sweep.machines` (the same partition the run makes), their BVH and the buffers of the most "
-               "photons; image_space: the whole scene"),
+               "photons; image_space: the whole scene; hierarchical: a group master also the k-d tree and its "
+               "group's bins and replies for a frame's photons"),
       K("sweep.machines", T::Series)
           .range(1, kMaxSlaves)
           .only("at most the platform's slaves; at most 1024 entries, each once")

@@ -76,6 +76,7 @@ DesignFacts hierarchical() {
 
 #include "rank/design.hpp"
 
+#include "common/hierarchy_groups.hpp"
 #include "common/slave_memory.hpp"
 #include "rank/designs/peer_exchange.hpp"
 #include "rank/leaf_bouncer.hpp"
@@ -86,7 +87,6 @@ DesignFacts hierarchical() {
 #include "wire_format.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <map>
 #include <stdexcept>
@@ -97,29 +97,6 @@ namespace gisim::designs {
 namespace {
 
 const TagBlock mpi_tag{design_facts::hierarchical()};
-
-// The slaves (ranks 1..slaves) cut into `groups` runs as even as they go, the longer runs first.
-// Arithmetic, not a table: no rank holds per-slave state for the grouping.
-class Groups {
- public:
-  Groups(int slaves, int groups) : count_(groups), base_(slaves / groups), longer_(slaves % groups) {}
-  int count() const { return count_; }
-  int size(int g) const { return base_ + (g < longer_ ? 1 : 0); }
-  int first(int g) const { return 1 + g * base_ + std::min(g, longer_); }  // also the group master's rank
-  int of(int slave) const {
-    const int s = slave - 1, split = longer_ * (base_ + 1);
-    return s < split ? s / (base_ + 1) : longer_ + (s - split) / base_;
-  }
-
- private:
-  int count_, base_, longer_;
-};
-
-int groups_for(const RunPlan& plan, int slaves) {
-  const int asked = plan.physical.hierarchy_groups;
-  const int groups = asked > 0 ? asked : int(std::lround(std::sqrt(double(slaves))));
-  return std::clamp(groups, 1, slaves);
-}
 
 // What a group's photons became in one round of the top master, at the head of its reply. The
 // reply goes on with the photons that left each of the group's slaves (size() counts), then the
@@ -142,7 +119,7 @@ void append_bytes(std::vector<std::uint8_t>& out, const void* data, std::size_t 
 class Hierarchical final : public Design {
  public:
   explicit Hierarchical(const DesignContext& cell)
-      : cell_(cell), groups_(cell.machines, groups_for(cell.plan, cell.machines)) {
+      : cell_(cell), groups_(cell.machines, hierarchy_groups_for(cell.plan, cell.machines)) {
     if (cell_.rank == 0) {
       master_backend_ = cell.backend();
       scene_ = hand_out_partition(cell_.plan, cell_.channel, std::size_t(cell_.machines), cell_.photons);
@@ -540,7 +517,7 @@ class Hierarchical final : public Design {
   }
 
   const DesignContext cell_;
-  Groups groups_;
+  HierarchyGroups groups_;
   WorkCounters counters_;
   std::unique_ptr<MovingObjects> motion_;  // the scene's moving spheres
 
