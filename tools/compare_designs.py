@@ -151,7 +151,7 @@ def rows_of(result, design, scene, platform, traffic):
         p = phys[key]
         mine = [f for f in frames if str(f["machines"]) == c["machines"] and str(f["photons"]) == c["photons"]]
         sent = sum(sum(f["rank_bytes_sent"]) for f in mine) / len(mine)
-        ms = lambda k: "%.6g" % (float(p[k]) * 1e3)
+        ms = lambda k: repr(float(p[k]) * 1e3)  # round-trip precision, as gisim writes its CSVs
         out.append({"design": design, "scene": scene, "platform": platform, "slaves": c["machines"],
                     "photons": c["photons"], "sim_ms_per_frame": c["mean_frame_ms"], "fps": c["fps"],
                     "bytes_per_frame": "%.0f" % sent, "max_slave_memory_bytes": p["max_slave_memory_bytes"],
