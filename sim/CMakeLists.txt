@@ -45,6 +45,7 @@ set(GISIM_CYCLE_SOURCES
   rank/designs/registry.cpp
   rank/frame_cycle.cpp
   common/frame_record.cpp
+  common/trace_fragment.cpp
   rank/host_sharing.cpp
   rank/tick_schedule.cpp
   rank/leaf_bouncer.cpp
@@ -100,6 +101,7 @@ add_library(gisim_frontend STATIC
   common/whole_scene_map.cpp
   frontend/calibration/paper_fit.cpp
   frontend/analysis/cell_summary.cpp
+  frontend/analysis/chrome_trace.cpp
   frontend/analysis/csv_table.cpp
   common/documented_parameters.cpp
   common/design_catalogue.cpp
@@ -133,6 +135,7 @@ add_library(gisim_frontend STATIC
   frontend/input/smpi_options.cpp
   frontend/launch/sweep_shard.cpp
   common/slave_memory.cpp
+  common/trace_fragment.cpp
   common/worst_case_traffic.cpp
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GISIM_GENERATED_DIR})
@@ -160,6 +163,7 @@ add_library(gisim_cli STATIC
   cli/run_command.cpp
   cli/smpi_cfg_option.cpp
   cli/text_output.cpp
+  cli/trace_option.cpp
   cli/version_flag.cpp
 )
 set(GISIM_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
   } catch (const gisim::LaunchInterrupted& e) {
     std::fprintf(stderr, "\ngisim: %s\n", e.what());
     return 128 + e.signal_number;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "gisim: usage error: %s\n", e.what());
+    return cli::kExitUsage;
   } catch (const gisim::InputError& e) {
     std::fprintf(stderr, "gisim: error: %s\n", e.what());
     return cli::kExitBadInput;

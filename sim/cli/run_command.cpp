@@ -5,6 +5,7 @@
 #include "dispatch.hpp"
 #include "frontend/analysis/run_warnings.hpp"
 #include "frontend/input/install_paths.hpp"
+#include "frontend/input/output_guard.hpp"
 #include "frontend/input/result_folder.hpp"
 #include "frontend/input/scenario.hpp"
 #include "frontend/launch/launcher.hpp"
@@ -28,6 +29,8 @@ namespace {
 struct RunRequest {
   std::string scenario_path, backend = "smpi", output, slave_device, shard;
   std::vector<std::string> smpi_cfg;
+  std::vector<std::string> trace;  // --trace's value, if one was given
+  bool trace_requested = false;
   bool keep_work = false;
   bool print_output = false;    // validate: print the results folder only
   double stall_timeout_s = -1;  // -1: the backend's default
@@ -156,6 +159,22 @@ std::string result_folder(const Scenario& scenario, const RunRequest& q) {
   return check_result_folder(default_shard_directory(scenario, parse_shard(q.shard, "--shard")), inputs, where);
 }
 
+// The cell and frames --trace asks for, checked against the scenario (none without --trace).
+TracePlan checked_trace(const Scenario& scenario, const RunRequest& q) {
+  if (!q.trace_requested) return {};
+  if (!q.shard.empty()) throw UsageError("--trace traces a cell of a whole run; run it without --shard");
+  return trace_option(q.trace, scenario.machines.size() * scenario.photons.size(), scenario.cycle.frames,
+                      scenario.cycle.traffic);
+}
+
+// SimGrid's Paje trace goes into the results folder: not over one of the run's inputs.
+void check_paje_trace_apart_from_inputs(const Scenario& scenario, const SmpiOptions& user, const std::string& out_dir) {
+  const std::string paje = paje_trace_file(merge_smpi_options(scenario.smpi, user));
+  if (paje.empty()) return;
+  check_outputs_apart_from_inputs(file_output(out_dir + "/" + paje, "the Paje trace (smpi option tracing/filename)"),
+                                  named_inputs(scenario.input_files, "an input of this run"));
+}
+
 int run_command(const RunRequest& q) {
   Scenario scenario = load_scenario(scenario_argument(q.scenario_path));
   if (!q.slave_device.empty()) {
@@ -173,7 +192,9 @@ int run_command(const RunRequest& q) {
                                                         : 0.0;
   const bool sharded = !q.shard.empty();
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
+  options.trace = checked_trace(scenario, q);
   const std::string out_dir = result_folder(scenario, q);
+  check_paje_trace_apart_from_inputs(scenario, options.smpi, out_dir);
   const OutputLock lock(out_dir);  // before the scratch reset: a second run must not touch the first's
   if (lock.stale_holder() != 0)
     std::fprintf(stderr, "gisim: %s: taking over the lock a stopped run (pid %ld) left\n", lock.path().c_str(),
@@ -209,6 +230,7 @@ int validate_command(const RunRequest& q) {
   const Scenario s = load_scenario(path);
   check_backend(s, q);
   smpi_cfg_options(q.smpi_cfg, q.backend);
+  checked_trace(s, q);
   if (q.print_output) {
     const std::string folder = result_folder(s, q);
     for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -249,6 +271,14 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
                         "an smpirun option KEY:VALUE over the scenario's \"smpi\" (repeatable); settable keys:\n" +
                             settable_smpi_keys());
     command->add_option("--shard", req->shard, "run only shard I of N of the sweep's cells (I/N), into a shard folder");
+    command
+        ->add_option("--trace", req->trace,
+                     "write trace.json (Chrome trace-event format, opened by the Perfetto UI): every rank's compute, "
+                     "send, receive and idle spans, messages and counters of cell CELL (default 0, numbered as in "
+                     "frames.jsonl), its first FRAMES frames (default all), on the run's clock; physical or "
+                     "sampled traffic")
+        ->expected(0, 1)
+        ->type_name("[CELL[:FRAMES]]");
   }
   for (auto* command : {run, validate})
     command->add_option("--output", req->output, "results folder (default: the scenario's \"output\")");
@@ -272,12 +302,14 @@ void add_run_commands(CLI::App& app, Subcommands& out) {
         "leading dash)");
   }
 
-  out.push_back({run, [req](const std::string&) {
+  out.push_back({run, [req, run](const std::string&) {
+                   req->trace_requested = run->count("--trace") > 0;
                    if (req->scenario_path.empty())
                      req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
                    return run_command(*req);
                  }});
-  out.push_back({validate, [req](const std::string&) {
+  out.push_back({validate, [req, validate](const std::string&) {
+                   req->trace_requested = validate->count("--trace") > 0;
                    if (req->scenario_path.empty())
                      req->scenario_path = data_directory() + "/scenarios/paper_vm_sweep.json";
                    return validate_command(*req);

@@ -56,6 +56,8 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
   }
   j["cells"] = nlohmann::json::array();
   for (const auto& c : plan.cells) j["cells"].push_back({{"machines", c.machines}, {"photons", c.photons}});
+  if (plan.trace.cell >= 0)
+    j["trace"] = {{"cell", plan.trace.cell}, {"frames", plan.trace.frames}, {"directory", plan.trace.directory}};
   std::ofstream out(path);
   out << j.dump(1) << "\n";
   if (!out) throw InputError(path + ": cannot write run plan");
@@ -118,6 +120,12 @@ RunPlan read_run_plan(const std::string& path) {
     cell.photons = c.integer("photons", 1, std::int64_t(1) << 40);
     c.finish();
     plan.cells.push_back(cell);
+  }
+  if (const auto t = root.optional_object("trace")) {
+    plan.trace.cell = int(t->integer("cell", 0, std::int64_t(plan.cells.size()) - 1));
+    plan.trace.frames = int(t->integer("frames", 1, plan.cycle.frames));
+    plan.trace.directory = t->string("directory");
+    t->finish();
   }
   root.finish();
   return plan;

@@ -86,11 +86,21 @@ struct Cell {
   std::int64_t photons = 1000;
 };
 
+// `gisim run --trace`: the cell whose first frames every rank records, and where each writes its
+// fragment (trace_fragment.hpp). No cell: nothing is recorded.
+struct TracePlan {
+  int cell = -1;  // an index into the plan's cells; -1: none
+  int frames = 0;
+  std::string directory;  // absolute: the cycle program runs inside the work folder
+  bool traces(int cell_index, int frame) const { return cell_index == cell && frame < frames; }
+};
+
 struct RunPlan {
   CycleParameters cycle;
   HostCosts costs;
   PhysicalParameters physical;  // used when traffic_uses_scene(cycle.traffic)
   std::vector<Cell> cells;
+  TracePlan trace;
   int max_machines() const;
 };
 

@@ -99,14 +99,32 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
   } else {
     MPI_Send(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_);
   }
-  counters_.send_s += now() - start;
-  note_sent(bytes, destination);
+  count_send_time(start);
+  note_sent(bytes, destination, tag);
 }
 
-void Channel::note_sent(std::size_t bytes, int destination) {
+void Channel::note_sent(std::size_t bytes, int destination, int tag) {
   counters_.messages_sent += 1;
   counters_.bytes_sent += bytes;
   counters_.bytes_with_peer[destination] += bytes;
+  if (trace_) trace_->message(true, destination, tag, bytes, RankTrace::now());
+}
+
+void Channel::set_trace(RankTrace* trace) {
+  if (trace && !measure_time_) throw std::logic_error("a trace needs the channel's time measured");
+  trace_ = trace;
+  pending_.set_trace(trace);
+}
+
+void Channel::count_send_time(double start) {
+  const double end = now();
+  counters_.send_s += end - start;
+  if (trace_) trace_->span(SpanKind::Send, start, end);
+}
+
+void Channel::note_receive_wait(double start, double end) {
+  counters_.receive_s += end - start;
+  if (trace_) trace_->span(SpanKind::Receive, start, end);
 }
 
 ReceivedMessage Channel::note_received(const MPI_Status& status) {
@@ -123,6 +141,7 @@ void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
   counters_.bytes_received += std::uint64_t(count);
   counters_.bytes_with_peer[status.MPI_SOURCE] += std::uint64_t(count);
   *out = ReceivedMessage{std::size_t(count), status.MPI_TAG, status.MPI_SOURCE};
+  if (trace_) trace_->message(false, status.MPI_SOURCE, status.MPI_TAG, std::uint64_t(count), RankTrace::now());
 }
 
 ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, int tag) {
@@ -147,7 +166,7 @@ ReceivedMessage Channel::receive(void* data, std::size_t capacity, int source, i
   ReceivedMessage m;
   count_received(status, &m);
   if (wired) m.bytes = from_wire(receive_wire_.data(), m.bytes, m.tag, data, capacity);
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
   return m;
 }
 
@@ -160,8 +179,8 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   data = to_wire(data, bytes, tag, wire);
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   if (!wire.empty()) posted_sends_.emplace(request, std::move(wire));
-  counters_.send_s += now() - start;
-  note_sent(bytes, destination);
+  count_send_time(start);
+  note_sent(bytes, destination, tag);
   return request;
 }
 
@@ -189,7 +208,7 @@ void Channel::wait_sends(std::vector<MPI_Request>& requests) {
     for (auto& request : requests) wait(&request, MPI_STATUS_IGNORE);
   else MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   for (const MPI_Request& request : posted) posted_sends_.erase(request);
-  counters_.send_s += now() - start;
+  count_send_time(start);
   requests.clear();
 }
 
@@ -209,7 +228,7 @@ ReceivedMessage Channel::wait_any_receive(std::vector<MPI_Request>& requests, in
     m.bytes = from_wire(r.wire.data(), m.bytes, m.tag, r.data, r.capacity);
     posted_receives_.erase(wired);
   }
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
   return m;
 }
 
@@ -259,7 +278,7 @@ std::uint64_t Channel::all_reduce_sum(std::uint64_t mine) {
   pending_.flush();
   std::uint64_t sum = 0;
   MPI_Allreduce(&mine, &sum, 1, MPI_UINT64_T, MPI_SUM, comm_);
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
   return sum;
 }
 
@@ -269,7 +288,7 @@ void Channel::all_reduce_sum(std::vector<std::uint64_t>& values) {
   pending_.flush();
   const std::vector<std::uint64_t> mine = values;
   MPI_Allreduce(mine.data(), values.data(), checked_count(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
 }
 
 void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std::uint64_t>& receive) {
@@ -278,7 +297,7 @@ void Channel::all_to_all(const std::vector<std::uint64_t>& send, std::vector<std
   pending_.flush();
   receive.assign(send.size(), 0);
   MPI_Alltoall(send.data(), 1, MPI_UINT64_T, receive.data(), 1, MPI_UINT64_T, comm_);
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
 }
 
 void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
@@ -286,7 +305,7 @@ void Channel::gather_bytes(const void* mine, std::size_t bytes, void* all) {
   charge_overhead();
   pending_.flush();
   MPI_Gather(mine, checked_count(bytes), MPI_BYTE, all, checked_count(bytes), MPI_BYTE, 0, comm_);
-  counters_.receive_s += now() - start;
+  count_receive_time(start);
 }
 
 }  // namespace gisim

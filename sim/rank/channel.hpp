@@ -87,12 +87,17 @@ class Channel {
 
   // For messages sent or received past the channel's own calls (rank/straggler_group.hpp): counted
   // as the channel counts its own.
-  void note_sent(std::size_t bytes, int destination);
+  void note_sent(std::size_t bytes, int destination, int tag);
   ReceivedMessage note_received(const MPI_Status& status);
-  void note_receive_wait(double seconds) { counters_.receive_s += seconds; }
+  // A receive wait from `start` to `end` on the MPI clock.
+  void note_receive_wait(double start, double end);
   bool measures_time() const { return measure_time_; }
 
   PendingCompute& pending_compute() { return pending_; }
+  // Send and receive spans, messages and the pending compute's spans go to `trace` from now on
+  // (none: nullptr); it needs the breakdown measured (measure_time).
+  void set_trace(RankTrace* trace);
+  RankTrace* trace() const { return trace_; }
   const TrafficCounters& counters() const { return counters_; }
   std::uint64_t bytes_with(int peer) const;  // sent + received with `peer` since the reset
   void reset_counters();
@@ -100,6 +105,9 @@ class Channel {
 
  private:
   void count_received(const MPI_Status& status, ReceivedMessage* out);
+  // Time in a send or a receive that began at `start` and ends now, counted (and traced).
+  void count_send_time(double start);
+  void count_receive_time(double start) { note_receive_wait(start, now()); }
   // Sampled payloads (scale_payloads): whether a receive for `tag` may get one, the message to send
   // for `bytes` of `data` (its wire form, in `wire`, or `data` itself), and the real bytes of a
   // received message copied from its wire form into the caller's buffer.
@@ -131,6 +139,7 @@ class Channel {
   bool measure_time_;
   TrafficCounters counters_;
   PendingCompute pending_;
+  RankTrace* trace_ = nullptr;
   double payload_weight_ = 1.0;
   std::vector<int> payload_tags_;
   std::vector<std::uint8_t> send_wire_;  // a blocking send's wire form

@@ -5,6 +5,7 @@
 // nothing is charged: the program runs for real and its times are measured, not modelled.
 
 #include "common/reference_core.hpp"
+#include "rank/rank_trace.hpp"
 #include "rank/tick_schedule.hpp"
 
 namespace gisim {
@@ -26,19 +27,39 @@ void pause_before_next_test(const TickSchedule& schedule);
 // (sim/rank/channel.cpp), so no message, receive or clock reading moves.
 class PendingCompute {
  public:
+  // Overheads of the channel's own calls (counted in their send and receive time).
   void add(double reference_seconds) { pending_s_ += reference_seconds; }
+  // The rank's work, accounted by its compute meter (counted in its compute time).
+  void add_work(double reference_seconds) {
+    pending_s_ += reference_seconds;
+    work_s_ += reference_seconds;
+  }
   void flush() {
     const double s = pending_s_;
     pending_s_ = 0;
+    // The work's span starts where it is charged and lasts what the meter counted: a host shared
+    // by ticks takes longer, and that wait is idle time in the breakdown.
+    if (trace_ != nullptr && work_s_ > 0) {
+      const double start = RankTrace::now();
+      trace_->span(SpanKind::Compute, start, start + work_s_);
+    }
+    work_s_ = 0;
     if (ticks_ != nullptr && ticks_->active()) charge_compute_in_ticks(s, *ticks_);
     else charge_compute_seconds(s);
+  }
+  // Compute spans of the work charged from now on go to `trace` (none: nullptr).
+  void set_trace(RankTrace* trace) {
+    trace_ = trace;
+    work_s_ = 0;
   }
   // Charges from now on follow `ticks` (the rank's, owned by its channel) where it is active.
   void follow(const TickSchedule* ticks) { ticks_ = ticks; }
 
  private:
   double pending_s_ = 0;
+  double work_s_ = 0;
   const TickSchedule* ticks_ = nullptr;
+  RankTrace* trace_ = nullptr;
 };
 
 // True when running inside SimGrid SMPI (simulated clock), false under MPICH (wall clock).

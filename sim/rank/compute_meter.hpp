@@ -19,13 +19,19 @@ class ComputeMeter {
   void account(double modelled_s) {
     if (clock_is_simulated()) {
       if (pending_) {
-        pending_->add(modelled_s);
+        pending_->add_work(modelled_s);  // its span is recorded where it is charged
       } else {
+        if (trace_) {
+          const double start = RankTrace::now();
+          trace_->span(SpanKind::Compute, start, start + modelled_s);
+        }
         charge_compute_seconds(modelled_s);
       }
       total_s_ += modelled_s;
     } else {
-      total_s_ += MPI_Wtime() - start_;
+      const double end = MPI_Wtime();
+      total_s_ += end - start_;
+      if (trace_) trace_->span(SpanKind::Compute, start_, end);
     }
   }
   double total_s() const { return total_s_; }
@@ -33,9 +39,13 @@ class ComputeMeter {
   // Charges from now on go to `pending` (the rank's channel's), which runs them before its next MPI
   // call; until then each is charged at once.
   void charge_through(PendingCompute* pending) { pending_ = pending; }
+  // Compute spans from now on go to `trace` (none: nullptr); charges through the pending compute
+  // record theirs there (Channel::set_trace).
+  void set_trace(RankTrace* trace) { trace_ = trace; }
 
  private:
   PendingCompute* pending_ = nullptr;
+  RankTrace* trace_ = nullptr;
   double start_ = 0;
   double total_s_ = 0;
 };

@@ -5,11 +5,13 @@
 #include "rank/compute_charge.hpp"
 #include "rank/design.hpp"
 #include "rank/host_sharing.hpp"
+#include "rank/rank_trace.hpp"
 #include "rank/traffic/photon_sample.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -68,21 +70,39 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   CollectiveGroup every_rank(channel);
   RankGroup& group = design->rank_group() ? *design->rank_group() : every_rank;
   std::vector<FrameRecord> records;
+  // The trace records what the breakdown measures, so it needs the breakdown (the front end refuses
+  // --trace for worst-case traffic).
+  std::optional<RankTrace> trace;
+  if (plan.trace.traces(cell_index, 0) && breakdown) trace.emplace(rank);
+  auto attach_trace = [&](RankTrace* t) {
+    channel.set_trace(t);
+    design->meter().set_trace(t);
+  };
   if (rank == 0) {  // for the front end's status line (sim/frontend/launch/run_status.hpp)
     std::printf("gisim-cell-start %d\n", cell_index);
     std::fflush(stdout);
   }
   for (int frame = 0; frame < plan.cycle.frames; ++frame) {
+    const bool traced = trace && plan.trace.traces(cell_index, frame);
     channel.reset_counters();
     design->meter().reset();
+    if (traced) {
+      trace->begin_frame(frame);
+      attach_trace(&*trace);
+    }
     group.barrier();
     const double start = MPI_Wtime();
     const auto wall_start = std::chrono::steady_clock::now();
+    const std::size_t memory_at_start = traced ? design->memory_bytes() : 0;
     FrameRecord record;
     design->run_frame(frame, record);
     group.barrier();  // the frame ends when every rank has finished (Algorithm 1's synchronisation)
     record.frame_s = MPI_Wtime() - start;
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (traced) {  // before the gather: the per-rank reports are taken there, past the frame
+      attach_trace(nullptr);
+      trace->end_frame({frame, start, start + record.frame_s, memory_at_start, design->memory_bytes()});
+    }
     if (breakdown) gather_rank_reports(channel, *design, ranks, record);
     if (rank != 0) continue;
     const std::string failure = design->conservation_failure(record);
@@ -99,6 +119,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
     std::fflush(stdout);
   }
   group.finish();
+  if (trace) write_trace_fragment(trace->fragment(), trace_fragment_path(plan.trace.directory, rank));
   const std::vector<Hit>* map = design->photon_map();
   if (rank == 0 && map && !plan.physical.photon_map_directory.empty())
     write_photon_map(*map, plan.physical.photon_map_directory + "/cell" + std::to_string(cell_index) + ".hits");

@@ -312,7 +312,7 @@ ReceivedMessage StragglerGroup::receive(void* data, std::size_t capacity, int so
 MPI_Request StragglerGroup::post_send(const void* data, std::size_t bytes, int destination, int tag) {
   const auto* p = static_cast<const std::uint8_t*>(data);
   send_owned(std::vector<std::uint8_t>(p, p + bytes), destination, tag, pending_);
-  channel_.note_sent(bytes, destination);
+  channel_.note_sent(bytes, destination, tag);
   return MPI_REQUEST_NULL;  // the group waits for its own copy (wait)
 }
 
@@ -350,7 +350,7 @@ std::vector<ReceivedMessage> StragglerGroup::wait(std::vector<MPI_Request>& rece
   std::vector<ReceivedMessage> got;
   for (std::size_t i = 0; i < receives.size(); ++i) got.push_back(channel_.note_received(statuses[i]));
   receives.clear();
-  if (channel_.measures_time()) channel_.note_receive_wait(MPI_Wtime() - start);
+  if (channel_.measures_time()) channel_.note_receive_wait(start, MPI_Wtime());
   return got;
 }
 

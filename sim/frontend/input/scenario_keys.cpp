@@ -316,7 +316,9 @@ std::vector<ScenarioKey> make_table() {
       K("smpi", T::Object)
           .optional("none")
           .only("`\"KEY\": \"VALUE\"` pairs: the keys and values `gisim run --help` lists (SimGrid 3.32's collective "
-                "algorithms, `contexts/*`, `network/model`, ...); `smpi/simulate-computation`, `smpi/wtime`, "
+                "algorithms, `contexts/*`, `network/model`, SimGrid's Paje trace `tracing`, `tracing/smpi/*`, ...: the "
+                "trace goes into the results folder, `tracing/filename` a plain name ending in `.trace`); "
+                "`smpi/simulate-computation`, `smpi/wtime`, "
                 "`smpi/privatization`, `smpi/np` and `smpi/hostfile` are gisim's own and refused")
           .doc("smpirun `--cfg` options over the platform's and gisim's defaults; `--smpi-cfg KEY:VALUE` overrides "
                "them"),

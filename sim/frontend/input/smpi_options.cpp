@@ -3,6 +3,7 @@
 #include "json_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 
@@ -17,7 +18,11 @@ struct SmpiKeySpec {
   double lo = 0, hi = 0;
   bool integer = false;
   const char* meaning;
+  bool file_name = false;  // a plain file name, checked by check_trace_file_name
 };
+
+constexpr const char* kTraceFileKey = "tracing/filename";
+constexpr const char* kPajeTraceSuffix = ".trace";
 
 // Algorithm names as SimGrid 3.32 lists them ("Collective 'barrier' has no algorithm ...").
 const std::vector<SmpiKeySpec>& settable_keys() {
@@ -179,6 +184,30 @@ const std::vector<SmpiKeySpec>& settable_keys() {
       {"contexts/stack-size", {}, 16, 1048576, true, "KiB of stack per rank"},
       {"contexts/guard-size", {}, 0, 1024, true, "guard pages per rank stack"},
       {"smpi/display-timing", {"yes", "no"}, 0, 0, false, "print simulated and wall time at the end"},
+      // SimGrid's own Paje trace of the run, written into the results folder.
+      {"tracing", {"yes", "no"}, 0, 0, false, "write SimGrid's Paje trace of the run into the results folder"},
+      {kTraceFileKey,
+       {},
+       0,
+       0,
+       false,
+       "the Paje trace's file name in the results folder (default simgrid.trace)",
+       true},
+      {"tracing/smpi", {"yes", "no"}, 0, 0, false, "trace the MPI calls of every rank"},
+      {"tracing/smpi/computing", {"yes", "no"}, 0, 0, false, "trace the compute between MPI calls as states"},
+      {"tracing/smpi/sleeping", {"yes", "no"}, 0, 0, false, "trace sleeps (the tick model's waits) as states"},
+      {"tracing/smpi/group", {"yes", "no"}, 0, 0, false, "group the ranks' containers by host"},
+      {"tracing/smpi/internals", {"yes", "no"}, 0, 0, false, "trace the point-to-point calls inside collectives"},
+      {"tracing/smpi/display-sizes", {"yes", "no"}, 0, 0, false, "put message sizes in the trace's links"},
+      {"tracing/smpi/format", {"Paje"}, 0, 0, false, "the trace format (Paje only: one file, read by pj_dump)"},
+      {"tracing/categorized", {"yes", "no"}, 0, 0, false, "trace categorized resource use"},
+      {"tracing/uncategorized", {"yes", "no"}, 0, 0, false, "trace uncategorized resource use"},
+      {"tracing/platform", {"yes", "no"}, 0, 0, false, "trace the platform's hosts and links"},
+      {"tracing/platform/topology", {"yes", "no"}, 0, 0, false, "trace the platform's topology"},
+      {"tracing/actor", {"yes", "no"}, 0, 0, false, "trace the actors' states"},
+      {"tracing/basic", {"yes", "no"}, 0, 0, false, "write basic Paje (no extended event types)"},
+      {"tracing/disable-destroy", {"yes", "no"}, 0, 0, false, "keep containers to the end of the trace"},
+      {"tracing/precision", {}, 0, 20, true, "digits after the decimal point of the trace's time stamps"},
   };
   return keys;
 }
@@ -200,6 +229,7 @@ std::string joined(const std::vector<const char*>& words) {
 }
 
 std::string allowed_of(const SmpiKeySpec& spec) {
+  if (spec.file_name) return std::string("a plain file name ending in ") + kPajeTraceSuffix;
   if (!spec.words.empty()) return joined(spec.words);
   char range[96];
   std::snprintf(range, sizeof range, "%s in [%.15g, %.15g]", spec.integer ? "a whole number" : "a number", spec.lo,
@@ -216,6 +246,38 @@ std::string settable_smpi_keys() {
   return out;
 }
 
+namespace {
+
+// The trace is written into the results folder: a plain name there, which gisim's own result
+// files (none ends in .trace) cannot share.
+void check_trace_file_name(const SmpiOption& o, const std::string& named) {
+  const std::string& name = o.value;
+  const bool plain = !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+  });
+  const std::size_t suffix = std::char_traits<char>::length(kPajeTraceSuffix);
+  if (!plain || name.size() <= suffix || name.compare(name.size() - suffix, suffix, kPajeTraceSuffix) != 0)
+    throw InputError(named + ": \"" + name + "\" is not allowed for " + o.key +
+                     "; allowed: a plain file name (letters, digits, '.', '_', '-'; no folder) ending in " +
+                     kPajeTraceSuffix + ", written into the results folder");
+}
+
+}  // namespace
+
+std::string paje_trace_file(const SmpiOptions& options) {
+  std::string tracing = "no", file = "simgrid.trace";
+  for (const auto& o : options) {
+    if (o.key == "tracing") tracing = o.value;
+    if (o.key == kTraceFileKey) file = o.value;
+  }
+  return tracing == "yes" ? file : "";
+}
+
+SmpiOptions with_paje_trace_file(const SmpiOptions& options) {
+  const std::string file = paje_trace_file(options);
+  return file.empty() ? options : merge_smpi_options(options, {{kTraceFileKey, file}});
+}
+
 void check_smpi_option(const SmpiOption& o, const std::string& where) {
   const std::string named = where + " " + o.key + ":" + o.value;
   if (const char* reason = refused_reason(o.key))
@@ -226,6 +288,10 @@ void check_smpi_option(const SmpiOption& o, const std::string& where) {
     std::string names;
     for (const auto& k : keys) names += std::string(names.empty() ? "" : ", ") + k.key;
     throw InputError(named + ": unknown or unsupported smpirun option \"" + o.key + "\"; allowed keys: " + names);
+  }
+  if (spec->file_name) {
+    check_trace_file_name(o, named);
+    return;
   }
   if (!spec->words.empty()) {
     if (std::none_of(spec->words.begin(), spec->words.end(), [&](const char* w) { return o.value == w; }))

@@ -28,6 +28,12 @@ SmpiOptions scale_smpi_defaults(const PlatformModel& platform);
 // `base` with each of `overrides` replacing the option of the same key, or appended.
 SmpiOptions merge_smpi_options(SmpiOptions base, const SmpiOptions& overrides);
 
+// SimGrid's Paje trace: its file name in the results folder when `options` turn tracing on, else "".
+std::string paje_trace_file(const SmpiOptions& options);
+// `options` with the trace's file name set where tracing is on, so SimGrid writes it where gisim
+// looks for it (the run's work folder, from which it is moved into the results folder).
+SmpiOptions with_paje_trace_file(const SmpiOptions& options);
+
 // One line per settable key with its allowed values, for error messages and docs.
 std::string settable_smpi_keys();
 

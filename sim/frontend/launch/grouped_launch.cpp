@@ -20,9 +20,11 @@ LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::
   for (std::size_t g = 0; g < counts.size(); ++g) {
     RunPlan part = plan;
     part.cells.clear();
+    part.trace.cell = -1;  // unless the traced cell is in this launch
     std::vector<std::size_t> ids;
     for (std::size_t k = 0; k < plan.cells.size(); ++k)
       if (group_of(plan.cells[k].machines) == counts[g]) {
+        if (int(k) == plan.trace.cell) part.trace.cell = int(part.cells.size());
         part.cells.push_back(plan.cells[k]);
         ids.push_back(cell_ids.at(k));
       }

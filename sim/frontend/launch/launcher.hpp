@@ -62,6 +62,9 @@ struct LaunchOptions {
   // 0: wait as long as it takes.
   double stall_timeout_s = 0.0;
   std::string label;  // names this launch among several in status lines
+  // `gisim run --trace`: the cell (an index into the plan's cells) and frames to trace; the
+  // scenario run gives it the folder the ranks write their fragments to.
+  TracePlan trace;
 };
 
 // "mpiexec.mpich [-f HOSTFILE] [ARGUMENTS...] -n RANKS", each word shell-quoted.

@@ -1,6 +1,7 @@
 #include "frontend/launch/scenario_run.hpp"
 
 #include "common/write_failure.hpp"
+#include "frontend/analysis/chrome_trace.hpp"
 #include "frontend/analysis/map_products.hpp"
 #include "frontend/analysis/run_warnings.hpp"
 #include "frontend/analysis/scaling_analysis.hpp"
@@ -46,9 +47,16 @@ ReportFacts report_facts(const Scenario& scenario, const ScenarioResult& r, Back
 
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
                             const ProgressCallback& progress, const LaunchOptions& options) {
+  namespace fs = std::filesystem;
   LaunchOptions launch_options = options;
-  launch_options.smpi = merge_smpi_options(scenario.smpi, options.smpi);
+  launch_options.smpi = with_paje_trace_file(merge_smpi_options(scenario.smpi, options.smpi));
   RunPlan plan = scenario.run_plan();
+  const std::string fragments = fs::absolute(scratch_directory + "/trace").string();
+  if (options.trace.cell >= 0) {
+    plan.trace = options.trace;
+    plan.trace.directory = fragments;
+    fs::create_directories(fragments);
+  }
   const bool maps = scenario.cycle.traffic == "physical" && (scenario.accuracy || scenario.outputs.any());
   if (maps) {
     // absolute: the cycle program runs inside the work folder
@@ -59,8 +67,28 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = k;
   LaunchResult launch =
       launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
-  return summarise_scenario(scenario, std::move(launch.frames), launch.wall_s, std::move(launch.smpirun_cfg),
-                            maps ? scratch_directory : std::string());
+  ScenarioResult result = summarise_scenario(scenario, std::move(launch.frames), launch.wall_s,
+                                             std::move(launch.smpirun_cfg), maps ? scratch_directory : std::string());
+  if (plan.trace.cell >= 0) {
+    const Cell& cell = plan.cells[std::size_t(plan.trace.cell)];
+    const ChromeTraceFacts facts{result.cells.empty() ? "" : result.cells.front().clock,
+                                 scenario.name,
+                                 backend == Backend::Smpi ? "smpi" : "mpich",
+                                 plan.trace.cell,
+                                 cell.machines,
+                                 cell.photons,
+                                 plan.trace.frames};
+    const std::string path = scratch_directory + "/trace.json";
+    write_text(path, chrome_trace_json(read_trace_fragments(fragments, cell.machines + 1), facts));
+    result.traces.push_back(path);
+  }
+  const std::string paje = paje_trace_file(launch_options.smpi);
+  if (!paje.empty()) {
+    if (!fs::exists(scratch_directory + "/" + paje))
+      throw std::runtime_error(scratch_directory + "/" + paje + ": SimGrid wrote no Paje trace (tracing:yes)");
+    result.traces.push_back(scratch_directory + "/" + paje);
+  }
+  return result;
 }
 
 ScenarioResult summarise_scenario(const Scenario& scenario, std::vector<FrameRecord> frames, double launch_wall_s,
@@ -199,6 +227,7 @@ std::string write_scenario_results(const Scenario& scenario, const ScenarioResul
     for (const auto& g : group_warnings(r.warnings))
       summary["warning_groups"].push_back({{"count", g.count}, {"first", g.first}});
   }
+  for (const auto& trace : r.traces) fs::rename(trace, partial + "/" + fs::path(trace).filename().string());
   if (!r.map_products_directory.empty())
     for (const auto& entry : fs::directory_iterator(r.map_products_directory))
       if (!fs::is_empty(entry.path())) fs::rename(entry.path(), partial + "/" + entry.path().filename().string());

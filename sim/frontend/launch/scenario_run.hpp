@@ -21,10 +21,14 @@ struct ScenarioResult {
   std::string comparison_markdown;                // empty when the scenario compares with nothing
   std::string map_products_directory;             // photon_maps/, irradiance/, render/ to publish; empty: none
   std::vector<std::string> warnings;              // run_warnings.hpp, each with its figure
+  // Files the launch left in the scratch folder that go into the results folder under their own
+  // names: trace.json (--trace), SimGrid's Paje trace (tracing:yes).
+  std::vector<std::string> traces;
 };
 
 // Runs the scenario; the MPI work directory is `scratch_directory`. `options.smpi` is the
-// user's (command line) smpirun options, applied over the scenario's.
+// user's (command line) smpirun options, applied over the scenario's; `options.trace` the cell and
+// frames to trace (trace.json), if any.
 ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std::string& scratch_directory,
                             const ProgressCallback& progress = {}, const LaunchOptions& options = {});
 

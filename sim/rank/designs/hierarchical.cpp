@@ -183,6 +183,7 @@ class Hierarchical final : public Design {
     meter_.start();
     meter_.account(bouncer_->begin_frame(frame, counters_));
     if (cell_.rank == group_master_) {
+      if (RankTrace* trace = cell_.channel.trace()) trace->set_role("group master " + std::to_string(group_ + 1));
       group_master_frame();
     } else {
       slave_frame();
@@ -238,6 +239,7 @@ class Hierarchical final : public Design {
     while (std::any_of(slave_bins_.begin(), slave_bins_.end(), [](const auto& b) { return !b.empty(); }) ||
            std::any_of(waiting_.begin(), waiting_.end(), [](std::uint64_t w) { return w > 0; })) {
       record.rounds += 1;
+      if (RankTrace* trace = cell_.channel.trace()) trace->begin_round(record.rounds);
       master_round(record);
     }
     for (int g = 0; g < groups_.count(); ++g) cell_.channel.send(nullptr, 0, groups_.first(g), mpi_tag(kTagEndFrame));

@@ -157,6 +157,7 @@ void MasterDesign::master_frame(int frame, FrameRecord& record) {
     for (const auto& p : pending_) any |= !p.empty();
     if (!any) break;
     record.rounds += 1;
+    if (RankTrace* trace = channel_.trace()) trace->begin_round(record.rounds);
     for (auto& b : next_) b.clear();
     exchange_round(pending_, next_, record);
     pending_.swap(next_);

@@ -110,6 +110,7 @@ class PeerToPeer final : public Design {
       for (const auto& [peer, photons] : outbox_) outgoing += photons.size();
       if (channel_.all_reduce_sum(outgoing) == 0) break;  // nothing in flight anywhere: the frame is done
       ++rounds;
+      if (RankTrace* trace = channel_.trace()) trace->begin_round(rounds);
       exchange();
       if (rank_ > 0 && !inbox_.empty()) bounce_and_route(mine);
     }

@@ -269,6 +269,7 @@ class Replicated final : public Design {
       }
       if (flags[0] == 0) break;  // nothing in flight anywhere: the frame is done
       ++rounds;
+      if (RankTrace* trace = channel_.trace()) trace->begin_round(rounds);
       exchange();
       if (rank_ > 0 && alive_[std::size_t(rank_)] && !inbox_.photons.empty()) {
         if (stopping_) {  // the stop: these photons are dropped unanswered; the senders still hold them
