@@ -6,7 +6,8 @@
 //
 // The interpreter: GISIM_PYTHON, else /usr/bin/python3 (Debian's, which python3-matplotlib
 // serves), else python3 on PATH. GISIM_PLOTS=off skips the module (the tests' default, to keep
-// the suite fast); the plain page is still written.
+// the suite fast); the plain page is still written. The module may take GISIM_PLOT_TIMEOUT_S wall
+// seconds (default 300); past that it is stopped and the plain page written.
 #include "frontend/analysis/report_page.hpp"
 
 #include <string>
@@ -14,7 +15,8 @@
 namespace gisim {
 
 // Writes the plots and `folder`/report.html. Returns one line for the terminal when the plots could
-// not be drawn (no interpreter, no matplotlib, the module failed), saying why and what to install;
+// not be drawn (no interpreter, no matplotlib, the module failed or ran out of time), saying why
+// and what to install;
 // empty when they were drawn or turned off.
 std::string write_plots_and_report(const std::string& folder, const ReportFacts& facts);
 
