@@ -244,6 +244,10 @@ add_test(NAME tools:plot_results.py:report_page_in_headless_chromium
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.sh $<TARGET_FILE:gisim>)
 set_tests_properties(tools:plot_results.py:report_page_in_headless_chromium
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slow)
+# gisim run's one-line fallbacks when the plots cannot be drawn: no interpreter, no matplotlib, a
+# hung interpreter stopped at GISIM_PLOT_TIMEOUT_S.
+add_test(NAME tools:plot_results.py:gisim_run_says_in_one_line_why_there_are_no_plots
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_fallbacks.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_shards.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:read_photon_map.py:reads_a_map_gisim_wrote
@@ -265,6 +269,14 @@ set_tests_properties(tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards
 # fast suite stays the edit loop; their command lines stay in it.
 set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
                      tools:speed_vs_accuracy.py:caustic_focus_quick_study PROPERTIES LABELS slow)
+# gisim run --trace (trace.json against the trace-event schema and frames.jsonl) on both back ends,
+# SimGrid's Paje trace read by pj_dump, and the refused --trace and tracing/filename values; skipped
+# (77, with the reason) without python3-jsonschema or pajeng.
+foreach(mode smpi mpich paje refusals)
+  add_test(NAME trace:${mode}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/trace/test_trace.sh $<TARGET_FILE:gisim> ${mode})
+  set_tests_properties(trace:${mode} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 # The Python package (python/gisim) under pytest, run by Debian's interpreter (python3-pytest,
 # python3-pandas; tools/install_deps.sh) against this build's gisim, from a scratch folder. Each
 # takes 1.5-2 s; a file whose runs take longer is registered SLOW (label slow).
