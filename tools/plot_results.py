@@ -10,10 +10,13 @@ RESULT_DIR), each plot the folder's files allow:
                  Amdahl and Gustafson serial fractions where the laws apply (scaling.csv, scaling_fits.csv)
   breakdown.png  where the master's and the slaves' frame time goes (physical_cells.csv)
   accuracy.png   frame time against photon-map error, where the run measured it (cells.csv)
+  timeline.png   the first traced frame as a per-rank timeline: compute, send, receive, idle and the
+                 messages (trace.json, written by gisim run --trace)
 and report.html: one self-contained page (images inlined) with the cells' table, the plots, the
 renders (render/*.png), the warnings grouped with their counts, the scenario and the platform.
 Every figure names its clock (simulated or wall) and unit. Needs matplotlib (Debian: python3-matplotlib).
 """
+import json
 import os
 
 from gisim_tools import cli
@@ -34,7 +37,6 @@ def main():
     os.makedirs(out, exist_ok=True)
     name = os.path.basename(os.path.normpath(folder))
     try:
-        import json
         with open(os.path.join(folder, "summary.json")) as f:
             name = json.load(f).get("scenario", name)
     except (OSError, ValueError):
@@ -56,6 +58,11 @@ def main():
     if any(plots.number(c.get("rms_rel_error")) for c in cells):
         plots.cell_accuracy(cells, os.path.join(out, "accuracy.png"), name)
         drawn.append(os.path.join(out, "accuracy.png"))
+    trace = os.path.join(folder, "trace.json")
+    if os.path.isfile(trace):
+        with open(trace) as f:
+            plots.timeline(json.load(f), os.path.join(out, "timeline.png"), name)
+        drawn.append(os.path.join(out, "timeline.png"))
     if not args.no_report:
         report.write(folder, drawn, os.path.join(out, "report.html"))
 

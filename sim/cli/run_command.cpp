@@ -90,6 +90,12 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
   std::printf("%zu cells x %d frames: %.3f s on the %s clock in all, %.2f s wall for the launch.\nResults: %s\n",
               result.cells.size(), scenario.cycle.frames, clock_total, clock.c_str(), result.launch_wall_s,
               out_dir.c_str());
+  for (const auto& trace : result.traces) {
+    const std::string name = std::filesystem::path(trace).filename().string();
+    std::printf("Trace: %s/%s (%s)\n", out_dir.c_str(), name.c_str(),
+                name == "trace.json" ? "Chrome trace-event format: the Perfetto UI opens it"
+                                     : "SimGrid's Paje trace: pj_dump -z reads it");
+  }
 }
 
 // A run that ended early keeps the cells it completed, marked partial, beside the results folder

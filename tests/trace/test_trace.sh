@@ -2,8 +2,9 @@
 # gisim run --trace on a shipped physical scenario (physical_cornell_vm, cut to one small cell: 2
 # slaves, 1,000 photons, 2 frames), on one back end: trace.json must be valid against the trace-event
 # schema and agree with frames.jsonl (tests/trace/check_trace.py: each rank's spans add up to its
-# breakdown within TOLERANCE of the frame time). Modes:
-#   smpi     the simulated clock (tolerance 1e-6: the spans are the breakdown's own readings)
+# breakdown within TOLERANCE of the frame time); on SMPI the plotting module draws its timeline. Modes:
+#   smpi     the simulated clock (tolerance 1e-6: the spans are the breakdown's own readings), and
+#            frames.jsonl the same as an untraced run's
 #   mpich    the wall clock, real ranks (the same tolerance)
 #   paje     SimGrid's own Paje trace (tracing:yes, tracing/smpi:yes) in the results folder, read by pj_dump -z
 #   refusals --trace and tracing/filename values out of range: exit 64 or 2, naming the option
@@ -48,6 +49,16 @@ case "$mode" in
     want=$([ "$mode" = smpi ] && echo simulated || echo wall)
     "$python" -c "import json,sys; sys.exit(json.load(open('$dir/out/trace.json'))['otherData']['clock'] != '$want')" ||
       fail "trace.json does not say the $want clock"
+    grep -q "^Trace: .*trace.json" "$dir/log" || fail "gisim run does not say where trace.json is"
+    if [ "$mode" = smpi ]; then  # tracing reads the simulated clock without moving it
+      "$gisim" run "$dir/scenario.json" --output "$dir/untraced" >"$dir/log2" 2>&1 || { cat "$dir/log2"; fail "gisim run untraced"; }
+      cmp -s "$dir/out/frames.jsonl" "$dir/untraced/frames.jsonl" || fail "--trace changed frames.jsonl on the simulated clock"
+    fi
+    if [ "$mode" = smpi ] && "$python" -c "import matplotlib" 2>/dev/null; then
+      "$python" "$root/tools/plot_results.py" "$dir/out" --out "$dir/plots" --no-report >"$dir/plot.log" 2>&1 ||
+        { cat "$dir/plot.log"; fail "plot_results.py on the traced run"; }
+      [ -s "$dir/plots/timeline.png" ] || fail "plot_results.py drew no timeline.png from trace.json"
+    fi
     echo "ok: $mode trace.json checked"
     ;;
   paje)

@@ -9,6 +9,8 @@ gap and named. Every axis says its clock (simulated or wall) and unit.
   speed_vs_accuracy(rows, png, ...)   frame time against photon-map error (speed_vs_accuracy.csv)
   traffic_models(rows, png)           traffic models' cost against their frame-time error (traffic_models.csv)
   cell_accuracy(rows, png)            a run's own cells: frame time against photon-map error (cells.csv)
+  timeline(trace, png, title)         one traced frame, a lane per rank: compute, send, receive, idle and
+                                      the messages between them (trace.json, gisim run --trace)
 
 Callers import matplotlib through cli.require first; this module sets the Agg back end."""
 import csv
@@ -18,6 +20,7 @@ import re
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
@@ -343,3 +346,74 @@ def cell_accuracy(cells, png, title):
     fig.tight_layout()
     fig.savefig(png, dpi=DPI)
     plt.close(fig)
+
+
+def timeline(trace, png, title, frame=None):
+    """One frame of a trace.json (a parsed Chrome trace-event object) as a per-rank timeline: a lane per
+    rank with its compute, send, receive and idle spans (the breakdown's colours and hatches), an arrow
+    per message from its send to its receive, and the rounds marked along the master's lane. `frame`:
+    the first traced frame by default. Returns the frame drawn."""
+    events = trace["traceEvents"]
+    other = trace.get("otherData", {})
+    clock = other.get("clock", "simulated")
+    spans = [e for e in events if e.get("ph") == "X"]
+    if frame is None:
+        frame = min(e["args"]["frame"] for e in spans)
+    spans = [e for e in spans if e["args"]["frame"] == frame]
+    if not spans:
+        raise ValueError(f"the trace holds no spans of frame {frame}")
+    origin = min(e["ts"] for e in spans)
+    ms = lambda ts: (ts - origin) / 1e3  # noqa: E731  trace timestamps are microseconds
+    end = max(ms(e["ts"] + e["dur"]) for e in spans)
+    pids = sorted({e["pid"] for e in spans})
+    names = {e["pid"]: e["args"]["name"] for e in events if e.get("ph") == "M" and e.get("name") == "process_name"}
+    lane = {pid: i for i, pid in enumerate(reversed(pids))}  # the master on top
+    styles = series_styles(len(BREAKDOWN_PARTS), ordered=False)
+    hatches = ["", "//", "..", "xx"]
+    fig, ax = plt.subplots(figsize=(12, 0.55 * len(pids) + 2.2))
+    for part, style, hatch in zip(BREAKDOWN_PARTS, styles, hatches):
+        for pid in pids:
+            bars = [(ms(e["ts"]), e["dur"] / 1e3) for e in spans if e["pid"] == pid and e["name"] == part]
+            if bars:
+                ax.broken_barh(bars, (lane[pid] - 0.35, 0.7), facecolors=style["color"], hatch=hatch,
+                               edgecolor="black", linewidth=0.3)
+    flows = {}
+    for e in events:
+        if e.get("ph") in ("s", "f"):
+            flows.setdefault(e["id"], {})[e["ph"]] = e
+    shown = 0
+    for ends in flows.values():
+        if set(ends) != {"s", "f"}:
+            continue
+        s0, f0 = ends["s"], ends["f"]
+        if not (0 <= ms(s0["ts"]) <= end and 0 <= ms(f0["ts"]) <= end) or s0["pid"] not in lane or f0["pid"] not in lane:
+            continue
+        ax.annotate("", xy=(ms(f0["ts"]), lane[f0["pid"]]), xytext=(ms(s0["ts"]), lane[s0["pid"]]),
+                    arrowprops={"arrowstyle": "-|>", "color": "0.1", "lw": 0.7, "alpha": 0.8, "mutation_scale": 7})
+        shown += 1
+    master = [e for e in spans if e["pid"] == pids[0]]
+    rounds = sorted({e["args"].get("round", 0) for e in master})
+    for r in rounds:
+        if r <= 0:
+            continue
+        start = min(ms(e["ts"]) for e in master if e["args"].get("round", 0) == r)
+        ax.axvline(start, color="0.5", linestyle=":", linewidth=0.8)
+        ax.text(start, len(pids) - 0.45, f"round {r}", fontsize=7, color="0.3", va="bottom")
+    ax.set_yticks([lane[p] for p in pids])
+    ax.set_yticklabels([names.get(p, f"pid {p}") for p in pids], fontsize=8)
+    ax.set_ylim(-0.6, len(pids) - 0.1)
+    ax.set_xlim(0, end * 1.01)
+    ax.set_xlabel(f"ms since the frame began ({clock} clock)")
+    ax.grid(alpha=0.3, axis="x")
+    handles = [matplotlib.patches.Patch(facecolor=st["color"], hatch=h, edgecolor="black", linewidth=0.3, label=part)
+               for part, st, h in zip(BREAKDOWN_PARTS, styles, hatches)]
+    handles.append(Line2D([0], [0], color="0.25", lw=0.8, marker=">", markersize=4, label=f"message ({shown})"))
+    legend_outside(fig, ax, handles, [h.get_label() for h in handles])
+    cell = other.get("cell", "?")
+    photons = other.get("photons")
+    what = f"cell {cell}" + (f", {other.get('machines')} slaves, {photons:,} photons" if photons else "")
+    ax.set_title(f"{title}: frame {frame} of {what}, per rank", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+    return frame
