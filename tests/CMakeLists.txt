@@ -245,9 +245,10 @@ add_test(NAME tools:plot_results.py:report_page_in_headless_chromium
 set_tests_properties(tools:plot_results.py:report_page_in_headless_chromium
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slow)
 # gisim run's one-line fallbacks when the plots cannot be drawn: no interpreter, no matplotlib, a
-# hung interpreter stopped at GISIM_PLOT_TIMEOUT_S.
+# hung interpreter stopped at GISIM_PLOT_TIMEOUT_S. Slow: three runs and a 2 s timeout, about 6 s.
 add_test(NAME tools:plot_results.py:gisim_run_says_in_one_line_why_there_are_no_plots
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_plot_fallbacks.sh $<TARGET_FILE:gisim>)
+set_tests_properties(tools:plot_results.py:gisim_run_says_in_one_line_why_there_are_no_plots PROPERTIES LABELS slow)
 add_test(NAME tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_slurm_shards.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:read_photon_map.py:reads_a_map_gisim_wrote
@@ -270,13 +271,16 @@ set_tests_properties(tools:slurm_shards.sh:a_real_one_node_cluster_runs_4_shards
 set_tests_properties(tools:slurm_shards.sh:submitted_tasks_and_merge_equal_an_unsharded_run
                      tools:speed_vs_accuracy.py:caustic_focus_quick_study PROPERTIES LABELS slow)
 # gisim run --trace (trace.json against the trace-event schema and frames.jsonl) on both back ends,
-# SimGrid's Paje trace read by pj_dump, and the refused --trace and tracing/filename values; skipped
-# (77, with the reason) without python3-jsonschema or pajeng.
-foreach(mode smpi mpich paje refusals)
+# its timeline drawn by the plotting module, SimGrid's Paje trace read by pj_dump, and the refused
+# --trace and tracing/filename values; skipped (77, with the reason) without python3-jsonschema,
+# matplotlib or pajeng. The MPICH run, the plot and the Paje run (3-4 s each on the 2-core machine)
+# are with the slow entries, as the tools' whole runs are.
+foreach(mode smpi mpich timeline paje refusals)
   add_test(NAME trace:${mode}
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/trace/test_trace.sh $<TARGET_FILE:gisim> ${mode})
   set_tests_properties(trace:${mode} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+set_tests_properties(trace:mpich trace:timeline trace:paje PROPERTIES LABELS slow)
 # The Python package (python/gisim) under pytest, run by Debian's interpreter (python3-pytest,
 # python3-pandas; tools/install_deps.sh) against this build's gisim, from a scratch folder. Each
 # takes 1.5-2 s; a file whose runs take longer is registered SLOW (label slow).

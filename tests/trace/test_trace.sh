@@ -2,10 +2,11 @@
 # gisim run --trace on a shipped physical scenario (physical_cornell_vm, cut to one small cell: 2
 # slaves, 1,000 photons, 2 frames), on one back end: trace.json must be valid against the trace-event
 # schema and agree with frames.jsonl (tests/trace/check_trace.py: each rank's spans add up to its
-# breakdown within TOLERANCE of the frame time); on SMPI the plotting module draws its timeline. Modes:
+# breakdown within TOLERANCE of the frame time). Modes:
 #   smpi     the simulated clock (tolerance 1e-6: the spans are the breakdown's own readings), and
 #            frames.jsonl the same as an untraced run's
 #   mpich    the wall clock, real ranks (the same tolerance)
+#   timeline the plotting module draws timeline.png from trace.json (plot_results.py)
 #   paje     SimGrid's own Paje trace (tracing:yes, tracing/smpi:yes) in the results folder, read by pj_dump -z
 #   refusals --trace and tracing/filename values out of range: exit 64 or 2, naming the option
 # Skipped (exit 77, with the reason) where python3-jsonschema or pj_dump is missing.
@@ -54,12 +55,16 @@ case "$mode" in
       "$gisim" run "$dir/scenario.json" --output "$dir/untraced" >"$dir/log2" 2>&1 || { cat "$dir/log2"; fail "gisim run untraced"; }
       cmp -s "$dir/out/frames.jsonl" "$dir/untraced/frames.jsonl" || fail "--trace changed frames.jsonl on the simulated clock"
     fi
-    if [ "$mode" = smpi ] && "$python" -c "import matplotlib" 2>/dev/null; then
-      "$python" "$root/tools/plot_results.py" "$dir/out" --out "$dir/plots" --no-report >"$dir/plot.log" 2>&1 ||
-        { cat "$dir/plot.log"; fail "plot_results.py on the traced run"; }
-      [ -s "$dir/plots/timeline.png" ] || fail "plot_results.py drew no timeline.png from trace.json"
-    fi
     echo "ok: $mode trace.json checked"
+    ;;
+  timeline)
+    "$python" -c "import matplotlib" 2>/dev/null ||
+      { echo "SKIP: $python has no matplotlib (Debian: apt-get install python3-matplotlib)"; exit 77; }
+    "$gisim" run "$dir/scenario.json" --trace 0:1 >"$dir/log" 2>&1 || { cat "$dir/log"; fail "gisim run --trace 0:1"; }
+    "$python" "$root/tools/plot_results.py" "$dir/out" --out "$dir/plots" --no-report >"$dir/plot.log" 2>&1 ||
+      { cat "$dir/plot.log"; fail "plot_results.py on the traced run"; }
+    [ -s "$dir/plots/timeline.png" ] || fail "plot_results.py drew no timeline.png from trace.json"
+    echo "ok: timeline.png drawn from trace.json"
     ;;
   paje)
     command -v pj_dump >/dev/null || { echo "SKIP: pj_dump is not installed (Debian: apt-get install pajeng)"; exit 77; }
@@ -98,5 +103,5 @@ case "$mode" in
     expect 2 "tracing/smpi/format.*allowed: Paje" "$gisim" validate "$dir/scenario.json" --smpi-cfg tracing/smpi/format:TI
     [ ! -e "$dir/out" ] || fail "a refused command wrote the results folder"
     ;;
-  *) echo "usage: test_trace.sh GISIM smpi|mpich|paje|refusals" >&2; exit 64 ;;
+  *) echo "usage: test_trace.sh GISIM smpi|mpich|timeline|paje|refusals" >&2; exit 64 ;;
 esac
