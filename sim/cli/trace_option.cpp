@@ -19,8 +19,9 @@ TracePlan trace_option(const std::vector<std::string>& values, std::size_t cells
                        const std::string& traffic) {
   // A scenario file taken for the value (`gisim run --trace SCENARIO`) is named as such first.
   if (!values.empty() && values.front().find(".json") != std::string::npos)
-    throw UsageError("--trace \"" + values.front() +
-                     "\": expected CELL[:FRAMES], not the scenario; put --trace after the scenario, or write --trace=0");
+    throw UsageError(
+        "--trace \"" + values.front() +
+        "\": expected CELL[:FRAMES], not the scenario; put --trace after the scenario, or write --trace=0");
   if (!traffic_uses_scene(traffic))
     throw UsageError("--trace: the scenario runs " + traffic +
                      " traffic, whose ranks measure no per-rank breakdown to trace; trace a physical or sampled "

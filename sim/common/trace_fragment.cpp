@@ -22,9 +22,12 @@ SpanKind span_kind_from(const std::string& name) {
 
 const char* span_kind_name(SpanKind kind) {
   switch (kind) {
-    case SpanKind::Compute: return "compute";
-    case SpanKind::Send: return "send";
-    case SpanKind::Receive: return "receive";
+    case SpanKind::Compute:
+      return "compute";
+    case SpanKind::Send:
+      return "send";
+    case SpanKind::Receive:
+      return "receive";
   }
   return "?";
 }
@@ -57,8 +60,12 @@ void write_trace_fragment(const TraceFragment& f, const std::string& path) {
                  .dump()
           << "\n";
     for (const auto& m : f.messages)
-      out << nlohmann::json{{"event", m.sent ? "sent" : "received"}, {"peer", m.peer},     {"tag", m.tag},
-                            {"bytes", m.bytes},                      {"frame", m.frame}, {"time_s", m.time_s}}
+      out << nlohmann::json{{"event", m.sent ? "sent" : "received"},
+                            {"peer", m.peer},
+                            {"tag", m.tag},
+                            {"bytes", m.bytes},
+                            {"frame", m.frame},
+                            {"time_s", m.time_s}}
                  .dump()
           << "\n";
     for (const auto& r : f.rounds)

@@ -67,13 +67,17 @@ class TraceWriter {
                        {"args", {{"frame", frame}, {"round", round}}}});
   }
   void counter(const std::string& name, int rank, double t, Json args) {
-    events_.push_back(
-        {{"name", name}, {"ph", "C"}, {"pid", pid_of(rank)}, {"ts", us(t)}, {"args", std::move(args)}});
+    events_.push_back({{"name", name}, {"ph", "C"}, {"pid", pid_of(rank)}, {"ts", us(t)}, {"args", std::move(args)}});
   }
   void flow(bool start, int id, int rank, double t, std::uint64_t bytes, int tag) {
-    Json e = {{"name", "message"}, {"cat", "message"},     {"ph", start ? "s" : "f"},
-              {"id", id},          {"pid", pid_of(rank)},  {"tid", pid_of(rank)},
-              {"ts", us(t)},       {"args", {{"bytes", bytes}, {"tag", tag}}}};
+    Json e = {{"name", "message"},
+              {"cat", "message"},
+              {"ph", start ? "s" : "f"},
+              {"id", id},
+              {"pid", pid_of(rank)},
+              {"tid", pid_of(rank)},
+              {"ts", us(t)},
+              {"args", {{"bytes", bytes}, {"tag", tag}}}};
     if (!start) e["bp"] = "e";  // bound to the receive it lies in
     events_.push_back(std::move(e));
   }
@@ -186,7 +190,8 @@ std::vector<TraceFragment> read_trace_fragments(const std::string& directory, in
   std::vector<TraceFragment> out;
   for (int r = 0; r < ranks; ++r) {
     const std::string path = trace_fragment_path(directory, r);
-    if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": rank " + std::to_string(r) + " wrote no trace");
+    if (!std::filesystem::exists(path))
+      throw std::runtime_error(path + ": rank " + std::to_string(r) + " wrote no trace");
     out.push_back(read_trace_fragment(path));
   }
   return out;
@@ -202,7 +207,8 @@ std::string chrome_trace_json(const std::vector<TraceFragment>& fragments, const
     for (const auto& w : master.frames) {
       const RoundClock rounds(f, master, w.frame);
       for (const auto& s : f.spans)
-        if (s.frame == w.frame) out.complete(span_kind_name(s.kind), f.rank, s.start_s, s.end_s, s.frame, rounds.at(s.start_s));
+        if (s.frame == w.frame)
+          out.complete(span_kind_name(s.kind), f.rank, s.start_s, s.end_s, s.frame, rounds.at(s.start_s));
       write_idle(out, f, w, rounds);
     }
     for (const auto& w : f.frames) {
