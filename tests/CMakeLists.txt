@@ -131,6 +131,7 @@ gisim_test(test_sim_cluster_platforms SOURCES sim/test_cluster_platforms.cpp LIB
 gisim_test(test_sim_smpi_options SOURCES sim/test_smpi_options.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_scaling SOURCES sim/test_scaling_analysis.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_csv_table SOURCES sim/test_csv_table.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_chrome_trace SOURCES sim/test_chrome_trace.cpp LIBS gisim_frontend)
 gisim_test(test_sim_sweep_table_names SOURCES sim/test_sweep_table_names.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_reference_docs SOURCES sim/test_reference_docs.cpp LIBS gisim_sim_test_support gisim_cli)
 add_dependencies(test_sim_reference_docs gisim_reference_docs)
