@@ -173,10 +173,14 @@ TracePlan checked_trace(const Scenario& scenario, const RunRequest& q) {
                       scenario.cycle.traffic);
 }
 
-// SimGrid's Paje trace goes into the results folder: not over one of the run's inputs.
-void check_paje_trace_apart_from_inputs(const Scenario& scenario, const SmpiOptions& user, const std::string& out_dir) {
+// SimGrid's Paje trace goes into the results folder of a whole run: not over one of its inputs.
+void check_paje_trace(const Scenario& scenario, const SmpiOptions& user, const std::string& out_dir, bool sharded) {
   const std::string paje = paje_trace_file(merge_smpi_options(scenario.smpi, user));
   if (paje.empty()) return;
+  if (sharded)
+    throw UsageError(
+        "--shard: SimGrid's Paje trace (smpi option tracing:yes) is written for a whole run; run "
+        "without --shard or without tracing");
   check_outputs_apart_from_inputs(file_output(out_dir + "/" + paje, "the Paje trace (smpi option tracing/filename)"),
                                   named_inputs(scenario.input_files, "an input of this run"));
 }
@@ -200,7 +204,7 @@ int run_command(const RunRequest& q) {
   const ShardSpec shard = sharded ? parse_shard(q.shard, "--shard") : ShardSpec{};
   options.trace = checked_trace(scenario, q);
   const std::string out_dir = result_folder(scenario, q);
-  check_paje_trace_apart_from_inputs(scenario, options.smpi, out_dir);
+  check_paje_trace(scenario, options.smpi, out_dir, sharded);
   const OutputLock lock(out_dir);  // before the scratch reset: a second run must not touch the first's
   if (lock.stale_holder() != 0)
     std::fprintf(stderr, "gisim: %s: taking over the lock a stopped run (pid %ld) left\n", lock.path().c_str(),

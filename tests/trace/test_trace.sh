@@ -101,6 +101,8 @@ case "$mode" in
     expect 2 "tracing/filename.*plain file name" "$gisim" validate "$dir/scenario.json" --smpi-cfg tracing/filename:../x.trace
     expect 2 "tracing/filename.*ending in \.trace" "$gisim" validate "$dir/scenario.json" --smpi-cfg tracing/filename:frames.jsonl
     expect 2 "tracing/smpi/format.*allowed: Paje" "$gisim" validate "$dir/scenario.json" --smpi-cfg tracing/smpi/format:TI
+    expect 64 "--shard: SimGrid's Paje trace" "$gisim" run "$dir/scenario.json" --shard 1/1 --smpi-cfg tracing:yes
+    expect 64 "--trace traces a cell of a whole run" "$gisim" run "$dir/scenario.json" --shard 1/1 --trace
     [ ! -e "$dir/out" ] || fail "a refused command wrote the results folder"
     ;;
   *) echo "usage: test_trace.sh GISIM smpi|mpich|timeline|paje|refusals" >&2; exit 64 ;;
