@@ -90,6 +90,20 @@ if(MPI_CXX_FOUND)
   target_link_libraries(gisim_pingpong_mpich PRIVATE gisim_core MPI::MPI_CXX gisim_warnings)
 endif()
 
+# gisim advise: its accuracy model, search, runs and report (sim/frontend/advise/).
+set(GISIM_ADVISE_SOURCES
+  frontend/advise/accuracy_model.cpp
+  frontend/advise/accuracy_measurement.cpp
+  frontend/advise/advise_request.cpp
+  frontend/advise/advise_report.cpp
+  frontend/advise/advise_runs.cpp
+  frontend/advise/advise_search.cpp
+  frontend/advise/frame_bound.cpp
+  frontend/advise/scenario_variant.cpp
+  frontend/advise/simulated_evaluator.cpp
+  frontend/advise/verification.cpp
+)
+
 # The front end: scenario and platform handling, launching, summaries, calibration.
 add_library(gisim_frontend STATIC
   frontend/analysis/accuracy.cpp
@@ -134,6 +148,7 @@ add_library(gisim_frontend STATIC
   frontend/launch/sweep_shard.cpp
   common/slave_memory.cpp
   common/worst_case_traffic.cpp
+  ${GISIM_ADVISE_SOURCES}
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GISIM_GENERATED_DIR})
 target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL)
@@ -145,6 +160,7 @@ endif()
 # The subcommands as a library: gisim's main links them, and so does the test that walks their
 # CLI11 tree against the man page and the completion script.
 add_library(gisim_cli STATIC
+  cli/advise_command.cpp
   cli/bash_completion.cpp
   cli/calibrate_command.cpp
   cli/calibrate_network_command.cpp

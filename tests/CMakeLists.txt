@@ -96,6 +96,9 @@ endforeach()
 gisim_test(test_docs SOURCES sim/test_docs.cpp LIBS gisim_shipped_scenario_check)
 # Reads sim/ at run time: every include against the layer table (sim/README.md) fails.
 gisim_test(test_sim_layering SOURCES sim/test_layering.cpp)
+gisim_test(test_sim_advise_search SOURCES sim/test_advise_search.cpp LIBS gisim_frontend)
+gisim_test(test_sim_advise_command HAS_SLOW SOURCES sim/test_advise_command.cpp LIBS gisim_sim_test_support)
+add_dependencies(test_sim_advise_command gisim gisim_cycle_smpi)
 gisim_test(test_sim_shipped_scenarios HAS_SLOW SOURCES sim/test_shipped_scenarios.cpp LIBS gisim_shipped_scenario_check)
 # The design scenarios' entries come from scenarios/designs/*.json, listed here into
 # design_scenarios.hpp: a file added or removed there re-runs CMake at the next build
@@ -207,6 +210,7 @@ function(gisim_tool_command_line tool options)
 endfunction()
 gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out" MODULES matplotlib)
 gisim_tool_command_line(plot_results.py "RESULT_DIR --out --no-report" MODULES matplotlib ARGS a)
+gisim_tool_command_line(plot_advise.py "ADVISE_CSV --out" MODULES matplotlib ARGS a)
 gisim_tool_command_line(speed_vs_accuracy.py "--gisim --out --quick --caustic-only --models-only --skip-models"
                         MODULES matplotlib)
 gisim_tool_command_line(read_photon_map.py "MAP.hits" MODULES numpy ARGS x.hits)

@@ -47,6 +47,7 @@ void add_map_commands(CLI::App& app, Subcommands& out);  // query, render
 void add_docs_command(CLI::App& app, Subcommands& out);
 void add_kernels_info_command(CLI::App& app, Subcommands& out);
 void add_platform_command(CLI::App& app, Subcommands& out);
+void add_advise_command(CLI::App& app, Subcommands& out);
 void add_reference_commands(CLI::App& app, Subcommands& out);  // man-page, completion (hidden)
 
 // The command line's --smpi-cfg options, checked; only the SMPI backend has smpirun options.

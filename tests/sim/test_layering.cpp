@@ -29,7 +29,9 @@ const std::vector<Layer> kLayers = {
     {"frontend/analysis", {"common", "frontend/input"}},
     {"frontend/launch", {"common", "frontend/input", "frontend/analysis"}},
     {"frontend/calibration", {"common", "frontend/input", "frontend/analysis", "frontend/launch"}},
-    {"cli", {"common", "frontend/input", "frontend/analysis", "frontend/launch", "frontend/calibration"}},
+    {"frontend/advise", {"common", "frontend/input", "frontend/analysis", "frontend/launch"}},
+    {"cli",
+     {"common", "frontend/input", "frontend/analysis", "frontend/launch", "frontend/calibration", "frontend/advise"}},
 };
 
 const fs::path kSim = fs::path(GISIM_SOURCE_DIR) / "sim";

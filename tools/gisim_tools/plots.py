@@ -9,6 +9,7 @@ gap and named. Every axis says its clock (simulated or wall) and unit.
   speed_vs_accuracy(rows, png, ...)   frame time against photon-map error (speed_vs_accuracy.csv)
   traffic_models(rows, png)           traffic models' cost against their frame-time error (traffic_models.csv)
   cell_accuracy(rows, png)            a run's own cells: frame time against photon-map error (cells.csv)
+  advise_pareto(rows, png, title)     gisim advise's configurations: FPS against predicted error (advise.csv)
 
 Callers import matplotlib through cli.require first; this module sets the Agg back end."""
 import csv
@@ -341,5 +342,47 @@ def cell_accuracy(cells, png, title):
     ax.set_title(f"{title}: speed against accuracy (points labelled with photons per frame)", fontsize=10)
     legend_outside(fig, ax, title="slaves")
     fig.tight_layout()
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
+def advise_pareto(rows, png, title):
+    """gisim advise's evaluated configurations: frames per simulated second against predicted photon-map
+    error, one colour and marker per design, marker size growing with the slave count; the Pareto front
+    (advise.csv's pareto column) outlined and joined, the answer (its answer column) starred, the
+    refused ones named below the axes."""
+    ran = [r for r in rows if number(r.get("predicted_fps"))]
+    refused = [r for r in rows if not number(r.get("predicted_fps"))]
+    designs = sorted({r["design"] for r in ran})
+    styles = series_styles(max(1, len(designs)), ordered=False)
+    fig, ax = plt.subplots(figsize=(9, 5.2))
+    for design, style in zip(designs, styles):
+        mine = [r for r in ran if r["design"] == design]
+        ax.scatter([float(r["predicted_error"]) for r in mine], [float(r["predicted_fps"]) for r in mine],
+                   s=[18 + 10 * math.log2(max(1, int(r["slaves"]))) ** 1.5 for r in mine], color=style["color"],
+                   marker=style["marker"], label=design, alpha=0.8, edgecolors="black", linewidths=0.4)
+    front = sorted((r for r in ran if r.get("pareto") == "yes"), key=lambda r: float(r["predicted_error"]))
+    if front:
+        ax.plot([float(r["predicted_error"]) for r in front], [float(r["predicted_fps"]) for r in front], "k--",
+                linewidth=0.8, marker="o", markerfacecolor="none", markersize=11, label="Pareto front")
+        for r in front:
+            ax.annotate(f"{r['slaves']}", (float(r["predicted_error"]), float(r["predicted_fps"])),
+                        textcoords="offset points", xytext=(6, 4), fontsize=7)
+    chosen = [r for r in ran if r.get("answer") == "yes"]
+    for r in chosen:
+        ax.scatter([float(r["predicted_error"])], [float(r["predicted_fps"])], marker="*", s=260, color="gold",
+                   edgecolors="black", zorder=5, label="chosen")
+    ax.set_xlabel("predicted photon-map RMS relative error")
+    ax.set_ylabel("frames per second (simulated clock)")
+    ax.set_yscale("log")
+    log_ticks(ax, "y")
+    ax.grid(alpha=0.3)
+    if refused:
+        names = sorted({f"{r['design']} x {r['slaves']}" for r in refused})
+        shown = ", ".join(names[:8]) + (f" and {len(names) - 8} more" if len(names) > 8 else "")
+        fig.text(0.01, 0.01, f"refused (not drawn): {shown}", fontsize=7)
+    ax.set_title(title + " (numbers: slaves on the front)", fontsize=10)
+    legend_outside(fig, ax)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     fig.savefig(png, dpi=DPI)
     plt.close(fig)

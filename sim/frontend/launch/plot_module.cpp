@@ -92,32 +92,29 @@ std::string plotting_interpreter() {
   return "";
 }
 
-std::string write_plots_and_report(const std::string& folder, const ReportFacts& facts) {
+PlotToolRun run_plotting_tool(const std::string& tool_path, const std::vector<std::string>& arguments) {
   const char* setting = std::getenv("GISIM_PLOTS");
-  if (setting && std::string(setting) == "off") {
-    write_plain_page(folder, facts, "plots turned off (GISIM_PLOTS=off)");
-    return "";
-  }
-  const std::string tail = "; the CSVs are written and report.html has the cells' table only";
+  if (setting && std::string(setting) == "off") return {false, "plots turned off (GISIM_PLOTS=off)", false};
   std::string tool;
   try {
-    tool = data_directory() + "/tools/plot_results.py";
+    tool = data_directory() + "/" + tool_path;
   } catch (const InputError&) {
   }
-  if (tool.empty() || !std::filesystem::exists(tool)) {
-    const std::string why = "no plots: the plotting module " + (tool.empty() ? "tools/plot_results.py" : tool) +
-                            " is not where gisim's data is (set GISIM_DATA_DIR)";
-    write_plain_page(folder, facts, why);
-    return "gisim: " + why + tail;
-  }
+  if (tool.empty() || !std::filesystem::exists(tool))
+    return {false,
+            "no plots: the plotting module " + (tool.empty() ? tool_path : tool) +
+                " is not where gisim's data is (set GISIM_DATA_DIR)",
+            true};
   const std::string python = plotting_interpreter();
-  if (python.empty()) {
-    const std::string why = "no plots: no Python found (GISIM_PYTHON, /usr/bin/python3, python3 on PATH)";
-    write_plain_page(folder, facts, why);
-    return "gisim: " + why + tail + " (Debian: apt-get install python3-matplotlib)";
-  }
-  const Captured run = run_capturing({python, tool, folder});
-  if (run.status == 0) return "";
+  if (python.empty())
+    return {false,
+            "no plots: no Python found (GISIM_PYTHON, /usr/bin/python3, python3 on PATH); Debian: apt-get install "
+            "python3-matplotlib",
+            true};
+  std::vector<std::string> args = {python, tool};
+  args.insert(args.end(), arguments.begin(), arguments.end());
+  const Captured run = run_capturing(args);
+  if (run.status == 0) return {true, "", false};
   std::string why;
   if (run.output.find("needs the Python module(s)") != std::string::npos)
     why = "no plots: " + python +
@@ -127,8 +124,15 @@ std::string write_plots_and_report(const std::string& folder, const ReportFacts&
   else
     why = "no plots: the plotting module failed (" + python + " " + tool + ", exit " + std::to_string(run.status) +
           ": " + last_line(run.output) + ")";
-  write_plain_page(folder, facts, why);
-  return "gisim: " + why + tail;
+  return {false, why, true};
+}
+
+std::string write_plots_and_report(const std::string& folder, const ReportFacts& facts) {
+  const PlotToolRun run = run_plotting_tool("tools/plot_results.py", {folder});
+  if (run.drawn) return "";
+  write_plain_page(folder, facts, run.why);
+  if (!run.worth_saying) return "";
+  return "gisim: " + run.why + "; the CSVs are written and report.html has the cells' table only";
 }
 
 }  // namespace gisim

@@ -10,6 +10,7 @@
 #include "frontend/analysis/report_page.hpp"
 
 #include <string>
+#include <vector>
 
 namespace gisim {
 
@@ -17,6 +18,16 @@ namespace gisim {
 // not be drawn (no interpreter, no matplotlib, the module failed), saying why and what to install;
 // empty when they were drawn or turned off.
 std::string write_plots_and_report(const std::string& folder, const ReportFacts& facts);
+
+struct PlotToolRun {
+  bool drawn = false;
+  std::string why;            // why not, when not drawn
+  bool worth_saying = false;  // not drawn for a reason other than GISIM_PLOTS=off
+};
+
+// Runs the plotting tool at `tool_path` (relative to gisim's data folder) with `arguments`, under
+// the interpreter below; what happened.
+PlotToolRun run_plotting_tool(const std::string& tool_path, const std::vector<std::string>& arguments);
 
 // The interpreter the plotting module would run under ("" when none is found).
 std::string plotting_interpreter();

@@ -1,0 +1,87 @@
+#pragma once
+// The advisor's model of a scene's photon-map error: per density rule, a power law e = a N^-b in
+// the photon count N, fitted in log space to a few measured maps and checked on one more map it was
+// not fitted to. The float wire format gives the same map whatever the design and the slave count,
+// so the law holds for every design; the compact format's quantised positions change the map, so
+// its error is the float law times a factor measured once per rule.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gisim {
+
+struct ErrorSample {
+  std::int64_t photons = 0;
+  double rms_rel_error = 0;  // the map's RMS relative error at the accuracy points
+};
+
+struct PowerLaw {
+  double a = 0, b = 0;  // e = a * N^-b
+  double at(double photons) const;
+};
+
+// Least squares of log e on log N (GSL). InputError when fewer than two distinct counts or an error
+// that is not positive.
+PowerLaw fit_power_law(const std::vector<ErrorSample>& samples);
+
+struct HeldOutCheck {
+  ErrorSample measured;
+  double predicted = 0;
+  double relative_miss = 0;  // |predicted / measured - 1|
+  double tolerance = 0;
+  bool passed() const { return relative_miss <= tolerance; }
+};
+
+HeldOutCheck check_held_out(const PowerLaw& law, const ErrorSample& held_out, double tolerance);
+
+struct RuleErrorModel {
+  std::string rule;  // its label, e.g. "growing_k(20@1000^0.5)"
+  PowerLaw law;      // float wire format
+  std::vector<ErrorSample> fitted;
+  HeldOutCheck held_out;
+  double compact_factor = 1;   // compact error / float error at the same photons
+  ErrorSample compact_sample;  // the compact map that factor was measured on
+};
+
+// How far the law may be off, relative: the larger of its held-out miss and its largest miss at
+// the maps it was fitted to. The advisor asks the law's prediction times (1 + margin) to meet a target.
+double model_margin(const RuleErrorModel& model);
+
+// What limits each rule's use: "" when the rule may be used, else why not (a failed held-out check,
+// an error that does not fall with photons).
+std::string rule_model_problem(const RuleErrorModel& model);
+
+class AccuracyModel {
+ public:
+  explicit AccuracyModel(std::vector<RuleErrorModel> rules);
+  const std::vector<RuleErrorModel>& rules() const { return rules_; }
+  // The rules whose model passed its checks.
+  std::vector<std::string> usable_rules() const;
+  double predicted_error(const std::string& rule, const std::string& wire_format, std::int64_t photons) const;
+  // The prediction times (1 + model_margin): what the advisor holds against a target.
+  double error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const;
+  // The fewest photons in [min, max] whose error bound is at most `max_error` (bisection; the
+  // error falls with photons); none when even `max` misses it or the rule is unusable.
+  std::optional<std::int64_t> fewest_photons(const std::string& rule, const std::string& wire_format, double max_error,
+                                             std::int64_t min, std::int64_t max) const;
+
+ private:
+  const RuleErrorModel& rule_model(const std::string& rule) const;
+  std::vector<RuleErrorModel> rules_;
+};
+
+// The smallest n in [lo, hi] for which `meets(n)` holds, given that it holds for every n above one
+// that does; none when it fails at hi.
+template <class Predicate>
+std::optional<std::int64_t> smallest_meeting(std::int64_t lo, std::int64_t hi, Predicate meets) {
+  if (lo > hi || !meets(hi)) return std::nullopt;
+  while (lo < hi) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    if (meets(mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+}  // namespace gisim

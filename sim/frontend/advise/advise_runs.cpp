@@ -1,0 +1,65 @@
+#include "frontend/advise/advise_runs.hpp"
+
+#include "frontend/input/result_folder.hpp"
+#include "json_reader.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace gisim {
+
+AdviseRuns::AdviseRuns(BaseScenario base, std::string work_directory, bool verbose)
+    : base_(std::move(base)), work_(std::move(work_directory)), verbose_(verbose) {
+  std::filesystem::create_directories(work_ + "/variants");
+  std::filesystem::create_directories(shared_output());
+}
+
+std::string AdviseRuns::write_variant(const nlohmann::ordered_json& variant, const std::string& stem) {
+  const std::string path = work_ + "/variants/" + stem + ".json";
+  std::ofstream out(path);
+  out << variant.dump(2) << "\n";
+  out.close();
+  if (!out) throw InputError(path + ": cannot write the advisor's scenario");
+  return path;
+}
+
+void AdviseRuns::check(const nlohmann::ordered_json& variant, const std::string& stem) {
+  load_scenario(write_variant(variant, stem));
+}
+
+ScenarioResult AdviseRuns::run(const nlohmann::ordered_json& variant, const std::string& stem) {
+  const Scenario scenario = load_scenario(write_variant(variant, stem));
+  const std::string scratch = work_ + "/scratch";
+  make_gisim_folder(scratch);
+  const auto start = std::chrono::steady_clock::now();
+  ScenarioResult result = run_scenario(scenario, Backend::Smpi, scratch);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The reference map this run traced, for the next run to read (accuracy_reference.hpp).
+  if (!result.map_products_directory.empty()) {
+    namespace fs = std::filesystem;
+    const fs::path traced = fs::path(result.map_products_directory) / "reference";
+    if (fs::is_directory(traced))
+      for (const auto& file : fs::directory_iterator(traced)) {
+        const fs::path kept = fs::path(shared_output()) / "reference" / file.path().filename();
+        if (fs::exists(kept)) continue;
+        fs::create_directories(kept.parent_path());
+        fs::copy_file(file.path(), kept);
+      }
+  }
+  remove_gisim_folder(scratch);
+  ++runs_;
+  wall_s_ += wall;
+  if (verbose_) {
+    const auto& c = variant["cycle"];
+    std::fprintf(stderr, "gisim advise: ran %s (%s, %s, %d slaves, %lld photons, %s): %.1f s wall\n", stem.c_str(),
+                 c.value("distribution", std::string()).c_str(), c.value("traffic", std::string()).c_str(),
+                 variant["sweep"]["machines"][0].get<int>(),
+                 static_cast<long long>(variant["sweep"]["photons"][0].get<std::int64_t>()),
+                 c.value("wire_format", std::string()).c_str(), wall);
+  }
+  return result;
+}
+
+}  // namespace gisim

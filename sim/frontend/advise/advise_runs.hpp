@@ -1,0 +1,38 @@
+#pragma once
+// Runs the advisor's scenario variants (scenario_variant.hpp) on SMPI, one at a time, inside the
+// advisor's work folder, and keeps the tally of what they cost. A reference map traced by one run is
+// kept for the next, so it is traced once per advice.
+#include "frontend/advise/scenario_variant.hpp"
+#include "frontend/launch/scenario_run.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace gisim {
+
+class AdviseRuns {
+ public:
+  // `work_directory`: a folder gisim made (make_gisim_folder), for the variants and their scratch.
+  AdviseRuns(BaseScenario base, std::string work_directory, bool verbose);
+  const BaseScenario& base() const { return base_; }
+  // The variant's output folder: the one whose reference/ the runs share.
+  std::string shared_output() const { return work_ + "/shared"; }
+  // Writes the variant as WORK/variants/STEM.json, loads it (InputError when gisim would refuse it)
+  // and runs it.
+  ScenarioResult run(const nlohmann::ordered_json& variant, const std::string& stem);
+  // Loads (validates) it only.
+  void check(const nlohmann::ordered_json& variant, const std::string& stem);
+  int runs() const { return runs_; }
+  double wall_s() const { return wall_s_; }  // wall seconds the runs took
+
+ private:
+  std::string write_variant(const nlohmann::ordered_json& variant, const std::string& stem);
+  BaseScenario base_;
+  std::string work_;
+  bool verbose_ = false;
+  int runs_ = 0;
+  double wall_s_ = 0;
+};
+
+}  // namespace gisim
