@@ -9,7 +9,7 @@
 # Defaults: scenarios/physical_cornell_gigabit.json, its own platform (gigabit_beowulf), targets
 # 30:0.2,60:0.25,200:0.1. gisim: $GISIM, else the source tree's build/sim/gisim.
 # The space, both sides: designs master_blocking, master_async, peer_to_peer, replicated,
-# image_space, hierarchical x slaves 1, 2, 4 x photons 1,000 to 8,000 (the grid: 1,000, 2,000, 3,000,
+# image_space, hierarchical x slaves 1, 2, 4 (replicated, 2 replicas a leaf: 2, 4) x photons 1,000 to 8,000 (the grid: 1,000, 2,000, 3,000,
 # 5,000, 8,000; the advisor: any count at two significant digits) x wire formats float, compact x
 # density rules fixed_k(50), growing_k(20@1000^0.5). The grid's map error is measured once per
 # photon count, wire format and rule on the 1-slave blocking master (the float map is the same for
@@ -73,7 +73,8 @@ for d in designs:
         v["name"] = f"grid_{d}_{wire}"
         v["cycle"] = {k: x for k, x in v["cycle"].items() if k not in ("variant", "distribution")}
         v["cycle"].update(keys[d]); v["cycle"]["wire_format"] = wire
-        v["sweep"] = {"machines": [1, 2, 4], "photons": counts}
+        # replicated keeps 2 replicas of each leaf: it runs on slave counts they divide
+        v["sweep"] = {"machines": [2, 4] if d == "replicated" else [1, 2, 4], "photons": counts}
         v.pop("accuracy", None)
         json.dump(v, open(f"{tmp}/grid_{d}_{wire}.json", "w"), indent=1)
         jobs.append(f"speed {d} {wire} {tmp}/grid_{d}_{wire}.json")
@@ -92,9 +93,9 @@ open(f"{tmp}/jobs", "w").write("\n".join(jobs) + "\n")
 PY
 while read -r kind what wire file; do
   if [ "$kind" = speed ]; then
-    "$gisim" run "$file" --output "$tmp/out_${what}_${wire}" > /dev/null
+    "$gisim" run "$file" --output "$tmp/out_${what}_${wire}" > /dev/null 2> "$tmp/run.log" || { cat "$tmp/run.log" >&2; exit 1; }
   else
-    "$gisim" run "$file" --output "$tmp/errors" > /dev/null
+    "$gisim" run "$file" --output "$tmp/errors" > /dev/null 2> "$tmp/run.log" || { cat "$tmp/run.log" >&2; exit 1; }
     cp "$tmp/errors/cells.csv" "$tmp/errors_$(basename "$file" .json).csv"
   fi
 done < "$tmp/jobs"

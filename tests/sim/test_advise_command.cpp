@@ -54,3 +54,53 @@ TEST_CASE("gisim advise exits 64 for usage errors") {
     CHECK(r.exit_code == 64);
   }
 }
+
+TEST_CASE("gisim advise answers on the Cornell box and the scenario it writes meets the targets under gisim run",
+          "[slow]") {
+  const std::string dir = scratch_directory("advise_end_to_end");
+  const std::string output = dir + "/advice";
+  // 1-2 slaves of two designs, 1,000-8,000 photons: a few seconds of simulator runs.
+  const CommandResult r = run_command(advise_command(output,
+                                                     "--fps 150 --max-error 0.17 --designs master_blocking,image_space "
+                                                     "--max-slaves 2 --photons 1000:8000 --reference-photons 80000 "
+                                                     "--verify 2") +
+                                      " 2>&1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("Answer: ") != std::string::npos);
+  CHECK(r.output.find("frame-time evaluations against a grid of") != std::string::npos);
+  for (const char* file : {"advise.md", "advise.csv", "chosen.json"})
+    CHECK(std::filesystem::exists(output + "/" + file));
+  CHECK_FALSE(std::filesystem::exists(output + ".work"));
+  const auto rows = csv_table(read_file(output + "/advise.csv"));
+  int answers = 0;
+  for (const auto& row : rows) {
+    if (row.at("answer") != "yes") continue;
+    ++answers;
+    CHECK(std::stod(row.at("verified_fps")) >= 150);
+    CHECK(std::stod(row.at("verified_error")) <= 0.17);
+  }
+  CHECK(answers == 1);
+
+  const CommandResult run =
+      run_command(gisim_binary() + " run " + output + "/chosen.json --output " + dir + "/run 2>&1");
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto cells = csv_table(read_file(dir + "/run/cells.csv"));
+  REQUIRE(cells.size() == 1);
+  CHECK(1000.0 / std::stod(cells[0].at("mean_frame_ms")) >= 150);
+  CHECK(std::stod(cells[0].at("rms_rel_error")) <= 0.17);
+}
+
+TEST_CASE("gisim advise reports an infeasible frame rate with the nearest configurations", "[slow]") {
+  const std::string dir = scratch_directory("advise_infeasible");
+  const CommandResult r = run_command(advise_command(dir + "/advice",
+                                                     "--fps 100000 --max-error 0.3 --designs master_blocking "
+                                                     "--max-slaves 2 --photons 1000:4000 --reference-photons 40000") +
+                                      " 2>&1");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("Infeasible: no configuration in the space meets both targets") != std::string::npos);
+  CHECK(r.output.find("FPS (simulated clock) < 100000; bound: ") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/advice/chosen.json"));
+}

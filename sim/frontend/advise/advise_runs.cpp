@@ -13,7 +13,7 @@ namespace gisim {
 AdviseRuns::AdviseRuns(BaseScenario base, std::string work_directory, bool verbose)
     : base_(std::move(base)), work_(std::move(work_directory)), verbose_(verbose) {
   std::filesystem::create_directories(work_ + "/variants");
-  std::filesystem::create_directories(shared_output());
+  make_gisim_folder(shared_output());  // the variants' "output": a folder gisim made, as loading checks
 }
 
 std::string AdviseRuns::write_variant(const nlohmann::ordered_json& variant, const std::string& stem) {
