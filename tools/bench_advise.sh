@@ -146,9 +146,10 @@ for pair in targets.split(","):
     chosen = {}
     path = f"{tmp}/advise_{pair}/advise.csv"
     if os.path.exists(path):
-        chosen = next((r for r in csv.DictReader(open(path)) if r["rank"] == "1"), {})
+        chosen = next((r for r in csv.DictReader(open(path)) if r["answer"] == "yes"), {})
     row = {"scene": os.path.basename(scene), "platform": platform or "scenario's", "target_fps": fps, "max_error": err,
-           "design": chosen.get("design", "infeasible"), "slaves": chosen.get("slaves", ""),
+           # exit 1: the search found configurations but every one checked by a full run missed
+           "design": chosen.get("design", "infeasible" if status == "0" else "none"), "slaves": chosen.get("slaves", ""),
            "photons": chosen.get("photons", ""), "wire_format": chosen.get("wire_format", ""),
            "density_rule": chosen.get("density_rule", ""), "predicted_fps": chosen.get("predicted_fps", ""),
            "predicted_error": chosen.get("predicted_error", ""), "verified_fps": chosen.get("verified_fps", ""),
@@ -157,7 +158,9 @@ for pair in targets.split(","):
            "exhaustive_photons": best[3] if best else "", "exhaustive_fps": -best[1] if best else "",
            "exhaustive_error": best[6] if best else "", "advisor_exit": status,
            "advisor_wall_s": round(float(wall), 1), "exhaustive_wall_s": round(grid_wall, 1)}
-    row["agree"] = "yes" if (row["design"], str(row["slaves"])) == (row["exhaustive_design"], str(row["exhaustive_slaves"])) else "no"
+    same = (row["design"], str(row["slaves"])) == (row["exhaustive_design"], str(row["exhaustive_slaves"]))
+    # "none" (every checked configuration missed) gives no answer, as the grid's "infeasible" does
+    row["agree"] = "yes" if same or (row["design"] == "none" and not best) else "no"
     rows.append(row)
 os.makedirs(os.path.dirname(out), exist_ok=True)
 with open(out + ".partial", "w", newline="") as f:
@@ -166,10 +169,12 @@ with open(out + ".partial", "w", newline="") as f:
     w.writerows(rows)
 os.replace(out + ".partial", out)
 for r in rows:
-    print(f"{r['target_fps']:g} FPS at {r['max_error']:g}: advisor {r['design']} x {r['slaves']} "
-          f"({r['photons']} photons, {r['wire_format']}, {r['density_rule']}; verified {r['verified_fps']} FPS, "
-          f"error {r['verified_error']}), grid {r['exhaustive_design']} x {r['exhaustive_slaves']}: agree {r['agree']}; "
-          f"wall {r['advisor_wall_s']} s (advisor, simulated-clock answers) vs {r['exhaustive_wall_s']} s (grid)")
+    shown = lambda x, f: f % float(x) if x != "" else "-"
+    print(f"{r['target_fps']:g} FPS at {r['max_error']:g}: advisor {r['design']} x {r['slaves'] or '-'} "
+          f"({r['photons'] or '-'} photons, {r['wire_format'] or '-'}, {r['density_rule'] or '-'}; verified "
+          f"{shown(r['verified_fps'], '%.1f')} FPS on the simulated clock, error {shown(r['verified_error'], '%.4f')}; "
+          f"exit {r['advisor_exit']}), grid {r['exhaustive_design']} x {r['exhaustive_slaves'] or '-'}: agree {r['agree']}; "
+          f"wall {r['advisor_wall_s']} s (advisor) vs {r['exhaustive_wall_s']} s (grid)")
 agree = sum(r["agree"] == "yes" for r in rows)
 print(f"agreement: {agree} of {len(rows)}; goal >= 90 %; a question within a tenth of the grid's wall: "
       f"{sum(r['advisor_wall_s'] * 10 <= r['exhaustive_wall_s'] for r in rows)} of {len(rows)}")

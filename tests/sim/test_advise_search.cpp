@@ -224,6 +224,19 @@ TEST_CASE("accuracy model carries its margin into the photons it asks for") {
   CHECK(*n > 10000);  // the central prediction alone would have asked for 10,000
 }
 
+TEST_CASE("accuracy model measures the compact factor over several maps and adds its spread to the margin") {
+  RuleErrorModel m = exact_rule("sqrt_rule", 2, 0.5, 1.0);
+  const std::vector<ErrorSample> float_maps = {{1000, 0.2}, {10000, 0.1}, {100000, 0.05}};
+  set_compact_factor(m, float_maps, {{1000, 0.18}, {10000, 0.11}});  // ratios 0.9 and 1.1
+  CHECK(m.compact_factor == Approx(std::sqrt(0.9 * 1.1)));
+  CHECK(m.compact_spread == Approx(1.1 / std::sqrt(0.99) - 1));
+  CHECK(model_margin(m, "compact") == Approx(model_margin(m, "float") + m.compact_spread));
+  const AccuracyModel model({m});
+  CHECK(model.error_bound("sqrt_rule", "compact", 10000) == Approx(0.02 * m.compact_factor * (1 + m.compact_spread)));
+  set_compact_factor(m, float_maps, {{5000, 0.1}});  // no float map at that count: no factor
+  CHECK_FALSE(rule_model_problem(m).empty());
+}
+
 TEST_CASE("accuracy model held-out check fails when the fit is broken on purpose") {
   // The maps follow e = 2 / sqrt(N); a fit broken to e = 2 / N^0.3 (as a fit to a plateauing error
   // would be) misses the held-out map at 31,623 photons by far more than the tolerance.

@@ -41,7 +41,6 @@ AccuracyPlan accuracy_plan(std::int64_t min, std::int64_t max, std::int64_t refe
   p.fitted = {min, at_log_fraction(min, max, 0.5), max};
   p.fitted.erase(std::unique(p.fitted.begin(), p.fitted.end()), p.fitted.end());
   p.held_out = at_log_fraction(min, max, 0.75);
-  p.compact_at = p.fitted[p.fitted.size() / 2];
   p.reference_photons = reference_photons;
   p.tolerance = tolerance;
   p.platform_file = platform_file;
@@ -80,13 +79,11 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
 
     v.wire_format = "compact";
     nlohmann::ordered_json compact = scenario_variant(runs.base(), v);
-    compact["sweep"]["photons"] = nlohmann::ordered_json::array({plan.compact_at});
-    m.compact_sample =
-        measured_errors(runs.run(compact, "accuracy_compact_" + rule.density.value("rule", std::string())), rule.label)
-            .front();
-    // The float map of the same count: compact_at is one of the fitted counts.
-    for (const auto& s : measured)
-      if (s.photons == plan.compact_at) m.compact_factor = m.compact_sample.rms_rel_error / s.rms_rel_error;
+    compact["sweep"]["photons"] = plan.fitted;
+    set_compact_factor(
+        m, measured,
+        measured_errors(runs.run(compact, "accuracy_compact_" + rule.density.value("rule", std::string())),
+                        rule.label));
     models.push_back(m);
   }
   return AccuracyModel(std::move(models));

@@ -1,7 +1,7 @@
 #pragma once
 // Measures the maps the accuracy model (accuracy_model.hpp) is fitted to: per density rule, one
 // 1-slave physical run of the blocking master (float wire format) at the fitted photon counts and the
-// held-out one, and one compact-format map for the compact factor.
+// held-out one, and one compact-format run at the fitted counts for the compact factor.
 #include "frontend/advise/accuracy_model.hpp"
 #include "frontend/advise/advise_runs.hpp"
 
@@ -25,7 +25,6 @@ std::vector<DensityChoice> advised_density_rules();
 struct AccuracyPlan {
   std::vector<std::int64_t> fitted;  // photon counts the law is fitted to
   std::int64_t held_out = 0;         // and the one it is checked on
-  std::int64_t compact_at = 0;       // where the compact factor is measured
   std::int64_t reference_photons = 0;
   double tolerance = 0;  // of the held-out check, relative
   std::string platform_file;

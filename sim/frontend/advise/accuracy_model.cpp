@@ -40,11 +40,28 @@ HeldOutCheck check_held_out(const PowerLaw& law, const ErrorSample& held_out, do
   return c;
 }
 
-double model_margin(const RuleErrorModel& m) {
+double model_margin(const RuleErrorModel& m, const std::string& wire_format) {
   double margin = m.held_out.relative_miss;
   for (const auto& s : m.fitted)
     if (s.rms_rel_error > 0) margin = std::max(margin, std::abs(m.law.at(double(s.photons)) / s.rms_rel_error - 1));
-  return margin;
+  return margin + (wire_format == "compact" ? m.compact_spread : 0.0);
+}
+
+void set_compact_factor(RuleErrorModel& m, const std::vector<ErrorSample>& float_maps,
+                        const std::vector<ErrorSample>& compact_maps) {
+  std::vector<double> ratios;
+  for (const auto& c : compact_maps)
+    for (const auto& f : float_maps)
+      if (f.photons == c.photons && f.rms_rel_error > 0 && c.rms_rel_error > 0)
+        ratios.push_back(c.rms_rel_error / f.rms_rel_error);
+  m.compact_samples = compact_maps;
+  m.compact_factor = 0;  // none measured: the rule is unusable (rule_model_problem)
+  m.compact_spread = 0;
+  if (ratios.empty()) return;
+  double log_sum = 0;
+  for (double r : ratios) log_sum += std::log(r);
+  m.compact_factor = std::exp(log_sum / double(ratios.size()));
+  for (double r : ratios) m.compact_spread = std::max(m.compact_spread, std::abs(r / m.compact_factor - 1));
 }
 
 std::string rule_model_problem(const RuleErrorModel& m) {
@@ -88,7 +105,7 @@ double AccuracyModel::predicted_error(const std::string& rule, const std::string
 }
 
 double AccuracyModel::error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const {
-  return predicted_error(rule, wire_format, photons) * (1 + model_margin(rule_model(rule)));
+  return predicted_error(rule, wire_format, photons) * (1 + model_margin(rule_model(rule), wire_format));
 }
 
 std::optional<std::int64_t> AccuracyModel::fewest_photons(const std::string& rule, const std::string& wire_format,

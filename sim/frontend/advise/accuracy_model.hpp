@@ -40,13 +40,21 @@ struct RuleErrorModel {
   PowerLaw law;      // float wire format
   std::vector<ErrorSample> fitted;
   HeldOutCheck held_out;
-  double compact_factor = 1;   // compact error / float error at the same photons
-  ErrorSample compact_sample;  // the compact map that factor was measured on
+  // The compact format's error over the float's at the same photons: the geometric mean over the
+  // fitted counts, and how far the ratio at any of them strays from it (added to the margin).
+  double compact_factor = 1;
+  double compact_spread = 0;
+  std::vector<ErrorSample> compact_samples;  // the compact maps it was measured on
 };
 
 // How far the law may be off, relative: the larger of its held-out miss and its largest miss at
-// the maps it was fitted to. The advisor asks the law's prediction times (1 + margin) to meet a target.
-double model_margin(const RuleErrorModel& model);
+// the maps it was fitted to, plus the compact factor's spread for the compact format. The advisor
+// asks the law's prediction times (1 + margin) to meet a target.
+double model_margin(const RuleErrorModel& model, const std::string& wire_format = "float");
+
+// The compact factor and its spread from compact maps at some of the float maps' counts.
+void set_compact_factor(RuleErrorModel& model, const std::vector<ErrorSample>& float_maps,
+                        const std::vector<ErrorSample>& compact_maps);
 
 // What limits each rule's use: "" when the rule may be used, else why not (a failed held-out check,
 // an error that does not fall with photons).

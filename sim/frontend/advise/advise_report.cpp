@@ -220,18 +220,19 @@ std::string advise_markdown(const Advice& a) {
           "for every design and slave count) against the reference, checked on a held-out map (tolerance "
        << fmt("%.0f %%", 100 * r.fit_tolerance)
        << "); the compact format's error is the float law times a factor "
-          "measured on one compact map. A configuration meets the error target when the prediction times (1 + margin) "
-          "does, the margin being the law's largest miss at its own maps and the held-out one. Reference: "
+          "measured on compact maps at the fitted counts. A configuration meets the error target when the prediction "
+          "times (1 + margin) does, the margin being the law's largest miss at its own maps and the held-out one (for "
+          "the compact format, plus the factor's spread). Reference: "
        << r.reference_photons << "-photon map unless the scenario names its own.\n\n"
-       << "| density rule | a | b | fitted at (photons: error) | held out: measured, predicted, miss | compact factor "
-          "| usable |\n|---|---:|---:|---|---|---:|---|\n";
+       << "| density rule | a | b | fitted at (photons: error) | held out: measured, predicted, miss | margin (float) "
+          "| compact factor | usable |\n|---|---:|---:|---|---|---:|---:|---|\n";
     for (const auto& m : a.model->rules()) {
       md << "| " << m.rule << " | " << fmt("%.4g", m.law.a) << " | " << fmt("%.4f", m.law.b) << " | ";
       for (const auto& s : m.fitted) md << s.photons << ": " << fmt("%.4f", s.rms_rel_error) << "; ";
       md << " | " << m.held_out.measured.photons << ": " << fmt("%.4f", m.held_out.measured.rms_rel_error) << ", "
          << fmt("%.4f", m.held_out.predicted) << ", " << fmt("%.1f %%", 100 * m.held_out.relative_miss) << " | "
-         << fmt("%.1f %%", 100 * model_margin(m)) << " | " << fmt("%.3f", m.compact_factor) << " (at "
-         << m.compact_sample.photons << ") | ";
+         << fmt("%.1f %%", 100 * model_margin(m)) << " | " << fmt("%.3f", m.compact_factor) << " (spread "
+         << fmt("%.1f %%", 100 * m.compact_spread) << ", at " << m.compact_samples.size() << " counts) | ";
       const std::string problem = rule_model_problem(m);
       md << (problem.empty() ? "yes" : "no: " + problem) << " |\n";
     }
