@@ -13,8 +13,8 @@ namespace gisim {
 struct FrameBound {
   std::string kind;  // "master link", "master compute", "slave compute", "hand-off rounds", "slave links"
   double share = 0;  // of the mean frame time, on the frames' clock
-  std::string
-      text;  // kind with its figure, e.g. "master link (62 % of the simulated frame in the master's sends and receives)"
+  // The kind with its share: "master link (N % of the simulated frame in the master's sends and receives)".
+  std::string text;
 };
 
 // `frames`: one cell's records. An empty kind when they hold no per-rank times.

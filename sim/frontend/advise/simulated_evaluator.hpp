@@ -2,9 +2,9 @@
 // The advisor's frame times from the simulator: each configuration is checked as the physical
 // cycle would run it (so a slave share over the memory limit is refused as `gisim run` would refuse
 // it), then run with the cheapest traffic model whose measured error is small enough: the sampled
-// model from kSampledFromPhotons photons on (within 0.40 % of the physical cycle on the shipped
-// physical scenes at 1e6 photons, results/accuracy/README.md), the physical cycle below that, where
-// the sample's error grows to several per cent and the physical cycle is cheap anyway.
+// model from kSampledFromPhotons photons on, where results/accuracy/README.md measures its error
+// against the physical cycle on the shipped physical scenes (kSampledFrameTimeBound), the physical
+// cycle below that, where the sample's error grows and the physical cycle is cheap anyway.
 #include "frontend/advise/advise_runs.hpp"
 #include "frontend/advise/advise_search.hpp"
 
