@@ -4,7 +4,8 @@
 // sent every photon of a frame; a batch may store one hit per bounce of every photon), so the bound
 // is reserved as address space only, and memory is committed page by page by the bytes messages
 // really write (the kernel maps an anonymous page at its first write). A rank therefore holds what
-// it received, not the bound, and setting the buffer up writes nothing.
+// it received, not the bound, and setting the buffer up writes nothing. A bound below a page comes
+// from the heap instead. held_bytes() counts whole pages either way: what a rank of its own holds.
 #include <cstddef>
 #include <cstdint>
 
@@ -36,8 +37,9 @@ class ReceiveBuffer {
   void release();
 
   std::uint8_t* data_ = nullptr;
-  std::size_t capacity_ = 0;  // reserved, a whole number of pages
+  std::size_t capacity_ = 0;  // reserved: a whole number of pages when mapped
   std::size_t written_ = 0;   // high-water mark of received bytes
+  bool mapped_ = false;       // an anonymous mapping (else a heap block)
 };
 
 }  // namespace gisim

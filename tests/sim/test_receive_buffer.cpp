@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <vector>
 
 using gisim::ReceiveBuffer;
 
@@ -37,11 +38,11 @@ TEST_CASE("a receive buffer reserves its bound without holding it, and holds wha
 
 TEST_CASE("a receive buffer grows its reservation geometrically and keeps it for smaller bounds") {
   ReceiveBuffer buffer;
-  buffer.reserve(10);
   const std::size_t page = std::size_t(sysconf(_SC_PAGE_SIZE));
+  buffer.reserve(page);
   CHECK(buffer.capacity() == page);
   std::uint8_t* const first = buffer.data();
-  buffer.reserve(page);  // fits: the same reservation
+  buffer.reserve(page / 2);  // fits: the same reservation
   CHECK(buffer.data() == first);
   buffer.note_received(page);
   buffer.reserve(page + 1);  // a larger bound: at least twice the old one, and nothing held yet
@@ -51,4 +52,23 @@ TEST_CASE("a receive buffer grows its reservation geometrically and keeps it for
   CHECK(moved.capacity() >= 2 * page);
   CHECK(buffer.capacity() == 0);
   CHECK(buffer.data() == nullptr);
+}
+
+TEST_CASE("receive buffers of bounds below a page share pages and still count a page held") {
+  const std::size_t page = std::size_t(sysconf(_SC_PAGE_SIZE));
+  constexpr std::size_t kBuffers = 4096, kBound = 72;  // a slave's bound in the 16,384-slave worst case
+  const std::uint64_t before = my_resident_bytes();
+  std::vector<ReceiveBuffer> buffers(kBuffers);
+  for (auto& b : buffers) {
+    b.reserve(kBound);
+    CHECK(b.capacity() >= kBound);
+    std::memset(b.data(), 0x5a, kBound);
+    b.note_received(kBound);
+  }
+  // A page each would be 16 MiB at 4 KiB pages; packed, well under a quarter of that.
+  CHECK(my_resident_bytes() - before < kBuffers * page / 4);
+  CHECK(buffers.front().held_bytes() == page);  // the memory figure a rank reports is unchanged
+  buffers.front().reserve(page);                // outgrowing the heap block moves to a mapping
+  CHECK(buffers.front().capacity() == page);
+  CHECK(buffers.front().held_bytes() == 0);
 }
