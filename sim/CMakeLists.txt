@@ -40,6 +40,7 @@ set(GISIM_CYCLE_SOURCES
   rank/receive_buffer.cpp
   rank/compute_charge.cpp
   rank/cycle_main.cpp
+  rank/shared_run_plan.cpp
   rank/designs/peer_exchange.cpp
   rank/designs/leaf_motion.cpp
   rank/designs/registry.cpp

@@ -9,6 +9,7 @@
 #include "common/run_plan.hpp"
 #include "common/write_failure.hpp"
 #include "rank/frame_cycle.hpp"
+#include "rank/shared_run_plan.hpp"
 
 #include <mpi.h>
 
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   try {
     if (argc != 3) throw std::runtime_error("usage: gisim_cycle RUN_PLAN.json FRAMES_OUT.jsonl");
-    const gisim::RunPlan plan = gisim::read_run_plan(argv[1]);
+    const gisim::RunPlan& plan = gisim::shared_run_plan(argv[1]);
     if (plan.max_machines() + 1 > size)
       throw std::runtime_error("run plan needs " + std::to_string(plan.max_machines() + 1) + " ranks, got " +
                                std::to_string(size));

@@ -47,10 +47,11 @@ PhotonSample::PhotonSample(const RunPlan& plan, std::int64_t photons)
       sample_(plan.cycle.traffic == "sampled" ? sampled_photon_count(photons, plan.cycle.sample_fraction) : photons),
       weight_(double(photons) / double(sample_)) {
   if (!sampled()) return;
-  scale_device(plan_.physical.master_device, weight_);
-  scale_device(plan_.physical.slave_device, weight_);
-  plan_.costs.master_element_s *= weight_;
-  plan_.costs.slave_element_s *= weight_;
+  scaled_ = std::make_unique<RunPlan>(plan);
+  scale_device(scaled_->physical.master_device, weight_);
+  scale_device(scaled_->physical.slave_device, weight_);
+  scaled_->costs.master_element_s *= weight_;
+  scaled_->costs.slave_element_s *= weight_;
 }
 
 void PhotonSample::scale_payloads(Channel& channel, const DesignFacts& facts) const {

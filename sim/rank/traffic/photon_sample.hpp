@@ -17,6 +17,7 @@
 #include "rank/channel.hpp"
 
 #include <cstdint>
+#include <memory>
 
 namespace gisim {
 
@@ -32,7 +33,7 @@ class PhotonSample {
   double weight() const { return weight_; }         // frame photons each stands for
   bool sampled() const { return weight_ != 1.0; }
   // The plan the design runs under: device rates and per-element costs scaled by the weight.
-  const RunPlan& plan() const { return plan_; }
+  const RunPlan& plan() const { return scaled_ ? *scaled_ : plan_; }
 
   // Makes `channel` send the messages `facts` names as payloads at their full counts' size.
   void scale_payloads(Channel& channel, const DesignFacts& facts) const;
@@ -40,7 +41,8 @@ class PhotonSample {
   void to_full_frame(FrameRecord& record) const;
 
  private:
-  RunPlan plan_;
+  const RunPlan& plan_;              // the caller's, which outlives the sample
+  std::unique_ptr<RunPlan> scaled_;  // sampled only: the plan with its rates scaled (unsampled ranks copy none)
   std::int64_t sample_;
   double weight_;
 };
