@@ -6,7 +6,12 @@
 # Stages (sizes by environment variable; the defaults fit a shared 2-core machine, the goals' own
 # sizes are given beside each figure, run them with the variables shown):
 #   1. worst case, WC_SLAVES (default "1024 4096"; goal 16384) x WC_PHOTONS (20000) x 2 frames on
-#      platforms/gigabit_cluster.json: gisim wall <= 2x the skeleton's; gisim memory <= 1 GB at 16,384
+#      platforms/gigabit_cluster.json: gisim wall <= 2x the skeleton's; gisim memory <= 1 GB at 16,384;
+#      and at 16,384 gisim wall and memory each <= 1.2x the skeleton's (issue 26). The skeleton runs on
+#      the platform.xml, hostfile and smpirun options `gisim platform --slaves N` writes, which are what
+#      gisim run generates for N slaves; the options gisim ran with (its summary.json) are checked
+#      against them and the line says whether they match. CPU seconds (user + system) are shown beside
+#      each wall figure: on a shared machine they move less with the load than wall seconds do.
 #   2. physical, PHYS_BIG_SLAVES (default 256; goal 4096) slaves on the 1M-triangle scene: completes
 #   3. physical, PHYS_SLAVES (default 256; goal 1024) x PHYS_PHOTONS (default 200000; goal 1000000)
 #      on the Cornell box: gisim memory <= 4 GB
@@ -51,13 +56,14 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "bench_scale: $(date -u +%FT%TZ), load: $(uptime | sed 's/.*load average/load average/')"
 
-# Runs "$@" REPEAT times; prints "median_wall_s median_maxrss_kB" (GNU time).
+# Runs "$@" REPEAT times; prints "median_wall_s median_maxrss_kB cpu_s" (GNU time; the CPU seconds,
+# user + system, of the run with the median wall).
 timed() {
   for _ in $(seq "$repeat"); do
-    /usr/bin/time -f "%e %M" -o "$work/time" timeout "$case_timeout" "$@" > "$work/log" 2>&1 ||
-      { echo "bench_scale: failed or cut at $case_timeout s: $*" >&2; tail -5 "$work/log" >&2; echo "nan nan"; return; }
-    cat "$work/time"
-  done | sort -n | awk '{w[NR]=$1; m[NR]=$2} END {i=int((NR+1)/2); print w[i], m[i]}'
+    /usr/bin/time -f "%e %M %U %S" -o "$work/time" timeout "$case_timeout" "$@" > "$work/log" 2>&1 ||
+      { echo "bench_scale: failed or cut at $case_timeout s: $*" >&2; tail -5 "$work/log" >&2; echo "nan nan nan"; return; }
+    awk '{print $1, $2, $3 + $4}' "$work/time"
+  done | sort -n | awk '{w[NR]=$1; m[NR]=$2; c[NR]=$3} END {i=int((NR+1)/2); print w[i], m[i], c[i]}'
 }
 verdict() {  # a figure from a failed or cut run (nan, inf) decides nothing
   case "$1" in *nan*|*inf*) echo "not measured (a run failed or was cut)"; return ;; esac
@@ -73,21 +79,33 @@ JSON
 
 if [[ " $stages " == *" 1 "* ]]; then
   photons=${WC_PHOTONS:-20000}
-  echo "1. worst case x $photons photons x 2 frames, platforms/gigabit_cluster.json (wall s, peak GB)"
+  echo "1. worst case x $photons photons x 2 frames, platforms/gigabit_cluster.json (wall s, CPU s, peak GB)"
   for n in ${WC_SLAVES:-1024 4096}; do
     "$gisim" platform platforms/gigabit_cluster.json --slaves "$n" --out "$work/plat$n" > /dev/null
-    read -r sw sm < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
+    read -r sw sm sc < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
       -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
       --log=root.thres:warning "$skeleton" "$photons" 2 3 36)
     s=$(scenario "wc$n" gigabit_cluster.json worst_case "[$n]" "[$photons]" 2 "" "")
-    read -r gw gm < <(timed "$gisim" run "$s")
+    read -r gw gm gc < <(timed "$gisim" run "$s")
     ratio=$(awk "BEGIN{printf \"%.2f\", $gw / $sw}")
-    printf "   %5d slaves: gisim %.1f s wall, %.2f GB; skeleton %.1f s wall, %.2f GB; gisim/skeleton %s (goal <= 2: %s)" \
-      "$n" "$gw" "$(awk "BEGIN{print $gm/1e6}")" "$sw" "$(awk "BEGIN{print $sm/1e6}")" "$ratio" "$(verdict "$ratio <= 2")"
+    memory_ratio=$(awk "BEGIN{printf \"%.2f\", $gm / $sm}")
+    printf "   %5d slaves: gisim %.1f s wall, %.1f s CPU, %.3f GB; skeleton %.1f s wall, %.1f s CPU, %.3f GB\n" \
+      "$n" "$gw" "$gc" "$(awk "BEGIN{print $gm/1e6}")" "$sw" "$sc" "$(awk "BEGIN{print $sm/1e6}")"
+    printf "          gisim/skeleton: wall %s (goal <= 1.2: %s; <= 2: %s), CPU %s, memory %s (goal <= 1.2: %s)" \
+      "$ratio" "$(verdict "$ratio <= 1.2")" "$(verdict "$ratio <= 2")" "$(awk "BEGIN{printf \"%.2f\", $gc / $sc}")" \
+      "$memory_ratio" "$(verdict "$memory_ratio <= 1.2")"
     if [ "$n" -ge 16384 ]; then printf "; memory goal <= 1 GB: %s" "$(verdict "$gm <= 1e6")"; fi
     echo
+    # The skeleton ran on what `gisim platform` wrote; gisim's summary says which options it ran with.
+    gisim_cfg=$(python3 -c 'import json,sys; [print("--cfg=%s:%s" % kv) for kv in json.load(open(sys.argv[1]))["smpirun_cfg"].items()]' \
+      "$work/wc$n.out/summary.json" 2> /dev/null || echo "(no summary)")
+    if [ "$gisim_cfg" = "$(cat "$work/plat$n/smpirun_cfg.txt")" ]; then
+      echo "          skeleton on the platform.xml and hostfile gisim platform --slaves $n wrote (gisim run generates its own by the same code) and the same smpirun options as gisim ran with (its summary.json): yes, $(tr '\n' ' ' < "$work/plat$n/smpirun_cfg.txt")"
+    else
+      echo "          the same smpirun options as gisim ran with: NO (gisim: $(echo $gisim_cfg); skeleton: $(tr '\n' ' ' < "$work/plat$n/smpirun_cfg.txt"))"
+    fi
   done
-  echo "   goal size: WC_SLAVES=16384 (the skeleton took 466 s there in the issue)"
+  echo "   goal size: WC_SLAVES=16384"
 fi
 
 if [[ " $stages " == *" 2 "* ]]; then
@@ -95,7 +113,7 @@ if [[ " $stages " == *" 2 "* ]]; then
   s=$(scenario big$n gigabit_cluster.json physical "[$n]" "[20000]" 1 \
     ", \"scene\": \"$PWD/scenarios/scenes/big_sphere_room.json\", \"devices\": {\"master\": \"$PWD/platforms/devices/cpu_core.json\", \"slave\": \"$PWD/platforms/devices/h100.json\"}" \
     ", \"variant\": \"async\", \"wire_format\": \"compact\"")
-  read -r w m < <(BOUNCE=5 timed "$gisim" run "$s")
+  read -r w m _ < <(BOUNCE=5 timed "$gisim" run "$s")
   printf "2. physical, 1M-triangle scene, %d slaves x 20000 photons x 1 frame: %.1f s wall, %.2f GB peak; completes: %s (goal size PHYS_BIG_SLAVES=4096)\n" \
     "$n" "$w" "$(awk "BEGIN{print $m/1e6}")" "$([ "$w" != nan ] && echo yes || echo NO)"
 fi
@@ -104,7 +122,7 @@ if [[ " $stages " == *" 3 "* ]]; then
   n=${PHYS_SLAVES:-256}; p=${PHYS_PHOTONS:-200000}
   s=$(scenario cornell$n gigabit_cluster.json physical "[$n]" "[$p]" 1 \
     ", \"scene\": \"$PWD/scenarios/scenes/cornell_box.json\", \"devices\": {\"master\": \"$PWD/platforms/devices/cpu_core.json\", \"slave\": \"$PWD/platforms/devices/gtx680.json\"}" "")
-  read -r w m < <(BOUNCE=5 timed "$gisim" run "$s")
+  read -r w m _ < <(BOUNCE=5 timed "$gisim" run "$s")
   printf "3. physical, Cornell box, %d slaves x %d photons x 1 frame: %.1f s wall, %.2f GB peak (goal <= 4 GB at 1024 x 1000000: PHYS_SLAVES=1024 PHYS_PHOTONS=1000000): %s at this size\n" \
     "$n" "$p" "$w" "$(awk "BEGIN{print $m/1e6}")" "$(verdict "$m <= 4e6")"
 fi
@@ -112,7 +130,7 @@ fi
 if [[ " $stages " == *" 4 "* ]]; then
   big=${SWEEP_BIG_PHOTONS:-200000}
   s=$(scenario sweep256 gigabit_cluster.json worst_case "[1, 2, 4, 8, 16, 32, 64, 128, 256]" "[20000, $big]" 1 "" "")
-  read -r w m < <(timed "$gisim" run "$s")
+  read -r w m _ < <(timed "$gisim" run "$s")
   read -r launch frames < <(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["launch_wall_s"], j["frames_wall_total_s"])' "$work/sweep256.out/wall_clock.json")
   share=$(awk "BEGIN{printf \"%.0f\", 100 * (1 - $frames / $launch)}")
   printf "4. worst-case sweep 1-256 slaves x {20000, %d} photons x 1 frame: %.1f s wall, %.2f GB peak; outside frames %s%% of the launch's %.1f s wall (goal < 50%%: %s; goal size SWEEP_BIG_PHOTONS=1000000)\n" \
