@@ -59,7 +59,7 @@ void ReceiveBuffer::reserve(std::size_t bytes) {
   // Below a page, a mapping of its own would commit a whole page at the first message: thousands
   // of ranks in one SMPI process each holding a page for a few bytes. The heap packs them.
   if (wanted < page_bytes()) {
-    data_ = new std::uint8_t[wanted];  // left unwritten, as a mapping
+    data_ = new std::uint8_t[wanted]();  // zeroed, as a fresh mapping reads
     capacity_ = wanted;
     return;
   }
