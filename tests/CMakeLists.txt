@@ -243,6 +243,9 @@ gisim_tool_command_line(install_deps.sh "--bench --slurm")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
+add_test(NAME tools:bench_scale.sh:the_skeleton_with_the_modelled_compute_gives_gisims_simulated_frame_times
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_bench_scale_modelled_skeleton.sh $<TARGET_FILE:gisim>
+                 ${CMAKE_BINARY_DIR})
 # report.html in headless Chromium (console errors, the table's rows against cells.csv, every image
 # loaded), with and without matplotlib; skipped (77) where Chromium cannot start. Slow: two runs, the
 # plots and two browser starts, about 10 s on the 2-core machine; CI (./test.sh --all) runs it.

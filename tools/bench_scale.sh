@@ -11,7 +11,10 @@
 #      the platform.xml, hostfile and smpirun options `gisim platform --slaves N` writes, which are what
 #      gisim run generates for N slaves; the options gisim ran with (its summary.json) are checked
 #      against them and the line says whether they match. CPU seconds (user + system) are shown beside
-#      each wall figure: on a shared machine they move less with the load than wall seconds do.
+#      each wall figure: on a shared machine they move less with the load than wall seconds do. A third
+#      run, the skeleton charging the platform's modelled compute where gisim does (its simulated frame
+#      times checked equal to gisim's), separates gisim's own cost from what SimGrid costs for gisim's
+#      simulated timeline.
 #   2. physical, PHYS_BIG_SLAVES (default 256; goal 4096) slaves on the 1M-triangle scene: completes
 #   3. physical, PHYS_SLAVES (default 256; goal 1024) x PHYS_PHOTONS (default 200000; goal 1000000)
 #      on the Cornell box: gisim memory <= 4 GB
@@ -77,6 +80,43 @@ JSON
   echo "$work/$1.json"
 }
 
+# The skeleton again, charging the platform's modelled compute where gisim's worst case does: gisim's
+# simulated timeline (its frame times are checked against gisim's frames.jsonl) with none of gisim's
+# code, so gisim against it is what gisim's own code costs. Args: slaves photons gisim_wall gisim_cpu
+# gisim_maxrss_kB (gisim's run of the same cell, in $work/wc<slaves>.out).
+modelled_skeleton() {
+  local n=$1 photons=$2 gw=$3 gc=$4 gm=$5 costs
+  costs=$(python3 - "$PWD/platforms/gigabit_cluster.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))["parameters"]
+message = {p[k]["value"] for k in ("master_message_overhead", "slave_message_overhead")}
+element = {p[k]["value"] for k in ("master_element_cost", "slave_element_cost")}
+print("%r %r" % (message.pop(), element.pop()) if len(message) == 1 and len(element) == 1 else "")
+PY
+)
+  if [ -z "$costs" ]; then
+    echo "          skeleton with gisim's modelled compute: not run (the master's and slaves' costs differ)"
+    return
+  fi
+  read -r message_s element_s <<< "$costs"
+  read -r mw mm mc < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
+    -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
+    --log=root.thres:warning "$skeleton" "$photons" 2 3 36 "$message_s" "$element_s")
+  local same
+  same=$(python3 - "$work/wc$n.out/frames.jsonl" "$work/log" <<'PY'
+import json, re, sys
+gisim = [json.loads(line)["frame_s"] for line in open(sys.argv[1]) if line.strip()]
+skeleton = [float(m.group(1)) for m in re.finditer(r"fanout_skeleton frame \d+: (\S+) s simulated", open(sys.argv[2]).read())]
+equal = len(gisim) == len(skeleton) and all(abs(a - b) <= 1e-9 * abs(a) for a, b in zip(gisim, skeleton))
+print("yes" if equal else "NO (gisim %s, skeleton %s)" % (gisim, skeleton))
+PY
+) || same="not checked (no frames from one of them)"
+  printf "          skeleton with gisim's modelled compute (%s s a message, %s s an element, simulated; gisim's frame-start barrier): %.1f s wall, %.1f s CPU, %.3f GB; its simulated frame times equal gisim's (within 1e-9): %s\n" \
+    "$message_s" "$element_s" "$mw" "$mc" "$(awk "BEGIN{print $mm/1e6}")" "$same"
+  printf "          gisim/that skeleton (gisim's own code, beyond what SimGrid costs for the same simulated timeline): wall %s, CPU %s, memory %s\n" \
+    "$(awk "BEGIN{printf \"%.2f\", $gw / $mw}")" "$(awk "BEGIN{printf \"%.2f\", $gc / $mc}")" "$(awk "BEGIN{printf \"%.2f\", $gm / $mm}")"
+}
+
 if [[ " $stages " == *" 1 "* ]]; then
   photons=${WC_PHOTONS:-20000}
   echo "1. worst case x $photons photons x 2 frames, platforms/gigabit_cluster.json (wall s, CPU s, peak GB)"
@@ -96,6 +136,7 @@ if [[ " $stages " == *" 1 "* ]]; then
       "$memory_ratio" "$(verdict "$memory_ratio <= 1.2")"
     if [ "$n" -ge 16384 ]; then printf "; memory goal <= 1 GB: %s" "$(verdict "$gm <= 1e6")"; fi
     echo
+    modelled_skeleton "$n" "$photons" "$gw" "$gc" "$gm"
     # The skeleton ran on what `gisim platform` wrote; gisim's summary says which options it ran with.
     gisim_cfg=$(python3 -c 'import json,sys; [print("--cfg=%s:%s" % kv) for kv in json.load(open(sys.argv[1]))["smpirun_cfg"].items()]' \
       "$work/wc$n.out/summary.json" 2> /dev/null || echo "(no summary)")
