@@ -7,6 +7,8 @@ add_library(gisim_core STATIC
   scene_motion.cpp
   emission.cpp
   lbvh.cpp
+  bvh_interleaved.cpp
+  bounce_interleaved.cpp
   bounce.cpp
   photon_map.cpp
   density_rule.cpp

@@ -177,124 +177,150 @@ GISIM_HD inline float fresnel_dielectric(float cos_i, float eta, float* cos_t_ou
   return 0.5f * (rs * rs + rp * rp);
 }
 
+// bounce_photon's loop, split at its closest-hit query so that a host can keep many photons' queries
+// in flight at once (bvh_interleaved.hpp): a flight is the ray a query traces and the leaf box's exit.
+struct BounceFlight {
+  Ray ray;
+  float t_exit = 0.f;
+};
+
+// The checks before a flight. Returns true with the flight to trace (counted in photons_bounced), or
+// false with res.outcome set when the photon is done.
+GISIM_HD inline bool bounce_begin_flight(const Photon& photon, const LeafView& leaf, const BounceParams& params,
+                                         BounceResult& res, BounceFlight& flight, WorkCounters& counters) {
+  if (photon.bounce >= params.max_bounces) {
+    res.outcome = BounceOutcome::CutAtLimit;
+    return false;
+  }
+  if (!(max_component(photon.power) > 0.f)) {
+    res.outcome = BounceOutcome::Absorbed;
+    return false;
+  }
+  flight.ray = Ray{photon.origin, photon.direction};
+  float t0;
+  if (!intersect_box(leaf.box, flight.ray, 0.f, FLT_MAX, &t0, &flight.t_exit)) {
+    res.outcome = BounceOutcome::LeftLeaf;
+    return false;
+  }
+  counters.photons_bounced += 1;
+  return true;
+}
+
+// Applies a flight's closest hit h (over (0, flight.t_exit) of the leaf's BVH). Returns true when the
+// photon flies again (bounce_begin_flight next), false with res.outcome set when it is done.
+GISIM_HD inline bool bounce_finish_flight(Photon& photon, const SceneView& scene, const BounceParams& params,
+                                          const BounceFlight& flight, const ClosestHit& h, Hit* hits,
+                                          std::uint32_t hit_capacity, BounceResult& res, WorkCounters& counters) {
+  const Ray& ray = flight.ray;
+  if (h.prim == kNoPrimitive) {
+    photon.t_min = fmaxf(photon.t_min, flight.t_exit);
+    res.outcome = BounceOutcome::LeftLeaf;
+    return false;
+  }
+  const SurfacePoint sp = surface_point(scene.geometry, h.prim, ray, h.t);
+  const Vec3 d = photon.direction;
+  // A normal lost to overflow would read as grazing (d·0 = 0) and let the photon pass through the
+  // surface: end it as a numerical loss instead, counted as such.
+  if (!(dot(sp.outward, sp.outward) > 0.5f) || !all_finite(sp.position)) {
+    photon.flags |= kPhotonFlagNumericalError;
+    res.outcome = BounceOutcome::Absorbed;
+    return false;
+  }
+  const float d_dot_out = dot(d, sp.outward);
+  if (d_dot_out == 0.f) {  // exactly grazing: no interaction, pass on just beyond the hit point
+    photon.origin = sp.position + d * (kOffsetScale * FLT_EPSILON * sp.scale);
+    photon.t_min = 0.f;
+    return true;
+  }
+  const Vec3 facing = d_dot_out < 0.f ? sp.outward : -sp.outward;  // d·facing < 0
+  const SurfaceMaterial m = scene.materials[sp.material];
+  const std::uint32_t b = static_cast<std::uint32_t>(photon.bounce) + 1u;
+  const Uniform4 u = rng_uniform4(RngKey{params.seed, params.frame, photon.id, b}, 0);
+  const float offset = kOffsetScale * FLT_EPSILON * sp.scale;
+  Vec3 new_dir, side;
+  Vec3 new_power = photon.power;
+  bool absorbed = false;
+  if (m.kind == MaterialKind::Diffuse) {
+    if (res.hits_written >= hit_capacity) {
+      res.outcome = BounceOutcome::HitBufferFull;
+      return false;
+    }
+    Hit& hit = hits[res.hits_written++];
+    hit.position = sp.position;
+    hit.incoming = d;
+    hit.normal = facing;
+    hit.power = photon.power;
+    hit.photon_id = photon.id;
+    hit.bounce = static_cast<std::uint16_t>(b);
+    hit.flags = 0;
+    counters.hits_stored += 1;
+    const float p = fminf(1.f, max_component(m.albedo));
+    if (!(u.u[0] < p)) {
+      absorbed = true;
+    } else {
+      new_power =
+          Vec3{photon.power.x * (m.albedo.x / p), photon.power.y * (m.albedo.y / p), photon.power.z * (m.albedo.z / p)};
+      new_power = vmin(new_power, photon.power);  // rounding of a/p must not make a channel grow
+      new_dir = normalize(to_world(sample_cosine_hemisphere(u.u[1], u.u[2]), facing));
+      side = facing;
+    }
+  } else if (m.kind == MaterialKind::Mirror) {
+    new_dir = normalize(reflect(d, facing));
+    new_power = vmin(photon.power * m.albedo, photon.power);
+    side = facing;
+  } else {
+    const bool entering = d_dot_out < 0.f;
+    const float eta = entering ? 1.f / m.ior : m.ior;
+    const float cos_i = -dot(d, facing);
+    float cos_t;
+    const float F = fresnel_dielectric(cos_i, eta, &cos_t);
+    if (u.u[0] < F) {
+      new_dir = normalize(reflect(d, facing));
+      side = facing;
+    } else {
+      new_dir = normalize(d * eta + facing * (eta * cos_i - cos_t));
+      new_power = vmin(photon.power * m.albedo, photon.power);
+      side = -facing;
+    }
+  }
+  photon.bounce = static_cast<std::uint16_t>(b);
+  res.interactions += 1;
+  if (absorbed) {
+    res.outcome = BounceOutcome::Absorbed;
+    return false;
+  }
+  // The sampled direction must leave on `side`; a rounding-degenerate sample is pushed off the plane.
+  if (!(dot(new_dir, side) > 0.f)) new_dir = normalize(new_dir + side * 1e-3f);
+  // Pulled into the triangle by the same bound too: a hit within an ulp of an edge can round onto the
+  // plane of the adjacent wall (a room corner at 1e5: ulp 0.008), and a ray leaving from that plane
+  // would pass through that wall. The pull moves the origin by no more than the error bound.
+  const Vec3 pulled = sp.position + sp.inward * offset;
+  photon.origin = offset_origin(pulled, side, offset);
+  photon.direction = new_dir;
+  photon.power = new_power;
+  photon.t_min = 0.f;
+  if (!all_finite(photon.direction) || !all_finite(photon.power) || !all_finite(photon.origin)) {
+    photon.flags |= kPhotonFlagNumericalError;  // ended and counted as absorbed, never propagated
+    res.outcome = BounceOutcome::Absorbed;
+    return false;
+  }
+  if (photon.bounce >= params.max_bounces) {
+    res.outcome = BounceOutcome::CutAtLimit;
+    return false;
+  }
+  return true;
+}
+
 GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf, const SceneView& scene,
                                            const BounceParams& params, Hit* hits, std::uint32_t hit_capacity,
                                            WorkCounters& counters) {
   BounceResult res;
-  for (;;) {
-    if (photon.bounce >= params.max_bounces) {
-      res.outcome = BounceOutcome::CutAtLimit;
-      return res;
-    }
-    if (!(max_component(photon.power) > 0.f)) {
-      res.outcome = BounceOutcome::Absorbed;
-      return res;
-    }
-    const Ray ray{photon.origin, photon.direction};
-    float t0, t1;
-    if (!intersect_box(leaf.box, ray, 0.f, FLT_MAX, &t0, &t1)) {
-      res.outcome = BounceOutcome::LeftLeaf;
-      return res;
-    }
-    counters.photons_bounced += 1;
-    const ClosestHit h = bvh_closest_hit(leaf.bvh, scene.geometry, ray, 0.f, t1, counters);
-    if (h.prim == kNoPrimitive) {
-      photon.t_min = fmaxf(photon.t_min, t1);
-      res.outcome = BounceOutcome::LeftLeaf;
-      return res;
-    }
-    const SurfacePoint sp = surface_point(scene.geometry, h.prim, ray, h.t);
-    const Vec3 d = photon.direction;
-    // A normal lost to overflow would read as grazing (d·0 = 0) and let the photon pass through the
-    // surface: end it as a numerical loss instead, counted as such.
-    if (!(dot(sp.outward, sp.outward) > 0.5f) || !all_finite(sp.position)) {
-      photon.flags |= kPhotonFlagNumericalError;
-      res.outcome = BounceOutcome::Absorbed;
-      return res;
-    }
-    const float d_dot_out = dot(d, sp.outward);
-    if (d_dot_out == 0.f) {  // exactly grazing: no interaction, pass on just beyond the hit point
-      photon.origin = sp.position + d * (kOffsetScale * FLT_EPSILON * sp.scale);
-      photon.t_min = 0.f;
-      continue;
-    }
-    const Vec3 facing = d_dot_out < 0.f ? sp.outward : -sp.outward;  // d·facing < 0
-    const SurfaceMaterial m = scene.materials[sp.material];
-    const std::uint32_t b = static_cast<std::uint32_t>(photon.bounce) + 1u;
-    const Uniform4 u = rng_uniform4(RngKey{params.seed, params.frame, photon.id, b}, 0);
-    const float offset = kOffsetScale * FLT_EPSILON * sp.scale;
-    Vec3 new_dir, side;
-    Vec3 new_power = photon.power;
-    bool absorbed = false;
-    if (m.kind == MaterialKind::Diffuse) {
-      if (res.hits_written >= hit_capacity) {
-        res.outcome = BounceOutcome::HitBufferFull;
-        return res;
-      }
-      Hit& hit = hits[res.hits_written++];
-      hit.position = sp.position;
-      hit.incoming = d;
-      hit.normal = facing;
-      hit.power = photon.power;
-      hit.photon_id = photon.id;
-      hit.bounce = static_cast<std::uint16_t>(b);
-      hit.flags = 0;
-      counters.hits_stored += 1;
-      const float p = fminf(1.f, max_component(m.albedo));
-      if (!(u.u[0] < p)) {
-        absorbed = true;
-      } else {
-        new_power = Vec3{photon.power.x * (m.albedo.x / p), photon.power.y * (m.albedo.y / p),
-                         photon.power.z * (m.albedo.z / p)};
-        new_power = vmin(new_power, photon.power);  // rounding of a/p must not make a channel grow
-        new_dir = normalize(to_world(sample_cosine_hemisphere(u.u[1], u.u[2]), facing));
-        side = facing;
-      }
-    } else if (m.kind == MaterialKind::Mirror) {
-      new_dir = normalize(reflect(d, facing));
-      new_power = vmin(photon.power * m.albedo, photon.power);
-      side = facing;
-    } else {
-      const bool entering = d_dot_out < 0.f;
-      const float eta = entering ? 1.f / m.ior : m.ior;
-      const float cos_i = -dot(d, facing);
-      float cos_t;
-      const float F = fresnel_dielectric(cos_i, eta, &cos_t);
-      if (u.u[0] < F) {
-        new_dir = normalize(reflect(d, facing));
-        side = facing;
-      } else {
-        new_dir = normalize(d * eta + facing * (eta * cos_i - cos_t));
-        new_power = vmin(photon.power * m.albedo, photon.power);
-        side = -facing;
-      }
-    }
-    photon.bounce = static_cast<std::uint16_t>(b);
-    res.interactions += 1;
-    if (absorbed) {
-      res.outcome = BounceOutcome::Absorbed;
-      return res;
-    }
-    // The sampled direction must leave on `side`; a rounding-degenerate sample is pushed off the plane.
-    if (!(dot(new_dir, side) > 0.f)) new_dir = normalize(new_dir + side * 1e-3f);
-    // Pulled into the triangle by the same bound too: a hit within an ulp of an edge can round onto the
-    // plane of the adjacent wall (a room corner at 1e5: ulp 0.008), and a ray leaving from that plane
-    // would pass through that wall. The pull moves the origin by no more than the error bound.
-    const Vec3 pulled = sp.position + sp.inward * offset;
-    photon.origin = offset_origin(pulled, side, offset);
-    photon.direction = new_dir;
-    photon.power = new_power;
-    photon.t_min = 0.f;
-    if (!all_finite(photon.direction) || !all_finite(photon.power) || !all_finite(photon.origin)) {
-      photon.flags |= kPhotonFlagNumericalError;  // ended and counted as absorbed, never propagated
-      res.outcome = BounceOutcome::Absorbed;
-      return res;
-    }
-    if (photon.bounce >= params.max_bounces) {
-      res.outcome = BounceOutcome::CutAtLimit;
-      return res;
-    }
+  BounceFlight flight;
+  while (bounce_begin_flight(photon, leaf, params, res, flight, counters)) {
+    const ClosestHit h = bvh_closest_hit(leaf.bvh, scene.geometry, flight.ray, 0.f, flight.t_exit, counters);
+    if (!bounce_finish_flight(photon, scene, params, flight, h, hits, hit_capacity, res, counters)) break;
   }
+  return res;
 }
 
 // Whole-scene reference: one BVH over every primitive, leaf box = scene box. LeftLeaf becomes Escaped.

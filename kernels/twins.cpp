@@ -1,6 +1,9 @@
 // CPU twins: the kernels' GISIM_HD bodies (kernel_bodies.hpp) in a loop on the calling thread, in index
 // order. Same bodies as the CUDA kernels, so the same integer decisions; kernel_s is the loop's wall time.
+// The bounce runs bounce_photon's steps for many photons at once (core's bounce_interleaved.hpp), so
+// that one photon's closest-hit query need not wait alone on memory: the same photons, hits and counts.
 #include "backends.hpp"
+#include "bounce_interleaved.hpp"
 #include "kernel_bodies.hpp"
 
 #include <algorithm>
@@ -60,12 +63,25 @@ void bounce_photons(const AABB& leaf_box, const Lbvh& bvh, const SceneView& scen
   Stopwatch sw{timing};
   const LeafView leaf{leaf_box, bvh.view()};
   const PhotonSoA s = photons.view();
-  // One photon's slots at a time (the kernel gives each thread its own); compaction = appending.
-  std::vector<Hit> slots(std::max<std::uint32_t>(hit_slots, 1u));
-  for (std::uint32_t i = 0; i < n; ++i) {
-    bounce_body(i, leaf, scene, params, s, slots.data(), hit_slots, out.outcome.data(), out.hits_written.data(),
-                counters);
-    out.hits.insert(out.hits.end(), slots.begin(), slots.begin() + out.hits_written[i]);
+  // The kernel's per-photon work (bounce_body: load, bounce_photon, store) for a batch of photons at a
+  // time, their closest-hit queries interleaved on this thread; then the batch's hits appended in photon
+  // order (the kernel's compaction).
+  const std::uint32_t slots_per_photon = std::max<std::uint32_t>(hit_slots, 1u);
+  std::vector<Photon> batch(kBounceInterleavedBatch);
+  std::vector<BounceResult> results(kBounceInterleavedBatch);
+  std::vector<Hit> slots(std::size_t(kBounceInterleavedBatch) * slots_per_photon);
+  for (std::uint32_t first = 0; first < n; first += kBounceInterleavedBatch) {
+    const std::uint32_t count = std::min(n - first, kBounceInterleavedBatch);
+    for (std::uint32_t k = 0; k < count; ++k) batch[k] = load_photon(s, first + k);
+    bounce_photons_interleaved(batch.data(), count, leaf, scene, params, slots.data(), hit_slots, results.data(),
+                               counters);
+    for (std::uint32_t k = 0; k < count; ++k) {
+      store_photon(s, first + k, batch[k]);
+      out.outcome[first + k] = static_cast<std::uint8_t>(results[k].outcome);
+      out.hits_written[first + k] = results[k].hits_written;
+      const Hit* mine = slots.data() + std::size_t(k) * hit_slots;
+      out.hits.insert(out.hits.end(), mine, mine + results[k].hits_written);
+    }
   }
 }
 

@@ -1,18 +1,25 @@
-// Photon bounces per second on one core (whole-scene bounce: LBVH traversal + materials + RNG),
-// beside Embree 3 tracing the very same rays single-threaded; LBVH build time. Wall seconds,
-// medians of repeated runs. Usage: bench_bounce [photons] [repeats] [all|cornell|sphere]
+// Photon bounces per second on one core (whole-scene bounce: LBVH traversal + materials + RNG), one
+// photon at a time and interleaved as the CPU twin runs them, beside Embree 3 tracing the very same
+// rays single-threaded; LBVH build time. Closest hits one ray at a time (bvh_closest_hit) and
+// interleaved (bvh_closest_hits), with their ratios to Embree against the goal (>= 1.0x) and the
+// share of rays on which Embree finds the same primitive. Wall seconds, medians of repeated runs;
+// exits 1 if the interleaved forms' answers or counts differ from the one-at-a-time forms'.
+// Usage: bench_bounce [photons] [repeats] [all|cornell|sphere]
 // Embree is compared through both its single-ray call and its ray-stream call; GISIM_EMBREE_CONFIG
 // (e.g. "threads=1,verbose=3") replaces Embree's device configuration, verbose=3 printing its BVH's
 // statistics (node counts, surface-area cost) beside gisim's own.
 #include "../core/test_scenes.hpp"
 #include "bench_common.hpp"
 #include "bounce.hpp"
+#include "bounce_interleaved.hpp"
+#include "bvh_interleaved.hpp"
 #include "bvh_traversal.hpp"
 #include "emission.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 
@@ -145,6 +152,26 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
       "%.1f nodes and %.1f primitives per flight\n",
       bounce, static_cast<unsigned long long>(flights), flights / bounce / 1e6, double(bc.bvh_nodes_visited) / flights,
       double(bc.primitives_tested) / flights);
+  // The same photons through the interleaved bounce that the CPU twin runs (bounce_interleaved.hpp).
+  WorkCounters ic;
+  std::vector<Photon> batch(kBounceInterleavedBatch);
+  std::vector<BounceResult> results(kBounceInterleavedBatch);
+  std::vector<Hit> slots(std::size_t(kBounceInterleavedBatch) * 9);
+  const double bounce_interleaved = median_seconds(repeats, [&] {
+    ic = WorkCounters{};
+    for (std::uint32_t first = 0; first < photons; first += kBounceInterleavedBatch) {
+      const std::uint32_t count = std::min(photons - first, kBounceInterleavedBatch);
+      for (std::uint32_t k = 0; k < count; ++k) batch[k] = emit_photon(lt.view(), 1, 0, first + k);
+      bounce_photons_interleaved(batch.data(), count, w.leaf_view(), sv, bp, slots.data(), 9, results.data(), ic);
+    }
+  });
+  const bool same_bounce_counts = ic.photons_bounced == bc.photons_bounced &&
+                                  ic.bvh_nodes_visited == bc.bvh_nodes_visited &&
+                                  ic.primitives_tested == bc.primitives_tested && ic.hits_stored == bc.hits_stored;
+  std::printf("bounce, %d photons interleaved (the CPU twin's): %.4f s wall = %.3f M bounces/s (%.2fx); counts %s\n",
+              kBvhInterleavedLanes, bounce_interleaved, flights / bounce_interleaved / 1e6, bounce / bounce_interleaved,
+              same_bounce_counts ? "equal" : "DIFFER");
+  if (!same_bounce_counts) std::exit(1);
   // Record the rays of one run (each flight's ray and the leaf-box limit), then trace them alone.
   std::vector<RecordedRay> rays;
   rays.reserve(flights);
@@ -161,13 +188,38 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
   }
   const GeometryView g = geometry_view(s);
   const BvhView bv = w.bvh.view();
+  WorkCounters single_counts, interleaved_counts;
   auto trace_ours = [&] {
-    WorkCounters c;
+    single_counts = WorkCounters{};
     for (RecordedRay& r : rays) {
-      const ClosestHit h = bvh_closest_hit(bv, g, r.ray, 0.f, r.t_max, c);
+      const ClosestHit h = bvh_closest_hit(bv, g, r.ray, 0.f, r.t_max, single_counts);
       r.prim = h.prim;
       r.t = h.t;
     }
+  };
+  std::vector<Ray> ray_array(rays.size());
+  std::vector<float> t_max_array(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ray_array[i] = rays[i].ray;
+    t_max_array[i] = rays[i].t_max;
+  }
+  std::vector<ClosestHit> interleaved_hits(rays.size());
+  auto trace_interleaved = [&] {
+    interleaved_counts = WorkCounters{};
+    bvh_closest_hits(bv, g, ray_array.data(), 0.f, t_max_array.data(), static_cast<std::uint32_t>(rays.size()),
+                     interleaved_hits.data(), interleaved_counts);
+  };
+  // The interleaved call must be the single-ray call rearranged: same hits bit for bit, same counts.
+  auto check_interleaved_equals_single = [&] {
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      differ += interleaved_hits[i].prim != rays[i].prim ||
+                std::memcmp(&interleaved_hits[i].t, &rays[i].t, sizeof(float)) != 0;
+    const bool same_counts = interleaved_counts.bvh_nodes_visited == single_counts.bvh_nodes_visited &&
+                             interleaved_counts.primitives_tested == single_counts.primitives_tested;
+    std::printf("interleaved vs single-ray gisim: %zu of %zu rays differ (t or primitive), counts %s\n", differ,
+                rays.size(), same_counts ? "equal" : "DIFFER");
+    return differ == 0 && same_counts;
   };
   [[maybe_unused]] auto med = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -197,7 +249,7 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
-  std::vector<RTCRayHit> embree_work;
+  std::vector<RTCRayHit> embree_work, embree_single_answers;
   auto trace_embree = [&] {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -214,40 +266,65 @@ void run(const std::string& name, const Scene& s, std::uint32_t photons, int rep
   };
   // Interleaved, so that load from other processes on this shared machine hits all alike; ratios are
   // taken per round and their medians reported.
-  std::vector<double> t_ours, t_emb, t_emb_m, ratio, ratio_stream;
+  std::vector<double> t_ours, t_inter, t_emb, t_emb_m;
+  std::vector<double> ratio, ratio_stream, ratio_inter, ratio_inter_stream;
   for (int i = 0; i < repeats; ++i) {
     t_ours.push_back(median_seconds(1, trace_ours));
+    t_inter.push_back(median_seconds(1, trace_interleaved));
     t_emb.push_back(embree_round(trace_embree));
+    embree_single_answers.swap(embree_work);
     t_emb_m.push_back(embree_round(trace_embree_stream));
     ratio.push_back(t_emb.back() / t_ours.back());
     ratio_stream.push_back(t_emb_m.back() / t_ours.back());
+    ratio_inter.push_back(t_emb.back() / t_inter.back());
+    ratio_inter_stream.push_back(t_emb_m.back() / t_inter.back());
   }
-  std::size_t agree = 0;
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    const RTCRayHit& rh = embree_work[i];
-    const std::uint32_t prim =
-        rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
-            ? kNoPrimitive
-            : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
-    agree += prim == rays[i].prim;
-  }
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", med(t_ours), rays.size(),
-              rate(med(t_ours)));
-  std::printf("Embree 3 rtcIntersect1, 1 thread: %.4f s wall = %.3f M rays/s\n", med(t_emb), rate(med(t_emb)));
-  std::printf(
-      "Embree 3 rtcIntersect1M (ray stream), 1 thread: %.4f s wall = %.3f M rays/s; same primitive as gisim for %.4f "
-      "%% of rays\n",
-      med(t_emb_m), rate(med(t_emb_m)), 100.0 * agree / rays.size());
-  auto range = [&](const char* what, const std::vector<double>& r) {
-    std::printf("ratio gisim / Embree %s (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f)\n", what,
-                repeats, med(r), *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+  const bool interleaved_equal = check_interleaved_equals_single();
+  auto agreement = [&](const std::vector<RTCRayHit>& answers) {
+    std::size_t agree = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const RTCRayHit& rh = answers[i];
+      const std::uint32_t prim =
+          rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
+              ? kNoPrimitive
+              : (rh.hit.geomID == 0 ? rh.hit.primID : static_cast<std::uint32_t>(s.triangles.size()) + rh.hit.primID);
+      agree += prim == rays[i].prim;
+    }
+    return 100.0 * agree / rays.size();
   };
-  range("rtcIntersect1", ratio);
-  range("rtcIntersect1M", ratio_stream);
+  std::printf("gisim closest hit, single ray (bvh_closest_hit), same rays: %.4f s wall for %zu rays = %.3f M rays/s\n",
+              med(t_ours), rays.size(), rate(med(t_ours)));
+  std::printf("gisim closest hit, %d rays interleaved (bvh_closest_hits): %.4f s wall = %.3f M rays/s\n",
+              kBvhInterleavedLanes, med(t_inter), rate(med(t_inter)));
+  std::printf("Embree 3 rtcIntersect1, 1 thread: %.4f s wall = %.3f M rays/s\n", med(t_emb), rate(med(t_emb)));
+  std::printf("Embree 3 rtcIntersect1M (ray stream), 1 thread: %.4f s wall = %.3f M rays/s\n", med(t_emb_m),
+              rate(med(t_emb_m)));
+  const double agree_single = agreement(embree_single_answers), agree_stream = agreement(embree_work);
+  const double kAgreementGoal = 99.99;
+  std::printf("same primitive as gisim: rtcIntersect1 %.4f %% of rays, rtcIntersect1M %.4f %% (goal >= %.2f %%: %s)\n",
+              agree_single, agree_stream, kAgreementGoal,
+              agree_single >= kAgreementGoal && agree_stream >= kAgreementGoal ? "met" : "NOT met");
+  const double kRatioGoal = 1.0;
+  auto range = [&](const char* ours, const char* theirs, const std::vector<double>& r) {
+    std::printf(
+        "ratio gisim %s / Embree %s (rays/s), median of %d interleaved rounds: %.2f (min %.2f, max %.2f); goal >= "
+        "%.2f: %s\n",
+        ours, theirs, repeats, med(r), *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()),
+        kRatioGoal, med(r) >= kRatioGoal ? "met" : "NOT met");
+  };
+  range("single ray", "rtcIntersect1", ratio);
+  range("single ray", "rtcIntersect1M", ratio_stream);
+  range("interleaved", "rtcIntersect1", ratio_inter);
+  range("interleaved", "rtcIntersect1M", ratio_inter_stream);
+  if (!interleaved_equal) std::exit(1);
 #else
   const double ours = median_seconds(repeats, trace_ours);
-  std::printf("gisim LBVH closest hit, same rays: %.4f s wall for %zu rays = %.3f M rays/s\n", ours, rays.size(),
-              rate(ours));
+  const double inter = median_seconds(repeats, trace_interleaved);
+  std::printf("gisim closest hit, single ray (bvh_closest_hit), same rays: %.4f s wall for %zu rays = %.3f M rays/s\n",
+              ours, rays.size(), rate(ours));
+  std::printf("gisim closest hit, %d rays interleaved (bvh_closest_hits): %.4f s wall = %.3f M rays/s\n",
+              kBvhInterleavedLanes, inter, rate(inter));
+  if (!check_interleaved_equals_single()) std::exit(1);
   std::printf(
       "Embree 3 not found at configure time: no comparison (tools/install_deps.sh --bench, then tools/build.sh)\n");
 #endif
