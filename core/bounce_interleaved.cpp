@@ -20,7 +20,7 @@ struct PhotonQuerySource {
   std::uint32_t next_photon = 0;
   std::uint32_t held[kBvhInterleavedLanes] = {};
   bool flight_due[kBvhInterleavedLanes] = {};  // the held photon's next flight is prepared
-  BounceFlight flight[kBvhInterleavedLanes];
+  BounceFlight flight[kBvhInterleavedLanes] = {};
 
   bool next_query(int lane, Ray& ray, float& t_min, float& t_max) {
     while (!flight_due[lane]) {
@@ -40,10 +40,9 @@ struct PhotonQuerySource {
     const std::uint32_t i = held[lane];
     Photon& p = photons[i];
     BounceResult& r = results[i];
-    flight_due[lane] =
-        bounce_finish_flight(p, scene, params, flight[lane], hit, slots + std::size_t(i) * hit_capacity, hit_capacity,
-                             r, counters) &&
-        bounce_begin_flight(p, leaf, params, r, flight[lane], counters);
+    flight_due[lane] = bounce_finish_flight(p, scene, params, flight[lane], hit, slots + std::size_t(i) * hit_capacity,
+                                            hit_capacity, r, counters) &&
+                       bounce_begin_flight(p, leaf, params, r, flight[lane], counters);
   }
 };
 

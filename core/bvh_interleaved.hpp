@@ -20,7 +20,7 @@ namespace gisim {
 
 // Queries in flight at once: enough misses outstanding to cover memory latency, few enough that the
 // lanes' traversal stacks stay in the first-level cache.
-constexpr int kBvhInterleavedLanes = 20;
+constexpr int kBvhInterleavedLanes = 8;
 
 // Prefetches what the step that enters `ref` will read first: a node's cache lines, or a leaf's
 // packed primitives.
@@ -70,7 +70,7 @@ void bvh_closest_hits_interleaved(const BvhView& bvh, const GeometryView& g, Sou
   while (live > 0) {
     for (int l = 0; l < kBvhInterleavedLanes; ++l) {
       if (!busy[l]) continue;
-      if (bvh_traversal_step(lane[l], bvh, g)) {
+      if (bvh_traversal_step(lane[l], bvh, g, false)) {
         bvh_prefetch_entry(bvh, lane[l].cur);
         continue;
       }

@@ -319,8 +319,10 @@ GISIM_HD GISIM_FORCEINLINE void bvh_prefetch(const BvhView& bvh, BvhRef child) {
 
 // Enters q.cur: tests a leaf's primitives, or an interior node's child boxes (descending into the
 // nearest child hit and pushing the others). Then picks the next node to enter; returns false when
-// none is left.
-GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhView& bvh, const GeometryView& g) {
+// none is left. prefetch_pushed: hint the pushed children's data (a caller that prefetches each step's
+// next node itself passes false, so that children never entered take no memory bandwidth).
+GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhView& bvh, const GeometryView& g,
+                                                   bool prefetch_pushed = true) {
   ++q.visited;
   if (q.cur.count > 0) {
     bvh_test_leaf(q, bvh, g, q.cur);
@@ -349,7 +351,8 @@ GISIM_HD GISIM_FORCEINLINE bool bvh_traversal_step(BvhTraversal& q, const BvhVie
         ct[j] = t;
         cr[j] = n.child[c];
       }
-      for (int j = 1; j < nh; ++j) bvh_prefetch(bvh, cr[j]);
+      if (prefetch_pushed)
+        for (int j = 1; j < nh; ++j) bvh_prefetch(bvh, cr[j]);
       // farthest first on the stack, so the next nearest is popped next
       for (int j = nh - 1; j >= 1; --j) {
         if (q.sp < kBvhStackSize) {

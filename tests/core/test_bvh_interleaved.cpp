@@ -177,9 +177,9 @@ TEST_CASE("bvh interleaved: degenerate triangles among ordinary ones equal brute
   for (int i = 0; i < 300; ++i) {
     const Vec3 a{uni(i, 20) * 20 - 10, uni(i, 21) * 20 - 10, uni(i, 22) * 20 - 10};
     const Vec3 d{uni(i, 23), uni(i, 24), uni(i, 25)};
-    if (i % 3 == 0) s.triangles.push_back(Triangle{a, a, a, 0});                  // a point
+    if (i % 3 == 0) s.triangles.push_back(Triangle{a, a, a, 0});                     // a point
     else if (i % 3 == 1) s.triangles.push_back(Triangle{a, a + d, a + d * 2.f, 0});  // collinear
-    else s.triangles.push_back(Triangle{a, a + d, a, 0});                         // a repeated vertex
+    else s.triangles.push_back(Triangle{a, a + d, a, 0});                            // a repeated vertex
   }
   Rays rays;
   for (std::uint32_t i = 0; i < 3000; ++i) {
@@ -204,7 +204,8 @@ TEST_CASE("bvh interleaved: an empty scene misses and fewer rays than lanes are 
   const Scene s = soup_with_spheres(500);
   for (std::uint32_t n : {0u, 1u, 3u, std::uint32_t(kBvhInterleavedLanes) + 1}) {
     Rays few;
-    for (std::uint32_t i = 0; i < n; ++i) few.add(Ray{{0, 0, -12}, normalize(Vec3{uni(i, 30) - 0.5f, uni(i, 31) - 0.5f, 1})});
+    for (std::uint32_t i = 0; i < n; ++i)
+      few.add(Ray{{0, 0, -12}, normalize(Vec3{uni(i, 30) - 0.5f, uni(i, 31) - 0.5f, 1})});
     check_against_single_and_brute_force(s, few);
   }
   // Non-finite rays hit nothing, as one query at a time.
@@ -215,7 +216,7 @@ TEST_CASE("bvh interleaved: an empty scene misses and fewer rays than lanes are 
   check_against_single_and_brute_force(s, bad);
 }
 
-TEST_CASE("bounce interleaved: the same photons, results, hits and counts as bounce_photon one by one") {
+TEST_CASE("bounce interleaved: the same photons and results and hits and counts as bounce_photon one by one") {
   const Scene s = cornell_with_spheres();
   WorkCounters built;
   const WholeScene whole = build_whole_scene(s, built);
@@ -238,12 +239,11 @@ TEST_CASE("bounce interleaved: the same photons, results, hits and counts as bou
                                  results.data(), c_together);
       std::uint32_t differ = 0, outcomes[5] = {};
       for (std::uint32_t i = 0; i < n; ++i) {
-        const BounceResult r =
-            bounce_photon(alone[i], leaf, view, params, slots_alone.data() + std::size_t(i) * capacity, capacity, c_alone);
+        const BounceResult r = bounce_photon(alone[i], leaf, view, params,
+                                             slots_alone.data() + std::size_t(i) * capacity, capacity, c_alone);
         outcomes[int(r.outcome)]++;
         bool same = r.outcome == results[i].outcome && r.hits_written == results[i].hits_written &&
-                    r.interactions == results[i].interactions &&
-                    same_photon(alone[i], together[i]);
+                    r.interactions == results[i].interactions && same_photon(alone[i], together[i]);
         for (std::uint32_t k = 0; k < r.hits_written && same; ++k)
           same = std::memcmp(&slots_alone[std::size_t(i) * capacity + k],
                              &slots_together[std::size_t(i) * capacity + k], sizeof(Hit)) == 0;
