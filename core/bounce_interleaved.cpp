@@ -1,7 +1,5 @@
 #include "bounce_interleaved.hpp"
 
-#include "bvh_interleaved.hpp"
-
 namespace gisim {
 
 namespace {
@@ -50,9 +48,9 @@ struct PhotonQuerySource {
 
 void bounce_photons_interleaved(Photon* photons, std::uint32_t n, const LeafView& leaf, const SceneView& scene,
                                 const BounceParams& params, Hit* slots, std::uint32_t hit_capacity,
-                                BounceResult* results, WorkCounters& counters) {
+                                BounceResult* results, WorkCounters& counters, std::uint32_t interleave_min_nodes) {
   PhotonQuerySource source{photons, n, leaf, scene, params, slots, hit_capacity, results, counters};
-  bvh_closest_hits_interleaved(leaf.bvh, scene.geometry, source, counters);
+  bvh_closest_hits_interleaved(leaf.bvh, scene.geometry, source, counters, interleave_min_nodes);
 }
 
 }  // namespace gisim

@@ -7,6 +7,7 @@
 // bounce_photon on each in turn. Only the order in which photons finish differs, which the caller
 // does not see.
 #include "bounce.hpp"
+#include "bvh_interleaved.hpp"
 
 namespace gisim {
 
@@ -15,9 +16,10 @@ namespace gisim {
 constexpr std::uint32_t kBounceInterleavedBatch = 256;
 
 // Bounces photons[0, n) in the leaf. Photon i's hits go to slots[i * hit_capacity ...] (n * hit_capacity
-// entries), its result to results[i].
+// entries), its result to results[i]. interleave_min_nodes: see bvh_closest_hits_interleaved.
 void bounce_photons_interleaved(Photon* photons, std::uint32_t n, const LeafView& leaf, const SceneView& scene,
                                 const BounceParams& params, Hit* slots, std::uint32_t hit_capacity,
-                                BounceResult* results, WorkCounters& counters);
+                                BounceResult* results, WorkCounters& counters,
+                                std::uint32_t interleave_min_nodes = kBvhInterleaveMinNodes);
 
 }  // namespace gisim

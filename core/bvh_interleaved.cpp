@@ -27,9 +27,9 @@ struct RayArraySource {
 }  // namespace
 
 void bvh_closest_hits(const BvhView& bvh, const GeometryView& g, const Ray* rays, float t_min, const float* t_max,
-                      std::uint32_t n, ClosestHit* out, WorkCounters& counters) {
+                      std::uint32_t n, ClosestHit* out, WorkCounters& counters, std::uint32_t interleave_min_nodes) {
   RayArraySource source{rays, t_min, t_max, n, out};
-  bvh_closest_hits_interleaved(bvh, g, source, counters);
+  bvh_closest_hits_interleaved(bvh, g, source, counters, interleave_min_nodes);
 }
 
 }  // namespace gisim

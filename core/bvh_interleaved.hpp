@@ -6,6 +6,8 @@
 // flight; after a query's step the node or leaf it enters next is prefetched and the other queries
 // step while it arrives, so the misses of different queries overlap.
 //
+// A small tree, mostly in the caches, gains nothing from this: its queries run one after another.
+//
 // Each query is still advanced by bvh_traversal_step alone, in its own order: it enters the same
 // nodes and leaves, tests the same primitives and returns the same (t, primitive) as bvh_closest_hit
 // on the same ray, bit for bit, and adds the same counts. Only the order in which different
@@ -21,6 +23,11 @@ namespace gisim {
 // Queries in flight at once: enough misses outstanding to cover memory latency, few enough that the
 // lanes' traversal stacks stay in the first-level cache.
 constexpr int kBvhInterleavedLanes = 8;
+
+// Trees smaller than this many nodes (256 bytes each, about a megabyte, with some 2.5 times as many
+// bytes of packed primitives) mostly sit in the caches, where switching between queries costs more
+// than the waits it hides: their queries run one after another.
+constexpr std::uint32_t kBvhInterleaveMinNodes = 4096;
 
 // Prefetches what the step that enters `ref` will read first: a node's cache lines, or a leaf's
 // packed primitives.
@@ -48,8 +55,18 @@ GISIM_FORCEINLINE void bvh_prefetch_entry(const BvhView& bvh, BvhRef ref) {
 //   void query_done(int lane, const ClosestHit& hit)
 //     takes the answer of the lane's current query (prim == kNoPrimitive and t == FLT_MAX for a miss).
 // Counts as bvh_closest_hit does for each query.
+// A tree of fewer than interleave_min_nodes nodes has its queries run one at a time, in lane 0 (tests
+// pass 0 to interleave on small trees too).
 template <class Source>
-void bvh_closest_hits_interleaved(const BvhView& bvh, const GeometryView& g, Source& source, WorkCounters& counters) {
+void bvh_closest_hits_interleaved(const BvhView& bvh, const GeometryView& g, Source& source, WorkCounters& counters,
+                                  std::uint32_t interleave_min_nodes = kBvhInterleaveMinNodes) {
+  if (bvh.node_count < interleave_min_nodes) {
+    Ray ray;
+    float t_min, t_max;
+    while (source.next_query(0, ray, t_min, t_max))
+      source.query_done(0, bvh_closest_hit(bvh, g, ray, t_min, t_max, counters));
+    return;
+  }
   BvhTraversal lane[kBvhInterleavedLanes];
   bool busy[kBvhInterleavedLanes];
   int live = 0;
@@ -85,6 +102,7 @@ void bvh_closest_hits_interleaved(const BvhView& bvh, const GeometryView& g, Sou
 
 // The closest hits of n rays with t in (t_min, t_max[i]): out[i] is what bvh_closest_hit gives ray i.
 void bvh_closest_hits(const BvhView& bvh, const GeometryView& g, const Ray* rays, float t_min, const float* t_max,
-                      std::uint32_t n, ClosestHit* out, WorkCounters& counters);
+                      std::uint32_t n, ClosestHit* out, WorkCounters& counters,
+                      std::uint32_t interleave_min_nodes = kBvhInterleaveMinNodes);
 
 }  // namespace gisim

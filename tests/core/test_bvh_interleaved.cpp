@@ -52,9 +52,12 @@ Agreement check_against_single_and_brute_force(const Scene& s, const Rays& rays,
   std::vector<std::uint32_t> all(g.triangle_count + g.sphere_count);
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = std::uint32_t(i);
   const std::uint32_t n = std::uint32_t(rays.ray.size());
-  std::vector<ClosestHit> interleaved(n);
-  WorkCounters together, one_by_one;
-  bvh_closest_hits(bvh.view(), g, rays.ray.data(), 0.f, rays.t_max.data(), n, interleaved.data(), together);
+  // Interleaved whatever the tree's size (these trees are small), and as callers run it (one at a time
+  // below kBvhInterleaveMinNodes nodes): both must give the single queries' answers.
+  std::vector<ClosestHit> interleaved(n), as_called(n);
+  WorkCounters together, one_by_one, called;
+  bvh_closest_hits(bvh.view(), g, rays.ray.data(), 0.f, rays.t_max.data(), n, interleaved.data(), together, 0);
+  bvh_closest_hits(bvh.view(), g, rays.ray.data(), 0.f, rays.t_max.data(), n, as_called.data(), called);
   Agreement a;
   int wrong = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -63,7 +66,8 @@ Agreement check_against_single_and_brute_force(const Scene& s, const Rays& rays,
         brute_force_closest_hit(g, all.data(), std::uint32_t(all.size()), rays.ray[i], 0.f, rays.t_max[i]);
     if (brute.prim == kNoPrimitive) brute.t = FLT_MAX;
     const ClosestHit& got = interleaved[i];
-    const bool as_single = got.prim == single.prim && same_bits(got.t, single.t);
+    const bool as_single = got.prim == single.prim && same_bits(got.t, single.t) && as_called[i].prim == single.prim &&
+                           same_bits(as_called[i].t, single.t);
     const bool as_brute = got.prim == brute.prim && same_bits(got.t, brute.t);
     const bool tie = !as_brute && got.prim != kNoPrimitive && brute.prim != kNoPrimitive && same_bits(got.t, brute.t) &&
                      same_bits(intersect_primitive(g, got.prim, rays.ray[i], 0.f, rays.t_max[i]), brute.t);
@@ -81,6 +85,7 @@ Agreement check_against_single_and_brute_force(const Scene& s, const Rays& rays,
   CHECK(wrong == 0);
   CHECK(together.bvh_nodes_visited == one_by_one.bvh_nodes_visited);
   CHECK(together.primitives_tested == one_by_one.primitives_tested);
+  CHECK(called.bvh_nodes_visited == one_by_one.bvh_nodes_visited);
   return a;
 }
 
@@ -236,7 +241,7 @@ TEST_CASE("bounce interleaved: the same photons and results and hits and counts 
       std::vector<BounceResult> results(n);
       WorkCounters c_together, c_alone;
       bounce_photons_interleaved(together.data(), n, leaf, view, params, slots_together.data(), capacity,
-                                 results.data(), c_together);
+                                 results.data(), c_together, 0);  // interleaved although the tree is small
       std::uint32_t differ = 0, outcomes[5] = {};
       for (std::uint32_t i = 0; i < n; ++i) {
         const BounceResult r = bounce_photon(alone[i], leaf, view, params,
