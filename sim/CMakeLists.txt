@@ -53,6 +53,8 @@ set(GISIM_CYCLE_SOURCES
   rank/moving_spheres.cpp
   rank/partition_handout.cpp
   common/run_plan.cpp
+  common/train_gaps.cpp
+  rank/train_pacing.cpp
   rank/traffic/photon_sample.cpp
   common/slave_memory.cpp
   common/hierarchy_groups.cpp
@@ -136,12 +138,15 @@ add_library(gisim_frontend STATIC
   frontend/launch/plot_module.cpp
   frontend/input/paper_table_file.cpp
   frontend/calibration/pingpong_run.cpp
+  frontend/calibration/segment_fit.cpp
+  frontend/calibration/train_fit.cpp
   common/photon_map_file.cpp
   frontend/input/platform_model.cpp
   frontend/launch/process_tree.cpp
   frontend/launch/progress_display.cpp
   frontend/input/result_folder.cpp
   common/run_plan.cpp
+  common/train_gaps.cpp
   frontend/launch/run_status.cpp
   frontend/analysis/scaling_analysis.cpp
   frontend/input/scenario.cpp

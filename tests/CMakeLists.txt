@@ -195,6 +195,9 @@ set_tests_properties(install:a_user_not_root_runs_gisim_and_a_tool_and_the_pytho
                      PROPERTIES SKIP_RETURN_CODE 77)
 gisim_test(test_sim_network_calibration SOURCES sim/test_network_calibration.cpp LIBS gisim_sim_test_support)
 add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
+gisim_test(test_sim_train_pacing SOURCES sim/test_train_pacing.cpp ${PROJECT_SOURCE_DIR}/sim/rank/train_pacing.cpp
+           LIBS gisim_sim_test_support)
+add_dependencies(test_sim_train_pacing gisim gisim_cycle_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
 add_test(NAME tools_paper_held_out_floor COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_paper_held_out_floor.sh)
 add_test(NAME tools_fidelity_platforms COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_platforms.sh
@@ -223,12 +226,12 @@ gisim_tool_command_line(plot_fidelity.py "CSV --out" MODULES matplotlib ARGS a)
 gisim_tool_command_line(paper_consistency.py "PAPER_DIR RUN_DIR OUT.md" ARGS a b c)
 gisim_tool_command_line(paper_held_out_floor.py "PAPER_DIR OUT.md LABEL=RUN_DIR" MODULES numpy scipy ARGS a b)
 gisim_tool_command_line(fidelity_check.py "--gisim --settings --slaves --photons --repeats --frames --warmup-frames \
---out --append --network-platform --oversubscription --device --testbed-bucket --reuse")
+--out --append --network-platform --oversubscription --device --testbed-bucket --ucx-protocols --reuse")
 gisim_tool_command_line(calibrate_oversubscription.py "--gisim --csv --network-platform --slaves --fit-cycle --frames \
 --warmup-frames --out --scheduler-tick --device" MODULES scipy)
 gisim_tool_command_line(ab_real_runs.py "--a --b --repeats --photons --cycles --device --platform" ARGS --a x --b y)
 gisim_tool_command_line(slurm_shards.sh "submit task merge SCENARIO GISIM")
-gisim_tool_command_line(testbed.sh "up down run with mpich-args --name --bucket --dry-run")
+gisim_tool_command_line(testbed.sh "up down run with mpich-args --name --bucket --ucx-protocol --dry-run")
 gisim_tool_command_line(render_scenes.sh "GISIM")
 gisim_tool_command_line(regenerate_results.sh "GISIM")
 gisim_tool_command_line(regenerate_whatif.sh "--copy GISIM")

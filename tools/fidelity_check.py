@@ -9,6 +9,13 @@ usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mb
                                [--slaves 1] [--photons 1000,5000,10000,20000] [--repeats 3]
                                [--frames 10] [--warmup-frames 4] [--out results/fidelity] [--append] [--reuse]
                                [--network-platform P.json] [--oversubscription O.json]
+                               [--testbed-bucket B1,B2,...] [--ucx-protocols eager,default]
+--testbed-bucket: the testbed's tbf bucket in bytes, one testbed per value (default: testbed.sh's own,
+0.4 ms of the rate). --ucx-protocols: eager (every size eager, UCX_RNDV_THRESH=inf) and/or default
+(UCX's own selection: rendezvous above its threshold); each is a setting of its own.
+Models: `network` is the ping-pong's platform alone; `network_trains` the same platform with the
+trains the calibration measured (its message_trains block: a message behind another on a busy link
+is paced by the measured gaps), predicted from the same real runs.
 --network-platform: predict from this calibrate-network platform instead of a new ping-pong (the
 network of one machine does not change with the rank count; what does is CPU sharing).
 --oversubscription: add the oversubscription model fitted by tools/calibrate_oversubscription.py
@@ -48,15 +55,19 @@ TESTBED_NAME = "fidtb"
 # localhost: both ranks on this machine, UCX over TCP on the loopback (its shared-memory transport
 # busy-polls and, on this shared 2-core machine, gave 100 ms frames where TCP on lo gave 0.5 ms).
 LOCALHOST_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_TLS", "--launcher-arg=tcp,self",
-                  "--launcher-arg=-genv", "--launcher-arg=UCX_NET_DEVICES", "--launcher-arg=lo",
-                  "--launcher-arg=-genv", "--launcher-arg=UCX_RNDV_THRESH", "--launcher-arg=inf"]
+                  "--launcher-arg=-genv", "--launcher-arg=UCX_NET_DEVICES", "--launcher-arg=lo"]
+# UCX protocol settings: eager at every size (its TCP rendezvous stalls when a receive is posted
+# late; results/fidelity/README.md), or UCX's own selection (rendezvous above its threshold).
+EAGER_ARGS = ["--launcher-arg=-genv", "--launcher-arg=UCX_RNDV_THRESH", "--launcher-arg=inf"]
+UCX_PROTOCOLS = ("eager", "default")
 # A real run that outlives this is taken as hung (UCX's TCP transport can hang in MPI_Finalize,
 # openucx/ucx#8738) and is killed and run again, at most RETRIES times.
 RUN_TIMEOUT_S = 90
 RETRIES = 2
 COLUMNS = ["setting", "model", "cycle", "slaves", "photons", "predicted_ms", "measured_ms", "spread_ms", "load_1min",
            "error_pct", "repeats", "measured_utc", "warmup_frames", "warmup_ms", "master_compute_predicted_ms",
-           "master_compute_measured_ms", "slave_compute_predicted_ms", "slave_compute_measured_ms"]
+           "master_compute_measured_ms", "slave_compute_predicted_ms", "slave_compute_measured_ms", "bucket_bytes",
+           "ucx_protocol"]
 # Real runs take this lock so that no two engineers' measurements overlap on the shared machine.
 MEASURE_LOCK = "/work/measure.lock"
 
@@ -139,9 +150,37 @@ def run_unlocked(cmd, timeout, records):
     raise RuntimeError(f"fidelity_check: {RETRIES + 1} attempts hung: {' '.join(cmd)}")
 
 
-def mpich_args():
-    out = subprocess.run([TESTBED, "mpich-args", "--name", TESTBED_NAME], check=True, capture_output=True, text=True)
+def mpich_args(protocol):
+    out = subprocess.run([TESTBED, "mpich-args", "--name", TESTBED_NAME, "--ucx-protocol", protocol], check=True,
+                         capture_output=True, text=True)
     return out.stdout.split()
+
+
+def localhost_args(protocol):
+    return LOCALHOST_ARGS + (EAGER_ARGS if protocol == "eager" else [])
+
+
+def testbed_default_bucket(rate):
+    """tools/testbed.sh's own bucket for `rate` (0.4 ms of it, at least 4542 B), for the CSV."""
+    number, unit = float(rate[:-4]), rate[-4:]
+    per_second = number * {"kbit": 125, "mbit": 125000, "gbit": 125000000}[unit]
+    return max(4542, int(per_second) * 4 // 10000)
+
+
+def without_trains(platform, path):
+    """The ping-pong's platform alone: `platform` without its message_trains block (the `network`
+    model; `network_trains` keeps it)."""
+    with open(platform) as f:
+        p = json.load(f)
+    p.pop("message_trains", None)
+    with open(path, "w") as f:
+        json.dump(p, f, indent=1)
+    return path
+
+
+def has_trains(platform):
+    with open(platform) as f:
+        return "message_trains" in json.load(f)
 
 
 def worst_case_platform(platform, work):
@@ -254,6 +293,7 @@ def without_scheduler_waits(p):
     (platform_localhost_fit.md). The oversubscription model prices those waits itself, so the
     network keeps the least-delayed segment's latency (the smallest latency factor) and the
     bandwidth of the largest sizes, and drops the size factors."""
+    p.pop("message_trains", None)  # a message's wait for a core is the model's, not the link's
     factors = p.pop("message_size_factors", None)
     if factors:
         least = min(f["factor"] for f in factors["latency"])
@@ -326,11 +366,18 @@ def repeat_time(real_dir):
     raise FileNotFoundError(f"fidelity_check: {real_dir}: no load file and no frame records")
 
 
-def check_setting(name, args, out_dir, work):
+def setting_tag(name, slaves, bucket, protocol):
+    """Files of a setting: its name, then the testbed bucket and the UCX protocol where given or not
+    eager, and the slave count where more than one."""
+    tag = name + (f"_b{bucket}" if bucket is not None else "") + ("" if protocol == "eager" else f"_{protocol}")
+    return tag if slaves == 1 else f"{tag}_{slaves}slaves"
+
+
+def check_setting(name, args, out_dir, work, bucket=None, protocol="eager"):
     testbed = name.startswith("testbed_")
-    extra = mpich_args() if testbed else LOCALHOST_ARGS
-    # Files of a setting with more than one slave carry the slave count.
-    tag = name if args.slaves == 1 else f"{name}_{args.slaves}slaves"
+    extra = mpich_args(protocol) if testbed else localhost_args(protocol)
+    tag = setting_tag(name, args.slaves, bucket, protocol)
+    bucket_bytes = "" if not testbed else str(bucket if bucket is not None else testbed_default_bucket(name[8:]))
     model = oversubscription_model_name(args.oversubscription) if args.oversubscription else "network"
     if args.network_platform:
         platform = derived_platform(args.network_platform, args.slaves, args.oversubscription,
@@ -343,16 +390,24 @@ def check_setting(name, args, out_dir, work):
         if args.reuse and os.path.exists(pingpong):
             run(calibrate + ["--from-measurement", pingpong])
         else:
-            run(calibrate + ["--measurement", pingpong] + extra, testbed, RUN_TIMEOUT_S, measured=True)
+            # The ping-pong and the streams: twice a cell's time.
+            run(calibrate + ["--measurement", pingpong] + extra, testbed, 2 * RUN_TIMEOUT_S, measured=True)
+    # The models predicted from the same real runs: the ping-pong's platform alone, and with trains.
+    models = {model: without_trains(platform, os.path.join(work, f"platform_{tag}_{model}_alone.json"))}
+    if model == "network" and has_trains(platform):
+        models["network_trains"] = platform
     rows = []
     for cycle in ("worst_case", "physical"):
-        predicted, scen = predict_ms(platform, cycle, args.slaves, args.photons, args.frames, work, f"{tag}_{model}",
-                                        args.device, args.warmup_frames)
+        predictions = {}
+        for m_name, m_platform in models.items():
+            predictions[m_name] = predict_ms(m_platform, cycle, args.slaves, args.photons, args.frames, work,
+                                             f"{tag}_{m_name}", args.device, args.warmup_frames)
+        scen = predictions[model][1]
         measured, warmup, loads = {p: [] for p in args.photons}, {p: [] for p in args.photons}, []
         for k in range(args.repeats):
             real_dir = os.path.join(work, f"{tag}_{cycle}_real{k}")
             if args.reuse and complete_records(real_dir):
-                loads.append(args.kept_loads.get((name, cycle, str(args.slaves)), float("nan")))
+                loads.append(args.kept_loads.get((name, cycle, str(args.slaves), bucket_bytes, protocol), float("nan")))
                 if os.path.exists(real_dir + ".load"):
                     loads[-1] = float(open(real_dir + ".load").read())
             else:
@@ -369,23 +424,25 @@ def check_setting(name, args, out_dir, work):
                 for p, ms in median_frame_ms(frames, last=args.warmup_frames).items():
                     warmup[p].append(ms)
         real_dirs = [os.path.join(work, f"{tag}_{cycle}_real{k}") for k in range(args.repeats)]
-        # Compute alone, predicted and measured: what of the error is the device model's.
-        compute_pred = compute_medians([prediction_dir(work, f"{tag}_{model}", cycle)], args.warmup_frames)
         compute_real = compute_medians(real_dirs, args.warmup_frames)
         first = min(repeat_time(d) for d in real_dirs)
         when = datetime.datetime.fromtimestamp(first, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-        for p in args.photons:
-            m = statistics.median(measured[p])
-            rows.append({"setting": name, "model": model, "cycle": cycle, "slaves": args.slaves, "photons": p,
-                         "predicted_ms": f"{predicted[p]:.4f}", "measured_ms": f"{m:.4f}",
-                         "spread_ms": f"{max(measured[p]) - min(measured[p]):.4f}",
-                         "load_1min": f"{statistics.mean(loads):.2f}",
-                         "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats,
-                         "measured_utc": when, "warmup_frames": args.warmup_frames,
-                         "warmup_ms": f"{statistics.median(warmup[p]):.4f}" if warmup[p] else ""})
-            for k, who in enumerate(("master", "slave")):
-                rows[-1][f"{who}_compute_predicted_ms"] = f"{compute_pred[p][k]:.4f}" if p in compute_pred else ""
-                rows[-1][f"{who}_compute_measured_ms"] = f"{compute_real[p][k]:.4f}" if p in compute_real else ""
+        for m_name, (predicted, _) in predictions.items():
+            # Compute alone, predicted and measured: what of the error is the device model's.
+            compute_pred = compute_medians([prediction_dir(work, f"{tag}_{m_name}", cycle)], args.warmup_frames)
+            for p in args.photons:
+                m = statistics.median(measured[p])
+                rows.append({"setting": name, "model": m_name, "cycle": cycle, "slaves": args.slaves, "photons": p,
+                             "predicted_ms": f"{predicted[p]:.4f}", "measured_ms": f"{m:.4f}",
+                             "spread_ms": f"{max(measured[p]) - min(measured[p]):.4f}",
+                             "load_1min": f"{statistics.mean(loads):.2f}",
+                             "error_pct": f"{100 * (predicted[p] / m - 1):.1f}", "repeats": args.repeats,
+                             "measured_utc": when, "warmup_frames": args.warmup_frames,
+                             "warmup_ms": f"{statistics.median(warmup[p]):.4f}" if warmup[p] else "",
+                             "bucket_bytes": bucket_bytes, "ucx_protocol": protocol})
+                for k, who in enumerate(("master", "slave")):
+                    rows[-1][f"{who}_compute_predicted_ms"] = f"{compute_pred[p][k]:.4f}" if p in compute_pred else ""
+                    rows[-1][f"{who}_compute_measured_ms"] = f"{compute_real[p][k]:.4f}" if p in compute_real else ""
     return rows
 
 
@@ -412,8 +469,12 @@ def main():
     ap.add_argument("--device", default=DEFAULT_DEVICE,
                     help="device model pricing both roles' compute in the physical cycle (default cpu_core.json; "
                          "results/fidelity/cpu_core_cornell_box.json is calibrated on the cells' scene)")
-    ap.add_argument("--testbed-bucket", type=int,
-                    help="tbf bucket of the testbed's links in bytes (tools/testbed.sh --bucket; default its own)")
+    ap.add_argument("--testbed-bucket",
+                    help="comma-separated tbf buckets of the testbed's links in bytes, a testbed each "
+                         "(tools/testbed.sh --bucket; default its own)")
+    ap.add_argument("--ucx-protocols", default="eager",
+                    help="comma-separated UCX protocol settings: eager (every size, the default) and/or default "
+                         "(UCX's own selection: rendezvous above its threshold)")
     ap.add_argument("--reuse", action="store_true",
                     help="refit the kept ping-pongs and reuse the real runs already in results/runs/fidelity (no testbed)")
     args = ap.parse_args()
@@ -427,12 +488,19 @@ def main():
         ap.error("--frames must be >= 1 and --warmup-frames >= 0")
     if not os.path.isfile(args.device):
         cli.fail(f"--device {args.device}: no such file")
+    args.buckets = [None]
     if args.testbed_bucket is not None:
-        # testbed.sh's own check of the value (a dry run creates nothing), before anything runs.
-        dry = subprocess.run([TESTBED, "up", "1", "1gbit", "--bucket", str(args.testbed_bucket), "--dry-run"],
-                             capture_output=True, text=True)
-        if dry.returncode != 0:
-            cli.fail(f"--testbed-bucket: {dry.stderr.strip()}")
+        args.buckets = args.testbed_bucket.split(",")
+        for b in args.buckets:
+            # testbed.sh's own check of each value (a dry run creates nothing), before anything runs.
+            dry = subprocess.run([TESTBED, "up", "1", "1gbit", "--bucket", b, "--dry-run"], capture_output=True, text=True)
+            if dry.returncode != 0:
+                cli.fail(f"--testbed-bucket: {dry.stderr.strip()}")
+        args.buckets = [int(b) for b in args.buckets]
+    args.protocols = args.ucx_protocols.split(",")
+    wrong = [p for p in args.protocols if p not in UCX_PROTOCOLS]
+    if wrong or len(set(args.protocols)) != len(args.protocols):
+        ap.error(f"--ucx-protocols {args.ucx_protocols}: allowed eager and default, each once")
     unknown = [n for n in args.settings.split(",") if n != "localhost" and not n.startswith("testbed_")]
     if unknown:
         ap.error(f"--settings: unknown setting(s) {', '.join(unknown)} (localhost or testbed_RATE)")
@@ -447,30 +515,36 @@ def main():
     args.kept_loads = {}
     if args.reuse and os.path.exists(csv_path):
         with open(csv_path) as f:
-            args.kept_loads = {(r["setting"], r["cycle"], r["slaves"]): float(r["load_1min"]) for r in csv.DictReader(f)}
+            args.kept_loads = {(r["setting"], r["cycle"], r["slaves"], r.get("bucket_bytes", ""),
+                                r.get("ucx_protocol") or "eager"): float(r["load_1min"]) for r in csv.DictReader(f)}
     rows = []
     for name in args.settings.split(","):
-        if name == "localhost":
-            rows += check_setting(name, args, args.out, work)
-        elif name.startswith("testbed_") and args.reuse:
-            rows += check_setting(name, args, args.out, work)
-        elif name.startswith("testbed_"):
-            rate = name[len("testbed_"):]
-            bucket = ["--bucket", str(args.testbed_bucket)] if args.testbed_bucket is not None else []
-            run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME] + bucket)
-            try:
-                rows += check_setting(name, args, args.out, work)
-            finally:
-                run([TESTBED, "down", "--name", TESTBED_NAME])
+        for protocol in args.protocols:
+            if name == "localhost":
+                rows += check_setting(name, args, args.out, work, protocol=protocol)
+                continue
+            for bucket in args.buckets:
+                if args.reuse:
+                    rows += check_setting(name, args, args.out, work, bucket, protocol)
+                    continue
+                rate = name[len("testbed_"):]
+                given = ["--bucket", str(bucket)] if bucket is not None else []
+                run([TESTBED, "up", str(args.slaves), rate, "--name", TESTBED_NAME] + given)
+                try:
+                    rows += check_setting(name, args, args.out, work, bucket, protocol)
+                finally:
+                    run([TESTBED, "down", "--name", TESTBED_NAME])
     old = []
     if args.append and os.path.exists(csv_path):
         with open(csv_path) as f:
-            old = [dict(r, model=r.get("model") or "network", measured_utc=r.get("measured_utc") or "")
+            old = [dict(r, model=r.get("model") or "network", measured_utc=r.get("measured_utc") or "",
+                        bucket_bytes=r.get("bucket_bytes", ""), ucx_protocol=r.get("ucx_protocol") or "eager")
                    for r in csv.DictReader(f)]
-            old = [r for r in old if not any((r["setting"], r["model"], r["slaves"]) ==
-                                             (n["setting"], n["model"], str(n["slaves"])) for n in rows)]
+            same = ("setting", "model", "slaves", "bucket_bytes", "ucx_protocol")
+            old = [r for r in old if not any(tuple(str(r[k]) for k in same) == tuple(str(n[k]) for k in same)
+                                             for n in rows)]
     with open(csv_path + ".partial", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
         w.writeheader()
         w.writerows(old + rows)
     os.replace(csv_path + ".partial", csv_path)

@@ -5,7 +5,9 @@ bars: spread) from results/fidelity/prediction_vs_real.csv; writes the PNG besid
 usage: tools/plot_fidelity.py CSV [--out PNG]
 
 CSV is tools/fidelity_check.py's table (setting, cycle, slaves, predicted_ms, measured_ms,
-spread_ms; model optional). Needs matplotlib (Debian: python3-matplotlib).
+spread_ms; model, bucket_bytes and ucx_protocol optional). One series per setting, testbed bucket,
+UCX protocol, model, cycle and slave count; the network_trains model's points are filled, the
+ping-pong's alone (network) hollow where both are there. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
 import os
@@ -21,8 +23,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 NEEDED = ("setting", "cycle", "slaves", "predicted_ms", "measured_ms", "spread_ms")
 
 
-def key(r):  # rows written before the oversubscription model have no `model` column
-    return r["setting"], r.get("model") or "network", r["cycle"], r["slaves"]
+def key(r):  # rows written before the oversubscription model have no `model` column, nor bucket and protocol
+    return (r["setting"], r.get("bucket_bytes") or "", r.get("ucx_protocol") or "eager", r.get("model") or "network",
+            r["cycle"], r["slaves"])
+
+
+def setting_label(setting, bucket, protocol):
+    return setting + (f" (bucket {int(bucket):,} B, {protocol})" if bucket else f" ({protocol})")
 
 
 def read_rows(path):
@@ -53,20 +60,23 @@ def main():
     out = args.out or os.path.splitext(path)[0] + ".png"
     cli.output_apart_from_inputs(out, [path], "--out")
     rows = read_rows(path)
-    fig, ax = plt.subplots(figsize=(11, 6.5))
+    fig, ax = plt.subplots(figsize=(12, 7.5))
     markers = {"worst_case": "o", "physical": "s"}
     tick_markers = {"worst_case": "D", "physical": "^"}  # the tick model's rows, told apart from the poll slice's
     series = sorted({key(r) for r in rows})
     # One colour per series (tab20 alone repeats after twenty; there are up to 26 series here).
     colours = plt.get_cmap("tab20").colors + plt.get_cmap("tab20b").colors
-    for i, (setting, model, cycle, slaves) in enumerate(series):
-        g = [r for r in rows if key(r) == (setting, model, cycle, slaves)]
+    with_trains = {k[:3] for k in series if k[3] == "network_trains"}
+    for i, k in enumerate(series):
+        setting, bucket, protocol, model, cycle, slaves = k
+        g = [r for r in rows if key(r) == k]
         x = [float(r["measured_ms"]) for r in g]
         y = [float(r["predicted_ms"]) for r in g]
         err = [float(r["spread_ms"]) / 2 for r in g]
-        ax.errorbar(x, y, xerr=err, fmt=(tick_markers if model == "scheduler_ticks" else markers).get(cycle, "v"), ms=5, capsize=2, mfc="none" if model == "network" and int(slaves) > 1 else None,
-                    color=colours[i % len(colours)],
-                    label=f"{setting}, {cycle}, {slaves} slave(s), {model} model")
+        hollow = model == "network" and (int(slaves) > 1 or k[:3] in with_trains)
+        ax.errorbar(x, y, xerr=err, fmt=(tick_markers if model == "scheduler_ticks" else markers).get(cycle, "v"), ms=5,
+                    capsize=2, mfc="none" if hollow else None, color=colours[i % len(colours)],
+                    label=f"{setting_label(setting, bucket, protocol)}, {cycle}, {slaves} slave(s), {model} model")
     values = [float(r[k]) for r in rows for k in ("measured_ms", "predicted_ms")]
     lo, hi = min(values) / 1.5, max(values) * 1.5
     line = [lo, hi]
@@ -80,8 +90,9 @@ def main():
     ax.set_ylim(lo, hi)
     ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
     ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
-    ax.set_title("gisim predictions (ping-pong calibration; oversubscription models) vs real runs", fontsize=9)
-    ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax.set_title("gisim predictions (ping-pong calibration, with and without measured trains; oversubscription "
+                 "models) vs real runs", fontsize=9)
+    ax.legend(fontsize=4.5, loc="center left", bbox_to_anchor=(1.01, 0.5), ncol=1 if len(series) <= 40 else 2)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(out)

@@ -10,11 +10,13 @@
 #        tools/testbed.sh down [--name NAME] [--dry-run]
 #        tools/testbed.sh run [--name NAME] -- COMMAND [ARGS...]   COMMAND runs in the master's namespace
 #        tools/testbed.sh with SLAVES RATE [--name NAME] [--bucket BYTES] -- COMMAND [ARGS...]   up, run, down (always)
-#        tools/testbed.sh mpich-args [--name NAME]   gisim options that place ranks on the testbed
+#        tools/testbed.sh mpich-args [--name NAME] [--ucx-protocol PROTOCOL]   gisim options that place ranks on the testbed
 #        tools/testbed.sh --help                     this text
 # SLAVES: 1..32. RATE: tc rate, a number and a unit among kbit mbit gbit (e.g. 1gbit, 100mbit).
 # NAME:   a prefix for what it creates (letters, digits; at most 8), default gisimtb.
 # BYTES:  tbf's bucket, 1600 to 16777216 bytes; default 0.4 ms of RATE, at least 4542 (see rate_bytes).
+# PROTOCOL: UCX's protocol choice, eager (every size eager: UCX_RNDV_THRESH=inf, the default here)
+#         or default (UCX's own selection: rendezvous above its threshold).
 # Needs root (network namespaces, tc). Creates nothing outside its namespaces except the state
 # folder /run/NAME (hostfile, launcher script's map); `down` removes exactly what `up` recorded.
 # Exit status: 0 done, 64 a usage error (a bad or missing argument, as gisim's), 3 not root,
@@ -40,7 +42,7 @@ cmd=${1:-}
 shift
 case "$cmd" in up | down | run | with | mpich-args) ;; -h | --help) usage help ;; *) fail_args "unknown command '$cmd' (up, down, run, with, mpich-args)" ;; esac
 
-slaves="" rate="" name=gisimtb dry=0 bucket_arg=
+slaves="" rate="" name=gisimtb dry=0 bucket_arg= protocol=eager
 if [ "$cmd" = up ] || [ "$cmd" = with ]; then
   [ $# -ge 2 ] || fail_args "$cmd needs SLAVES and RATE (e.g. $cmd 1 1gbit)"
   slaves=$1 rate=$2
@@ -62,6 +64,14 @@ while [ $# -gt 0 ]; do
       [ $# -ge 2 ] || fail_args "--bucket needs a value"
       bucket_arg=$2
       shift 2
+      ;;
+    --ucx-protocol)
+      [ $# -ge 2 ] || fail_args "--ucx-protocol needs a value"
+      protocol=$2
+      shift 2
+      [ "$cmd" = mpich-args ] || fail_args "--ucx-protocol is for mpich-args, not $cmd"
+      [ "$protocol" = eager ] || [ "$protocol" = default ] ||
+        fail_args "--ucx-protocol must be eager or default, got '$protocol'"
       ;;
     --dry-run)
       dry=1
@@ -191,15 +201,17 @@ setup() {
 
 mpich_args() {
   # hydra: rsh launcher through the namespace script, control traffic over the master's eth0;
-  # UCX: TCP only, over eth0 (no shared memory between namespaces), eager at every size: UCX's TCP
-  # rendezvous stalls when the receive is posted late (measured on this testbed: a 1-slave,
-  # 1,000-photon worst-case frame took 350-400 ms wall with rendezvous, 34 ms median without).
+  # UCX: TCP only, over eth0 (no shared memory between namespaces); eager at every size unless
+  # PROTOCOL is default: UCX's TCP rendezvous stalls when the receive is posted late (measured on
+  # this testbed: a 1-slave, 1,000-photon worst-case frame took 350-400 ms wall with rendezvous,
+  # 34 ms median without).
+  local eager=""
+  [ "$protocol" = eager ] && eager="--launcher-arg=-genv --launcher-arg=UCX_RNDV_THRESH --launcher-arg=inf"
   echo "--hostfile $state/hostfile --launcher-arg=-launcher --launcher-arg=rsh" \
     "--launcher-arg=-launcher-exec --launcher-arg=$here/testbed_rsh.sh --launcher-arg=-iface --launcher-arg=eth0" \
     "--launcher-arg=-genv --launcher-arg=UCX_TLS --launcher-arg=tcp,self" \
     "--launcher-arg=-genv --launcher-arg=UCX_NET_DEVICES --launcher-arg=eth0" \
-    "--launcher-arg=-genv --launcher-arg=UCX_RNDV_THRESH --launcher-arg=inf" \
-    "--launcher-arg=-genv --launcher-arg=GISIM_TESTBED_NAME --launcher-arg=$name"
+    $eager "--launcher-arg=-genv --launcher-arg=GISIM_TESTBED_NAME --launcher-arg=$name"
 }
 
 run_inside() {

@@ -4,6 +4,7 @@
 
 #include "frontend/calibration/network_fit.hpp"
 #include "frontend/calibration/pingpong_run.hpp"
+#include "frontend/calibration/train_fit.hpp"
 #include "frontend/input/output_guard.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/result_folder.hpp"
@@ -20,7 +21,7 @@ namespace {
 struct NetworkCalibrationRequest {
   std::string out, report, measurement, from_measurement;
   MpichLaunch mpich;
-  int nodes = 2, repeats = 20;
+  int nodes = 2, repeats = 20, window = 16;
   std::int64_t largest_bytes = 2 << 20;
 };
 
@@ -56,15 +57,25 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   PingPongSettings settings;
   settings.sizes = default_size_ladder(c.largest_bytes);
   settings.repeats = c.repeats;
+  settings.window = c.window;
   const PingPongMeasurement m = measured_or_kept(c, stem, settings);
   if (m.clock != "wall") throw InputError(m.file + ": clock: a calibration needs a real (wall-clock) ping-pong");
   const NetworkFit fit = fit_network(m);
-  const PlatformModel platform = calibrated_platform(fit, m, c.nodes, command, c.out);
+  PlatformModel platform = calibrated_platform(fit, m, c.nodes, command, c.out);
+  std::string trains_md;
+  if (m.stream_window > 0) {
+    const TrainFit trains = fit_trains(m, fit);
+    platform.train_gaps = trains.one_way;
+    platform.train_gaps_origin = "measured: " + command + " (streams of " + std::to_string(m.stream_window) +
+                                 " back-to-back messages one way: gaps between arrivals, fitted per size)";
+    trains_md = train_fit_report_markdown(trains, fit, m);
+  }
   const std::string scratch = c.out + ".work";
   make_gisim_folder(scratch);
   const std::vector<double> simulated = simulate_pingpong(platform, settings, scratch);
   remove_gisim_folder(scratch);
-  const std::string md = network_fit_report_markdown(fit, m, simulated, command);
+  const std::string md =
+      network_fit_report_markdown(fit, m, simulated, command) + (trains_md.empty() ? "" : "\n" + trains_md);
   save_platform_model(platform, c.out);
   write_text_atomically(report, md);
   std::cout << md << "\nCalibrated platform: " << c.out << "\nFit report: " << report << "\n";
@@ -99,6 +110,16 @@ void add_calibrate_network_command(CLI::App& app, Subcommands& out) {
       ->capture_default_str();
   c->add_option("--repeats", net->repeats, "round trips timed per size (fewer above 64 MiB per size)")
       ->check(CLI::Range(3, 100000))
+      ->capture_default_str();
+  c->add_option("--window", net->window,
+                "messages per stream window: trains one way and both ways, fitted into the platform's "
+                "message_trains (0: ping-pong only)")
+      ->check(CLI::Range(0, 1024) & CLI::Validator(
+                                        [](std::string& v) {
+                                          return v == "1" ? std::string("a train needs at least 2 messages (0: none)")
+                                                          : std::string();
+                                        },
+                                        "0 or 2-1024"))
       ->capture_default_str();
   out.push_back({c, [net](const std::string& command) { return calibrate_network_command(*net, command); }});
 }

@@ -28,6 +28,7 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
   j["costs"] = {{"master_message_s", plan.costs.master_message_s}, {"slave_message_s", plan.costs.slave_message_s},
                 {"master_element_s", plan.costs.master_element_s}, {"slave_element_s", plan.costs.slave_element_s},
                 {"poll_slice_s", plan.costs.poll_slice_s},         {"scheduler_tick_s", plan.costs.scheduler_tick_s}};
+  if (!plan.costs.train_gaps.empty()) j["costs"]["train_gaps"] = train_gaps_json(plan.costs.train_gaps);
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
@@ -84,6 +85,10 @@ RunPlan read_run_plan(const std::string& path) {
   plan.costs.slave_element_s = costs.number("slave_element_s", 0, 1);
   plan.costs.poll_slice_s = costs.number_or("poll_slice_s", 0.0, 0, 0.1);
   plan.costs.scheduler_tick_s = costs.number_or("scheduler_tick_s", 0.0, 0, 0.1);
+  if (const auto gaps = costs.optional_object("train_gaps")) {
+    plan.costs.train_gaps = read_train_gaps(*gaps);
+    gaps->finish();
+  }
   costs.finish();
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto p = root.object("physical");

@@ -1,6 +1,7 @@
 #pragma once
 // The run plan: what the gisim front end hands to the MPI frame-cycle program (one JSON file).
 // It holds only resolved values: cells to run, cycle parameters and the host cost model.
+#include "common/train_gaps.hpp"
 #include "device_model.hpp"
 #include "wire_format.hpp"
 
@@ -44,6 +45,9 @@ struct HostCosts {
   // > 0 instead: such a rank computes and polls only in its own ticks of its host's cores
   // (TickSchedule, sim/rank/host_sharing.hpp).
   double scheduler_tick_s = 0.0;
+  // Non-empty: a message that follows another on a busy link is paced by these measured gaps
+  // (platform "message_trains" block; sim/rank/train_pacing.hpp).
+  TrainGaps train_gaps;
 };
 
 // The replicated design's keys (cycle.replication, sim/rank/designs/replicated.cpp). Slaves are 1-based.

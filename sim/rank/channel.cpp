@@ -92,6 +92,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
   charge_overhead();
   pending_.flush();
   data = to_wire(data, bytes, tag, send_wire_);
+  pacing_.before_send(std::int64_t(bytes));
   if (busy_polls()) {
     MPI_Request request;
     MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
@@ -177,6 +178,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   MPI_Request request;
   std::vector<std::uint8_t> wire;
   data = to_wire(data, bytes, tag, wire);
+  pacing_.before_send(std::int64_t(bytes));
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   if (!wire.empty()) posted_sends_.emplace(request, std::move(wire));
   count_send_time(start);

@@ -8,6 +8,7 @@
 // and their sizes are read back with MPI_Get_count.
 #include "rank/compute_charge.hpp"
 #include "rank/receive_buffer.hpp"
+#include "rank/train_pacing.hpp"
 
 #include <mpi.h>
 
@@ -50,6 +51,9 @@ class Channel {
   void set_poll_slice(double seconds) { poll_slice_s_ = seconds; }
   // The tick model instead (host_sharing.hpp), for this rank's waits and, through pending_compute(),
   // its compute.
+  // Measured trains of messages (common/train_gaps.hpp): under SMPI a send that follows this
+  // rank's previous one on a busy link leaves one measured gap after it (rank/train_pacing.hpp).
+  void set_train_gaps(TrainGaps gaps) { pacing_.set_gaps(std::move(gaps)); }
   void set_tick_schedule(const TickSchedule& ticks) {
     ticks_ = ticks;
     pending_.follow(&ticks_);
@@ -136,6 +140,7 @@ class Channel {
   double message_overhead_s_;
   double poll_slice_s_ = 0.0;
   TickSchedule ticks_;
+  TrainPacing pacing_;
   bool measure_time_;
   TrafficCounters counters_;
   PendingCompute pending_;

@@ -3,12 +3,17 @@
 // measurement) and for SMPI (the same program re-run on the calibrated platform, as SimGrid's
 // calibration procedure does, to check the fit end to end).
 //
-// usage: gisim_pingpong OUT.json SIZES REPEATS
+// usage: gisim_pingpong OUT.json SIZES REPEATS [WINDOW]
 //   SIZES    comma-separated message sizes in bytes, ascending
 //   REPEATS  round trips timed per size (fewer for large sizes: at most 64 MiB moved per size, at least 3)
+//   WINDOW   messages per stream window (0: no streams; default 0)
 //
 // It measures, per size: one-way time (half a round trip), and whether a send returns before the
-// receiver has posted its receive (eager) or waits for it (rendezvous). Once: the time an eager
+// receiver has posted its receive (eager) or waits for it (rendezvous). With WINDOW, per size from
+// kFirstStreamBytes on: trains of WINDOW back-to-back messages after an idle pause, one way and both
+// ways at once (as osu_bw and osu_bibw do), timed by their arrivals at the receiver: the gap before
+// the second message (one that follows another on a busy link) and the mean gap over the later
+// ones (the link in steady state). Once: the time an eager
 // send spends in MPI_Send (per-message software overhead) and rank 0's cost to pack and unpack one
 // photon of the float wire format (per-element cost).
 #include "photon.hpp"
@@ -20,6 +25,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -31,6 +37,12 @@ namespace {
 constexpr int kTag = 7;
 constexpr double kReceiverDelay_s = 0.004;  // a rendezvous send waits at least this long
 constexpr std::size_t kBytesPerSize = std::size_t(64) << 20;
+// Streams: fewer bytes per size than the ping-pong (every window moves WINDOW messages), and only
+// from the sizes where a message's own bytes start to count against its latency.
+constexpr std::size_t kStreamBytesPerSize = std::size_t(16) << 20;
+constexpr std::size_t kFirstStreamBytes = 1024;
+constexpr int kMaxStreamWindows = 10;
+constexpr double kStreamSizeStep = 1.4;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -94,6 +106,83 @@ double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t byt
   return rank == 0 ? median(samples) : 0.0;
 }
 
+// Gaps between the arrivals of one window's messages at the receiver (its own clock, so the two
+// ranks' clocks need not agree): element k is the time from message k to message k+1.
+struct WindowGaps {
+  double second_s = 0;  // before the second message
+  double steady_s = 0;  // mean over the third to the last
+};
+
+WindowGaps gaps_of(const std::vector<double>& arrivals) {
+  WindowGaps g;
+  const std::size_t n = arrivals.size();
+  g.second_s = arrivals[1] - arrivals[0];
+  g.steady_s = n > 2 ? (arrivals[n - 1] - arrivals[1]) / double(n - 2) : g.second_s;
+  return g;
+}
+
+// One window after both ranks paused idle (the link drained and a shaper's bucket refilled): rank 0
+// sends `window` messages back to back with blocking sends, as the frame cycle does, and rank 1
+// receives each with a blocking receive, always waiting in MPI so that it sees each arrival
+// (both_ways: rank 1 sends its own window to rank 0 at the same time, both posting their sends
+// first). Returns the arrival times at rank 1 (both ways: at rank 0).
+std::vector<double> stream_window(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes,
+                                  int window, bool both_ways) {
+  const int count = int(bytes);
+  std::vector<MPI_Request> sends;
+  std::vector<double> arrivals;
+  MPI_Barrier(MPI_COMM_WORLD);
+  pause_seconds(kReceiverDelay_s);
+  if (both_ways) {
+    sends.resize(std::size_t(window));
+    for (auto& r : sends) MPI_Isend(out.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, &r);
+  } else if (rank == 0) {
+    for (int i = 0; i < window; ++i) MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+  }
+  if (both_ways || rank == 1) {
+    for (int i = 0; i < window; ++i) {
+      MPI_Recv(in.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      arrivals.push_back(MPI_Wtime());
+    }
+  }
+  if (!sends.empty()) MPI_Waitall(int(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
+  return arrivals;
+}
+
+// Per size: median over the windows of each window's gaps, one way and both ways, on rank 0.
+nlohmann::ordered_json stream_gaps(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes,
+                                   int window) {
+  const int windows = int(std::max<std::size_t>(
+      3, std::min<std::size_t>(kMaxStreamWindows, kStreamBytesPerSize / (bytes * std::size_t(window)))));
+  std::vector<double> second, steady, both_second, both_steady;
+  for (int w = 0; w < windows; ++w) {
+    std::vector<double> arrivals = stream_window(rank, out, in, bytes, window, false);
+    double sent[2] = {0, 0};
+    if (rank == 1) {
+      const WindowGaps g = gaps_of(arrivals);
+      sent[0] = g.second_s, sent[1] = g.steady_s;
+      MPI_Send(sent, 2, MPI_DOUBLE, 0, kTag + 2, MPI_COMM_WORLD);
+    } else {
+      MPI_Recv(sent, 2, MPI_DOUBLE, 1, kTag + 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      second.push_back(sent[0]);
+      steady.push_back(sent[1]);
+    }
+    arrivals = stream_window(rank, out, in, bytes, window, true);
+    if (rank == 0) {
+      const WindowGaps g = gaps_of(arrivals);
+      both_second.push_back(g.second_s);
+      both_steady.push_back(g.steady_s);
+    }
+  }
+  if (rank != 0) return {};
+  return {{"bytes", bytes},
+          {"windows", windows},
+          {"second_gap_s", median(second)},
+          {"steady_gap_s", median(steady)},
+          {"both_ways_second_gap_s", median(both_second)},
+          {"both_ways_steady_gap_s", median(both_steady)}};
+}
+
 // Time rank 0 spends inside MPI_Send for a 1-byte eager message (median over 200).
 double eager_send_overhead_s(int rank, std::vector<char>& buffer) {
   constexpr int n = 200;
@@ -152,14 +241,16 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  if (argc != 4 || ranks != 2) {
-    if (rank == 0) std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS\n");
+  if ((argc != 4 && argc != 5) || ranks != 2 || (argc == 5 && std::atoi(argv[4]) == 1)) {
+    if (rank == 0)
+      std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS [WINDOW: 0 or >= 2]\n");
     MPI_Finalize();
     return 2;
   }
   const std::string out_path = argv[1];
   const std::vector<std::size_t> sizes = parse_sizes(argv[2]);
   const int repeats = std::stoi(argv[3]);
+  const int window = argc == 5 ? std::max(0, std::atoi(argv[4])) : 0;
   char name[MPI_MAX_PROCESSOR_NAME] = {0};
   int name_length = 0;
   MPI_Get_processor_name(name, &name_length);
@@ -186,6 +277,19 @@ int main(int argc, char** argv) {
                               {"one_way_q25_s", quantile(s, 0.25)},
                               {"one_way_q75_s", quantile(s, 0.75)},
                               {"late_receiver_send_s", late}});
+  }
+  if (window > 0) {
+    std::vector<char> out(std::max<std::size_t>(1, sizes.empty() ? 1 : sizes.back()), 1);
+    std::vector<char> in(out.size(), 0);
+    if (rank == 0) doc["stream_window"] = window;
+    std::size_t last_streamed = 0;
+    for (std::size_t bytes : sizes) {
+      // Two sizes per doubling at most: a stream costs WINDOW messages a window.
+      if (bytes < kFirstStreamBytes || double(bytes) < kStreamSizeStep * double(last_streamed)) continue;
+      last_streamed = bytes;
+      nlohmann::ordered_json gaps = stream_gaps(rank, out, in, bytes, window);
+      if (rank == 0) doc["streams"].push_back(std::move(gaps));
+    }
   }
   std::vector<char> other(MPI_MAX_PROCESSOR_NAME, 0);
   MPI_Sendrecv(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, 1 - rank, kTag + 1, other.data(), MPI_MAX_PROCESSOR_NAME,

@@ -5,6 +5,7 @@
 
 #include "frontend/calibration/network_fit.hpp"
 #include "frontend/calibration/pingpong_run.hpp"
+#include "frontend/calibration/train_fit.hpp"
 #include "sim_test_support.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,10 +35,22 @@ double true_one_way_s(std::int64_t bytes) {
   return 2 * kOverhead + 160e-6 + s / 117e6;  // rendezvous: a handshake more, the wire's rate
 }
 
+// Streams on that link: a message behind another waits for the wire at 0.8 of its rate up to the
+// eager switch (a shaper's rate below the burst the ping-pong sees) plus 3 us, and at the rate above;
+// the later ones in steady state at the rate; both ways at once 10% slower.
+constexpr double kWireRate = 117e6, kShapedFactor = 0.8;
+double true_second_gap_s(std::int64_t bytes) {
+  return bytes <= kEagerUpTo ? 3e-6 + double(bytes) / (kShapedFactor * kWireRate) : double(bytes) / kWireRate;
+}
+double true_later_gap_s(std::int64_t bytes) { return double(bytes) / kWireRate; }
+constexpr double kBothWaysSlowdown = 1.1;
+constexpr int kWindow = 16;
+
 // A measurement file as gisim_pingpong writes it; `noise` is a relative error, alternating in sign
-// with a size-dependent amplitude, so that it cannot line up with a segment.
+// with a size-dependent amplitude, so that it cannot line up with a segment. With streams: the
+// streams above, from 1 KiB as gisim_pingpong measures them.
 std::string synthetic_measurement(const std::string& name, double noise, double send_overhead_s = kOverhead,
-                                  double (*truth)(std::int64_t) = true_one_way_s) {
+                                  double (*truth)(std::int64_t) = true_one_way_s, bool streams = false) {
   nlohmann::ordered_json doc;
   doc["clock"] = "wall";
   doc["receiver_delay_s"] = 0.004;
@@ -56,6 +69,18 @@ std::string synthetic_measurement(const std::string& name, double noise, double 
   doc["pack_photon_s"] = 3e-9;
   doc["unpack_photon_s"] = 5e-9;
   doc["hosts"] = {"alpha", "beta"};
+  if (streams) {
+    doc["stream_window"] = kWindow;
+    for (std::int64_t bytes : default_size_ladder(2 << 20)) {
+      if (bytes < 1024) continue;
+      doc["streams"].push_back({{"bytes", bytes},
+                                {"windows", 10},
+                                {"second_gap_s", true_second_gap_s(bytes)},
+                                {"steady_gap_s", true_later_gap_s(bytes)},
+                                {"both_ways_second_gap_s", kBothWaysSlowdown * true_second_gap_s(bytes)},
+                                {"both_ways_steady_gap_s", kBothWaysSlowdown * true_later_gap_s(bytes)}});
+    }
+  }
   const std::string path = test::scratch_directory(name) + "/pingpong.json";
   test::write_file(path, doc.dump(1));
   return path;
@@ -224,4 +249,97 @@ TEST_CASE("gisim run and calibrate-network refuse rank placement they cannot use
   CHECK_THAT(r.output, Catch::Contains("missing_hosts"));
   CHECK_FALSE(std::filesystem::exists(dir + "/out"));
   CHECK_FALSE(std::filesystem::exists(dir + "/c.json"));
+}
+
+TEST_CASE("calibrate-network stream fit recovers a known rate factor for messages behind others") {
+  const PingPongMeasurement m =
+      load_pingpong_measurement(synthetic_measurement("netcal_streams", 0.0, kOverhead, true_one_way_s, true));
+  REQUIRE(m.stream_window == kWindow);
+  REQUIRE(m.streams.size() > 30);
+  const NetworkFit fit = fit_network(m);
+  const TrainFit t = fit_trains(m, fit);
+  // Two regimes in the second message's gap, one in the later ones'.
+  REQUIRE(t.one_way.second.size() == 2);
+  CHECK(t.one_way.second[0].from_bytes == 1024);
+  CHECK(t.one_way.second[1].from_bytes == kEagerUpTo + 1);
+  CHECK(1.0 / (t.one_way.second[0].seconds_per_byte * kWireRate) == Approx(kShapedFactor).epsilon(1e-3));
+  CHECK(t.one_way.second[0].intercept_s == Approx(3e-6).epsilon(1e-2));
+  REQUIRE(t.one_way.later.size() == 1);
+  CHECK(1.0 / (t.one_way.later[0].seconds_per_byte * kWireRate) == Approx(1.0).epsilon(1e-3));
+  for (const auto& s : m.streams) {
+    INFO(s.bytes << " B");
+    CHECK(relative_error(gap_s(t.one_way.second, s.bytes), true_second_gap_s(s.bytes)) < 1e-3);
+    CHECK(relative_error(gap_s(t.one_way.later, s.bytes), true_later_gap_s(s.bytes)) < 1e-3);
+    CHECK(relative_error(gap_s(t.both_ways.later, s.bytes), kBothWaysSlowdown * true_later_gap_s(s.bytes)) < 1e-3);
+  }
+  CHECK(gap_s(t.one_way.second, 512) == 0.0);  // below the streams' sizes nothing is paced
+  // A message alone holds the link for the ping-pong fit's one-way time less the overheads; the
+  // ping-pong fit alone prices a following message at its marginal time on a shared link.
+  for (std::int64_t bytes : {64, 4096, 1 << 20}) {
+    INFO(bytes << " B");
+    CHECK(gap_s(t.one_way.alone, bytes) == Approx(true_one_way_s(bytes) - 2 * kOverhead).epsilon(1e-3));
+  }
+  CHECK(pingpong_fit_gap_s(fit, 4096) == Approx(4096 / 150e6).epsilon(1e-3));
+}
+
+TEST_CASE("calibrate-network refuses stream files out of order or too short to fit") {
+  const std::string dir = test::scratch_directory("netcal_streams_bad");
+  nlohmann::json doc = nlohmann::json::parse(
+      test::read_file(synthetic_measurement("netcal_streams_bad_src", 0.0, kOverhead, true_one_way_s, true)));
+  std::swap(doc["streams"][3], doc["streams"][4]);
+  test::write_file(dir + "/unordered.json", doc.dump());
+  CHECK_THROWS_WITH(load_pingpong_measurement(dir + "/unordered.json"),
+                    Catch::Contains("unordered.json") && Catch::Contains("streams") && Catch::Contains("ascending"));
+  doc["streams"] = {doc["streams"][0], doc["streams"][1]};
+  test::write_file(dir + "/short.json", doc.dump());
+  const PingPongMeasurement few = load_pingpong_measurement(dir + "/short.json");
+  CHECK_THROWS_WITH(fit_trains(few, fit_network(few)),
+                    Catch::Contains("short.json") && Catch::Contains("streams") && Catch::Contains("at least 3"));
+  doc["stream_window"] = 1;
+  test::write_file(dir + "/window.json", doc.dump());
+  CHECK_THROWS_WITH(load_pingpong_measurement(dir + "/window.json"),
+                    Catch::Contains("stream_window") && Catch::Contains("at least 2"));
+}
+
+TEST_CASE("gisim calibrate-network writes the streams' gaps into the platform and both fits' residuals") {
+  const std::string measurement = synthetic_measurement("netcal_cli_streams", 0.0, kOverhead, true_one_way_s, true);
+  const std::string dir = test::scratch_directory("netcal_cli_streams_out");
+  const auto r = test::run_command(test::gisim_binary() + " calibrate-network --from-measurement " + measurement +
+                                   " --out " + dir + "/cluster.json");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const PlatformModel p = load_platform_model(dir + "/cluster.json");
+  REQUIRE(p.train_gaps.second.size() == 2);
+  CHECK(p.train_gaps_origin.find("streams of 16") != std::string::npos);
+  CHECK(p.host_costs().train_gaps.later.size() == 1);
+  const std::string report = test::read_file(dir + "/cluster_fit.md");
+  CHECK_THAT(report, Catch::Contains("## Streams: trains of 16") &&
+                         Catch::Contains("ping-pong fit: median abs. error") && Catch::Contains("| 2097152 |"));
+  const auto refused = test::run_command(test::gisim_binary() + " calibrate-network --window 1 --from-measurement " +
+                                         measurement + " --out " + dir + "/never.json");
+  CHECK(refused.exit_code == 64);
+  CHECK_THAT(refused.output, Catch::Contains("--window") && Catch::Contains("at least 2"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/never.json"));
+}
+
+TEST_CASE("platform message trains are refused with their key path where malformed") {
+  const std::string dir = test::scratch_directory("netcal_trains_block");
+  nlohmann::json doc = nlohmann::json::parse(test::read_file(test::source_path("platforms/gigabit_beowulf.json")));
+  const nlohmann::json segment = {{"from_bytes", 1024}, {"intercept_s", 0.0}, {"seconds_per_byte", 1e-8}};
+  doc["message_trains"] = {
+      {"alone", {segment}}, {"second_gap", {segment, segment}}, {"later_gap", {segment}}, {"origin", "test"}};
+  test::write_file(dir + "/p.json", doc.dump());
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("p.json") &&
+                                                              Catch::Contains("message_trains.second_gap") &&
+                                                              Catch::Contains("increasing"));
+  doc["message_trains"]["second_gap"] = {segment};
+  doc["message_trains"]["later_gap"][0]["seconds_per_byte"] = -1;
+  test::write_file(dir + "/p.json", doc.dump());
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("seconds_per_byte"));
+  doc["message_trains"]["later_gap"] = {segment};
+  test::write_file(dir + "/p.json", doc.dump());
+  const PlatformModel ok = load_platform_model(dir + "/p.json");
+  CHECK(gap_s(ok.train_gaps.later, 2048) == Approx(2048e-8));
+  save_platform_model(ok, dir + "/back.json");
+  CHECK(load_platform_model(dir + "/back.json").train_gaps.second.size() == 1);
 }

@@ -68,6 +68,33 @@ got = fc.compute_medians(runs, 2)
 assert set(got) == {5000} and abs(got[5000][0] - 2.0) < 1e-9 and abs(got[5000][1] - 10.0) < 1e-9, got
 assert fc.compute_medians([run_dir], 4) == {}, "records without rank_times have no compute"
 print("compute medians as expected")
+
+# The trains model: `network` is the platform without its message_trains, `network_trains` with;
+# the oversubscription model's network has none (a wait for a core is the model's, not the link's).
+trains = dict(original, message_trains={"alone": [], "second_gap": [], "later_gap": [], "origin": "test"})
+with_trains = os.path.join(work, "with_trains.json")
+json.dump(trains, open(with_trains, "w"))
+assert fc.has_trains(with_trains) and not fc.has_trains(fc.without_trains(with_trains, os.path.join(work, "alone.json")))
+assert "message_trains" not in json.load(open(fc.derived_platform(with_trains, 3, block, os.path.join(work, "o.json"))))
+assert fc.testbed_default_bucket("1gbit") == 50000 and fc.testbed_default_bucket("100mbit") == 5000
+assert fc.setting_tag("testbed_1gbit", 1, None, "eager") == "testbed_1gbit"
+assert fc.setting_tag("testbed_1gbit", 2, 16000, "default") == "testbed_1gbit_b16000_default_2slaves"
+print("trains models and setting names as expected")
+
+# The committed table has the columns fidelity_check.py writes, in its order, and every row says its
+# testbed bucket (a whole number of bytes; empty off the testbed) and its UCX protocol setting.
+import csv
+table = os.path.join(root, "results", "fidelity", "prediction_vs_real.csv")
+with open(table, newline="") as f:
+    assert next(csv.reader(f)) == fc.COLUMNS, "prediction_vs_real.csv's header differs from fidelity_check.COLUMNS"
+with open(table, newline="") as f:
+    for row in csv.DictReader(f):
+        assert row["ucx_protocol"] in fc.UCX_PROTOCOLS, row
+        if row["setting"].startswith("testbed_"):
+            assert row["bucket_bytes"].isdigit() and int(row["bucket_bytes"]) >= 1600, row
+        else:
+            assert row["bucket_bytes"] == "", row
+print("committed table's columns as expected")
 PY
 for name in plain shared; do
   "$gisim" validate "$dir/scenario_$name.json" > "$dir/$name.log" 2>&1 || { cat "$dir/$name.log"; exit 1; }

@@ -1,8 +1,8 @@
 #include "frontend/calibration/network_fit.hpp"
 
-#include "json_reader.hpp"
+#include "frontend/calibration/segment_fit.hpp"
 
-#include <gsl/gsl_fit.h>
+#include "json_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,82 +17,14 @@ namespace {
 // A send that takes more than this share of the receiver's delay waited for the receiver.
 constexpr double kBlockedShare = 0.5;
 constexpr int kMaxSegmentsPerSide = 4;
-constexpr int kMinSizesPerSegment = 3;
 
-struct LineFit {
-  double intercept = 0, slope = 0, relative_rss = 0;
-};
-
-// Weighted least squares with weights 1/t^2, so each size counts by its relative error. A
-// physical segment has a positive slope and a non-negative intercept; where the free fit breaks
-// that, the broken coefficient is pinned (slope 0, or a line through the origin).
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, std::size_t first, std::size_t last) {
-  const std::size_t n = last - first + 1;
-  std::vector<double> w(n);
-  for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / (y[first + i] * y[first + i]);
-  LineFit f;
-  double c00, c01, c11, chisq;
-  if (n >= 2) {
-    gsl_fit_wlinear(&x[first], 1, w.data(), 1, &y[first], 1, n, &f.intercept, &f.slope, &c00, &c01, &c11, &chisq);
-  } else {
-    f.intercept = y[first];
-  }
-  if (f.slope <= 0) {
-    double sw = 0, swy = 0;
-    for (std::size_t i = 0; i < n; ++i) sw += w[i], swy += w[i] * y[first + i];
-    f.intercept = swy / sw;
-    f.slope = 0;
-  } else if (f.intercept < 0) {
-    gsl_fit_wmul(&x[first], 1, w.data(), 1, &y[first], 1, n, &f.slope, &c11, &chisq);
-    f.intercept = 0;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = (f.intercept + f.slope * x[first + i] - y[first + i]) / y[first + i];
-    f.relative_rss += r * r;
-  }
-  return f;
-}
-
-// Best split of sizes [first, last] into at most kMaxSegmentsPerSide segments (dynamic
-// programming on the relative squared error, the count chosen by BIC).
-std::vector<std::pair<std::size_t, std::size_t>> best_segments(const std::vector<double>& x,
-                                                               const std::vector<double>& y, std::size_t first,
-                                                               std::size_t last) {
-  const std::size_t n = last - first + 1;
-  const std::size_t min_len = std::min<std::size_t>(kMinSizesPerSegment, n);
-  const std::size_t max_k = std::max<std::size_t>(1, std::min<std::size_t>(kMaxSegmentsPerSide, n / min_len));
-  const double inf = std::numeric_limits<double>::infinity();
-  // cost[i][j]: one segment over local sizes i..j
-  std::vector<std::vector<double>> cost(n, std::vector<double>(n, inf));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + min_len - 1; j < n; ++j) cost[i][j] = fit_line(x, y, first + i, first + j).relative_rss;
-  // best[k][j]: k+1 segments over local sizes 0..j; from[k][j]: where the last one starts
-  std::vector<std::vector<double>> best(max_k, std::vector<double>(n, inf));
-  std::vector<std::vector<std::size_t>> from(max_k, std::vector<std::size_t>(n, 0));
-  for (std::size_t j = 0; j < n; ++j) best[0][j] = cost[0][j];
-  for (std::size_t k = 1; k < max_k; ++k)
-    for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t i = 1; i <= j; ++i)
-        if (best[k - 1][i - 1] + cost[i][j] < best[k][j]) best[k][j] = best[k - 1][i - 1] + cost[i][j], from[k][j] = i;
-  std::size_t chosen = 0;
-  double chosen_bic = inf;
-  for (std::size_t k = 0; k < max_k; ++k) {
-    if (!std::isfinite(best[k][n - 1])) continue;
-    // parameters: two per segment and one per breakpoint; the floor keeps exact data finite
-    const double bic =
-        double(n) * std::log(best[k][n - 1] / double(n) + 1e-10) + double(3 * k + 2) * std::log(double(n));
-    if (bic < chosen_bic - 1e-9) chosen_bic = bic, chosen = k;
-  }
-  std::vector<std::pair<std::size_t, std::size_t>> out;
-  std::size_t j = n - 1;
-  for (std::size_t k = chosen + 1; k-- > 0;) {
-    const std::size_t i = k == 0 ? 0 : from[k][j];
-    out.emplace_back(first + i, first + j);
-    if (i == 0) break;
-    j = i - 1;
-  }
-  std::reverse(out.begin(), out.end());
-  return out;
+// Each measured size must be above the one before it in `list`.
+template <typename Sized>
+void require_ascending(const JsonObjectReader& root, const char* key, const std::vector<Sized>& list,
+                       std::int64_t bytes) {
+  if (!list.empty() && bytes <= list.back().bytes)
+    root.fail(key, "message sizes must be strictly ascending (" + std::to_string(bytes) + " after " +
+                       std::to_string(list.back().bytes) + ")");
 }
 
 double factor_at(const std::vector<SizeFactor>& factors, std::int64_t bytes) {
@@ -141,10 +73,24 @@ PingPongMeasurement load_pingpong_measurement(const std::string& path) {
     p.one_way_q75_s = s.number("one_way_q75_s", 0, 1e3);
     p.late_receiver_send_s = s.number("late_receiver_send_s", 0, 1e3);
     s.finish();
-    if (!m.sizes.empty() && p.bytes <= m.sizes.back().bytes)
-      root.fail("sizes", "message sizes must be strictly ascending (" + std::to_string(p.bytes) + " after " +
-                             std::to_string(m.sizes.back().bytes) + ")");
+    require_ascending(root, "sizes", m.sizes, p.bytes);
     m.sizes.push_back(p);
+  }
+  m.stream_window = int(root.integer_or("stream_window", 0, 0, 1 << 20));
+  if (m.stream_window == 1) root.fail("stream_window", "a train needs at least 2 messages; allowed: 0 or 2 and more");
+  if (m.stream_window > 0) {
+    for (const auto& s : root.object_list("streams")) {
+      StreamSize t;
+      t.bytes = s.integer("bytes", 1, std::int64_t(1) << 31);
+      t.windows = int(s.integer("windows", 1, 1 << 30));
+      t.second_gap_s = s.number("second_gap_s", 0, 1e3);
+      t.steady_gap_s = s.number("steady_gap_s", 0, 1e3);
+      t.both_ways_second_gap_s = s.number("both_ways_second_gap_s", 0, 1e3);
+      t.both_ways_steady_gap_s = s.number("both_ways_steady_gap_s", 0, 1e3);
+      s.finish();
+      require_ascending(root, "streams", m.streams, t.bytes);
+      m.streams.push_back(t);
+    }
   }
   if (m.sizes.size() < 2 * kMinSizesPerSegment)
     root.fail("sizes", "needs at least " + std::to_string(2 * kMinSizesPerSegment) + " message sizes, has " +
@@ -167,9 +113,9 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   fit.eager_threshold_bytes = first_blocked == 0 ? 0 : m.sizes[first_blocked - 1].bytes;
 
   std::vector<std::pair<std::size_t, std::size_t>> ranges;
-  if (first_blocked > 0) ranges = best_segments(x, y, 0, first_blocked - 1);
+  if (first_blocked > 0) ranges = best_segments(x, y, 0, first_blocked - 1, kMaxSegmentsPerSide);
   if (first_blocked < n) {
-    const auto above = best_segments(x, y, first_blocked, n - 1);
+    const auto above = best_segments(x, y, first_blocked, n - 1, kMaxSegmentsPerSide);
     ranges.insert(ranges.end(), above.begin(), above.end());
   }
   for (const auto& [a, b] : ranges) {
@@ -222,9 +168,12 @@ NetworkFit fit_network(const PingPongMeasurement& m) {
   return fit;
 }
 
+double bytes_time_s(const NetworkFit& fit, std::int64_t bytes) {
+  return double(bytes) / (fit.bandwidth_Bps * factor_at(fit.factors.bandwidth, bytes));
+}
+
 double predicted_one_way_s(const NetworkFit& fit, std::int64_t bytes) {
-  return 2 * fit.message_overhead_s + fit.latency_s * factor_at(fit.factors.latency, bytes) +
-         double(bytes) / (fit.bandwidth_Bps * factor_at(fit.factors.bandwidth, bytes));
+  return 2 * fit.message_overhead_s + fit.latency_s * factor_at(fit.factors.latency, bytes) + bytes_time_s(fit, bytes);
 }
 
 PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasurement& m, int nodes,

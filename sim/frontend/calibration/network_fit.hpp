@@ -30,6 +30,15 @@ struct PingPongSize {
   double late_receiver_send_s = 0;  // rank 0's send time while the receiver waits receiver_delay_s
 };
 
+// Trains of `stream_window` back-to-back messages of one size after an idle pause, timed by their
+// arrivals at the receiver (wall clock, medians over the windows).
+struct StreamSize {
+  std::int64_t bytes = 0;
+  int windows = 0;
+  double second_gap_s = 0, steady_gap_s = 0;                      // one way
+  double both_ways_second_gap_s = 0, both_ways_steady_gap_s = 0;  // both ranks sending at once
+};
+
 struct PingPongMeasurement {
   std::string file;
   std::string clock;                // "wall" (MPICH) or "simulated" (the SMPI build)
@@ -38,6 +47,8 @@ struct PingPongMeasurement {
   double receiver_delay_s = 0;
   double pack_photon_s = 0, unpack_photon_s = 0;
   std::vector<std::string> hosts;
+  int stream_window = 0;            // 0: measured without streams
+  std::vector<StreamSize> streams;  // strictly ascending bytes
 };
 
 PingPongMeasurement load_pingpong_measurement(const std::string& path);
@@ -63,6 +74,8 @@ NetworkFit fit_network(const PingPongMeasurement& m);
 
 // One-way seconds the model predicts for a message (the formula above, SimGrid's factor lookup).
 double predicted_one_way_s(const NetworkFit& fit, std::int64_t bytes);
+// Its bytes' part alone: s / (B bw_factor(s)).
+double bytes_time_s(const NetworkFit& fit, std::int64_t bytes);
 
 // The platform: `nodes` homogeneous hosts of reference speed, each value's origin naming `command`.
 PlatformModel calibrated_platform(const NetworkFit& fit, const PingPongMeasurement& m, int nodes,

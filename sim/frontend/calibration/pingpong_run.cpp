@@ -17,7 +17,7 @@ std::string sizes_argument(const std::vector<std::int64_t>& sizes) {
 
 std::string program_arguments(const std::string& program, const std::string& out_json, const PingPongSettings& s) {
   return shell_quote(program) + " " + shell_quote(out_json) + " " + sizes_argument(s.sizes) + " " +
-         std::to_string(s.repeats);
+         std::to_string(s.repeats) + " " + std::to_string(s.window);
 }
 
 std::string existing_program(Backend backend) {
@@ -50,8 +50,10 @@ std::vector<double> simulate_pingpong(const PlatformModel& platform, const PingP
   const GeneratedPlatform g = generate_simgrid_platform(platform, 1, directory);
   const std::string out_json = directory + "/pingpong_simulated.json";
   std::filesystem::remove(out_json);
+  PingPongSettings pingpong_only = settings;  // the simulated check is of the ping-pong fit
+  pingpong_only.window = 0;
   run_command_line(smpirun_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g)) + " " +
-                   program_arguments(existing_program(Backend::Smpi), out_json, settings));
+                   program_arguments(existing_program(Backend::Smpi), out_json, pingpong_only));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the simulated ping-pong wrote nothing to " + out_json + " (its messages are above)");
   const PingPongMeasurement m = load_pingpong_measurement(out_json);

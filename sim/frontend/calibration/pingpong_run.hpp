@@ -13,6 +13,7 @@ namespace gisim {
 struct PingPongSettings {
   std::vector<std::int64_t> sizes;  // ascending bytes
   int repeats = 20;                 // round trips timed per size
+  int window = 0;                   // messages per stream window (0: no streams)
 };
 
 std::string pingpong_program_path(Backend backend);

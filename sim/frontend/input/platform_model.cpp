@@ -231,6 +231,7 @@ HostCosts PlatformModel::host_costs() const {
   c.slave_element_s = value("slave_element_cost");
   c.poll_slice_s = has_oversubscription ? value("poll_slice") : 0.0;
   c.scheduler_tick_s = has_oversubscription && parameters.count("scheduler_tick") ? value("scheduler_tick") : 0.0;
+  c.train_gaps = train_gaps;
   return c;
 }
 
@@ -282,6 +283,12 @@ PlatformModel load_platform_model(const std::string& path) {
   }
   if (const auto factors = root.optional_object("message_size_factors"))
     m.size_factors = read_message_size_factors(*factors);
+  if (const auto trains = root.optional_object("message_trains")) {
+    m.train_gaps = read_train_gaps(*trains);
+    m.train_gaps_origin = trains->string("origin");
+    if (m.train_gaps_origin.empty()) trains->fail("origin", "must say where the gaps come from");
+    trains->finish();
+  }
   if (const auto block = root.optional_object("oversubscription")) {
     const auto specs = oversubscription_specs_of(m.kind, [&](const char* name) { return block->has(name); });
     for (auto& [name, p] : read_documented_parameters(*block, specs)) m.parameters[name] = p;
@@ -323,6 +330,10 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
     j["message_size_factors"] = {{"latency", size_factors_json(m.size_factors.latency)},
                                  {"bandwidth", size_factors_json(m.size_factors.bandwidth)},
                                  {"origin", m.size_factors.origin}};
+  if (!m.train_gaps.empty()) {
+    j["message_trains"] = train_gaps_json(m.train_gaps);
+    j["message_trains"]["origin"] = m.train_gaps_origin;
+  }
   const std::string partial = path + ".partial";
   {
     std::ofstream out(partial);

@@ -66,7 +66,9 @@ struct PlatformModel {
   int homogeneous_slaves = 0;       // `nodes.count`: slave machines, the master's comes on top
   double homogeneous_speed = 1.0;
   std::string nodes_origin;
-  MessageSizeFactors size_factors;    // optional "message_size_factors" block
+  MessageSizeFactors size_factors;  // optional "message_size_factors" block
+  TrainGaps train_gaps;             // optional "message_trains" block (common/train_gaps.hpp)
+  std::string train_gaps_origin;
   bool has_oversubscription = false;  // optional "oversubscription" block (its values in `parameters`)
 
   double value(const std::string& name) const { return parameters.at(name).value; }
