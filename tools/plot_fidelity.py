@@ -60,7 +60,7 @@ def main():
     out = args.out or os.path.splitext(path)[0] + ".png"
     cli.output_apart_from_inputs(out, [path], "--out")
     rows = read_rows(path)
-    fig, ax = plt.subplots(figsize=(12, 7.5))
+    fig, ax = plt.subplots(figsize=(15, 7.5))
     markers = {"worst_case": "o", "physical": "s"}
     tick_markers = {"worst_case": "D", "physical": "^"}  # the tick model's rows, told apart from the poll slice's
     series = sorted({key(r) for r in rows})
@@ -90,8 +90,8 @@ def main():
     ax.set_ylim(lo, hi)
     ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
     ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
-    ax.set_title("gisim predictions (ping-pong calibration, with and without measured trains; oversubscription "
-                 "models) vs real runs", fontsize=9)
+    ax.set_title("gisim predictions vs real runs (ping-pong platform alone, with measured trains, "
+                 "oversubscription models)", fontsize=8)
     ax.legend(fontsize=4.5, loc="center left", bbox_to_anchor=(1.01, 0.5), ncol=1 if len(series) <= 40 else 2)
     fig.tight_layout()
     fig.savefig(out, dpi=120)

@@ -9,7 +9,8 @@ namespace {
 nlohmann::ordered_json segments_json(const std::vector<GapSegment>& segments) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const auto& s : segments)
-    j.push_back({{"from_bytes", s.from_bytes}, {"intercept_s", s.intercept_s}, {"seconds_per_byte", s.seconds_per_byte}});
+    j.push_back(
+        {{"from_bytes", s.from_bytes}, {"intercept_s", s.intercept_s}, {"seconds_per_byte", s.seconds_per_byte}});
   return j;
 }
 
@@ -25,8 +26,7 @@ std::vector<GapSegment> read_segments(const JsonObjectReader& block, const std::
       block.fail(key, "entries must have strictly increasing from_bytes");
     out.push_back(s);
   }
-  if (out.empty())
-    block.fail(key, "needs at least one {\"from_bytes\", \"intercept_s\", \"seconds_per_byte\"} entry");
+  if (out.empty()) block.fail(key, "needs at least one {\"from_bytes\", \"intercept_s\", \"seconds_per_byte\"} entry");
   return out;
 }
 

@@ -10,10 +10,10 @@
 //
 // It measures, per size: one-way time (half a round trip), and whether a send returns before the
 // receiver has posted its receive (eager) or waits for it (rendezvous). With WINDOW, per size from
-// kFirstStreamBytes on: trains of WINDOW back-to-back messages after an idle pause, one way and both
-// ways at once (as osu_bw and osu_bibw do), timed by their arrivals at the receiver: the gap before
-// the second message (one that follows another on a busy link) and the mean gap over the later
-// ones (the link in steady state). Once: the time an eager
+// kFirstStreamBytes on: trains of back-to-back messages after an idle pause, one way and both ways
+// at once (as osu_bw and osu_bibw do), each timed to the receiver's acknowledgement: from trains of
+// 1, 2 and WINDOW messages, the gap the second message adds (one that follows another on a busy
+// link) and the mean gap of the later ones (the link in steady state). Once: the time an eager
 // send spends in MPI_Send (per-message software overhead) and rank 0's cost to pack and unpack one
 // photon of the float wire format (per-element cost).
 #include "photon.hpp"
@@ -41,7 +41,7 @@ constexpr std::size_t kBytesPerSize = std::size_t(64) << 20;
 // from the sizes where a message's own bytes start to count against its latency.
 constexpr std::size_t kStreamBytesPerSize = std::size_t(16) << 20;
 constexpr std::size_t kFirstStreamBytes = 1024;
-constexpr int kMaxStreamWindows = 10;
+constexpr int kMaxStreamWindows = 7;
 constexpr double kStreamSizeStep = 1.4;
 
 double median(std::vector<double> v) {
@@ -106,81 +106,64 @@ double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t byt
   return rank == 0 ? median(samples) : 0.0;
 }
 
-// Gaps between the arrivals of one window's messages at the receiver (its own clock, so the two
-// ranks' clocks need not agree): element k is the time from message k to message k+1.
-struct WindowGaps {
-  double second_s = 0;  // before the second message
-  double steady_s = 0;  // mean over the third to the last
-};
-
-WindowGaps gaps_of(const std::vector<double>& arrivals) {
-  WindowGaps g;
-  const std::size_t n = arrivals.size();
-  g.second_s = arrivals[1] - arrivals[0];
-  g.steady_s = n > 2 ? (arrivals[n - 1] - arrivals[1]) / double(n - 2) : g.second_s;
-  return g;
-}
-
-// One window after both ranks paused idle (the link drained and a shaper's bucket refilled): rank 0
-// sends `window` messages back to back with blocking sends, as the frame cycle does, and rank 1
-// receives each with a blocking receive, always waiting in MPI so that it sees each arrival
-// (both_ways: rank 1 sends its own window to rank 0 at the same time, both posting their sends
-// first). Returns the arrival times at rank 1 (both ways: at rank 0).
-std::vector<double> stream_window(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes,
-                                  int window, bool both_ways) {
+// How long rank 0 waits, from the first send of a train of `messages` to the receiver's 1-byte
+// acknowledgement of the last, after both ranks paused idle (the link drained and a shaper's bucket
+// refilled). Rank 0 sends the train back to back with blocking sends, as the frame cycle does;
+// rank 1 receives each with a blocking receive (both_ways: rank 1 sends its own train to rank 0 at
+// the same time, both posting their sends first, and rank 0 also waits for its own receives). Timed
+// on rank 0 alone, so the two ranks' clocks need not agree, and a rank kept from its core can only
+// lengthen a train: the medians over the windows keep the undisturbed ones.
+double train_s(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes, int messages,
+               bool both_ways) {
   const int count = int(bytes);
+  char ack = 0;
   std::vector<MPI_Request> sends;
-  std::vector<double> arrivals;
   MPI_Barrier(MPI_COMM_WORLD);
   pause_seconds(kReceiverDelay_s);
+  const double t0 = MPI_Wtime();
   if (both_ways) {
-    sends.resize(std::size_t(window));
+    sends.resize(std::size_t(messages));
     for (auto& r : sends) MPI_Isend(out.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, &r);
   } else if (rank == 0) {
-    for (int i = 0; i < window; ++i) MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+    for (int i = 0; i < messages; ++i) MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
   }
-  if (both_ways || rank == 1) {
-    for (int i = 0; i < window; ++i) {
+  if (both_ways || rank == 1)
+    for (int i = 0; i < messages; ++i)
       MPI_Recv(in.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      arrivals.push_back(MPI_Wtime());
-    }
-  }
   if (!sends.empty()) MPI_Waitall(int(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
-  return arrivals;
+  if (rank == 1) MPI_Send(&ack, 1, MPI_CHAR, 0, kTag + 2, MPI_COMM_WORLD);
+  else MPI_Recv(&ack, 1, MPI_CHAR, 1, kTag + 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return MPI_Wtime() - t0;
 }
 
-// Per size: median over the windows of each window's gaps, one way and both ways, on rank 0.
+// Per size, on rank 0: trains of 1, 2 and `window` messages, one way and both ways, median times over
+// the windows; the second message's gap is T(2) - T(1), the later ones' mean gap
+// (T(window) - T(2)) / (window - 2).
 nlohmann::ordered_json stream_gaps(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes,
                                    int window) {
   const int windows = int(std::max<std::size_t>(
       3, std::min<std::size_t>(kMaxStreamWindows, kStreamBytesPerSize / (bytes * std::size_t(window)))));
-  std::vector<double> second, steady, both_second, both_steady;
-  for (int w = 0; w < windows; ++w) {
-    std::vector<double> arrivals = stream_window(rank, out, in, bytes, window, false);
-    double sent[2] = {0, 0};
-    if (rank == 1) {
-      const WindowGaps g = gaps_of(arrivals);
-      sent[0] = g.second_s, sent[1] = g.steady_s;
-      MPI_Send(sent, 2, MPI_DOUBLE, 0, kTag + 2, MPI_COMM_WORLD);
-    } else {
-      MPI_Recv(sent, 2, MPI_DOUBLE, 1, kTag + 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      second.push_back(sent[0]);
-      steady.push_back(sent[1]);
+  const int lengths[3] = {1, 2, window};
+  std::vector<double> one_way[3], both_ways[3];
+  for (int w = 0; w < windows; ++w)
+    for (int k = 0; k < 3; ++k) {
+      one_way[k].push_back(train_s(rank, out, in, bytes, lengths[k], false));
+      both_ways[k].push_back(train_s(rank, out, in, bytes, lengths[k], true));
     }
-    arrivals = stream_window(rank, out, in, bytes, window, true);
-    if (rank == 0) {
-      const WindowGaps g = gaps_of(arrivals);
-      both_second.push_back(g.second_s);
-      both_steady.push_back(g.steady_s);
-    }
-  }
   if (rank != 0) return {};
+  auto gaps = [&](std::vector<double>* t) {
+    const double t1 = median(t[0]), t2 = median(t[1]), tw = median(t[2]);
+    return std::make_pair(std::max(0.0, t2 - t1),
+                          window > 2 ? std::max(0.0, (tw - t2) / double(window - 2)) : std::max(0.0, t2 - t1));
+  };
+  const auto [second, later] = gaps(one_way);
+  const auto [both_second, both_later] = gaps(both_ways);
   return {{"bytes", bytes},
           {"windows", windows},
-          {"second_gap_s", median(second)},
-          {"steady_gap_s", median(steady)},
-          {"both_ways_second_gap_s", median(both_second)},
-          {"both_ways_steady_gap_s", median(both_steady)}};
+          {"second_gap_s", second},
+          {"steady_gap_s", later},
+          {"both_ways_second_gap_s", both_second},
+          {"both_ways_steady_gap_s", both_later}};
 }
 
 // Time rank 0 spends inside MPI_Send for a 1-byte eager message (median over 200).

@@ -273,6 +273,11 @@ TEST_CASE("calibrate-network stream fit recovers a known rate factor for message
     CHECK(relative_error(gap_s(t.both_ways.later, s.bytes), kBothWaysSlowdown * true_later_gap_s(s.bytes)) < 1e-3);
   }
   CHECK(gap_s(t.one_way.second, 512) == 0.0);  // below the streams' sizes nothing is paced
+  // A gap measured as nothing is noise, left out of the fit rather than followed to zero.
+  PingPongMeasurement zeroed = m;
+  zeroed.streams[5].second_gap_s = 0;
+  CHECK(relative_error(gap_s(fit_trains(zeroed, fit).one_way.second, m.streams[5].bytes),
+                       true_second_gap_s(m.streams[5].bytes)) < 1e-3);
   // A message alone holds the link for the ping-pong fit's one-way time less the overheads; the
   // ping-pong fit alone prices a following message at its marginal time on a shared link.
   for (std::int64_t bytes : {64, 4096, 1 << 20}) {

@@ -53,12 +53,12 @@ TEST_CASE("a message sent while the link carries the previous one leaves one mea
   g.second = from_1k(0, 1e-8);   // the second of a train arrives 10 ns per byte after the first
   g.later = from_1k(0, 2e-8);    // the later ones 20 ns per byte after the one before
   p.set_gaps(g);
-  CHECK(p.departure_s(1.0, 4000) == 1.0);                                // the first leaves at once
-  CHECK(p.departure_s(1.0 + 50e-6, 4000) == Approx(1.0 + 4000e-8));      // behind it: its second gap
+  CHECK(p.departure_s(1.0, 4000) == 1.0);                                      // the first leaves at once
+  CHECK(p.departure_s(1.0 + 50e-6, 4000) == Approx(1.0 + 4000e-8));            // behind it: its second gap
   CHECK(p.departure_s(1.0 + 60e-6, 4000) == Approx(1.0 + 4000e-8 + 8000e-8));  // third: the later gap
-  CHECK(p.departure_s(1.0 + 1e-3, 4000) == 1.0 + 1e-3);                 // the link idle again: at once
-  CHECK(p.departure_s(1.0 + 1e-3 + 500e-6, 500) == 1.0 + 1e-3 + 500e-6);  // after the link freed: at once
-  CHECK(p.departure_s(1.0 + 1e-3 + 500e-6, 4000) == 1.0 + 1e-3 + 500e-6);  // behind 500 B: nothing paced
+  CHECK(p.departure_s(1.0 + 1e-3, 4000) == 1.0 + 1e-3);                        // the link idle again: at once
+  CHECK(p.departure_s(1.0 + 1e-3 + 500e-6, 500) == 1.0 + 1e-3 + 500e-6);       // after the link freed: at once
+  CHECK(p.departure_s(1.0 + 1e-3 + 500e-6, 4000) == 1.0 + 1e-3 + 500e-6);      // behind 500 B: nothing paced
   // A gap shorter than the time already passed does not hold a message back.
   CHECK(p.departure_s(1.0 + 1e-3 + 560e-6, 4000) == Approx(1.0 + 1e-3 + 560e-6));
 }

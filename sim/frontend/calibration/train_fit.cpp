@@ -13,19 +13,21 @@ namespace gisim {
 namespace {
 
 constexpr int kMaxGapSegments = 6;
-// A gap measured as nothing (two arrivals within the clock's resolution) still needs a weight.
-constexpr double kSmallestGap_s = 1e-7;
-
-std::vector<GapSegment> fit_gaps(const std::vector<StreamSize>& streams, double StreamSize::*gap) {
-  const std::size_t n = streams.size();
-  std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = double(streams[i].bytes), y[i] = std::max(kSmallestGap_s, streams[i].*gap);
+// A gap measured as nothing (a train of two no longer than one message, within the noise of the
+// medians) is left out: no message takes no time, and a relative fit would follow it to zero.
+std::vector<GapSegment> fit_gaps(const PingPongMeasurement& m, double StreamSize::*gap, const char* key) {
+  std::vector<double> x, y;
+  std::vector<std::int64_t> bytes;
+  for (const auto& s : m.streams)
+    if (s.*gap > 0) x.push_back(double(s.bytes)), y.push_back(s.*gap), bytes.push_back(s.bytes);
+  if (x.size() < std::size_t(kMinSizesPerSegment))
+    throw InputError(m.file + ": streams: " + key + " is above 0 at " + std::to_string(x.size()) +
+                     " sizes; a fit needs at least " + std::to_string(kMinSizesPerSegment));
   std::vector<GapSegment> out;
-  for (const auto& [a, b] : best_segments(x, y, 0, n - 1, kMaxGapSegments)) {
+  for (const auto& [a, b] : best_segments(x, y, 0, x.size() - 1, kMaxGapSegments)) {
     const LineFit f = fit_line(x, y, a, b);
     // Each segment holds from the size after the previous segment's last (the first from its own).
-    const std::int64_t from = a == 0 ? streams[a].bytes : streams[a - 1].bytes + 1;
-    out.push_back({from, f.intercept, f.slope});
+    out.push_back({a == 0 ? bytes[a] : bytes[a - 1] + 1, f.intercept, f.slope});
   }
   return out;
 }
@@ -41,9 +43,11 @@ double median_of(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-// One size's cell pair: a value in microseconds and its relative error against `measured`.
+// One size's cell pair: a value in microseconds and its relative error against `measured`; none
+// against a gap measured as nothing (left out of the fit too).
 std::string value_and_error(double value_s, double measured_s, std::vector<double>& errors) {
-  const double e = value_s / std::max(kSmallestGap_s, measured_s) - 1;
+  if (!(measured_s > 0)) return fixed(value_s * 1e6, 2) + " | (measured 0)";
+  const double e = value_s / measured_s - 1;
   errors.push_back(std::abs(e));
   return fixed(value_s * 1e6, 2) + " | " + fixed(100 * e, 1) + "%";
 }
@@ -72,8 +76,8 @@ ResidualErrors residual_table(std::ostringstream& r, const char* direction, cons
     const double pp = pingpong_fit_gap_s(pingpong, s.bytes);
     r << "| " << s.bytes << " | " << fixed(s.*second * 1e6, 2) << " | "
       << value_and_error(pp, s.*second, e.pingpong_second) << " | "
-      << value_and_error(gap_s(fitted.second, s.bytes), s.*second, e.stream_second) << " | "
-      << fixed(s.*later * 1e6, 2) << " | " << value_and_error(pp, s.*later, e.pingpong_later) << " | "
+      << value_and_error(gap_s(fitted.second, s.bytes), s.*second, e.stream_second) << " | " << fixed(s.*later * 1e6, 2)
+      << " | " << value_and_error(pp, s.*later, e.pingpong_later) << " | "
       << value_and_error(gap_s(fitted.later, s.bytes), s.*later, e.stream_later) << " |\n";
   }
   return e;
@@ -86,10 +90,10 @@ TrainFit fit_trains(const PingPongMeasurement& m, const NetworkFit& pingpong) {
     throw InputError(m.file + ": streams: needs at least " + std::to_string(kMinSizesPerSegment) +
                      " message sizes to fit a train, has " + std::to_string(m.streams.size()));
   TrainFit t;
-  t.one_way.second = fit_gaps(m.streams, &StreamSize::second_gap_s);
-  t.one_way.later = fit_gaps(m.streams, &StreamSize::steady_gap_s);
-  t.both_ways.second = fit_gaps(m.streams, &StreamSize::both_ways_second_gap_s);
-  t.both_ways.later = fit_gaps(m.streams, &StreamSize::both_ways_steady_gap_s);
+  t.one_way.second = fit_gaps(m, &StreamSize::second_gap_s, "second_gap_s");
+  t.one_way.later = fit_gaps(m, &StreamSize::steady_gap_s, "steady_gap_s");
+  t.both_ways.second = fit_gaps(m, &StreamSize::both_ways_second_gap_s, "both_ways_second_gap_s");
+  t.both_ways.later = fit_gaps(m, &StreamSize::both_ways_steady_gap_s, "both_ways_steady_gap_s");
   for (std::size_t k = 0; k < pingpong.segments.size(); ++k)
     t.one_way.alone.push_back({pingpong.factors.latency[k].from_bytes,
                                pingpong.latency_s * pingpong.factors.latency[k].factor,
@@ -98,11 +102,10 @@ TrainFit fit_trains(const PingPongMeasurement& m, const NetworkFit& pingpong) {
   return t;
 }
 
-double pingpong_fit_gap_s(const NetworkFit& fit, std::int64_t bytes) {
-  return bytes_time_s(fit, bytes);
-}
+double pingpong_fit_gap_s(const NetworkFit& fit, std::int64_t bytes) { return bytes_time_s(fit, bytes); }
 
-std::string train_fit_report_markdown(const TrainFit& trains, const NetworkFit& pingpong, const PingPongMeasurement& m) {
+std::string train_fit_report_markdown(const TrainFit& trains, const NetworkFit& pingpong,
+                                      const PingPongMeasurement& m) {
   std::ostringstream r;
   r << "## Streams: trains of " << m.stream_window << " back-to-back messages\n\n"
     << "Per size, windows of " << m.stream_window
@@ -116,11 +119,13 @@ std::string train_fit_report_markdown(const TrainFit& trains, const NetworkFit& 
   segments_table(r, "later gaps, one way,", trains.one_way.later);
   segments_table(r, "second gap, both ways,", trains.both_ways.second);
   segments_table(r, "later gaps, both ways,", trains.both_ways.later);
-  const ResidualErrors one_way = residual_table(r, "one way", m, pingpong, trains.one_way, &StreamSize::second_gap_s,
-                                                &StreamSize::steady_gap_s);
-  const ResidualErrors both_ways = residual_table(r, "both ways at once", m, pingpong, trains.both_ways,
-                                                  &StreamSize::both_ways_second_gap_s, &StreamSize::both_ways_steady_gap_s);
+  const ResidualErrors one_way =
+      residual_table(r, "one way", m, pingpong, trains.one_way, &StreamSize::second_gap_s, &StreamSize::steady_gap_s);
+  const ResidualErrors both_ways =
+      residual_table(r, "both ways at once", m, pingpong, trains.both_ways, &StreamSize::both_ways_second_gap_s,
+                     &StreamSize::both_ways_steady_gap_s);
   auto line = [&](const char* what, const std::vector<double>& pp, const std::vector<double>& st) {
+    if (pp.empty() || st.empty()) return;
     r << "| " << what << " | " << fixed(100 * median_of(pp), 1) << "% | "
       << fixed(100 * *std::max_element(pp.begin(), pp.end()), 1) << "% | " << fixed(100 * median_of(st), 1) << "% | "
       << fixed(100 * *std::max_element(st.begin(), st.end()), 1) << "% |\n";
