@@ -3,12 +3,17 @@
 // measurement) and for SMPI (the same program re-run on the calibrated platform, as SimGrid's
 // calibration procedure does, to check the fit end to end).
 //
-// usage: gisim_pingpong OUT.json SIZES REPEATS
+// usage: gisim_pingpong OUT.json SIZES REPEATS [WINDOW]
 //   SIZES    comma-separated message sizes in bytes, ascending
 //   REPEATS  round trips timed per size (fewer for large sizes: at most 64 MiB moved per size, at least 3)
+//   WINDOW   messages per stream window (0: no streams; default 0)
 //
 // It measures, per size: one-way time (half a round trip), and whether a send returns before the
-// receiver has posted its receive (eager) or waits for it (rendezvous). Once: the time an eager
+// receiver has posted its receive (eager) or waits for it (rendezvous). With WINDOW, per size from
+// kFirstStreamBytes on: trains of back-to-back messages after an idle pause, one way and both ways
+// at once (as osu_bw and osu_bibw do), each timed to the receiver's acknowledgement: from trains of
+// 1, 2 and WINDOW messages, the gap the second message adds (one that follows another on a busy
+// link) and the mean gap of the later ones (the link in steady state). Once: the time an eager
 // send spends in MPI_Send (per-message software overhead) and rank 0's cost to pack and unpack one
 // photon of the float wire format (per-element cost).
 #include "photon.hpp"
@@ -20,6 +25,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -31,6 +37,12 @@ namespace {
 constexpr int kTag = 7;
 constexpr double kReceiverDelay_s = 0.004;  // a rendezvous send waits at least this long
 constexpr std::size_t kBytesPerSize = std::size_t(64) << 20;
+// Streams: fewer bytes per size than the ping-pong (every window moves WINDOW messages), and only
+// from the sizes where a message's own bytes start to count against its latency.
+constexpr std::size_t kStreamBytesPerSize = std::size_t(16) << 20;
+constexpr std::size_t kFirstStreamBytes = 1024;
+constexpr int kMaxStreamWindows = 7;
+constexpr double kStreamSizeStep = 1.4;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -94,6 +106,66 @@ double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t byt
   return rank == 0 ? median(samples) : 0.0;
 }
 
+// How long rank 0 waits, from the first send of a train of `messages` to the receiver's 1-byte
+// acknowledgement of the last, after both ranks paused idle (the link drained and a shaper's bucket
+// refilled). Rank 0 sends the train back to back with blocking sends, as the frame cycle does;
+// rank 1 receives each with a blocking receive (both_ways: rank 1 sends its own train to rank 0 at
+// the same time, both posting their sends first, and rank 0 also waits for its own receives). Timed
+// on rank 0 alone, so the two ranks' clocks need not agree, and a rank kept from its core can only
+// lengthen a train: the medians over the windows keep the undisturbed ones.
+double train_s(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes, int messages,
+               bool both_ways) {
+  const int count = int(bytes);
+  char ack = 0;
+  std::vector<MPI_Request> sends;
+  MPI_Barrier(MPI_COMM_WORLD);
+  pause_seconds(kReceiverDelay_s);
+  const double t0 = MPI_Wtime();
+  if (both_ways) {
+    sends.resize(std::size_t(messages));
+    for (auto& r : sends) MPI_Isend(out.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, &r);
+  } else if (rank == 0) {
+    for (int i = 0; i < messages; ++i) MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+  }
+  if (both_ways || rank == 1)
+    for (int i = 0; i < messages; ++i)
+      MPI_Recv(in.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (!sends.empty()) MPI_Waitall(int(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
+  if (rank == 1) MPI_Send(&ack, 1, MPI_CHAR, 0, kTag + 2, MPI_COMM_WORLD);
+  else MPI_Recv(&ack, 1, MPI_CHAR, 1, kTag + 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return MPI_Wtime() - t0;
+}
+
+// Per size, on rank 0: trains of 1, 2 and `window` messages, one way and both ways, median times over
+// the windows; the second message's gap is T(2) - T(1), the later ones' mean gap
+// (T(window) - T(2)) / (window - 2).
+nlohmann::ordered_json stream_gaps(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes,
+                                   int window) {
+  const int windows = int(std::max<std::size_t>(
+      3, std::min<std::size_t>(kMaxStreamWindows, kStreamBytesPerSize / (bytes * std::size_t(window)))));
+  const int lengths[3] = {1, 2, window};
+  std::vector<double> one_way[3], both_ways[3];
+  for (int w = 0; w < windows; ++w)
+    for (int k = 0; k < 3; ++k) {
+      one_way[k].push_back(train_s(rank, out, in, bytes, lengths[k], false));
+      both_ways[k].push_back(train_s(rank, out, in, bytes, lengths[k], true));
+    }
+  if (rank != 0) return {};
+  auto gaps = [&](std::vector<double>* t) {
+    const double t1 = median(t[0]), t2 = median(t[1]), tw = median(t[2]);
+    return std::make_pair(std::max(0.0, t2 - t1),
+                          window > 2 ? std::max(0.0, (tw - t2) / double(window - 2)) : std::max(0.0, t2 - t1));
+  };
+  const auto [second, later] = gaps(one_way);
+  const auto [both_second, both_later] = gaps(both_ways);
+  return {{"bytes", bytes},
+          {"windows", windows},
+          {"second_gap_s", second},
+          {"steady_gap_s", later},
+          {"both_ways_second_gap_s", both_second},
+          {"both_ways_steady_gap_s", both_later}};
+}
+
 // Time rank 0 spends inside MPI_Send for a 1-byte eager message (median over 200).
 double eager_send_overhead_s(int rank, std::vector<char>& buffer) {
   constexpr int n = 200;
@@ -152,14 +224,16 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  if (argc != 4 || ranks != 2) {
-    if (rank == 0) std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS\n");
+  if ((argc != 4 && argc != 5) || ranks != 2 || (argc == 5 && std::atoi(argv[4]) == 1)) {
+    if (rank == 0)
+      std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS [WINDOW: 0 or >= 2]\n");
     MPI_Finalize();
     return 2;
   }
   const std::string out_path = argv[1];
   const std::vector<std::size_t> sizes = parse_sizes(argv[2]);
   const int repeats = std::stoi(argv[3]);
+  const int window = argc == 5 ? std::max(0, std::atoi(argv[4])) : 0;
   char name[MPI_MAX_PROCESSOR_NAME] = {0};
   int name_length = 0;
   MPI_Get_processor_name(name, &name_length);
@@ -186,6 +260,19 @@ int main(int argc, char** argv) {
                               {"one_way_q25_s", quantile(s, 0.25)},
                               {"one_way_q75_s", quantile(s, 0.75)},
                               {"late_receiver_send_s", late}});
+  }
+  if (window > 0) {
+    std::vector<char> out(std::max<std::size_t>(1, sizes.empty() ? 1 : sizes.back()), 1);
+    std::vector<char> in(out.size(), 0);
+    if (rank == 0) doc["stream_window"] = window;
+    std::size_t last_streamed = 0;
+    for (std::size_t bytes : sizes) {
+      // Two sizes per doubling at most: a stream costs WINDOW messages a window.
+      if (bytes < kFirstStreamBytes || double(bytes) < kStreamSizeStep * double(last_streamed)) continue;
+      last_streamed = bytes;
+      nlohmann::ordered_json gaps = stream_gaps(rank, out, in, bytes, window);
+      if (rank == 0) doc["streams"].push_back(std::move(gaps));
+    }
   }
   std::vector<char> other(MPI_MAX_PROCESSOR_NAME, 0);
   MPI_Sendrecv(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, 1 - rank, kTag + 1, other.data(), MPI_MAX_PROCESSOR_NAME,
