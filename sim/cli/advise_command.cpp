@@ -6,6 +6,7 @@
 #include "frontend/advise/accuracy_measurement.hpp"
 #include "frontend/advise/advise_report.hpp"
 #include "frontend/advise/advise_request.hpp"
+#include "frontend/advise/scenario_variant.hpp"
 #include "frontend/advise/simulated_evaluator.hpp"
 #include "frontend/advise/verification.hpp"
 #include "frontend/input/result_folder.hpp"
@@ -33,9 +34,12 @@ int advise(const AdviseRequest& r, const std::string& command_line, const std::s
   Advice a;
   a.request = &r;
   a.command_line = command_line;
-  a.plan = accuracy_plan(r.space.min_photons, r.space.max_photons, r.reference_photons, r.fit_tolerance,
+  a.plan = accuracy_plan(r.space.min_photons(), r.space.max_photons(), r.reference_photons, r.fit_tolerance,
                          r.space.platforms.front());
   a.model = measure_accuracy_model(runs, a.plan, advised_density_rules(), scene);
+  measure_near_target(runs, a.plan, advised_density_rules(), scene, r.space.photons, r.targets.max_error, *a.model);
+  a.accuracy = accuracy_object(r.base, scene, r.reference_photons, nullptr);
+  a.accuracy.erase("density");
   a.accuracy_wall_s = seconds_since(start);
   for (const auto& rule : a.model->rules())
     if (const std::string problem = rule_model_problem(rule); !problem.empty())
@@ -66,7 +70,8 @@ int advise(const AdviseRequest& r, const std::string& command_line, const std::s
   const std::string plot_note = write_advice(a, r.output);
   std::cout << advise_summary(a);
   if (!plot_note.empty()) std::fprintf(stderr, "%s\n", plot_note.c_str());
-  std::printf("Advice: %s (advise.md, advise.csv, pareto.png%s)\n", r.output.c_str(), a.chosen ? ", chosen.json" : "");
+  std::printf("Advice: %s (advise.md, advise.csv, pareto.png%s, accuracy.json)\n", r.output.c_str(),
+              a.chosen ? ", chosen.json" : "");
   if (refused) {
     std::fprintf(stderr,
                  "gisim advise: refusing to advise: the accuracy model of every density rule misses its held-out map "
@@ -118,7 +123,9 @@ void add_advise_command(CLI::App& app, Subcommands& out) {
   advise->add_option("--designs", o->designs, "designs to choose from, comma-separated (default: every physical one)")
       ->delimiter(',');
   advise->add_option("--max-slaves", o->max_slaves, "most slaves; the search walks 1, 2, 4, ... up to it (default 64)");
-  advise->add_option("--photons", o->photons, "photon range MIN:MAX per frame (default 1000:100000)");
+  advise->add_option("--photons", o->photons,
+                     "photons per frame: a range MIN:MAX (every count at two significant digits) or a list N1,N2,... "
+                     "(default 1000:100000)");
   advise->add_option("--memory-limit", o->memory_limit_MiB,
                      "MiB per rank a slave's share must fit (default: the scenario's memory_limit_per_rank_MiB)");
   advise->add_option("--minimize", o->minimize,
@@ -126,7 +133,7 @@ void add_advise_command(CLI::App& app, Subcommands& out) {
   advise->add_option("--wall-budget", o->wall_budget_s,
                      "stop searching after this many wall seconds and answer from what was evaluated (0: none)");
   advise->add_option("--output", o->output,
-                     "folder for advise.md, advise.csv, pareto.png, chosen.json "
+                     "folder for advise.md, advise.csv, pareto.png, chosen.json, accuracy.json "
                      "(default advise_<scenario name>)");
   advise->add_option("--reference-photons", o->reference_photons,
                      "photons of the reference map errors are measured against (default 20 x MAX)");

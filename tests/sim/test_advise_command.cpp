@@ -4,6 +4,7 @@
 #include "sim_test_support.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,11 @@ TEST_CASE("gisim advise refuses bad targets and an empty space with exit 2 namin
       {"--fps 30 --max-error=-0.5", "--max-error: -0.5"},
       {"--fps 30 --max-error 0.1 --photons 5:1", "--photons: 5:1 is an empty space"},
       {"--fps 30 --max-error 0.1 --photons lots", "--photons: \"lots\" is not MIN:MAX"},
+      {"--fps 30 --max-error 0.1 --photons 1000,1000,4000", "--photons: 1000,1000,4000: the counts must be distinct"},
+      {"--fps 30 --max-error 0.1 --photons 5000,2000",
+       "--photons: 5000,2000: the counts must be distinct and ascending"},
+      {"--fps 30 --max-error 0.1 --photons 1000,1500", "--photons: 1000,1500 is outside the range"},
+      {"--fps 30 --max-error 0.1 --photons 1000,x", "--photons: \"1000,x\" is not MIN:MAX"},
       {"--fps 30 --max-error 0.1 --max-slaves 0", "--max-slaves: 0"},
       {"--fps 30 --max-error 0.1 --designs master_blocking,no_such_design", "--designs: \"no_such_design\""},
       {"--fps 30 --max-error 0.1 --platforms no_such_platform", "--platforms: \"no_such_platform\""},
@@ -69,8 +75,15 @@ TEST_CASE("gisim advise answers on the Cornell box and the scenario it writes me
   REQUIRE(r.exit_code == 0);
   CHECK(r.output.find("Answer: ") != std::string::npos);
   CHECK(r.output.find("frame-time evaluations against a grid of") != std::string::npos);
-  for (const char* file : {"advise.md", "advise.csv", "chosen.json"})
+  for (const char* file : {"advise.md", "advise.csv", "chosen.json", "accuracy.json"})
     CHECK(std::filesystem::exists(output + "/" + file));
+  // accuracy.json is the accuracy object the chosen scenario is judged with, its density rule aside.
+  const auto accuracy = nlohmann::json::parse(read_file(output + "/accuracy.json"));
+  const auto chosen = nlohmann::json::parse(read_file(output + "/chosen.json"));
+  CHECK_FALSE(accuracy.contains("density"));
+  REQUIRE(chosen.contains("accuracy"));  // the run below measures its map
+  CHECK(accuracy.at("points") == chosen.at("accuracy").at("points"));
+  CHECK(accuracy.at("reference") == chosen.at("accuracy").at("reference"));
   CHECK_FALSE(std::filesystem::exists(output + ".work"));
   const auto rows = csv_table(read_file(output + "/advise.csv"));
   int answers = 0;
@@ -103,4 +116,21 @@ TEST_CASE("gisim advise reports an infeasible frame rate with the nearest config
   CHECK(r.output.find("Infeasible: no configuration in the space meets both targets") != std::string::npos);
   CHECK(r.output.find("FPS (simulated clock) < 100000; bound: ") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/advice/chosen.json"));
+}
+
+TEST_CASE("gisim advise under a per-rank memory limit no share fits reports memory as the bound", "[slow]") {
+  const std::string dir = scratch_directory("advise_memory_limit");
+  const CommandResult r = run_command(advise_command(dir + "/advice",
+                                                     "--fps 10 --max-error 0.3 --designs master_blocking,image_space "
+                                                     "--max-slaves 2 --photons 1000:4000 --reference-photons 40000 "
+                                                     "--memory-limit 0.001") +
+                                      " 2>&1");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("Infeasible: no configuration in the space meets both targets") != std::string::npos);
+  CHECK(r.output.find("memory_limit_per_rank_MiB") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/advice/chosen.json"));
+  const auto rows = csv_table(read_file(dir + "/advice/advise.csv"));
+  REQUIRE_FALSE(rows.empty());
+  for (const auto& row : rows) CHECK(row.at("answer") != "yes");
 }

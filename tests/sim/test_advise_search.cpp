@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -66,8 +67,7 @@ SearchSpace synthetic_space() {
   s.platforms = {"synthetic_platform.json"};
   s.wire_formats = {"float", "compact"};
   s.slaves = {1, 2, 4, 8, 16, 32, 64};
-  s.min_photons = 1000;
-  s.max_photons = 100000;
+  s.photons = photon_axis(1000, 100000);
   return s;
 }
 
@@ -80,7 +80,7 @@ std::optional<Candidate> exhaustive_best(const SearchSpace& s, const Targets& t,
     for (int slaves : s.slaves)
       for (const auto& wire : s.wire_formats)
         for (const auto& rule : m.usable_rules())
-          for (std::int64_t n = round_up_photons(s.min_photons); n <= s.max_photons; n = round_up_photons(n + 1)) {
+          for (std::int64_t n : s.photons) {
             Candidate c;
             c.config = {design, s.platforms[0], slaves, n, wire};
             c.density_rule = rule;
@@ -107,8 +107,9 @@ std::optional<Candidate> exhaustive_best(const SearchSpace& s, const Targets& t,
 
 double no_clock() { return 0.0; }
 
-void check_against_exhaustive(Objective objective, double fps, double max_error) {
-  const SearchSpace space = synthetic_space();
+// `saving`: how many times fewer evaluations than the grid has configurations the search must make.
+void check_against_exhaustive(Objective objective, double fps, double max_error,
+                              const SearchSpace& space = synthetic_space(), std::size_t saving = 10) {
   const AccuracyModel model = synthetic_model();
   const Targets targets{fps, max_error, objective};
   SyntheticEvaluator ev;
@@ -128,8 +129,18 @@ void check_against_exhaustive(Objective objective, double fps, double max_error)
   CHECK(std::abs(chosen.speed.frame_ms - best->speed.frame_ms) <=
         1e-9 * best->speed.frame_ms + (objective == Objective::Slaves ? 1e9 : 0));
   CHECK(r.evaluations == std::size_t(ev.calls));
-  CHECK(r.evaluations * 10 < r.grid_size);
-  CHECK(r.grid_size == 2u * 7u * photon_grid_size(1000, 100000) * 2u * 2u * 1u);
+  CHECK(r.evaluations * saving < r.grid_size);
+  CHECK(r.grid_size == 2u * 7u * space.photons.size() * 2u * 2u * 1u);
+  for (const auto& c : r.evaluated)
+    CHECK(std::find(space.photons.begin(), space.photons.end(), c.config.photons) != space.photons.end());
+}
+
+// The photon axis a benchmark's grid uses: a few listed counts instead of every count at two
+// significant digits.
+SearchSpace listed_space() {
+  SearchSpace s = synthetic_space();
+  s.photons = {1000, 2000, 5000, 12000, 30000, 100000};
+  return s;
 }
 
 }  // namespace
@@ -145,6 +156,16 @@ TEST_CASE("advise search finds the exhaustive grid's fastest-frame optimum on a 
 
 TEST_CASE("advise search finds the exhaustive grid's smallest-error optimum on a synthetic space") {
   check_against_exhaustive(Objective::Error, 30, 0.02);
+}
+
+TEST_CASE("advise search finds the exhaustive optimum over a listed photon axis for every objective") {
+  // 30 FPS at 2 %: 10,000 photons are not listed, so the search must answer with 12,000 (float). On
+  // six counts the grid is small: the search must still make three times fewer evaluations.
+  check_against_exhaustive(Objective::Slaves, 30, 0.02, listed_space(), 3);
+  check_against_exhaustive(Objective::FrameMs, 30, 0.02, listed_space(), 3);
+  check_against_exhaustive(Objective::Error, 30, 0.02, listed_space(), 3);
+  // The most accurate answer needs more slaves than the fastest frame at the fewest photons does.
+  check_against_exhaustive(Objective::Error, 10, 0.05, listed_space(), 3);
 }
 
 TEST_CASE("advise search stops a slave walk where its frame time stops falling") {
@@ -279,4 +300,23 @@ TEST_CASE("frame bound names the master link when the master's sends and receive
   f.rank_times[2] = {0.1, 0.5, 0.45, 0.0};
   f.rounds = 14;
   CHECK(frame_bound({f}, 5).kind == "hand-off rounds");
+}
+
+TEST_CASE("accuracy model takes a measured float map instead of its law at that count only") {
+  // The law with a 10 % margin asks for more photons than e = 2 / sqrt(N) alone; the map measured
+  // at 10,000 photons meets 0.02 and stands there, for the float format, while the compact format
+  // keeps the law's factor and margin.
+  RuleErrorModel m = exact_rule("sqrt_rule", 2, 0.5, 1.0);
+  m.held_out = check_held_out(m.law, {30000, 1.1 * 2 / std::sqrt(30000.0)}, 0.25);
+  AccuracyModel model({m});
+  const std::vector<std::int64_t> axis = {2000, 5000, 10000, 20000, 50000};
+  REQUIRE(model.fewest_on_axis("sqrt_rule", "float", 0.02, axis) == std::optional<std::size_t>(3));
+  model.add_measured("sqrt_rule", {10000, 0.0195});
+  CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
+  CHECK(model.predicted_error("sqrt_rule", "float", 10000) == Approx(0.0195));
+  CHECK(model.fewest_on_axis("sqrt_rule", "float", 0.02, axis) == std::optional<std::size_t>(2));
+  CHECK(model.error_bound("sqrt_rule", "float", 20000) == Approx(2 / std::sqrt(20000.0) * (1 + model_margin(m))));
+  CHECK(model.error_bound("sqrt_rule", "compact", 10000) == Approx(0.02 * (1 + model_margin(m, "compact"))));
+  model.add_measured("sqrt_rule", {10000, 0.5});  // a count already measured keeps its first map
+  CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
 }

@@ -47,18 +47,28 @@ AccuracyPlan accuracy_plan(std::int64_t min, std::int64_t max, std::int64_t refe
   return p;
 }
 
+namespace {
+
+// The 1-slave blocking master measuring its map under `rule`.
+Variant map_variant(const AdviseRuns& runs, const AccuracyPlan& plan, const DensityChoice& rule, const Scene& scene) {
+  Variant v;
+  v.design = advisable_design("master_blocking");
+  v.platform_file = plan.platform_file;
+  v.slaves = 1;
+  v.accuracy = accuracy_object(runs.base(), scene, plan.reference_photons, rule.density);
+  v.name = "advise_accuracy";
+  v.description = "gisim advise: photon-map error against photons, " + rule.label;
+  v.output = runs.shared_output();
+  return v;
+}
+
+}  // namespace
+
 AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
                                      const std::vector<DensityChoice>& rules, const Scene& scene) {
   std::vector<RuleErrorModel> models;
   for (const DensityChoice& rule : rules) {
-    Variant v;
-    v.design = advisable_design("master_blocking");
-    v.platform_file = plan.platform_file;
-    v.slaves = 1;
-    v.accuracy = accuracy_object(runs.base(), scene, plan.reference_photons, rule.density);
-    v.name = "advise_accuracy";
-    v.description = "gisim advise: photon-map error against photons, " + rule.label;
-    v.output = runs.shared_output();
+    Variant v = map_variant(runs, plan, rule, scene);
     nlohmann::ordered_json doc = scenario_variant(runs.base(), v);
     std::vector<std::int64_t> counts = plan.fitted;
     counts.push_back(plan.held_out);
@@ -76,6 +86,7 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
     }
     m.law = fit_power_law(m.fitted);
     m.held_out = check_held_out(m.law, held_out, plan.tolerance);
+    m.measured = measured;
 
     v.wire_format = "compact";
     nlohmann::ordered_json compact = scenario_variant(runs.base(), v);
@@ -87,6 +98,31 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
     models.push_back(m);
   }
   return AccuracyModel(std::move(models));
+}
+
+void measure_near_target(AdviseRuns& runs, const AccuracyPlan& plan, const std::vector<DensityChoice>& rules,
+                         const Scene& scene, const std::vector<std::int64_t>& axis, double max_error,
+                         AccuracyModel& model) {
+  constexpr int kRounds = 2;
+  const std::vector<std::string> usable = model.usable_rules();
+  for (const DensityChoice& rule : rules) {
+    if (std::find(usable.begin(), usable.end(), rule.label) == usable.end()) continue;
+    for (int round = 0; round < kRounds; ++round) {
+      const auto fewest = model.fewest_on_axis(rule.label, "float", max_error, axis);
+      const std::size_t at = fewest ? *fewest : axis.size() - 1;
+      const RuleErrorModel& known = *std::find_if(model.rules().begin(), model.rules().end(),
+                                                  [&](const RuleErrorModel& r) { return r.rule == rule.label; });
+      std::vector<std::int64_t> counts;
+      for (std::size_t j = at == 0 ? 0 : at - 1; j <= at + 1 && j < axis.size(); ++j)
+        if (!measured_error(known, axis[j])) counts.push_back(axis[j]);
+      if (counts.empty()) break;
+      nlohmann::ordered_json doc = scenario_variant(runs.base(), map_variant(runs, plan, rule, scene));
+      doc["sweep"]["photons"] = counts;
+      const std::string stem = "near_target_" + rule.density.value("rule", std::string()) + "_" + std::to_string(round);
+      for (const ErrorSample& map : measured_errors(runs.run(doc, stem), rule.label))
+        model.add_measured(rule.label, map);
+    }
+  }
 }
 
 }  // namespace gisim

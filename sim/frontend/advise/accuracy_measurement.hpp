@@ -1,7 +1,8 @@
 #pragma once
 // Measures the maps the accuracy model (accuracy_model.hpp) is fitted to: per density rule, one
 // 1-slave physical run of the blocking master (float wire format) at the fitted photon counts and the
-// held-out one, and one compact-format run at the fitted counts for the compact factor.
+// held-out one, and one compact-format run at the fitted counts for the compact factor; then the
+// float maps near the target.
 #include "frontend/advise/accuracy_model.hpp"
 #include "frontend/advise/advise_runs.hpp"
 
@@ -36,5 +37,12 @@ AccuracyPlan accuracy_plan(std::int64_t min, std::int64_t max, std::int64_t refe
 
 AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
                                      const std::vector<DensityChoice>& rules, const Scene& scene);
+
+// Measures each usable rule's float map around the count of `axis` the model picks for `max_error`
+// (that count and its neighbours, in up to two rounds as the pick moves), so that the photons the
+// answer asks for rest on measured maps rather than on the law and its margin.
+void measure_near_target(AdviseRuns& runs, const AccuracyPlan& plan, const std::vector<DensityChoice>& rules,
+                         const Scene& scene, const std::vector<std::int64_t>& axis, double max_error,
+                         AccuracyModel& model);
 
 }  // namespace gisim

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace gisim {
 
@@ -83,6 +84,12 @@ std::string rule_model_problem(const RuleErrorModel& m) {
   return "";
 }
 
+std::optional<double> measured_error(const RuleErrorModel& m, std::int64_t photons) {
+  for (const auto& s : m.measured)
+    if (s.photons == photons) return s.rms_rel_error;
+  return std::nullopt;
+}
+
 AccuracyModel::AccuracyModel(std::vector<RuleErrorModel> rules) : rules_(std::move(rules)) {}
 
 std::vector<std::string> AccuracyModel::usable_rules() const {
@@ -98,20 +105,45 @@ const RuleErrorModel& AccuracyModel::rule_model(const std::string& rule) const {
   throw std::logic_error("accuracy model: no rule " + rule);
 }
 
+RuleErrorModel& AccuracyModel::rule_model(const std::string& rule) {
+  return const_cast<RuleErrorModel&>(std::as_const(*this).rule_model(rule));
+}
+
+void AccuracyModel::add_measured(const std::string& rule, const ErrorSample& map) {
+  RuleErrorModel& m = rule_model(rule);
+  if (!measured_error(m, map.photons)) m.measured.push_back(map);
+}
+
 double AccuracyModel::predicted_error(const std::string& rule, const std::string& wire_format,
                                       std::int64_t photons) const {
   const RuleErrorModel& m = rule_model(rule);
+  if (wire_format == "float")
+    if (const auto e = measured_error(m, photons)) return *e;
   return m.law.at(double(photons)) * (wire_format == "compact" ? m.compact_factor : 1.0);
 }
 
 double AccuracyModel::error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const {
-  return predicted_error(rule, wire_format, photons) * (1 + model_margin(rule_model(rule), wire_format));
+  const RuleErrorModel& m = rule_model(rule);
+  if (wire_format == "float")
+    if (const auto e = measured_error(m, photons)) return *e;
+  return predicted_error(rule, wire_format, photons) * (1 + model_margin(m, wire_format));
 }
 
 std::optional<std::int64_t> AccuracyModel::fewest_photons(const std::string& rule, const std::string& wire_format,
                                                           double max_error, std::int64_t min, std::int64_t max) const {
   if (!rule_model_problem(rule_model(rule)).empty()) return std::nullopt;
   return smallest_meeting(min, max, [&](std::int64_t n) { return error_bound(rule, wire_format, n) <= max_error; });
+}
+
+std::optional<std::size_t> AccuracyModel::fewest_on_axis(const std::string& rule, const std::string& wire_format,
+                                                         double max_error,
+                                                         const std::vector<std::int64_t>& axis) const {
+  if (axis.empty() || !rule_model_problem(rule_model(rule)).empty()) return std::nullopt;
+  const auto index = smallest_meeting(0, std::int64_t(axis.size()) - 1, [&](std::int64_t i) {
+    return error_bound(rule, wire_format, axis[std::size_t(i)]) <= max_error;
+  });
+  if (!index) return std::nullopt;
+  return std::size_t(*index);
 }
 
 }  // namespace gisim

@@ -5,6 +5,7 @@
 #include "frontend/launch/plot_module.hpp"
 #include "json_reader.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -236,14 +237,21 @@ std::string advise_markdown(const Advice& a) {
       const std::string problem = rule_model_problem(m);
       md << (problem.empty() ? "yes" : "no: " + problem) << " |\n";
     }
+    md << "\nFloat maps measured (the fitted and held-out ones, and those near the target): at these counts the "
+          "measured error stands instead of the law, without a margin.\n\n";
+    for (const auto& m : a.model->rules()) {
+      std::vector<ErrorSample> maps = m.measured;
+      std::sort(maps.begin(), maps.end(), [](const auto& x, const auto& y) { return x.photons < y.photons; });
+      md << "- " << m.rule << ": ";
+      for (const auto& s : maps) md << s.photons << ": " << fmt("%.4f", s.rms_rel_error) << "; ";
+      md << "\n";
+    }
   }
   md << "\n## Search\n\nSpace: designs ";
   for (const auto& d : r.space.designs) md << d << " ";
   md << "x slaves ";
   for (int s : r.space.slaves) md << s << " ";
-  md << "x photons " << r.space.min_photons << " to " << r.space.max_photons
-     << " (two significant digits) x wire "
-        "formats float, compact x "
+  md << "x photons " << r.space.photons_described << " x wire formats float, compact x "
      << (a.model ? a.model->rules().size() : 0) << " density rules x platforms ";
   for (const auto& p : r.space.platforms) md << platform_name(p) << " ";
   md << "= " << a.search.grid_size << " configurations. The search evaluated the frame time of " << a.search.evaluations
@@ -264,6 +272,7 @@ std::string write_advice(const Advice& a, const std::string& folder) {
   write("advise.csv", advise_csv(a));
   write("advise.md", advise_markdown(a));
   if (a.chosen) write("chosen.json", a.chosen->dump(2) + "\n");
+  if (!a.accuracy.is_null()) write("accuracy.json", a.accuracy.dump(2) + "\n");
   const PlotToolRun plot =
       run_plotting_tool("tools/plot_advise.py", {partial + "/advise.csv", "--out", partial + "/pareto.png"});
   publish_gisim_folder(partial, folder);

@@ -1,8 +1,9 @@
 #pragma once
 // The advisor's answer as files: advise.md (the answer, runners-up, Pareto front, what bounds it,
 // the accuracy model and its check, the verification), advise.csv (every configuration evaluated),
-// pareto.png (through the plotting module's tools/plot_advise.py) and chosen.json, the chosen
-// configuration as a scenario `gisim run` runs as it is.
+// pareto.png (through the plotting module's tools/plot_advise.py), chosen.json, the chosen
+// configuration as a scenario `gisim run` runs as it is, and accuracy.json, the scenario `accuracy`
+// object (points and reference map) every map error was measured with, so that a run can be judged alike.
 #include "frontend/advise/accuracy_measurement.hpp"
 #include "frontend/advise/advise_request.hpp"
 #include "frontend/advise/verification.hpp"
@@ -23,6 +24,7 @@ struct Advice {
   std::vector<Verification> verified;
   std::optional<Candidate> answer;               // the best that met its targets once checked (answer_for)
   std::optional<nlohmann::ordered_json> chosen;  // the answer's scenario
+  nlohmann::json accuracy;                       // the accuracy object of every measured map, density left out
   double accuracy_wall_s = 0, search_wall_s = 0, verify_wall_s = 0, total_wall_s = 0;
   int simulation_runs = 0;
   std::string command_line;
@@ -39,7 +41,7 @@ std::string advise_markdown(const Advice& advice);
 // The answer in a few lines, for the terminal.
 std::string advise_summary(const Advice& advice);
 
-// Writes the four files into `folder` through `folder`.partial, published only once complete.
+// Writes the files into `folder` through `folder`.partial, published only once complete.
 // Returns a line to show when pareto.png could not be drawn ("" otherwise).
 std::string write_advice(const Advice& advice, const std::string& folder);
 

@@ -23,6 +23,10 @@ std::string number_text(double x) {
   return text;
 }
 
+constexpr const char* kPhotonsForms =
+    "MIN:MAX (every count at two significant digits between) or N1,N2,... "
+    "(those counts, ascending), e.g. 1000:100000 or 1000,2000,5000";
+
 std::int64_t photon_count(const std::string& text, const std::string& whole) {
   std::size_t used = 0;
   long long n = 0;
@@ -31,9 +35,24 @@ std::int64_t photon_count(const std::string& text, const std::string& whole) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || text.empty())
-    throw InputError("--photons: \"" + whole + "\" is not MIN:MAX, two whole photon counts (e.g. 1000:100000)");
+  if (used != text.size() || text.empty()) throw InputError("--photons: \"" + whole + "\" is not " + kPhotonsForms);
   return n;
+}
+
+std::vector<std::int64_t> photon_list(const std::string& text) {
+  std::vector<std::int64_t> counts;
+  std::size_t from = 0;
+  while (true) {
+    const auto comma = text.find(',', from);
+    counts.push_back(photon_count(text.substr(from, comma - from), text));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  for (std::size_t i = 1; i < counts.size(); ++i)
+    if (counts[i] <= counts[i - 1])
+      throw InputError("--photons: " + text + ": the counts must be distinct and ascending (" +
+                       std::to_string(counts[i - 1]) + " before " + std::to_string(counts[i]) + ")");
+  return counts;
 }
 
 std::string design_names() {
@@ -44,19 +63,22 @@ std::string design_names() {
 
 }  // namespace
 
-std::pair<std::int64_t, std::int64_t> parse_photon_range(const std::string& text) {
+std::vector<std::int64_t> parse_photon_space(const std::string& text) {
   const auto colon = text.find(':');
-  if (colon == std::string::npos)
-    throw InputError("--photons: \"" + text + "\" is not MIN:MAX, two whole photon counts (e.g. 1000:100000)");
-  const std::int64_t min = photon_count(text.substr(0, colon), text);
-  const std::int64_t max = photon_count(text.substr(colon + 1), text);
+  const bool listed = colon == std::string::npos;
+  if (listed && text.find(',') == std::string::npos)
+    throw InputError("--photons: \"" + text + "\" is not " + kPhotonsForms);
+  std::vector<std::int64_t> counts;
+  if (listed) counts = photon_list(text);
+  else counts = {photon_count(text.substr(0, colon), text), photon_count(text.substr(colon + 1), text)};
+  const std::int64_t min = counts.front(), max = counts.back();
   const std::string range = "; allowed: " + std::to_string(kMinAdvisedPhotons) +
                             " <= MIN, MAX <= " + std::to_string(kMaxAdvisedPhotons) + ", MAX at least twice MIN";
   if (min > max) throw InputError("--photons: " + text + " is an empty space (MIN above MAX)" + range);
   if (min < kMinAdvisedPhotons || max > kMaxAdvisedPhotons || max < 2 * min)
     throw InputError("--photons: " + text + " is outside the range" + range +
                      " (the accuracy model is fitted over the range)");
-  return {min, max};
+  return listed ? counts : photon_axis(min, max);
 }
 
 std::string platform_file(const std::string& name) {
@@ -96,9 +118,12 @@ AdviseRequest check_advise_options(const AdviseOptions& o) {
   if (o.verify < 0 || o.verify > 10)
     throw InputError("--verify: " + std::to_string(o.verify) + "; allowed: 0 to 10 configurations");
   r.targets = {o.fps, o.max_error, objective_named(o.minimize)};
-  const auto [min, max] = parse_photon_range(o.photons);
-  r.space.min_photons = min;
-  r.space.max_photons = max;
+  r.space.photons = parse_photon_space(o.photons);
+  r.space.photons_described = o.photons.find(':') == std::string::npos
+                                  ? o.photons + " (the counts given)"
+                                  : std::to_string(r.space.min_photons()) + " to " +
+                                        std::to_string(r.space.max_photons()) + " (two significant digits)";
+  const std::int64_t max = r.space.max_photons();
   r.reference_photons = o.reference_photons > 0 ? o.reference_photons : 20 * max;
   if (r.reference_photons < 2 * max || r.reference_photons > (std::int64_t(1) << 31))
     throw InputError("--reference-photons: " + std::to_string(r.reference_photons) +

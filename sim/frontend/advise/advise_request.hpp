@@ -40,8 +40,9 @@ struct AdviseRequest {
   std::vector<std::string> inputs;  // every file the advice reads
 };
 
-// "MIN:MAX" photons; InputError naming --photons.
-std::pair<std::int64_t, std::int64_t> parse_photon_range(const std::string& text);
+// The photon axis of "MIN:MAX" (every count at two significant digits in the range) or
+// "N1,N2,..." (those counts); InputError naming --photons.
+std::vector<std::int64_t> parse_photon_space(const std::string& text);
 // A platform's file: `name` itself when it is a file, else gisim's platforms/NAME.json.
 std::string platform_file(const std::string& name);
 

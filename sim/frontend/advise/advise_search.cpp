@@ -46,15 +46,15 @@ std::int64_t round_up_photons(std::int64_t photons) {
   return (photons + unit - 1) / unit * unit;
 }
 
-std::uint64_t photon_grid_size(std::int64_t min, std::int64_t max) {
-  std::uint64_t n = 0;
-  for (std::int64_t p = round_up_photons(min); p <= max; p = round_up_photons(p + 1)) ++n;
-  return n;
+std::vector<std::int64_t> photon_axis(std::int64_t min, std::int64_t max) {
+  std::vector<std::int64_t> axis;
+  for (std::int64_t p = round_up_photons(min); p <= max; p = round_up_photons(p + 1)) axis.push_back(p);
+  return axis;
 }
 
 std::uint64_t grid_size(const SearchSpace& s, std::size_t density_rules) {
-  return std::uint64_t(s.designs.size()) * s.slaves.size() * photon_grid_size(s.min_photons, s.max_photons) *
-         s.wire_formats.size() * density_rules * s.platforms.size();
+  return std::uint64_t(s.designs.size()) * s.slaves.size() * s.photons.size() * s.wire_formats.size() * density_rules *
+         s.platforms.size();
 }
 
 std::string shortfall(const Candidate& c, const Targets& t) {
@@ -120,16 +120,16 @@ PhotonChoice choose_photons(const AccuracyModel& model, const std::string& wire,
                             double max_error) {
   PhotonChoice best;
   for (const std::string& rule : model.usable_rules()) {
-    auto n = model.fewest_photons(rule, wire, max_error, space.min_photons, space.max_photons);
-    if (!n) continue;
-    const std::int64_t rounded = std::min(round_up_photons(*n), space.max_photons);
-    if (!best.meets_error || rounded < best.photons) best = {rule, rounded, true};
+    const auto index = model.fewest_on_axis(rule, wire, max_error, space.photons);
+    if (!index) continue;
+    const std::int64_t photons = space.photons[*index];
+    if (!best.meets_error || photons < best.photons) best = {rule, photons, true};
   }
   if (best.meets_error) return best;
   for (const std::string& rule : model.usable_rules())
     if (best.rule.empty() ||
-        model.error_bound(rule, wire, space.max_photons) < model.error_bound(best.rule, wire, space.max_photons))
-      best = {rule, space.max_photons, false};
+        model.error_bound(rule, wire, space.max_photons()) < model.error_bound(best.rule, wire, space.max_photons()))
+      best = {rule, space.max_photons(), false};
   return best;
 }
 
@@ -200,41 +200,50 @@ SearchResult search_space(const SearchSpace& space, const Targets& targets, cons
       const SpeedEstimate* e = evaluate(q);
       if (!e) break;
       Candidate c = candidate(q, w.photons.rule, w.photons.meets_error, *e);
-      // Most accurate within the frame rate: bisect upwards over photons for the most that still
-      // meet it (frame time rises with photons), on the resolution of round_up_photons.
-      if (targets.objective == Objective::Error && meets_targets(c, targets) && q.photons < space.max_photons) {
-        std::int64_t lo = q.photons, hi = space.max_photons;
+      // Most accurate within the frame rate: bisect upwards over the photon axis for the most photons
+      // that still meet it (frame time rises with photons).
+      if (targets.objective == Objective::Error && meets_targets(c, targets) && q.photons < space.max_photons()) {
+        const auto& axis = space.photons;
+        std::size_t lo = std::size_t(std::lower_bound(axis.begin(), axis.end(), q.photons) - axis.begin());
+        std::size_t hi = axis.size() - 1;
         SpeedQuery top = q;
-        top.photons = hi;
+        top.photons = axis[hi];
         const SpeedEstimate* at_top = evaluate(top);
         if (at_top && meets_rate(*at_top)) {
           lo = hi;
         } else {
-          while (at_top) {
-            std::int64_t mid = round_up_photons(std::int64_t(std::sqrt(double(lo) * double(hi))));
-            if (mid >= hi) mid = round_up_photons(lo + 1);  // the grid's step grows across a decade
-            if (mid <= lo || mid >= hi) break;
+          // Invariant: axis[lo] meets the rate, axis[hi] does not.
+          while (at_top && hi - lo > 1) {
+            const std::size_t mid = lo + (hi - lo) / 2;
             SpeedQuery m = q;
-            m.photons = mid;
+            m.photons = axis[mid];
             const SpeedEstimate* em = evaluate(m);
             if (!em) break;
             if (meets_rate(*em)) lo = mid;
             else hi = mid;
           }
         }
-        if (lo != q.photons) {
+        if (axis[lo] != q.photons) {
           SpeedQuery best = q;
-          best.photons = lo;
+          best.photons = axis[lo];
           r.evaluated.push_back(c);
-          c = candidate(best, most_accurate_rule(model, w.wire, lo), true, cache.at(best));
+          c = candidate(best, most_accurate_rule(model, w.wire, best.photons), true, cache.at(best));
         }
       }
       r.evaluated.push_back(c);
       // A refusal may ease with more slaves (a smaller share each, a replica count that divides them).
       if (!c.ran()) continue;
       any_feasible = any_feasible || meets_targets(c, targets);
-      if (e->frame_ms >= w.previous_ms) w.active = false;  // past this walk's fastest slave count
-      w.previous_ms = std::min(w.previous_ms, e->frame_ms);
+      // The most accurate answer lies at the most photons: there the frame time says whether more
+      // slaves still help, which at the walk's own photons it may stop saying sooner.
+      double walk_ms = e->frame_ms;
+      if (targets.objective == Objective::Error && q.photons < space.max_photons()) {
+        SpeedQuery top = q;
+        top.photons = space.max_photons();
+        if (const SpeedEstimate* at_top = evaluate(top); at_top && at_top->refused.empty()) walk_ms = at_top->frame_ms;
+      }
+      if (walk_ms >= w.previous_ms) w.active = false;  // past this walk's fastest slave count
+      w.previous_ms = std::min(w.previous_ms, walk_ms);
     }
     if (r.budget_exhausted) break;
     if (any_feasible && targets.objective == Objective::Slaves) break;

@@ -66,16 +66,20 @@ bool meets_targets(const Candidate& c, const Targets& t);
 
 struct SearchSpace {
   std::vector<std::string> designs, platforms, wire_formats;
-  std::vector<int> slaves;  // ascending
-  std::int64_t min_photons = 0, max_photons = 0;
-  double wall_budget_s = 0;  // 0: none; the search stops evaluating once its wall time passes it
+  std::vector<int> slaves;            // ascending
+  std::vector<std::int64_t> photons;  // the photon axis, ascending: the only counts the search answers with
+  std::string photons_described;      // how the axis was given, for the report
+  double wall_budget_s = 0;           // 0: none; the search stops evaluating once its wall time passes it
+  std::int64_t min_photons() const { return photons.front(); }
+  std::int64_t max_photons() const { return photons.back(); }
 };
 
 // Photon counts at two significant digits (1,000, 1,100, ..., 9,900, 10,000, 11,000, ...): the
-// resolution the search answers in, and the photon axis the grid's size counts.
+// resolution the search answers in when it is given a range.
 std::int64_t round_up_photons(std::int64_t photons);
-std::uint64_t photon_grid_size(std::int64_t min, std::int64_t max);
-// designs x slaves x photons (photon_grid_size) x wire formats x density rules x platforms.
+// Every such count in [min, max].
+std::vector<std::int64_t> photon_axis(std::int64_t min, std::int64_t max);
+// designs x slaves x photons x wire formats x density rules x platforms.
 std::uint64_t grid_size(const SearchSpace& space, std::size_t density_rules);
 
 struct SearchResult {
