@@ -306,6 +306,7 @@ endfunction()
 gisim_python_test(reads_photon_maps_and_frame_records_and_finds_gisim test_formats.py)
 gisim_python_test(runs_a_tiny_sweep_into_dataframes test_run.py)
 gisim_python_test(reads_a_physical_map_and_queries_it test_physical.py)
+gisim_python_test(advises_and_runs_the_chosen_scenario test_advise.py SLOW)
 if(TARGET gisim_pingpong_mpich)
   add_test(NAME tools_testbed_live COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_live.sh
                                            $<TARGET_FILE:gisim_pingpong_mpich>)

@@ -9,18 +9,19 @@ documented file formats (pure Python; needs numpy and pandas, Debian python3-num
     m = r.photon_map(0)                  # a PhotonMap: m.position, m.power (NumPy), m.emitted
     gisim.query(m, [[0, 0, 0, 0, 1, 0]]) # irradiance at points (gisim query), a DataFrame
     gisim.load("results/runs/NAME")      # any results folder gisim wrote
+    a = gisim.advise(s, fps=30, max_error=0.15, output="advice")  # gisim advise: a.answer, a.chosen
 
 Which gisim: gisim=PATH, else GISIM, else the one installed beside the package, else the source
 tree's build/sim/gisim (README.md, section Python).
 """
-from ._commands import output_folder, query, run, validate, version
+from ._commands import advise, output_folder, query, run, validate, version
 from ._errors import BadInput, GisimError, RunFailed, UsageError
 from ._locate import data_dir, find_gisim
 from .photon_map import PhotonMap, estimate_irradiance, read_photon_map
-from .results import Result, load, read_frames
+from .results import Advice, Result, load, read_frames
 from .scenario import load_scenario
 
-__all__ = ["run", "validate", "output_folder", "query", "version", "load", "load_scenario", "read_photon_map",
+__all__ = ["run", "validate", "advise", "Advice", "output_folder", "query", "version", "load", "load_scenario", "read_photon_map",
            "estimate_irradiance",
            "read_frames", "find_gisim", "data_dir", "Result", "PhotonMap", "GisimError", "BadInput", "UsageError",
            "RunFailed"]

@@ -1,4 +1,4 @@
-"""The gisim commands the package drives: run, validate (and where a run writes), query, --version."""
+"""The gisim commands the package drives: run, validate (and where a run writes), advise, query, --version."""
 import os
 import subprocess
 import tempfile
@@ -9,7 +9,7 @@ import pandas as pd
 from ._errors import BadInput, error_for
 from ._locate import find_gisim
 from .photon_map import PhotonMap
-from .results import Result, read_csv_text
+from .results import Advice, Result, read_csv_text
 from .scenario import ScenarioFile
 
 
@@ -73,6 +73,33 @@ def run(scenario, output=None, shard=None, backend=None, smpi_cfg=(), relative_t
         folder = _gisim(["validate", path, "--print-output"] + options, gisim).strip()
         stdout = _gisim(["run", path] + options, gisim, echo=progress)
     return Result(folder, stdout)
+
+
+def advise(scenario, fps, max_error, output, photons=None, designs=None, platforms=None, max_slaves=None,
+           memory_limit=None, minimize=None, wall_budget=None, verify=None, reference_photons=None, relative_to=None,
+           gisim=None):
+    """Asks `gisim advise` which design, slaves, photons, wire format and density rule meet `fps` frames
+    per second (simulated clock) at a photon-map RMS error of at most `max_error` on this scenario;
+    returns the Advice folder it wrote to `output`. `photons`: "MIN:MAX" or a list of counts; `designs`,
+    `platforms`: lists of names; the rest as the command's options (gisim advise --help). Raises
+    BadInput (exit 2), UsageError (64) or RunFailed (1: every checked configuration missed)."""
+    args = ["--fps", repr(float(fps)), "--max-error", repr(float(max_error)),
+            "--output", os.path.abspath(os.fspath(output))]
+    if photons is not None:
+        args += ["--photons", photons if isinstance(photons, str) else ",".join(str(int(n)) for n in photons)]
+    for option, names in (("--designs", designs), ("--platforms", platforms)):
+        if names is not None:
+            args += [option, ",".join(names)]
+    for option, value in (("--max-slaves", max_slaves), ("--memory-limit", memory_limit), ("--minimize", minimize),
+                          ("--wall-budget", wall_budget), ("--verify", verify),
+                          ("--reference-photons", reference_photons)):
+        if value is not None:
+            args += [option, str(value)]
+    with ScenarioFile(scenario, relative_to, gisim) as path:
+        stdout = _gisim(["advise", path] + args, gisim)
+    advice = Advice(args[args.index("--output") + 1])
+    advice.stdout = stdout
+    return advice
 
 
 def _points_table(points):

@@ -121,8 +121,47 @@ class Result:
         return read_photon_map(self.photon_map_path(cell))
 
 
+class Advice(Result):
+    """The folder `gisim advise` wrote. `evaluated` is advise.csv (every configuration the search
+    evaluated, the verified ones with their full runs' FPS and error); `answer` its row marked as the
+    answer, a dict (None when the target is infeasible); `chosen` chosen.json, the answer as a scenario
+    dict `gisim.run` runs as it is (None without an answer); `accuracy` accuracy.json, the `accuracy`
+    object every map error was measured with."""
+
+    def _json(self, name):
+        path = os.path.join(self.folder, name)
+        if not os.path.exists(path):
+            return None
+        try:
+            with open(path) as f:
+                return json.load(f)
+        except (OSError, json.JSONDecodeError) as e:
+            raise BadInput(f"{path}: not the JSON gisim advise wrote ({e})") from e
+
+    @property
+    def evaluated(self):
+        return self.table("advise")
+
+    @property
+    def answer(self):
+        rows = self.evaluated
+        chosen = rows[rows["answer"] == "yes"]
+        return None if chosen.empty else chosen.iloc[0].to_dict()
+
+    @property
+    def chosen(self):
+        return self._json("chosen.json")
+
+    @property
+    def accuracy(self):
+        return self._json("accuracy.json")
+
+
 def load(folder):
-    """Any results folder gisim wrote: a run's, a shard's, a merge's or a partial one."""
+    """Any results folder gisim wrote: a run's, a shard's, a merge's or a partial one (an advice
+    folder, with advise.csv, as an Advice)."""
+    if os.path.exists(os.path.join(os.fspath(folder), "advise.csv")):
+        return Advice(folder)
     return Result(folder)
 
 
