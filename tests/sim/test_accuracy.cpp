@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -253,6 +254,32 @@ TEST_CASE("accuracy: on the point-light plane a reference map's error approaches
   CHECK(read_photon_map_file(dir + "/1280000.hits").emitted == 1280000u);
   CHECK(reference_map_values(spec, scene, 1, s.physical.seed, dir + "/1280000.hits", dir + "/again.hits") ==
         reference_map_values(spec, scene, 1, s.physical.seed, dir + "/none.hits", dir + "/fresh.hits"));
+}
+
+TEST_CASE("accuracy: a reference map's estimates are kept beside it and read back only for the same points") {
+  const Scenario s =
+      accuracy_scenario("acc_refvalues", "analytic_point_plane.json", 1,
+                        R"("accuracy": {"reference": {"photons": 20000}, )" + std::string(kFloorGrid) + "}");
+  const Scene scene = load_scene(s.physical.scene_file);
+  AccuracySpec spec = *s.accuracy;
+  const std::string dir = test::scratch_directory("acc_refvalues_maps");
+  const auto traced = reference_map_values(spec, scene, 1, s.physical.seed, dir + "/none.hits", dir + "/a.hits");
+  REQUIRE(std::filesystem::exists(dir + "/a.values.csv"));
+  // Estimates put in the kept file on purpose are what a run into that folder reads: the map is not read.
+  std::string kept = test::read_file(dir + "/a.values.csv");
+  std::istringstream lines(kept);
+  std::string line, doctored;
+  for (int n = 0; std::getline(lines, line); ++n)
+    doctored += (n < 2 ? line : line.substr(0, line.rfind(',')) + ",0.25") + "\n";
+  { std::ofstream(dir + "/a.values.csv") << doctored; }
+  const auto read = reference_map_values(spec, scene, 1, s.physical.seed, dir + "/a.hits", dir + "/b.hits");
+  CHECK(read == std::vector<double>(spec.points.size(), 0.25));
+  CHECK(read_photon_map_file(dir + "/b.hits").emitted == 20000u);
+  CHECK(std::filesystem::exists(dir + "/b.values.csv"));
+  // Other points (or another rule) take the estimates from the map again, as traced.
+  spec.points.pop_back();
+  const auto fewer = reference_map_values(spec, scene, 1, s.physical.seed, dir + "/a.hits", dir + "/c.hits");
+  CHECK(fewer == std::vector<double>(traced.begin(), traced.end() - 1));
 }
 
 TEST_CASE("accuracy: across seeds the variance of the estimate falls like 1 over N when k grows like N") {

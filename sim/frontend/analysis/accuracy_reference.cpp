@@ -5,7 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
 
 namespace gisim {
 
@@ -27,6 +32,68 @@ std::vector<double> estimates(const AccuracySpec& spec, const DensityRule& rule,
   return out;
 }
 
+// The reference's estimates beside its map, with the points and the rule they were taken at: a
+// run into the same folder with the same points and rule reads them instead of the map.
+std::string values_file(const std::string& map_file) {
+  return std::filesystem::path(map_file).replace_extension(".values.csv").string();
+}
+
+std::string values_header(const DensityRule& rule) {
+  char text[96];
+  std::snprintf(text, sizeof text, "# reference estimates, k %u, boundary correction %d", rule.k,
+                rule.boundary_correction ? 1 : 0);
+  return text;
+}
+
+std::string point_text(const QueryPoint& p) {
+  char text[256];
+  std::snprintf(text, sizeof text, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", p.position.x, p.position.y, p.position.z,
+                p.normal.x, p.normal.y, p.normal.z);
+  return text;
+}
+
+void write_values(const std::string& file, const DensityRule& rule, const std::vector<QueryPoint>& points,
+                  const std::vector<double>& values) {
+  const std::string partial = file + ".partial";
+  {
+    std::ofstream out(partial);
+    out << values_header(rule) << "\nx,y,z,nx,ny,nz,value\n";
+    char text[40];
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      std::snprintf(text, sizeof text, "%.17g", values[i]);
+      out << point_text(points[i]) << "," << text << "\n";
+    }
+    if (!out) return;  // only a cache: the next run takes the estimates from the map again
+  }
+  std::filesystem::rename(partial, file);
+}
+
+std::optional<std::vector<double>> read_values(const std::string& file, const DensityRule& rule,
+                                               const std::vector<QueryPoint>& points) {
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line) || line != values_header(rule) || !std::getline(in, line)) return std::nullopt;
+  std::vector<double> values;
+  for (const QueryPoint& p : points) {
+    const std::string point = point_text(p) + ",";
+    if (!std::getline(in, line) || line.compare(0, point.size(), point) != 0) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(line.c_str() + point.size(), &end);
+    if (end == line.c_str() + point.size() || *end != '\0') return std::nullopt;
+    values.push_back(v);
+  }
+  if (std::getline(in, line)) return std::nullopt;  // more points than asked for: another spec's
+  return values;
+}
+
+// The map at `to` as it is at `from`: a hard link where the file system allows one.
+void keep_copy(const std::string& from, const std::string& to) {
+  std::error_code failed;
+  std::filesystem::remove(to, failed);
+  std::filesystem::create_hard_link(from, to, failed);
+  if (failed) std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+}
+
 }  // namespace
 
 std::uint32_t reference_map_seed(std::uint32_t run_seed) { return run_seed ^ 0x9e3779b9u; }
@@ -39,6 +106,14 @@ std::string reference_map_file(const AccuracySpec& spec, std::uint32_t run_seed)
 
 std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& scene, int bounce_limit,
                                          std::uint32_t run_seed, const std::string& cached, const std::string& keep) {
+  const DensityRule rule = reference_rule(spec);
+  std::filesystem::create_directories(std::filesystem::path(keep).parent_path());
+  if (std::filesystem::is_regular_file(cached) && std::filesystem::file_size(cached) > 0)
+    if (auto values = read_values(values_file(cached), rule, spec.points)) {
+      keep_copy(cached, keep);
+      keep_copy(values_file(cached), values_file(keep));
+      return *values;
+    }
   std::vector<Hit> hits;
   bool read = false;
   if (std::filesystem::is_regular_file(cached)) {
@@ -55,9 +130,10 @@ std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& 
   if (!read)
     hits = trace_whole_scene_map(scene, std::uint32_t(spec.reference_photons), reference_map_seed(run_seed), 0,
                                  bounce_limit);
-  std::filesystem::create_directories(std::filesystem::path(keep).parent_path());
   write_photon_map(hits, keep, std::uint64_t(spec.reference_photons));
-  return estimates(spec, reference_rule(spec), scene, PhotonMap(std::move(hits)), double(spec.reference_photons));
+  std::vector<double> values = estimates(spec, rule, scene, PhotonMap(std::move(hits)), double(spec.reference_photons));
+  write_values(values_file(keep), rule, spec.points, values);
+  return values;
 }
 
 DensityRule reference_rule(const AccuracySpec& spec) {

@@ -30,7 +30,8 @@ std::string reference_map_file(const AccuracySpec& spec, std::uint32_t run_seed)
 DensityRule reference_rule(const AccuracySpec& spec);
 
 // Estimates at spec.points from the reference map: read from `cached` when that file exists, else
-// traced; written to `keep` either way.
+// traced; written to `keep` either way, with the estimates beside it (map_N_seedS.values.csv), which
+// a later call with the same points and rule reads instead of the map.
 std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& scene, int bounce_limit,
                                          std::uint32_t run_seed, const std::string& cached, const std::string& keep);
 

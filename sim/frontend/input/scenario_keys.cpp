@@ -249,7 +249,8 @@ std::vector<ScenarioKey> make_table() {
           .optional("no reference map")
           .only("`accuracy.reference` an object holding this key or `seeds`, not both")
           .doc("a reference map of N photons traced once per run with another seed (same density rule; kept as "
-               "`reference/map_N_seedS.hits` in the results folder and reused by the next run into that folder)"),
+               "`reference/map_N_seedS.hits` in the results folder, with its estimates at the points in "
+               "`map_N_seedS.values.csv`, and reused by the next run into that folder)"),
       K("accuracy.reference.seeds", T::Integer)
           .range(2, 64)
           .optional("no seed spread")
