@@ -280,6 +280,14 @@ TEST_CASE("accuracy: a reference map's estimates are kept beside it and read bac
   spec.points.pop_back();
   const auto fewer = reference_map_values(spec, scene, 1, s.physical.seed, dir + "/a.hits", dir + "/c.hits");
   CHECK(fewer == std::vector<double>(traced.begin(), traced.end() - 1));
+  // A map kept from another scene, or another bounce limit, is traced again.
+  Scene brighter = scene;
+  brighter.lights.at(0).power = brighter.lights.at(0).power * 2.f;
+  const auto other = reference_map_values(spec, brighter, 1, s.physical.seed, dir + "/a.hits", dir + "/d.hits");
+  CHECK(other == reference_map_values(spec, brighter, 1, s.physical.seed, dir + "/none.hits", dir + "/e.hits"));
+  CHECK(other != fewer);
+  const auto deeper = reference_map_values(spec, scene, 2, s.physical.seed, dir + "/a.hits", dir + "/f.hits");
+  CHECK(deeper == reference_map_values(spec, scene, 2, s.physical.seed, dir + "/none.hits", dir + "/g.hits"));
 }
 
 TEST_CASE("accuracy: across seeds the variance of the estimate falls like 1 over N when k grows like N") {

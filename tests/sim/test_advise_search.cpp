@@ -302,21 +302,23 @@ TEST_CASE("frame bound names the master link when the master's sends and receive
   CHECK(frame_bound({f}, 5).kind == "hand-off rounds");
 }
 
-TEST_CASE("accuracy model takes a measured float map instead of its law at that count only") {
+TEST_CASE("accuracy model takes a measured map instead of its law at that count and wire format only") {
   // The law with a 10 % margin asks for more photons than e = 2 / sqrt(N) alone; the map measured
-  // at 10,000 photons meets 0.02 and stands there, for the float format, while the compact format
-  // keeps the law's factor and margin.
+  // at 10,000 photons meets 0.02 and stands there, for its wire format only.
   RuleErrorModel m = exact_rule("sqrt_rule", 2, 0.5, 1.0);
   m.held_out = check_held_out(m.law, {30000, 1.1 * 2 / std::sqrt(30000.0)}, 0.25);
   AccuracyModel model({m});
   const std::vector<std::int64_t> axis = {2000, 5000, 10000, 20000, 50000};
   REQUIRE(model.fewest_on_axis("sqrt_rule", "float", 0.02, axis) == std::optional<std::size_t>(3));
-  model.add_measured("sqrt_rule", {10000, 0.0195});
+  model.add_measured("sqrt_rule", "float", {10000, 0.0195});
   CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
   CHECK(model.predicted_error("sqrt_rule", "float", 10000) == Approx(0.0195));
   CHECK(model.fewest_on_axis("sqrt_rule", "float", 0.02, axis) == std::optional<std::size_t>(2));
   CHECK(model.error_bound("sqrt_rule", "float", 20000) == Approx(2 / std::sqrt(20000.0) * (1 + model_margin(m))));
   CHECK(model.error_bound("sqrt_rule", "compact", 10000) == Approx(0.02 * (1 + model_margin(m, "compact"))));
-  model.add_measured("sqrt_rule", {10000, 0.5});  // a count already measured keeps its first map
+  model.add_measured("sqrt_rule", "compact", {10000, 0.0199});
+  CHECK(model.error_bound("sqrt_rule", "compact", 10000) == Approx(0.0199));
+  CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
+  model.add_measured("sqrt_rule", "float", {10000, 0.5});  // a count already measured keeps its first map
   CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
 }

@@ -95,6 +95,7 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
         m, measured,
         measured_errors(runs.run(compact, "accuracy_compact_" + rule.density.value("rule", std::string())),
                         rule.label));
+    m.measured_compact = m.compact_samples;
     models.push_back(m);
   }
   return AccuracyModel(std::move(models));
@@ -107,20 +108,25 @@ void measure_near_target(AdviseRuns& runs, const AccuracyPlan& plan, const std::
   const std::vector<std::string> usable = model.usable_rules();
   for (const DensityChoice& rule : rules) {
     if (std::find(usable.begin(), usable.end(), rule.label) == usable.end()) continue;
-    for (int round = 0; round < kRounds; ++round) {
-      const auto fewest = model.fewest_on_axis(rule.label, "float", max_error, axis);
-      const std::size_t at = fewest ? *fewest : axis.size() - 1;
-      const RuleErrorModel& known = *std::find_if(model.rules().begin(), model.rules().end(),
-                                                  [&](const RuleErrorModel& r) { return r.rule == rule.label; });
-      std::vector<std::int64_t> counts;
-      for (std::size_t j = at == 0 ? 0 : at - 1; j <= at + 1 && j < axis.size(); ++j)
-        if (!measured_error(known, axis[j])) counts.push_back(axis[j]);
-      if (counts.empty()) break;
-      nlohmann::ordered_json doc = scenario_variant(runs.base(), map_variant(runs, plan, rule, scene));
-      doc["sweep"]["photons"] = counts;
-      const std::string stem = "near_target_" + rule.density.value("rule", std::string()) + "_" + std::to_string(round);
-      for (const ErrorSample& map : measured_errors(runs.run(doc, stem), rule.label))
-        model.add_measured(rule.label, map);
+    for (const std::string wire : {"float", "compact"}) {
+      for (int round = 0; round < kRounds; ++round) {
+        const auto fewest = model.fewest_on_axis(rule.label, wire, max_error, axis);
+        const std::size_t at = fewest ? *fewest : axis.size() - 1;
+        const RuleErrorModel& known = *std::find_if(model.rules().begin(), model.rules().end(),
+                                                    [&](const RuleErrorModel& r) { return r.rule == rule.label; });
+        std::vector<std::int64_t> counts;
+        for (std::size_t j = at == 0 ? 0 : at - 1; j <= at + 1 && j < axis.size(); ++j)
+          if (!measured_error(known, wire, axis[j])) counts.push_back(axis[j]);
+        if (counts.empty()) break;
+        Variant v = map_variant(runs, plan, rule, scene);
+        v.wire_format = wire;
+        nlohmann::ordered_json doc = scenario_variant(runs.base(), v);
+        doc["sweep"]["photons"] = counts;
+        const std::string stem =
+            "near_target_" + rule.density.value("rule", std::string()) + "_" + wire + "_" + std::to_string(round);
+        for (const ErrorSample& map : measured_errors(runs.run(doc, stem), rule.label))
+          model.add_measured(rule.label, wire, map);
+      }
     }
   }
 }

@@ -84,8 +84,8 @@ std::string rule_model_problem(const RuleErrorModel& m) {
   return "";
 }
 
-std::optional<double> measured_error(const RuleErrorModel& m, std::int64_t photons) {
-  for (const auto& s : m.measured)
+std::optional<double> measured_error(const RuleErrorModel& m, const std::string& wire_format, std::int64_t photons) {
+  for (const auto& s : wire_format == "compact" ? m.measured_compact : m.measured)
     if (s.photons == photons) return s.rms_rel_error;
   return std::nullopt;
 }
@@ -109,23 +109,22 @@ RuleErrorModel& AccuracyModel::rule_model(const std::string& rule) {
   return const_cast<RuleErrorModel&>(std::as_const(*this).rule_model(rule));
 }
 
-void AccuracyModel::add_measured(const std::string& rule, const ErrorSample& map) {
+void AccuracyModel::add_measured(const std::string& rule, const std::string& wire_format, const ErrorSample& map) {
   RuleErrorModel& m = rule_model(rule);
-  if (!measured_error(m, map.photons)) m.measured.push_back(map);
+  if (!measured_error(m, wire_format, map.photons))
+    (wire_format == "compact" ? m.measured_compact : m.measured).push_back(map);
 }
 
 double AccuracyModel::predicted_error(const std::string& rule, const std::string& wire_format,
                                       std::int64_t photons) const {
   const RuleErrorModel& m = rule_model(rule);
-  if (wire_format == "float")
-    if (const auto e = measured_error(m, photons)) return *e;
+  if (const auto e = measured_error(m, wire_format, photons)) return *e;
   return m.law.at(double(photons)) * (wire_format == "compact" ? m.compact_factor : 1.0);
 }
 
 double AccuracyModel::error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const {
   const RuleErrorModel& m = rule_model(rule);
-  if (wire_format == "float")
-    if (const auto e = measured_error(m, photons)) return *e;
+  if (const auto e = measured_error(m, wire_format, photons)) return *e;
   return predicted_error(rule, wire_format, photons) * (1 + model_margin(m, wire_format));
 }
 

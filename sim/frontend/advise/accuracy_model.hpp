@@ -45,13 +45,15 @@ struct RuleErrorModel {
   double compact_factor = 1;
   double compact_spread = 0;
   std::vector<ErrorSample> compact_samples;  // the compact maps it was measured on
-  // Every float map measured (fitted, held out, and near the target): the float map is the same for
-  // every design and slave count, so at these counts the measurement stands instead of the law.
-  std::vector<ErrorSample> measured;
+  // Every map measured on the 1-slave blocking master (fitted, held out, and near the target), per
+  // wire format: at these counts the measurement stands instead of the law. The float map is the
+  // same for every design and slave count; a compact map differs a little between them, which the
+  // verification's full runs check.
+  std::vector<ErrorSample> measured, measured_compact;
 };
 
-// The float map measured at `photons`, if it was.
-std::optional<double> measured_error(const RuleErrorModel& model, std::int64_t photons);
+// The map of `wire_format` measured at `photons`, if it was.
+std::optional<double> measured_error(const RuleErrorModel& model, const std::string& wire_format, std::int64_t photons);
 
 // How far the law may be off, relative: the larger of its held-out miss and its largest miss at
 // the maps it was fitted to, plus the compact factor's spread for the compact format. The advisor
@@ -72,10 +74,10 @@ class AccuracyModel {
   const std::vector<RuleErrorModel>& rules() const { return rules_; }
   // The rules whose model passed its checks.
   std::vector<std::string> usable_rules() const;
-  // The measured float map's error where there is one, else the law's.
+  // The measured map's error where there is one, else the law's.
   double predicted_error(const std::string& rule, const std::string& wire_format, std::int64_t photons) const;
-  // The prediction times (1 + model_margin), or a measured float map's error as it is: what the
-  // advisor holds against a target.
+  // The prediction times (1 + model_margin), or a measured map's error as it is: what the advisor
+  // holds against a target.
   double error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const;
   // The fewest photons in [min, max] whose error bound is at most `max_error` (bisection; the
   // error falls with photons); none when even `max` misses it or the rule is unusable.
@@ -84,8 +86,8 @@ class AccuracyModel {
   // The same over a photon axis (ascending counts): the index of the fewest meeting it.
   std::optional<std::size_t> fewest_on_axis(const std::string& rule, const std::string& wire_format, double max_error,
                                             const std::vector<std::int64_t>& axis) const;
-  // Adds a float map measured at some count (RuleErrorModel::measured).
-  void add_measured(const std::string& rule, const ErrorSample& map);
+  // Adds a map measured at some count (RuleErrorModel::measured, measured_compact).
+  void add_measured(const std::string& rule, const std::string& wire_format, const ErrorSample& map);
 
  private:
   const RuleErrorModel& rule_model(const std::string& rule) const;

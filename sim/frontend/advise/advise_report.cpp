@@ -237,15 +237,17 @@ std::string advise_markdown(const Advice& a) {
       const std::string problem = rule_model_problem(m);
       md << (problem.empty() ? "yes" : "no: " + problem) << " |\n";
     }
-    md << "\nFloat maps measured (the fitted and held-out ones, and those near the target): at these counts the "
-          "measured error stands instead of the law, without a margin.\n\n";
-    for (const auto& m : a.model->rules()) {
-      std::vector<ErrorSample> maps = m.measured;
-      std::sort(maps.begin(), maps.end(), [](const auto& x, const auto& y) { return x.photons < y.photons; });
-      md << "- " << m.rule << ": ";
-      for (const auto& s : maps) md << s.photons << ": " << fmt("%.4f", s.rms_rel_error) << "; ";
-      md << "\n";
-    }
+    md << "\nMaps measured on the 1-slave blocking master (the fitted and held-out ones, and those near the "
+          "target): at these counts the measured error stands instead of the law, without a margin (a compact map "
+          "differs a little between designs and slave counts; the verification measures the answer's own).\n\n";
+    for (const auto& m : a.model->rules())
+      for (const char* wire : {"float", "compact"}) {
+        std::vector<ErrorSample> maps = std::string(wire) == "compact" ? m.measured_compact : m.measured;
+        std::sort(maps.begin(), maps.end(), [](const auto& x, const auto& y) { return x.photons < y.photons; });
+        md << "- " << m.rule << ", " << wire << ": ";
+        for (const auto& s : maps) md << s.photons << ": " << fmt("%.4f", s.rms_rel_error) << "; ";
+        md << "\n";
+      }
   }
   md << "\n## Search\n\nSpace: designs ";
   for (const auto& d : r.space.designs) md << d << " ";

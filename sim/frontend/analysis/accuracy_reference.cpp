@@ -38,11 +38,76 @@ std::string values_file(const std::string& map_file) {
   return std::filesystem::path(map_file).replace_extension(".values.csv").string();
 }
 
-std::string values_header(const DensityRule& rule) {
+// FNV-1a over what the reference map's photons depend on: the scene's geometry, materials and lights.
+class Fingerprint {
+ public:
+  template <class T>
+  void add(const T& value) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
+    for (std::size_t i = 0; i < sizeof(T); ++i) hash_ = (hash_ ^ bytes[i]) * 0x100000001b3ull;
+  }
+  void add(const Vec3& v) {
+    add(v.x);
+    add(v.y);
+    add(v.z);
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+std::uint64_t scene_fingerprint(const Scene& scene) {
+  Fingerprint f;
+  for (const Material& m : scene.materials) {
+    f.add(m.kind);
+    f.add(m.albedo);
+    f.add(m.ior);
+  }
+  for (const Triangle& t : scene.triangles) {
+    f.add(t.v0);
+    f.add(t.v1);
+    f.add(t.v2);
+    f.add(t.material);
+  }
+  for (const Sphere& sp : scene.spheres) {
+    f.add(sp.center);
+    f.add(sp.radius);
+    f.add(sp.material);
+  }
+  for (const Light& l : scene.lights) {
+    f.add(l.kind);
+    f.add(l.power);
+    f.add(l.position);
+    f.add(l.direction);
+    f.add(l.cos_cutoff);
+    f.add(l.edge_u);
+    f.add(l.edge_v);
+    f.add(l.triangle_emitter);
+  }
+  return f.value();
+}
+
+// The first line names what the map was traced from, the second how the estimates were taken.
+std::string map_header(const Scene& scene, int bounce_limit) {
   char text[96];
-  std::snprintf(text, sizeof text, "# reference estimates, k %u, boundary correction %d", rule.k,
+  std::snprintf(text, sizeof text, "# reference map of scene %016llx at bounce limit %d",
+                static_cast<unsigned long long>(scene_fingerprint(scene)), bounce_limit);
+  return text;
+}
+
+std::string estimates_header(const DensityRule& rule) {
+  char text[96];
+  std::snprintf(text, sizeof text, "# estimates with k %u, boundary correction %d", rule.k,
                 rule.boundary_correction ? 1 : 0);
   return text;
+}
+
+std::string first_line(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
 }
 
 std::string point_text(const QueryPoint& p) {
@@ -52,12 +117,12 @@ std::string point_text(const QueryPoint& p) {
   return text;
 }
 
-void write_values(const std::string& file, const DensityRule& rule, const std::vector<QueryPoint>& points,
-                  const std::vector<double>& values) {
+void write_values(const std::string& file, const std::string& header, const DensityRule& rule,
+                  const std::vector<QueryPoint>& points, const std::vector<double>& values) {
   const std::string partial = file + ".partial";
   {
     std::ofstream out(partial);
-    out << values_header(rule) << "\nx,y,z,nx,ny,nz,value\n";
+    out << header << "\n" << estimates_header(rule) << "\nx,y,z,nx,ny,nz,value\n";
     char text[40];
     for (std::size_t i = 0; i < points.size(); ++i) {
       std::snprintf(text, sizeof text, "%.17g", values[i]);
@@ -68,11 +133,13 @@ void write_values(const std::string& file, const DensityRule& rule, const std::v
   std::filesystem::rename(partial, file);
 }
 
-std::optional<std::vector<double>> read_values(const std::string& file, const DensityRule& rule,
-                                               const std::vector<QueryPoint>& points) {
+std::optional<std::vector<double>> read_values(const std::string& file, const std::string& header,
+                                               const DensityRule& rule, const std::vector<QueryPoint>& points) {
   std::ifstream in(file);
   std::string line;
-  if (!std::getline(in, line) || line != values_header(rule) || !std::getline(in, line)) return std::nullopt;
+  if (!std::getline(in, line) || line != header || !std::getline(in, line) || line != estimates_header(rule) ||
+      !std::getline(in, line))
+    return std::nullopt;
   std::vector<double> values;
   for (const QueryPoint& p : points) {
     const std::string point = point_text(p) + ",";
@@ -107,16 +174,20 @@ std::string reference_map_file(const AccuracySpec& spec, std::uint32_t run_seed)
 std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& scene, int bounce_limit,
                                          std::uint32_t run_seed, const std::string& cached, const std::string& keep) {
   const DensityRule rule = reference_rule(spec);
+  const std::string header = map_header(scene, bounce_limit);
   std::filesystem::create_directories(std::filesystem::path(keep).parent_path());
-  if (std::filesystem::is_regular_file(cached) && std::filesystem::file_size(cached) > 0)
-    if (auto values = read_values(values_file(cached), rule, spec.points)) {
+  const bool kept_map = std::filesystem::is_regular_file(cached) && std::filesystem::file_size(cached) > 0;
+  if (kept_map)
+    if (auto values = read_values(values_file(cached), header, rule, spec.points)) {
       keep_copy(cached, keep);
       keep_copy(values_file(cached), values_file(keep));
       return *values;
     }
+  // A map kept with its estimates says what it was traced from: another scene's is traced again.
+  const bool same_scene = !std::filesystem::exists(values_file(cached)) || first_line(values_file(cached)) == header;
   std::vector<Hit> hits;
   bool read = false;
-  if (std::filesystem::is_regular_file(cached)) {
+  if (kept_map && same_scene) {
     try {
       const PhotonMapFile f = read_photon_map_file(cached);
       if (f.emitted == std::uint64_t(spec.reference_photons)) {
@@ -132,7 +203,7 @@ std::vector<double> reference_map_values(const AccuracySpec& spec, const Scene& 
                                  bounce_limit);
   write_photon_map(hits, keep, std::uint64_t(spec.reference_photons));
   std::vector<double> values = estimates(spec, rule, scene, PhotonMap(std::move(hits)), double(spec.reference_photons));
-  write_values(values_file(keep), rule, spec.points, values);
+  write_values(values_file(keep), header, rule, spec.points, values);
   return values;
 }
 
