@@ -252,7 +252,7 @@ for q in csv.DictReader(open(f"{tmp}/questions.csv")):
     rows.append(row)
 os.makedirs(os.path.dirname(out), exist_ok=True)
 with open(out + ".partial", "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=columns)
+    w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
     w.writeheader()
     w.writerows(rows)
 os.replace(out + ".partial", out)
