@@ -240,6 +240,8 @@ gisim_tool_command_line(bench_physical.sh "RUNS GISIM")
 gisim_tool_command_line(bench_sweep.sh "RUNS GISIM")
 gisim_tool_command_line(bench_scale.sh "--long GISIM BUILD STAGES")
 gisim_tool_command_line(bench_advise.sh "--scenes --platforms --targets --slaves --photons --out GISIM")
+add_test(NAME tools:bench_advise.sh:refuses_an_output_that_is_one_of_its_inputs
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_bench_advise_refuses_its_inputs.sh)
 gisim_tool_command_line(build.sh "release")
 gisim_tool_command_line(check_format.sh "--fix")
 gisim_tool_command_line(update_golden.sh "BUILD_DIR")

@@ -57,8 +57,12 @@ IFS=, read -ra platform_list <<< "$platforms"
 IFS=, read -ra target_list <<< "$targets"
 for s in "${scene_list[@]}"; do [ -f "$s" ] || bad_input "--scenes $s: no such file"; done
 for p in "${platform_list[@]}"; do [ -f "$root/platforms/$p.json" ] || bad_input "--platforms $p: no platforms/$p.json"; done
-gisim=$(locate_gisim bench_advise.sh) || exit $EXIT_BAD_INPUT
 out=$(realpath -m "$out")
+for input in "${scene_list[@]}" "${platform_list[@]/#/$root/platforms/}"; do
+  input=$(realpath -m "${input%.json}.json")
+  [ "$out" != "$input" ] && [ "$out.partial" != "$input" ] || bad_input "--out $out would write over the input $input"
+done
+gisim=$(locate_gisim bench_advise.sh) || exit $EXIT_BAD_INPUT
 designs=master_blocking,master_async,peer_to_peer,replicated,image_space,hierarchical
 max_slaves=${slaves##*,}
 tmp=$(mktemp -d)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gisim {
 
@@ -112,8 +113,7 @@ void measure_near_target(AdviseRuns& runs, const AccuracyPlan& plan, const std::
       for (int round = 0; round < kRounds; ++round) {
         const auto fewest = model.fewest_on_axis(rule.label, wire, max_error, axis);
         const std::size_t at = fewest ? *fewest : axis.size() - 1;
-        const RuleErrorModel& known = *std::find_if(model.rules().begin(), model.rules().end(),
-                                                    [&](const RuleErrorModel& r) { return r.rule == rule.label; });
+        const RuleErrorModel& known = std::as_const(model).rule_model(rule.label);
         std::vector<std::int64_t> counts;
         for (std::size_t j = at == 0 ? 0 : at - 1; j <= at + 1 && j < axis.size(); ++j)
           if (!measured_error(known, wire, axis[j])) counts.push_back(axis[j]);

@@ -88,9 +88,10 @@ class AccuracyModel {
                                             const std::vector<std::int64_t>& axis) const;
   // Adds a map measured at some count (RuleErrorModel::measured, measured_compact).
   void add_measured(const std::string& rule, const std::string& wire_format, const ErrorSample& map);
+  // The model of `rule` (std::logic_error when there is none).
+  const RuleErrorModel& rule_model(const std::string& rule) const;
 
  private:
-  const RuleErrorModel& rule_model(const std::string& rule) const;
   RuleErrorModel& rule_model(const std::string& rule);
   std::vector<RuleErrorModel> rules_;
 };
