@@ -42,6 +42,7 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                      {"memory_limit_source", p.memory_limit_source},
                      {"photon_map_directory", p.photon_map_directory},
                      {"gather_map", p.gather_map},
+                     {"peer_counts", p.peer_counts},
                      {"hierarchy_groups", p.hierarchy_groups},
                      {"test_drop_every", p.test_drop_every}};
     const auto& r = p.replication;
@@ -103,6 +104,7 @@ RunPlan read_run_plan(const std::string& path) {
     plan.physical.memory_limit_source = p.string("memory_limit_source");
     plan.physical.photon_map_directory = p.string("photon_map_directory");
     plan.physical.gather_map = p.boolean_or("gather_map", false);
+    plan.physical.peer_counts = p.choice_or("peer_counts", "alltoall", {"alltoall", "routed"});
     plan.physical.hierarchy_groups = int(p.integer_or("hierarchy_groups", 0, 0, 1 << 20));
     plan.physical.test_drop_every = int(p.integer("test_drop_every", 0, 1 << 30));
     const auto r = p.object("replication");

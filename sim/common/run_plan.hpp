@@ -76,13 +76,14 @@ struct PhysicalParameters {
   // Only the wall clock and the back end differ; the photon map and the modelled times do not.
   std::string master_kernels = "auto";
   std::string slave_kernels = "auto";
-  double memory_limit_bytes = 0;      // per rank; 0: no limit
-  std::string memory_limit_source;    // "file: key" named when the limit is exceeded
-  std::string photon_map_directory;   // non-empty: the master writes each cell's last photon map here
-  bool gather_map = false;            // peer_to_peer: gather the distributed map at the master every frame
-  ReplicationParameters replication;  // distribution "replicated" only
-  int hierarchy_groups = 0;           // distribution "hierarchical": groups of slaves; 0: round(sqrt(slaves))
-  int test_drop_every = 0;            // test hook: slaves silently lose every k-th returned photon
+  double memory_limit_bytes = 0;         // per rank; 0: no limit
+  std::string memory_limit_source;       // "file: key" named when the limit is exceeded
+  std::string photon_map_directory;      // non-empty: the master writes each cell's last photon map here
+  bool gather_map = false;               // peer_to_peer: gather the distributed map at the master every frame
+  std::string peer_counts = "alltoall";  // peer_to_peer: a round's byte counts by "alltoall" or "routed"
+  ReplicationParameters replication;     // distribution "replicated" only
+  int hierarchy_groups = 0;              // distribution "hierarchical": groups of slaves; 0: round(sqrt(slaves))
+  int test_drop_every = 0;               // test hook: slaves silently lose every k-th returned photon
 };
 
 struct Cell {

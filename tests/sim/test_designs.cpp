@@ -62,6 +62,41 @@ TEST_CASE("image_space and peer_to_peer give the photon map of one master slave 
   }
 }
 
+TEST_CASE("peer_to_peer with routed counts gives the map and the photons of the alltoall run hit for hit") {
+  // 4, 14 and 65 ranks: none a power of two. Under the area light of 64 slaves the master sends to
+  // so many slaves that a routing step hands on more counts than its first message carries, so
+  // the second message runs too (checked by hand: it fails with the second message's counts dropped).
+  const std::pair<const char*, std::vector<Cell>> runs[] = {
+      {"scenes/cornell_mirror_glass.json", {{3, 3000}, {13, 3000}}},
+      {"scenes/analytic_area_light.json", {{64, 3000}}},
+  };
+  for (const auto& [scene, cells] : runs) {
+    INFO(scene);
+    const DesignRun alltoall = run_design("p2p_alltoall", scene, "peer_to_peer", cells);
+    const DesignRun routed = test::run_cells(
+        "p2p_routed",
+        test::physical_scenario("p2p_routed", scene, R"(, "distribution": "peer_to_peer", "peer_counts": "routed")"),
+        cells);
+    REQUIRE(routed.frames.size() == alltoall.frames.size());
+    for (std::size_t cell = 0; cell < cells.size(); ++cell) {
+      INFO("cell " << cell);
+      const std::string map = "/cell" + std::to_string(cell) + ".hits";
+      CHECK(test::same_hits(read_photon_map(alltoall.maps + map), read_photon_map(routed.maps + map)));
+    }
+    for (std::size_t i = 0; i < routed.frames.size(); ++i) {
+      const FrameRecord &a = alltoall.frames[i], &r = routed.frames[i];
+      INFO("cell " << r.cell << " frame " << r.frame);
+      CHECK(r.budget.terminated() == r.budget.emitted);
+      CHECK(r.budget.escaped == a.budget.escaped);
+      CHECK(r.budget.hits_stored == a.budget.hits_stored);
+      CHECK(r.photons_handed_between_slaves == a.photons_handed_between_slaves);
+      CHECK(r.rounds == a.rounds);
+      // The counts go as the master's own messages now, where the alltoall was one collective.
+      CHECK(r.master_messages_sent > a.master_messages_sent);
+    }
+  }
+}
+
 TEST_CASE("a lossy peer_to_peer slave is caught by the conservation check") {
   const Scenario s =
       test::physical_scenario("p2p_lossy", "scenes/cornell_box.json", R"(, "distribution": "peer_to_peer")");
@@ -82,6 +117,13 @@ TEST_CASE("image_space and peer_to_peer under MPICH give the same photon map as 
     CHECK(mpich.frames.front().budget.terminated() == 2000);
     CHECK(test::same_hits(read_photon_map(smpi.maps + "/cell0.hits"), read_photon_map(mpich.maps + "/cell0.hits")));
   }
+  const DesignRun routed =
+      test::run_cells("mpich_p2p_routed",
+                      test::physical_scenario("mpich_p2p_routed", scene,
+                                              R"(, "distribution": "peer_to_peer", "peer_counts": "routed")"),
+                      {{3, 2000}}, Backend::Mpich);
+  const DesignRun smpi = run_design("smpi_p2p_for_routed", scene, "peer_to_peer", {{3, 2000}});
+  CHECK(test::same_hits(read_photon_map(smpi.maps + "/cell0.hits"), read_photon_map(routed.maps + "/cell0.hits")));
 }
 
 TEST_CASE("image_space is refused by validate and run when the scene does not fit a slave's memory limit") {
@@ -125,6 +167,8 @@ TEST_CASE("every design scenario validates, and bad design keys fail naming the 
       {base + R"(, "variant": "async")", "cycle.variant"},
       {R"(, "device": {"slave": "gpu"})", "cycle.device.slave"},
       {R"(, "distribution": "image_space", "gather_map": true)", "cycle.gather_map"},
+      {R"(, "distribution": "master", "peer_counts": "routed")", "only for distribution \"peer_to_peer\""},
+      {base + R"(, "peer_counts": "sparse")", "\"alltoall\", \"routed\""},
       {R"(, "device": {"master": "cpu", "host": "cpu"})", "cycle.device.host"},
   };
   for (const auto& [extra, expected] : bad) {

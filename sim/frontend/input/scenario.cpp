@@ -329,6 +329,7 @@ Scenario load_scenario(const std::string& path) {
     s.physical.wire_format = read_choice_key(cycle, "cycle.wire_format");
     s.physical.seed = std::uint32_t(read_integer_key(cycle, "cycle.seed"));
     if (cycle.has("gather_map")) s.physical.gather_map = read_boolean_key(cycle, "cycle.gather_map");
+    if (cycle.has("peer_counts")) s.physical.peer_counts = read_choice_key(cycle, "cycle.peer_counts");
     replication = cycle.optional_object("replication");
     hierarchy = cycle.optional_object("hierarchy");
     if (const auto device = cycle.optional_object("device")) {
@@ -337,7 +338,7 @@ Scenario load_scenario(const std::string& path) {
       device->finish();
     }
   } else {
-    for (const char* key : {"wire_format", "seed", "device", "gather_map", "replication", "hierarchy"})
+    for (const char* key : {"wire_format", "seed", "device", "gather_map", "peer_counts", "replication", "hierarchy"})
       if (cycle.has(key)) cycle.fail(key, "only for traffic \"physical\"");
     s.cycle.photon_bytes = int(read_integer_key(cycle, "cycle.photon_bytes"));
     s.cycle.hit_bytes = int(read_integer_key(cycle, "cycle.hit_bytes"));

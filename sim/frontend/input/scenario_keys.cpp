@@ -115,6 +115,16 @@ std::vector<ScenarioKey> make_table() {
           .only("physical `peer_to_peer`, `replicated` only")
           .doc("gather the distributed photon map at the master every frame (its bytes and time count in the frame); "
                "the other designs always bring every hit to the master"),
+      K("cycle.peer_counts", T::Choice)
+          .one_of({"alltoall", "routed"})
+          .by_default("\"alltoall\"")
+          .only("physical or sampled `peer_to_peer` only")
+          .doc("how each round tells every rank whether any photon is in flight and the bytes it will receive: "
+               "an 8-byte `MPI_Allreduce` and an `MPI_Alltoall` of counts (N+1 entries a rank, (N+1)^2 pairs a "
+               "round), or routed: one exchange of ceil(log2(N+1)) steps, one message or two each to a fixed "
+               "partner, that carries only the counts there are to their receivers (Bruck's all-to-all) and "
+               "whether any rank is sending (a dissemination), so a rank holds and sends only the counts it meets. "
+               "Same photons, hits and map either way; only the round's messages, and so the times, differ"),
       K("cycle.hierarchy.groups", T::Integer)
           .range(1, kMaxSlaves)
           .optional("round(sqrt(slaves)) in each cell")

@@ -1,5 +1,11 @@
 #include "rank/designs/peer_exchange.hpp"
 
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
 namespace gisim::designs {
 
 double emit_frame(const RunPlan& plan, kernels::Backend backend, const LightTable& lights, int frame,
@@ -32,26 +38,135 @@ void receive_tree(Channel& channel, Partition& tree, int tag) {
   channel.receive(&tree.bounds, sizeof(AABB), 0, tag);
 }
 
-std::vector<ReceivedPart> exchange_round(RankGroup& group, const std::vector<std::uint8_t>& send,
-                                         const std::vector<PeerMessage>& messages, std::vector<std::uint8_t>& receive,
-                                         int tag) {
+namespace {
+
+// The trees kept for the process: few at a time (one per cell being run), so a list searched in full.
+struct SharedTrees {
+  std::mutex lock;
+  std::vector<std::weak_ptr<const Partition>> kept;
+};
+
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+bool same_tree(const Partition& a, const Partition& b) {
+  return same_bytes(a.nodes, b.nodes) && same_bytes(a.leaves, b.leaves) &&
+         std::memcmp(&a.bounds, &b.bounds, sizeof(AABB)) == 0;
+}
+
+// The first message of a routing step: whether any rank heard of is sending, how many counts it
+// hands on, and the first few of them (a second message carries the rest).
+constexpr std::size_t kCountsInline = 14;
+struct CountsHeader {
+  std::uint64_t in_flight = 0;
+  std::uint64_t count = 0;
+  RoutedCount first[kCountsInline];
+};
+
+std::size_t header_bytes(std::size_t count) {
+  return 2 * sizeof(std::uint64_t) + std::min(count, kCountsInline) * sizeof(RoutedCount);
+}
+
+int rank_in(const RankGroup& group) {
+  int rank = 0;
+  MPI_Comm_rank(group.comm(), &rank);
+  return rank;
+}
+
+int ranks_in(const RankGroup& group) {
   int ranks = 0;
   MPI_Comm_size(group.comm(), &ranks);
+  return ranks;
+}
+
+}  // namespace
+
+std::shared_ptr<const Partition> receive_shared_tree(Channel& channel, int tag) {
+  static SharedTrees trees;
+  auto received = std::make_shared<Partition>();
+  receive_tree(channel, *received, tag);
+  const std::lock_guard<std::mutex> hold(trees.lock);
+  trees.kept.erase(std::remove_if(trees.kept.begin(), trees.kept.end(),
+                                  [](const std::weak_ptr<const Partition>& t) { return t.expired(); }),
+                   trees.kept.end());
+  for (const auto& weak : trees.kept)
+    if (auto kept = weak.lock(); kept && same_tree(*kept, *received)) return kept;
+  trees.kept.push_back(received);
+  return received;
+}
+
+std::vector<RoutedCount> counts_by_alltoall(RankGroup& group, const std::vector<PeerMessage>& messages) {
+  const int rank = rank_in(group), ranks = ranks_in(group);
   std::vector<std::uint64_t> send_bytes(std::size_t(ranks), 0), receive_bytes;
   for (const PeerMessage& m : messages) send_bytes[std::size_t(m.peer)] += m.bytes;
   group.all_to_all(send_bytes, receive_bytes);
-  std::size_t incoming = 0;
-  for (std::uint64_t b : receive_bytes) incoming += std::size_t(b);
+  std::vector<RoutedCount> incoming;
+  for (int r = 0; r < ranks; ++r)
+    if (receive_bytes[std::size_t(r)] > 0)
+      incoming.push_back(RoutedCount{std::uint32_t(r), std::uint32_t(rank), receive_bytes[std::size_t(r)]});
+  return incoming;
+}
+
+RoutedRound route_counts(RankGroup& group, const std::vector<PeerMessage>& messages, bool sending, int tag) {
+  const int rank = rank_in(group), ranks = ranks_in(group);
+  std::map<int, std::uint64_t> to_peer;
+  for (const PeerMessage& m : messages)
+    if (m.bytes > 0) to_peer[m.peer] += m.bytes;
+  std::vector<RoutedCount> held, keep, pass, overflow;
+  for (const auto& [peer, bytes] : to_peer)
+    held.push_back(RoutedCount{std::uint32_t(rank), std::uint32_t(peer), bytes});
+  bool in_flight = sending;
+  for (int step = 1; step < ranks; step <<= 1) {
+    const int to = (rank + step) % ranks, from = (rank - step + ranks) % ranks;
+    keep.clear();
+    pass.clear();
+    for (const RoutedCount& c : held) {
+      const int distance = (int(c.destination) - rank + ranks) % ranks;
+      ((distance & step) != 0 ? pass : keep).push_back(c);
+    }
+    CountsHeader out, in;
+    out.in_flight = in_flight ? 1 : 0;
+    out.count = pass.size();
+    std::copy_n(pass.begin(), std::min(pass.size(), kCountsInline), out.first);
+    std::vector<MPI_Request> receives{group.post_receive(&in, sizeof in, from, tag)};
+    std::vector<MPI_Request> sends{group.post_send(&out, header_bytes(pass.size()), to, tag)};
+    group.wait(receives, sends);
+    in_flight = in_flight || in.in_flight != 0;
+    const std::size_t arriving = std::size_t(in.count);
+    keep.insert(keep.end(), in.first, in.first + std::min(arriving, kCountsInline));
+    overflow.assign(arriving > kCountsInline ? arriving - kCountsInline : 0, RoutedCount{});
+    if (!overflow.empty())
+      receives.push_back(group.post_receive(overflow.data(), overflow.size() * sizeof(RoutedCount), from, tag));
+    if (pass.size() > kCountsInline)
+      sends.push_back(
+          group.post_send(pass.data() + kCountsInline, (pass.size() - kCountsInline) * sizeof(RoutedCount), to, tag));
+    if (!receives.empty() || !sends.empty()) group.wait(receives, sends);
+    keep.insert(keep.end(), overflow.begin(), overflow.end());
+    held.swap(keep);
+  }
+  for (const RoutedCount& c : held)
+    if (int(c.destination) != rank) throw std::logic_error("route_counts: a count ended at the wrong rank");
+  std::sort(held.begin(), held.end(), [](const RoutedCount& a, const RoutedCount& b) { return a.source < b.source; });
+  return RoutedRound{std::move(held), in_flight};
+}
+
+std::vector<ReceivedPart> exchange_round(RankGroup& group, const std::vector<std::uint8_t>& send,
+                                         const std::vector<PeerMessage>& messages,
+                                         const std::vector<RoutedCount>& incoming, std::vector<std::uint8_t>& receive,
+                                         int tag) {
+  std::size_t total = 0;
+  for (const RoutedCount& c : incoming) total += std::size_t(c.bytes);
   // Grown, never shrunk: growing writes zeros over the new part, and round sizes go up and down.
-  if (receive.size() < incoming) receive.resize(incoming);
+  if (receive.size() < total) receive.resize(total);
   std::vector<ReceivedPart> parts;
   std::vector<MPI_Request> receives, sends;
   std::size_t at = 0;
-  for (int r = 0; r < ranks; ++r) {
-    const std::size_t bytes = std::size_t(receive_bytes[std::size_t(r)]);
-    if (bytes == 0) continue;
-    receives.push_back(group.post_receive(receive.data() + at, bytes, r, tag));
-    parts.push_back(ReceivedPart{r, at, bytes});
+  for (const RoutedCount& c : incoming) {
+    const std::size_t bytes = std::size_t(c.bytes);
+    receives.push_back(group.post_receive(receive.data() + at, bytes, int(c.source), tag));
+    parts.push_back(ReceivedPart{int(c.source), at, bytes});
     at += bytes;
   }
   for (const PeerMessage& m : messages)

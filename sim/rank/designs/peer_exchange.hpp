@@ -1,8 +1,9 @@
 #pragma once
 // What the designs whose slaves hand photons to each other share (peer_to_peer, replicated): one
-// synchronous exchange of a round's messages between any ranks, sized beforehand by one alltoall of
-// byte counts (no probing, see channel.hpp); the terminal counts every slave gathers at the master
-// at a frame's end; and the distributed photon map brought to the master when it is asked for.
+// synchronous exchange of a round's messages between any ranks, sized beforehand by the byte counts
+// (one alltoall, or routed in log2 steps; no probing, see channel.hpp); the tree every slave holds,
+// kept once per process; the terminal counts every slave gathers at the master at a frame's end; and
+// the distributed photon map brought to the master when it is asked for.
 #include "common/frame_record.hpp"
 #include "common/run_plan.hpp"
 #include "rank/channel.hpp"
@@ -19,6 +20,7 @@
 #include "work_counters.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace gisim::designs {
@@ -27,6 +29,10 @@ namespace gisim::designs {
 // to the next leaf's owner itself (a few KiB at a few leaves per slave).
 void send_tree(Channel& channel, const Partition& tree, int machines, int tag);
 void receive_tree(Channel& channel, Partition& tree, int tag);
+// As receive_tree, the tree then kept once per process: ranks that receive the same tree share one
+// copy (under SMPI every rank lives in one process, and at thousands of slaves N copies of an
+// N-leaf tree would not fit). Each rank still receives all of it, and counts it as held.
+std::shared_ptr<const Partition> receive_shared_tree(Channel& channel, int tag);
 
 // One message of a round: `bytes` bytes at `offset` of the round's send buffer, to rank `peer`.
 struct PeerMessage {
@@ -39,10 +45,35 @@ struct ReceivedPart {
   std::size_t offset = 0, bytes = 0;
 };
 
-// Sends `messages` out of `send` and receives what every rank sends this one into `receive` (grown
-// as needed), in rank order whatever order they arrive in. Collective over the group.
+// One count of a round: `source` sends `destination` `bytes` bytes.
+struct RoutedCount {
+  std::uint32_t source = 0, destination = 0;
+  std::uint64_t bytes = 0;
+};
+
+// The bytes each rank sends this one this round, by source (no zeros), from one MPI_Alltoall of
+// byte counts (N+1 entries a rank). Collective over the group.
+std::vector<RoutedCount> counts_by_alltoall(RankGroup& group, const std::vector<PeerMessage>& messages);
+
+struct RoutedRound {
+  std::vector<RoutedCount> incoming;  // as counts_by_alltoall's
+  bool in_flight = false;             // whether any rank sends a photon this round
+};
+
+// The counts of this rank's `messages` delivered to their destinations without a dense array: in
+// ceil(log2 P) steps over the P ranks, at step 2^k each rank hands rank + 2^k (mod P) the counts
+// whose remaining distance (destination - holder, mod P) has bit k set, and takes those of
+// rank - 2^k (Bruck's all-to-all, carrying only the counts there are). The same steps OR every
+// rank's `sending` (a dissemination: after them each rank has heard from every other), so the round
+// needs no allreduce to know whether the frame is over. Collective over the group.
+RoutedRound route_counts(RankGroup& group, const std::vector<PeerMessage>& messages, bool sending, int tag);
+
+// Sends `messages` out of `send` and receives what every rank sends this one (`incoming`, by source)
+// into `receive` (grown as needed), in rank order whatever order they arrive in. Collective over the
+// group.
 std::vector<ReceivedPart> exchange_round(RankGroup& group, const std::vector<std::uint8_t>& send,
-                                         const std::vector<PeerMessage>& messages, std::vector<std::uint8_t>& receive,
+                                         const std::vector<PeerMessage>& messages,
+                                         const std::vector<RoutedCount>& incoming, std::vector<std::uint8_t>& receive,
                                          int tag);
 
 // What one slave's photons became in a frame, gathered at the master at the frame's end.

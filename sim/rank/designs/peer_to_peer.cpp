@@ -9,14 +9,17 @@
 // When a frame ends (distributed termination): rounds are synchronous; at the start of each round
 // every rank contributes the photons it is about to send to one MPI_Allreduce (sum, 8 bytes); zero
 // means no photon is in flight anywhere, and every rank leaves the loop in the same round. A round
-// that continues then tells each rank what it will receive with one MPI_Alltoall of photon counts (8
-// bytes per rank pair), so receives are sized by what comes (no probing, see channel.hpp). Cost per
-// round: two collectives over the N+1 ranks (an allreduce and an alltoall) besides the photons; at
-// the end one gather of each slave's counts (and, when asked, of its hits). Chosen over a token ring
-// because its latency is O(log N) collectives per round, not O(N) hops, and its state is per round.
-// What each rank holds: the master the scene, the tree and the frame's emitted photons; a slave its
-// share, its BVH, the tree, its round buffers and its part of the map. The alltoall's count arrays
-// are N+1 entries per rank, the one piece of per-peer state (for the frame's length only).
+// that continues then tells each rank what it will receive with one MPI_Alltoall of byte counts (8
+// bytes per rank pair), so receives are sized by what comes (no probing, see channel.hpp). With
+// cycle.peer_counts "routed" both go in one exchange instead: only the counts there are, routed to
+// their receivers in ceil(log2(N+1)) steps that also tell every rank whether any is sending
+// (route_counts). Cost per round besides the photons: an allreduce and an alltoall, or the routed
+// steps (one or two messages each); at the end one gather of each slave's counts (and, when asked,
+// of its hits). Chosen over a token ring because its latency is O(log N) per round, not O(N) hops,
+// and its state is per round. What each rank holds: the master the scene, the tree and the frame's
+// emitted photons; a slave its share, its BVH, the tree (kept once per process under SMPI), its
+// round buffers and its part of the map. The alltoall's count arrays are N+1 entries per rank (for
+// the round's length only); routed, a rank holds only the counts passing through it.
 #include "common/design_catalogue.hpp"
 
 namespace {
@@ -25,6 +28,7 @@ enum PeerTag : int {
   kTagTree,     // master -> slave, once: the k-d tree's node and leaf arrays
   kTagPhotons,  // any rank -> slave: photons entering its leaf
   kTagHits,     // slave -> master, only when the map is gathered
+  kTagCounts,   // any rank -> any rank: a round's routed byte counts (cycle.peer_counts "routed")
   kPeerTags,
 };
 }  // namespace
@@ -41,9 +45,11 @@ DesignFacts peer_to_peer() {
       "fall (gathered only for a photon map or `gather_map`)";
   f.frame_ends =
       "one 8-byte `MPI_Allreduce` per round (photons about to be sent; 0 ends the frame) and one "
-      "`MPI_Alltoall` of counts per round to size the receives";
+      "`MPI_Alltoall` of counts per round to size the receives; with `peer_counts` \"routed\" instead one "
+      "exchange of ceil(log2(N+1)) steps per round, one or two messages each, carrying only the counts there "
+      "are and whether any rank is sending";
   f.holds = "its share and the k-d tree";
-  f.own_keys = {"gather_map"};
+  f.own_keys = {"gather_map", "peer_counts"};
   f.tags = kPeerTags;
   f.payload_tags = {kTagPhotons, kTagHits};
   return f;
@@ -87,7 +93,7 @@ class PeerToPeer final : public Design {
       send_tree(channel_, scene_.partition, machines_, mpi_tag(kTagTree));
     } else {
       bouncer_ = std::make_unique<LeafBouncer>(plan_, receive_partition(channel_), cell.backend());
-      receive_tree(channel_, scene_.partition, mpi_tag(kTagTree));
+      slave_tree_ = receive_shared_tree(channel_, mpi_tag(kTagTree));
     }
     motion_ = std::make_unique<MovingObjects>(plan_, channel_, rank_ == 0 ? &scene_.scene : nullptr, &scene_.partition,
                                               bouncer_ ? &bouncer_->share() : nullptr);
@@ -106,12 +112,24 @@ class PeerToPeer final : public Design {
     }
     int rounds = 0;
     for (;;) {
-      std::uint64_t outgoing = 0;
-      for (const auto& [peer, photons] : outbox_) outgoing += photons.size();
-      if (channel_.all_reduce_sum(outgoing) == 0) break;  // nothing in flight anywhere: the frame is done
+      // Either way a round begins by learning whether any photon is in flight anywhere (none: the
+      // frame is done) and what this rank will receive.
+      std::vector<RoutedCount> incoming;
+      if (routed_counts_) {
+        pack_outbox();
+        RoutedRound counts = route_counts(group_, messages_, !messages_.empty(), mpi_tag(kTagCounts));
+        if (!counts.in_flight) break;
+        incoming = std::move(counts.incoming);
+      } else {
+        std::uint64_t outgoing = 0;
+        for (const auto& [peer, photons] : outbox_) outgoing += photons.size();
+        if (channel_.all_reduce_sum(outgoing) == 0) break;
+        pack_outbox();
+        incoming = counts_by_alltoall(group_, messages_);
+      }
       ++rounds;
       if (RankTrace* trace = channel_.trace()) trace->begin_round(rounds);
-      exchange();
+      exchange(incoming);
       if (rank_ > 0 && !inbox_.empty()) bounce_and_route(mine);
     }
     gather_counts(rounds, mine, record);
@@ -120,10 +138,10 @@ class PeerToPeer final : public Design {
 
   std::size_t memory_bytes() const override {
     std::size_t b = (bouncer_ ? bouncer_->memory_bytes() : 0) + held_bytes(scene_.scene.triangles) +
-                    held_bytes(scene_.scene.spheres) + held_bytes(scene_.partition.nodes) +
-                    held_bytes(scene_.partition.leaves) + held_bytes(scene_.partition.leaf_primitives) +
-                    held_bytes(emitted_) + held_bytes(inbox_) + held_bytes(batch_.left) + held_bytes(batch_.hits) +
-                    held_bytes(hits_) + held_bytes(photon_map_) + held_bytes(send_bytes_) + held_bytes(receive_bytes_);
+                    held_bytes(scene_.scene.spheres) + held_bytes(tree().nodes) + held_bytes(tree().leaves) +
+                    held_bytes(tree().leaf_primitives) + held_bytes(emitted_) + held_bytes(inbox_) +
+                    held_bytes(batch_.left) + held_bytes(batch_.hits) + held_bytes(hits_) + held_bytes(photon_map_) +
+                    held_bytes(send_bytes_) + held_bytes(receive_bytes_);
     for (const auto& [peer, photons] : outbox_) b += held_bytes(photons);
     return b + motion_->memory_bytes();
   }
@@ -149,29 +167,33 @@ class PeerToPeer final : public Design {
 
   // Into the outbox of the slave owning the next leaf along the photon's ray, or escaped.
   void route(const Photon& p, bool fresh, SlaveCounts& mine) {
-    const LeafEntry e = entered_leaf(scene_.partition, p, fresh, format_, counters_);
+    const LeafEntry e = entered_leaf(tree(), p, fresh, format_, counters_);
     if (e.leaf == kNoLeaf) {
       mine.escaped += 1;
       return;
     }
-    outbox_[int(scene_.partition.leaves[e.leaf].slave) + 1].push_back(p);
+    outbox_[int(tree().leaves[e.leaf].slave) + 1].push_back(p);
   }
 
-  // One round's photons: packed per peer, then exchanged (byte counts first: exchange_round).
-  void exchange() {
+  // The outbox packed per peer into send_bytes_, one message each.
+  void pack_outbox() {
     meter_.start();
     std::size_t packed = 0;
     send_bytes_.clear();
-    std::vector<PeerMessage> messages;
+    messages_.clear();
     for (const auto& [peer, photons] : outbox_) {
       const std::size_t offset = send_bytes_.size();
       pack_photons(photons.data(), photons.size(), format_, send_bytes_, counters_);
-      messages.push_back(PeerMessage{peer, offset, send_bytes_.size() - offset});
+      messages_.push_back(PeerMessage{peer, offset, send_bytes_.size() - offset});
       packed += photons.size();
     }
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed));
+  }
+
+  // One round's packed photons out, and in what `incoming` says comes.
+  void exchange(const std::vector<RoutedCount>& incoming) {
     const std::vector<ReceivedPart> parts =
-        exchange_round(group_, send_bytes_, messages, receive_bytes_, mpi_tag(kTagPhotons));
+        exchange_round(group_, send_bytes_, messages_, incoming, receive_bytes_, mpi_tag(kTagPhotons));
     outbox_.clear();
     // Unpacked in rank order (the order the receives were posted), whatever order they arrived in.
     inbox_.clear();
@@ -215,13 +237,17 @@ class PeerToPeer final : public Design {
   WireFormat format_;
   WorkCounters counters_;
   kernels::Backend master_backend_ = kernels::Backend::CpuTwin;
-  PartitionedScene scene_;  // the master: all of it; a slave: the tree only
+  PartitionedScene scene_;                       // the master only
+  std::shared_ptr<const Partition> slave_tree_;  // a slave: the tree, kept once per process
+  const Partition& tree() const { return slave_tree_ ? *slave_tree_ : scene_.partition; }
+  bool routed_counts_ = plan_.physical.peer_counts == "routed";
   std::unique_ptr<LeafBouncer> bouncer_;
   std::unique_ptr<MovingObjects> motion_;  // the scene's moving spheres
   kernels::PhotonStreams streams_;
   std::vector<Photon> emitted_, inbox_;
   std::size_t inbox_bytes_ = 0;
   std::map<int, std::vector<Photon>> outbox_;  // only the peers this round sends to
+  std::vector<PeerMessage> messages_;          // the outbox packed, one per peer
   BounceBatch batch_;
   std::vector<Hit> hits_, photon_map_;
   std::vector<std::uint8_t> send_bytes_, receive_bytes_;

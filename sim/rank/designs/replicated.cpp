@@ -409,7 +409,8 @@ class Replicated final : public Design {
     meter_.account((rank_ == 0 ? plan_.costs.master_element_s : plan_.costs.slave_element_s) * double(packed) *
                    slowdown_);
     const std::vector<ReceivedPart> parts =
-        exchange_round(*group_, send_bytes_, messages, receive_bytes_, group_->tag(mpi_tag(kTagPhotons)));
+        exchange_round(*group_, send_bytes_, messages, counts_by_alltoall(*group_, messages), receive_bytes_,
+                       group_->tag(mpi_tag(kTagPhotons)));
     last_sent_.swap(outbox_);  // kept until the next round shows no replica stopped
     outbox_.clear();
     inbox_.photons.clear();
