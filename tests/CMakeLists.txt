@@ -215,6 +215,8 @@ function(gisim_tool_command_line tool options)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_tool_command_line.sh ${tool} "${options}" "${modules}" "${args}")
 endfunction()
 gisim_tool_command_line(compare_designs.py "--gisim --grid --designs --out" MODULES matplotlib)
+gisim_tool_command_line(scale_designs.py "--gisim --scenes --platforms --designs --slaves --photons --most-slaves --jobs --out"
+                        MODULES matplotlib)
 gisim_tool_command_line(plot_results.py "RESULT_DIR --out --no-report" MODULES matplotlib ARGS a)
 gisim_tool_command_line(plot_advise.py "ADVISE_CSV --out" MODULES matplotlib ARGS a)
 gisim_tool_command_line(speed_vs_accuracy.py "--gisim --out --quick --caustic-only --models-only --skip-models"
@@ -250,6 +252,8 @@ gisim_tool_command_line(install_deps.sh "--bench --slurm")
 # Real runs where they are cheap.
 add_test(NAME tools:compare_designs.py:runs_the_tiny_grid_and_finds_gisim_or_says_where_it_looked
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_compare_designs.sh $<TARGET_FILE:gisim>)
+add_test(NAME tools:scale_designs.py:a_row_per_cell_with_its_runs_frame_and_speedup_and_the_optimum
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_scale_designs.sh $<TARGET_FILE:gisim>)
 add_test(NAME tools:bench_scale.sh:the_skeleton_with_the_modelled_compute_gives_gisims_simulated_frame_times
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_bench_scale_modelled_skeleton.sh $<TARGET_FILE:gisim>
                  ${CMAKE_BINARY_DIR})

@@ -145,6 +145,49 @@ def scaling(scaling_rows, fit_rows, png, title):
     plt.close(fig)
 
 
+def design_scaling(rows, png, title):
+    """Mean frame time (simulated ms, log) against slaves (log), a panel per (platform, photons), a
+    line per design; `rows` as tools/scale_designs.py writes them (cells not run carry no frame)."""
+    ran = [r for r in rows if number(r.get("sim_ms_per_frame")) is not None]
+    panels = sorted({(r["platform"], int(r["photons"])) for r in rows})
+    designs = list(dict.fromkeys(r["design"] for r in rows))
+    if not panels:
+        return
+    cols = len({p for p, _ in panels})
+    nrows = math.ceil(len(panels) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(max(9.0, 5.2 * cols), 3.8 * nrows + 0.8), squeeze=False)
+    styles = dict(zip(designs, series_styles(len(designs), ordered=False)))
+    for ax, (platform, photons) in zip(axes.flat, panels):
+        for design in designs:
+            mine = sorted((r for r in ran if r["design"] == design and r["platform"] == platform
+                           and int(r["photons"]) == photons), key=lambda r: int(r["slaves"]))
+            if mine:
+                ax.plot([int(r["slaves"]) for r in mine], [number(r["sim_ms_per_frame"]) for r in mine], markersize=4,
+                        lw=1.2, label=design, **styles[design])
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        log_ticks(ax)
+        ax.set_title(f"{platform}, {photons:,} photons", fontsize=9)
+        slaves = sorted({int(r["slaves"]) for r in rows if r["platform"] == platform})
+        ax.set_xticks(slaves)
+        ax.set_xlabel("slaves")
+        ax.set_ylabel("mean frame, ms (simulated clock)")
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            if l not in labels:
+                handles.append(h)
+                labels.append(l)
+    fig.suptitle(title, fontsize=10)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 6) or 1, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.08, 1, 0.94))
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
 def design_bars(rows, png, scene, cells_per_panel=8):
     """Frames per simulated second (log scale) per design, grouped by (platform, slaves, photons) cell,
     at most `cells_per_panel` cells to a panel (panels stacked). A refused or not-run cell is a hatched

@@ -1,0 +1,231 @@
+#!/usr/bin/env python3
+"""How far each design scales: every design's scaling analysis over slave counts, per scene, platform
+and photon count, under the sampled traffic model (cycle.traffic "sampled", fraction 0.1), into
+results/scaling/designs/.
+
+usage: tools/scale_designs.py [--gisim PATH] [--scenes LIST] [--platforms LIST] [--designs LIST]
+                              [--slaves LIST] [--photons LIST] [--most-slaves DESIGN=N,...] [--jobs N]
+                              [--out DIR]
+
+gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
+build/sim/gisim (tools/gisim_tools/locate.py).
+
+One `gisim run` per (scene, platform, design), its sweep every slave count of --slaves (at most the
+design's --most-slaves) x every photon count of --photons, 2 frames a cell; the scenario is
+compare_designs.py's for that design and scene (slave device, wire format; replicated with 2
+replicas, so it runs only where 2 divides the slaves), with peer_to_peer's byte counts routed
+(cycle.peer_counts "routed": the alltoall's N+1 counts on every rank do not fit at 16,384 slaves).
+--jobs runs that many at once (each `gisim run` is one simulation process on one core).
+
+Writes into --out (default results/scaling/designs under the current folder):
+  SCENE/PLATFORM/DESIGN/   that run's results folder (scaling.csv, scaling_fits.csv, cells.csv,
+                           physical_cells.csv, frames.jsonl, report.html, ...) and scaling.png
+  designs_scaling.csv      a row per cell: compare_designs.py's columns (the simulated frame and
+                           where the master's and the slaves' time went) with speedup and efficiency
+                           against the design's own fewest slaves, and the wall seconds the cell
+                           took to simulate; cells not run say why in `status`
+  optima.csv               a row per (scene, platform, design, photons): the optimum slave count of
+                           that run's scaling_fits.csv, its frame and speedup, and the most slaves run
+  scaling_SCENE.png        frame time (simulated ms, log) against slaves, a panel per platform and
+                           photon count, a line per design
+A run that fails leaves its folder and the reason in `status`; the tool then exits 1.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+from gisim_tools import cli, locate
+
+cli.require("matplotlib")
+import compare_designs  # noqa: E402
+from gisim_tools import plots  # noqa: E402
+
+SCENES = {  # scene -> (slave device, wire format), as compare_designs.py's grids run them
+    "cornell_mirror_glass": ("gtx680", "float"),
+    "big_sphere_room": ("h100", "compact"),
+}
+PLATFORMS = ["gigabit_cluster", "ten_gbe_cluster", "infiniband_fat_tree"]
+DESIGNS = ["master_blocking", "master_async", "peer_to_peer", "replicated", "hierarchical", "image_space"]
+COLUMNS = compare_designs.COLUMNS + ["speedup", "efficiency", "baseline_slaves", "wall_s_per_cell"]
+OPTIMA = ["scene", "platform", "design", "photons", "baseline_slaves", "optimum_slaves", "optimum_sim_ms_per_frame",
+          "optimum_speedup", "most_slaves_run", "sim_ms_per_frame_at_most_slaves", "wall_s"]
+
+
+def int_list(text):
+    try:
+        values = [int(v) for v in text.split(",") if v]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': comma-separated whole numbers")
+    if not values or min(values) < 1 or len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"'{text}': comma-separated whole numbers >= 1, none twice")
+    return sorted(values)
+
+
+def name_list(allowed):
+    def parse(text):
+        names = [n for n in text.split(",") if n]
+        unknown = [n for n in names if n not in allowed]
+        if unknown or not names:
+            raise argparse.ArgumentTypeError(f"'{text}': allowed are {', '.join(allowed)} (comma-separated)")
+        return names
+    return parse
+
+
+def most_slaves(text):
+    """--most-slaves design=N,...: a cap per design."""
+    caps = {}
+    for part in (p for p in text.split(",") if p):
+        design, _, n = part.partition("=")
+        if design not in DESIGNS or not n.isdigit() or int(n) < 1:
+            raise argparse.ArgumentTypeError(f"'{part}': DESIGN=N with DESIGN one of {', '.join(DESIGNS)}, N >= 1")
+        caps[design] = int(n)
+    return caps
+
+
+def arguments():
+    ap = cli.parser(__doc__)
+    ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
+                    "installed beside this tool, else the source tree's build/sim/gisim)")
+    ap.add_argument("--scenes", type=name_list(list(SCENES)), default=list(SCENES), metavar="LIST",
+                    help="scenes (scenarios/scenes/NAME.json), comma-separated (default: " + ",".join(SCENES) + ")")
+    ap.add_argument("--platforms", type=name_list(PLATFORMS), default=PLATFORMS, metavar="LIST",
+                    help="platforms (platforms/NAME.json), comma-separated (default: " + ",".join(PLATFORMS) + ")")
+    ap.add_argument("--designs", type=name_list(DESIGNS), default=DESIGNS, metavar="LIST",
+                    help="designs, comma-separated (default: all six)")
+    ap.add_argument("--slaves", type=int_list, default=[1, 4, 16, 64, 256, 1024], metavar="LIST",
+                    help="slave counts, comma-separated (default 1,4,16,64,256,1024)")
+    ap.add_argument("--photons", type=int_list, default=[100000, 1000000], metavar="LIST",
+                    help="photons per frame, comma-separated (default 100000,1000000)")
+    ap.add_argument("--most-slaves", type=most_slaves, default={}, metavar="DESIGN=N,...",
+                    help="run DESIGN at no more than N slaves (the counts above it are rows that say so)")
+    ap.add_argument("--jobs", type=int, default=1, metavar="N", help="runs at once (default 1)")
+    ap.add_argument("--out", default=os.path.join("results", "scaling", "designs"), metavar="DIR",
+                    help="results folder (default results/scaling/designs under the current folder)")
+    args = ap.parse_args()
+    if args.jobs < 1:
+        cli.fail(f"--jobs {args.jobs}: at least 1")
+    return args
+
+
+def scenario_for(design, scene, platform, slaves, photons, output):
+    device, wire = SCENES[scene]
+    name = ("scale_%s_%s_%s" % (design, scene, platform))[:64]
+    s = compare_designs.scenario(name, design, scene, device, wire, None, platform, slaves, photons, output, "sampled")
+    if design == "peer_to_peer":
+        s["cycle"]["peer_counts"] = "routed"
+    return s
+
+
+def planned_slaves(design, slaves, caps):
+    """The slave counts this design runs, and the rows of those it does not."""
+    run, skipped = [], []
+    for m in slaves:
+        if m > caps.get(design, m):
+            skipped.append((m, "not run: above --most-slaves %s=%d" % (design, caps[design])))
+        elif design == "replicated" and m % compare_designs.REPLICAS:
+            skipped.append((m, "not run: %d slave(s) cannot hold %d replicas" % (m, compare_designs.REPLICAS)))
+        else:
+            run.append(m)
+    return run, skipped
+
+
+def scaled_rows(rows, scaling_csv):
+    """Adds speedup, efficiency and baseline_slaves from the run's own scaling.csv."""
+    scaling = {(r["slaves"], r["photons"]): r for r in plots.read_csv(scaling_csv)}
+    for row in rows:
+        s = scaling[(row["slaves"], row["photons"])]
+        row.update(speedup=s["speedup"], efficiency=s["efficiency"], baseline_slaves=s["baseline_slaves"])
+    return rows
+
+
+def run_one(gisim, design, scene, platform, slaves, photons, folder):
+    """One design's sweep; returns (rows, optima rows, failure or None)."""
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, "scenario.json")
+    results = os.path.join(folder, "run")
+    with open(path, "w") as f:
+        json.dump(scenario_for(design, scene, platform, slaves, photons, results), f, indent=1)
+    started = time.monotonic()
+    ran = subprocess.run([gisim, "run", path], capture_output=True, text=True)
+    wall = time.monotonic() - started
+    with open(os.path.join(folder, "gisim_run.log"), "w") as f:
+        f.write(ran.stdout + ran.stderr)
+    if ran.returncode != 0:
+        said = [l for l in (ran.stderr + ran.stdout).splitlines() if "error" in l or "gisim_cycle (rank" in l]
+        reason = said[0] if said else "exit status %d" % ran.returncode
+        status = ("refused: " if ran.returncode == 2 else "failed: ") + reason
+        return compare_designs.status_rows(design, scene, platform, slaves, photons, status, "sampled"), [], (
+            None if ran.returncode == 2 else status)
+    rows = scaled_rows(compare_designs.rows_of(results, design, scene, platform, "sampled"),
+                       os.path.join(results, "scaling.csv"))
+    cells_wall = {(r["machines"], r["photons"]): r for r in plots.read_csv(os.path.join(results, "cells_wall.csv"))}
+    for row in rows:
+        row["wall_s_per_cell"] = cells_wall[(row["slaves"], row["photons"])].get("wall_total_s", "")
+    scaling = plots.read_csv(os.path.join(results, "scaling.csv"))
+    fits = plots.read_csv(os.path.join(results, "scaling_fits.csv"))
+    plots.scaling(scaling, fits, os.path.join(folder, "scaling.png"), f"{design}: {scene} on {platform} (sampled)")
+    optima = []
+    for fit in fits:
+        mine = [r for r in rows if r["photons"] == fit["photons"]]
+        most = max(mine, key=lambda r: int(r["slaves"]))
+        optima.append({"scene": scene, "platform": platform, "design": design, "photons": fit["photons"],
+                       "baseline_slaves": fit["baseline_slaves"], "optimum_slaves": fit["optimum_slaves"],
+                       "optimum_sim_ms_per_frame": fit["optimum_mean_frame_ms"],
+                       "optimum_speedup": fit["optimum_speedup"], "most_slaves_run": most["slaves"],
+                       "sim_ms_per_frame_at_most_slaves": most["sim_ms_per_frame"], "wall_s": "%.1f" % wall})
+    return rows, optima, None
+
+
+def write_csv(path, columns, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def main():
+    args = arguments()
+    gisim = locate.find_gisim(args.gisim)
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        cli.fail(f"--out {args.out}: exists and is not a folder")
+    jobs, rows, optima, failures = [], [], [], []
+    for scene in args.scenes:
+        for platform in args.platforms:
+            for design in args.designs:
+                slaves, skipped = planned_slaves(design, args.slaves, args.most_slaves)
+                for m, why in skipped:
+                    rows += compare_designs.status_rows(design, scene, platform, [m], args.photons, why, "sampled")
+                if slaves:
+                    jobs.append((design, scene, platform, slaves, os.path.abspath(os.path.join(args.out, scene, platform, design))))
+
+    def one(job):
+        design, scene, platform, slaves, folder = job
+        print("running", design, scene, platform, "slaves", ",".join(map(str, slaves)), file=sys.stderr, flush=True)
+        return run_one(gisim, design, scene, platform, slaves, args.photons, folder)
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for job, (got, best, failure) in zip(jobs, pool.map(one, jobs)):
+            rows += got
+            optima += best
+            if failure:
+                failures.append("%s %s %s: %s" % (job[0], job[1], job[2], failure))
+    order = {d: i for i, d in enumerate(DESIGNS)}
+    rows.sort(key=lambda r: (r["scene"], r["platform"], order[r["design"]], int(r["photons"]), int(r["slaves"])))
+    write_csv(os.path.join(args.out, "designs_scaling.csv"), COLUMNS, rows)
+    write_csv(os.path.join(args.out, "optima.csv"), OPTIMA, optima)
+    for scene in args.scenes:
+        plots.design_scaling([r for r in rows if r["scene"] == scene], os.path.join(args.out, f"scaling_{scene}.png"),
+                             f"{scene}: every design's frame time against slaves (sampled traffic, fraction 0.1)")
+    print("wrote", os.path.join(args.out, "designs_scaling.csv"), len(rows), "rows", file=sys.stderr)
+    for f in failures:
+        print("failed:", f, file=sys.stderr)
+    sys.exit(cli.EXIT_FAILED if failures else cli.EXIT_DONE)
+
+
+if __name__ == "__main__":
+    main()
