@@ -10,22 +10,25 @@ usage: tools/scale_designs.py [--gisim PATH] [--scenes LIST] [--platforms LIST] 
 gisim: --gisim, else $GISIM, else the gisim installed beside this tool, else the source tree's
 build/sim/gisim (tools/gisim_tools/locate.py).
 
-One `gisim run` per (scene, platform, design), its sweep every slave count of --slaves (at most the
-design's --most-slaves) x every photon count of --photons, 2 frames a cell; the scenario is
+One sweep per (scene, platform, design), every slave count of --slaves (at most the design's
+--most-slaves) x every photon count of --photons, 2 frames a cell, each cell run as a shard of it
+(`gisim run --shard I/N`) and the shards then joined (`gisim merge`) into one run; the scenario is
 compare_designs.py's for that design and scene (slave device, wire format; replicated with 2
 replicas, so it runs only where 2 divides the slaves), with peer_to_peer's byte counts routed
 (cycle.peer_counts "routed": the alltoall's N+1 counts on every rank do not fit at 16,384 slaves).
---jobs runs that many at once (each `gisim run` is one simulation process on one core).
+--jobs runs that many cells at once, the biggest first (each is one simulation process on one core).
 
 Writes into --out (default results/scaling/designs under the current folder):
-  SCENE/PLATFORM/DESIGN/   that run's results folder (scaling.csv, scaling_fits.csv, cells.csv,
-                           physical_cells.csv, frames.jsonl, report.html, ...) and scaling.png
+  SCENE/PLATFORM/DESIGN/   scenario.json, run/ (the merged results: scaling.csv, scaling_fits.csv,
+                           cells.csv, physical_cells.csv, frames.jsonl, report.html, ...), the
+                           shard folders and each shard's log, and scaling.png
   designs_scaling.csv      a row per cell: compare_designs.py's columns (the simulated frame and
                            where the master's and the slaves' time went) with speedup and efficiency
                            against the design's own fewest slaves, and the wall seconds the cell
                            took to simulate; cells not run say why in `status`
   optima.csv               a row per (scene, platform, design, photons): the optimum slave count of
-                           that run's scaling_fits.csv, its frame and speedup, and the most slaves run
+                           that run's scaling_fits.csv, its frame and speedup, the most slaves run, and
+                           the wall seconds its cells took to simulate, summed over its shards
   scaling_SCENE.png        frame time (simulated ms, log) against slaves, a panel per platform and
                            photon count, a line per design
 A run that fails leaves its folder and the reason in `status`; the tool then exits 1.
@@ -36,6 +39,7 @@ import json
 import os
 import subprocess
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -143,42 +147,79 @@ def scaled_rows(rows, scaling_csv):
     return rows
 
 
-def run_one(gisim, design, scene, platform, slaves, photons, folder):
-    """One design's sweep; returns (rows, optima rows, failure or None)."""
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "scenario.json")
-    results = os.path.join(folder, "run")
-    with open(path, "w") as f:
-        json.dump(scenario_for(design, scene, platform, slaves, photons, results), f, indent=1)
-    started = time.monotonic()
-    ran = subprocess.run([gisim, "run", path], capture_output=True, text=True)
-    wall = time.monotonic() - started
-    with open(os.path.join(folder, "gisim_run.log"), "w") as f:
-        f.write(ran.stdout + ran.stderr)
-    if ran.returncode != 0:
+class Run:
+    """One design's sweep on one scene and platform: a scenario whose cells run as shards, one cell
+    each (`gisim run --shard I/N`), then merged into one run folder (`gisim merge`)."""
+
+    def __init__(self, design, scene, platform, slaves, photons, folder):
+        self.design, self.scene, self.platform, self.slaves, self.photons = design, scene, platform, slaves, photons
+        self.folder = folder
+        self.scenario = os.path.join(folder, "scenario.json")
+        self.results = os.path.join(folder, "run")
+        self.cells = [(m, n) for m in slaves for n in photons]  # gisim's cell order: slaves, then photons
+        self.wall = 0.0  # wall seconds of its shards, summed
+        self.lock = threading.Lock()  # shards of one run may finish at once
+        self.failure = None  # (status text, exit status) of the first shard that did not finish
+
+    def write_scenario(self):
+        os.makedirs(self.folder, exist_ok=True)
+        with open(self.scenario, "w") as f:
+            json.dump(scenario_for(self.design, self.scene, self.platform, self.slaves, self.photons, self.results), f,
+                      indent=1)
+
+    def shard_folder(self, index):
+        return "%s.shard-%d-of-%d" % (self.results, index, len(self.cells))
+
+    def run_shard(self, gisim, index):
+        started = time.monotonic()
+        ran = subprocess.run([gisim, "run", self.scenario, "--shard", "%d/%d" % (index, len(self.cells))],
+                             capture_output=True, text=True)
+        with open(os.path.join(self.folder, "gisim_run_shard_%d.log" % index), "w") as f:
+            f.write(ran.stdout + ran.stderr)
         said = [l for l in (ran.stderr + ran.stdout).splitlines() if "error" in l or "gisim_cycle (rank" in l]
-        reason = said[0] if said else "exit status %d" % ran.returncode
-        status = ("refused: " if ran.returncode == 2 else "failed: ") + reason
-        return compare_designs.status_rows(design, scene, platform, slaves, photons, status, "sampled"), [], (
-            None if ran.returncode == 2 else status)
-    rows = scaled_rows(compare_designs.rows_of(results, design, scene, platform, "sampled"),
-                       os.path.join(results, "scaling.csv"))
-    cells_wall = {(r["machines"], r["photons"]): r for r in plots.read_csv(os.path.join(results, "cells_wall.csv"))}
-    for row in rows:
-        row["wall_s_per_cell"] = cells_wall[(row["slaves"], row["photons"])].get("wall_total_s", "")
-    scaling = plots.read_csv(os.path.join(results, "scaling.csv"))
-    fits = plots.read_csv(os.path.join(results, "scaling_fits.csv"))
-    plots.scaling(scaling, fits, os.path.join(folder, "scaling.png"), f"{design}: {scene} on {platform} (sampled)")
-    optima = []
-    for fit in fits:
-        mine = [r for r in rows if r["photons"] == fit["photons"]]
-        most = max(mine, key=lambda r: int(r["slaves"]))
-        optima.append({"scene": scene, "platform": platform, "design": design, "photons": fit["photons"],
-                       "baseline_slaves": fit["baseline_slaves"], "optimum_slaves": fit["optimum_slaves"],
-                       "optimum_sim_ms_per_frame": fit["optimum_mean_frame_ms"],
-                       "optimum_speedup": fit["optimum_speedup"], "most_slaves_run": most["slaves"],
-                       "sim_ms_per_frame_at_most_slaves": most["sim_ms_per_frame"], "wall_s": "%.1f" % wall})
-    return rows, optima, None
+        with self.lock:
+            self.wall += time.monotonic() - started
+            if ran.returncode != 0 and self.failure is None:
+                self.failure = (said[0] if said else "exit status %d" % ran.returncode, ran.returncode)
+
+    def merge(self, gisim):
+        if self.failure:
+            return
+        shards = [self.shard_folder(i) for i in range(1, len(self.cells) + 1)]
+        ran = subprocess.run([gisim, "merge", self.scenario, *shards, "--output", self.results],
+                             capture_output=True, text=True)
+        if ran.returncode != 0:
+            self.failure = ("gisim merge: " + (ran.stderr + ran.stdout).strip().splitlines()[-1], ran.returncode)
+
+    def rows_and_optima(self):
+        """(rows, optima rows, failure text or None); a refused run is rows that say so, not a failure."""
+        if self.failure:
+            text, status = self.failure
+            status_text = ("refused: " if status == 2 else "failed: ") + text
+            rows = compare_designs.status_rows(self.design, self.scene, self.platform, self.slaves, self.photons,
+                                               status_text, "sampled")
+            return rows, [], None if status == 2 else status_text
+        rows = scaled_rows(compare_designs.rows_of(self.results, self.design, self.scene, self.platform, "sampled"),
+                           os.path.join(self.results, "scaling.csv"))
+        walls = {(r["machines"], r["photons"]): r for r in plots.read_csv(os.path.join(self.results, "cells_wall.csv"))}
+        for row in rows:
+            row["wall_s_per_cell"] = walls[(row["slaves"], row["photons"])]["wall_total_s"]
+        scaling = plots.read_csv(os.path.join(self.results, "scaling.csv"))
+        fits = plots.read_csv(os.path.join(self.results, "scaling_fits.csv"))
+        plots.scaling(scaling, fits, os.path.join(self.folder, "scaling.png"),
+                      f"{self.design}: {self.scene} on {self.platform} (sampled)")
+        optima = []
+        for fit in fits:
+            mine = [r for r in rows if r["photons"] == fit["photons"]]
+            most = max(mine, key=lambda r: int(r["slaves"]))
+            optima.append({"scene": self.scene, "platform": self.platform, "design": self.design,
+                           "photons": fit["photons"], "baseline_slaves": fit["baseline_slaves"],
+                           "optimum_slaves": fit["optimum_slaves"],
+                           "optimum_sim_ms_per_frame": fit["optimum_mean_frame_ms"],
+                           "optimum_speedup": fit["optimum_speedup"], "most_slaves_run": most["slaves"],
+                           "sim_ms_per_frame_at_most_slaves": most["sim_ms_per_frame"],
+                           "wall_s": "%.1f" % self.wall})
+        return rows, optima, None
 
 
 def write_csv(path, columns, rows):
@@ -193,7 +234,7 @@ def main():
     gisim = locate.find_gisim(args.gisim)
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         cli.fail(f"--out {args.out}: exists and is not a folder")
-    jobs, rows, optima, failures = [], [], [], []
+    runs, rows, optima, failures = [], [], [], []
     for scene in args.scenes:
         for platform in args.platforms:
             for design in args.designs:
@@ -201,19 +242,29 @@ def main():
                 for m, why in skipped:
                     rows += compare_designs.status_rows(design, scene, platform, [m], args.photons, why, "sampled")
                 if slaves:
-                    jobs.append((design, scene, platform, slaves, os.path.abspath(os.path.join(args.out, scene, platform, design))))
+                    folder = os.path.abspath(os.path.join(args.out, scene, platform, design))
+                    runs.append(Run(design, scene, platform, slaves, args.photons, folder))
+    for run in runs:
+        run.write_scenario()
+    # The biggest cells first, so that the last to finish are short ones.
+    shards = sorted(((run, i + 1) for run in runs for i in range(len(run.cells))),
+                    key=lambda job: (-job[0].cells[job[1] - 1][0], -job[0].cells[job[1] - 1][1]))
 
     def one(job):
-        design, scene, platform, slaves, folder = job
-        print("running", design, scene, platform, "slaves", ",".join(map(str, slaves)), file=sys.stderr, flush=True)
-        return run_one(gisim, design, scene, platform, slaves, args.photons, folder)
+        run, index = job
+        m, n = run.cells[index - 1]
+        print("running", run.design, run.scene, run.platform, m, "slaves x", n, "photons", file=sys.stderr, flush=True)
+        run.run_shard(gisim, index)
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for job, (got, best, failure) in zip(jobs, pool.map(one, jobs)):
-            rows += got
-            optima += best
-            if failure:
-                failures.append("%s %s %s: %s" % (job[0], job[1], job[2], failure))
+        list(pool.map(one, shards))
+    for run in runs:
+        run.merge(gisim)
+        got, best, failure = run.rows_and_optima()
+        rows += got
+        optima += best
+        if failure:
+            failures.append("%s %s %s: %s" % (run.design, run.scene, run.platform, failure))
     order = {d: i for i, d in enumerate(DESIGNS)}
     rows.sort(key=lambda r: (r["scene"], r["platform"], order[r["design"]], int(r["photons"]), int(r["slaves"])))
     write_csv(os.path.join(args.out, "designs_scaling.csv"), COLUMNS, rows)
