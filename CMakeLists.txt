@@ -79,7 +79,7 @@ install(DIRECTORY platforms scenarios DESTINATION share/gisim)
 # and read the installed platforms/ and scenarios/ beside them (tools/gisim_tools/locate.py). The
 # developer scripts (build, format, golden outputs, sanitizers, regeneration, benchmarks) stay in
 # the source tree.
-install(PROGRAMS tools/compare_designs.py tools/speed_vs_accuracy.py tools/read_photon_map.py
+install(PROGRAMS tools/compare_designs.py tools/scale_designs.py tools/speed_vs_accuracy.py tools/read_photon_map.py
                  tools/plot_results.py tools/plot_advise.py tools/plot_paper_tables.py tools/plot_gigabit_vs_vm.py tools/plot_physical.py tools/plot_fidelity.py
                  tools/paper_consistency.py tools/paper_held_out_floor.py tools/slurm_shards.sh tools/testbed.sh
                  tools/testbed_rsh.sh

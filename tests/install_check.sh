@@ -31,7 +31,7 @@ for f in "$prefix/bin/gisim" "$prefix/libexec/gisim/gisim_cycle_smpi.so" "$data/
   [ -e "$f" ] || { echo "install_check: $f was not installed"; exit 1; }
 done
 tools=$data/tools
-for f in "$tools/compare_designs.py" "$tools/slurm_shards.sh" "$tools/read_photon_map.py" "$tools/plot_paper_tables.py" \
+for f in "$tools/compare_designs.py" "$tools/scale_designs.py" "$tools/slurm_shards.sh" "$tools/read_photon_map.py" "$tools/plot_paper_tables.py" \
          "$tools/gisim_tools/locate.py" "$tools/gisim_tools/cli.py" "$tools/lib/locate_gisim.sh" "$tools/requirements.txt" \
          "$data/python/gisim/__init__.py" "$data/python/gisim/_locate.py"; do
   [ -e "$f" ] || { echo "install_check: $f was not installed"; exit 1; }

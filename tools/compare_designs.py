@@ -173,22 +173,13 @@ def write_plots(rows, designs, out):
         plots.design_bars(mine, os.path.join(out, "fps_%s.png" % scene), scene)
 
 
-def design_list(text):
-    """--designs: comma-separated names from DESIGNS."""
-    names = [n for n in text.split(",") if n]
-    unknown = [n for n in names if n not in DESIGNS]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(f"'{text}': allowed designs are {', '.join(DESIGNS)} (comma-separated)")
-    return names
-
-
 def arguments():
     ap = cli.parser(__doc__)
     ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
                     "installed beside this tool, else the source tree's build/sim/gisim)")
     ap.add_argument("--grid", default="small", choices=sorted(GRIDS),
                     help="which cells to run (default small; tiny is one cell per design, for a quick check)")
-    ap.add_argument("--designs", type=design_list, metavar="LIST",
+    ap.add_argument("--designs", type=cli.name_list(list(DESIGNS), "designs"), metavar="LIST",
                     help="only these designs, comma-separated (default: every design the grid runs): " + ", ".join(DESIGNS))
     ap.add_argument("--out", default=os.path.join("results", "designs"), metavar="DIR",
                     help="folder for designs.csv and fps_<scene>.png (default results/designs under the current folder)")

@@ -70,16 +70,6 @@ def int_list(text):
     return sorted(values)
 
 
-def name_list(allowed):
-    def parse(text):
-        names = [n for n in text.split(",") if n]
-        unknown = [n for n in names if n not in allowed]
-        if unknown or not names:
-            raise argparse.ArgumentTypeError(f"'{text}': allowed are {', '.join(allowed)} (comma-separated)")
-        return names
-    return parse
-
-
 def most_slaves(text):
     """--most-slaves design=N,...: a cap per design."""
     caps = {}
@@ -95,11 +85,11 @@ def arguments():
     ap = cli.parser(__doc__)
     ap.add_argument("--gisim", metavar="PATH", help="the gisim binary to run (default: $GISIM, else the one "
                     "installed beside this tool, else the source tree's build/sim/gisim)")
-    ap.add_argument("--scenes", type=name_list(list(SCENES)), default=list(SCENES), metavar="LIST",
+    ap.add_argument("--scenes", type=cli.name_list(list(SCENES), "scenes"), default=list(SCENES), metavar="LIST",
                     help="scenes (scenarios/scenes/NAME.json), comma-separated (default: " + ",".join(SCENES) + ")")
-    ap.add_argument("--platforms", type=name_list(PLATFORMS), default=PLATFORMS, metavar="LIST",
+    ap.add_argument("--platforms", type=cli.name_list(PLATFORMS, "platforms"), default=PLATFORMS, metavar="LIST",
                     help="platforms (platforms/NAME.json), comma-separated (default: " + ",".join(PLATFORMS) + ")")
-    ap.add_argument("--designs", type=name_list(DESIGNS), default=DESIGNS, metavar="LIST",
+    ap.add_argument("--designs", type=cli.name_list(DESIGNS, "designs"), default=DESIGNS, metavar="LIST",
                     help="designs, comma-separated (default: all six)")
     ap.add_argument("--slaves", type=int_list, default=[1, 4, 16, 64, 256, 1024], metavar="LIST",
                     help="slave counts, comma-separated (default 1,4,16,64,256,1024)")

@@ -47,6 +47,6 @@ grep -q '"peer_counts": "routed"' out/cornell_mirror_glass/gigabit_cluster/peer_
 expect 64 "--slaves: '4,4': comma-separated whole numbers >= 1, none twice" -- \
   "$python" "$tools/scale_designs.py" --slaves 4,4 --out never
 expect 64 "--most-slaves: 'token_ring=4'" -- "$python" "$tools/scale_designs.py" --most-slaves token_ring=4 --out never
-expect 64 "--designs: 'fastest': allowed are master_blocking" -- "$python" "$tools/scale_designs.py" --designs fastest --out never
+expect 64 "--designs: 'fastest': allowed designs are master_blocking" -- "$python" "$tools/scale_designs.py" --designs fastest --out never
 [ ! -e never ] || fail "a refused call wrote its output"
 finish

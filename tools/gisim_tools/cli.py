@@ -92,3 +92,13 @@ class ToolParser(argparse.ArgumentParser):
 def parser(doc, **kwargs):
     """A ToolParser whose description is the tool's docstring, whole (its usage line included)."""
     return ToolParser(description=doc, **kwargs)
+
+
+def name_list(allowed, noun):
+    """An argparse type: comma-separated names, each one of `allowed` (a usage error names them)."""
+    def parse(text):
+        names = [n for n in text.split(",") if n]
+        if not names or any(n not in allowed for n in names):
+            raise argparse.ArgumentTypeError(f"'{text}': allowed {noun} are {', '.join(allowed)} (comma-separated)")
+        return names
+    return parse
