@@ -28,10 +28,12 @@ Writes into --out (default results/scaling/designs under the current folder):
                            took to simulate; cells not run say why in `status`
   optima.csv               a row per (scene, platform, design, photons): the optimum slave count of
                            that run's scaling_fits.csv, its frame and speedup, the most slaves run, and
-                           the wall seconds its cells took to simulate, summed over its shards
+                           the wall seconds its cells' frames took to simulate, summed
   scaling_SCENE.png        frame time (simulated ms, log) against slaves, a panel per platform and
                            photon count, a line per design
-A run that fails leaves its folder and the reason in `status`; the tool then exits 1.
+A run that fails leaves its folder and the reason in `status`; the tool then exits 1. A folder that
+already holds its run's finished results (the same scenario.json, and summary.json, which gisim writes
+last) is kept and not run again: run the tool again after an interruption, or with more designs.
 """
 import argparse
 import csv
@@ -40,7 +42,6 @@ import os
 import subprocess
 import sys
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 from gisim_tools import cli, locate
@@ -147,28 +148,35 @@ class Run:
         self.scenario = os.path.join(folder, "scenario.json")
         self.results = os.path.join(folder, "run")
         self.cells = [(m, n) for m in slaves for n in photons]  # gisim's cell order: slaves, then photons
-        self.wall = 0.0  # wall seconds of its shards, summed
         self.lock = threading.Lock()  # shards of one run may finish at once
         self.failure = None  # (status text, exit status) of the first shard that did not finish
+        self.reused = False  # the folder held this run already
 
     def write_scenario(self):
+        """Writes scenario.json; returns whether this folder already holds its finished run (the same
+        scenario, and the results gisim writes last), which is then kept instead of run again."""
+        text = json.dumps(scenario_for(self.design, self.scene, self.platform, self.slaves, self.photons,
+                                       self.results), indent=1)
+        if os.path.isfile(self.scenario) and os.path.isfile(os.path.join(self.results, "summary.json")):
+            with open(self.scenario) as f:
+                if f.read() == text:
+                    self.reused = True
+                    return True
         os.makedirs(self.folder, exist_ok=True)
         with open(self.scenario, "w") as f:
-            json.dump(scenario_for(self.design, self.scene, self.platform, self.slaves, self.photons, self.results), f,
-                      indent=1)
+            f.write(text)
+        return False
 
     def shard_folder(self, index):
         return "%s.shard-%d-of-%d" % (self.results, index, len(self.cells))
 
     def run_shard(self, gisim, index):
-        started = time.monotonic()
         ran = subprocess.run([gisim, "run", self.scenario, "--shard", "%d/%d" % (index, len(self.cells))],
                              capture_output=True, text=True)
         with open(os.path.join(self.folder, "gisim_run_shard_%d.log" % index), "w") as f:
             f.write(ran.stdout + ran.stderr)
         said = [l for l in (ran.stderr + ran.stdout).splitlines() if "error" in l or "gisim_cycle (rank" in l]
         with self.lock:
-            self.wall += time.monotonic() - started
             if ran.returncode != 0 and self.failure is None:
                 self.failure = (said[0] if said else "exit status %d" % ran.returncode, ran.returncode)
 
@@ -208,7 +216,7 @@ class Run:
                            "optimum_sim_ms_per_frame": fit["optimum_mean_frame_ms"],
                            "optimum_speedup": fit["optimum_speedup"], "most_slaves_run": most["slaves"],
                            "sim_ms_per_frame_at_most_slaves": most["sim_ms_per_frame"],
-                           "wall_s": "%.1f" % self.wall})
+                           "wall_s": "%.1f" % sum(float(r["wall_s_per_cell"]) for r in mine)})
         return rows, optima, None
 
 
@@ -234,10 +242,12 @@ def main():
                 if slaves:
                     folder = os.path.abspath(os.path.join(args.out, scene, platform, design))
                     runs.append(Run(design, scene, platform, slaves, args.photons, folder))
+    to_run = [run for run in runs if not run.write_scenario()]
     for run in runs:
-        run.write_scenario()
+        if run.reused:
+            print("kept", run.design, run.scene, run.platform, "(its finished run is there)", file=sys.stderr)
     # The biggest cells first, so that the last to finish are short ones.
-    shards = sorted(((run, i + 1) for run in runs for i in range(len(run.cells))),
+    shards = sorted(((run, i + 1) for run in to_run for i in range(len(run.cells))),
                     key=lambda job: (-job[0].cells[job[1] - 1][0], -job[0].cells[job[1] - 1][1]))
 
     def one(job):
@@ -248,8 +258,9 @@ def main():
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         list(pool.map(one, shards))
-    for run in runs:
+    for run in to_run:
         run.merge(gisim)
+    for run in runs:
         got, best, failure = run.rows_and_optima()
         rows += got
         optima += best

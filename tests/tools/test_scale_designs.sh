@@ -3,7 +3,8 @@
 # one scene and platform, one run each. Checked: every cell has a row, its frame time is the one in the
 # design's own run folder and its speedup that run's scaling.csv (against the design's fewest slaves:
 # replicated runs from 2); optima.csv names the fastest cell; a count above --most-slaves is a row
-# that says so; the charts are written. Bad arguments exit 64 and write nothing.
+# that says so; the charts are written; a second call with one more design keeps the finished runs.
+# Bad arguments exit 64 and write nothing.
 #   test_scale_designs.sh GISIM
 set -u
 . "$(dirname "$0")/tool_test_lib.sh"
@@ -40,6 +41,17 @@ for design, base in (("peer_to_peer", "1"), ("replicated", "2")):
     assert os.path.isfile(os.path.join(run, "..", "scaling.png")), design
 print("ok: a row per cell with its run's frame and speedup, the optimum, the capped and undividable counts")
 PY
+# Again, with one more design: the two finished runs are kept, not run again, and their rows stay.
+cp out/designs_scaling.csv first.csv
+if GISIM="$gisim" "$python" "$tools/scale_designs.py" --scenes cornell_mirror_glass --platforms gigabit_cluster \
+  --designs peer_to_peer,replicated,image_space --slaves 1,2,4 --photons 5000 --most-slaves peer_to_peer=2 --out out > log2 2>&1 &&
+  [ "$(grep -c '^kept' log2)" = 2 ] && ! grep -q '^running peer_to_peer\|^running replicated' log2 &&
+  [ "$(grep -c '^image_space,' out/designs_scaling.csv)" = 3 ] &&
+  [ "$(grep -v '^image_space,' out/designs_scaling.csv)" = "$(cat first.csv)" ]; then
+  echo "ok: a second call keeps the finished runs and adds the new design's"
+else
+  fail "a second call: $(cat log2)"
+fi
 [ "$(head -c 8 out/scaling_cornell_mirror_glass.png 2>/dev/null | od -An -c | tr -d ' ')" = '211PNG\r\n032\n' ] &&
   echo "ok: the chart is written" || fail "no scaling_cornell_mirror_glass.png"
 grep -q '"peer_counts": "routed"' out/cornell_mirror_glass/gigabit_cluster/peer_to_peer/scenario.json &&
