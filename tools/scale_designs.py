@@ -24,8 +24,9 @@ Writes into --out (default results/scaling/designs under the current folder):
                            shard folders and each shard's log, and scaling.png
   designs_scaling.csv      a row per cell: compare_designs.py's columns (the simulated frame and
                            where the master's and the slaves' time went) with speedup and efficiency
-                           against the design's own fewest slaves, and the wall seconds the cell
-                           took to simulate; cells not run say why in `status`
+                           against the design's own fewest slaves, the wall seconds the cell's
+                           frames took to simulate and the simulation's peak resident memory in GiB
+                           (from gisim's progress lines, every 5 s); cells not run say why in `status`
   optima.csv               a row per (scene, platform, design, photons): the optimum slave count of
                            that run's scaling_fits.csv, its frame and speedup, the most slaves run, and
                            the wall seconds its cells' frames took to simulate, summed
@@ -39,6 +40,7 @@ import argparse
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -56,7 +58,9 @@ SCENES = {  # scene -> (slave device, wire format), as compare_designs.py's grid
 }
 PLATFORMS = ["gigabit_cluster", "ten_gbe_cluster", "infiniband_fat_tree"]
 DESIGNS = ["master_blocking", "master_async", "peer_to_peer", "replicated", "hierarchical", "image_space"]
-COLUMNS = compare_designs.COLUMNS + ["speedup", "efficiency", "baseline_slaves", "wall_s_per_cell"]
+COLUMNS = compare_designs.COLUMNS + ["speedup", "efficiency", "baseline_slaves", "wall_s_per_cell",
+                                     "peak_resident_gib"]
+RESIDENT = re.compile(r"([0-9.]+) GiB resident")
 OPTIMA = ["scene", "platform", "design", "photons", "baseline_slaves", "optimum_slaves", "optimum_sim_ms_per_frame",
           "optimum_speedup", "most_slaves_run", "sim_ms_per_frame_at_most_slaves", "wall_s"]
 
@@ -180,6 +184,17 @@ class Run:
             if ran.returncode != 0 and self.failure is None:
                 self.failure = (said[0] if said else "exit status %d" % ran.returncode, ran.returncode)
 
+    def peak_resident(self, cell):
+        """The largest resident memory of the simulation a cell's progress lines reported (one every 5 s
+        of wall: a floor under the true peak; empty for a cell too short to report, or a kept run
+        whose cells were not run as shards)."""
+        log = os.path.join(self.folder, "gisim_run_shard_%d.log" % (self.cells.index(cell) + 1))
+        if not os.path.isfile(log):
+            return ""
+        with open(log) as f:
+            seen = [float(v) for v in RESIDENT.findall(f.read())]
+        return "%.2f" % max(seen) if seen else ""
+
     def merge(self, gisim):
         if self.failure:
             return
@@ -202,6 +217,7 @@ class Run:
         walls = {(r["machines"], r["photons"]): r for r in plots.read_csv(os.path.join(self.results, "cells_wall.csv"))}
         for row in rows:
             row["wall_s_per_cell"] = walls[(row["slaves"], row["photons"])]["wall_total_s"]
+            row["peak_resident_gib"] = self.peak_resident((int(row["slaves"]), int(row["photons"])))
         scaling = plots.read_csv(os.path.join(self.results, "scaling.csv"))
         fits = plots.read_csv(os.path.join(self.results, "scaling_fits.csv"))
         plots.scaling(scaling, fits, os.path.join(self.folder, "scaling.png"),
