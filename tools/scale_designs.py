@@ -34,7 +34,8 @@ Writes into --out (default results/scaling/designs under the current folder):
                            photon count, a line per design
 A run that fails leaves its folder and the reason in `status`; the tool then exits 1. A folder that
 already holds its run's finished results (the same scenario.json, and summary.json, which gisim writes
-last) is kept and not run again: run the tool again after an interruption, or with more designs.
+last) is kept and not run again, and so is each shard it had published (gisim publishes a shard's
+folder whole): run the tool again after an interruption, or with more designs.
 """
 import argparse
 import csv
@@ -155,17 +156,23 @@ class Run:
         self.lock = threading.Lock()  # shards of one run may finish at once
         self.failure = None  # (status text, exit status) of the first shard that did not finish
         self.reused = False  # the folder held this run already
+        self.done = set()  # shards published by an earlier call of the tool for the same scenario
 
     def write_scenario(self):
         """Writes scenario.json; returns whether this folder already holds its finished run (the same
-        scenario, and the results gisim writes last), which is then kept instead of run again."""
+        scenario, and the results gisim writes last), which is then kept instead of run again. With
+        the same scenario but no finished run, the shards already published are kept (`done`)."""
         text = json.dumps(scenario_for(self.design, self.scene, self.platform, self.slaves, self.photons,
                                        self.results), indent=1)
-        if os.path.isfile(self.scenario) and os.path.isfile(os.path.join(self.results, "summary.json")):
+        same = False
+        if os.path.isfile(self.scenario):
             with open(self.scenario) as f:
-                if f.read() == text:
-                    self.reused = True
-                    return True
+                same = f.read() == text
+        if same and os.path.isfile(os.path.join(self.results, "summary.json")):
+            self.reused = True
+            return True
+        self.done = {i for i in range(1, len(self.cells) + 1)
+                     if same and os.path.isfile(os.path.join(self.shard_folder(i), "shard.json"))}
         os.makedirs(self.folder, exist_ok=True)
         with open(self.scenario, "w") as f:
             f.write(text)
@@ -263,7 +270,7 @@ def main():
         if run.reused:
             print("kept", run.design, run.scene, run.platform, "(its finished run is there)", file=sys.stderr)
     # The biggest cells first, so that the last to finish are short ones.
-    shards = sorted(((run, i + 1) for run in to_run for i in range(len(run.cells))),
+    shards = sorted(((run, i + 1) for run in to_run for i in range(len(run.cells)) if i + 1 not in run.done),
                     key=lambda job: (-job[0].cells[job[1] - 1][0], -job[0].cells[job[1] - 1][1]))
 
     def one(job):

@@ -56,6 +56,16 @@ fi
   echo "ok: the chart is written" || fail "no scaling_cornell_mirror_glass.png"
 grep -q '"peer_counts": "routed"' out/cornell_mirror_glass/gigabit_cluster/peer_to_peer/scenario.json &&
   echo "ok: peer_to_peer routes its counts" || fail "peer_to_peer's scenario does not route its counts"
+# An interrupted call: a run whose merged results are gone but whose shards are there merges them again
+# without running a cell.
+rm -rf out/cornell_mirror_glass/gigabit_cluster/image_space/run
+if GISIM="$gisim" "$python" "$tools/scale_designs.py" --scenes cornell_mirror_glass --platforms gigabit_cluster \
+  --designs image_space --slaves 1,2,4 --photons 5000 --out out > log3 2>&1 && ! grep -q '^running' log3 &&
+  [ -f out/cornell_mirror_glass/gigabit_cluster/image_space/run/scaling.csv ]; then
+  echo "ok: published shards are kept and merged again"
+else
+  fail "the shards of an interrupted call: $(cat log3)"
+fi
 expect 64 "--slaves: '4,4': comma-separated whole numbers >= 1, none twice" -- \
   "$python" "$tools/scale_designs.py" --slaves 4,4 --out never
 expect 64 "--most-slaves: 'token_ring=4'" -- "$python" "$tools/scale_designs.py" --most-slaves token_ring=4 --out never
