@@ -290,7 +290,8 @@ def main():
         if failure:
             failures.append("%s %s %s: %s" % (run.design, run.scene, run.platform, failure))
     order = {d: i for i, d in enumerate(DESIGNS)}
-    rows.sort(key=lambda r: (r["scene"], r["platform"], order[r["design"]], int(r["photons"]), int(r["slaves"])))
+    rows.sort(key=lambda r: (r["scene"], PLATFORMS.index(r["platform"]), order[r["design"]], int(r["photons"]),
+                             int(r["slaves"])))
     write_csv(os.path.join(args.out, "designs_scaling.csv"), COLUMNS, rows)
     write_csv(os.path.join(args.out, "optima.csv"), OPTIMA, optima)
     for scene in args.scenes:

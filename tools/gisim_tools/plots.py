@@ -146,14 +146,16 @@ def scaling(scaling_rows, fit_rows, png, title):
 
 
 def design_scaling(rows, png, title):
-    """Mean frame time (simulated ms, log) against slaves (log), a panel per (platform, photons), a
-    line per design; `rows` as tools/scale_designs.py writes them (cells not run carry no frame)."""
+    """Mean frame time (simulated ms, log) against slaves (log), a panel per (platform, photons) in the
+    rows' order of platforms, a line per design; `rows` as tools/scale_designs.py writes them (cells
+    not run carry no frame)."""
     ran = [r for r in rows if number(r.get("sim_ms_per_frame")) is not None]
-    panels = sorted({(r["platform"], int(r["photons"])) for r in rows})
+    platforms = list(dict.fromkeys(r["platform"] for r in rows))  # in the rows' order
+    panels = sorted({(r["platform"], int(r["photons"])) for r in rows}, key=lambda p: (platforms.index(p[0]), p[1]))
     designs = list(dict.fromkeys(r["design"] for r in rows))
     if not panels:
         return
-    cols = len({p for p, _ in panels})
+    cols = len(platforms)
     nrows = math.ceil(len(panels) / cols)
     fig, axes = plt.subplots(nrows, cols, figsize=(max(9.0, 5.2 * cols), 3.8 * nrows + 0.8), squeeze=False)
     styles = dict(zip(designs, series_styles(len(designs), ordered=False)))
