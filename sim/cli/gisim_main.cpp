@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <string>
@@ -29,6 +30,9 @@ std::string command_text(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace cli = gisim::cli;
+  // A reader of gisim's output that goes away (a pipe closed, a parent tool ended) must not kill a
+  // run half-way, leaving its lock and work folder: the results are files; only the lines are lost.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"gisim: discrete-event simulation of the distributed photon-mapping frame cycle"};
   app.require_subcommand(1);
   cli::add_version_flag(app);

@@ -94,6 +94,22 @@ TEST_CASE("SIGINT mid-sweep stops the ranks and keeps the completed cells in out
   CHECK(processes_in(dir) == "");  // the expansion names any left
 }
 
+TEST_CASE("a run whose output pipe closes goes on to its complete results") {
+  const std::string dir = test::scratch_directory("fault_closed_pipe");
+  test::write_file(dir + "/scenario.json", worst_case_scenario(R"({"from": 1000, "to": 20000, "step": 1000})", 20));
+  // head reads one byte and leaves: every line gisim writes after that meets a closed pipe.
+  const auto r = test::run_command("cd " + dir + " && { " + test::gisim_binary() +
+                                   " run scenario.json 2>&1; echo \"exit=$?\" > status; } | head -c 1 > /dev/null; "
+                                   "cat status");
+  INFO(r.output);
+  CHECK(r.output.find("exit=0") != std::string::npos);
+  const std::string cells = test::read_file(dir + "/out/cells.csv");
+  CHECK(std::count(cells.begin(), cells.end(), '\n') - 1 == 160);
+  CHECK(test::read_file(dir + "/out/summary.json").find("\"partial\"") == std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out.work"));
+  CHECK_FALSE(fs::exists(dir + "/out.lock"));
+}
+
 TEST_CASE("a run whose program says nothing for the stall timeout fails clearly instead of waiting forever") {
   // A program that waits without a word stands in for any hung launch.
   const auto [dir, r] = run_stalling_program("fault_stall", "sleep 300\n");
