@@ -30,7 +30,6 @@ gisim validate or the run refuses the cell, e.g. image_space under a memory limi
 the cell ran: physical, or sampled at fraction 0.1).
 The scenarios are generated into a temporary folder this tool creates and removes.
 """
-import argparse
 import csv
 import json
 import os

@@ -70,5 +70,6 @@ expect 64 "--slaves: '4,4': comma-separated whole numbers >= 1, none twice" -- \
   "$python" "$tools/scale_designs.py" --slaves 4,4 --out never
 expect 64 "--most-slaves: 'token_ring=4'" -- "$python" "$tools/scale_designs.py" --most-slaves token_ring=4 --out never
 expect 64 "--designs: 'fastest': allowed designs are master_blocking" -- "$python" "$tools/scale_designs.py" --designs fastest --out never
+expect 2 "--jobs 0: at least 1" -- "$python" "$tools/scale_designs.py" --jobs 0 --out never
 [ ! -e never ] || fail "a refused call wrote its output"
 finish
