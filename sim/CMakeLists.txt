@@ -45,6 +45,7 @@ set(GISIM_CYCLE_SOURCES
   rank/designs/leaf_motion.cpp
   rank/designs/registry.cpp
   rank/frame_cycle.cpp
+  rank/report_gather.cpp
   common/frame_record.cpp
   common/trace_fragment.cpp
   rank/host_sharing.cpp

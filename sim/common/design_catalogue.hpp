@@ -56,7 +56,7 @@ bool design_takes_key(const DesignFacts& facts, const std::string& key);
 // tags of the modules the designs share (kSharedTags). Throws std::logic_error for facts that break
 // the catalogue's rules (too many tags, a payload tag outside the block, "sampled" without one).
 int first_tag(const DesignFacts& facts);
-constexpr int kSharedTags = 10;  // 1..9: partition hand-out, leaf motion, moving spheres
+constexpr int kSharedTags = 10;  // 1..9: partition hand-out, leaf motion, moving spheres, rank reports
 constexpr int kTagBlock = 10;    // tags a design may use at most
 
 // The README's design table (a generated block, "designs").

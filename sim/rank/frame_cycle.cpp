@@ -6,6 +6,7 @@
 #include "rank/design.hpp"
 #include "rank/host_sharing.hpp"
 #include "rank/rank_trace.hpp"
+#include "rank/report_gather.hpp"
 #include "rank/traffic/photon_sample.hpp"
 
 #include <algorithm>
@@ -20,15 +21,21 @@ namespace gisim {
 namespace {
 
 // Per-rank time and memory of one frame, gathered at the master after the frame's end (over the
-// design's own group where it keeps one; zeros for a rank no longer taking part).
+// design's own group where it keeps one, zeros for a rank no longer taking part; else by a tree,
+// report_gather.hpp).
 void gather_rank_reports(const Channel& channel, Design& design, int ranks, FrameRecord& record) {
   const auto& c = channel.counters();
   constexpr int kFields = 5;
   const double mine[kFields] = {design.meter().total_s(), c.send_s, c.receive_s, double(design.memory_bytes()),
                                 double(c.bytes_sent)};
-  std::vector<double> all(std::size_t(ranks) * kFields);
-  if (RankGroup* group = design.rank_group()) group->gather_bytes(mine, sizeof mine, all.data());
-  else MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, channel.comm());
+  std::vector<double> all;
+  if (RankGroup* group = design.rank_group()) {
+    all.resize(std::size_t(ranks) * kFields);
+    group->gather_bytes(mine, sizeof mine, all.data());
+  } else {
+    gather_by_tree(channel.comm(), mine, kFields, all);
+  }
+  if (all.size() < std::size_t(ranks) * kFields) return;  // a slave: the reports are the master's
   for (int r = 0; r < ranks; ++r) {
     const double* v = &all[std::size_t(r) * kFields];
     RankTime t{v[0], v[1], v[2], 0.0};
