@@ -39,6 +39,7 @@ set(GISIM_CYCLE_SOURCES
   rank/designs/master_design.cpp
   rank/receive_buffer.cpp
   rank/compute_charge.cpp
+  rank/rank_clock.cpp
   rank/cycle_main.cpp
   rank/shared_run_plan.cpp
   rank/designs/peer_exchange.cpp

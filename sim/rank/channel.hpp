@@ -124,7 +124,7 @@ class Channel {
   double now() {
     if (!measure_time_) return 0.0;
     pending_.flush();
-    return MPI_Wtime();
+    return rank_clock_s();
   }
   // The per-message overhead, charged with the compute around it.
   void charge_overhead() { pending_.add(message_overhead_s_); }

@@ -53,12 +53,4 @@ void pause_before_next_test(const TickSchedule& schedule) {
 #endif
 }
 
-bool clock_is_simulated() {
-#if defined(GISIM_SMPI)
-  return true;
-#else
-  return false;
-#endif
-}
-
 }  // namespace gisim

@@ -5,6 +5,7 @@
 // nothing is charged: the program runs for real and its times are measured, not modelled.
 
 #include "common/reference_core.hpp"
+#include "rank/rank_clock.hpp"
 #include "rank/rank_trace.hpp"
 #include "rank/tick_schedule.hpp"
 
@@ -61,8 +62,5 @@ class PendingCompute {
   const TickSchedule* ticks_ = nullptr;
   RankTrace* trace_ = nullptr;
 };
-
-// True when running inside SimGrid SMPI (simulated clock), false under MPICH (wall clock).
-bool clock_is_simulated();
 
 }  // namespace gisim

@@ -14,7 +14,7 @@ class ComputeMeter {
   // (the model's cost usually depends on counters the work produced).
   // Under SMPI the clock is not read: each MPI_Wtime is a call into the simulation kernel.
   void start() {
-    if (!clock_is_simulated()) start_ = MPI_Wtime();
+    if (!clock_is_simulated()) start_ = rank_clock_s();
   }
   void account(double modelled_s) {
     if (clock_is_simulated()) {
@@ -29,7 +29,7 @@ class ComputeMeter {
       }
       total_s_ += modelled_s;
     } else {
-      const double end = MPI_Wtime();
+      const double end = rank_clock_s();
       total_s_ += end - start_;
       if (trace_) trace_->span(SpanKind::Compute, start_, end);
     }

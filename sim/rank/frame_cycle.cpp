@@ -5,6 +5,7 @@
 #include "rank/compute_charge.hpp"
 #include "rank/design.hpp"
 #include "rank/host_sharing.hpp"
+#include "rank/rank_clock.hpp"
 #include "rank/rank_trace.hpp"
 #include "rank/report_gather.hpp"
 #include "rank/traffic/photon_sample.hpp"
@@ -99,13 +100,13 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
       attach_trace(&*trace);
     }
     group.barrier();
-    const double start = MPI_Wtime();
+    const double start = rank_clock_s();
     const auto wall_start = std::chrono::steady_clock::now();
     const std::size_t memory_at_start = traced ? design->memory_bytes() : 0;
     FrameRecord record;
     design->run_frame(frame, record);
     group.barrier();  // the frame ends when every rank has finished (Algorithm 1's synchronisation)
-    record.frame_s = MPI_Wtime() - start;
+    record.frame_s = rank_clock_s() - start;
     record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (traced) {  // before the gather: the per-rank reports are taken there, past the frame
       attach_trace(nullptr);
@@ -123,7 +124,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
     record.photons = cell.photons;
     record.clock = clock_is_simulated() ? "simulated" : "wall";
     records.push_back(record);
-    std::printf("gisim-frame %d %d %.9g\n", cell_index, frame, MPI_Wtime());  // clock reached, for the status line
+    std::printf("gisim-frame %d %d %.9g\n", cell_index, frame, rank_clock_s());  // clock reached, for the status line
     std::fflush(stdout);
   }
   group.finish();

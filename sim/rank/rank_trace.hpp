@@ -4,6 +4,7 @@
 // sends and receives. Held by the frame loop only for a traced frame; the channel and the meter hold
 // a null pointer otherwise, so a run without --trace reads no clock and records nothing more.
 #include "common/trace_fragment.hpp"
+#include "rank/rank_clock.hpp"
 
 #include <mpi.h>
 
@@ -13,9 +14,8 @@ class RankTrace {
  public:
   explicit RankTrace(int rank) { fragment_.rank = rank; }
 
-  // The clock the breakdown is measured on (MPI_Wtime: simulated under SMPI, where gisim runs
-  // smpirun with smpi/wtime:0 so that reading it costs no simulated time).
-  static double now() { return MPI_Wtime(); }
+  // The clock the breakdown is measured on (compute_charge.hpp).
+  static double now() { return rank_clock_s(); }
 
   // From the counters' reset to the frame's end: what the breakdown of frame `frame` counts.
   void begin_frame(int frame) { frame_ = frame; }

@@ -1,5 +1,7 @@
 #include "rank/straggler_group.hpp"
 
+#include "rank/rank_clock.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <climits>
@@ -328,7 +330,7 @@ std::vector<ReceivedMessage> StragglerGroup::wait(std::vector<MPI_Request>& rece
     cancel(receives);
     return {};
   }
-  const double start = channel_.measures_time() ? MPI_Wtime() : 0.0;
+  const double start = channel_.measures_time() ? rank_clock_s() : 0.0;
   std::vector<MPI_Request> all = receives;
   for (const Outgoing& o : pending_) all.push_back(o.request);
   std::vector<MPI_Status> statuses;
@@ -350,7 +352,7 @@ std::vector<ReceivedMessage> StragglerGroup::wait(std::vector<MPI_Request>& rece
   std::vector<ReceivedMessage> got;
   for (std::size_t i = 0; i < receives.size(); ++i) got.push_back(channel_.note_received(statuses[i]));
   receives.clear();
-  if (channel_.measures_time()) channel_.note_receive_wait(start, MPI_Wtime());
+  if (channel_.measures_time()) channel_.note_receive_wait(start, rank_clock_s());
   return got;
 }
 
