@@ -1,6 +1,7 @@
 // gisim advise through the binary: bad targets and an empty space exit 2 naming the option, with
 // nothing written; usage errors exit 64; and (slow) an answer on a small shipped scene whose chosen
-// scenario runs with gisim run and meets the targets it was chosen for.
+// scenario runs with gisim run and meets the targets it was chosen for, an infeasible target, and the
+// reference map traced once.
 #include "sim_test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -105,14 +106,21 @@ TEST_CASE("gisim advise answers on the Cornell box and the scenario it writes me
   CHECK(std::stod(cells[0].at("rms_rel_error")) <= 0.17);
 }
 
-TEST_CASE("gisim advise reports an infeasible frame rate with the nearest configurations", "[slow]") {
+TEST_CASE(
+    "gisim advise reports an infeasible frame rate with the nearest configurations and an --output relative to the "
+    "working folder traces the reference map once",
+    "[slow]") {
   const std::string dir = scratch_directory("advise_infeasible");
-  const CommandResult r = run_command(advise_command(dir + "/advice",
+  const CommandResult r = run_command("cd " + dir + " && " +
+                                      advise_command("advice",
                                                      "--fps 100000 --max-error 0.3 --designs master_blocking "
                                                      "--max-slaves 2 --photons 1000:4000 --reference-photons 40000") +
                                       " 2>&1");
   INFO(r.output);
   CHECK(r.exit_code == 0);
+  // every accuracy run after the first reads the first's reference map (the variants' paths are
+  // read against their own folder, so a relative work folder once made each run trace it again)
+  CHECK(r.output.find("simulator runs in all (1 tracing the reference map)") != std::string::npos);
   CHECK(r.output.find("Infeasible: no configuration in the space meets both targets") != std::string::npos);
   CHECK(r.output.find("FPS (simulated clock) < 100000; bound: ") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/advice/chosen.json"));

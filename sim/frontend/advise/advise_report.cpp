@@ -166,9 +166,10 @@ std::string advise_summary(const Advice& a) {
         << (v.meets_targets ? "" : ": MISSES ITS TARGETS once checked") << "\n";
   }
   out << "Search: " << a.search.evaluations << " frame-time evaluations against a grid of " << a.search.grid_size
-      << " configurations; " << a.simulation_runs << " simulator runs in all, " << fmt("%.1f", a.total_wall_s)
-      << " s wall (accuracy model " << fmt("%.1f", a.accuracy_wall_s) << " s, search " << fmt("%.1f", a.search_wall_s)
-      << " s, verification " << fmt("%.1f", a.verify_wall_s) << " s).\n";
+      << " configurations; " << a.simulation_runs << " simulator runs in all (" << a.reference_traces
+      << " tracing the reference map), " << fmt("%.1f", a.total_wall_s) << " s wall (accuracy model "
+      << fmt("%.1f", a.accuracy_wall_s) << " s, search " << fmt("%.1f", a.search_wall_s) << " s, verification "
+      << fmt("%.1f", a.verify_wall_s) << " s).\n";
   return out.str();
 }
 

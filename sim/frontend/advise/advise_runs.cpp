@@ -11,7 +11,9 @@
 namespace gisim {
 
 AdviseRuns::AdviseRuns(BaseScenario base, std::string work_directory, bool verbose)
-    : base_(std::move(base)), work_(std::move(work_directory)), verbose_(verbose) {
+    : base_(std::move(base)),
+      work_(std::filesystem::absolute(work_directory).lexically_normal().string()),
+      verbose_(verbose) {
   std::filesystem::create_directories(work_ + "/variants");
   make_gisim_folder(shared_output());  // the variants' "output": a folder gisim made, as loading checks
 }
@@ -36,14 +38,20 @@ ScenarioResult AdviseRuns::run(const nlohmann::ordered_json& variant, const std:
   const auto start = std::chrono::steady_clock::now();
   ScenarioResult result = run_scenario(scenario, Backend::Smpi, scratch);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // The reference map this run traced, for the next run to read (accuracy_reference.hpp).
+  // The reference map this run traced, for the next run to read (accuracy_reference.hpp). A run
+  // that read the kept one holds a hard link to it (or, where links fail, a copy, counted as traced).
   if (!result.map_products_directory.empty()) {
     namespace fs = std::filesystem;
     const fs::path traced = fs::path(result.map_products_directory) / "reference";
     if (fs::is_directory(traced))
       for (const auto& file : fs::directory_iterator(traced)) {
         const fs::path kept = fs::path(shared_output()) / "reference" / file.path().filename();
-        if (fs::exists(kept)) continue;
+        const bool map = file.path().extension() == ".hits";
+        if (fs::exists(kept)) {
+          if (map && !fs::equivalent(file.path(), kept)) ++reference_traces_;
+          continue;
+        }
+        if (map) ++reference_traces_;
         fs::create_directories(kept.parent_path());
         fs::copy_file(file.path(), kept);
       }

@@ -13,7 +13,8 @@ namespace gisim {
 
 class AdviseRuns {
  public:
-  // `work_directory`: a folder gisim made (make_gisim_folder), for the variants and their scratch.
+  // `work_directory`: a folder gisim made (make_gisim_folder), for the variants and their scratch;
+  // kept absolute, since a variant's paths are read against the variant file's own folder.
   AdviseRuns(BaseScenario base, std::string work_directory, bool verbose);
   const BaseScenario& base() const { return base_; }
   // The variant's output folder: the one whose reference/ the runs share.
@@ -24,7 +25,8 @@ class AdviseRuns {
   // Loads (validates) it only.
   void check(const nlohmann::ordered_json& variant, const std::string& stem);
   int runs() const { return runs_; }
-  double wall_s() const { return wall_s_; }  // wall seconds the runs took
+  double wall_s() const { return wall_s_; }                   // wall seconds the runs took
+  int reference_traces() const { return reference_traces_; }  // runs that traced the reference map
 
  private:
   std::string write_variant(const nlohmann::ordered_json& variant, const std::string& stem);
@@ -32,6 +34,7 @@ class AdviseRuns {
   std::string work_;
   bool verbose_ = false;
   int runs_ = 0;
+  int reference_traces_ = 0;
   double wall_s_ = 0;
 };
 
