@@ -40,8 +40,8 @@ struct ReceivedMessage {
 
 class Channel {
  public:
-  // measure_time: keep send_s / receive_s. Each MPI_Wtime is a call into the simulation kernel under
-  // SMPI, so the worst-case sweep, which reports no breakdown, leaves it off.
+  // measure_time: keep send_s / receive_s, read on the rank's clock around each call (the worst-case
+  // sweep, which reports no breakdown, leaves it off).
   Channel(MPI_Comm comm, double message_overhead_s, bool measure_time = false);
   // Its pending compute points at its tick schedule: not copied or moved.
   Channel(const Channel&) = delete;

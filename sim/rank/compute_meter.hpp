@@ -12,7 +12,7 @@ class ComputeMeter {
  public:
   // Call before a piece of work; then account() with its modelled cost once the work is done
   // (the model's cost usually depends on counters the work produced).
-  // Under SMPI the clock is not read: each MPI_Wtime is a call into the simulation kernel.
+  // Under SMPI the clock is not read: the work's modelled cost is what account() charges.
   void start() {
     if (!clock_is_simulated()) start_ = rank_clock_s();
   }

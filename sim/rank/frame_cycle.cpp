@@ -65,8 +65,8 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   MPI_Comm_rank(cell_comm, &rank);
   MPI_Comm_size(cell_comm, &ranks);
   const Cell& cell = plan.cells[std::size_t(cell_index)];
-  // The breakdown needs MPI_Wtime around every call, each a call into the simulation kernel under
-  // SMPI; the worst-case sweep (thousands of cells, no breakdown reported) leaves it off.
+  // The breakdown reads the clock around every call and gathers every rank's report after each
+  // frame; the worst-case sweep (thousands of cells, no breakdown reported) leaves it off.
   const bool breakdown = traffic_uses_scene(plan.cycle.traffic);
   Channel channel(cell_comm, rank == 0 ? plan.costs.master_message_s : plan.costs.slave_message_s, breakdown);
   channel.set_poll_slice(cell_poll_slice(cell_comm, plan.costs.poll_slice_s));
