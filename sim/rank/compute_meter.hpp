@@ -4,8 +4,6 @@
 // design charges through one (the worst case too), so an MPICH run reports compute time as well.
 #include "rank/compute_charge.hpp"
 
-#include <mpi.h>
-
 namespace gisim {
 
 class ComputeMeter {

@@ -6,8 +6,6 @@
 #include "common/trace_fragment.hpp"
 #include "rank/rank_clock.hpp"
 
-#include <mpi.h>
-
 namespace gisim {
 
 class RankTrace {
