@@ -205,6 +205,47 @@ TEST_CASE("advise search reports an error target no photon count of the range me
   }
 }
 
+TEST_CASE("advise search stops at the nearest three when no photon count meets the error target") {
+  const SearchSpace space = synthetic_space();
+  const AccuracyModel model = synthetic_model();
+  const Targets targets{1, 0.001, Objective::Slaves};  // out of reach; 1 FPS needs a few slaves at 1e5 photons
+  // Every point a full walk could name, in its order (slaves, then design, then wire format), at the
+  // most photons and the most accurate rule, ranked by how far it misses (a stable sort keeps ties
+  // in that order): the nearest three a search evaluating all of them would name.
+  SyntheticEvaluator all;
+  std::vector<std::pair<double, SpeedQuery>> walked;
+  for (int slaves : space.slaves)
+    for (const auto& design : space.designs)
+      for (const auto& wire : space.wire_formats) {
+        const SpeedQuery q{design, space.platforms[0], slaves, space.max_photons(), wire};
+        const SpeedEstimate e = all.estimate(q);
+        if (!e.refused.empty()) continue;
+        const double error =
+            std::min(model.error_bound("sqrt_rule", wire, q.photons), model.error_bound("slow_rule", wire, q.photons));
+        const double miss = std::max(0.0, targets.fps * e.frame_ms / 1000 - 1) + (error / targets.max_error - 1);
+        walked.push_back({miss, q});
+      }
+  std::stable_sort(walked.begin(), walked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+
+  SyntheticEvaluator ev;
+  const SearchResult r = search_space(space, targets, model, ev, no_clock);
+  CHECK(r.ranked.empty());
+  REQUIRE(r.nearest.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO("nearest " << i << ": " << r.nearest[i].config.design << " x " << r.nearest[i].config.slaves << " "
+                    << r.nearest[i].config.wire_format);
+    CHECK(r.nearest[i].config.design == walked[i].second.design);
+    CHECK(r.nearest[i].config.slaves == walked[i].second.slaves);
+    CHECK(r.nearest[i].config.wire_format == walked[i].second.wire_format);
+  }
+  // It stopped at the third of them: the four walks at 1, 2 and 4 slaves, then narrow on the float
+  // format at 8 (a full walk goes on to 64 slaves).
+  CHECK(r.evaluated.back().config.slaves == 8);
+  CHECK(ev.calls == 13);
+  REQUIRE(r.notes.size() == 1);
+  CHECK(r.notes.front().find("the nearest there can be") != std::string::npos);
+}
+
 TEST_CASE("advise search stops evaluating once its wall budget is spent") {
   SyntheticEvaluator ev;
   SearchSpace space = synthetic_space();

@@ -78,6 +78,8 @@ std::string shortfall(const Candidate& c, const Targets& t) {
 
 namespace {
 
+constexpr std::size_t kNearest = 3;  // configurations an infeasible answer names
+
 // Orders candidates meeting the targets, best first.
 bool better(const Candidate& a, const Candidate& b, Objective objective) {
   switch (objective) {
@@ -192,6 +194,23 @@ SearchResult search_space(const SearchSpace& space, const Targets& targets, cons
       for (const auto& wire : space.wire_formats)
         walks.push_back({platform, design, wire, choose_photons(model, wire, space, targets.max_error)});
 
+  // When no walk's photons reach the error target (the most photons, the most accurate rule), no
+  // configuration meets the targets and none misses them by less than the least error of the walks:
+  // once kNearest evaluated ones meet the frame rate at that error, any further one can only tie
+  // behind them (the nearest keep the search's order), so the search stops there.
+  bool error_out_of_reach = !walks.empty();
+  double least_error = std::numeric_limits<double>::infinity();
+  for (const Walk& w : walks) {
+    const double e = model.error_bound(w.photons.rule, w.wire, w.photons.photons);
+    if (w.photons.meets_error || e <= targets.max_error) error_out_of_reach = false;
+    least_error = std::min(least_error, e);
+  }
+  std::size_t at_least_error = 0;
+  auto nearest_certain = [&](const Candidate& c) {
+    if (!error_out_of_reach || !c.ran() || c.fps_bound() < targets.fps || c.error_bound > least_error) return false;
+    return ++at_least_error >= kNearest;
+  };
+
   for (int slaves : space.slaves) {
     bool any_feasible = false;
     for (Walk& w : walks) {
@@ -231,6 +250,7 @@ SearchResult search_space(const SearchSpace& space, const Targets& targets, cons
         }
       }
       r.evaluated.push_back(c);
+      if (nearest_certain(c)) break;
       // A refusal may ease with more slaves (a smaller share each, a replica count that divides them).
       if (!c.ran()) continue;
       any_feasible = any_feasible || meets_targets(c, targets);
@@ -245,10 +265,18 @@ SearchResult search_space(const SearchSpace& space, const Targets& targets, cons
       if (walk_ms >= w.previous_ms) w.active = false;  // past this walk's fastest slave count
       w.previous_ms = std::min(w.previous_ms, walk_ms);
     }
-    if (r.budget_exhausted) break;
+    if (r.budget_exhausted || at_least_error >= kNearest) break;
     if (any_feasible && targets.objective == Objective::Slaves) break;
   }
   r.evaluations = cache.size();
+  if (at_least_error >= kNearest) {
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "no density rule reaches RMS error %.4g even at %lld photons (at best %.4g): the search "
+                  "stopped once %zu configurations met the frame rate at that error, the nearest there can be",
+                  targets.max_error, static_cast<long long>(space.max_photons()), least_error, kNearest);
+    r.notes.push_back(text);
+  }
   if (r.budget_exhausted) {
     char text[200];
     std::snprintf(text, sizeof text,
@@ -273,7 +301,7 @@ SearchResult search_space(const SearchSpace& space, const Targets& targets, cons
     std::stable_sort(near.begin(), near.end(), [&](const Candidate& a, const Candidate& b) {
       return miss_distance(a, targets) < miss_distance(b, targets);
     });
-    for (std::size_t i = 0; i < near.size() && r.nearest.size() < 3; ++i) r.nearest.push_back(near[i]);
+    for (std::size_t i = 0; i < near.size() && r.nearest.size() < kNearest; ++i) r.nearest.push_back(near[i]);
   }
   return r;
 }
