@@ -9,6 +9,7 @@
 #include "sim_test_support.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -56,6 +57,21 @@ const char* kFloorGrid =
 
 // Each analytic scenario's error at 40,000 photons is checked on the run its shipped-scenario entry
 // makes (analytic_accuracy_check.hpp, test_shipped_scenarios.cpp): one run, both checks.
+
+TEST_CASE("a whole-scene map traced on several threads is the one-thread map hit for hit") {
+  const Scene scene = load_scene(test::source_path("scenarios/scenes/cornell_mirror_glass.json"));
+  const std::uint32_t photons = 20000;  // not a whole number of batches: the last range is short
+  const std::vector<Hit> one = trace_whole_scene_map(scene, photons, 7, 2, 5, 1);
+  REQUIRE(one.size() > photons);
+  for (unsigned threads : {2u, 3u, 7u}) {
+    INFO(threads << " threads");
+    const std::vector<Hit> many = trace_whole_scene_map(scene, photons, 7, 2, 5, threads);
+    REQUIRE(many.size() == one.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < one.size(); ++i) differing += std::memcmp(&one[i], &many[i], sizeof(Hit)) != 0;
+    CHECK(differing == 0);
+  }
+}
 
 TEST_CASE("accuracy: a mirror ceiling at bounce limit 1 loses the reflected light and the run warns") {
   const std::string dir = test::scratch_directory("acc_mirror_d1");
