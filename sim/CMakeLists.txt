@@ -164,6 +164,8 @@ add_library(gisim_frontend STATIC
   ${GISIM_ADVISE_SOURCES}
 )
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GISIM_GENERATED_DIR})
+pkg_get_variable(SIMGRID_LIBDIR simgrid libdir)
+target_compile_definitions(gisim_frontend PRIVATE GISIM_SMPIMAIN="${SIMGRID_LIBDIR}/simgrid/smpimain")
 find_package(Threads REQUIRED)  # reference maps traced on every core (common/whole_scene_map.cpp)
 target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL Threads::Threads)
 add_dependencies(gisim_frontend gisim_cycle_smpi gisim_pingpong_smpi)

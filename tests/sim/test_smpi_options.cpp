@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include "frontend/input/smpi_options.hpp"
+#include "frontend/launch/launcher.hpp"
 #include "sim_test_support.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 
 using namespace gisim;
@@ -67,6 +69,39 @@ TEST_CASE("the scenario's and the command line's smpirun options reach smpirun, 
   CHECK(summary.find("\"smpi/gather\": \"ompi_binomial\"") != std::string::npos);
   CHECK(summary.find("ompi_bruck") == std::string::npos);
   CHECK(summary.find("\"network/model\": \"CM02\"") != std::string::npos);
+}
+
+TEST_CASE("an SMPI launch starts smpimain itself and through smpirun where smpimain is not found alike") {
+  const SmpiOptions cfg = {{"network/model", "CM02"}};
+  unsetenv("GISIM_SMPIMAIN");
+  const std::string direct = smpi_command("p.xml", "hosts", 3, cfg, "/x/prog.so", "plan.json");
+  INFO(direct);
+  CHECK(direct.rfind("SMPI_GLOBAL_SIZE=3 exec '", 0) == 0);
+  CHECK(direct.find("/simgrid/smpimain' '/x/prog.so' --cfg=smpi/privatization:no --cfg=smpi/np:3 "
+                    "--cfg=smpi/hostfile:'hosts' --cfg=surf/precision:1e-9 --cfg=network/model:SMPI") !=
+        std::string::npos);
+  CHECK(direct.find("--cfg='network/model:CM02' --log=root.thres:warning 'p.xml' plan.json") != std::string::npos);
+  setenv("GISIM_SMPIMAIN", "/nonexistent/smpimain", 1);
+  const std::string wrapped = smpi_command("p.xml", "hosts", 3, cfg, "/x/prog.so", "plan.json");
+  unsetenv("GISIM_SMPIMAIN");
+  INFO(wrapped);
+  CHECK(wrapped.rfind("smpirun -platform 'p.xml' -hostfile 'hosts' -np 3 -no-privatize ", 0) == 0);
+  CHECK(wrapped.find("--log=root.thres:warning '/x/prog.so' plan.json") != std::string::npos);
+
+  // Both run the frames to the same simulated figures.
+  const std::string dir = test::scratch_directory("smpi_launch_alike");
+  test::write_file(dir + "/s.json", scenario_text(test::source_path("platforms/gigabit_cluster.json"), ""));
+  std::string cells[2];
+  for (int through_smpirun = 0; through_smpirun < 2; ++through_smpirun) {
+    const std::string out = dir + "/out" + std::to_string(through_smpirun);
+    const auto r = test::run_command(std::string(through_smpirun ? "GISIM_SMPIMAIN=/nonexistent/smpimain " : "") +
+                                     test::gisim_binary() + " run " + dir + "/s.json --output " + out);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    cells[through_smpirun] = test::read_file(out + "/cells.csv");
+  }
+  CHECK(cells[0].find("simulated") != std::string::npos);
+  CHECK(cells[0] == cells[1]);
 }
 
 TEST_CASE("what-if clusters get the tree barrier by default, the paper's platforms SimGrid's default") {

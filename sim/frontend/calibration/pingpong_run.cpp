@@ -15,9 +15,9 @@ std::string sizes_argument(const std::vector<std::int64_t>& sizes) {
   return out;
 }
 
-std::string program_arguments(const std::string& program, const std::string& out_json, const PingPongSettings& s) {
-  return shell_quote(program) + " " + shell_quote(out_json) + " " + sizes_argument(s.sizes) + " " +
-         std::to_string(s.repeats) + " " + std::to_string(s.window);
+std::string pingpong_arguments(const std::string& out_json, const PingPongSettings& s) {
+  return shell_quote(out_json) + " " + sizes_argument(s.sizes) + " " + std::to_string(s.repeats) + " " +
+         std::to_string(s.window);
 }
 
 std::string existing_program(Backend backend) {
@@ -37,8 +37,8 @@ std::string pingpong_program_path(Backend backend) {
 PingPongMeasurement measure_pingpong(const MpichLaunch& mpich, const PingPongSettings& settings,
                                      const std::string& out_json) {
   std::filesystem::remove(out_json);
-  run_command_line(mpiexec_command(mpich, 2) + " " +
-                   program_arguments(existing_program(Backend::Mpich), out_json, settings));
+  run_command_line(mpiexec_command(mpich, 2) + " " + shell_quote(existing_program(Backend::Mpich)) + " " +
+                   pingpong_arguments(out_json, settings));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the ping-pong wrote no measurement to " + out_json + " (its messages are above)");
   return load_pingpong_measurement(out_json);
@@ -52,8 +52,8 @@ std::vector<double> simulate_pingpong(const PlatformModel& platform, const PingP
   std::filesystem::remove(out_json);
   PingPongSettings pingpong_only = settings;  // the simulated check is of the ping-pong fit
   pingpong_only.window = 0;
-  run_command_line(smpirun_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g)) + " " +
-                   program_arguments(existing_program(Backend::Smpi), out_json, pingpong_only));
+  run_command_line(smpi_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g),
+                                existing_program(Backend::Smpi), pingpong_arguments(out_json, pingpong_only)));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the simulated ping-pong wrote nothing to " + out_json + " (its messages are above)");
   const PingPongMeasurement m = load_pingpong_measurement(out_json);

@@ -143,14 +143,37 @@ std::string describe_program_end(int wait_status, const std::string& exit_codes,
   return out;
 }
 
-std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
-                            const SmpiOptions& cfg) {
-  std::ostringstream cmd;
+namespace {
+
+// SimGrid's SMPI runner: GISIM_SMPIMAIN when set, else where libsimgrid-dev installs it (CMake asks
+// pkg-config).
+std::string smpimain_path() {
+  const char* named = std::getenv("GISIM_SMPIMAIN");
+  return named ? named : GISIM_SMPIMAIN;
+}
+
+}  // namespace
+
+std::string smpi_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
+                         const SmpiOptions& cfg, const std::string& program, const std::string& arguments) {
   // Modelled compute only (design principle 2): no measured CPU bursts, no wall-clock reads.
-  cmd << "smpirun -platform " << shell_quote(platform_xml) << " -hostfile " << shell_quote(hostfile) << " -np " << ranks
-      << " -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
-  for (const auto& c : cfg) cmd << " --cfg=" << shell_quote(c.key + ":" + c.value);
-  cmd << " --log=root.thres:warning";
+  std::ostringstream options;
+  options << " --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0";
+  for (const auto& c : cfg) options << " --cfg=" << shell_quote(c.key + ":" + c.value);
+  options << " --log=root.thres:warning";
+  std::ostringstream cmd;
+  if (const std::string smpimain = smpimain_path(); std::filesystem::exists(smpimain)) {
+    // What smpirun would start, without its shell script around it (a few forks and ~50 ms a
+    // launch): its options as it sets them (no privatization, the hostfile's first RANKS hosts, its
+    // default precision and model, which the platform's own options then override).
+    cmd << "SMPI_GLOBAL_SIZE=" << ranks << " exec " << shell_quote(smpimain) << " " << shell_quote(program)
+        << " --cfg=smpi/privatization:no --cfg=smpi/np:" << ranks << " --cfg=smpi/hostfile:" << shell_quote(hostfile)
+        << " --cfg=surf/precision:1e-9 --cfg=network/model:SMPI" << options.str() << " " << shell_quote(platform_xml);
+  } else {
+    cmd << "smpirun -platform " << shell_quote(platform_xml) << " -hostfile " << shell_quote(hostfile) << " -np "
+        << ranks << " -no-privatize" << options.str() << " " << shell_quote(program);
+  }
+  if (!arguments.empty()) cmd << " " << arguments;
   return cmd.str();
 }
 
@@ -376,24 +399,24 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   const std::string program = cycle_program_path(backend);
   if (!fs::exists(program)) throw std::runtime_error(program + ": frame-cycle program not built (run tools/build.sh)");
 
-  // smpirun passes the program's arguments on unquoted, so a space in a path splits it: run in the
-  // work folder and name its files relative to it (plain names, no spaces).
+  // smpirun (where SimGrid's smpimain is not found) passes the program's arguments on unquoted, so
+  // a space in a path splits it: run in the work folder and name its files relative to it.
   LaunchResult result;
   std::ostringstream cmd;
   cmd << "cd " << shell_quote(work_directory) << " && ";
+  const std::string arguments =
+      shell_quote(fs::path(plan_path).filename()) + " " + shell_quote(fs::path(frames_path).filename());
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
     result.smpirun_cfg = smpirun_options(g, platform, options.smpi);
-    cmd << smpirun_command(fs::path(g.xml_path).filename(), fs::path(g.hostfile_path).filename(), ranks,
-                           result.smpirun_cfg)
-        << " " << shell_quote(fs::absolute(program));
+    cmd << smpi_command(fs::path(g.xml_path).filename(), fs::path(g.hostfile_path).filename(), ranks,
+                        result.smpirun_cfg, fs::absolute(program), arguments);
   } else {
     // Each rank's own wait status, printed by mpiexec as it ends: which rank failed, and how.
     cmd << "mpiexec.mpich -print-all-exitcodes"
         << mpiexec_command(options.mpich, ranks).substr(std::strlen("mpiexec.mpich")) << " "
-        << shell_quote(fs::absolute(program));
+        << shell_quote(fs::absolute(program)) << " " << arguments;
   }
-  cmd << " " << shell_quote(fs::path(plan_path).filename()) << " " << shell_quote(fs::path(frames_path).filename());
 
   const auto start = std::chrono::steady_clock::now();
   const TerminationSignals signals;

@@ -77,10 +77,13 @@ std::string mpiexec_command(const MpichLaunch& mpich, int ranks);
 // itself ended). mpiexec kills every other rank with SIGKILL once one ends, so a second rank killed
 // by signal 9 may be its doing: then every candidate is named and the doubt said.
 std::string describe_program_end(int wait_status, const std::string& exit_codes, bool mpich);
-// "smpirun -platform XML -hostfile HOSTFILE -np RANKS --cfg=..." with modelled compute only: the one
-// place gisim spells an smpirun command (the frame cycle and the simulated ping-pong).
-std::string smpirun_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
-                            const SmpiOptions& cfg);
+// The command that runs `program` (a path) with `arguments` (shell-quoted) as RANKS SMPI ranks on
+// the platform XML and the hostfile's first RANKS hosts, with the --cfg options and modelled compute
+// only: SimGrid's smpimain started as smpirun would start it, or smpirun itself where smpimain is
+// not where libsimgrid-dev puts it. The one place gisim spells an SMPI launch (the frame cycle and
+// the simulated ping-pong).
+std::string smpi_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
+                         const SmpiOptions& cfg, const std::string& program, const std::string& arguments);
 // Runs a shell command, passing its output through; throws when it exits non-zero. Returns wall seconds.
 double run_command_line(const std::string& command);
 std::string shell_quote(const std::string& s);
