@@ -163,9 +163,9 @@ std::string smpi_command(const std::string& platform_xml, const std::string& hos
   options << " --log=root.thres:warning";
   std::ostringstream cmd;
   if (const std::string smpimain = smpimain_path(); std::filesystem::exists(smpimain)) {
-    // What smpirun would start, without its shell script around it (a few forks and ~50 ms a
-    // launch): its options as it sets them (no privatization, the hostfile's first RANKS hosts, its
-    // default precision and model, which the platform's own options then override).
+    // What smpirun would start, without its shell script around it (its forks cost each launch):
+    // its options as it sets them (no privatization, the hostfile's first RANKS hosts, its default
+    // precision and model, which the platform's own options then override).
     cmd << "SMPI_GLOBAL_SIZE=" << ranks << " exec " << shell_quote(smpimain) << " " << shell_quote(program)
         << " --cfg=smpi/privatization:no --cfg=smpi/np:" << ranks << " --cfg=smpi/hostfile:" << shell_quote(hostfile)
         << " --cfg=surf/precision:1e-9 --cfg=network/model:SMPI" << options.str() << " " << shell_quote(platform_xml);
