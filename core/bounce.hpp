@@ -4,11 +4,13 @@
 // bounce_photon() takes a photon the master binned into this slave's leaf and follows it inside the leaf
 // until it must go back to the master or it terminates:
 //   * flight: ray (origin, direction); the leaf box is clipped by intersect_box from t = 0; the closest
-//     primitive hit in (0, t_exit) of the leaf's BVH is the interaction. Primitives are searched from
+//     primitive hit in (0, t_search) of the leaf's BVH is the interaction, t_search being the exit of
+//     the box grown by the hit test's error (leaf_search_margin), so that a surface of this leaf lying on
+//     a face of its box is found wherever rounding puts its hit. Primitives are searched from
 //     t = 0, not from the photon's t_min: a hit before the leaf's entry can only be a primitive the
 //     previous leaf also held and would have found, so both searches give the same answer and the
 //     result equals a whole-scene search bit for bit (see photon.hpp, Photon::t_min).
-//   * no hit before the exit → LeftLeaf: origin and bounce kept, t_min = exit distance of the leaf box
+//   * no hit before t_search → LeftLeaf: origin and bounce kept, t_min = exit distance of the leaf box
 //     (the exit point origin + t_min*direction is where the master resumes). The master decides
 //     Escaped (no further leaf along the ray). A photon whose ray misses the box leaves with t_min kept.
 //   * interaction number b = bounce + 1 (photon.bounce is incremented; random key bounce = b):
@@ -181,8 +183,23 @@ GISIM_HD inline float fresnel_dielectric(float cos_i, float eta, float* cos_t_ou
 // in flight at once (bvh_interleaved.hpp): a flight is the ray a query traces and the leaf box's exit.
 struct BounceFlight {
   Ray ray;
-  float t_exit = 0.f;
+  float t_exit = 0.f;    // where the ray leaves the leaf box: the master resumes there
+  float t_search = 0.f;  // the closest-hit query's end: the exit of the box grown by the hit test's error
 };
+
+// A hit on a primitive of this leaf lying on the leaf box's face (a wall on the scene's bounds, a
+// face on a split plane) can be computed a little past the box's exit, since the hit test's error
+// grows with the primitives' coordinates and the box's exit is exact to a few ulps of t. A next leaf
+// that does not hold the primitive would not find it, and the photon would fly past a surface the
+// whole-scene search hits. So the search runs to the exit of the box grown by the bound the hit point
+// offset uses (kOffsetScale ulps of the coordinates' magnitude, the leaf's primitives and the ray's
+// origin), and the master still resumes at the box's own exit.
+GISIM_HD inline float leaf_search_margin(const LeafView& leaf, const Ray& ray) {
+  float scale = max_abs(ray.origin);
+  if (!leaf.bvh.root_box.empty())
+    scale = fmaxf(scale, fmaxf(max_abs(leaf.bvh.root_box.lo), max_abs(leaf.bvh.root_box.hi)));
+  return kOffsetScale * FLT_EPSILON * scale;
+}
 
 // The checks before a flight. Returns true with the flight to trace (counted in photons_bounced), or
 // false with res.outcome set when the photon is done.
@@ -202,11 +219,17 @@ GISIM_HD inline bool bounce_begin_flight(const Photon& photon, const LeafView& l
     res.outcome = BounceOutcome::LeftLeaf;
     return false;
   }
+  const float margin = leaf_search_margin(leaf, flight.ray);
+  const AABB grown{leaf.box.lo - Vec3{margin, margin, margin}, leaf.box.hi + Vec3{margin, margin, margin}};
+  float t_grown_entry;
+  flight.t_search = flight.t_exit;
+  if (intersect_box(grown, flight.ray, 0.f, FLT_MAX, &t_grown_entry, &flight.t_search))
+    flight.t_search = fmaxf(flight.t_search, flight.t_exit);
   counters.photons_bounced += 1;
   return true;
 }
 
-// Applies a flight's closest hit h (over (0, flight.t_exit) of the leaf's BVH). Returns true when the
+// Applies a flight's closest hit h (over (0, flight.t_search) of the leaf's BVH). Returns true when the
 // photon flies again (bounce_begin_flight next), false with res.outcome set when it is done.
 GISIM_HD inline bool bounce_finish_flight(Photon& photon, const SceneView& scene, const BounceParams& params,
                                           const BounceFlight& flight, const ClosestHit& h, Hit* hits,
@@ -317,7 +340,7 @@ GISIM_HD inline BounceResult bounce_photon(Photon& photon, const LeafView& leaf,
   BounceResult res;
   BounceFlight flight;
   while (bounce_begin_flight(photon, leaf, params, res, flight, counters)) {
-    const ClosestHit h = bvh_closest_hit(leaf.bvh, scene.geometry, flight.ray, 0.f, flight.t_exit, counters);
+    const ClosestHit h = bvh_closest_hit(leaf.bvh, scene.geometry, flight.ray, 0.f, flight.t_search, counters);
     if (!bounce_finish_flight(photon, scene, params, flight, h, hits, hit_capacity, res, counters)) break;
   }
   return res;

@@ -30,7 +30,7 @@ struct PhotonQuerySource {
     }
     ray = flight[lane].ray;
     t_min = 0.f;
-    t_max = flight[lane].t_exit;
+    t_max = flight[lane].t_search;
     return true;
   }
 

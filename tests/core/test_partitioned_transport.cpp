@@ -6,6 +6,7 @@
 #include "bounce.hpp"
 #include "emission.hpp"
 #include "kdtree.hpp"
+#include "scene_loader.hpp"
 #include "test_scenes.hpp"
 
 #include <cfloat>
@@ -163,4 +164,38 @@ TEST_CASE("first hits per k-d leaf on a plane match the solid angle of the plane
   WARN("chi2 = " << chi2 << " with " << df << " degrees of freedom over " << leaves << " leaves");
   // Under the null hypothesis chi2 has mean df and standard deviation sqrt(2 df): 6 sigma.
   CHECK(chi2 < df + 6 * std::sqrt(2 * df));
+}
+
+TEST_CASE("partitioned equals whole on shipped scenes whose walls lie on the bounds of the scene") {
+  // Their walls lie on the faces of the outer leaves' boxes, where a hit can be computed just past
+  // the box's exit; 50,000 photons each put a few photons there.
+  for (const char* name : {"cornell_box.json", "cornell_mirror_glass.json", "analytic_caustic.json"}) {
+    const Scene s = load_scene(std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/" + name);
+    WorkCounters wc;
+    const WholeScene whole = build_whole_scene(s, wc);
+    const SceneView whole_view = whole.scene_view(s);
+    const std::uint32_t N = 50000;
+    const LightTable lights = build_light_table(s.lights, N);
+    const BounceParams params{1, 0, 8};
+    for (std::uint32_t leaves : {1u, 8u, 64u}) {
+      const PartitionedScene p = partition_scene(s, leaves);
+      std::size_t mismatches = 0;
+      for (std::uint32_t i = 0; i < N; ++i) {
+        const Photon emitted = emit_photon(lights.view(), params.seed, params.frame, i);
+        Photon reference = emitted;
+        Hit ref_hits[64];
+        const BounceResult ref = bounce_whole_scene(reference, whole.leaf_view(), whole_view, params, ref_hits, 64, wc);
+        const Traced t = trace_partitioned(p, emitted, params);
+        bool same = t.outcome == ref.outcome && t.hits.size() == ref.hits_written;
+        for (std::size_t h = 0; same && h < t.hits.size(); ++h) same = same_bits(t.hits[h], ref_hits[h]);
+        if (!same) {
+          ++mismatches;
+          UNSCOPED_INFO(name << ", " << leaves << " leaves: photon " << i << " ends " << int(t.outcome) << " with "
+                             << t.hits.size() << " hits, the whole scene's " << int(ref.outcome) << " with "
+                             << ref.hits_written);
+        }
+      }
+      CHECK(mismatches == 0);
+    }
+  }
 }
