@@ -66,6 +66,7 @@ int advise(const AdviseRequest& r, const std::string& command_line, const std::s
     a.search.notes.push_back("refused: no density rule's accuracy model passes its held-out check");
   }
   a.simulation_runs = runs.runs();
+  a.maps_traced_here = runs.maps_traced_here();
   a.reference_traces = runs.reference_traces();
   a.total_wall_s = seconds_since(start);
   const std::string plot_note = write_advice(a, r.output);

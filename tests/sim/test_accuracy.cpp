@@ -5,6 +5,8 @@
 #include "common/photon_map_file.hpp"
 #include "common/whole_scene_map.hpp"
 #include "frontend/analysis/accuracy_reference.hpp"
+#include "frontend/analysis/map_products.hpp"
+#include "frontend/input/scenario.hpp"
 #include "scene_loader.hpp"
 #include "sim_test_support.hpp"
 
@@ -350,6 +352,44 @@ TEST_CASE("accuracy: gisim run measures cells against a reference map it keeps i
   const Run again = run_scenario_file(dir + "/c.json", dir + "/run");
   REQUIRE(again.result.exit_code == 0);
   CHECK(again.cells[1].at("rms_rel_error") == r.cells[1].at("rms_rel_error"));
+}
+
+TEST_CASE("accuracy: the float format's maps traced without the cycle measure as the cycle's last frame") {
+  const std::string acc = R"("accuracy": {"reference": {"photons": 100000}, "points": {"corner": [60, 60, 559.2],
+    "edge_u": [430, 0, 0], "edge_v": [0, 430, 0], "count": [6, 6], "normal": [0, 0, -1]}})";
+  // The mirror-glass box at 20,000 photons on 1 slave is where a wall on the leaf box's face once lost
+  // three hits in the cycle that the whole-scene map kept.
+  struct Case {
+    const char* scene;
+    int bounce_limit;
+    const char* photons;
+    const char* machines;
+  };
+  for (const Case& c : {Case{"cornell_box.json", 4, "[3000, 12000]", "[3]"},
+                        Case{"cornell_mirror_glass.json", 5, "[4500, 20000]", "[1]"}}) {
+    INFO(c.scene);
+    const std::string dir = test::scratch_directory(std::string("acc_whole_scene_cells_") + c.machines[1]);
+    std::string text = scenario_json("whole_cells", test::source_path(std::string("scenarios/scenes/") + c.scene),
+                                     c.bounce_limit, acc, c.photons, c.machines);
+    const std::string one_frame = R"("frames": 1)";
+    text.replace(text.find(one_frame), one_frame.size(), R"("frames": 3, "wire_format": "float")");
+    test::write_file(dir + "/c.json", text);
+    const Run cycle = run_scenario_file(dir + "/c.json", dir + "/run");
+    INFO(cycle.result.output);
+    REQUIRE(cycle.result.exit_code == 0);
+    REQUIRE(cycle.cells.size() == 2u);
+
+    const Scenario s = load_scenario(dir + "/c.json");
+    const std::vector<CellSummary> here = measure_whole_scene_maps(s, dir + "/scratch", dir + "/products");
+    REQUIRE(here.size() == 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      INFO("cell " << i);
+      REQUIRE(here[i].accuracy);
+      CHECK(here[i].photons == std::stoll(cycle.cells[i].at("photons")));
+      CHECK(here[i].accuracy->rms_rel_error == Approx(std::stod(cycle.cells[i].at("rms_rel_error"))).epsilon(1e-9));
+      CHECK(here[i].accuracy->bias == Approx(std::stod(cycle.cells[i].at("bias"))).epsilon(1e-9));
+    }
+  }
 }
 
 TEST_CASE("accuracy: a reference object names photons or seeds, in range") {

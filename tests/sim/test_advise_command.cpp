@@ -120,7 +120,7 @@ TEST_CASE(
   CHECK(r.exit_code == 0);
   // every accuracy run after the first reads the first's reference map (the variants' paths are
   // read against their own folder, so a relative work folder once made each run trace it again)
-  CHECK(r.output.find("simulator runs in all (1 tracing the reference map)") != std::string::npos);
+  CHECK(r.output.find(" in all (1 tracing the reference map)") != std::string::npos);
   CHECK(r.output.find("Infeasible: no configuration in the space meets both targets") != std::string::npos);
   CHECK(r.output.find("FPS (simulated clock) < 100000; bound: ") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/advice/chosen.json"));

@@ -77,7 +77,7 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
     counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
     doc["sweep"]["photons"] = counts;
     const std::vector<ErrorSample> measured =
-        measured_errors(runs.run(doc, "accuracy_" + rule.density.value("rule", std::string())), rule.label);
+        measured_errors(runs.measure_maps(doc, "accuracy_" + rule.density.value("rule", std::string())), rule.label);
     RuleErrorModel m;
     m.rule = rule.label;
     ErrorSample held_out;
@@ -94,7 +94,7 @@ AccuracyModel measure_accuracy_model(AdviseRuns& runs, const AccuracyPlan& plan,
     compact["sweep"]["photons"] = plan.fitted;
     set_compact_factor(
         m, measured,
-        measured_errors(runs.run(compact, "accuracy_compact_" + rule.density.value("rule", std::string())),
+        measured_errors(runs.measure_maps(compact, "accuracy_compact_" + rule.density.value("rule", std::string())),
                         rule.label));
     m.measured_compact = m.compact_samples;
     models.push_back(m);
@@ -124,7 +124,7 @@ void measure_near_target(AdviseRuns& runs, const AccuracyPlan& plan, const std::
         doc["sweep"]["photons"] = counts;
         const std::string stem =
             "near_target_" + rule.density.value("rule", std::string()) + "_" + wire + "_" + std::to_string(round);
-        for (const ErrorSample& map : measured_errors(runs.run(doc, stem), rule.label))
+        for (const ErrorSample& map : measured_errors(runs.measure_maps(doc, stem), rule.label))
           model.add_measured(rule.label, wire, map);
       }
     }

@@ -166,10 +166,10 @@ std::string advise_summary(const Advice& a) {
         << (v.meets_targets ? "" : ": MISSES ITS TARGETS once checked") << "\n";
   }
   out << "Search: " << a.search.evaluations << " frame-time evaluations against a grid of " << a.search.grid_size
-      << " configurations; " << a.simulation_runs << " simulator runs in all (" << a.reference_traces
-      << " tracing the reference map), " << fmt("%.1f", a.total_wall_s) << " s wall (accuracy model "
-      << fmt("%.1f", a.accuracy_wall_s) << " s, search " << fmt("%.1f", a.search_wall_s) << " s, verification "
-      << fmt("%.1f", a.verify_wall_s) << " s).\n";
+      << " configurations; " << a.simulation_runs << " simulator runs and " << a.maps_traced_here
+      << " float-map measurements without the cycle in all (" << a.reference_traces << " tracing the reference map), "
+      << fmt("%.1f", a.total_wall_s) << " s wall (accuracy model " << fmt("%.1f", a.accuracy_wall_s) << " s, search "
+      << fmt("%.1f", a.search_wall_s) << " s, verification " << fmt("%.1f", a.verify_wall_s) << " s).\n";
   return out.str();
 }
 
@@ -259,7 +259,8 @@ std::string advise_markdown(const Advice& a) {
   for (const auto& p : r.space.platforms) md << platform_name(p) << " ";
   md << "= " << a.search.grid_size << " configurations. The search evaluated the frame time of " << a.search.evaluations
      << " (" << a.simulation_runs << " simulator runs with the accuracy model's and the "
-     << "verification's).\n";
+     << "verification's; the accuracy model's float maps, the same hit for hit whatever the design, "
+     << a.maps_traced_here << " measurements traced without the cycle).\n";
   return md.str();
 }
 

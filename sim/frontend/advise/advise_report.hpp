@@ -27,7 +27,8 @@ struct Advice {
   nlohmann::json accuracy;                       // the accuracy object of every measured map, density left out
   double accuracy_wall_s = 0, search_wall_s = 0, verify_wall_s = 0, total_wall_s = 0;
   int simulation_runs = 0;
-  int reference_traces = 0;  // of those runs, the ones that traced the reference map
+  int maps_traced_here = 0;  // float maps measured without the cycle (AdviseRuns::measure_maps)
+  int reference_traces = 0;  // of the runs and those, the ones that traced the reference map
   std::string command_line;
 };
 

@@ -22,19 +22,27 @@ class AdviseRuns {
   // Writes the variant as WORK/variants/STEM.json, loads it (InputError when gisim would refuse it)
   // and runs it.
   ScenarioResult run(const nlohmann::ordered_json& variant, const std::string& stem);
+  // As run, for a variant that only measures its maps: on the float format of a scene without
+  // moving spheres they are the whole-scene maps, traced here without the cycle
+  // (measure_whole_scene_maps; the result has cells with their accuracy, no frames); else run.
+  ScenarioResult measure_maps(const nlohmann::ordered_json& variant, const std::string& stem);
   // Loads (validates) it only.
   void check(const nlohmann::ordered_json& variant, const std::string& stem);
   int runs() const { return runs_; }
+  int maps_traced_here() const { return maps_traced_here_; }  // measure_maps calls that ran no cycle
   double wall_s() const { return wall_s_; }                   // wall seconds the runs took
   int reference_traces() const { return reference_traces_; }  // runs that traced the reference map
 
  private:
   std::string write_variant(const nlohmann::ordered_json& variant, const std::string& stem);
+  // Keeps the reference map a result traced (its map products' reference/) for the next run.
+  void keep_reference(const ScenarioResult& result);
   BaseScenario base_;
   std::string work_;
   bool verbose_ = false;
   int runs_ = 0;
   int reference_traces_ = 0;
+  int maps_traced_here_ = 0;
   double wall_s_ = 0;
 };
 

@@ -2,6 +2,7 @@
 
 #include "colour_bar.hpp"
 #include "common/photon_map_file.hpp"
+#include "common/whole_scene_map.hpp"
 #include "frontend/analysis/accuracy_reference.hpp"
 #include "image.hpp"
 #include "json_reader.hpp"
@@ -9,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 namespace gisim {
 
@@ -72,6 +74,27 @@ void make_map_products(const Scenario& scenario, const std::string& scratch_dire
       render_map_png(scene, map, std::max(kMinDensityNeighbours, neighbours_for(rule, emitted)), o.render_irradiance,
                      products_directory + "/render/" + name + ".png", products_directory + "/render/" + name + ".pfm");
   }
+}
+
+std::vector<CellSummary> measure_whole_scene_maps(const Scenario& scenario, const std::string& scratch_directory,
+                                                  const std::string& products_directory) {
+  if (scenario.cycle.traffic != "physical" || scenario.physical.wire_format != "float")
+    throw std::logic_error("measure_whole_scene_maps: " + scenario.name + " is not physical with the float format");
+  const Scene scene = load_scene(scenario.physical.scene_file);
+  std::filesystem::create_directories(raw_map_directory(scratch_directory));
+  std::vector<CellSummary> cells;
+  for (const std::int64_t photons : scenario.photons) {
+    const std::string raw = raw_map_directory(scratch_directory) + "/cell" + std::to_string(cells.size()) + ".hits";
+    write_photon_map(trace_whole_scene_map(scene, std::uint32_t(photons), scenario.physical.seed,
+                                           std::uint32_t(scenario.cycle.frames - 1), scenario.cycle.bounce_limit),
+                     raw);
+    CellSummary c;
+    c.machines = scenario.machines.front();
+    c.photons = photons;
+    cells.push_back(c);
+  }
+  make_map_products(scenario, scratch_directory, products_directory, cells);
+  return cells;
 }
 
 }  // namespace gisim

@@ -19,6 +19,15 @@ std::string raw_map_directory(const std::string& scratch_directory);
 void make_map_products(const Scenario& scenario, const std::string& scratch_directory,
                        const std::string& products_directory, std::vector<CellSummary>& cells);
 
+// The float wire format's maps without the cycle: a physical scenario's map with that format is the
+// whole-scene map hit for hit, whatever the design and slave count ("partitioned equals whole"), so
+// each photon count's last-frame map is traced here (trace_whole_scene_map) into
+// raw_map_directory(scratch_directory) and handed to make_map_products. Returns a cell per photon
+// count (the scenario's first slave count; no frame times: the clock is empty). Throws
+// std::logic_error for a scenario that is not physical with the float format.
+std::vector<CellSummary> measure_whole_scene_maps(const Scenario& scenario, const std::string& scratch_directory,
+                                                  const std::string& products_directory);
+
 // Renders a photon map from the scene's camera to a PNG (k nearest per pixel) and, beside it, the
 // same image as linear HDR (`hdr_path`, PFM; none when empty). An irradiance view gets a colour bar
 // in irradiance E, W per scene unit squared (kIrradianceCaption).
