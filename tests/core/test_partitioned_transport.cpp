@@ -12,6 +12,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 using namespace gisim;
 using namespace gisim::testing;
@@ -73,6 +74,37 @@ bool same_bits(const Hit& a, const Hit& b) {
          std::memcmp(&a.incoming, &b.incoming, sizeof(Vec3)) == 0 && a.photon_id == b.photon_id && a.bounce == b.bounce;
 }
 
+// Every photon of a frame, traced across the partition and over the whole scene, compared hit for hit.
+struct Comparison {
+  std::size_t mismatches = 0, hits = 0, handoffs = 0;
+  std::string first_mismatch;  // which photon, and how each trace ended
+};
+
+Comparison compare_with_whole(const Scene& s, std::uint32_t leaves, std::uint32_t photons, const BounceParams& params) {
+  WorkCounters wc;
+  const WholeScene whole = build_whole_scene(s, wc);
+  const SceneView whole_view = whole.scene_view(s);
+  const LightTable lights = build_light_table(s.lights, photons);
+  const PartitionedScene p = partition_scene(s, leaves);
+  Comparison c;
+  for (std::uint32_t i = 0; i < photons; ++i) {
+    const Photon emitted = emit_photon(lights.view(), params.seed, params.frame, i);
+    Photon reference = emitted;
+    Hit ref_hits[64];
+    const BounceResult ref = bounce_whole_scene(reference, whole.leaf_view(), whole_view, params, ref_hits, 64, wc);
+    const Traced t = trace_partitioned(p, emitted, params);
+    c.hits += ref.hits_written;
+    bool same = t.outcome == ref.outcome && t.hits.size() == ref.hits_written;
+    for (std::size_t h = 0; same && h < t.hits.size(); ++h) same = same_bits(t.hits[h], ref_hits[h]);
+    for (std::size_t h = 1; h < t.hit_leaf.size(); ++h) c.handoffs += t.hit_leaf[h] != t.hit_leaf[h - 1];
+    if (!same && c.mismatches++ == 0)
+      c.first_mismatch = "photon " + std::to_string(i) + " ends " + std::to_string(int(t.outcome)) + " with " +
+                         std::to_string(t.hits.size()) + " hits, the whole scene's " +
+                         std::to_string(int(ref.outcome)) + " with " + std::to_string(ref.hits_written);
+  }
+  return c;
+}
+
 // Solid angle of triangle (a, b, c) seen from o (Van Oosterom-Strackee), in double.
 double solid_angle(const double o[3], const double pa[3], const double pb[3], const double pc[3]) {
   double a[3], b[3], c[3];
@@ -88,31 +120,14 @@ double solid_angle(const double o[3], const double pa[3], const double pb[3], co
 TEST_CASE(
     "partitioned equals whole: leaf-by-leaf bouncing across a real k-d partition gives the same hits bit for bit") {
   const Scene s = cornell_with_spheres();
-  WorkCounters wc;
-  const WholeScene whole = build_whole_scene(s, wc);
-  const SceneView whole_view = whole.scene_view(s);
   const std::uint32_t N = 4000;
-  const LightTable lights = build_light_table(s.lights, N);
-  const BounceParams params{7, 2, 6};
   for (std::uint32_t leaves : {1u, 2u, 3u, 8u, 33u}) {
     INFO(leaves << " leaves");
-    const PartitionedScene p = partition_scene(s, leaves);
-    std::size_t mismatches = 0, hits = 0, handoffs_seen = 0;
-    for (std::uint32_t i = 0; i < N; ++i) {
-      const Photon emitted = emit_photon(lights.view(), params.seed, params.frame, i);
-      Photon reference = emitted;
-      Hit ref_hits[64];
-      const BounceResult ref = bounce_whole_scene(reference, whole.leaf_view(), whole_view, params, ref_hits, 64, wc);
-      const Traced t = trace_partitioned(p, emitted, params);
-      hits += ref.hits_written;
-      bool same = t.outcome == ref.outcome && t.hits.size() == ref.hits_written;
-      for (std::size_t h = 0; same && h < t.hits.size(); ++h) same = same_bits(t.hits[h], ref_hits[h]);
-      for (std::size_t h = 1; h < t.hit_leaf.size(); ++h) handoffs_seen += t.hit_leaf[h] != t.hit_leaf[h - 1];
-      mismatches += !same;
-    }
-    CHECK(mismatches == 0);
-    CHECK(hits > N);
-    if (leaves > 1) CHECK(handoffs_seen > 0);  // photons really crossed leaves
+    const Comparison c = compare_with_whole(s, leaves, N, BounceParams{7, 2, 6});
+    INFO(c.first_mismatch);
+    CHECK(c.mismatches == 0);
+    CHECK(c.hits > N);
+    if (leaves > 1) CHECK(c.handoffs > 0);  // photons really crossed leaves
   }
 }
 
@@ -171,31 +186,11 @@ TEST_CASE("partitioned equals whole on shipped scenes whose walls lie on the bou
   // the box's exit; 50,000 photons each put a few photons there.
   for (const char* name : {"cornell_box.json", "cornell_mirror_glass.json", "analytic_caustic.json"}) {
     const Scene s = load_scene(std::string(GISIM_SOURCE_DIR) + "/scenarios/scenes/" + name);
-    WorkCounters wc;
-    const WholeScene whole = build_whole_scene(s, wc);
-    const SceneView whole_view = whole.scene_view(s);
-    const std::uint32_t N = 50000;
-    const LightTable lights = build_light_table(s.lights, N);
-    const BounceParams params{1, 0, 8};
     for (std::uint32_t leaves : {1u, 8u, 64u}) {
-      const PartitionedScene p = partition_scene(s, leaves);
-      std::size_t mismatches = 0;
-      for (std::uint32_t i = 0; i < N; ++i) {
-        const Photon emitted = emit_photon(lights.view(), params.seed, params.frame, i);
-        Photon reference = emitted;
-        Hit ref_hits[64];
-        const BounceResult ref = bounce_whole_scene(reference, whole.leaf_view(), whole_view, params, ref_hits, 64, wc);
-        const Traced t = trace_partitioned(p, emitted, params);
-        bool same = t.outcome == ref.outcome && t.hits.size() == ref.hits_written;
-        for (std::size_t h = 0; same && h < t.hits.size(); ++h) same = same_bits(t.hits[h], ref_hits[h]);
-        if (!same) {
-          ++mismatches;
-          UNSCOPED_INFO(name << ", " << leaves << " leaves: photon " << i << " ends " << int(t.outcome) << " with "
-                             << t.hits.size() << " hits, the whole scene's " << int(ref.outcome) << " with "
-                             << ref.hits_written);
-        }
-      }
-      CHECK(mismatches == 0);
+      INFO(name << ", " << leaves << " leaves");
+      const Comparison c = compare_with_whole(s, leaves, 50000, BounceParams{1, 0, 8});
+      INFO(c.first_mismatch);
+      CHECK(c.mismatches == 0);
     }
   }
 }
