@@ -368,7 +368,7 @@ TEST_CASE("accuracy: the float format's maps traced without the cycle measure as
   for (const Case& c : {Case{"cornell_box.json", 4, "[3000, 12000]", "[3]"},
                         Case{"cornell_mirror_glass.json", 5, "[4500, 20000]", "[1]"}}) {
     INFO(c.scene);
-    const std::string dir = test::scratch_directory(std::string("acc_whole_scene_cells_") + c.machines[1]);
+    const std::string dir = test::scratch_directory(std::string("acc_whole_scene_cells_") + c.scene);
     std::string text = scenario_json("whole_cells", test::source_path(std::string("scenarios/scenes/") + c.scene),
                                      c.bounce_limit, acc, c.photons, c.machines);
     const std::string one_frame = R"("frames": 1)";
