@@ -7,14 +7,32 @@
 #include <simgrid/engine.h>
 #include <simgrid/host.h>
 #include <smpi/smpi.h>
+#include <simgrid/s4u/Host.hpp>
 #endif
 
 namespace gisim {
 
+#if defined(GISIM_SMPI)
+namespace {
+
+// Runs `flops` on the calling rank's host. A rank alone on its host takes exactly flops / speed of
+// simulated time (one core, nothing to share it with: gisim's platforms give hosts no speed
+// profiles), so it sleeps that long: SimGrid 3.32 files every execution in its actor's list of
+// activities and removes it with a scan of the whole list, which for a rank with thousands of
+// posted receives (the async master) costs more than the rest of its simulation. A shared host
+// executes, so that its ranks share its cores.
+void run_flops(double flops) {
+  const simgrid::s4u::Host* host = simgrid::s4u::Host::current();
+  if (host->get_actor_count() == 1) sg_actor_sleep_for(flops / host->get_speed());
+  else smpi_execute_flops(flops);  // no threshold below which work is dropped (smpi_execute has one)
+}
+
+}  // namespace
+#endif
+
 void charge_compute_seconds(double reference_seconds) {
 #if defined(GISIM_SMPI)
-  // smpi_execute_flops has no threshold below which work is dropped (smpi_execute has one).
-  if (reference_seconds > 0.0) smpi_execute_flops(reference_seconds * kReferenceCoreFlops);
+  if (reference_seconds > 0.0) run_flops(reference_seconds * kReferenceCoreFlops);
 #else
   (void)reference_seconds;
 #endif
@@ -31,7 +49,7 @@ void charge_compute_in_ticks(double reference_seconds, const TickSchedule& sched
       continue;
     }
     const double run_s = std::min(left_s, schedule.tick_end(now) - now);
-    smpi_execute_flops(run_s * core_flops);
+    run_flops(run_s * core_flops);
     left_s -= run_s;
   }
 #else
