@@ -259,18 +259,21 @@ TEST_CASE("advise search stops evaluating once its wall budget is spent") {
   CHECK(ev.calls <= 5);
 }
 
-TEST_CASE("accuracy model recovers an exact power law and bisects to the fewest photons") {
+TEST_CASE("accuracy model recovers an exact power law and finds the fewest photons on the axis") {
   std::vector<ErrorSample> samples;
   for (std::int64_t n : {1000, 10000, 100000}) samples.push_back({n, 2.0 * std::pow(double(n), -0.5)});
   const PowerLaw law = fit_power_law(samples);
   CHECK(law.a == Approx(2.0));
   CHECK(law.b == Approx(0.5));
   const AccuracyModel model({exact_rule("sqrt_rule", law.a, law.b, 1.0)});
-  const auto n = model.fewest_photons("sqrt_rule", "float", 0.02, 1000, 100000);
-  REQUIRE(n);
-  CHECK(model.predicted_error("sqrt_rule", "float", *n) <= 0.02);
-  CHECK(model.predicted_error("sqrt_rule", "float", *n - 1) > 0.02);
-  CHECK_FALSE(model.fewest_photons("sqrt_rule", "float", 0.001, 1000, 100000));
+  const std::vector<std::int64_t> axis = photon_axis(1000, 100000);
+  const auto i = model.fewest_on_axis("sqrt_rule", "float", 0.0199, axis);
+  REQUIRE(i);
+  REQUIRE(*i > 0);
+  CHECK(axis[*i] == 11000);  // 2 / sqrt(N) <= 0.0199 from N = 10,101
+  CHECK(model.predicted_error("sqrt_rule", "float", axis[*i]) <= 0.0199);
+  CHECK(model.predicted_error("sqrt_rule", "float", axis[*i - 1]) > 0.0199);
+  CHECK_FALSE(model.fewest_on_axis("sqrt_rule", "float", 0.001, axis));
 }
 
 TEST_CASE("accuracy model carries its margin into the photons it asks for") {
@@ -279,11 +282,13 @@ TEST_CASE("accuracy model carries its margin into the photons it asks for") {
   m.held_out = check_held_out(m.law, {30000, 1.1 * 2 / std::sqrt(30000.0)}, 0.25);
   CHECK(model_margin(m) == Approx(1 - 1 / 1.1));
   const AccuracyModel model({m});
-  const auto n = model.fewest_photons("sqrt_rule", "float", 0.02, 1000, 100000);
-  REQUIRE(n);
-  CHECK(model.error_bound("sqrt_rule", "float", *n) <= 0.02);
-  CHECK(model.predicted_error("sqrt_rule", "float", *n) * (1 + model_margin(m)) <= 0.02);
-  CHECK(*n > 10000);  // the central prediction alone would have asked for 10,000
+  const std::vector<std::int64_t> axis = photon_axis(1000, 100000);
+  const auto i = model.fewest_on_axis("sqrt_rule", "float", 0.02, axis);
+  REQUIRE(i);
+  const std::int64_t n = axis[*i];
+  CHECK(model.error_bound("sqrt_rule", "float", n) <= 0.02);
+  CHECK(model.predicted_error("sqrt_rule", "float", n) * (1 + model_margin(m)) <= 0.02);
+  CHECK(n > 10000);  // the central prediction alone would have asked for 10,000
 }
 
 TEST_CASE("accuracy model measures the compact factor over several maps and adds its spread to the margin") {
@@ -316,7 +321,7 @@ TEST_CASE("accuracy model held-out check fails when the fit is broken on purpose
 
   const AccuracyModel model({broken});
   CHECK(model.usable_rules().empty());
-  CHECK_FALSE(model.fewest_photons("broken_rule", "float", 0.5, 1000, 100000));
+  CHECK_FALSE(model.fewest_on_axis("broken_rule", "float", 0.5, photon_axis(1000, 100000)));
   SyntheticEvaluator ev;
   const SearchResult r = search_space(synthetic_space(), {30, 0.02, Objective::Slaves}, model, ev, no_clock);
   CHECK(r.ranked.empty());
@@ -362,4 +367,19 @@ TEST_CASE("accuracy model takes a measured map instead of its law at that count 
   CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
   model.add_measured("sqrt_rule", "float", {10000, 0.5});  // a count already measured keeps its first map
   CHECK(model.error_bound("sqrt_rule", "float", 10000) == Approx(0.0195));
+}
+
+TEST_CASE("accuracy model answers the fewest photons on the axis even where a measured map breaks the fall") {
+  // The law with its margin misses 0.02 up to 10,000 photons; a map measured at 2,000 meets it (a
+  // density rule whose error hardly falls, measured noise): 2,000 is the fewest on the axis, which a
+  // bisection, assuming the bound falls along the axis, would skip for 20,000.
+  RuleErrorModel m = exact_rule("sqrt_rule", 2, 0.5, 1.0);
+  m.held_out = check_held_out(m.law, {30000, 1.1 * 2 / std::sqrt(30000.0)}, 0.25);
+  AccuracyModel model({m});
+  const std::vector<std::int64_t> axis = {2000, 5000, 10000, 20000, 50000};
+  model.add_measured("sqrt_rule", "float", {2000, 0.0199});
+  CHECK(model.error_bound("sqrt_rule", "float", 5000) > 0.02);
+  CHECK(model.fewest_on_axis("sqrt_rule", "float", 0.02, axis) == std::optional<std::size_t>(0));
+  CHECK(model.fewest_on_axis("sqrt_rule", "compact", 0.02, axis) == std::optional<std::size_t>(3));
+  CHECK_FALSE(model.fewest_on_axis("sqrt_rule", "float", 0.001, axis));
 }

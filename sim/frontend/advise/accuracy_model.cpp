@@ -128,21 +128,13 @@ double AccuracyModel::error_bound(const std::string& rule, const std::string& wi
   return predicted_error(rule, wire_format, photons) * (1 + model_margin(m, wire_format));
 }
 
-std::optional<std::int64_t> AccuracyModel::fewest_photons(const std::string& rule, const std::string& wire_format,
-                                                          double max_error, std::int64_t min, std::int64_t max) const {
-  if (!rule_model_problem(rule_model(rule)).empty()) return std::nullopt;
-  return smallest_meeting(min, max, [&](std::int64_t n) { return error_bound(rule, wire_format, n) <= max_error; });
-}
-
 std::optional<std::size_t> AccuracyModel::fewest_on_axis(const std::string& rule, const std::string& wire_format,
                                                          double max_error,
                                                          const std::vector<std::int64_t>& axis) const {
-  if (axis.empty() || !rule_model_problem(rule_model(rule)).empty()) return std::nullopt;
-  const auto index = smallest_meeting(0, std::int64_t(axis.size()) - 1, [&](std::int64_t i) {
-    return error_bound(rule, wire_format, axis[std::size_t(i)]) <= max_error;
-  });
-  if (!index) return std::nullopt;
-  return std::size_t(*index);
+  if (!rule_model_problem(rule_model(rule)).empty()) return std::nullopt;
+  for (std::size_t i = 0; i < axis.size(); ++i)
+    if (error_bound(rule, wire_format, axis[i]) <= max_error) return i;
+  return std::nullopt;
 }
 
 }  // namespace gisim

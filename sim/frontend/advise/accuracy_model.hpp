@@ -79,11 +79,11 @@ class AccuracyModel {
   // The prediction times (1 + model_margin), or a measured map's error as it is: what the advisor
   // holds against a target.
   double error_bound(const std::string& rule, const std::string& wire_format, std::int64_t photons) const;
-  // The fewest photons in [min, max] whose error bound is at most `max_error` (bisection; the
-  // error falls with photons); none when even `max` misses it or the rule is unusable.
-  std::optional<std::int64_t> fewest_photons(const std::string& rule, const std::string& wire_format, double max_error,
-                                             std::int64_t min, std::int64_t max) const;
-  // The same over a photon axis (ascending counts): the index of the fewest meeting it.
+  // The index of the fewest photons on `axis` (ascending counts) whose error bound is at most
+  // `max_error`; none when no count meets it or the rule is unusable. Every count
+  // is looked at: where maps were measured their errors stand for the law's, and a measured map may
+  // meet the target below a count whose law-with-margin misses it, so the bound need not fall
+  // monotonically along the axis.
   std::optional<std::size_t> fewest_on_axis(const std::string& rule, const std::string& wire_format, double max_error,
                                             const std::vector<std::int64_t>& axis) const;
   // Adds a map measured at some count (RuleErrorModel::measured, measured_compact).
@@ -95,18 +95,5 @@ class AccuracyModel {
   RuleErrorModel& rule_model(const std::string& rule);
   std::vector<RuleErrorModel> rules_;
 };
-
-// The smallest n in [lo, hi] for which `meets(n)` holds, given that it holds for every n above one
-// that does; none when it fails at hi.
-template <class Predicate>
-std::optional<std::int64_t> smallest_meeting(std::int64_t lo, std::int64_t hi, Predicate meets) {
-  if (lo > hi || !meets(hi)) return std::nullopt;
-  while (lo < hi) {
-    const std::int64_t mid = lo + (hi - lo) / 2;
-    if (meets(mid)) hi = mid;
-    else lo = mid + 1;
-  }
-  return lo;
-}
 
 }  // namespace gisim
