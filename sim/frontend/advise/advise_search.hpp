@@ -1,11 +1,12 @@
 #pragma once
 // The advisor's search over design x slaves x photons x wire format x density rule x platform. Error
 // falls with photons and frame time rises with them, so the fewest photons meeting the error target
-// (the first count of the photon axis the accuracy model says meets it) are also the fastest: per (platform, design, wire format) the
-// search walks slave counts up (powers of two) at those photons and evaluates only the frame time,
-// stopping a walk once its frame time stops falling (more slaves past that point are dominated) and,
-// when the fewest slaves are wanted, once a slave count has a configuration meeting both targets;
-// when no photon count reaches the error target, once the nearest three are certain.
+// (the first count of the photon axis the accuracy model says meets it) are also the fastest: per
+// (platform, design, wire format) the search walks slave counts up (powers of two) at those photons
+// and evaluates only the frame time, stopping a walk once its frame time stops falling (more slaves
+// past that point are dominated) and, when the fewest slaves are wanted, once a slave count has a
+// configuration meeting both targets; when no photon count reaches the error target, once the
+// nearest three are certain.
 // The frame time comes from a SpeedEvaluator: the simulator (simulated_evaluator.hpp) or, in tests,
 // a synthetic one.
 #include "frontend/advise/accuracy_model.hpp"
