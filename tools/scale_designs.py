@@ -21,7 +21,8 @@ replicas, so it runs only where 2 divides the slaves), with peer_to_peer's byte 
 Writes into --out (default results/scaling/designs under the current folder):
   SCENE/PLATFORM/DESIGN/   scenario.json, run/ (the merged results: scaling.csv, scaling_fits.csv,
                            cells.csv, physical_cells.csv, frames.jsonl, report.html, ...), the
-                           shard folders and each shard's log, and scaling.png
+                           shard folders, each shard's log (gisim_run_shard_I.log, written as the
+                           cell runs: its progress lines) and scaling.png
   designs_scaling.csv      a row per cell: compare_designs.py's columns (the simulated frame and
                            where the master's and the slaves' time went) with speedup and efficiency
                            against the design's own fewest slaves, the wall seconds the cell's
@@ -181,21 +182,26 @@ class Run:
     def shard_folder(self, index):
         return "%s.shard-%d-of-%d" % (self.results, index, len(self.cells))
 
+    def shard_log(self, index):
+        return os.path.join(self.folder, "gisim_run_shard_%d.log" % index)
+
     def run_shard(self, gisim, index):
-        ran = subprocess.run([gisim, "run", self.scenario, "--shard", "%d/%d" % (index, len(self.cells))],
-                             capture_output=True, text=True)
-        with open(os.path.join(self.folder, "gisim_run_shard_%d.log" % index), "w") as f:
-            f.write(ran.stdout + ran.stderr)
-        said = [l for l in (ran.stderr + ran.stdout).splitlines() if "error" in l or "gisim_cycle (rank" in l]
+        # Written as the shard runs (gisim's progress lines every 5 s of wall), so that a cell of
+        # tens of minutes can be followed with `tail -f`.
+        with open(self.shard_log(index), "w") as log:
+            status = subprocess.run([gisim, "run", self.scenario, "--shard", "%d/%d" % (index, len(self.cells))],
+                                    stdout=log, stderr=subprocess.STDOUT).returncode
+        with open(self.shard_log(index)) as log:
+            said = [l for l in log.read().splitlines() if "error" in l or "gisim_cycle (rank" in l]
         with self.lock:
-            if ran.returncode != 0 and self.failure is None:
-                self.failure = (said[0] if said else "exit status %d" % ran.returncode, ran.returncode)
+            if status != 0 and self.failure is None:
+                self.failure = (said[0] if said else "exit status %d" % status, status)
 
     def peak_resident(self, cell):
         """The largest resident memory of the simulation a cell's progress lines reported (one every 5 s
         of wall: a floor under the true peak; empty for a cell too short to report, or a kept run
         whose cells were not run as shards)."""
-        log = os.path.join(self.folder, "gisim_run_shard_%d.log" % (self.cells.index(cell) + 1))
+        log = self.shard_log(self.cells.index(cell) + 1)
         if not os.path.isfile(log):
             return ""
         with open(log) as f:
@@ -273,10 +279,14 @@ def main():
     shards = sorted(((run, i + 1) for run in to_run for i in range(len(run.cells)) if i + 1 not in run.done),
                     key=lambda job: (-job[0].cells[job[1] - 1][0], -job[0].cells[job[1] - 1][1]))
 
+    said = threading.Lock()  # one whole line at a time from the --jobs threads
+
     def one(job):
         run, index = job
         m, n = run.cells[index - 1]
-        print("running", run.design, run.scene, run.platform, m, "slaves x", n, "photons", file=sys.stderr, flush=True)
+        with said:
+            print("running %s %s %s %d slaves x %d photons (progress: %s)" %
+                  (run.design, run.scene, run.platform, m, n, run.shard_log(index)), file=sys.stderr, flush=True)
         run.run_shard(gisim, index)
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:

@@ -3,7 +3,8 @@
 # one scene and platform, one run each. Checked: every cell has a row, its frame time is the one in the
 # design's own run folder and its speedup that run's scaling.csv (against the design's fewest slaves:
 # replicated runs from 2); optima.csv names the fastest cell; a count above --most-slaves is a row
-# that says so; the charts are written; a second call with one more design keeps the finished runs.
+# that says so; each cell's line names its log; the charts are written; a second call with one more
+# design keeps the finished runs.
 # Bad arguments exit 64 and write nothing.
 #   test_scale_designs.sh GISIM
 set -u
@@ -41,6 +42,10 @@ for design, base in (("peer_to_peer", "1"), ("replicated", "2")):
     assert os.path.isfile(os.path.join(run, "..", "scaling.png")), design
 print("ok: a row per cell with its run's frame and speedup, the optimum, the capped and undividable counts")
 PY
+# Each cell's line names its log, which holds gisim's own output for that shard.
+shard_log=$(sed -n 's/^running replicated .* (progress: \(.*\))$/\1/p' log | head -1)
+[ -n "$shard_log" ] && grep -q 'gisim run' "$shard_log" &&
+  echo "ok: a cell's line names its log, which holds gisim's output" || fail "no shard log named, or empty: $(cat log)"
 # Again, with one more design: the two finished runs are kept, not run again, and their rows stay.
 cp out/designs_scaling.csv first.csv
 if GISIM="$gisim" "$python" "$tools/scale_designs.py" --scenes cornell_mirror_glass --platforms gigabit_cluster \
