@@ -279,12 +279,12 @@ def main():
     shards = sorted(((run, i + 1) for run in to_run for i in range(len(run.cells)) if i + 1 not in run.done),
                     key=lambda job: (-job[0].cells[job[1] - 1][0], -job[0].cells[job[1] - 1][1]))
 
-    said = threading.Lock()  # one whole line at a time from the --jobs threads
+    print_lock = threading.Lock()  # one whole line at a time from the --jobs threads
 
     def one(job):
         run, index = job
         m, n = run.cells[index - 1]
-        with said:
+        with print_lock:
             print("running %s %s %s %d slaves x %d photons (progress: %s)" %
                   (run.design, run.scene, run.platform, m, n, run.shard_log(index)), file=sys.stderr, flush=True)
         run.run_shard(gisim, index)
