@@ -27,6 +27,14 @@ if(GISIM_BIT_COMPARABLE)
   # g++ fuses a*b+c at -O2; the twins must round exactly like the kernels built with --fmad=false.
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 endif()
+# The interleaved closest-hit loops (core/) may be scheduled for the building machine's processor.
+# -mtune picks among instruction orders and never adds an instruction set: the binaries still run on
+# any x86-64 and compute the same bits.
+option(GISIM_TUNE_NATIVE "Schedule the interleaved closest-hit loops for this machine's processor (-mtune=native)" ON)
+if(GISIM_TUNE_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mtune=native GISIM_HAVE_MTUNE_NATIVE)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SIMGRID REQUIRED IMPORTED_TARGET simgrid>=3.32)

@@ -22,7 +22,7 @@ namespace gisim {
 
 // Queries in flight at once: enough misses outstanding to cover memory latency, few enough that the
 // lanes' traversal stacks stay in the first-level cache.
-constexpr int kBvhInterleavedLanes = 8;
+constexpr int kBvhInterleavedLanes = 16;
 
 // Trees smaller than this many nodes (256 bytes each, about a megabyte, with some 2.5 times as many
 // bytes of packed primitives) mostly sit in the caches, where switching between queries costs more
