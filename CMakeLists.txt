@@ -27,14 +27,30 @@ if(GISIM_BIT_COMPARABLE)
   # g++ fuses a*b+c at -O2; the twins must round exactly like the kernels built with --fmad=false.
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 endif()
-# The interleaved closest-hit loops (core/) may be scheduled for the building machine's processor.
-# -mtune picks among instruction orders and never adds an instruction set: the binaries still run on
-# any x86-64 and compute the same bits.
-option(GISIM_TUNE_NATIVE "Schedule the interleaved closest-hit loops for this machine's processor (-mtune=native)" ON)
-if(GISIM_TUNE_NATIVE)
+# The interleaved closest-hit loops (core/bvh_interleaved.cpp, core/bounce_interleaved.cpp) may be
+# built for the building machine's processor: scheduled for it (-mtune=native) and, where it runs
+# AVX2, with AVX2 (the slab test of a node's eight children in one 256-bit pass). Either way every
+# hit, count and simulated figure is the same bit for bit. With AVX2 the binaries need a processor
+# that has it; GISIM_NATIVE_LOOPS=OFF builds them for any x86-64.
+option(GISIM_NATIVE_LOOPS "Build the interleaved closest-hit loops for this machine's processor (-mtune=native, AVX2 where it has it)" ON)
+set(GISIM_NATIVE_LOOP_FLAGS "")
+if(GISIM_NATIVE_LOOPS AND NOT CMAKE_CROSSCOMPILING)
   include(CheckCXXCompilerFlag)
+  include(CheckCXXSourceRuns)
   check_cxx_compiler_flag(-mtune=native GISIM_HAVE_MTUNE_NATIVE)
+  if(GISIM_HAVE_MTUNE_NATIVE)
+    list(APPEND GISIM_NATIVE_LOOP_FLAGS -mtune=native)
+  endif()
+  check_cxx_compiler_flag(-mavx2 GISIM_HAVE_MAVX2)
+  if(GISIM_HAVE_MAVX2)
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }"
+                          GISIM_BUILD_MACHINE_RUNS_AVX2)
+    if(GISIM_BUILD_MACHINE_RUNS_AVX2)
+      list(APPEND GISIM_NATIVE_LOOP_FLAGS -mavx2)
+    endif()
+  endif()
 endif()
+message(STATUS "gisim: interleaved closest-hit loops built with: ${GISIM_NATIVE_LOOP_FLAGS}")
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SIMGRID REQUIRED IMPORTED_TARGET simgrid>=3.32)

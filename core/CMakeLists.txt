@@ -18,9 +18,10 @@ add_library(gisim_core STATIC
   colour_bar.cpp
   wire_format.cpp
 )
-# Only the interleaved loops: the rest of the core measured no faster so tuned.
-if(GISIM_TUNE_NATIVE AND GISIM_HAVE_MTUNE_NATIVE)
-  set_source_files_properties(bvh_interleaved.cpp bounce_interleaved.cpp PROPERTIES COMPILE_OPTIONS -mtune=native)
+# Only the interleaved loops (GISIM_NATIVE_LOOPS in the top CMakeLists.txt): the whole core tuned so
+# measured slower on tools/bench_physical.sh.
+if(GISIM_NATIVE_LOOP_FLAGS)
+  set_source_files_properties(bvh_interleaved.cpp bounce_interleaved.cpp PROPERTIES COMPILE_OPTIONS "${GISIM_NATIVE_LOOP_FLAGS}")
 endif()
 target_include_directories(gisim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR} ${GLM_INCLUDE_DIR})
 # Wavefront OBJ meshes referenced by scene files (Debian libtinyobjloader-dev; float build).

@@ -8,9 +8,10 @@
 //
 // The traversal is a state (BvhTraversal) advanced one node or leaf at a time (bvh_traversal_step).
 // On the host the slab tests of a node's eight children and the triangle tests of a leaf run as SSE
-// code; the device runs the portable loops. Both forms perform the same float operations in the same
-// order (no FMA: the build forbids contraction), so they return the same hits and the same counts,
-// and tests compare them bit for bit.
+// code (the slab tests as one AVX pass where the translation unit is built with AVX); the device runs
+// the portable loops. Every form performs the same float operations in the same order (no FMA: the
+// build forbids contraction), so they return the same hits and the same counts, and tests compare
+// them bit for bit.
 #include "lbvh.hpp"
 
 // The host's SIMD slab test (SSE2 is part of x86-64); GISIM_BVH_SCALAR forces the portable loop.
@@ -18,6 +19,9 @@
 #define GISIM_BVH_SSE 1
 #include <emmintrin.h>
 #include <xmmintrin.h>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #endif
 
 namespace gisim {
@@ -143,9 +147,32 @@ inline unsigned bvh_child_entries_sse(const BvhNode& n, const SlabRay& r, float 
 }
 #endif
 
+#if defined(GISIM_BVH_SSE) && defined(__AVX__)
+// The same operations on all eight children in one 256-bit pass (_CMP_LE_OQ: <=, false for NaN as
+// cmpleps is).
+inline unsigned bvh_child_entries_avx(const BvhNode& n, const SlabRay& r, float t_min, float t_best, float* entry) {
+  const NodePlanes pl = node_planes(n, r);
+  const __m256 ox = _mm256_set1_ps(r.o.x), oy = _mm256_set1_ps(r.o.y), oz = _mm256_set1_ps(r.o.z);
+  const __m256 ix = _mm256_set1_ps(r.inv.x), iy = _mm256_set1_ps(r.inv.y), iz = _mm256_set1_ps(r.inv.z);
+  const __m256 inflate = _mm256_set1_ps(1.f + 2.f * rounding_gamma(3));
+  const __m256 nx = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.near_x), ox), ix);
+  const __m256 ny = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.near_y), oy), iy);
+  const __m256 nz = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.near_z), oz), iz);
+  const __m256 fx = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.far_x), ox), ix), inflate);
+  const __m256 fy = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.far_y), oy), iy), inflate);
+  const __m256 fz = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(pl.far_z), oz), iz), inflate);
+  const __m256 t0 = _mm256_max_ps(nz, _mm256_max_ps(ny, _mm256_max_ps(nx, _mm256_set1_ps(t_min))));
+  const __m256 t1 = _mm256_min_ps(fz, _mm256_min_ps(fy, _mm256_min_ps(fx, _mm256_set1_ps(t_best))));
+  _mm256_storeu_ps(entry, t0);
+  return unsigned(_mm256_movemask_ps(_mm256_cmp_ps(t0, t1, _CMP_LE_OQ)));
+}
+#endif
+
 GISIM_HD GISIM_FORCEINLINE unsigned bvh_child_entries(const BvhNode& n, const SlabRay& r, float t_min, float t_best,
                                                       float* entry) {
-#if defined(GISIM_BVH_SSE)
+#if defined(GISIM_BVH_SSE) && defined(__AVX__)
+  return bvh_child_entries_avx(n, r, t_min, t_best, entry);
+#elif defined(GISIM_BVH_SSE)
   return bvh_child_entries_sse(n, r, t_min, t_best, entry);
 #else
   return bvh_child_entries_scalar(n, r, t_min, t_best, entry);

@@ -137,11 +137,17 @@ TEST_CASE("bvh traversal: unused child slots are missed by every finite ray") {
 #if defined(GISIM_BVH_SSE)
     CHECK(bvh_child_entries_sse(n, r, 0.f, FLT_MAX, entry) == mask);
 #endif
+#if defined(GISIM_BVH_SSE) && defined(__AVX__)
+    CHECK(bvh_child_entries_avx(n, r, 0.f, FLT_MAX, entry) == mask);
+#endif
   }
 }
 
 #if defined(GISIM_BVH_SSE)
-TEST_CASE("bvh traversal: the SSE child slab tests equal the portable loop bit for bit") {
+// Rays against the nodes of a soup's tree: origins anywhere or exactly on a child's face, directions
+// with zeros of either sign. Checks that `form` gives the portable loop's mask and entries bit for bit.
+template <class Form>
+void check_child_slab_form(Form form) {
   const Scene s = soup(3000);
   const GeometryView g = geometry_view(s);
   WorkCounters wc;
@@ -149,7 +155,6 @@ TEST_CASE("bvh traversal: the SSE child slab tests equal the portable loop bit f
   unsigned some_hit = 0;
   for (std::uint32_t i = 0; i < 20000; ++i) {
     const BvhNode& n = bvh.nodes[i % bvh.nodes.size()];
-    // origins anywhere, or exactly on a child's face; directions with zeros of either sign
     Vec3 o{uni(i, 40) * 30 - 15, uni(i, 41) * 30 - 15, uni(i, 42) * 30 - 15};
     const int child = static_cast<int>(i % kBvhWidth);
     if ((i & 3) == 0 && n.child[child].count != kBvhNoChild) {
@@ -161,13 +166,25 @@ TEST_CASE("bvh traversal: the SSE child slab tests equal the portable loop bit f
     const float t_best = (i & 8) ? FLT_MAX : uni(i, 43) * 10.f;
     float a[kBvhWidth], b[kBvhWidth];
     const unsigned ma = bvh_child_entries_scalar(n, r, 0.f, t_best, a);
-    const unsigned mb = bvh_child_entries_sse(n, r, 0.f, t_best, b);
+    const unsigned mb = form(n, r, 0.f, t_best, b);
     REQUIRE(ma == mb);
     for (int c = 0; c < kBvhWidth; ++c) REQUIRE(same_bits(a[c], b[c]));
     some_hit |= ma;
   }
   CHECK(some_hit == (1u << kBvhWidth) - 1);  // every slot was hit by some ray
 }
+
+TEST_CASE("bvh traversal: the SSE child slab tests equal the portable loop bit for bit") {
+  check_child_slab_form(bvh_child_entries_sse);
+}
+
+#if defined(__AVX__)
+// This file is built with the interleaved loops' flags (tests/CMakeLists.txt), so where those loops
+// use the AVX form this case tests it.
+TEST_CASE("bvh traversal: the AVX child slab tests equal the portable loop bit for bit") {
+  check_child_slab_form(bvh_child_entries_avx);
+}
+#endif
 
 TEST_CASE("bvh traversal: the SSE leaf test equals the one-by-one test bit for bit") {
   // Leaves of 1-4 triangles: random ones, zero-area ones (det 0), huge ones (det overflows to inf),
