@@ -56,7 +56,10 @@ set(GISIM_CYCLE_SOURCES
   rank/partition_handout.cpp
   common/run_plan.cpp
   common/train_gaps.cpp
+  common/token_bucket.cpp
   rank/train_pacing.cpp
+  rank/shaped_links.cpp
+  rank/link_shaping.cpp
   rank/traffic/photon_sample.cpp
   common/slave_memory.cpp
   common/hierarchy_groups.cpp
@@ -86,14 +89,18 @@ endif()
 
 # The ping-pong behind `gisim calibrate-network`, built for MPICH (the measurement) and for SMPI
 # (the same program re-run on the calibrated platform).
-add_library(gisim_pingpong_smpi SHARED rank/pingpong_main.cpp)
+add_library(gisim_pingpong_smpi SHARED rank/pingpong_main.cpp rank/shaped_links.cpp rank/link_shaping.cpp
+                                      common/token_bucket.cpp)
 set_target_properties(gisim_pingpong_smpi PROPERTIES PREFIX "" OUTPUT_NAME "gisim_pingpong_smpi")
 target_include_directories(gisim_pingpong_smpi BEFORE PRIVATE ${SIMGRID_INCLUDEDIR}/smpi)
+target_include_directories(gisim_pingpong_smpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gisim_pingpong_smpi PRIVATE -include ${SIMGRID_INCLUDEDIR}/smpi/smpi_helpers.h)
 target_compile_definitions(gisim_pingpong_smpi PRIVATE GISIM_SMPI=1)
 target_link_libraries(gisim_pingpong_smpi PRIVATE gisim_core PkgConfig::SIMGRID gisim_warnings)
 if(MPI_CXX_FOUND)
-  add_executable(gisim_pingpong_mpich rank/pingpong_main.cpp)
+  add_executable(gisim_pingpong_mpich rank/pingpong_main.cpp rank/shaped_links.cpp rank/link_shaping.cpp
+                                      common/token_bucket.cpp)
+  target_include_directories(gisim_pingpong_mpich PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(gisim_pingpong_mpich PRIVATE gisim_core MPI::MPI_CXX gisim_warnings)
 endif()
 
@@ -142,6 +149,7 @@ add_library(gisim_frontend STATIC
   frontend/calibration/pingpong_run.cpp
   frontend/calibration/segment_fit.cpp
   frontend/calibration/train_fit.cpp
+  frontend/calibration/bucket_fit.cpp
   common/photon_map_file.cpp
   frontend/input/platform_model.cpp
   frontend/launch/process_tree.cpp
@@ -149,6 +157,7 @@ add_library(gisim_frontend STATIC
   frontend/input/result_folder.cpp
   common/run_plan.cpp
   common/train_gaps.cpp
+  common/token_bucket.cpp
   frontend/launch/run_status.cpp
   frontend/analysis/scaling_analysis.cpp
   frontend/input/scenario.cpp

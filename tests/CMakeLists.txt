@@ -203,6 +203,9 @@ add_dependencies(test_sim_network_calibration gisim gisim_pingpong_smpi)
 gisim_test(test_sim_train_pacing SOURCES sim/test_train_pacing.cpp ${PROJECT_SOURCE_DIR}/sim/rank/train_pacing.cpp
            LIBS gisim_sim_test_support)
 add_dependencies(test_sim_train_pacing gisim gisim_cycle_smpi)
+gisim_test(test_sim_token_bucket SOURCES sim/test_token_bucket.cpp ${PROJECT_SOURCE_DIR}/sim/rank/shaped_links.cpp
+           LIBS gisim_sim_test_support)
+add_dependencies(test_sim_token_bucket gisim gisim_cycle_smpi gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
 add_test(NAME tools_paper_held_out_floor COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_paper_held_out_floor.sh)
 add_test(NAME tools_fidelity_platforms COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_platforms.sh

@@ -15,7 +15,10 @@ usage: tools/fidelity_check.py [--settings localhost,testbed_1gbit,testbed_100mb
 (UCX's own selection: rendezvous above its threshold); each is a setting of its own.
 Models: `network` is the ping-pong's platform alone; `network_trains` the same platform with the
 trains the calibration measured (its message_trains block: a message behind another on a busy link
-is paced by the measured gaps), predicted from the same real runs.
+is paced by the measured gaps), predicted from the same real runs; both from the ping-pong as
+measured (`calibrate-network --token-bucket off`). `network_token_bucket`, where the calibration's
+burst probe finds a token-bucket shaper (`--token-bucket auto`, from the same measurement): the link
+without its shaper and the bucket pacing it (platform_<setting>_token_bucket.json).
 --network-platform: predict from this calibrate-network platform instead of a new ping-pong (the
 network of one machine does not change with the rank count; what does is CPU sharing).
 --oversubscription: add the oversubscription model fitted by tools/calibrate_oversubscription.py
@@ -181,6 +184,20 @@ def without_trains(platform, path):
 def has_trains(platform):
     with open(platform) as f:
         return "message_trains" in json.load(f)
+
+
+def token_bucket_platform(pingpong, slaves, out_dir, tag):
+    """The platform `calibrate-network --token-bucket auto` fits from the kept `pingpong`, where its
+    burst probe finds a shaper (the `network_token_bucket` model); None where it finds none or the
+    measurement has no probe."""
+    with open(pingpong) as f:
+        if "burst_probe" not in json.load(f):
+            return None
+    platform = os.path.join(out_dir, f"platform_{tag}_token_bucket.json")
+    run([GISIM, "calibrate-network", "--from-measurement", pingpong, "--token-bucket", "auto", "--out", platform,
+         "--report", os.path.join(out_dir, f"platform_{tag}_token_bucket_fit.md"), "--nodes", str(slaves + 1)])
+    with open(platform) as f:
+        return platform if "token_bucket" in json.load(f) else None
 
 
 def worst_case_platform(platform, work):
@@ -379,6 +396,7 @@ def check_setting(name, args, out_dir, work, bucket=None, protocol="eager"):
     tag = setting_tag(name, args.slaves, bucket, protocol)
     bucket_bytes = "" if not testbed else str(bucket if bucket is not None else testbed_default_bucket(name[8:]))
     model = oversubscription_model_name(args.oversubscription) if args.oversubscription else "network"
+    bucket_platform = None
     if args.network_platform:
         platform = derived_platform(args.network_platform, args.slaves, args.oversubscription,
                                     os.path.join(work, f"platform_{tag}_{model}.json"))
@@ -386,16 +404,21 @@ def check_setting(name, args, out_dir, work, bucket=None, protocol="eager"):
         platform = os.path.join(out_dir, f"platform_{tag}.json")
         pingpong = os.path.join(out_dir, f"pingpong_{tag}.json")
         calibrate = [GISIM, "calibrate-network", "--out", platform, "--report",
-                     os.path.join(out_dir, f"platform_{tag}_fit.md"), "--nodes", str(args.slaves + 1)]
+                     os.path.join(out_dir, f"platform_{tag}_fit.md"), "--nodes", str(args.slaves + 1),
+                     "--token-bucket", "off"]
         if args.reuse and os.path.exists(pingpong):
             run(calibrate + ["--from-measurement", pingpong])
         else:
             # The ping-pong and the streams: twice a cell's time.
             run(calibrate + ["--measurement", pingpong] + extra, testbed, 2 * RUN_TIMEOUT_S, measured=True)
+        if model == "network":
+            bucket_platform = token_bucket_platform(pingpong, args.slaves, out_dir, tag)
     # The models predicted from the same real runs: the ping-pong's platform alone, and with trains.
     models = {model: without_trains(platform, os.path.join(work, f"platform_{tag}_{model}_alone.json"))}
     if model == "network" and has_trains(platform):
         models["network_trains"] = platform
+    if bucket_platform:
+        models["network_token_bucket"] = bucket_platform
     rows = []
     for cycle in ("worst_case", "physical"):
         predictions = {}

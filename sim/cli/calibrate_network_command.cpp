@@ -2,6 +2,7 @@
 // the written platform, and reported with residuals per size.
 #include "cli/commands.hpp"
 
+#include "frontend/calibration/bucket_fit.hpp"
 #include "frontend/calibration/network_fit.hpp"
 #include "frontend/calibration/pingpong_run.hpp"
 #include "frontend/calibration/train_fit.hpp"
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace gisim::cli {
 namespace {
@@ -22,6 +24,7 @@ struct NetworkCalibrationRequest {
   std::string out, report, measurement, from_measurement;
   MpichLaunch mpich;
   int nodes = 2, repeats = 20, window = 16;
+  std::string token_bucket = "auto";
   std::int64_t largest_bytes = 2 << 20;
 };
 
@@ -60,12 +63,30 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   settings.window = c.window;
   const PingPongMeasurement m = measured_or_kept(c, stem, settings);
   if (m.clock != "wall") throw InputError(m.file + ": clock: a calibration needs a real (wall-clock) ping-pong");
-  const NetworkFit fit = fit_network(m);
+  const NetworkFit pingpong_fit = fit_network(m);
+  // A shaper found by the burst probe: the platform's link is the line without it, and the bucket
+  // paces it; the trains it explains are not written beside it.
+  std::string bucket_md;
+  std::optional<BucketFit> bucket;
+  std::optional<UnshapedPingPong> unshaped;
+  if (c.token_bucket == "auto" && !m.probe.empty()) {
+    bucket = fit_token_bucket(m);
+    unshaped = without_shaper(m, bucket->bucket);
+    bucket_md = bucket_fit_report_markdown(*bucket, m, *unshaped);
+    if (!bucket->shaped) unshaped.reset();
+  }
+  const NetworkFit fit = unshaped ? fit_network(unshaped->measurement) : pingpong_fit;
   PlatformModel platform = calibrated_platform(fit, m, c.nodes, command, c.out);
+  if (unshaped) {
+    platform.token_bucket = bucket->bucket;
+    platform.token_bucket_origin = "measured: " + command + " (burst probe: trains of " +
+                                   std::to_string(m.probe.message_bytes) + "-byte messages after " +
+                                   std::to_string(int(std::lround(m.probe.pause_s * 1e3))) + " ms idle)";
+  }
   std::string trains_md;
   if (m.stream_window > 0) {
-    const TrainFit trains = fit_trains(m, fit);
-    platform.train_gaps = trains.one_way;
+    const TrainFit trains = fit_trains(m, pingpong_fit);
+    if (!unshaped) platform.train_gaps = trains.one_way;
     platform.train_gaps_origin = "measured: " + command + " (streams of " + std::to_string(m.stream_window) +
                                  " back-to-back messages one way: gaps between arrivals, fitted per size)";
     trains_md = train_fit_report_markdown(trains, fit, m);
@@ -74,8 +95,10 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   make_gisim_folder(scratch);
   const std::vector<double> simulated = simulate_pingpong(platform, settings, scratch);
   remove_gisim_folder(scratch);
-  const std::string md =
-      network_fit_report_markdown(fit, m, simulated, command) + (trains_md.empty() ? "" : "\n" + trains_md);
+  // On a shaped link the residuals' model is the line alone and the simulated ping-pong is paced by
+  // the bucket: the latter is the check of both against what was measured.
+  const std::string md = network_fit_report_markdown(fit, m, simulated, command) +
+                         (bucket_md.empty() ? "" : "\n" + bucket_md) + (trains_md.empty() ? "" : "\n" + trains_md);
   save_platform_model(platform, c.out);
   write_text_atomically(report, md);
   std::cout << md << "\nCalibrated platform: " << c.out << "\nFit report: " << report << "\n";
@@ -120,6 +143,12 @@ void add_calibrate_network_command(CLI::App& app, Subcommands& out) {
                                                           : std::string();
                                         },
                                         "0 or 2-1024"))
+      ->capture_default_str();
+  c->add_option("--token-bucket", net->token_bucket,
+                "auto: fit a token-bucket shaper from the burst probe and, where the link has one, write the "
+                "line without it and the bucket (token_bucket) instead of message_trains; off: the ping-pong as "
+                "measured")
+      ->check(CLI::IsMember({"auto", "off"}))
       ->capture_default_str();
   out.push_back({c, [net](const std::string& command) { return calibrate_network_command(*net, command); }});
 }

@@ -29,6 +29,7 @@ void write_run_plan(const RunPlan& plan, const std::string& path) {
                 {"master_element_s", plan.costs.master_element_s}, {"slave_element_s", plan.costs.slave_element_s},
                 {"poll_slice_s", plan.costs.poll_slice_s},         {"scheduler_tick_s", plan.costs.scheduler_tick_s}};
   if (!plan.costs.train_gaps.empty()) j["costs"]["train_gaps"] = train_gaps_json(plan.costs.train_gaps);
+  if (!plan.costs.token_bucket.empty()) j["costs"]["token_bucket"] = token_bucket_json(plan.costs.token_bucket);
   if (traffic_uses_scene(plan.cycle.traffic)) {
     const auto& p = plan.physical;
     j["physical"] = {{"scene_file", p.scene_file},
@@ -89,6 +90,10 @@ RunPlan read_run_plan(const std::string& path) {
   if (const auto gaps = costs.optional_object("train_gaps")) {
     plan.costs.train_gaps = read_train_gaps(*gaps);
     gaps->finish();
+  }
+  if (const auto bucket = costs.optional_object("token_bucket")) {
+    plan.costs.token_bucket = read_token_bucket(*bucket);
+    bucket->finish();
   }
   costs.finish();
   if (traffic_uses_scene(plan.cycle.traffic)) {

@@ -1,6 +1,7 @@
 #pragma once
 // The run plan: what the gisim front end hands to the MPI frame-cycle program (one JSON file).
 // It holds only resolved values: cells to run, cycle parameters and the host cost model.
+#include "common/token_bucket.hpp"
 #include "common/train_gaps.hpp"
 #include "device_model.hpp"
 #include "wire_format.hpp"
@@ -48,6 +49,9 @@ struct HostCosts {
   // Non-empty: a message that follows another on a busy link is paced by these measured gaps
   // (platform "message_trains" block; sim/rank/train_pacing.hpp).
   TrainGaps train_gaps;
+  // Non-empty: every host's link has this token-bucket shaper, both ways (platform "token_bucket"
+  // block; sim/rank/shaped_links.hpp).
+  TokenBucket token_bucket;
 };
 
 // The replicated design's keys (cycle.replication, sim/rank/designs/replicated.cpp). Slaves are 1-based.

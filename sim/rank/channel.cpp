@@ -93,6 +93,7 @@ void Channel::send(const void* data, std::size_t bytes, int destination, int tag
   pending_.flush();
   data = to_wire(data, bytes, tag, send_wire_);
   pacing_.before_send(std::int64_t(bytes));
+  shaping_.before_send(std::int64_t(bytes), destination, tag);
   if (busy_polls()) {
     MPI_Request request;
     MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
@@ -137,6 +138,7 @@ ReceivedMessage Channel::note_received(const MPI_Status& status) {
 void Channel::count_received(const MPI_Status& status, ReceivedMessage* out) {
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
+  shaping_.after_receive(status.MPI_SOURCE, status.MPI_TAG);
   charge_overhead();
   counters_.messages_received += 1;
   counters_.bytes_received += std::uint64_t(count);
@@ -179,6 +181,7 @@ MPI_Request Channel::post_send(const void* data, std::size_t bytes, int destinat
   std::vector<std::uint8_t> wire;
   data = to_wire(data, bytes, tag, wire);
   pacing_.before_send(std::int64_t(bytes));
+  shaping_.before_send(std::int64_t(bytes), destination, tag);
   MPI_Isend(data, checked_count(bytes), MPI_BYTE, destination, tag, comm_, &request);
   if (!wire.empty()) posted_sends_.emplace(request, std::move(wire));
   count_send_time(start);

@@ -7,6 +7,7 @@
 // polling, which SMPI charges with growing simulated time: receives go into upper-bound buffers
 // and their sizes are read back with MPI_Get_count.
 #include "rank/compute_charge.hpp"
+#include "rank/link_shaping.hpp"
 #include "rank/receive_buffer.hpp"
 #include "rank/train_pacing.hpp"
 
@@ -54,6 +55,10 @@ class Channel {
   // Measured trains of messages (common/train_gaps.hpp): under SMPI a send that follows this
   // rank's previous one on a busy link leaves one measured gap after it (rank/train_pacing.hpp).
   void set_train_gaps(TrainGaps gaps) { pacing_.set_gaps(std::move(gaps)); }
+  // A token-bucket shaper on every link (common/token_bucket.hpp): under SMPI a message is held back
+  // while its sender's or receiver's bucket lacks its bytes, its receiver waiting for it
+  // (rank/link_shaping.hpp).
+  void set_token_bucket(const TokenBucket& bucket) { shaping_.set_bucket(bucket, comm_); }
   void set_tick_schedule(const TickSchedule& ticks) {
     ticks_ = ticks;
     pending_.follow(&ticks_);
@@ -141,6 +146,7 @@ class Channel {
   double poll_slice_s_ = 0.0;
   TickSchedule ticks_;
   TrainPacing pacing_;
+  LinkShaping shaping_;
   bool measure_time_;
   TrafficCounters counters_;
   PendingCompute pending_;

@@ -72,6 +72,7 @@ std::vector<FrameRecord> run_cell(const RunPlan& plan, int cell_index, MPI_Comm 
   channel.set_poll_slice(cell_poll_slice(cell_comm, plan.costs.poll_slice_s));
   channel.set_tick_schedule(cell_tick_schedule(cell_comm, plan.costs.scheduler_tick_s));
   channel.set_train_gaps(plan.costs.train_gaps);
+  channel.set_token_bucket(plan.costs.token_bucket);
   const PhotonSample sample(plan, cell.photons);  // the whole frame unless the traffic is sampled
   sample.scale_payloads(channel, selected_design(plan.cycle));
   const std::unique_ptr<Design> design = make_design(sample.plan(), channel, cell.machines, sample.photons());

@@ -3,20 +3,26 @@
 // measurement) and for SMPI (the same program re-run on the calibrated platform, as SimGrid's
 // calibration procedure does, to check the fit end to end).
 //
-// usage: gisim_pingpong OUT.json SIZES REPEATS [WINDOW]
+// usage: gisim_pingpong OUT.json SIZES REPEATS [WINDOW [RATE BURST LINE]]
 //   SIZES    comma-separated message sizes in bytes, ascending
 //   REPEATS  round trips timed per size (fewer for large sizes: at most 64 MiB moved per size, at least 3)
 //   WINDOW   messages per stream window (0: no streams; default 0)
+//   RATE BURST LINE  under SMPI, a token-bucket shaper on both ranks' links (common/token_bucket.hpp:
+//            bytes per second, bytes, bytes per second), as the frame cycle paces its sends
 //
 // It measures, per size: one-way time (half a round trip), and whether a send returns before the
 // receiver has posted its receive (eager) or waits for it (rendezvous). With WINDOW, per size from
 // kFirstStreamBytes on: trains of back-to-back messages after an idle pause, one way and both ways
 // at once (as osu_bw and osu_bibw do), each timed to the receiver's acknowledgement: from trains of
 // 1, 2 and WINDOW messages, the gap the second message adds (one that follows another on a busy
-// link) and the mean gap of the later ones (the link in steady state). Once: the time an eager
+// link) and the mean gap of the later ones (the link in steady state); and the burst probe: trains
+// of 1 to kProbeMaxMessages messages of kProbeMessageBytes one way, each after a pause long enough
+// for a shaper's bucket to refill, whose times against their bytes show a token bucket's burst and
+// rate (frontend/calibration/bucket_fit.hpp). Once: the time an eager
 // send spends in MPI_Send (per-message software overhead) and rank 0's cost to pack and unpack one
 // photon of the float wire format (per-element cost).
 #include "photon.hpp"
+#include "rank/link_shaping.hpp"
 #include "wire_format.hpp"
 #include "work_counters.hpp"
 
@@ -43,6 +49,16 @@ constexpr std::size_t kStreamBytesPerSize = std::size_t(16) << 20;
 constexpr std::size_t kFirstStreamBytes = 1024;
 constexpr int kMaxStreamWindows = 7;
 constexpr double kStreamSizeStep = 1.4;
+// The burst probe: a pause that refills a bucket of up to 2.5 MB at 1 Gbit/s (250 KB at 100 Mbit/s),
+// trains up to 4 MiB.
+constexpr double kProbePause_s = 0.02;
+constexpr std::size_t kProbeMessageBytes = 16384;
+constexpr int kProbeMessages[] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256};
+constexpr int kProbeWindows = 5;
+
+// The shaper the simulated ping-pong paces each rank's sends through (none under MPICH or without
+// RATE). One per rank: under SMPI both ranks share the process's globals (-no-privatize).
+gisim::LinkShaping g_shaping[2];
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -78,11 +94,15 @@ std::vector<double> one_way_samples(int rank, std::vector<char>& buffer, std::si
   for (int i = -2; i < repeats; ++i) {  // two untimed warm-up trips
     if (rank == 0) {
       const double t0 = MPI_Wtime();
+      g_shaping[0].before_send(count, 1, kTag);
       MPI_Send(buffer.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
       MPI_Recv(buffer.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      g_shaping[0].after_receive(1, kTag);
       if (i >= 0) samples.push_back(0.5 * (MPI_Wtime() - t0));
     } else {
       MPI_Recv(buffer.data(), count, MPI_BYTE, 0, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      g_shaping[1].after_receive(0, kTag);
+      g_shaping[1].before_send(count, 0, kTag);
       MPI_Send(buffer.data(), count, MPI_BYTE, 0, kTag, MPI_COMM_WORLD);
     }
   }
@@ -96,11 +116,13 @@ double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t byt
     MPI_Barrier(MPI_COMM_WORLD);
     if (rank == 0) {
       const double t0 = MPI_Wtime();
+      g_shaping[0].before_send(std::int64_t(bytes), 1, kTag);
       MPI_Send(buffer.data(), int(bytes), MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
       samples.push_back(MPI_Wtime() - t0);
     } else {
       pause_seconds(kReceiverDelay_s);
       MPI_Recv(buffer.data(), int(bytes), MPI_BYTE, 0, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      g_shaping[1].after_receive(0, kTag);
     }
   }
   return rank == 0 ? median(samples) : 0.0;
@@ -113,23 +135,28 @@ double late_receiver_send_s(int rank, std::vector<char>& buffer, std::size_t byt
 // the same time, both posting their sends first, and rank 0 also waits for its own receives). Timed
 // on rank 0 alone, so the two ranks' clocks need not agree, and a rank kept from its core can only
 // lengthen a train: the medians over the windows keep the undisturbed ones.
-double train_s(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes, int messages,
-               bool both_ways) {
+double train_s(int rank, std::vector<char>& out, std::vector<char>& in, std::size_t bytes, int messages, bool both_ways,
+               double pause_s = kReceiverDelay_s) {
   const int count = int(bytes);
   char ack = 0;
   std::vector<MPI_Request> sends;
   MPI_Barrier(MPI_COMM_WORLD);
-  pause_seconds(kReceiverDelay_s);
+  pause_seconds(pause_s);
   const double t0 = MPI_Wtime();
   if (both_ways) {
     sends.resize(std::size_t(messages));
     for (auto& r : sends) MPI_Isend(out.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, &r);
   } else if (rank == 0) {
-    for (int i = 0; i < messages; ++i) MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+    for (int i = 0; i < messages; ++i) {
+      g_shaping[0].before_send(count, 1, kTag);
+      MPI_Send(out.data(), count, MPI_BYTE, 1, kTag, MPI_COMM_WORLD);
+    }
   }
   if (both_ways || rank == 1)
-    for (int i = 0; i < messages; ++i)
+    for (int i = 0; i < messages; ++i) {
       MPI_Recv(in.data(), count, MPI_BYTE, 1 - rank, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (!both_ways) g_shaping[1].after_receive(0, kTag);
+    }
   if (!sends.empty()) MPI_Waitall(int(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
   if (rank == 1) MPI_Send(&ack, 1, MPI_CHAR, 0, kTag + 2, MPI_COMM_WORLD);
   else MPI_Recv(&ack, 1, MPI_CHAR, 1, kTag + 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
@@ -164,6 +191,30 @@ nlohmann::ordered_json stream_gaps(int rank, std::vector<char>& out, std::vector
           {"steady_gap_s", later},
           {"both_ways_second_gap_s", both_second},
           {"both_ways_steady_gap_s", both_later}};
+}
+
+// The burst probe, on rank 0: per train length, the median time of kProbeWindows one-way trains of
+// kProbeMessageBytes messages, each after kProbePause_s idle; and a 1-byte message's, the time a
+// train's first byte and the acknowledgement take.
+nlohmann::ordered_json burst_probe(int rank, std::vector<char>& out, std::vector<char>& in) {
+  nlohmann::ordered_json trains = nlohmann::ordered_json::array();
+  auto median_train = [&](std::size_t bytes, int messages) {
+    std::vector<double> t;
+    for (int w = 0; w < kProbeWindows; ++w) t.push_back(train_s(rank, out, in, bytes, messages, false, kProbePause_s));
+    return median(t);
+  };
+  const double first = median_train(1, 1);
+  if (rank == 0) trains.push_back({{"messages", 1}, {"bytes", 1}, {"time_s", first}});
+  for (int messages : kProbeMessages) {
+    const double t = median_train(kProbeMessageBytes, messages);
+    if (rank == 0)
+      trains.push_back({{"messages", messages}, {"bytes", kProbeMessageBytes * std::size_t(messages)}, {"time_s", t}});
+  }
+  if (rank != 0) return {};
+  return {{"message_bytes", kProbeMessageBytes},
+          {"pause_s", kProbePause_s},
+          {"windows", kProbeWindows},
+          {"trains", trains}};
 }
 
 // Time rank 0 spends inside MPI_Send for a 1-byte eager message (median over 200).
@@ -224,16 +275,24 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  if ((argc != 4 && argc != 5) || ranks != 2 || (argc == 5 && std::atoi(argv[4]) == 1)) {
+  if ((argc != 4 && argc != 5 && argc != 8) || ranks != 2 || (argc >= 5 && std::atoi(argv[4]) == 1)) {
     if (rank == 0)
-      std::fprintf(stderr, "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS [WINDOW: 0 or >= 2]\n");
+      std::fprintf(stderr,
+                   "usage: mpiexec -n 2 gisim_pingpong OUT.json SIZES REPEATS [WINDOW: 0 or >= 2 [RATE BURST LINE]]\n");
     MPI_Finalize();
     return 2;
   }
   const std::string out_path = argv[1];
   const std::vector<std::size_t> sizes = parse_sizes(argv[2]);
   const int repeats = std::stoi(argv[3]);
-  const int window = argc == 5 ? std::max(0, std::atoi(argv[4])) : 0;
+  const int window = argc >= 5 ? std::max(0, std::atoi(argv[4])) : 0;
+  if (argc == 8) {
+    gisim::TokenBucket bucket;
+    bucket.rate_Bps = std::atof(argv[5]);
+    bucket.burst_bytes = std::atof(argv[6]);
+    bucket.line_Bps = std::atof(argv[7]);
+    g_shaping[rank].set_bucket(bucket, MPI_COMM_WORLD);
+  }
   char name[MPI_MAX_PROCESSOR_NAME] = {0};
   int name_length = 0;
   MPI_Get_processor_name(name, &name_length);
@@ -273,6 +332,8 @@ int main(int argc, char** argv) {
       nlohmann::ordered_json gaps = stream_gaps(rank, out, in, bytes, window);
       if (rank == 0) doc["streams"].push_back(std::move(gaps));
     }
+    nlohmann::ordered_json probe = burst_probe(rank, out, in);
+    if (rank == 0) doc["burst_probe"] = std::move(probe);
   }
   std::vector<char> other(MPI_MAX_PROCESSOR_NAME, 0);
   MPI_Sendrecv(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, 1 - rank, kTag + 1, other.data(), MPI_MAX_PROCESSOR_NAME,

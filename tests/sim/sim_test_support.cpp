@@ -2,6 +2,8 @@
 
 #include "common/photon_map_file.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <sys/wait.h>
 #include <algorithm>
 #include <cstdio>
@@ -92,6 +94,20 @@ std::string worst_case_scenario(const std::string& name, const std::string& plat
          "\", \"cycle\": {\"traffic\": \"worst_case\", \"bounce_limit\": " + std::to_string(bounce_limit) +
          ", \"frames\": " + std::to_string(frames) + "}, \"sweep\": {\"machines\": " + machines +
          ", \"photons\": " + photons + "}, \"output\": \"" + output + "\"" + extra + "}";
+}
+
+std::map<std::string, std::string> beowulf_worst_case_cell(const std::string& name, const std::string& key,
+                                                           const std::string& block_json) {
+  const std::string dir = scratch_directory(name);
+  nlohmann::json p = nlohmann::json::parse(read_file(source_path("platforms/gigabit_beowulf.json")));
+  if (!block_json.empty()) p[key] = nlohmann::json::parse(block_json);
+  write_file(dir + "/p.json", p.dump());
+  write_file(dir + "/s.json", worst_case_scenario(name, dir + "/p.json", "[1]", "[1000]", 2, 3, dir + "/out"));
+  const CommandResult r = run_command(gisim_binary() + " run " + dir + "/s.json");
+  if (r.exit_code != 0) throw std::runtime_error("gisim run " + dir + "/s.json failed:\n" + r.output);
+  const auto cells = csv_table(read_file(dir + "/out/cells.csv"));
+  if (cells.size() != 1) throw std::runtime_error(dir + "/out/cells.csv: expected one cell");
+  return cells[0];
 }
 
 Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle,

@@ -16,22 +16,12 @@ std::vector<GapSegment> from_1k(double intercept_s, double seconds_per_byte) {
   return {{1024, intercept_s, seconds_per_byte}};
 }
 
-// Simulated mean frame ms of a 1-slave, 1,000-photon worst-case cell (bounce limit 3: three pairs of
-// slave messages sent back to back) on gigabit_beowulf.json with `trains` as its message_trains block
-// (none where null).
+// Simulated mean frame ms of test::beowulf_worst_case_cell with `trains` as its message_trains
+// block (none where null).
 double worst_case_frame_ms(const std::string& name, const nlohmann::json& trains) {
-  const std::string dir = test::scratch_directory("train_pacing_" + name);
-  nlohmann::json p = nlohmann::json::parse(test::read_file(test::source_path("platforms/gigabit_beowulf.json")));
-  if (!trains.is_null()) p["message_trains"] = trains;
-  test::write_file(dir + "/p.json", p.dump());
-  test::write_file(dir + "/s.json",
-                   test::worst_case_scenario(name, dir + "/p.json", "[1]", "[1000]", 2, 3, dir + "/out"));
-  const auto r = test::run_command(test::gisim_binary() + " run " + dir + "/s.json");
-  INFO(r.output);
-  REQUIRE(r.exit_code == 0);
-  const auto cells = test::csv_table(test::read_file(dir + "/out/cells.csv"));
-  REQUIRE(cells.size() == 1);
-  return std::stod(cells[0].at("mean_frame_ms"));
+  return std::stod(
+      test::beowulf_worst_case_cell("train_pacing_" + name, "message_trains", trains.is_null() ? "" : trains.dump())
+          .at("mean_frame_ms"));
 }
 
 nlohmann::json trains_block(double alone_intercept_s, double alone_per_byte, double gap_s) {

@@ -92,6 +92,22 @@ PingPongMeasurement load_pingpong_measurement(const std::string& path) {
       m.streams.push_back(t);
     }
   }
+  if (const auto probe = root.optional_object("burst_probe")) {
+    m.probe.message_bytes = probe->integer("message_bytes", 1, std::int64_t(1) << 31);
+    m.probe.pause_s = probe->number("pause_s", 0, 10);
+    m.probe.windows = int(probe->integer("windows", 1, 1 << 20));
+    for (const auto& t : probe->object_list("trains")) {
+      ProbeTrain train;
+      train.messages = int(t.integer("messages", 1, 1 << 20));
+      train.bytes = t.integer("bytes", 1, std::int64_t(1) << 40);
+      train.time_s = t.number("time_s", 1e-9, 1e3);
+      t.finish();
+      if (!m.probe.trains.empty() && train.bytes <= m.probe.trains.back().bytes)
+        probe->fail("trains", "train sizes must be strictly ascending");
+      m.probe.trains.push_back(train);
+    }
+    probe->finish();
+  }
   if (m.sizes.size() < 2 * kMinSizesPerSegment)
     root.fail("sizes", "needs at least " + std::to_string(2 * kMinSizesPerSegment) + " message sizes, has " +
                            std::to_string(m.sizes.size()));

@@ -39,6 +39,21 @@ struct StreamSize {
   double both_ways_second_gap_s = 0, both_ways_steady_gap_s = 0;  // both ranks sending at once
 };
 
+// The burst probe: trains of one size of message sent one way after a pause that refills a
+// shaper's bucket, each timed to the receiver's acknowledgement (wall clock, medians over windows).
+struct ProbeTrain {
+  int messages = 0;
+  std::int64_t bytes = 0;  // the train's bytes (a first train of one 1-byte message)
+  double time_s = 0;
+};
+struct BurstProbe {
+  std::int64_t message_bytes = 0;
+  double pause_s = 0;
+  int windows = 0;
+  std::vector<ProbeTrain> trains;  // strictly ascending bytes
+  bool empty() const { return trains.empty(); }
+};
+
 struct PingPongMeasurement {
   std::string file;
   std::string clock;                // "wall" (MPICH) or "simulated" (the SMPI build)
@@ -49,6 +64,7 @@ struct PingPongMeasurement {
   std::vector<std::string> hosts;
   int stream_window = 0;            // 0: measured without streams
   std::vector<StreamSize> streams;  // strictly ascending bytes
+  BurstProbe probe;                 // empty: measured without the probe
 };
 
 PingPongMeasurement load_pingpong_measurement(const std::string& path);

@@ -3,6 +3,8 @@
 #include "json_reader.hpp"
 
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace gisim {
@@ -15,9 +17,15 @@ std::string sizes_argument(const std::vector<std::int64_t>& sizes) {
   return out;
 }
 
-std::string pingpong_arguments(const std::string& out_json, const PingPongSettings& s) {
-  return shell_quote(out_json) + " " + sizes_argument(s.sizes) + " " + std::to_string(s.repeats) + " " +
-         std::to_string(s.window);
+std::string pingpong_arguments(const std::string& out_json, const PingPongSettings& s, const TokenBucket& bucket = {}) {
+  std::string args = shell_quote(out_json) + " " + sizes_argument(s.sizes) + " " + std::to_string(s.repeats) + " " +
+                     std::to_string(s.window);
+  if (!bucket.empty()) {
+    std::ostringstream figures;
+    figures << std::setprecision(17) << " " << bucket.rate_Bps << " " << bucket.burst_bytes << " " << bucket.line_Bps;
+    args += figures.str();
+  }
+  return args;
 }
 
 std::string existing_program(Backend backend) {
@@ -53,7 +61,8 @@ std::vector<double> simulate_pingpong(const PlatformModel& platform, const PingP
   PingPongSettings pingpong_only = settings;  // the simulated check is of the ping-pong fit
   pingpong_only.window = 0;
   run_command_line(smpi_command(g.xml_path, g.hostfile_path, 2, platform_smpi_options(g),
-                                existing_program(Backend::Smpi), pingpong_arguments(out_json, pingpong_only)));
+                                existing_program(Backend::Smpi),
+                                pingpong_arguments(out_json, pingpong_only, platform.token_bucket)));
   if (!std::filesystem::exists(out_json))
     throw std::runtime_error("the simulated ping-pong wrote nothing to " + out_json + " (its messages are above)");
   const PingPongMeasurement m = load_pingpong_measurement(out_json);

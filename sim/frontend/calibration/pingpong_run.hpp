@@ -24,7 +24,8 @@ PingPongMeasurement measure_pingpong(const MpichLaunch& mpich, const PingPongSet
 
 // Runs it under smpirun on `platform` (two of its hosts) in `directory`; one-way simulated
 // seconds per size as the frame cycle would see them: the network's time plus the per-message
-// overhead that sim/rank/channel.cpp charges on each side (the ping-pong itself charges none).
+// overhead that sim/rank/channel.cpp charges on each side (the ping-pong itself charges none). The
+// platform's token bucket, where it has one, paces the simulated sends as it paces the frame cycle's.
 std::vector<double> simulate_pingpong(const PlatformModel& platform, const PingPongSettings& settings,
                                       const std::string& directory);
 

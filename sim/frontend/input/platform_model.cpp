@@ -232,6 +232,7 @@ HostCosts PlatformModel::host_costs() const {
   c.poll_slice_s = has_oversubscription ? value("poll_slice") : 0.0;
   c.scheduler_tick_s = has_oversubscription && parameters.count("scheduler_tick") ? value("scheduler_tick") : 0.0;
   c.train_gaps = train_gaps;
+  c.token_bucket = token_bucket;
   return c;
 }
 
@@ -289,6 +290,12 @@ PlatformModel load_platform_model(const std::string& path) {
     if (m.train_gaps_origin.empty()) trains->fail("origin", "must say where the gaps come from");
     trains->finish();
   }
+  if (const auto bucket = root.optional_object("token_bucket")) {
+    m.token_bucket = read_token_bucket(*bucket);
+    m.token_bucket_origin = bucket->string("origin");
+    if (m.token_bucket_origin.empty()) bucket->fail("origin", "must say where the shaper's figures come from");
+    bucket->finish();
+  }
   if (const auto block = root.optional_object("oversubscription")) {
     const auto specs = oversubscription_specs_of(m.kind, [&](const char* name) { return block->has(name); });
     for (auto& [name, p] : read_documented_parameters(*block, specs)) m.parameters[name] = p;
@@ -333,6 +340,10 @@ void save_platform_model(const PlatformModel& m, const std::string& path) {
   if (!m.train_gaps.empty()) {
     j["message_trains"] = train_gaps_json(m.train_gaps);
     j["message_trains"]["origin"] = m.train_gaps_origin;
+  }
+  if (!m.token_bucket.empty()) {
+    j["token_bucket"] = token_bucket_json(m.token_bucket);
+    j["token_bucket"]["origin"] = m.token_bucket_origin;
   }
   const std::string partial = path + ".partial";
   {

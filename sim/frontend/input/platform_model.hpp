@@ -69,6 +69,8 @@ struct PlatformModel {
   MessageSizeFactors size_factors;  // optional "message_size_factors" block
   TrainGaps train_gaps;             // optional "message_trains" block (common/train_gaps.hpp)
   std::string train_gaps_origin;
+  TokenBucket token_bucket;  // optional "token_bucket" block (common/token_bucket.hpp)
+  std::string token_bucket_origin;
   bool has_oversubscription = false;  // optional "oversubscription" block (its values in `parameters`)
 
   double value(const std::string& name) const { return parameters.at(name).value; }

@@ -1,0 +1,49 @@
+#include "common/token_bucket.hpp"
+
+#include "json_reader.hpp"
+
+#include <algorithm>
+
+namespace gisim {
+
+double BucketState::tokens(const TokenBucket& bucket, double now_s) const {
+  if (!used_) return bucket.burst_bytes;
+  return std::min(bucket.burst_bytes, tokens_ + bucket.rate_Bps * std::max(0.0, now_s - at_s_));
+}
+
+double BucketState::take(const TokenBucket& bucket, double now_s, std::int64_t bytes) {
+  // A message still draining holds the shaper: this one starts behind its last byte.
+  const double start = used_ ? std::max(now_s, at_s_) : now_s;
+  const double available = tokens(bucket, start);
+  const double s = double(bytes);
+  used_ = true;
+  if (s <= available) {
+    tokens_ = available - s;
+    at_s_ = start;
+    return start - now_s;
+  }
+  const double deficit = s - available;
+  const double wait = deficit * (1.0 / bucket.rate_Bps - 1.0 / bucket.line_Bps);
+  tokens_ = 0.0;
+  at_s_ = start + available / bucket.line_Bps + deficit / bucket.rate_Bps;
+  return start - now_s + std::max(0.0, wait);
+}
+
+nlohmann::ordered_json token_bucket_json(const TokenBucket& bucket) {
+  return {{"rate_bytes_per_s", bucket.rate_Bps},
+          {"burst_bytes", bucket.burst_bytes},
+          {"line_bytes_per_s", bucket.line_Bps}};
+}
+
+TokenBucket read_token_bucket(const JsonObjectReader& block) {
+  TokenBucket b;
+  b.rate_Bps = block.number("rate_bytes_per_s", 1e3, 1e12);
+  b.burst_bytes = block.number("burst_bytes", 0, 1e10);
+  b.line_Bps = block.number("line_bytes_per_s", 1e3, 1e13);
+  if (!(b.line_Bps > b.rate_Bps))
+    block.fail("line_bytes_per_s", "must be above rate_bytes_per_s (a shaper slows its link); allowed: above " +
+                                       std::to_string(b.rate_Bps));
+  return b;
+}
+
+}  // namespace gisim
