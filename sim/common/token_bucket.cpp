@@ -16,17 +16,19 @@ double BucketState::take(const TokenBucket& bucket, double now_s, std::int64_t b
   const double start = used_ ? std::max(now_s, at_s_) : now_s;
   const double available = tokens(bucket, start);
   const double s = double(bytes);
+  // While bytes pass at the line's speed the bucket still fills at the rate: it runs dry only
+  // after available * line / (line - R) bytes.
+  const double net_drain_Bps = bucket.line_Bps - bucket.rate_Bps;
+  const double at_line_bytes = available * bucket.line_Bps / net_drain_Bps;
   used_ = true;
-  if (s <= available) {
-    tokens_ = available - s;
-    at_s_ = start;
+  if (s <= at_line_bytes) {
+    at_s_ = start + s / bucket.line_Bps;
+    tokens_ = available - s * net_drain_Bps / bucket.line_Bps;
     return start - now_s;
   }
-  const double deficit = s - available;
-  const double wait = deficit * (1.0 / bucket.rate_Bps - 1.0 / bucket.line_Bps);
+  at_s_ = start + available / net_drain_Bps + (s - at_line_bytes) / bucket.rate_Bps;
   tokens_ = 0.0;
-  at_s_ = start + available / bucket.line_Bps + deficit / bucket.rate_Bps;
-  return start - now_s + std::max(0.0, wait);
+  return std::max(start - now_s, at_s_ - s / bucket.line_Bps - now_s);
 }
 
 nlohmann::ordered_json token_bucket_json(const TokenBucket& bucket) {

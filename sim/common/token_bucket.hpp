@@ -8,11 +8,12 @@
 // link's buckets (rank/link_shaping.hpp).
 //
 // The fluid rule, one bucket: a message of s bytes asked to leave at t finds tokens
-// tau = min(b, tau0 + R (t - t0)). If s <= tau it takes them and passes at the line's speed. Else
-// its first tau bytes pass at the line's speed and the rest at R, so its last byte passes at
-// t + tau / line + (s - tau) / R; the network model moves the message at the line's speed, so it is
-// held back wait = (s - tau) (1 / R - 1 / line), and the bucket is empty when its last byte passes.
-// A message asked to leave while an earlier one still drains starts behind that one's last byte.
+// tau = min(b, tau0 + R (t - t0)). Bytes pass at the line's speed while tokens last, and the bucket
+// keeps filling at R meanwhile, so the first tau line / (line - R) bytes pass at the line's speed
+// and the rest at R. The network model moves the message at the line's speed, so it is held back
+// by the difference: its last byte passes at t + tau / (line - R) + (s - tau line / (line - R)) / R,
+// held back until that less s / line; the bucket is empty then. A message asked to leave while an
+// earlier one still passes starts behind that one's last byte.
 #include <nlohmann/json.hpp>
 
 #include <cstdint>

@@ -31,9 +31,11 @@ TokenBucket gigabit_bucket() {
 // The probe's trains as gisim_pingpong sends them: one 1-byte message, then 1 to 256 of 16 KiB.
 nlohmann::ordered_json probe_block(const TokenBucket& truth, double fixed_s) {
   nlohmann::ordered_json trains = nlohmann::ordered_json::array();
+  // A full bucket runs dry after burst line / (line - R) bytes: it fills while they pass.
+  const double dry_at = truth.burst_bytes * truth.line_Bps / (truth.line_Bps - truth.rate_Bps);
   auto time_of = [&](double x) {
     double t = fixed_s + x / truth.line_Bps;
-    if (!truth.empty()) t += std::max(0.0, x - truth.burst_bytes) * (1 / truth.rate_Bps - 1 / truth.line_Bps);
+    if (!truth.empty()) t += std::max(0.0, x - dry_at) * (1 / truth.rate_Bps - 1 / truth.line_Bps);
     return t;
   };
   trains.push_back({{"messages", 1}, {"bytes", 1}, {"time_s", time_of(1)}});
@@ -95,16 +97,31 @@ std::pair<double, double> worst_case_frame(const std::string& name, const nlohma
 
 }  // namespace
 
+// How long the rule holds back `bytes` asked to leave at `now` from a bucket with `tokens` at
+// `start` (>= now: behind a message still passing), and when its last byte passes.
+std::pair<double, double> expected_hold(const TokenBucket& b, double now, double start, double tokens, double bytes) {
+  const double at_line = tokens * b.line_Bps / (b.line_Bps - b.rate_Bps);
+  if (bytes <= at_line) return {start - now, start + bytes / b.line_Bps};
+  const double last_byte = start + tokens / (b.line_Bps - b.rate_Bps) + (bytes - at_line) / b.rate_Bps;
+  return {last_byte - bytes / b.line_Bps - now, last_byte};
+}
+
 TEST_CASE("a token bucket lets its burst through and holds the rest back to its rate") {
   const TokenBucket b = gigabit_bucket();
+  const double refilled_while_passing = b.rate_Bps / b.line_Bps;
   BucketState state;
-  CHECK(state.tokens(b, 0.0) == b.burst_bytes);     // a bucket never used is full
-  CHECK(state.take(b, 1.0, 200000) == 0.0);         // within the burst: at the line's speed
-  CHECK(state.tokens(b, 1.0) == Approx(56000));
-  // 100,000 B more: 56,000 B of tokens, the other 44,000 B held to the rate.
-  CHECK(state.take(b, 1.0, 100000) == Approx(44000 * (1 / b.rate_Bps - 1 / b.line_Bps)));
+  CHECK(state.tokens(b, 0.0) == b.burst_bytes);  // a bucket never used is full
+  CHECK(state.take(b, 1.0, 200000) == 0.0);      // within the burst: at the line's speed
+  const double passed = 1.0 + 200000 / b.line_Bps;
+  const double left = b.burst_bytes - 200000 * (1 - refilled_while_passing);
+  CHECK(state.tokens(b, passed) == Approx(left));
+  // 100,000 B more: more than what is left passes at the line's speed, the rest is held to the rate.
+  const auto [hold, last_byte] = expected_hold(b, passed, passed, left, 100000);
+  // Between what the rest alone would take at the rate and the whole deficit at the rate.
+  CHECK(hold > (100000 - left / (1 - refilled_while_passing)) / b.rate_Bps - 100000 / b.line_Bps);
+  CHECK(hold < (100000 - left) / b.rate_Bps);
+  CHECK(state.take(b, passed, 100000) == Approx(hold));
   // Empty when that message's last byte passes, then refilling at the rate up to the burst.
-  const double last_byte = 1.0 + 56000 / b.line_Bps + 44000 / b.rate_Bps;
   CHECK(state.tokens(b, last_byte) == Approx(0.0).margin(1e-6));
   CHECK(state.tokens(b, last_byte + 1e-3) == Approx(b.rate_Bps * 1e-3));
   CHECK(state.tokens(b, last_byte + 1.0) == b.burst_bytes);
@@ -113,10 +130,12 @@ TEST_CASE("a token bucket lets its burst through and holds the rest back to its 
 TEST_CASE("a receiver's bucket holds back what two senders send it at once") {
   ShapedLinks links(gigabit_bucket(), 3);
   // Ranks 1 and 2 each send 200,000 B to rank 0 at the same moment: each sender's own bucket has
-  // the tokens, rank 0's receiving bucket only for the first.
+  // the tokens, rank 0's receiving bucket only for the first; the second passes behind it.
+  const TokenBucket b = gigabit_bucket();
   CHECK(links.hold_s(1, 0, 1.0, 200000) == 0.0);
-  CHECK(links.hold_s(2, 0, 1.0, 200000) ==
-        Approx(144000 * (1 / gigabit_bucket().rate_Bps - 1 / gigabit_bucket().line_Bps)));
+  const double behind = 1.0 + 200000 / b.line_Bps;
+  const double left = b.burst_bytes - 200000 * (1 - b.rate_Bps / b.line_Bps);
+  CHECK(links.hold_s(2, 0, 1.0, 200000) == Approx(expected_hold(b, 1.0, behind, left, 200000).first));
   // A third rank's link to rank 1 is untouched.
   CHECK(links.hold_s(0, 1, 1.0, 200000) == 0.0);
 }
@@ -152,7 +171,8 @@ TEST_CASE("the ping-pong without its shaper keeps the sizes the bucket let throu
   CHECK(u.replaced.back() == 2 << 20);
   for (std::size_t i = 0; i < m.sizes.size(); ++i) {
     const std::int64_t bytes = m.sizes[i].bytes;
-    INFO(bytes << " B: measured " << m.sizes[i].one_way_s << " s, without the shaper " << u.measurement.sizes[i].one_way_s);
+    INFO(bytes << " B: measured " << m.sizes[i].one_way_s << " s, without the shaper "
+               << u.measurement.sizes[i].one_way_s);
     if (bytes < u.replaced.front()) CHECK(u.measurement.sizes[i].one_way_s == m.sizes[i].one_way_s);
     // Every size from 64 KiB on was measured at s / (2 R) and is the line's again.
     if (bytes >= 65536) CHECK(u.measurement.sizes[i].one_way_s == Approx(line_one_way_s(bytes)).epsilon(0.01));
@@ -175,8 +195,9 @@ TEST_CASE("gisim calibrate-network writes a shaped link as its line and its toke
   CHECK_THAT(test::read_file(dir + "/shaped_fit.md"),
              Catch::Contains("## Burst probe: a token-bucket shaper") && Catch::Contains("Verdict: shaped"));
 
-  const auto off = test::run_command(test::gisim_binary() + " calibrate-network --token-bucket off --from-measurement " +
-                                     measurement + " --out " + dir + "/as_measured.json");
+  const auto off =
+      test::run_command(test::gisim_binary() + " calibrate-network --token-bucket off --from-measurement " +
+                        measurement + " --out " + dir + "/as_measured.json");
   REQUIRE(off.exit_code == 0);
   const PlatformModel as_measured = load_platform_model(dir + "/as_measured.json");
   CHECK(as_measured.token_bucket.empty());
@@ -195,9 +216,9 @@ TEST_CASE("platform token buckets are refused with their key path where malforme
   doc["token_bucket"] = {
       {"rate_bytes_per_s", 119.5e6}, {"burst_bytes", 50000}, {"line_bytes_per_s", 100e6}, {"origin", "test"}};
   test::write_file(dir + "/p.json", doc.dump());
-  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"),
-                    Catch::Contains("p.json") && Catch::Contains("token_bucket.line_bytes_per_s") &&
-                        Catch::Contains("above rate_bytes_per_s"));
+  CHECK_THROWS_WITH(load_platform_model(dir + "/p.json"), Catch::Contains("p.json") &&
+                                                              Catch::Contains("token_bucket.line_bytes_per_s") &&
+                                                              Catch::Contains("above rate_bytes_per_s"));
   doc["token_bucket"]["line_bytes_per_s"] = 2.5e9;
   doc["token_bucket"]["burst_bytes"] = -1;
   test::write_file(dir + "/p.json", doc.dump());

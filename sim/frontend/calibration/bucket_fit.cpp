@@ -19,7 +19,7 @@ constexpr int kBurstGridPoints = 400;
 constexpr double kShapedSpeedRatio = 2.0;  // line / rate at least this: a shaper
 // A replayed median trip this much above the link's own time waited for tokens.
 constexpr double kHeldShare = 0.02;
-constexpr int kWarmupTrips = 2;     // pingpong_main.cpp: untimed trips before the timed ones
+constexpr int kWarmupTrips = 2;        // pingpong_main.cpp: untimed trips before the timed ones
 constexpr int kLateReceiverSends = 3;  // pingpong_main.cpp: late_receiver_send_s
 
 struct HingeFit {
@@ -96,7 +96,9 @@ BucketFit fit_token_bucket(const PingPongMeasurement& m) {
   out.fixed_s = best.c;
   out.bucket.line_Bps = 1.0 / best.per_byte;
   out.bucket.rate_Bps = 1.0 / (best.per_byte + best.extra_per_byte);
-  out.bucket.burst_bytes = best.burst;
+  // The hinge is where a full bucket runs dry, having filled at R while it drained at the line's
+  // speed (common/token_bucket.hpp): the bucket itself holds that less what it refilled.
+  out.bucket.burst_bytes = best.burst * (1 - out.bucket.rate_Bps / out.bucket.line_Bps);
   double sum = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double model = best.c + best.per_byte * x[i] + best.extra_per_byte * std::max(0.0, x[i] - best.burst);
@@ -110,7 +112,7 @@ BucketFit fit_token_bucket(const PingPongMeasurement& m) {
   out.verdict = out.shaped ? "shaped: the rate is " + fixed(ratio, 1) + " times below the line's speed"
                 : !inside  ? "not shaped: no change of speed inside the probe's trains"
                            : "not shaped: the rate is within " + fixed(kShapedSpeedRatio, 0) +
-                               " times the line's speed (" + fixed(ratio, 2) + ")";
+                                " times the line's speed (" + fixed(ratio, 2) + ")";
   if (out.shaped && out.bucket.burst_bytes > out.bucket.rate_Bps * m.probe.pause_s)
     out.verdict += "; the probe's pause refills at most " + fixed(out.bucket.rate_Bps * m.probe.pause_s, 0) +
                    " B, less than the burst: the bucket may be larger than fitted";
@@ -155,14 +157,17 @@ std::string bucket_fit_report_markdown(const BucketFit& fit, const PingPongMeasu
                                        const UnshapedPingPong& unshaped) {
   std::ostringstream md;
   md << "## Burst probe: a token-bucket shaper\n\n"
-     << "Trains of " << m.probe.message_bytes << "-byte messages one way, each after " << fixed(m.probe.pause_s * 1e3, 0)
-     << " ms idle (medians of " << m.probe.windows << " windows, wall clock). Model: T(x) = c + x / line + "
+     << "Trains of " << m.probe.message_bytes << "-byte messages one way, each after "
+     << fixed(m.probe.pause_s * 1e3, 0) << " ms idle (medians of " << m.probe.windows
+     << " windows, wall clock). Model: T(x) = c + x / line + "
      << "max(0, x - b) (1 / R - 1 / line).\n\n"
      << "| parameter | value |\n|---|---:|\n"
      << "| c (first byte and acknowledgement) | " << fixed(fit.fixed_s * 1e6, 2) << " us |\n"
      << "| line speed | " << fixed(fit.bucket.line_Bps / 1e6, 1) << " MB/s |\n"
      << "| rate R | " << fixed(fit.bucket.rate_Bps / 1e6, 1) << " MB/s |\n"
-     << "| burst b | " << fixed(fit.bucket.burst_bytes, 0) << " B |\n"
+     << "| b, where a full bucket runs dry | "
+     << fixed(fit.bucket.burst_bytes * fit.bucket.line_Bps / (fit.bucket.line_Bps - fit.bucket.rate_Bps), 0) << " B |\n"
+     << "| bucket size (burst) | " << fixed(fit.bucket.burst_bytes, 0) << " B |\n"
      << "| relative rms residual | " << fixed(100 * fit.relative_rms, 1) << "% |\n\n"
      << "Verdict: " << fit.verdict << ".\n\n"
      << "| train bytes | measured (us) | fit (us) | error |\n|---:|---:|---:|---:|\n";

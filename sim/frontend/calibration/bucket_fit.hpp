@@ -5,7 +5,8 @@
 // A train of x bytes after a pause that refilled the bucket takes
 //     T(x) = c + x / line + max(0, x - b) (1 / R - 1 / line)
 // (c: the first byte and the acknowledgement; the burst b passes at the line's speed, the rest at
-// the rate R). Fitted by weighted least squares (weights 1 / T: the long trains set the rate, the
+// the rate R; b is the bucket's size plus what it refills while a burst drains at the line's speed,
+// b = burst line / (line - R)). Fitted by weighted least squares (weights 1 / T: the long trains set the rate, the
 // short ones the line) for each b of a log-spaced grid, the best b kept. A link is shaped where the
 // rate is at most half the line's speed and the burst lies inside the probe's range.
 //
@@ -27,11 +28,11 @@ namespace gisim {
 
 struct BucketFit {
   bool shaped = false;
-  TokenBucket bucket;            // the fit, shaped or not
-  double fixed_s = 0;            // c
-  double relative_rms = 0;       // of the fit over the probe's trains
-  std::string verdict;           // why shaped or not, in words
-  std::vector<double> model_s;   // per probe train, the fit's time
+  TokenBucket bucket;           // the fit, shaped or not
+  double fixed_s = 0;           // c
+  double relative_rms = 0;      // of the fit over the probe's trains
+  std::string verdict;          // why shaped or not, in words
+  std::vector<double> model_s;  // per probe train, the fit's time
 };
 
 // Throws InputError naming the measurement where its probe has fewer than 6 trains.
