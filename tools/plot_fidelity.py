@@ -6,8 +6,9 @@ usage: tools/plot_fidelity.py CSV [--out PNG]
 
 CSV is tools/fidelity_check.py's table (setting, cycle, slaves, predicted_ms, measured_ms,
 spread_ms; model, bucket_bytes and ucx_protocol optional). One series per setting, testbed bucket,
-UCX protocol, model, cycle and slave count; the network_trains model's points are filled, the
-ping-pong's alone (network) hollow where both are there. Needs matplotlib (Debian: python3-matplotlib).
+UCX protocol, model, cycle and slave count; each setting's most complete network model is filled
+(network_token_bucket where the calibration found a shaper, else network_trains) and the others
+hollow. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
 import os
@@ -67,13 +68,15 @@ def main():
     # One colour per series (tab20 alone repeats after twenty; there are up to 26 series here).
     colours = plt.get_cmap("tab20").colors + plt.get_cmap("tab20b").colors
     with_trains = {k[:3] for k in series if k[3] == "network_trains"}
+    with_bucket = {k[:3] for k in series if k[3] == "network_token_bucket"}
     for i, k in enumerate(series):
         setting, bucket, protocol, model, cycle, slaves = k
         g = [r for r in rows if key(r) == k]
         x = [float(r["measured_ms"]) for r in g]
         y = [float(r["predicted_ms"]) for r in g]
         err = [float(r["spread_ms"]) / 2 for r in g]
-        hollow = model == "network" and (int(slaves) > 1 or k[:3] in with_trains)
+        hollow = (model == "network" and (int(slaves) > 1 or k[:3] in with_trains | with_bucket)) or (
+            model == "network_trains" and k[:3] in with_bucket)
         ax.errorbar(x, y, xerr=err, fmt=(tick_markers if model == "scheduler_ticks" else markers).get(cycle, "v"), ms=5,
                     capsize=2, mfc="none" if hollow else None, color=colours[i % len(colours)],
                     label=f"{setting_label(setting, bucket, protocol)}, {cycle}, {slaves} slave(s), {model} model")
@@ -90,8 +93,8 @@ def main():
     ax.set_ylim(lo, hi)
     ax.set_xlabel("measured frame time, ms (wall clock, MPICH; bars: spread over repeats)")
     ax.set_ylabel("predicted frame time, ms (simulated clock, SMPI)")
-    ax.set_title("gisim predictions vs real runs (ping-pong platform alone, with measured trains, "
-                 "oversubscription models)", fontsize=8)
+    ax.set_title("gisim predictions vs real runs (ping-pong platform alone, with measured trains, with a "
+                 "measured token bucket, oversubscription models)", fontsize=8)
     ax.legend(fontsize=4.5, loc="center left", bbox_to_anchor=(1.01, 0.5), ncol=1 if len(series) <= 40 else 2)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
