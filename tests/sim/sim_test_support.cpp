@@ -97,12 +97,13 @@ std::string worst_case_scenario(const std::string& name, const std::string& plat
 }
 
 std::map<std::string, std::string> beowulf_worst_case_cell(const std::string& name, const std::string& key,
-                                                           const std::string& block_json) {
+                                                           const std::string& block_json, int slaves) {
   const std::string dir = scratch_directory(name);
   nlohmann::json p = nlohmann::json::parse(read_file(source_path("platforms/gigabit_beowulf.json")));
   if (!block_json.empty()) p[key] = nlohmann::json::parse(block_json);
   write_file(dir + "/p.json", p.dump());
-  write_file(dir + "/s.json", worst_case_scenario(name, dir + "/p.json", "[1]", "[1000]", 2, 3, dir + "/out"));
+  write_file(dir + "/s.json", worst_case_scenario(name, dir + "/p.json", "[" + std::to_string(slaves) + "]", "[1000]",
+                                                  2, 3, dir + "/out"));
   const CommandResult r = run_command(gisim_binary() + " run " + dir + "/s.json");
   if (r.exit_code != 0) throw std::runtime_error("gisim run " + dir + "/s.json failed:\n" + r.output);
   const auto cells = csv_table(read_file(dir + "/out/cells.csv"));

@@ -37,11 +37,12 @@ std::vector<std::map<std::string, std::string>> csv_table(const std::string& tex
 std::string worst_case_scenario(const std::string& name, const std::string& platform, const std::string& machines,
                                 const std::string& photons, int frames, int bounce_limit, const std::string& output,
                                 const std::string& extra = "");
-// cells.csv's row of a 1-slave, 1,000-photon worst-case cell (2 frames, bounce limit 3: three pairs
-// of slave messages sent back to back) run on platforms/gigabit_beowulf.json with `block` added to
-// the platform's root as `key` (nothing added where `block` is empty), in scratch folder `name`.
+// cells.csv's row of a 1,000-photon worst-case cell of `slaves` slaves (2 frames, bounce limit 3:
+// three pairs of slave messages sent back to back) run on platforms/gigabit_beowulf.json with
+// `block` added to the platform's root as `key` (nothing added where `block` is empty), in scratch
+// folder `name`.
 std::map<std::string, std::string> beowulf_worst_case_cell(const std::string& name, const std::string& key,
-                                                           const std::string& block_json);
+                                                           const std::string& block_json, int slaves = 1);
 // A physical scenario on `scene` (relative to scenarios/, or absolute), bounce limit 4, 2 frames,
 // written into the test's scratch folder; `extra_cycle` is appended inside "cycle" (e.g. R"(, "variant": "async")").
 Scenario physical_scenario(const std::string& name, const std::string& scene, const std::string& extra_cycle = "",

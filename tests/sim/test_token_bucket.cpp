@@ -89,9 +89,9 @@ double shaped_one_way_s(std::int64_t bytes) {
 
 // Simulated mean frame ms and the master's bytes per frame of test::beowulf_worst_case_cell with
 // `bucket` as its token_bucket block (none where null).
-std::pair<double, double> worst_case_frame(const std::string& name, const nlohmann::json& bucket) {
-  const auto cell =
-      test::beowulf_worst_case_cell("token_bucket_" + name, "token_bucket", bucket.is_null() ? "" : bucket.dump());
+std::pair<double, double> worst_case_frame(const std::string& name, const nlohmann::json& bucket, int slaves = 1) {
+  const auto cell = test::beowulf_worst_case_cell("token_bucket_" + name, "token_bucket",
+                                                  bucket.is_null() ? "" : bucket.dump(), slaves);
   return {std::stod(cell.at("mean_frame_ms")), std::stod(cell.at("master_bytes_per_frame"))};
 }
 
@@ -255,4 +255,18 @@ TEST_CASE("a platform's token bucket slows the simulated frames to its rate once
   CHECK(empty_bytes == bytes);
   CHECK(empty_ms - plain_ms == Approx(bytes / 1e6 * 1e3).epsilon(0.03));
   CHECK(deep_ms == Approx(plain_ms).epsilon(1e-9));
+}
+
+TEST_CASE("with four slaves the master's own link's buckets carry all its traffic") {
+  const auto [plain_ms, bytes] = worst_case_frame("four_plain", nullptr, 4);
+  const auto [empty_ms, empty_bytes] = worst_case_frame(
+      "four_empty", {{"rate_bytes_per_s", 1e6}, {"burst_bytes", 0}, {"line_bytes_per_s", 1e12}, {"origin", "test"}}, 4);
+  INFO("plain " << plain_ms << " ms, empty bucket " << empty_ms << " ms (simulated); master bytes per frame " << bytes);
+  CHECK(empty_bytes == bytes);
+  // Every byte the master sends waits in its sending bucket and every byte it receives in its
+  // receiving one: at most all of them one after the other, at least the larger half (sends and
+  // receives may overlap). Each slave's own link carries a quarter and adds nothing beyond.
+  const double added_ms = empty_ms - plain_ms;
+  CHECK(added_ms <= bytes / 1e6 * 1e3 * 1.03);
+  CHECK(added_ms >= bytes / 2 / 1e6 * 1e3 * 0.97);
 }
