@@ -208,6 +208,8 @@ gisim_test(test_sim_token_bucket SOURCES sim/test_token_bucket.cpp ${PROJECT_SOU
 add_dependencies(test_sim_token_bucket gisim gisim_cycle_smpi gisim_pingpong_smpi)
 add_test(NAME tools_testbed_arguments COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_testbed_arguments.sh)
 add_test(NAME tools_paper_held_out_floor COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_paper_held_out_floor.sh)
+add_test(NAME tools:fidelity_summary.py:the_goal_figures_of_a_known_table_and_of_the_committed_one
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_summary.sh)
 add_test(NAME tools_fidelity_platforms COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_fidelity_platforms.sh
                                         $<TARGET_FILE:gisim>)
 # Every tool's command line (tests/tools/test_tool_command_line.sh): --help names each option and
@@ -233,6 +235,7 @@ gisim_tool_command_line(plot_paper_tables.py "RUN_DIR PAPER_DIR OUT_DIR TITLE" M
 gisim_tool_command_line(plot_gigabit_vs_vm.py "VM_DIR GIGABIT_DIR PAPER_DIR OUT_DIR" MODULES matplotlib ARGS a b c d)
 gisim_tool_command_line(plot_physical.py "RESULTS_DIR --worst-case --out" MODULES matplotlib ARGS a)
 gisim_tool_command_line(plot_fidelity.py "CSV --out" MODULES matplotlib ARGS a)
+gisim_tool_command_line(fidelity_summary.py "CSV --settings --slaves --since" ARGS a)
 gisim_tool_command_line(paper_consistency.py "PAPER_DIR RUN_DIR OUT.md" ARGS a b c)
 gisim_tool_command_line(paper_held_out_floor.py "PAPER_DIR OUT.md LABEL=RUN_DIR" MODULES numpy scipy ARGS a b)
 gisim_tool_command_line(fidelity_check.py "--gisim --settings --slaves --photons --repeats --frames --warmup-frames \

@@ -47,6 +47,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fidelity_summary import summary  # noqa: E402
 from gisim_tools import cli, locate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -576,6 +577,9 @@ def main():
     python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     subprocess.run([python, os.path.join(ROOT, "tools", "plot_fidelity.py"), csv_path], check=True)
     print(f"fidelity_check: {csv_path}")
+    print("fidelity_check: this run's cells (tools/fidelity_summary.py gives the same for any rows of the table):")
+    for model, cells, median, within, worst in summary([{k: str(v) for k, v in r.items()} for r in rows]):
+        print(f"  {model}: {cells} cells, median |error| {median:.1f} %, {within} within 10 %, worst {worst:.1f} %")
     for h in HANGS:
         print(f"fidelity_check: hung in the end: {h}")
 
