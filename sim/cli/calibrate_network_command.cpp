@@ -71,9 +71,8 @@ int calibrate_network_command(const NetworkCalibrationRequest& c, const std::str
   std::optional<UnshapedPingPong> unshaped;
   if (c.token_bucket == "auto" && !m.probe.empty()) {
     bucket = fit_token_bucket(m);
-    unshaped = without_shaper(m, bucket->bucket);
-    bucket_md = bucket_fit_report_markdown(*bucket, m, *unshaped);
-    if (!bucket->shaped) unshaped.reset();
+    if (bucket->shaped) unshaped = without_shaper(m, bucket->bucket);
+    bucket_md = bucket_fit_report_markdown(*bucket, m, unshaped ? unshaped->replaced : std::vector<std::int64_t>{});
   }
   const NetworkFit fit = unshaped ? fit_network(unshaped->measurement) : pingpong_fit;
   PlatformModel platform = calibrated_platform(fit, m, c.nodes, command, c.out);

@@ -270,3 +270,25 @@ TEST_CASE("with four slaves the master's own link's buckets carry all its traffi
   CHECK(added_ms <= bytes / 1e6 * 1e3 * 1.03);
   CHECK(added_ms >= bytes / 2 / 1e6 * 1e3 * 0.97);
 }
+
+TEST_CASE("a burst probe out of order or too short to fit is refused naming the measurement") {
+  nlohmann::ordered_json probe = probe_block(gigabit_bucket(), 30e-6);
+  std::swap(probe["trains"][3], probe["trains"][4]);
+  const std::string unordered = measurement_file("bucket_probe_unordered", line_one_way_s, probe);
+  CHECK_THROWS_WITH(load_pingpong_measurement(unordered), Catch::Contains("pingpong.json") &&
+                                                              Catch::Contains("burst_probe.trains") &&
+                                                              Catch::Contains("strictly ascending"));
+  probe = probe_block(gigabit_bucket(), 30e-6);
+  probe["trains"] = {probe["trains"][0], probe["trains"][1], probe["trains"][2]};
+  const std::string few = measurement_file("bucket_probe_few", line_one_way_s, probe);
+  CHECK_THROWS_WITH(fit_token_bucket(load_pingpong_measurement(few)), Catch::Contains("pingpong.json") &&
+                                                                          Catch::Contains("burst_probe.trains") &&
+                                                                          Catch::Contains("at least 6"));
+  // The command gives the same error, exit 2, and writes no platform.
+  const std::string dir = test::scratch_directory("bucket_probe_few_out");
+  const auto r = test::run_command(test::gisim_binary() + " calibrate-network --from-measurement " + few + " --out " +
+                                   dir + "/never.json");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("at least 6"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/never.json"));
+}

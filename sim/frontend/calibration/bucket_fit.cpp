@@ -154,7 +154,7 @@ UnshapedPingPong without_shaper(const PingPongMeasurement& m, const TokenBucket&
 }
 
 std::string bucket_fit_report_markdown(const BucketFit& fit, const PingPongMeasurement& m,
-                                       const UnshapedPingPong& unshaped) {
+                                       const std::vector<std::int64_t>& replaced) {
   std::ostringstream md;
   md << "## Burst probe: a token-bucket shaper\n\n"
      << "Trains of " << m.probe.message_bytes << "-byte messages one way, each after "
@@ -178,8 +178,8 @@ std::string bucket_fit_report_markdown(const BucketFit& fit, const PingPongMeasu
   }
   if (fit.shaped) {
     md << "\nPing-pong sizes the replayed buckets held (their one-way time replaced by the line's): ";
-    if (unshaped.replaced.empty()) md << "none";
-    for (std::size_t i = 0; i < unshaped.replaced.size(); ++i) md << (i ? ", " : "") << unshaped.replaced[i];
+    if (replaced.empty()) md << "none";
+    for (std::size_t i = 0; i < replaced.size(); ++i) md << (i ? ", " : "") << replaced[i];
     md << ". The platform's link is the line; its `token_bucket` block paces it.\n";
   }
   return md.str();

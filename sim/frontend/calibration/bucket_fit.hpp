@@ -44,8 +44,9 @@ struct UnshapedPingPong {
 };
 UnshapedPingPong without_shaper(const PingPongMeasurement& m, const TokenBucket& bucket);
 
-// The report's section: the fit, per train measured against fitted, the sizes replaced.
+// The report's section: the fit, per train measured against fitted, and where shaped the sizes
+// without_shaper replaced.
 std::string bucket_fit_report_markdown(const BucketFit& fit, const PingPongMeasurement& m,
-                                       const UnshapedPingPong& unshaped);
+                                       const std::vector<std::int64_t>& replaced);
 
 }  // namespace gisim
