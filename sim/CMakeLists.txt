@@ -164,6 +164,7 @@ add_library(gisim_frontend STATIC
   frontend/input/scenario_keys.cpp
   frontend/input/replication_keys.cpp
   frontend/launch/scenario_run.cpp
+  frontend/launch/smpi_allocator.cpp
   frontend/input/smpi_options.cpp
   frontend/launch/sweep_shard.cpp
   common/slave_memory.cpp
@@ -175,6 +176,16 @@ add_library(gisim_frontend STATIC
 target_include_directories(gisim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GISIM_GENERATED_DIR})
 pkg_get_variable(SIMGRID_LIBDIR simgrid libdir)
 target_compile_definitions(gisim_frontend PRIVATE GISIM_SMPIMAIN="${SIMGRID_LIBDIR}/simgrid/smpimain")
+# The simulation process's allocator (frontend/launch/smpi_allocator.hpp): jemalloc where Debian's
+# libjemalloc2 is installed; without it, glibc's.
+find_library(GISIM_JEMALLOC_LIBRARY NAMES libjemalloc.so.2 jemalloc)
+if(GISIM_JEMALLOC_LIBRARY)
+  message(STATUS "gisim: SMPI simulations preload ${GISIM_JEMALLOC_LIBRARY}")
+  target_compile_definitions(gisim_frontend PRIVATE GISIM_JEMALLOC_LIBRARY="${GISIM_JEMALLOC_LIBRARY}")
+else()
+  message(STATUS "gisim: libjemalloc not found (Debian package libjemalloc2): SMPI simulations use glibc's allocator")
+  target_compile_definitions(gisim_frontend PRIVATE GISIM_JEMALLOC_LIBRARY="")
+endif()
 find_package(Threads REQUIRED)  # reference maps traced on every core (common/whole_scene_map.cpp)
 target_link_libraries(gisim_frontend PUBLIC gisim_core gisim_device_model PRIVATE gisim_warnings PkgConfig::GSL Threads::Threads)
 add_dependencies(gisim_frontend gisim_cycle_smpi gisim_pingpong_smpi)

@@ -138,6 +138,7 @@ endif()
 # Issue 11: what-if at large node counts.
 gisim_test(test_sim_cluster_platforms SOURCES sim/test_cluster_platforms.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_smpi_options SOURCES sim/test_smpi_options.cpp LIBS gisim_sim_test_support)
+gisim_test(test_sim_smpi_allocator SOURCES sim/test_smpi_allocator.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_scaling SOURCES sim/test_scaling_analysis.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_csv_table SOURCES sim/test_csv_table.cpp LIBS gisim_sim_test_support)
 gisim_test(test_sim_chrome_trace SOURCES sim/test_chrome_trace.cpp LIBS gisim_frontend)

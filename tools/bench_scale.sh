@@ -14,7 +14,10 @@
 #      each wall figure: on a shared machine they move less with the load than wall seconds do. A third
 #      run, the skeleton charging the platform's modelled compute where gisim does (its simulated frame
 #      times checked equal to gisim's), separates gisim's own cost from what SimGrid costs for gisim's
-#      simulated timeline.
+#      simulated timeline. gisim's simulations preload jemalloc where it is installed
+#      (sim/frontend/launch/smpi_allocator.hpp; its wall_clock.json says which allocator ran): the
+#      skeleton runs as a plain SMPI program (glibc's allocator) and, where gisim's ran with another,
+#      again with that one, and both ratios are shown.
 #   2. physical, PHYS_BIG_SLAVES (default 256; goal 4096) slaves on the 1M-triangle scene: completes
 #   3. physical, PHYS_SLAVES (default 256; goal 1024) x PHYS_PHOTONS (default 200000; goal 1000000)
 #      on the Cornell box: gisim memory <= 4 GB
@@ -83,9 +86,10 @@ JSON
 # The skeleton again, charging the platform's modelled compute where gisim's worst case does: gisim's
 # simulated timeline (its frame times are checked against gisim's frames.jsonl) with none of gisim's
 # code, so gisim against it is what gisim's own code costs. Args: slaves photons gisim_wall gisim_cpu
-# gisim_maxrss_kB (gisim's run of the same cell, in $work/wc<slaves>.out).
+# gisim_maxrss_kB (gisim's run of the same cell, in $work/wc<slaves>.out) [allocator library gisim's
+# simulation preloaded, which this skeleton then preloads too].
 modelled_skeleton() {
-  local n=$1 photons=$2 gw=$3 gc=$4 gm=$5 costs
+  local n=$1 photons=$2 gw=$3 gc=$4 gm=$5 library=${6:-} costs
   costs=$(python3 - "$PWD/platforms/gigabit_cluster.json" <<'PY'
 import json, sys
 p = json.load(open(sys.argv[1]))["parameters"]
@@ -99,7 +103,7 @@ PY
     return
   fi
   read -r message_s element_s <<< "$costs"
-  read -r mw mm mc < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
+  read -r mw mm mc < <(timed env ${library:+LD_PRELOAD="$library"} smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
     -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
     --log=root.thres:warning "$skeleton" "$photons" 2 3 36 "$message_s" "$element_s")
   local same
@@ -111,8 +115,8 @@ equal = len(gisim) == len(skeleton) and all(abs(a - b) <= 1e-9 * abs(a) for a, b
 print("yes" if equal else "NO (gisim %s, skeleton %s)" % (gisim, skeleton))
 PY
 ) || same="not checked (no frames from one of them)"
-  printf "          skeleton with gisim's modelled compute (%s s a message, %s s an element, simulated; gisim's frame-start barrier): %.1f s wall, %.1f s CPU, %.3f GB; its simulated frame times equal gisim's (within 1e-9): %s\n" \
-    "$message_s" "$element_s" "$mw" "$mc" "$(awk "BEGIN{print $mm/1e6}")" "$same"
+  printf "          skeleton with gisim's modelled compute (%s s a message, %s s an element, simulated; gisim's frame-start barrier; allocator %s): %.1f s wall, %.1f s CPU, %.3f GB; its simulated frame times equal gisim's (within 1e-9): %s\n" \
+    "$message_s" "$element_s" "${library:-glibc}" "$mw" "$mc" "$(awk "BEGIN{print $mm/1e6}")" "$same"
   printf "          gisim/that skeleton (gisim's own code, beyond what SimGrid costs for the same simulated timeline): wall %s, CPU %s, memory %s\n" \
     "$(awk "BEGIN{printf \"%.2f\", $gw / $mw}")" "$(awk "BEGIN{printf \"%.2f\", $gc / $mc}")" "$(awk "BEGIN{printf \"%.2f\", $gm / $mm}")"
 }
@@ -131,12 +135,26 @@ if [[ " $stages " == *" 1 "* ]]; then
     memory_ratio=$(awk "BEGIN{printf \"%.2f\", $gm / $sm}")
     printf "   %5d slaves: gisim %.1f s wall, %.1f s CPU, %.3f GB; skeleton %.1f s wall, %.1f s CPU, %.3f GB\n" \
       "$n" "$gw" "$gc" "$(awk "BEGIN{print $gm/1e6}")" "$sw" "$sc" "$(awk "BEGIN{print $sm/1e6}")"
-    printf "          gisim/skeleton: wall %s (goal <= 1.2: %s; <= 2: %s), CPU %s, memory %s (goal <= 1.2: %s)" \
+    printf "          gisim/skeleton (a plain SMPI program, glibc's allocator): wall %s (goal <= 1.2: %s; <= 2: %s), CPU %s, memory %s (goal <= 1.2: %s)" \
       "$ratio" "$(verdict "$ratio <= 1.2")" "$(verdict "$ratio <= 2")" "$(awk "BEGIN{printf \"%.2f\", $gc / $sc}")" \
       "$memory_ratio" "$(verdict "$memory_ratio <= 1.2")"
     if [ "$n" -ge 16384 ]; then printf "; memory goal <= 1 GB: %s" "$(verdict "$gm <= 1e6")"; fi
     echo
-    modelled_skeleton "$n" "$photons" "$gw" "$gc" "$gm"
+    allocator=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("smpi_allocator", "system"))' \
+      "$work/wc$n.out/wall_clock.json" 2> /dev/null || echo "unknown")
+    echo "          gisim's simulation ran with the allocator: $allocator"
+    library=$(sed -n 's/^jemalloc (\(.*\)):.*/\1/p' <<< "$allocator")
+    if [ -n "$library" ]; then
+      read -r jw jm jc < <(LD_PRELOAD=$library timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
+        -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
+        --log=root.thres:warning "$skeleton" "$photons" 2 3 36)
+      jratio=$(awk "BEGIN{printf \"%.2f\", $gw / $jw}")
+      jmemory=$(awk "BEGIN{printf \"%.2f\", $gm / $jm}")
+      printf "          skeleton with gisim's allocator (LD_PRELOAD=%s): %.1f s wall, %.1f s CPU, %.3f GB; gisim/that skeleton: wall %s (<= 1.2: %s), CPU %s, memory %s (<= 1.2: %s)\n" \
+        "$library" "$jw" "$jc" "$(awk "BEGIN{print $jm/1e6}")" "$jratio" "$(verdict "$jratio <= 1.2")" \
+        "$(awk "BEGIN{printf \"%.2f\", $gc / $jc}")" "$jmemory" "$(verdict "$jmemory <= 1.2")"
+    fi
+    modelled_skeleton "$n" "$photons" "$gw" "$gc" "$gm" "$library"
     # The skeleton ran on what `gisim platform` wrote; gisim's summary says which options it ran with.
     gisim_cfg=$(python3 -c 'import json,sys; [print("--cfg=%s:%s" % kv) for kv in json.load(open(sys.argv[1]))["smpirun_cfg"].items()]' \
       "$work/wc$n.out/summary.json" 2> /dev/null || echo "(no summary)")

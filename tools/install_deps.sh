@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib/cli.sh"
 packages=(build-essential cmake pkg-config git
           libsimgrid-dev mpich libmpich-dev libglm-dev catch2 nlohmann-json3-dev libcli11-dev
-          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev python3 python3-matplotlib python3-numpy python3-scipy
+          librandom123-dev libtinyobjloader-dev libstb-dev libgsl-dev libjemalloc2 python3 python3-matplotlib python3-numpy python3-scipy
           python3-pandas python3-pytest python3-jsonschema pajeng chromium
           clang-format)
 case "${1:-}" in

@@ -13,6 +13,7 @@
 #include "frontend/launch/progress_display.hpp"
 #include "frontend/launch/run_status.hpp"
 #include "frontend/launch/scenario_run.hpp"
+#include "frontend/launch/smpi_allocator.hpp"
 #include "frontend/launch/sweep_shard.hpp"
 #include "json_reader.hpp"
 
@@ -129,7 +130,7 @@ void print_run_result(const Scenario& scenario, const ScenarioResult& result, co
   throw std::runtime_error(message);
 }
 
-// What run refuses about where the ranks run; validate checks the same. A "cuda" device choice
+// What run refuses about where and how the ranks run; validate checks the same. A "cuda" device choice
 // needs CUDA where the ranks run: on this machine, unless a hostfile places them elsewhere.
 Backend check_backend(const Scenario& scenario, const RunRequest& q) {
   const Backend backend = q.backend == "mpich" ? Backend::Mpich : Backend::Smpi;
@@ -139,6 +140,7 @@ Backend check_backend(const Scenario& scenario, const RunRequest& q) {
     require_regular_file(q.mpich.hostfile, "--hostfile");
     return backend;
   }
+  if (backend == Backend::Smpi) smpi_allocator();  // GISIM_SMPI_ALLOCATOR, refused before anything runs
   const std::pair<const char*, const std::string&> roles[] = {{"master", scenario.physical.master_kernels},
                                                               {"slave", scenario.physical.slave_kernels}};
   for (const auto& [role, choice] : roles) {

@@ -73,6 +73,7 @@ TEST_CASE("the scenario's and the command line's smpirun options reach smpirun, 
 
 TEST_CASE("an SMPI launch starts smpimain itself and through smpirun where smpimain is not found alike") {
   const SmpiOptions cfg = {{"network/model", "CM02"}};
+  setenv("GISIM_SMPI_ALLOCATOR", "system", 1);  // the preload's own test: test_smpi_allocator.cpp
   unsetenv("GISIM_SMPIMAIN");
   const std::string direct = smpi_command("p.xml", "hosts", 3, cfg, "/x/prog.so", "plan.json");
   INFO(direct);
@@ -84,6 +85,7 @@ TEST_CASE("an SMPI launch starts smpimain itself and through smpirun where smpim
   setenv("GISIM_SMPIMAIN", "/nonexistent/smpimain", 1);
   const std::string wrapped = smpi_command("p.xml", "hosts", 3, cfg, "/x/prog.so", "plan.json");
   unsetenv("GISIM_SMPIMAIN");
+  unsetenv("GISIM_SMPI_ALLOCATOR");
   INFO(wrapped);
   CHECK(wrapped.rfind("smpirun -platform 'p.xml' -hostfile 'hosts' -np 3 -no-privatize ", 0) == 0);
   CHECK(wrapped.find("--log=root.thres:warning '/x/prog.so' plan.json") != std::string::npos);

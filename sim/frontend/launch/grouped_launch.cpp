@@ -68,6 +68,7 @@ LaunchResult launch_per_slave_count(const RunPlan& plan, const std::vector<std::
     all.frames.insert(all.frames.end(), r.frames.begin(), r.frames.end());
     all.wall_s += r.wall_s;
     all.smpirun_cfg = r.smpirun_cfg;
+    all.smpi_allocator = r.smpi_allocator;
   }
   std::stable_sort(all.frames.begin(), all.frames.end(), [](const FrameRecord& a, const FrameRecord& b) {
     return a.cell != b.cell ? a.cell < b.cell : a.frame < b.frame;

@@ -2,6 +2,7 @@
 
 #include "frontend/input/install_paths.hpp"
 #include "frontend/launch/process_tree.hpp"
+#include "frontend/launch/smpi_allocator.hpp"
 #include "json_reader.hpp"
 
 #include <poll.h>
@@ -162,6 +163,7 @@ std::string smpi_command(const std::string& platform_xml, const std::string& hos
   for (const auto& c : cfg) options << " --cfg=" << shell_quote(c.key + ":" + c.value);
   options << " --log=root.thres:warning";
   std::ostringstream cmd;
+  cmd << allocator_environment(smpi_allocator());
   if (const std::string smpimain = smpimain_path(); std::filesystem::exists(smpimain)) {
     // What smpirun would start, without its shell script around it (its forks cost each launch):
     // its options as it sets them (no privatization, the hostfile's first RANKS hosts, its default
@@ -409,6 +411,9 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
     result.smpirun_cfg = smpirun_options(g, platform, options.smpi);
+    const SmpiAllocator allocator = smpi_allocator();
+    result.smpi_allocator =
+        allocator.name + (allocator.library.empty() ? "" : " (" + allocator.library + ")") + ": " + allocator.why;
     cmd << smpi_command(fs::path(g.xml_path).filename(), fs::path(g.hostfile_path).filename(), ranks,
                         result.smpirun_cfg, fs::absolute(program), arguments);
   } else {

@@ -22,6 +22,7 @@ struct LaunchResult {
   // smpirun's --cfg options as run: the platform's, gisim's scale defaults, then the user's
   // (later ones replace earlier ones of the same key). Empty for MPICH.
   SmpiOptions smpirun_cfg;
+  std::string smpi_allocator;  // the simulation process's allocator and why (smpi_allocator.hpp); "" for MPICH
 };
 
 // Called after each cell with (cells done, cells in all).
@@ -80,8 +81,8 @@ std::string describe_program_end(int wait_status, const std::string& exit_codes,
 // The command that runs `program` (a path) with `arguments` (shell-quoted) as RANKS SMPI ranks on
 // the platform XML and the hostfile's first RANKS hosts, with the --cfg options and modelled compute
 // only: SimGrid's smpimain started as smpirun would start it, or smpirun itself where smpimain is
-// not where libsimgrid-dev puts it. The one place gisim spells an SMPI launch (the frame cycle and
-// the simulated ping-pong).
+// not where libsimgrid-dev puts it; with the allocator smpi_allocator() chooses preloaded. The one
+// place gisim spells an SMPI launch (the frame cycle and the simulated ping-pong).
 std::string smpi_command(const std::string& platform_xml, const std::string& hostfile, int ranks,
                          const SmpiOptions& cfg, const std::string& program, const std::string& arguments);
 // Runs a shell command, passing its output through; throws when it exits non-zero. Returns wall seconds.

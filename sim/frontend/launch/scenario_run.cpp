@@ -69,6 +69,7 @@ ScenarioResult run_scenario(const Scenario& scenario, Backend backend, const std
       launch_per_slave_count(plan, ids, scenario.platform, scratch_directory, backend, progress, launch_options);
   ScenarioResult result = summarise_scenario(scenario, std::move(launch.frames), launch.wall_s,
                                              std::move(launch.smpirun_cfg), maps ? scratch_directory : std::string());
+  result.smpi_allocator = launch.smpi_allocator;
   if (plan.trace.cell >= 0) {
     const Cell& cell = plan.cells[std::size_t(plan.trace.cell)];
     const ChromeTraceFacts facts{result.cells.empty() ? "" : result.cells.front().clock,
@@ -171,6 +172,7 @@ nlohmann::ordered_json write_cell_files(const Scenario& scenario, const Scenario
   wall["launch_wall_s"] = r.launch_wall_s;
   wall["frames_wall_total_s"] = wall_total;
   wall["wall_s_per_frame"] = r.frames.empty() ? 0.0 : wall_total / double(r.frames.size());
+  if (!r.smpi_allocator.empty()) wall["smpi_allocator"] = r.smpi_allocator;
   write_text(partial + "/wall_clock.json", wall.dump(2) + "\n");
   write_text(partial + "/cells_wall.csv", cells_wall_csv(r.cells));
   return summary;

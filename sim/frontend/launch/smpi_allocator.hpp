@@ -1,0 +1,27 @@
+#pragma once
+// The memory allocator SimGrid's simulation process runs with. SimGrid keeps every pending
+// communication in linked lists and walks them on each completion; with glibc's allocator their
+// nodes lie scattered among the ranks' buffers, with jemalloc (size classes kept apart) they lie
+// packed, and a large cell's walks cost much less wall time. The simulated figures do not depend on it.
+//
+// GISIM_SMPI_ALLOCATOR chooses: "jemalloc" (the default where the build found libjemalloc and the
+// environment preloads nothing else) or "system" (glibc's). An LD_PRELOAD of the user's own is kept
+// as it is; an explicit "jemalloc" is added after it.
+#include <string>
+
+namespace gisim {
+
+struct SmpiAllocator {
+  std::string name;     // "jemalloc" or "system"
+  std::string library;  // the preloaded library ("" for system)
+  std::string why;      // how it was chosen, for wall_clock.json
+};
+
+// Throws InputError for a GISIM_SMPI_ALLOCATOR that is not one of the two, or "jemalloc" where
+// the library is missing.
+SmpiAllocator smpi_allocator();
+
+// The environment assignment that gives a command the allocator ("LD_PRELOAD='...' " or "").
+std::string allocator_environment(const SmpiAllocator& allocator);
+
+}  // namespace gisim
