@@ -47,6 +47,7 @@ class Channel {
   // Its pending compute points at its tick schedule: not copied or moved.
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
+  ~Channel() { shaping_.release(); }  // a channel ends with its cell, before MPI_Finalize
   // > 0: every wait busy-polls, MPI_Test then this much CPU charged on the host, as MPICH's
   // blocking calls spin on an oversubscribed host (sim/rank/host_sharing.hpp says when). 0: blocking waits.
   void set_poll_slice(double seconds) { poll_slice_s_ = seconds; }

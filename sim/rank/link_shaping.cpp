@@ -38,6 +38,16 @@ void LinkShaping::set_bucket(const TokenBucket& bucket, MPI_Comm comm) {
 #endif
 }
 
+void LinkShaping::release() {
+#if defined(GISIM_SMPI)
+  if (!links_) return;
+  MPI_Group_free(&group_);
+  MPI_Group_free(&world_group_);
+  links_ = nullptr;
+  world_of_.clear();
+#endif
+}
+
 int LinkShaping::world_rank_of(int rank) {
   const auto known = world_of_.find(rank);
   if (known != world_of_.end()) return known->second;

@@ -23,6 +23,8 @@ class LinkShaping {
   // Called once a message from `source` with `tag` has been received: waits (holding no core)
   // until the time its sender recorded, where that is later.
   void after_receive(int source, int tag);
+  // Frees the two groups set_bucket took; call it before MPI_Finalize (Channel's destructor does).
+  void release();
 
  private:
   int world_rank_of(int rank);

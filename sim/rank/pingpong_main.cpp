@@ -355,6 +355,7 @@ int main(int argc, char** argv) {
   // Both ranks enter MPI_Finalize together: with UCX over TCP, a rank that finalizes while its
   // peer is still busy was seen to hang in the endpoint flush.
   MPI_Barrier(MPI_COMM_WORLD);
+  g_shaping[rank].release();
   MPI_Finalize();
   return 0;
 }
