@@ -67,20 +67,19 @@ TEST_CASE("the simulation preloads jemalloc by default and glibc's allocator whe
     CHECK(smpi_allocator().why.find("LD_PRELOAD is set") != std::string::npos);
     CHECK(launch_command().rfind("SMPI_GLOBAL_SIZE=3 ", 0) == 0);
     const ScopedVariable asked("GISIM_SMPI_ALLOCATOR", std::string("jemalloc"));
-    CHECK(launch_command().rfind("LD_PRELOAD='/their/preload.so:" + chosen.library + "' SMPI_GLOBAL_SIZE=3 ", 0) ==
-          0);
+    CHECK(launch_command().rfind("LD_PRELOAD='/their/preload.so:" + chosen.library + "' SMPI_GLOBAL_SIZE=3 ", 0) == 0);
   }
   const ScopedVariable bad("GISIM_SMPI_ALLOCATOR", std::string("tcmalloc"));
-  CHECK_THROWS_WITH(smpi_allocator(), Catch::Contains("GISIM_SMPI_ALLOCATOR=tcmalloc") &&
-                                          Catch::Contains("allowed: jemalloc, system"));
+  CHECK_THROWS_WITH(smpi_allocator(),
+                    Catch::Contains("GISIM_SMPI_ALLOCATOR=tcmalloc") && Catch::Contains("allowed: jemalloc, system"));
 }
 
 TEST_CASE("both allocators give the same simulated figures and wall_clock json names the one that ran") {
   const ScopedVariable no_choice("GISIM_SMPI_ALLOCATOR", std::nullopt);
   const std::string dir = test::scratch_directory("smpi_allocator_runs");
   test::write_file(dir + "/s.json",
-                   test::worst_case_scenario("allocator", test::source_path("platforms/gigabit_cluster.json"),
-                                             "[1, 4]", "[500, 2000]", 2, 3, "out", ""));
+                   test::worst_case_scenario("allocator", test::source_path("platforms/gigabit_cluster.json"), "[1, 4]",
+                                             "[500, 2000]", 2, 3, "out", ""));
   std::string cells[2], wall[2];
   const char* choices[2] = {"system", ""};
   for (int k = 0; k < 2; ++k) {
@@ -108,8 +107,7 @@ TEST_CASE("a bad GISIM_SMPI_ALLOCATOR stops validate and run with exit 2 before 
                                      "/s.json --output " + dir + "/out");
     INFO(r.output);
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("GISIM_SMPI_ALLOCATOR=fast: not an allocator; allowed: jemalloc, system") !=
-          std::string::npos);
+    CHECK(r.output.find("GISIM_SMPI_ALLOCATOR=fast: not an allocator; allowed: jemalloc, system") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir + "/out"));
     CHECK_FALSE(std::filesystem::exists(dir + "/out.partial"));
   }
