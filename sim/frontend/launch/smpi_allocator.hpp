@@ -1,8 +1,9 @@
 #pragma once
 // The memory allocator SimGrid's simulation process runs with. SimGrid keeps every pending
-// communication in linked lists and walks them on each completion; with glibc's allocator their
-// nodes lie scattered among the ranks' buffers, with jemalloc (size classes kept apart) they lie
-// packed, and a large cell's walks cost much less wall time. The simulated figures do not depend on it.
+// communication in linked lists of small nodes and walks them on each completion; jemalloc keeps
+// small objects of one size class together where glibc's allocator mixes them with the ranks'
+// buffers, and a large cell's simulation takes much less wall time with it
+// (results/scaling/README.md). The simulated figures do not depend on it.
 //
 // GISIM_SMPI_ALLOCATOR chooses: "jemalloc" (the default where the build found libjemalloc and the
 // environment preloads nothing else) or "system" (glibc's). An LD_PRELOAD of the user's own is kept
