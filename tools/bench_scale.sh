@@ -83,6 +83,17 @@ JSON
   echo "$work/$1.json"
 }
 
+# The fan-out skeleton, timed, on the platform.xml, hostfile and smpirun options `gisim platform
+# --slaves N` wrote: N PHOTONS LIBRARY [COSTS...] (LIBRARY: an allocator to preload, "" for none;
+# COSTS: the modelled compute's, MESSAGE_S ELEMENT_S). Its output stays in $work/log.
+skeleton_timed() {
+  local n=$1 photons=$2 library=$3
+  shift 3
+  timed env ${library:+LD_PRELOAD="$library"} smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" \
+    -np $((n + 1)) -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
+    --log=root.thres:warning "$skeleton" "$photons" 2 3 36 "$@"
+}
+
 # The skeleton again, charging the platform's modelled compute where gisim's worst case does: gisim's
 # simulated timeline (its frame times are checked against gisim's frames.jsonl) with none of gisim's
 # code, so gisim against it is what gisim's own code costs. Args: slaves photons gisim_wall gisim_cpu
@@ -103,9 +114,7 @@ PY
     return
   fi
   read -r message_s element_s <<< "$costs"
-  read -r mw mm mc < <(timed env ${library:+LD_PRELOAD="$library"} smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
-    -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
-    --log=root.thres:warning "$skeleton" "$photons" 2 3 36 "$message_s" "$element_s")
+  read -r mw mm mc < <(skeleton_timed "$n" "$photons" "$library" "$message_s" "$element_s")
   local same
   same=$(python3 - "$work/wc$n.out/frames.jsonl" "$work/log" <<'PY'
 import json, re, sys
@@ -126,9 +135,7 @@ if [[ " $stages " == *" 1 "* ]]; then
   echo "1. worst case x $photons photons x 2 frames, platforms/gigabit_cluster.json (wall s, CPU s, peak GB)"
   for n in ${WC_SLAVES:-1024 4096}; do
     "$gisim" platform platforms/gigabit_cluster.json --slaves "$n" --out "$work/plat$n" > /dev/null
-    read -r sw sm sc < <(timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
-      -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
-      --log=root.thres:warning "$skeleton" "$photons" 2 3 36)
+    read -r sw sm sc < <(skeleton_timed "$n" "$photons" "")
     s=$(scenario "wc$n" gigabit_cluster.json worst_case "[$n]" "[$photons]" 2 "" "")
     read -r gw gm gc < <(timed "$gisim" run "$s")
     ratio=$(awk "BEGIN{printf \"%.2f\", $gw / $sw}")
@@ -140,14 +147,12 @@ if [[ " $stages " == *" 1 "* ]]; then
       "$memory_ratio" "$(verdict "$memory_ratio <= 1.2")"
     if [ "$n" -ge 16384 ]; then printf "; memory goal <= 1 GB: %s" "$(verdict "$gm <= 1e6")"; fi
     echo
-    allocator=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("smpi_allocator", "system"))' \
+    # wall_clock.json's "smpi_allocator": name, library (preloaded; "" for glibc's) and why.
+    read -r allocator library < <(python3 -c 'import json,sys; a=json.load(open(sys.argv[1]))["smpi_allocator"]; print(a["name"], a["library"])' \
       "$work/wc$n.out/wall_clock.json" 2> /dev/null || echo "unknown")
-    echo "          gisim's simulation ran with the allocator: $allocator"
-    library=$(sed -n 's/^jemalloc (\(.*\)):.*/\1/p' <<< "$allocator")
+    echo "          gisim's simulation ran with the allocator: $allocator${library:+ ($library)}"
     if [ -n "$library" ]; then
-      read -r jw jm jc < <(LD_PRELOAD=$library timed smpirun -platform "$work/plat$n/platform.xml" -hostfile "$work/plat$n/hostfile" -np $((n + 1)) \
-        -no-privatize --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 $(cat "$work/plat$n/smpirun_cfg.txt") \
-        --log=root.thres:warning "$skeleton" "$photons" 2 3 36)
+      read -r jw jm jc < <(skeleton_timed "$n" "$photons" "$library")
       jratio=$(awk "BEGIN{printf \"%.2f\", $gw / $jw}")
       jmemory=$(awk "BEGIN{printf \"%.2f\", $gm / $jm}")
       printf "          skeleton with gisim's allocator (LD_PRELOAD=%s): %.1f s wall, %.1f s CPU, %.3f GB; gisim/that skeleton: wall %s (<= 1.2: %s), CPU %s, memory %s (<= 1.2: %s)\n" \

@@ -8,6 +8,8 @@
 #include "json_reader.hpp"
 #include "sim_test_support.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -80,7 +82,8 @@ TEST_CASE("both allocators give the same simulated figures and wall_clock json n
   test::write_file(dir + "/s.json",
                    test::worst_case_scenario("allocator", test::source_path("platforms/gigabit_cluster.json"), "[1, 4]",
                                              "[500, 2000]", 2, 3, "out", ""));
-  std::string cells[2], wall[2];
+  std::string cells[2];
+  nlohmann::json wall[2];
   const char* choices[2] = {"system", ""};
   for (int k = 0; k < 2; ++k) {
     const std::string out = dir + "/out" + std::to_string(k);
@@ -89,12 +92,13 @@ TEST_CASE("both allocators give the same simulated figures and wall_clock json n
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     cells[k] = test::read_file(out + "/cells.csv");
-    wall[k] = test::read_file(out + "/wall_clock.json");
+    wall[k] = nlohmann::json::parse(test::read_file(out + "/wall_clock.json")).at("smpi_allocator");
   }
   CHECK(cells[0].find("simulated") != std::string::npos);
   CHECK(cells[0] == cells[1]);
-  CHECK(wall[0].find("\"smpi_allocator\": \"system: GISIM_SMPI_ALLOCATOR=system\"") != std::string::npos);
-  CHECK(wall[1].find("\"smpi_allocator\": \"" + smpi_allocator().name) != std::string::npos);
+  CHECK(wall[0] == nlohmann::json{{"name", "system"}, {"library", ""}, {"why", "GISIM_SMPI_ALLOCATOR=system"}});
+  const SmpiAllocator chosen = smpi_allocator();
+  CHECK(wall[1] == nlohmann::json{{"name", chosen.name}, {"library", chosen.library}, {"why", chosen.why}});
 }
 
 TEST_CASE("a bad GISIM_SMPI_ALLOCATOR stops validate and run with exit 2 before anything is written") {

@@ -411,9 +411,7 @@ LaunchResult launch_cycle(const RunPlan& plan, const PlatformModel& platform, co
   if (backend == Backend::Smpi) {
     const GeneratedPlatform g = generate_simgrid_platform(platform, plan.max_machines(), work_directory);
     result.smpirun_cfg = smpirun_options(g, platform, options.smpi);
-    const SmpiAllocator allocator = smpi_allocator();
-    result.smpi_allocator =
-        allocator.name + (allocator.library.empty() ? "" : " (" + allocator.library + ")") + ": " + allocator.why;
+    result.smpi_allocator = smpi_allocator();
     cmd << smpi_command(fs::path(g.xml_path).filename(), fs::path(g.hostfile_path).filename(), ranks,
                         result.smpirun_cfg, fs::absolute(program), arguments);
   } else {

@@ -5,9 +5,11 @@
 #include "common/run_plan.hpp"
 #include "frontend/input/platform_model.hpp"
 #include "frontend/input/smpi_options.hpp"
+#include "frontend/launch/smpi_allocator.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@ struct LaunchResult {
   // smpirun's --cfg options as run: the platform's, gisim's scale defaults, then the user's
   // (later ones replace earlier ones of the same key). Empty for MPICH.
   SmpiOptions smpirun_cfg;
-  std::string smpi_allocator;  // the simulation process's allocator and why (smpi_allocator.hpp); "" for MPICH
+  std::optional<SmpiAllocator> smpi_allocator;  // the simulation process's (none for MPICH)
 };
 
 // Called after each cell with (cells done, cells in all).

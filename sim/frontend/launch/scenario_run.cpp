@@ -172,7 +172,8 @@ nlohmann::ordered_json write_cell_files(const Scenario& scenario, const Scenario
   wall["launch_wall_s"] = r.launch_wall_s;
   wall["frames_wall_total_s"] = wall_total;
   wall["wall_s_per_frame"] = r.frames.empty() ? 0.0 : wall_total / double(r.frames.size());
-  if (!r.smpi_allocator.empty()) wall["smpi_allocator"] = r.smpi_allocator;
+  if (const auto& a = r.smpi_allocator)
+    wall["smpi_allocator"] = {{"name", a->name}, {"library", a->library}, {"why", a->why}};
   write_text(partial + "/wall_clock.json", wall.dump(2) + "\n");
   write_text(partial + "/cells_wall.csv", cells_wall_csv(r.cells));
   return summary;

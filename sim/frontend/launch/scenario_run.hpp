@@ -16,7 +16,7 @@ struct ScenarioResult {
   std::vector<CellSummary> cells;
   double launch_wall_s = 0.0;
   SmpiOptions smpirun_cfg;                        // smpirun's --cfg options as run (empty for MPICH)
-  std::string smpi_allocator;                     // the launch's allocator (LaunchResult); "" for MPICH, merges
+  std::optional<SmpiAllocator> smpi_allocator;    // the launch's (LaunchResult); none for MPICH and merges
   PaperTable simulated_fps, simulated_ms;         // the sweep in the paper's table layout
   std::optional<PaperTable> paper_fps, paper_ms;  // the paper's tables, when compared
   std::string comparison_markdown;                // empty when the scenario compares with nothing

@@ -15,7 +15,8 @@ namespace gisim {
 struct SmpiAllocator {
   std::string name;     // "jemalloc" or "system"
   std::string library;  // the preloaded library ("" for system)
-  std::string why;      // how it was chosen, for wall_clock.json
+  std::string why;      // how it was chosen
+  // wall_clock.json's "smpi_allocator" holds the three.
 };
 
 // Throws InputError for a GISIM_SMPI_ALLOCATOR that is not one of the two, or "jemalloc" where
